@@ -1,0 +1,256 @@
+"""Parameters and dimensional scales (SPEC section 1; SI Table S2).
+
+Everything in the solvers is dimensionless. Lengths are scaled by the initial
+biofilm radius R_b0, times by tau_0 = 1/k_g^max, stresses by the biofilm shear
+modulus G_b, nutrient by its value c_0 at the biofilm edge. `Scales` is the one
+place that converts to mm, h, um/min and kPa.
+
+All dataclasses are frozen and validate themselves on construction: a bad
+value raises `ParameterError` naming the parameter and the allowed range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ParameterError, check_finite, check_positive, check_range
+
+__all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs"]
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Dimensional scales of the model (SI Table S2).
+
+    Parameters
+    ----------
+    length_mm : float
+        Initial biofilm radius R_b0 in mm (default 2 mm).
+    time_h : float
+        Time scale tau_0 = 1/k_g^max in hours (default 10 h).
+    stress_kPa : float
+        Biofilm shear modulus G_b in kPa (default 1 kPa).
+    thickness_um : float
+        Undeformed biofilm thickness H in um (default 50 um).
+
+    Examples
+    --------
+    >>> s = Scales()
+    >>> round(s.velocity_um_per_min(1.0), 4)
+    3.3333
+    """
+
+    length_mm: float = 2.0
+    time_h: float = 10.0
+    stress_kPa: float = 1.0
+    thickness_um: float = 50.0
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            check_positive(f.name, getattr(self, f.name))
+
+    def to_mm(self, x):
+        """Dimensionless length -> mm."""
+        return np.asarray(x) * self.length_mm
+
+    def from_mm(self, x_mm):
+        """mm -> dimensionless length."""
+        return np.asarray(x_mm) / self.length_mm
+
+    def to_h(self, tau):
+        """Dimensionless time -> hours."""
+        return np.asarray(tau) * self.time_h
+
+    def from_h(self, t_h):
+        """hours -> dimensionless time."""
+        return np.asarray(t_h) / self.time_h
+
+    @property
+    def velocity_um_per_min_unit(self) -> float:
+        """Velocity scale R_b0/tau_0 in um/min (3.33 um/min by default)."""
+        return self.length_mm * 1000.0 / (self.time_h * 60.0)
+
+    def velocity_um_per_min(self, v):
+        """Dimensionless velocity -> um/min."""
+        return np.asarray(v) * self.velocity_um_per_min_unit
+
+    def velocity_from_um_per_min(self, v_um_min):
+        """um/min -> dimensionless velocity."""
+        return np.asarray(v_um_min) / self.velocity_um_per_min_unit
+
+    def to_kPa(self, sigma):
+        """Dimensionless stress -> kPa."""
+        return np.asarray(sigma) * self.stress_kPa
+
+    def thickness_to_um(self, gamma):
+        """Vertical stretch gamma -> thickness h = gamma H in um."""
+        return np.asarray(gamma) * self.thickness_um
+
+
+@dataclass(frozen=True)
+class ModelParameters:
+    """Dimensionless parameters of the flat chemo-mechanical model (SPEC 1-3).
+
+    Parameters
+    ----------
+    friction : float
+        xi, dimensionless friction (>= 0; fitted 20 on 0.7% agar; paper's range 2-200).
+    uptake_rate : float
+        Q_0, maximum nutrient uptake rate (> 0; default 2.0).
+    rim_width : float
+        a_c, width of the nutrient-rich rim (> 0; default 0.5). Diffusivity D = Q_0 a_c^2.
+    half_rate : float
+        K, Monod half-rate constant in units of c_0 (> 0; default 0.5).
+    residual_growth : float
+        k_r, residual growth rate in [0, 1) (default 0.15).
+    critical_stress : float
+        sigma_c / G_b, critical wrinkling stress (> 0; ``inf`` disables wrinkling, the default).
+    wrinkle_shape : float
+        b, wrinkle shape constant in (0, 1) (default 2/3; isotropic stress gives S = 1 only for 2/3).
+    poisson_ratio : float or None
+        nu in (0, 1/2) for the compressible neo-Hookean law; None (default) is incompressible.
+    uniform_growth : bool
+        If True, k_g == 1 everywhere (SI III stage I-II analysis).
+    """
+
+    friction: float = 20.0
+    uptake_rate: float = 2.0
+    rim_width: float = 0.5
+    half_rate: float = 0.5
+    residual_growth: float = 0.15
+    critical_stress: float = math.inf
+    wrinkle_shape: float = 2.0 / 3.0
+    poisson_ratio: float | None = None
+    uniform_growth: bool = False
+
+    def __post_init__(self):
+        check_range("friction", self.friction, 0, None)
+        check_positive("uptake_rate", self.uptake_rate)
+        check_positive("rim_width", self.rim_width)
+        check_positive("half_rate", self.half_rate)
+        check_range("residual_growth", self.residual_growth, 0, 1, hi_open=True)
+        cs = self.critical_stress
+        if not (isinstance(cs, (int, float)) and (cs == math.inf or (math.isfinite(cs) and cs > 0))):
+            raise ParameterError("critical_stress", cs, "(0, inf]")
+        check_range("wrinkle_shape", self.wrinkle_shape, 0, 1, lo_open=True, hi_open=True)
+        if self.poisson_ratio is not None:
+            check_range("poisson_ratio", self.poisson_ratio, 0, 0.5, lo_open=True, hi_open=True)
+
+    @property
+    def diffusivity(self) -> float:
+        """D = Q_0 a_c^2, nutrient diffusivity of the 2D model."""
+        return self.uptake_rate * self.rim_width**2
+
+    @property
+    def compressible(self) -> bool:
+        return self.poisson_ratio is not None
+
+    @property
+    def lame_ratio(self) -> float:
+        """Lambda = lambda_b/G_b = 2 nu/(1 - 2 nu) (inf for the incompressible law)."""
+        if self.poisson_ratio is None:
+            return math.inf
+        nu = self.poisson_ratio
+        return 2 * nu / (1 - 2 * nu)
+
+    @property
+    def wrinkling(self) -> bool:
+        return math.isfinite(self.critical_stress)
+
+    def growth_law(self):
+        """The growth law of this parameter set (normalised Monod or uniform)."""
+        from .growth import GrowthLaw
+
+        if self.uniform_growth:
+            return GrowthLaw.uniform()
+        return GrowthLaw.normalised(self.half_rate, self.residual_growth)
+
+    def replace(self, **changes) -> "ModelParameters":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class AgarParameters:
+    """Nutrient diffusion in a cylindrical agar block under a kinematic biofilm (SPEC 4).
+
+    Parameters
+    ----------
+    radius : float
+        R_s, agar radius in units of R_b0 (> initial biofilm radius 1; default 22.5 = 45 mm).
+    depth : float
+        H_s, agar thickness in units of R_b0 (> 0; default 3 = 6 mm).
+    half_rate : float
+        K, Monod half-rate (> 0; default 0.4).
+    surface_uptake : float
+        J_0, maximum uptake flux out of the agar at z = 0 under the biofilm (>= 0; default 2.2).
+    diffusivity : float
+        D, nutrient diffusivity in the agar (> 0; default 2/3, see SPEC 4 on the choice).
+    growth_factor : float
+        The areal growth rate is k_a = growth_factor * phi(c) (default 2), i.e. the
+        growth stretch rate is k_g = k_a/2.
+    """
+
+    radius: float = 22.5
+    depth: float = 3.0
+    half_rate: float = 0.4
+    surface_uptake: float = 2.2
+    diffusivity: float = 2.0 / 3.0
+    growth_factor: float = 2.0
+
+    def __post_init__(self):
+        check_range("radius", self.radius, 1.0, None, lo_open=True)
+        check_positive("depth", self.depth)
+        check_positive("half_rate", self.half_rate)
+        check_range("surface_uptake", self.surface_uptake, 0, None)
+        check_positive("diffusivity", self.diffusivity)
+        check_positive("growth_factor", self.growth_factor)
+
+    def growth_law(self):
+        """Areal growth law k_a = growth_factor * phi(c), no normalisation, no residual."""
+        from .growth import GrowthLaw
+
+        return GrowthLaw.areal(self.half_rate, self.growth_factor)
+
+    def replace(self, **changes) -> "AgarParameters":
+        return dataclasses.replace(self, **changes)
+
+
+#: SPEC section 4 model parameters. "A" is the reduced 2D model: it uses
+#: ModelParameters-like values (uptake Q_0 = 2, K = 0.5, a_c^-2 = 3, D = Q_0 a_c^2 = 2/3).
+AGAR_MODELS = {
+    "B": AgarParameters(radius=22.5, depth=0.05, half_rate=0.4, surface_uptake=0.26),
+    "C": AgarParameters(radius=22.5, depth=3.0, half_rate=0.4, surface_uptake=2.2),
+}
+
+
+def reduced_model_parameters() -> ModelParameters:
+    """Model A of SPEC 4: the reduced 2D nutrient model, K = 0.5, Q_0 = 2, a_c^-2 = 3 (D = 2/3).
+
+    Its growth law is ``GrowthLaw.areal(0.5)`` (areal rate 2 phi(c)), not the
+    normalised law of `ModelParameters.growth_law`; friction is 0 (kinematic mode).
+    """
+    return ModelParameters(friction=0.0, uptake_rate=2.0, rim_width=1 / math.sqrt(3.0), half_rate=0.5,
+                           residual_growth=0.0)
+
+
+def as_attrs(obj, prefix: str = "") -> dict:
+    """Flatten a parameter dataclass into netCDF-safe attributes (None -> 'none', bool -> int)."""
+    out = {}
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if v is None:
+            v = "none"
+        elif isinstance(v, bool):
+            v = int(v)
+        elif isinstance(v, float) and math.isinf(v):
+            v = "inf"
+        out[prefix + f.name] = v
+    return out
+
+
+__all__ += ["reduced_model_parameters"]

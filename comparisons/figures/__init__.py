@@ -1,0 +1,59 @@
+"""Registry of figures: every module in this package is one figure.
+
+A figure module ``foo_bar.py`` is the figure ``foo-bar``. Its docstring's first
+line is its description, and it defines
+
+``make(out_dir: Path, *, quick: bool = False, progress: bool = True, **options) -> dict``
+
+which writes ``out_dir/NAME.png`` and the data drawn in it (``NAME.nc`` or
+``.csv``), prints a short summary of the numbers the paper states for the
+panel and returns them. The registry reads docstrings without importing the
+modules, so ``biofilm figure --list`` is fast.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import inspect
+from pathlib import Path
+
+__all__ = ["available", "make_figure", "module_name"]
+
+_HERE = Path(__file__).parent
+
+
+def module_name(figure: str) -> str:
+    return figure.replace("-", "_")
+
+
+def available() -> dict:
+    """Figure name -> one-line description, in file-name order."""
+    out = {}
+    for path in sorted(_HERE.glob("*.py")):
+        if path.name.startswith("_"):
+            continue
+        doc = ast.get_docstring(ast.parse(path.read_text())) or ""
+        out[path.stem.replace("_", "-")] = doc.strip().splitlines()[0] if doc.strip() else ""
+    return out
+
+
+def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=True, **options):
+    """Make one figure (or every figure for ``name='all'``); returns its summary dict."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if name == "all":
+        from tqdm.auto import tqdm
+
+        results = {}
+        names = list(available())
+        for fig in tqdm(names, desc="figures", disable=not progress):
+            results[fig] = make_figure(fig, out_dir, quick=quick, progress=progress, **options)
+        print(f"all figures written to {out_dir.resolve()}")
+        return results
+    mod = importlib.import_module(f"{__name__}.{module_name(name)}")
+    params = inspect.signature(mod.make).parameters
+    kwargs = {k: v for k, v in options.items() if k in params}
+    if "progress" in params:
+        kwargs["progress"] = progress
+    return mod.make(out_dir, quick=quick, **kwargs)

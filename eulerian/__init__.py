@@ -1,0 +1,1 @@
+"""eulerian solver (see its issue / SPEC)."""

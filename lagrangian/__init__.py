@@ -1,0 +1,1 @@
+"""lagrangian solver (see its issue / SPEC)."""

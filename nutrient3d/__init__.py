@@ -1,0 +1,1 @@
+"""nutrient3d solver (see its issue / SPEC)."""
