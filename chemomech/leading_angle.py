@@ -48,7 +48,7 @@ def leading_angle(zeta, phi0):
     if np.any(~np.isfinite(zeta)) or np.any(zeta < 0):
         raise ParameterError("zeta", zeta.tolist(), "[0, 1/tan(phi0))")
     zmax = max_scaled_friction(phi0)
-    if np.any(zeta >= zmax):
+    if np.any(zeta >= zmax * (1 - 1e-12)):
         raise ParameterError("zeta", zeta.tolist(), f"[0, {zmax:.6g}) = [0, 1/tan(phi0))",
                              "no steady leading angle exists for zeta >= 1/tan(phi0)")
     t0 = np.tan(phi0)
