@@ -40,7 +40,7 @@ class Scales:
     Examples
     --------
     >>> s = Scales()
-    >>> round(s.velocity_um_per_min(1.0), 4)
+    >>> round(float(s.velocity_um_per_min(1.0)), 4)
     3.3333
     """
 
