@@ -1,0 +1,218 @@
+"""One sweep runner for every parameter sweep (fig3's xi sweep, the accuracy-cost and
+stability studies, parameter fits).
+
+A sweep maps a module-level function ``task(**kwargs) -> xarray.Dataset | dict``
+over a list of keyword dictionaries. It runs locally in parallel by default
+(a process pool, one worker per core) or on a Dask distributed cluster when
+given a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
+
+Every finished run is written to a cache folder at once, keyed by the task's
+qualified name and its parameters (netCDF for datasets, JSON for dicts), in
+the process that collects results, so an interrupted sweep resumes without
+recomputing and no finished result is lost. Writes are atomic (temporary
+file + rename).
+
+Example
+-------
+>>> from comparisons.sweep import run_sweep
+>>> # results = run_sweep(my_task, [{"xi": 2.0}, {"xi": 20.0}], cache_dir="results/cache/xi")
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import logging
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["run_sweep", "cache_key", "cached_result", "SweepError"]
+
+log = logging.getLogger(__name__)
+CACHE_VERSION = 1
+
+
+class SweepError(RuntimeError):
+    """A task of the sweep failed; the message names its parameters."""
+
+
+def _jsonable(v):
+    if isinstance(v, (np.floating, float)):
+        v = float(v)
+        return "inf" if math.isinf(v) else ("nan" if math.isnan(v) else repr(v))
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in sorted(v.items())}
+    if hasattr(v, "__dataclass_fields__"):
+        import dataclasses
+
+        return {"__class__": type(v).__name__, **_jsonable(dataclasses.asdict(v))}
+    return v
+
+
+def _task_name(task) -> str:
+    return f"{task.__module__}.{task.__qualname__}"
+
+
+def cache_key(task, kwargs: dict) -> str:
+    """Stable hash of the task's qualified name and its parameters."""
+    blob = json.dumps({"task": _task_name(task), "kwargs": _jsonable(kwargs), "v": CACHE_VERSION},
+                      sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def _paths(cache_dir: Path, task, kwargs):
+    stem = f"{task.__name__}-{cache_key(task, kwargs)}"
+    return cache_dir / f"{stem}.nc", cache_dir / f"{stem}.json"
+
+
+def cached_result(task, kwargs, cache_dir):
+    """The cached result of ``task(**kwargs)``, or None."""
+    nc, js = _paths(Path(cache_dir), task, kwargs)
+    if nc.exists():
+        from chemomech.results import read_result
+
+        return read_result(nc)
+    if js.exists():
+        return json.loads(js.read_text())["result"]
+    return None
+
+
+def _store(result, task, kwargs, cache_dir: Path):
+    nc, js = _paths(cache_dir, task, kwargs)
+    if isinstance(result, dict):
+        tmp = js.with_name(js.name + ".tmp")
+        tmp.write_text(json.dumps({"task": _task_name(task), "kwargs": _jsonable(kwargs),
+                                   "result": _jsonable_result(result)}, indent=1))
+        os.replace(tmp, js)
+    else:
+        from chemomech.results import write_atomic
+
+        result.attrs["sweep_task"] = _task_name(task)
+        result.attrs["sweep_kwargs"] = json.dumps(_jsonable(kwargs), sort_keys=True)
+        write_atomic(result, nc)
+
+
+def _jsonable_result(d):
+    if isinstance(d, dict):
+        return {str(k): _jsonable_result(v) for k, v in d.items()}
+    if isinstance(d, (list, tuple)):
+        return [_jsonable_result(x) for x in d]
+    if isinstance(d, np.ndarray):
+        return d.tolist()
+    if isinstance(d, (np.floating,)):
+        return float(d)
+    if isinstance(d, (np.integer,)):
+        return int(d)
+    return d
+
+
+def _call(task, kwargs):
+    return task(**kwargs)
+
+
+def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, progress=True,
+              desc=None, raise_errors=True):
+    """Run ``task(**kw)`` for every ``kw`` in ``param_list``; return the results in order.
+
+    Parameters
+    ----------
+    task : callable
+        A module-level (picklable) function returning an ``xarray.Dataset`` or a dict of
+        JSON-serialisable values.
+    param_list : sequence of dict
+        Keyword arguments of each run.
+    cache_dir : path
+        Folder of the cache; finished runs are stored there immediately.
+    scheduler : str or distributed.Client, optional
+        Dask scheduler address (``tcp://...``) or a client; None runs locally.
+    workers : int, optional
+        Local worker processes (default: number of cores; 1 runs in this process).
+    progress : bool
+        Show a tqdm progress bar.
+    raise_errors : bool
+        If True (default) a failing task raises `SweepError` after the other finished results
+        are stored; if False its result is ``{"error": message}`` (not cached).
+    """
+    from tqdm.auto import tqdm
+
+    cache_dir = Path(cache_dir)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    param_list = [dict(p) for p in param_list]
+    results = [cached_result(task, kw, cache_dir) for kw in param_list]
+    todo = [i for i, r in enumerate(results) if r is None]
+    log.info("sweep %s: %d runs, %d cached", _task_name(task), len(param_list), len(param_list) - len(todo))
+    bar = tqdm(total=len(param_list), initial=len(param_list) - len(todo), desc=desc or task.__name__,
+               disable=not progress)
+    errors = []
+
+    def collect(i, fut_result, exc):
+        if exc is not None:
+            msg = f"{type(exc).__name__}: {exc}"
+            errors.append(f"task {task.__name__}({param_list[i]}) failed: {msg}")
+            results[i] = {"error": msg}
+        else:
+            _store(fut_result, task, param_list[i], cache_dir)
+            results[i] = fut_result
+        bar.update(1)
+
+    try:
+        if not todo:
+            pass
+        elif scheduler is not None:
+            _run_dask(task, param_list, todo, scheduler, collect)
+        else:
+            n = workers or os.cpu_count() or 1
+            if n <= 1 or len(todo) == 1:
+                for i in todo:
+                    try:
+                        r = task(**param_list[i])
+                    except Exception as exc:  # noqa: BLE001 - reported with its parameters
+                        collect(i, None, exc)
+                    else:
+                        collect(i, r, None)
+            else:
+                with ProcessPoolExecutor(max_workers=min(n, len(todo))) as pool:
+                    futs = {pool.submit(_call, task, param_list[i]): i for i in todo}
+                    for fut in as_completed(futs):
+                        exc = fut.exception()
+                        collect(futs[fut], None if exc else fut.result(), exc)
+    finally:
+        bar.close()
+    if errors and raise_errors:
+        raise SweepError("; ".join(errors))
+    return results
+
+
+def _run_dask(task, param_list, todo, scheduler, collect):
+    from distributed import Client
+    from distributed import as_completed as dask_completed
+
+    own = not hasattr(scheduler, "submit")
+    client = Client(scheduler) if own else scheduler
+    try:
+        futs = []
+        index = {}
+        for i in todo:
+            key = f"{task.__name__}-{cache_key(task, param_list[i])}"
+            f = client.submit(_call, task, param_list[i], key=key, pure=False)
+            futs.append(f)
+            index[f.key] = i
+        for fut in dask_completed(futs):
+            i = index[fut.key]
+            if fut.status == "error":
+                collect(i, None, fut.exception())
+            else:
+                collect(i, fut.result(), None)
+    finally:
+        if own:
+            with contextlib.suppress(Exception):
+                client.close()
