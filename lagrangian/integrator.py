@@ -1,0 +1,196 @@
+"""An adaptive TR-BDF2 integrator for stiff banded systems dy/dtau = f(y).
+
+Method (Bank et al. 1985; Hosea & Shampine 1996, the scheme of MATLAB's ode23tb),
+written as a stiffly accurate ESDIRK with gamma = 2 - sqrt(2), d = gamma/2,
+w = sqrt(2)/4:
+
+.. math::
+
+    y_g = y_n + d h\\,(f_n + f(y_g)) \\quad\\text{(trapezoidal stage to } t_n + \\gamma h),\\\\
+    y_{n+1} = y_n + w h\\,(f_n + f_g) + d h\\,f(y_{n+1}) \\quad\\text{(BDF2 stage)}.
+
+It is second order, L-stable (no ringing of the stiff elastic and diffusive
+modes whatever their rate, which grows like e^{6 tau} here) and both stages
+share the iteration matrix ``I - d h J``: one banded LU factorisation
+(LAPACK ``dgbtrf``) per step serves both simplified-Newton solves and the
+error filter. The local error is the difference to the embedded third-order
+weights ``((1 - w)/3, (3w + 1)/3, d/3)``,
+``e = h[(4w - 1) f_n - f_g + 2 d f_{n+1}]/3``, filtered through
+``(I - d h J)^{-1}`` (Shampine's device against the overestimate of stiff
+components), measured in the RMS norm weighted by ``atol + rtol |y|``.
+Output between steps is the cubic Hermite interpolant (third order).
+
+A step whose Newton iteration diverges, or whose state is not admissible
+(``check`` returns a reason), is retried with a quarter of the step; below
+``hmin`` the integrator raises `ConvergenceError` with the time and the reason.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg.lapack import dgbtrf, dgbtrs
+
+from chemomech import ConvergenceError
+
+__all__ = ["TRBDF2", "StepStats"]
+
+GAMMA = 2.0 - math.sqrt(2.0)
+D = GAMMA / 2.0
+W = math.sqrt(2.0) / 4.0
+E_COEF = ((4 * W - 1) / 3.0, -1.0 / 3.0, 2 * D / 3.0)
+
+
+class StepStats(dict):
+    """Counters of an integration (steps, rejected, newton, f_evals, jac_evals)."""
+
+
+class TRBDF2:
+    """Integrate dy/dtau = fun(y) with a banded Jacobian.
+
+    Parameters
+    ----------
+    fun : callable y -> f
+    jac : callable y -> ab
+        Banded Jacobian in LAPACK ``dgbtrf`` layout: shape (2 kl + ku + 1, n),
+        ``ab[kl + ku + i - j, j] = J[i, j]``.
+    kl, ku : int
+        Lower and upper bandwidths.
+    rtol, atol : float or array
+        Error weights atol + rtol |y|.
+    fixed_step : float, optional
+        If given, no error control: every step has this size (for order studies).
+    check : callable y -> str or None, optional
+        Returns a reason when a state is inadmissible (step rejected).
+    """
+
+    def __init__(self, fun, jac, kl, ku, *, rtol=1e-3, atol=1e-3, fixed_step=None, check=None,
+                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6):
+        self.fun, self.jac, self.kl, self.ku = fun, jac, kl, ku
+        self.rtol, self.atol = rtol, atol
+        self.fixed_step = fixed_step
+        self.check = check
+        self.h0, self.hmin, self.hmax = h0, hmin, hmax
+        self.newton_tol, self.max_newton = newton_tol, max_newton
+        self.stats = StepStats(steps=0, rejected=0, newton=0, f_evals=0, jac_evals=0, factorisations=0)
+
+    # ------------------------------------------------------------------ helpers
+    def _factor(self, jab, h):
+        ab = (-D * h) * jab
+        ab[self.kl + self.ku] += 1.0
+        lu, piv, info = dgbtrf(ab, self.kl, self.ku, overwrite_ab=1)
+        self.stats["factorisations"] += 1
+        return (lu, piv) if info == 0 else None
+
+    def _solve(self, fac, b):
+        x, info = dgbtrs(fac[0], self.kl, self.ku, b, fac[1])
+        return x
+
+    def _f(self, y):
+        self.stats["f_evals"] += 1
+        return self.fun(y)
+
+    def _newton(self, fac, base, z, scale):
+        """Solve z = base + d h f(z) by simplified Newton; returns (z, f(z)) or a failure reason."""
+        prev = None
+        for k in range(self.max_newton):
+            fz = self._f(z)
+            if not np.all(np.isfinite(fz)):
+                return None, "non-finite right-hand side"
+            res = z - base - self._dh * fz
+            dz = self._solve(fac, -res)
+            z = z + dz
+            self.stats["newton"] += 1
+            nrm = np.sqrt(np.mean((dz / scale) ** 2))
+            if not np.isfinite(nrm):
+                return None, "non-finite Newton update"
+            if prev is not None:
+                rate = nrm / prev
+                if rate >= 0.9:
+                    return None, f"Newton iteration diverging (rate {rate:.2f})"
+                if nrm * rate / (1 - rate) < self.newton_tol:
+                    return (z, self._f(z)), None
+            elif nrm < 1e-3 * self.newton_tol:
+                return (z, self._f(z)), None
+            prev = nrm
+        return None, f"Newton iteration not converged in {self.max_newton} iterations"
+
+    # -------------------------------------------------------------- integration
+    def integrate(self, y0, t0, t_end, on_step=None):
+        """Integrate from t0 to t_end; ``on_step(t0, y0, f0, t1, y1, f1)`` after each accepted step.
+
+        Returns the final state y(t_end).
+        """
+        t, y = float(t0), np.array(y0, dtype=float)
+        f = self._f(y)
+        h = self.fixed_step or min(self.h0, t_end - t0)
+        reason = "step size below the floor"
+        while t < t_end - 1e-12 * max(1.0, abs(t_end)):
+            h = min(h, t_end - t, self.hmax)
+            if h < self.hmin:
+                raise ConvergenceError(f"step size {h:.3g} below the floor {self.hmin:.3g}; last failure: {reason}", tau=t)
+            scale = self.atol + self.rtol * np.abs(y)
+            jab = self.jac(y)
+            self.stats["jac_evals"] += 1
+            fac = self._factor(jab, h)
+            if fac is None:
+                reason, h = "singular iteration matrix", h / 4
+                self.stats["rejected"] += 1
+                continue
+            self._dh = D * h
+            # stage 1: trapezoidal rule to t + gamma h
+            out, reason = self._newton(fac, y + self._dh * f, y.copy(), scale)
+            if out is None:
+                h /= 4
+                self.stats["rejected"] += 1
+                continue
+            yg, fg = out
+            # stage 2: BDF2 to t + h, predictor: linear extrapolation through y, yg
+            base = y + W * h * (f + fg)
+            out, reason = self._newton(fac, base, y + (yg - y) / GAMMA, scale)
+            if out is None:
+                h /= 4
+                self.stats["rejected"] += 1
+                continue
+            y1, f1 = out
+            bad = self.check(y1) if self.check is not None else None
+            if bad is not None:
+                reason, h = bad, h / 4
+                self.stats["rejected"] += 1
+                continue
+            if self.fixed_step is None:
+                est = h * (E_COEF[0] * f + E_COEF[1] * fg + E_COEF[2] * f1)
+                est = self._solve(fac, est)
+                scale1 = self.atol + self.rtol * np.maximum(np.abs(y), np.abs(y1))
+                err = float(np.sqrt(np.mean((est / scale1) ** 2)))
+                if not np.isfinite(err):
+                    reason, h = "non-finite error estimate", h / 4
+                    self.stats["rejected"] += 1
+                    continue
+                fac_h = 0.9 * err ** (-1.0 / 3.0) if err > 0 else 5.0
+                if err > 1.0:
+                    reason = f"local error {err:.3g} above tolerance"
+                    h *= max(0.2, fac_h)
+                    self.stats["rejected"] += 1
+                    continue
+            if on_step is not None:
+                on_step(t, y, f, t + h, y1, f1)
+            t, y, f = t + h, y1, f1
+            self.stats["steps"] += 1
+            if self.fixed_step is None:
+                h *= min(5.0, max(0.2, fac_h))
+            else:
+                h = self.fixed_step
+        return y
+
+
+def hermite(t0, y0, f0, t1, y1, f1, t):
+    """Cubic Hermite interpolant of a step at time t in [t0, t1]."""
+    h = t1 - t0
+    s = (t - t0) / h
+    h00 = (1 + 2 * s) * (1 - s) ** 2
+    h10 = s * (1 - s) ** 2
+    h01 = s * s * (3 - 2 * s)
+    h11 = s * s * (s - 1)
+    return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1

@@ -1,0 +1,310 @@
+r"""Semi-discrete flat model with force balance (SPEC section 3), P1 finite elements in R0.
+
+State per node i (interleaved, so the Jacobian is banded): ``y[3i] = r_i``,
+``y[3i+1] = lambda_g,i``, ``y[3i+2] = c_i``; r_0 = 0 and c_{N-1} = 1 are held.
+
+Force balance (weak form with hat functions w_i, one-point quadrature at the
+element midpoints M_e, where F_rr = (r_{e+1} - r_e)/h_e, F_tt = r(M_e)/M_e and
+lambda_g is interpolated):
+
+.. math::
+
+    \sum_e \xi q_e J_e \int_e w_i R_0\,dR_0\; v_i
+      = -\sum_e \Big[S_{rr,e} M_e h_e w_i' + S_{\theta\theta,e}\,h_e w_i(M_e)\Big],
+
+i.e. a lumped (diagonal) friction mass, so the quasi-static velocity
+v = dr/dtau is eliminated explicitly; the free edge S_rr(1) = 0 is natural.
+Nutrient (same weak form, lumped mass, central advection):
+
+.. math::
+
+    \int J R_0 \partial_\tau c\,w - \int r\,c'\,v\,w
+      = -\int \frac{D r}{F_{rr}} c' w' - \int Q_0\phi(c)\lambda_g^2 R_0 w .
+
+Growth: d lambda_g,i/dtau = k_g(c_i) lambda_g,i.
+
+The Jacobian is assembled analytically from `chemomech.piola_stress_derivatives`
+(dS/dF, dS/dlambda_g) and is complete except for dq/dF with wrinkling: friction-
+mass derivative, the stiff advective coupling c <- v(r, lambda) (chain rule),
+and the dependence of the diffusion, advection, mass and uptake coefficients
+on r and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
+(checked against finite differences in the tests).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from chemomech import kinematics, monod, monod_derivative, piola_stress, piola_stress_derivatives, plane_stress
+from chemomech import anisotropy, wrinkle_closure
+
+__all__ = ["ForceBalanceModel", "nutrient_rate", "add_nutrient_jacobian"]
+
+
+def nutrient_rate(c, K, adv, cmass, upt, half_rate):
+    """dc_i/dtau of the lumped P1 nutrient equation (0 at the rim node, where c = 1 is held).
+
+    K_e = D r(M_e)/(F_rr h_e) (diffusion), adv_e = r(M_e) v(M_e)/2 (advection, split
+    equally between the element's nodes), cmass_i = sum_e J_e int phi_i R0, upt_i the
+    uptake weight Q_0 int lambda_g^2 phi_i R0 (lumped).
+    """
+    dc = np.diff(c)
+    flux = K * dc
+    a = adv * dc
+    rate = np.zeros(c.size)
+    rate[:-1] += flux + a
+    rate[1:] += -flux + a
+    rate -= upt * monod(c, half_rate)
+    rate /= cmass
+    rate[-1] = 0.0
+    return rate
+
+
+def add_nutrient_jacobian(add, ab, c, K, adv, cmass, upt, half_rate, nvar, off):
+    """Add d(nutrient_rate)/dc (tridiagonal in c) into the banded Jacobian ``ab``."""
+    N = c.size
+    e = np.arange(N - 1)
+    idx = np.arange(N)
+    ic = np.zeros(N)
+    ic[:-1] = 1.0 / cmass[:-1]
+    ce, ce1 = nvar * e + off, nvar * (e + 1) + off
+    # row e: (K + adv)(c_{e+1} - c_e); row e+1: (-K + adv)(c_{e+1} - c_e)
+    add(ab, ce, ce, -(K + adv) * ic[e])
+    add(ab, ce, ce1, (K + adv) * ic[e])
+    add(ab, ce1, ce, (K - adv) * ic[e + 1])
+    add(ab, ce1, ce1, -(K - adv) * ic[e + 1])
+    add(ab, nvar * idx + off, nvar * idx + off, -upt * monod_derivative(c, half_rate) * ic)
+
+
+class ForceBalanceModel:
+    """Right-hand side, banded Jacobian and derived fields of the flat model."""
+
+    nvar = 3
+    kl, ku = 8, 5
+
+    def __init__(self, mesh, params, growth_law):
+        self.mesh, self.p, self.law = mesh, params, growth_law
+        self.N = mesh.n
+        self.nu = params.poisson_ratio
+        self.D = params.diffusivity
+        self.Q0 = params.uptake_rate
+        self.xi = params.friction
+        self.sigma_c = params.critical_stress
+        self.b = params.wrinkle_shape
+        n = 3 * self.N
+        self.n = n
+        self._ab_shape = (2 * self.kl + self.ku + 1, n)
+
+    def initial_state(self):
+        y = np.zeros(self.n)
+        y[0::3] = self.mesh.nodes
+        y[1::3] = 1.0
+        y[2::3] = 1.0
+        return y
+
+    def split(self, y):
+        return y[0::3], y[1::3], y[2::3]
+
+    # ---------------------------------------------------------------- stresses
+    def element_kinematics(self, r, lam):
+        m = self.mesh
+        Frr = np.diff(r) / m.h
+        Ftt = 0.5 * (r[:-1] + r[1:]) / m.mid
+        lm = 0.5 * (lam[:-1] + lam[1:])
+        return Frr, Ftt, lm
+
+    def element_stress(self, Frr, Ftt, lm):
+        """Piola stresses S_rr, S_tt and friction factor q at element midpoints (relaxed if wrinkled)."""
+        if not self.p.wrinkling:
+            Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
+            return Srr, Stt, 1.0
+        gamma, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
+        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b)
+        return gamma * wr.sigma_rr * Ftt, gamma * wr.sigma_tt * Frr, wr.friction_factor
+
+    def element_stress_derivatives(self, Frr, Ftt, lm):
+        if not self.p.wrinkling:
+            return piola_stress_derivatives(Frr, Ftt, lm, self.nu)
+        out = {}
+        args = [Frr, Ftt, lm]
+        for i, name in enumerate(("Frr", "Ftt", "lam")):
+            h = 1e-6 * np.abs(args[i])
+            up, dn = list(args), list(args)
+            up[i] = args[i] + h
+            dn[i] = args[i] - h
+            Su = self.element_stress(*up)
+            Sd = self.element_stress(*dn)
+            out["rr_" + name] = (Su[0] - Sd[0]) / (2 * h)
+            out["tt_" + name] = (Su[1] - Sd[1]) / (2 * h)
+        return out
+
+    # ---------------------------------------------------------- right-hand side
+    def velocity(self, r, lam, Frr, Ftt, lm):
+        """Nodal velocity from the lumped force balance (v_0 = 0), and the friction mass."""
+        m = self.mesh
+        Srr, Stt, q = self.element_stress(Frr, Ftt, lm)
+        A = Srr * m.mid
+        B = m.h * Stt
+        G = np.zeros(self.N)
+        G[:-1] += A - 0.5 * B
+        G[1:] += -A - 0.5 * B
+        mass = self.xi * m.lump(q * Frr * Ftt)
+        v = np.zeros(self.N)
+        v[1:] = G[1:] / mass[1:]
+        return v, mass
+
+    def rhs(self, y):
+        r, lam, c = self.split(y)
+        m = self.mesh
+        Frr, Ftt, lm = self.element_kinematics(r, lam)
+        v, _ = self.velocity(r, lam, Frr, Ftt, lm)
+        f = np.empty(self.n)
+        f[0::3] = v
+        f[1::3] = self.law.rate(c) * lam
+        f[2::3] = self._nutrient_rate(c, lam, v, r, Frr, Ftt)
+        return f
+
+    def _nutrient_terms(self, c, lam, v, r, Frr, Ftt):
+        m = self.mesh
+        rm = 0.5 * (r[:-1] + r[1:])
+        K = self.D * rm / (Frr * m.h)
+        adv = 0.25 * rm * (v[:-1] + v[1:])
+        cmass = m.lump(Frr * Ftt)
+        upt = self.Q0 * m.lump(0.5 * (lam[:-1] ** 2 + lam[1:] ** 2))
+        return K, adv, cmass, upt
+
+    def _nutrient_rate(self, c, lam, v, r, Frr, Ftt):
+        K, adv, cmass, upt = self._nutrient_terms(c, lam, v, r, Frr, Ftt)
+        return nutrient_rate(c, K, adv, cmass, upt, self.p.half_rate)
+
+    # ----------------------------------------------------------------- Jacobian
+    def _add(self, ab, rows, cols, vals):
+        ab[self.kl + self.ku + rows - cols, cols] += vals
+
+    def jac(self, y):
+        r, lam, c = self.split(y)
+        m, N = self.mesh, self.N
+        Frr, Ftt, lm = self.element_kinematics(r, lam)
+        v, mass = self.velocity(r, lam, Frr, Ftt, lm)
+        d = self.element_stress_derivatives(Frr, Ftt, lm)
+        ab = np.zeros(self._ab_shape)
+        e = np.arange(N - 1)
+        # dA_e, dB_e with respect to r_e, r_{e+1}, lam_e, lam_{e+1}
+        hinv = 1.0 / m.h
+        half_M = 0.5 / m.mid
+        dA = {"r0": m.mid * (-d["rr_Frr"] * hinv + d["rr_Ftt"] * half_M),
+              "r1": m.mid * (d["rr_Frr"] * hinv + d["rr_Ftt"] * half_M),
+              "l": 0.5 * m.mid * d["rr_lam"]}
+        dB = {"r0": m.h * (-d["tt_Frr"] * hinv + d["tt_Ftt"] * half_M),
+              "r1": m.h * (d["tt_Frr"] * hinv + d["tt_Ftt"] * half_M),
+              "l": 0.5 * m.h * d["tt_lam"]}
+        _, _, q = self.element_stress(Frr, Ftt, lm)
+        q = np.broadcast_to(q, Frr.shape)
+        dJ0 = self.xi * q * (-Ftt * hinv + Frr * half_M)   # d(xi q F_rr F_tt)/dr_e
+        dJ1 = self.xi * q * (Ftt * hinv + Frr * half_M)    # ... /dr_{e+1}
+        inv = np.zeros(N)
+        inv[1:] = 1.0 / mass[1:]
+        # Jv[i, o]: dv_i/dy[3i + o], o = -3..4 -> column o + 3
+        Jv = np.zeros((N, 8))
+        # element e: node e row gets (A - B/2), node e+1 row gets (-A - B/2); v = G/m
+        for node, sA, o, W in ((e, 1.0, 0, m.w_left), (e + 1, -1.0, -3, m.w_right)):
+            s = inv[node]
+            mv = s * v[node] * W
+            Jv[node, o + 3] += s * (sA * dA["r0"] - 0.5 * dB["r0"]) - mv * dJ0
+            Jv[node, o + 6] += s * (sA * dA["r1"] - 0.5 * dB["r1"]) - mv * dJ1
+            dl = s * (sA * dA["l"] - 0.5 * dB["l"])
+            Jv[node, o + 4] += dl
+            Jv[node, o + 7] += dl
+        Jv[0] = 0.0
+        idx = np.arange(N)
+        for o in range(-3, 5):
+            ok = (3 * idx + o >= 0) & (3 * idx + o < self.n)
+            self._add(ab, 3 * idx[ok], 3 * idx[ok] + o, Jv[ok, o + 3])
+        # growth
+        self._add(ab, 3 * idx + 1, 3 * idx + 1, self.law.rate(c))
+        self._add(ab, 3 * idx + 1, 3 * idx + 2, self.law.rate_derivative(c) * lam)
+        # nutrient: tridiagonal in c, and its advective dependence on v (chain rule through Jv)
+        K, adv, cmass, upt = self._nutrient_terms(c, lam, v, r, Frr, Ftt)
+        add_nutrient_jacobian(self._add, ab, c, K, adv, cmass, upt, self.p.half_rate, self.nvar, 2)
+        g = 0.25 * 0.5 * (r[:-1] + r[1:]) * np.diff(c)   # d adv_e dc_e / d v_{e or e+1}
+        ic = np.zeros(N)
+        ic[:-1] = 1.0 / cmass[:-1]
+        B = np.zeros((N, 3))        # B[i, s + 1] = d(rate_i)/d v_{i+s}
+        B[1:, 0] += g                # element i-1 -> v_{i-1}
+        B[1:, 1] += g                # element i-1 -> v_i
+        B[:-1, 1] += g               # element i -> v_i
+        B[:-1, 2] += g               # element i -> v_{i+1}
+        B *= ic[:, None]
+        for sft in (-1, 0, 1):
+            i = idx[max(0, -sft):N - max(0, sft)]
+            j = i + sft
+            for o in range(-3, 5):
+                col = 3 * j + o
+                ok = (col >= 0) & (col < self.n)
+                self._add(ab, 3 * i[ok] + 2, col[ok], B[i[ok], sft + 1] * Jv[j[ok], o + 3])
+        # nutrient coefficients' own dependence on r (K_e, adv_e, J_e) and on lambda (uptake)
+        rate = nutrient_rate(c, K, adv, cmass, upt, self.p.half_rate)
+        dr_ = np.diff(r)
+        rm = 0.5 * (r[:-1] + r[1:])
+        dc_ = np.diff(c)
+        dK0 = self.D * (0.5 / dr_ + rm / dr_**2)
+        dK1 = self.D * (0.5 / dr_ - rm / dr_**2)
+        dadv = 0.125 * (v[:-1] + v[1:])
+        dcm0 = -Ftt * hinv + Frr * half_M
+        dcm1 = Ftt * hinv + Frr * half_M
+        phi = monod(c, self.p.half_rate)
+        for node, sK, W in ((e, 1.0, m.w_left), (e + 1, -1.0, m.w_right)):
+            s = ic[node]
+            for col, dK, dcm in ((3 * e, dK0, dcm0), (3 * (e + 1), dK1, dcm1)):
+                self._add(ab, 3 * node + 2, col, s * ((sK * dK + dadv) * dc_ - rate[node] * W * dcm))
+            du = -s * phi[node] * self.Q0 * W
+            self._add(ab, 3 * node + 2, 3 * e + 1, du * lam[e])
+            self._add(ab, 3 * node + 2, 3 * (e + 1) + 1, du * lam[e + 1])
+        # zero the rows of held unknowns (r_0, c_{N-1})
+        for row in (0, 3 * (N - 1) + 2):
+            cols = np.arange(max(0, row - self.ku), min(self.n, row + self.kl + 1))
+            ab[self.kl + self.ku + row - cols, cols] = 0.0
+        return ab
+
+    def check(self, y):
+        r, lam, c = self.split(y)
+        Frr = np.diff(r)
+        if np.any(Frr <= 0) or np.any(lam <= 0):
+            return "an element inverted (F_rr <= 0)"
+        return None
+
+    # ------------------------------------------------------------ derived fields
+    def nodal_stretch(self, r):
+        """Nodal F_rr (second-order recovery) and F_tt = r/R0 (F_tt(0) = F_rr(0))."""
+        m = self.mesh
+        R = m.nodes
+        De = np.diff(r) / m.h
+        Frr = np.empty(self.N)
+        h0, h1 = m.h[:-1], m.h[1:]
+        Frr[1:-1] = (h1 * De[:-1] + h0 * De[1:]) / (h0 + h1)
+        # rim: one-sided quadratic through the last three nodes
+        ha, hb = m.h[-2], m.h[-1]
+        Frr[-1] = De[-1] + hb * (De[-1] - De[-2]) / (ha + hb)
+        # centre: r odd in R0, r = a R + b R^3 through nodes 1 and 2
+        R1, R2 = R[1], R[2]
+        a = (r[1] * R2**3 - r[2] * R1**3) / (R1 * R2**3 - R2 * R1**3)
+        Frr[0] = a
+        Ftt = np.empty(self.N)
+        Ftt[1:] = r[1:] / R[1:]
+        Ftt[0] = a
+        return Frr, Ftt
+
+    def fields(self, y):
+        """Nodal output fields of the shared schema (dict of arrays)."""
+        r, lam, c = self.split(y)
+        Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
+        v, _ = self.velocity(r, lam, Frr_e, Ftt_e, lm)
+        Frr, Ftt = self.nodal_stretch(r)
+        gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
+        out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
+        if self.p.wrinkling:
+            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b)
+            srr, stt = wr.sigma_rr, wr.sigma_tt
+            out["amplitude"], out["shape"] = wr.amplitude, wr.shape
+        out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
+        return out

@@ -1,0 +1,192 @@
+"""`solve`: run the flat Lagrangian model and return the shared result schema (SPEC 3, 7).
+
+Design (see the module docstrings of `mesh`, `model`, `kinematic` and `integrator`):
+P1 finite elements on a material mesh graded towards the rim, one-point
+(midpoint) quadrature and lumped masses (second order in space); the
+quasi-static velocity eliminated through the lumped force balance, so the
+semi-discrete system is a stiff ODE in (r, lambda_g, c) with a banded
+Jacobian (kl = ku = 4), integrated by an adaptive L-stable TR-BDF2 (second
+order in time) with an analytic banded Jacobian and one banded LU per step.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from chemomech import ConvergenceError, GrowthLaw, ModelParameters, ParameterError
+from chemomech.errors import check_finite
+
+from .integrator import TRBDF2, hermite
+from .kinematic import KinematicModel
+from .mesh import graded_mesh
+from .model import ForceBalanceModel
+
+__all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
+
+DEFAULT_NODES = 101
+DEFAULT_GRADING = 8.0
+DEFAULT_RTOL = 1e-4
+
+FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
+
+
+def save_times(tau_end: float, save_every: float) -> np.ndarray:
+    """0, save_every, 2 save_every, ... and tau_end (always included)."""
+    n = int(math.floor(tau_end / save_every + 1e-9))
+    t = np.arange(n + 1) * save_every
+    if tau_end - t[-1] > 1e-9 * tau_end:
+        t = np.append(t, tau_end)
+    else:
+        t[-1] = tau_end
+    return t
+
+
+def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law):
+    if not isinstance(params, ModelParameters):
+        raise ParameterError("params", params, "a chemomech.ModelParameters")
+    tau_end = check_finite("tau_end", tau_end)
+    if tau_end <= 0:
+        raise ParameterError("tau_end", tau_end, "(0, inf)")
+    save_every = check_finite("save_every", save_every)
+    if save_every <= 0:
+        raise ParameterError("save_every", save_every, "(0, inf)")
+    if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or nodes < 3:
+        raise ParameterError("nodes", nodes, "an integer >= 3")
+    rtol = check_finite("rtol", rtol)
+    if not (1e-10 <= rtol <= 0.1):
+        raise ParameterError("rtol", rtol, "[1e-10, 0.1]")
+    if growth_law is not None and not isinstance(growth_law, GrowthLaw):
+        raise ParameterError("growth_law", growth_law, "a chemomech.GrowthLaw or None")
+    if not kinematic and params.friction <= 0:
+        raise ParameterError("friction", params.friction, "(0, inf) with force balance",
+                             hint="xi = 0 is the kinematic mode: pass kinematic=True")
+    return tau_end, save_every, rtol
+
+
+def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=DEFAULT_NODES,
+          grading=DEFAULT_GRADING, rtol=DEFAULT_RTOL, kinematic=False, growth_law: GrowthLaw | None = None,
+          progress=False, fixed_step=None):
+    """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
+
+    .. math::
+
+        \\xi q J v = \\partial_{R_0} S_{rr} + (S_{rr} - S_{\\theta\\theta})/R_0,\\quad v = \\partial_\\tau r,\\\\
+        \\partial_\\tau c - \\frac{c' v}{F_{rr}} = \\frac{1}{J R_0}\\Big(\\frac{D r c'}{F_{rr}}\\Big)'
+            - \\frac{Q_0 \\phi(c)}{J_e},\\qquad \\partial_\\tau\\lambda_g = k_g(c)\\lambda_g,
+
+    with r(0) = 0, S_rr(1) = 0, c(1) = 1, c'(0) = 0 and r = R0, lambda_g = c = 1 at tau = 0.
+    With ``kinematic=True``: J_e = gamma = 1, r^2/2 = int_0^R0 lambda_g^2 R dR, no force balance.
+
+    Parameters
+    ----------
+    params : chemomech.ModelParameters
+        Physics (friction xi, Q_0, a_c, K, k_r, sigma_c, poisson_ratio, uniform_growth).
+    tau_end : float
+        Final time (> 0; tau_0 = 10 h).
+    save_every : float
+        Interval of saved times (> 0); tau_end is always saved.
+    nodes : int
+        Number of mesh nodes (>= 3).
+    grading : float
+        h_centre/h_rim of the geometric mesh (>= 1).
+    rtol : float
+        Relative (and absolute) local error tolerance of the time integrator.
+    kinematic : bool
+        Friction-free mode of SPEC 3 (the reduced model A of SPEC 4).
+    growth_law : chemomech.GrowthLaw, optional
+        Default ``params.growth_law()``.
+    progress : bool
+        Show a tqdm bar (it appears only if the run lasts more than 2 s).
+    fixed_step : float, optional
+        Constant time step without error control (for convergence studies).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (tau, R0); variables r, v, c, growth_stretch, vertical_stretch, sigma_rr,
+        sigma_tt, anisotropy (+ amplitude, shape with wrinkling) and r_b(tau);
+        attribute ``wall_time`` (solver seconds).
+
+    Raises
+    ------
+    ParameterError
+        Bad input (named, with its allowed range).
+    ConvergenceError
+        The step size fell below its floor (at which tau, and why).
+
+    Examples
+    --------
+    >>> from chemomech import ModelParameters
+    >>> ds = solve(ModelParameters(uniform_growth=True), kinematic=True, tau_end=0.5, save_every=0.5, nodes=5)
+    >>> round(float(ds.r_b[-1]), 4)   # r_b = e^tau
+    1.6487
+    """
+    tau_end, save_every, rtol = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
+                                          growth_law)
+    law = growth_law if growth_law is not None else params.growth_law()
+    mesh = graded_mesh(int(nodes), grading)
+    Model = KinematicModel if kinematic else ForceBalanceModel
+    model = Model(mesh, params, law)
+    times = save_times(tau_end, save_every)
+    wrinkles = params.wrinkling and not kinematic
+    names = FIELDS + (("amplitude", "shape") if wrinkles else ())
+    data = {k: np.empty((times.size, mesh.n)) for k in names}
+    saved = [0]
+
+    def store(k, y):
+        for name, val in model.fields(y).items():
+            data[name][k] = val
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=tau_end, disable=not progress, delay=2.0, desc="lagrangian", unit="tau",
+               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} [{elapsed}<{remaining}]")
+
+    def on_step(t0, y0, f0, t1, y1, f1):
+        k = saved[0]
+        while k < times.size and times[k] <= t1 + 1e-12:
+            store(k, y1 if abs(times[k] - t1) < 1e-12 else hermite(t0, y0, f0, t1, y1, f1, times[k]))
+            k += 1
+        saved[0] = k
+        bar.update(t1 - t0)
+
+    integ = TRBDF2(model.rhs, model.jac, model.kl, model.ku, rtol=rtol, atol=rtol, fixed_step=fixed_step,
+                   check=model.check, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end))
+    t_start = time.perf_counter()
+    y0 = model.initial_state()
+    store(0, y0)
+    saved[0] = 1
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        try:
+            integ.integrate(y0, 0.0, tau_end, on_step)
+        finally:
+            bar.close()
+    wall = time.perf_counter() - t_start
+    for name, arr in data.items():
+        if not np.all(np.isfinite(arr)):
+            raise ConvergenceError(f"non-finite {name} in the result", tau=float(times[saved[0] - 1]))
+    return _dataset(times, mesh, data, params, law, wall, integ.stats,
+                    dict(nodes=int(nodes), grading=float(grading), rtol=rtol, kinematic=bool(kinematic),
+                         fixed_step=fixed_step if fixed_step is not None else "none"))
+
+
+def _dataset(times, mesh, data, params, law, wall, stats, settings):
+    import xarray as xr
+
+    from chemomech.results import finalize_dataset
+
+    ds = xr.Dataset({k: (("tau", "R0"), v) for k, v in data.items()},
+                    coords={"tau": times, "R0": mesh.nodes})
+    ds["r_b"] = ds["r"].isel(R0=-1).drop_vars("R0")
+    extra = dict(settings)
+    extra.update({f"growth_law_{f.name}": getattr(law, f.name) for f in dataclasses.fields(law)})
+    extra.update({f"stats_{k}": int(v) for k, v in stats.items()})
+    extra["wall_time"] = float(wall)
+    extra["method"] = "P1 FEM (lumped), graded mesh, TR-BDF2 with banded analytic Jacobian"
+    if settings["kinematic"]:
+        extra["note"] = "kinematic mode: no force balance, stresses reported as 0, J_e = gamma = 1"
+    return finalize_dataset(ds, solver="lagrangian", params=params, extra=extra)
