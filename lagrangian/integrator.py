@@ -63,14 +63,17 @@ class TRBDF2:
         If given, no error control: every step has this size (for order studies).
     check : callable y -> str or None, optional
         Returns a reason when a state is inadmissible (step rejected).
+    held : index array, optional
+        Unknowns held at their initial value (Dirichlet data; their rows of f are 0).
     """
 
     def __init__(self, fun, jac, kl, ku, *, rtol=1e-3, atol=1e-3, fixed_step=None, check=None,
-                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6):
+                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None):
         self.fun, self.jac, self.kl, self.ku = fun, jac, kl, ku
         self.rtol, self.atol = rtol, atol
         self.fixed_step = fixed_step
         self.check = check
+        self.held = held
         self.h0, self.hmin, self.hmax = h0, hmin, hmax
         self.newton_tol, self.max_newton = newton_tol, max_newton
         self.stats = StepStats(steps=0, rejected=0, newton=0, f_evals=0, jac_evals=0, factorisations=0)
@@ -100,6 +103,8 @@ class TRBDF2:
                 return None, "non-finite right-hand side"
             res = z - base - self._dh * fz
             dz = self._solve(fac, -res)
+            if self.held is not None:
+                dz[self.held] = 0.0
             z = z + dz
             self.stats["newton"] += 1
             nrm = np.sqrt(np.mean((dz / scale) ** 2))

@@ -42,6 +42,7 @@ class KinematicModel:
         self.D = params.diffusivity
         self.Q0 = params.uptake_rate
         self._ab_shape = (2 * self.kl + self.ku + 1, self.n)
+        self.held = np.array([self.n - 1])  # unknowns fixed by Dirichlet data
 
     def initial_state(self):
         return np.ones(self.n)

@@ -94,6 +94,7 @@ class ForceBalanceModel:
         n = 3 * self.N
         self.n = n
         self._ab_shape = (2 * self.kl + self.ku + 1, n)
+        self.held = np.array([0, self.n - 1])  # unknowns fixed by Dirichlet data
 
     def initial_state(self):
         y = np.zeros(self.n)

@@ -28,8 +28,8 @@ from .model import ForceBalanceModel
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
 
 DEFAULT_NODES = 101
-DEFAULT_GRADING = 8.0
-DEFAULT_RTOL = 1e-4
+DEFAULT_GRADING = 300.0
+DEFAULT_RTOL = 3e-5
 
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
 
@@ -121,7 +121,8 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     Examples
     --------
     >>> from chemomech import ModelParameters
-    >>> ds = solve(ModelParameters(uniform_growth=True), kinematic=True, tau_end=0.5, save_every=0.5, nodes=5)
+    >>> ds = solve(ModelParameters(uniform_growth=True), kinematic=True, tau_end=0.5, save_every=0.5, nodes=5,
+    ...            rtol=1e-8)
     >>> round(float(ds.r_b[-1]), 4)   # r_b = e^tau
     1.6487
     """
@@ -149,13 +150,18 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     def on_step(t0, y0, f0, t1, y1, f1):
         k = saved[0]
         while k < times.size and times[k] <= t1 + 1e-12:
-            store(k, y1 if abs(times[k] - t1) < 1e-12 else hermite(t0, y0, f0, t1, y1, f1, times[k]))
+            if abs(times[k] - t1) < 1e-12:
+                store(k, y1)
+            else:
+                yk = hermite(t0, y0, f0, t1, y1, f1, times[k])
+                yk[model.held] = y1[model.held]
+                store(k, yk)
             k += 1
         saved[0] = k
         bar.update(t1 - t0)
 
     integ = TRBDF2(model.rhs, model.jac, model.kl, model.ku, rtol=rtol, atol=rtol, fixed_step=fixed_step,
-                   check=model.check, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end))
+                   check=model.check, held=model.held, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end))
     t_start = time.perf_counter()
     y0 = model.initial_state()
     store(0, y0)
