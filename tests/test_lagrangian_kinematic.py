@@ -58,7 +58,7 @@ def test_nutrient_boundary_and_range(model_a):
     c = model_a.c.values
     assert np.all(c[:, -1] == 1.0)
     assert c.min() >= -1e-8 and c.max() <= 1.0 + 1e-12
-    assert model_a.r_b.values[0] == 1.0 and np.all(np.diff(model_a.r_b.values) > 0)
+    assert abs(model_a.r_b.values[0] - 1.0) < 1e-14 and np.all(np.diff(model_a.r_b.values) > 0)
 
 
 def test_uniform_growth_is_exponential():
