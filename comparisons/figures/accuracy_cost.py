@@ -1,0 +1,131 @@
+"""Accuracy against cost for every solver family, Pareto fronts and defaults marked.
+
+Each panel is one solver family: error against a named reference versus the solver's
+wall time (log-log), every point a real run (cached by its parameters in
+``OUT/cache/accuracy-cost``), the non-dominated points joined as the Pareto front and
+the solver's default setting drawn as a star. The data beside the picture
+(``accuracy-cost.csv``) holds every point with its settings and the machine it ran on.
+
+Families (a family whose solver is not installed is skipped and said so):
+
+* Lagrangian: nodes x time tolerance, default scene (xi = 20, tau 0 -> 5); reference:
+  the finest run; error = max relative error of r_b(5) and sigma_tt(0, 5).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import platform
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.studies import lagrangian_point, pareto_front, relative_error
+from comparisons.sweep import run_sweep
+
+NAME = "accuracy-cost"
+
+
+def _lagrangian_family(cache, quick, progress, scheduler=None):
+    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
+
+    if quick:
+        nodes, rtols, ref = [21, 41, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
+    else:
+        nodes, rtols, ref = [21, 41, 61, 101, 161, 241], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-7)
+    settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
+    if not any(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL for s in settings):
+        settings.append(dict(nodes=DEFAULT_NODES, rtol=DEFAULT_RTOL))
+    res = run_sweep(lagrangian_point, [ref] + settings, cache_dir=cache, workers=1, progress=progress,
+                    desc="lagrangian")
+    r_ref = res[0]
+    points = []
+    for s, r in zip(settings, res[1:]):
+        if r["status"] != "ok":
+            err = np.inf
+        else:
+            err = max(relative_error(r["r_b"], r_ref["r_b"]), relative_error(r["sigma_tt0"], r_ref["sigma_tt0"]))
+        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
+                           default=(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL)))
+    return dict(name="Lagrangian (xi = 20, tau 0-5)",
+                reference=f"finest run: {ref['nodes']} nodes, rtol {ref['rtol']:g}",
+                metric="max rel. error of r_b(5), sigma_tt(0,5)", points=points)
+
+
+FAMILIES = [("lagrangian", _lagrangian_family)]
+
+
+def _draw(families, path):
+    import matplotlib.pyplot as plt
+
+    n = len(families)
+    fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 4.4), squeeze=False)
+    for ax, fam in zip(axes[0], families):
+        pts = [p for p in fam["points"] if np.isfinite(p["error"]) and p["error"] > 0]
+        wall = np.array([p["wall"] for p in pts])
+        err = np.array([p["error"] for p in pts])
+        ax.loglog(wall, err, "o", color="0.55", ms=5, label="runs")
+        front = pareto_front(wall, err)
+        ax.loglog(wall[front], err[front], "-", color="C3", lw=1.5, label="Pareto front")
+        for p in pts:
+            if p["default"]:
+                ax.loglog(p["wall"], p["error"], "*", color="C0", ms=16, mec="k", label="default setting")
+        ax.axhline(1e-3, color="0.3", ls=":", lw=1, label="1e-3")
+        ax.set_xlabel("solver wall time (s)")
+        ax.set_ylabel(f"error: {fam['metric']}")
+        ax.set_title(f"{fam['name']}\nreference: {fam['reference']}", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"Accuracy against cost ({platform.machine()}, {platform.node()})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **_):
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
+    families, skipped = [], []
+    for key, fn in FAMILIES:
+        try:
+            families.append(fn(cache / key, quick, progress, scheduler))
+        except ImportError as exc:
+            skipped.append(f"{key}: {exc}")
+    _draw(families, out_dir / f"{NAME}.png")
+    machine = f"{platform.machine()} {platform.node()}"
+    with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["family", "reference", "settings", "error", "wall_s", "status", "default", "machine"])
+        for fam in families:
+            for p in fam["points"]:
+                w.writerow([fam["name"], fam["reference"], json.dumps(p["settings"]), p["error"], p["wall"],
+                            p["status"], int(p["default"]), machine])
+    summary = {}
+    for fam in families:
+        ok = [p for p in fam["points"] if p["error"] <= 1e-3]
+        best = min(ok, key=lambda p: p["wall"]) if ok else None
+        dflt = next((p for p in fam["points"] if p["default"]), None)
+        summary[fam["name"]] = dict(
+            cheapest_1e3=best and dict(settings=best["settings"], wall=best["wall"], error=best["error"]),
+            default=dflt and dict(settings=dflt["settings"], wall=dflt["wall"], error=dflt["error"]))
+        line = f"{fam['name']}: "
+        line += (f"cheapest setting reaching 1e-3: {best['settings']} in {best['wall']:.3g} s "
+                 f"(error {best['error']:.2g})") if best else "no setting reached 1e-3"
+        if dflt:
+            line += f"; default {dflt['settings']}: error {dflt['error']:.2g} in {dflt['wall']:.3g} s"
+        print(line)
+    for s in skipped:
+        print("skipped", s)
+    print(f"wrote {out_dir / (NAME + '.png')} and {NAME}.csv")
+    return summary
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    make(a.out, quick=a.quick)

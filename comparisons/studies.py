@@ -1,0 +1,63 @@
+"""Picklable study tasks shared by the sweep-based figures (accuracy-cost, stability, fig3).
+
+Each task runs one solver setting and returns a small JSON-able dict: the quantities
+the comparison measures, the solver's own wall time, and a ``status``:
+
+* ``"ok"``: the run finished;
+* ``"unstable"``: the solver's failure detection stopped it (ConvergenceError), with the message.
+
+Tasks are module-level functions so that `comparisons.sweep.run_sweep` can cache them by
+their parameters and run them in worker processes or on a Dask cluster.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+__all__ = ["lagrangian_point", "pareto_front", "relative_error"]
+
+#: material grid on which Lagrangian c profiles are compared
+PROFILE_R0 = np.linspace(0.0, 1.0, 201)
+
+
+def relative_error(value, reference):
+    """|value - reference| / |reference| (absolute when the reference is 0)."""
+    value, reference = np.asarray(value, float), np.asarray(reference, float)
+    scale = np.max(np.abs(reference)) if np.max(np.abs(reference)) > 0 else 1.0
+    return float(np.max(np.abs(value - reference)) / scale)
+
+
+def pareto_front(cost, error):
+    """Indices of the points not dominated in (cost, error), ordered by cost."""
+    cost, error = np.asarray(cost, float), np.asarray(error, float)
+    order = np.argsort(cost)
+    front, best = [], np.inf
+    for i in order:
+        if np.isfinite(error[i]) and error[i] < best:
+            front.append(int(i))
+            best = error[i]
+    return front
+
+
+def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None, kinematic=False):
+    """One Lagrangian run of the default scene: r_b(tau_end), sigma_tt(0, tau_end), c(R0, tau_end)."""
+    from chemomech import ConvergenceError, ModelParameters
+    from lagrangian import solve
+
+    t0 = time.perf_counter()
+    try:
+        ds = solve(ModelParameters(friction=friction), tau_end=tau_end, save_every=tau_end, nodes=nodes,
+                   rtol=rtol, fixed_step=fixed_step, kinematic=kinematic)
+    except ConvergenceError as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    end = ds.isel(tau=-1)
+    return {
+        "status": "ok",
+        "wall": float(ds.attrs["wall_time"]),
+        "r_b": float(end["r_b"]),
+        "sigma_tt0": float(end["sigma_tt"][0]),
+        "c_profile": np.interp(PROFILE_R0, ds["R0"].values, end["c"].values).tolist(),
+        "steps": int(ds.attrs.get("stats_steps", 0)),
+    }
