@@ -60,4 +60,5 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
         "sigma_tt0": float(end["sigma_tt"][0]),
         "c_profile": np.interp(PROFILE_R0, ds["R0"].values, end["c"].values).tolist(),
         "steps": int(ds.attrs.get("stats_steps", 0)),
+        "rejected": int(ds.attrs.get("stats_rejected", 0)),
     }

@@ -1,0 +1,154 @@
+"""Stability maps: stable / inaccurate / unstable runs over (time step, resolution) per method.
+
+Every cell of a map is a real run with a fixed time step (no error control), cached by its
+parameters in ``OUT/cache/stability``, and classified by the solver's own failure detection:
+
+* ``unstable``: the solver stopped with a ConvergenceError (Newton failure, non-finite data,
+  mass drift, ...): the message is kept in the data file;
+* ``inaccurate``: it finished but differs from the adaptive reference run at the same resolution
+  by more than the stated tolerance;
+* ``rescued``: the requested step failed (the solver's Newton or state check rejected it) and
+  the run finished only because the solver cut the step (Lagrangian: by 4 per failure);
+* ``stable``: finished within tolerance with the requested step.
+
+Maps (a method whose solver is not installed is skipped and said so):
+
+* Lagrangian, TR-BDF2 with a fixed step over (step, friction xi = 2..200) at the default nodes;
+* Lagrangian, TR-BDF2 with a fixed step at high friction (xi = 200, tau 0 -> 3); reference: the
+  adaptive run (rtol 1e-7) at the same node count; tolerance 1e-3 in r_b(3) and sigma_tt(0, 3).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.studies import lagrangian_point, relative_error
+from comparisons.sweep import run_sweep
+
+NAME = "stability"
+CLASSES = ("stable", "inaccurate", "rescued", "unstable")
+
+
+def _classify(r, ref, keys, tol):
+    if r["status"] != "ok":
+        return "unstable", np.inf
+    err = max(relative_error(r[k], ref[k]) for k in keys)
+    if r.get("rejected", 0) > 0:
+        return "rescued", err
+    return ("stable" if err <= tol else "inaccurate"), err
+
+
+def _lagrangian_map(cache, quick, progress):
+    xi, tau_end, tol = 200.0, 3.0, 1e-3
+    nodes = [21, 41, 81] if quick else [21, 41, 81, 161]
+    steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
+                     cache_dir=cache, workers=1, progress=progress, desc="lagrangian refs")
+    grid = [dict(nodes=n, rtol=1e-3, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
+    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, progress=progress, desc="lagrangian map")
+    cells = []
+    for s, r in zip(grid, res):
+        ref = refs[nodes.index(s["nodes"])]
+        cls, err = _classify(r, ref, ("r_b", "sigma_tt0"), tol)
+        cells.append(dict(x=s["fixed_step"], y=s["nodes"], cls=cls, error=err, message=r.get("message", ""),
+                          settings=s))
+    return dict(name=f"Lagrangian TR-BDF2, fixed step, xi = {xi:g}", xlabel="time step dtau",
+                ylabel="mesh nodes", reference="adaptive run (rtol 1e-7) at the same nodes",
+                tolerance=tol, cells=cells)
+
+
+def _lagrangian_xi_map(cache, quick, progress):
+    from lagrangian import DEFAULT_NODES
+
+    tau_end, tol = 3.0, 1e-3
+    xis = [2.0, 20.0, 200.0] if quick else [2.0, 6.0, 20.0, 60.0, 200.0]
+    steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    refs = run_sweep(lagrangian_point, [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end)
+                                        for x in xis], cache_dir=cache, workers=1, progress=progress,
+                     desc="lagrangian xi refs")
+    grid = [dict(nodes=DEFAULT_NODES, rtol=1e-3, friction=x, tau_end=tau_end, fixed_step=dt)
+            for x in xis for dt in steps]
+    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, progress=progress, desc="lagrangian xi")
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b", "sigma_tt0"), tol)
+        cells.append(dict(x=s["fixed_step"], y=s["friction"], cls=cls, error=err, message=r.get("message", ""),
+                          settings=s))
+    return dict(name=f"Lagrangian TR-BDF2, fixed step, {DEFAULT_NODES} nodes", xlabel="time step dtau",
+                ylabel="friction xi", reference="adaptive run (rtol 1e-7) at the same xi",
+                tolerance=tol, cells=cells)
+
+
+MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map)]
+
+
+def _draw(maps, path):
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    colours = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
+    n = len(maps)
+    fig, axes = plt.subplots(1, n, figsize=(5.0 * n, 4.2), squeeze=False)
+    for ax, m in zip(axes[0], maps):
+        xs = sorted({c["x"] for c in m["cells"]})
+        ys = sorted({c["y"] for c in m["cells"]})
+        Z = np.full((len(ys), len(xs)), np.nan)
+        for c in m["cells"]:
+            Z[ys.index(c["y"]), xs.index(c["x"])] = CLASSES.index(c["cls"])
+        ax.imshow(Z, origin="lower", cmap=ListedColormap([colours[k] for k in CLASSES]), vmin=-0.5, vmax=len(CLASSES) - 0.5,
+                  aspect="auto")
+        ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], rotation=45)
+        ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+        for c in m["cells"]:
+            if np.isfinite(c["error"]):
+                ax.text(xs.index(c["x"]), ys.index(c["y"]), f"{c['error']:.0e}", ha="center", va="center",
+                        fontsize=7)
+        ax.set_xlabel(m["xlabel"])
+        ax.set_ylabel(m["ylabel"])
+        ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}", fontsize=8)
+    fig.legend(handles=[Patch(color=colours[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **_):
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
+    maps, skipped = [], []
+    for key, fn in MAPS:
+        try:
+            maps.append(fn(cache / key, quick, progress))
+        except ImportError as exc:
+            skipped.append(f"{key}: {exc}")
+    _draw(maps, out_dir / f"{NAME}.png")
+    with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["map", "x", "y", "class", "error", "settings", "message"])
+        for m in maps:
+            for c in m["cells"]:
+                w.writerow([m["name"], c["x"], c["y"], c["cls"], c["error"], json.dumps(c["settings"]), c["message"]])
+    summary = {}
+    for m in maps:
+        counts = {k: sum(c["cls"] == k for c in m["cells"]) for k in CLASSES}
+        summary[m["name"]] = counts
+        print(f"{m['name']}: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    for s in skipped:
+        print("skipped", s)
+    print(f"wrote {out_dir / (NAME + '.png')} and {NAME}.csv")
+    return summary
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    make(a.out, quick=a.quick)
