@@ -37,7 +37,7 @@ def test_kinematic_reduction_is_the_zero_friction_limit(monkeypatch):
     xis, diffs = [1e-2, 1e-3, 1e-4], []
     for xi in xis:
         monkeypatch.setattr(scenes, "CHECK_FRICTION", xi)
-        ds = scenes.run_scene(scene, check=True)
+        ds = scenes.run_scene(scene, check=True, rtol=1e-8)
         assert ds.attrs["model_mechanics"] == "kinematic"
         diffs.append(ds.attrs["check_r_b_difference"])
     np.testing.assert_allclose(ds["r_b"].values, np.exp(ds["tau"].values), rtol=1e-5)
