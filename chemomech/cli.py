@@ -75,6 +75,9 @@ def build_parser() -> argparse.ArgumentParser:
     pfig.add_argument("--calibrate", action="store_true",
                       help="(s3) also fit J_0 of models B and C to model A and draw the calibrated figure")
     pfig.add_argument("--no-progress", action="store_true", help="do not show progress bars")
+    pfig.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                      help="run the figure's parameter sweeps on a Dask distributed cluster "
+                           "(e.g. tcp://host:8786); default: local processes")
     return parser
 
 
@@ -129,7 +132,7 @@ def _cmd_figure(args) -> int:
 
     try:
         make_figure(args.name, out_dir=args.out, quick=args.quick, calibrate=args.calibrate,
-                    progress=not args.no_progress)
+                    progress=not args.no_progress, scheduler=args.scheduler)
     except (ParameterError, ConvergenceError) as exc:
         print(f"biofilm figure {args.name}: {exc}", file=sys.stderr)
         return 3

@@ -53,7 +53,8 @@ def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=Tru
         return results
     mod = importlib.import_module(f"{__name__}.{module_name(name)}")
     params = inspect.signature(mod.make).parameters
-    kwargs = {k: v for k, v in options.items() if k in params}
+    takes_any = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+    kwargs = {k: v for k, v in options.items() if takes_any or k in params}
     if "progress" in params:
         kwargs["progress"] = progress
     return mod.make(out_dir, quick=quick, **kwargs)

@@ -38,7 +38,7 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
     settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
     if not any(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL for s in settings):
         settings.append(dict(nodes=DEFAULT_NODES, rtol=DEFAULT_RTOL))
-    res = run_sweep(lagrangian_point, [ref] + settings, cache_dir=cache, workers=1, progress=progress,
+    res = run_sweep(lagrangian_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="lagrangian")
     r_ref = res[0]
     points = []

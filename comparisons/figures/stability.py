@@ -43,14 +43,14 @@ def _classify(r, ref, keys, tol):
     return ("stable" if err <= tol else "inaccurate"), err
 
 
-def _lagrangian_map(cache, quick, progress):
+def _lagrangian_map(cache, quick, progress, scheduler=None):
     xi, tau_end, tol = 200.0, 3.0, 1e-3
     nodes = [21, 41, 81] if quick else [21, 41, 81, 161]
     steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
-                     cache_dir=cache, workers=1, progress=progress, desc="lagrangian refs")
+                     cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
     grid = [dict(nodes=n, rtol=1e-3, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
-    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, progress=progress, desc="lagrangian map")
+    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian map")
     cells = []
     for s, r in zip(grid, res):
         ref = refs[nodes.index(s["nodes"])]
@@ -62,18 +62,18 @@ def _lagrangian_map(cache, quick, progress):
                 tolerance=tol, cells=cells)
 
 
-def _lagrangian_xi_map(cache, quick, progress):
+def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     from lagrangian import DEFAULT_NODES
 
     tau_end, tol = 3.0, 1e-3
     xis = [2.0, 20.0, 200.0] if quick else [2.0, 6.0, 20.0, 60.0, 200.0]
     steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end)
-                                        for x in xis], cache_dir=cache, workers=1, progress=progress,
+                                        for x in xis], cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                      desc="lagrangian xi refs")
     grid = [dict(nodes=DEFAULT_NODES, rtol=1e-3, friction=x, tau_end=tau_end, fixed_step=dt)
             for x in xis for dt in steps]
-    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, progress=progress, desc="lagrangian xi")
+    res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian xi")
     cells = []
     for s, r in zip(grid, res):
         cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b", "sigma_tt0"), tol)
@@ -118,14 +118,14 @@ def _draw(maps, path):
     plt.close(fig)
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **_):
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **_):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
     maps, skipped = [], []
     for key, fn in MAPS:
         try:
-            maps.append(fn(cache / key, quick, progress))
+            maps.append(fn(cache / key, quick, progress, scheduler))
         except ImportError as exc:
             skipped.append(f"{key}: {exc}")
     _draw(maps, out_dir / f"{NAME}.png")
