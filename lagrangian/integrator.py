@@ -122,17 +122,26 @@ class TRBDF2:
         return None, f"Newton iteration not converged in {self.max_newton} iterations"
 
     # -------------------------------------------------------------- integration
-    def integrate(self, y0, t0, t_end, on_step=None):
+    def integrate(self, y0, t0, t_end, on_step=None, stops=()):
         """Integrate from t0 to t_end; ``on_step(t0, y0, f0, t1, y1, f1)`` after each accepted step.
 
+        Steps are shortened to land exactly on every time in `stops` (output
+        times), so that saved states are step end points, not interpolants.
         Returns the final state y(t_end).
         """
         t, y = float(t0), np.array(y0, dtype=float)
         f = self._f(y)
         h = self.fixed_step or min(self.h0, t_end - t0)
+        stops = np.sort(np.append(np.asarray(stops, dtype=float), t_end))
+        eps = 1e-12 * max(1.0, abs(t_end))
         reason = "step size below the floor"
-        while t < t_end - 1e-12 * max(1.0, abs(t_end)):
-            h = min(h, t_end - t, self.hmax)
+        h_free = h
+        while t < t_end - eps:
+            h = min(h_free, self.hmax)
+            nxt = stops[np.searchsorted(stops, t + eps, side="right")]
+            clipped = t + h >= nxt - 1e-3 * h
+            if clipped:  # land on the stop (never leave a sliver)
+                h = nxt - t
             if h < self.hmin:
                 raise ConvergenceError(f"step size {h:.3g} below the floor {self.hmin:.3g}; last failure: {reason}", tau=t)
             scale = self.atol + self.rtol * np.abs(y)
@@ -140,14 +149,14 @@ class TRBDF2:
             self.stats["jac_evals"] += 1
             fac = self._factor(jab, h)
             if fac is None:
-                reason, h = "singular iteration matrix", h / 4
+                reason, h_free = "singular iteration matrix", h / 4
                 self.stats["rejected"] += 1
                 continue
             self._dh = D * h
             # stage 1: trapezoidal rule to t + gamma h
             out, reason = self._newton(fac, y + self._dh * f, y.copy(), scale)
             if out is None:
-                h /= 4
+                h_free = h / 4
                 self.stats["rejected"] += 1
                 continue
             yg, fg = out
@@ -155,13 +164,13 @@ class TRBDF2:
             base = y + W * h * (f + fg)
             out, reason = self._newton(fac, base, y + (yg - y) / GAMMA, scale)
             if out is None:
-                h /= 4
+                h_free = h / 4
                 self.stats["rejected"] += 1
                 continue
             y1, f1 = out
             bad = self.check(y1) if self.check is not None else None
             if bad is not None:
-                reason, h = bad, h / 4
+                reason, h_free = bad, h / 4
                 self.stats["rejected"] += 1
                 continue
             if self.fixed_step is None:
@@ -170,23 +179,25 @@ class TRBDF2:
                 scale1 = self.atol + self.rtol * np.maximum(np.abs(y), np.abs(y1))
                 err = float(np.sqrt(np.mean((est / scale1) ** 2)))
                 if not np.isfinite(err):
-                    reason, h = "non-finite error estimate", h / 4
+                    reason, h_free = "non-finite error estimate", h / 4
                     self.stats["rejected"] += 1
                     continue
                 fac_h = 0.9 * err ** (-1.0 / 3.0) if err > 0 else 5.0
                 if err > 1.0:
                     reason = f"local error {err:.3g} above tolerance"
-                    h *= max(0.2, fac_h)
+                    h_free = h * max(0.2, fac_h)
                     self.stats["rejected"] += 1
                     continue
+            t_new = nxt if h == nxt - t else t + h
             if on_step is not None:
-                on_step(t, y, f, t + h, y1, f1)
-            t, y, f = t + h, y1, f1
+                on_step(t, y, f, t_new, y1, f1)
+            t, y, f = t_new, y1, f1
             self.stats["steps"] += 1
             if self.fixed_step is None:
-                h *= min(5.0, max(0.2, fac_h))
+                h_new = h * min(5.0, max(0.2, fac_h))
+                h_free = max(h_new, h_free) if clipped else h_new
             else:
-                h = self.fixed_step
+                h_free = self.fixed_step
         return y
 
 

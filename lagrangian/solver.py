@@ -20,6 +20,7 @@ import numpy as np
 from chemomech import ConvergenceError, GrowthLaw, ModelParameters, ParameterError
 from chemomech.errors import check_finite
 
+from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
 from .integrator import TRBDF2, hermite
 from .kinematic import KinematicModel
 from .mesh import graded_mesh
@@ -27,9 +28,6 @@ from .model import ForceBalanceModel
 
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
 
-DEFAULT_NODES = 101
-DEFAULT_GRADING = 300.0
-DEFAULT_RTOL = 3e-5
 
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
 
@@ -168,7 +166,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     saved[0] = 1
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         try:
-            integ.integrate(y0, 0.0, tau_end, on_step)
+            integ.integrate(y0, 0.0, tau_end, on_step, stops=times[1:])
         finally:
             bar.close()
     wall = time.perf_counter() - t_start

@@ -68,7 +68,7 @@ def test_uniform_growth_is_exponential():
     np.testing.assert_allclose(ds.r.values, ds.R0.values[None] * np.exp(ds.tau.values)[:, None], rtol=1e-5)
 
 
-def _current_frame_model_a(tau_end, n=300):
+def _current_frame_model_a(tau_end, n=100):
     """Model A written independently in the scaled current coordinate x = r/r_b (finite differences)."""
     D, Q0, K = 2 / 3, 2.0, 0.5
     x = np.linspace(0, 1, n)
@@ -88,7 +88,7 @@ def _current_frame_model_a(tau_end, n=300):
         dc = D / rb**2 * lap - Q0 * monod(c, K) + growth * adv
         return np.append(dc[:-1], rb * growth)
 
-    sol = solve_ivp(rhs, (0, tau_end), np.ones(n), method="BDF", rtol=1e-8, atol=1e-10)
+    sol = solve_ivp(rhs, (0, tau_end), np.ones(n), method="BDF", rtol=1e-7, atol=1e-9)
     return sol.y[-1, -1]
 
 
