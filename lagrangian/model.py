@@ -275,8 +275,31 @@ class ForceBalanceModel:
         return None
 
     # ------------------------------------------------------------ derived fields
-    def nodal_stretch(self, r):
-        """Nodal F_rr (second-order recovery) and F_tt = r/R0 (F_tt(0) = F_rr(0))."""
+    def rim_stretch(self, Frr0, Ftt, lam):
+        """F_rr at the rim from the free-edge condition S_rr(F_rr, F_tt, lambda_g) = 0 (relaxed stress).
+
+        The weak form imposes S_rr(1) = 0 only in the limit h -> 0, and the rim
+        layer is so stretched (F_rr ~ e^{9 tau/8}) that extrapolating F_rr there
+        is poor; the exact solution satisfies the condition, so the rim stress is
+        recovered with it. Newton in ln F_rr from the extrapolated value.
+        """
+        x = np.log(Frr0)
+        for _ in range(40):
+            F = np.exp(x)
+            g = self.element_stress(np.array([F]), np.array([Ftt]), np.array([lam]))[0][0]
+            dF = 1e-7 * F
+            g2 = self.element_stress(np.array([F + dF]), np.array([Ftt]), np.array([lam]))[0][0]
+            slope = (g2 - g) / dF * F
+            if not np.isfinite(slope) or slope <= 0:
+                return Frr0
+            step = g / slope
+            x -= np.clip(step, -1.0, 1.0)
+            if abs(step) < 1e-13:
+                return float(np.exp(x))
+        return Frr0
+
+    def nodal_stretch(self, r, lam=None):
+        """Nodal F_rr (second-order recovery; free-edge condition at the rim) and F_tt = r/R0."""
         m = self.mesh
         R = m.nodes
         De = np.diff(r) / m.h
@@ -286,6 +309,8 @@ class ForceBalanceModel:
         # rim: one-sided quadratic through the last three nodes
         ha, hb = m.h[-2], m.h[-1]
         Frr[-1] = De[-1] + hb * (De[-1] - De[-2]) / (ha + hb)
+        if lam is not None:
+            Frr[-1] = self.rim_stretch(max(Frr[-1], De[-1]), r[-1], lam[-1])
         # centre: r odd in R0, r = a R + b R^3 through nodes 1 and 2
         R1, R2 = R[1], R[2]
         a = (r[1] * R2**3 - r[2] * R1**3) / (R1 * R2**3 - R2 * R1**3)
@@ -300,7 +325,7 @@ class ForceBalanceModel:
         r, lam, c = self.split(y)
         Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
         v, _ = self.velocity(r, lam, Frr_e, Ftt_e, lm)
-        Frr, Ftt = self.nodal_stretch(r)
+        Frr, Ftt = self.nodal_stretch(r, lam)
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
         if self.p.wrinkling:

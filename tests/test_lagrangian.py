@@ -49,14 +49,26 @@ def default_run():
 
 
 def test_free_edge_converges_to_zero():
-    """S_rr(1) = 0 is natural (weak); the recovered nodal value vanishes at second order."""
+    """S_rr(1) = 0 is natural (weak): S_rr extrapolated from the last two elements vanishes at order 2.
+
+    Computed here from the saved r and lambda_g with `chemomech.piola_stress`
+    (the solver's own rim recovery imposes the condition, so it is not used).
+    """
+    from chemomech import piola_stress
+
     vals = []
     for n in (51, 101, 201):
         ds = solve(ModelParameters(), nodes=n, tau_end=3.0, save_every=3.0, rtol=1e-6)
-        last = ds.isel(tau=-1, R0=-1)
-        vals.append(abs(float(last.sigma_rr)) / abs(float(last.sigma_tt)))
+        R = ds.R0.values[-3:]
+        r = ds.r.values[-1, -3:]
+        lam = ds.growth_stretch.values[-1, -3:]
+        mid = 0.5 * (R[1:] + R[:-1])
+        Srr, Stt = piola_stress(np.diff(r) / np.diff(R), 0.5 * (r[1:] + r[:-1]) / mid, 0.5 * (lam[1:] + lam[:-1]))
+        edge = Srr[1] + (1.0 - mid[1]) * (Srr[1] - Srr[0]) / (mid[1] - mid[0])
+        vals.append(abs(edge) / abs(Stt[1]))
     assert vals[-1] < 1e-3
     assert _slope(1.0 / np.array([50, 100, 200]), vals) > 1.7
+    assert float(ds.sigma_rr.isel(tau=-1, R0=-1)) == pytest.approx(0.0, abs=1e-9)
 
 
 def test_anisotropy_non_negative(default_run):
@@ -64,7 +76,7 @@ def test_anisotropy_non_negative(default_run):
     for ds in (default_run, solve(ModelParameters(friction=4.0), tau_end=5.0, save_every=0.5),
                solve(ModelParameters(friction=100.0), tau_end=5.0, save_every=0.5)):
         a = ds.anisotropy.values[1:]
-        assert a.min() > -1e-3 and a.max() <= 1.0 + 1e-3  # the weak S_rr(1) = 0 leaves |alpha - 1| ~ 1e-4 at the rim
+        assert a.min() > -1e-3 and a.max() <= 1.0 + 1e-9
 
 
 def test_volume_bookkeeping(default_run):
