@@ -1,0 +1,120 @@
+"""The diffuse-domain (phase-field) form of the Eulerian model and its constants.
+
+Sharp model (SPEC section 5, SI "Eulerian formulation"), lab frame x, on the
+biofilm Omega(tau) = {|chi| < 1}:
+
+.. math::
+
+    \\partial_\\tau\\chi + v\\cdot\\nabla\\chi = 0, \\qquad
+    \\partial_\\tau\\ln\\lambda_g + v\\cdot\\nabla\\ln\\lambda_g = k_g(c),\\\\
+    \\nabla\\cdot(\\gamma\\sigma) = \\xi v \\ \\text{in}\\ \\Omega,\\quad
+    (\\gamma\\sigma)\\cdot n = 0 \\ \\text{on}\\ \\partial\\Omega,\\\\
+    \\partial_\\tau c = D\\nabla^2 c - Q_0 J_e^{-1}\\phi(c) \\ \\text{in}\\ \\Omega,\\quad
+    c = 1 \\ \\text{on}\\ \\partial\\Omega,
+
+with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, gamma = 1/J_e
+(incompressible neo-Hookean plane stress) and the areal density
+rho = rho_0/J_e (= gamma here). The growth stretch carried with the
+material is equivalent to the areal density obeying
+d rho/dtau + div(rho v) = 2 k_g rho (SI Eq. MassConservation).
+
+Diffuse-domain form solved on the whole fixed grid (Li, Lowengrub, Raetz and
+Voigt, Commun. Math. Sci. 7, 81 (2009)): with a phase field phi that is 1 in
+the biofilm and 0 outside,
+
+.. math::
+
+    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,\\phi\\,v, \\qquad
+    \\partial_\\tau c = D\\nabla^2 c - Q_0\\,\\phi\\,\\rho\\,\\phi_M(c)
+    - \\kappa\\,(1 - \\phi)(c - 1), \\quad \\kappa = \\beta D/\\epsilon^2 .
+
+Why this form has the paper's sharp limit (eps -> 0):
+
+* the stress divergence is taken of phi * (gamma sigma). Integrating against a
+  test function w shows that the weak form is int phi (gamma sigma : grad w
+  + xi v . w) = 0, whose limit is the weak form of the free-edge problem:
+  the traction-free rim S_rr = 0 is natural, no boundary term is added.
+  Weighting the *divergence* by phi (phi div(gamma sigma) = xi phi v) instead
+  would let the rim carry traction and is a different model;
+* outside the biofilm the nutrient relaxes to 1 at the rate kappa, so c
+  decays to 1 over the length sqrt(D/kappa) = eps/sqrt(beta) -> 0: the rim
+  condition c = 1 is recovered. A fixed relaxation rate would instead give an
+  exterior boundary layer of fixed width sqrt(D/kappa) and a nutrient-poorer
+  rim in the limit (the earlier attempt of SPEC section 8);
+* the phase field has a fixed width eps in the *lab* frame. It is built from
+  the local signed distance to the rim |chi| = 1,
+  d = (|chi| - 1)/|grad |chi||, phi = (1 - tanh(d/eps))/2. A phase field
+  tanh((|chi| - 1)/eps) would be eps F_rr wide in the lab frame, about 20 eps
+  at the fast-growing rim by tau = 3;
+* the velocity is algebraic in the state (quasi-static force balance with
+  friction): v = div(phi gamma sigma)/(xi phi). Where phi is below
+  phi_cut (~1e-5, outside the biofilm) v is continued as the divergence-free
+  flow of an incompressible ghost material (v r = const in the polar case),
+  so the reference map outside stays smooth (no shock at the outer edge of
+  the layer). The blend is smooth: v = div(phi T)/(xi (phi + phi_cut))
+  + phi_cut/(phi + phi_cut) v_ext.
+
+Friction-free runs (xi = 0) use the kinematic mode of SPEC section 3:
+J_e = 1, gamma = 1, no stresses, and v from div v = 2 k_g(c) phi.
+
+The state fields are (R0 = |chi| in the polar case, or chi_x, chi_y), the
+log growth stretch q = ln lambda_g, c and the cumulative mass source density
+s(x, tau) = int_0^tau 2 k_g phi rho dtau' (so that int s dA is the mass
+produced, for the mass bookkeeping check).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from chemomech import ModelParameters, ParameterError
+
+__all__ = ["PACK", "pack_parameters", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY"]
+
+#: phase-field value below which the velocity is continued by the ghost flow
+PHI_CUT = 1e-5
+#: beta in kappa = beta D / eps^2 (exterior nutrient penetration length eps/sqrt(beta))
+NUTRIENT_PENALTY = 4.0
+
+#: index of each constant in the packed parameter vector used by the kernels
+PACK = {name: i for i, name in enumerate(
+    ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
+     "phi_ref", "uniform", "kappa", "kinematic"])}
+
+
+def check_supported(params: ModelParameters) -> None:
+    """The Eulerian solver implements the incompressible flat model without wrinkling."""
+    if params.poisson_ratio is not None:
+        raise ParameterError("poisson_ratio", params.poisson_ratio,
+                             "None (the Eulerian solver implements the incompressible law only)")
+    if params.wrinkling:
+        raise ParameterError("critical_stress", params.critical_stress,
+                             "inf (the Eulerian solver has no wrinkling closure)")
+
+
+def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
+                    penalty: float = NUTRIENT_PENALTY) -> np.ndarray:
+    """Constants of the right-hand side as one float vector (see `PACK`)."""
+    check_supported(params)
+    law = params.growth_law()
+    D = params.diffusivity
+    vals = dict(friction=params.friction, eps=eps, phi_cut=phi_cut, diffusivity=D,
+                uptake=params.uptake_rate, half_rate=law.half_rate, residual=law.residual,
+                gain=law.gain, phi_ref=law._phi_ref, uniform=float(law.is_uniform),
+                kappa=penalty * D / eps**2, kinematic=float(params.friction == 0.0))
+    out = np.empty(len(PACK))
+    for k, i in PACK.items():
+        out[i] = vals[k]
+    return out
+
+
+def phase_from_distance(d, eps):
+    """phi = (1 - tanh(d/eps))/2: 1 inside (d < 0), 1/2 on the rim, 0 outside."""
+    return 0.5 * (1.0 - np.tanh(np.asarray(d) / eps))
+
+
+def nominal_width(eps: float) -> float:
+    """Lab-frame distance between phi = 0.9 and phi = 0.1 for the tanh profile: 2 atanh(0.8) eps."""
+    return 2.0 * math.atanh(0.8) * eps

@@ -1,0 +1,112 @@
+"""py-pde `PDEBase` subclasses of the diffuse-domain Eulerian model.
+
+Each class has a numpy `evolution_rate` (the readable reference) and a
+`make_evolution_rate(state, backend)` that returns the numba-compiled
+right-hand side for the numba backend (py-pde 0.59 ignores an override of
+`_make_pde_rhs_numba`; see SPEC section 8). The equations are in
+`eulerian.model`, `eulerian.polar` and `eulerian.cartesian`.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from pde import PDEBase
+
+from chemomech import ModelParameters
+
+from .model import pack_parameters
+
+__all__ = ["EulerianPolarPDE", "EulerianCartesianPDE"]
+
+
+def _backend_name(backend) -> str:
+    return backend if isinstance(backend, str) else getattr(backend, "name", str(backend))
+
+
+class _EulerianBase(PDEBase):
+    """Common part: parameters, packed constants and the numpy/numba dispatch."""
+
+    explicit_time_dependence = False
+    complex_valued = False
+
+    def __init__(self, params: ModelParameters, *, interface_width: float):
+        super().__init__()
+        self.params = params
+        self.interface_width = float(interface_width)
+        self.constants = pack_parameters(params, self.interface_width)
+
+    def evolution_rate(self, state, t: float = 0):
+        out = state.copy()
+        out.data[...] = self._numpy_rate(state.data, state.grid)
+        return out
+
+    def make_evolution_rate(self, state, backend):
+        grid = state.grid
+        if _backend_name(backend) != "numba":
+            numpy_rate = self._numpy_rate
+
+            def rhs_numpy(data, t):
+                return numpy_rate(data, grid)
+
+            return rhs_numpy
+        return self._numba_rate(grid)
+
+
+class EulerianPolarPDE(_EulerianBase):
+    """Axisymmetric diffuse-domain model on a `PolarSymGrid` (see `eulerian.polar`).
+
+    Parameters
+    ----------
+    params : ModelParameters
+        Physical parameters (incompressible, no wrinkling).
+    interface_width : float
+        eps, lab-frame width of the diffuse interface (units of R_b0).
+    """
+
+    def _numpy_rate(self, data, grid):
+        from .polar import polar_rate_numpy
+
+        return polar_rate_numpy(data, grid.discretization[0], self.constants)
+
+    def _numba_rate(self, grid):
+        from .polar import polar_rate_numba
+
+        dr = float(grid.discretization[0])
+        p = self.constants.copy()
+
+        @nb.njit(error_model="numpy")
+        def rhs(data, t):
+            return polar_rate_numba(data, dr, p, np.empty_like(data))
+
+        return rhs
+
+
+class EulerianCartesianPDE(_EulerianBase):
+    """2D diffuse-domain model on a `CartesianGrid`, no symmetry assumed (see `eulerian.cartesian`).
+
+    Parameters
+    ----------
+    params : ModelParameters
+        Physical parameters (incompressible, no wrinkling).
+    interface_width : float
+        eps, lab-frame width of the diffuse interface (units of R_b0).
+    """
+
+    def _numpy_rate(self, data, grid):
+        from .cartesian import cartesian_rate_numpy
+
+        return cartesian_rate_numpy(data, grid, self.constants)
+
+    def _numba_rate(self, grid):
+        from .cartesian import cartesian_rate_numba
+
+        dx, dy = (float(h) for h in grid.discretization)
+        x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+        p = self.constants.copy()
+
+        @nb.njit(error_model="numpy")
+        def rhs(data, t):
+            return cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
+
+        return rhs

@@ -1,0 +1,205 @@
+"""Running the Eulerian phase-field model: `solve` -> shared-schema xarray Dataset.
+
+Time integration: the right-hand side is numba-compiled (`make_evolution_rate`)
+and integrated by scipy's stiff BDF integrator through py-pde's `ScipySolver`
+with a banded Jacobian sparsity pattern (finite-difference Jacobian on
+column groups). The stiffness comes from the quasi-static force balance: v is
+a second-order differential expression of the reference map, so R0 obeys a
+nonlinear diffusion equation with diffusivity ~ (stiffness)/xi that grows
+with the stresses. py-pde's own implicit solvers iterate by fixed point and
+fail here (SPEC section 8). ``method='explicit'`` runs py-pde's explicit Euler
+with a fixed step, for the stability study.
+
+The ghost-flow continuation of v outside the biofilm is a recursion
+(non-local); the Jacobian pattern omits it, so BDF's Newton iteration uses an
+approximate Jacobian there (exterior rows are slaved to the interface and
+converge one iteration behind).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+
+from chemomech import ConvergenceError, ModelParameters, ParameterError
+from chemomech.errors import check_positive, check_range
+
+from .model import check_supported, nominal_width
+
+__all__ = ["solve", "DEFAULTS"]
+
+_log = logging.getLogger(__name__)
+
+#: default numerical settings per grid (cells across the domain radius, eps in cells)
+DEFAULTS = {
+    "polar": dict(dr=0.0125, eps_cells=2.0),
+    "cartesian": dict(dr=0.08, eps_cells=1.6),
+}
+
+
+def _band_pattern(nfields: int, n: int, band: int):
+    """Sparsity of a Jacobian whose every field block is banded with half-width `band`."""
+    from scipy import sparse
+
+    offs = list(range(-band, band + 1))
+    block = sparse.diags([np.ones(n - abs(k)) for k in offs], offs, format="csr")
+    return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
+
+
+def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_every: float = 0.1,
+          grid: str = "polar", cells: int | None = None, interface_width: float | None = None,
+          domain: float | None = None, method: str = "BDF", dt: float | None = None,
+          rtol: float = 1e-5, atol: float = 1e-8, mass_tolerance: float = 0.02,
+          width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
+          check_domain: bool = True):
+    """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
+
+    Parameters
+    ----------
+    params : ModelParameters, optional
+        Physical parameters (default `ModelParameters()`, xi = 20). Incompressible, no wrinkling.
+    tau_end : float
+        Final time (> 0; units tau_0 = 10 h).
+    save_every : float
+        Interval between saved times (0 < save_every <= tau_end).
+    grid : {'polar', 'cartesian'}
+        Axisymmetric `PolarSymGrid` on [0, domain], or a 2D `CartesianGrid` on
+        [-domain, domain]^2 (no symmetry assumed).
+    cells : int, optional
+        Cells across the domain radius (polar) or per side (cartesian); default from
+        `DEFAULTS` (dr = 0.0125 polar, 0.08 cartesian).
+    interface_width : float, optional
+        eps, lab-frame interface width (default 2 dr polar, 1.6 dx cartesian).
+    domain : float, optional
+        Domain radius (half side); default the expected r_b(tau_end) plus room for the
+        layer. A domain too small for the expected radius raises `ParameterError`.
+    method : {'BDF', 'Radau', 'LSODA', 'explicit'}
+        Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`) or
+        py-pde's explicit Euler with fixed step `dt`.
+    dt : float, optional
+        Fixed step for ``method='explicit'`` (required there).
+    rtol, atol : float
+        Tolerances of the scipy integrator.
+    mass_tolerance, width_tolerance : float
+        Failure thresholds of `eulerian.trackers.HealthTracker`.
+    progress : bool
+        Show py-pde's progress bar.
+    backend : {'numba', 'numpy'}
+        Right-hand side implementation (numpy is the slow reference).
+    check_domain : bool
+        Check the domain against the expected radius before the run (the run-time
+        edge check of `HealthTracker` is always on).
+
+    Returns
+    -------
+    xarray.Dataset
+        Shared schema (SPEC section 7): dims (tau, r) or (tau, x, y).
+
+    Raises
+    ------
+    ParameterError
+        Bad input, or a domain too small for the expected radius.
+    ConvergenceError
+        The run blew up or lost accuracy (message names the cause and tau).
+    """
+    from pde import CartesianGrid, FieldCollection, PolarSymGrid, ScalarField, ScipySolver
+
+    from .domain import required_domain
+    from .pde_classes import EulerianCartesianPDE, EulerianPolarPDE
+    from .trackers import HealthTracker
+
+    params = params or ModelParameters()
+    check_supported(params)
+    check_positive("tau_end", tau_end)
+    check_range("save_every", save_every, 0, tau_end, lo_open=True)
+    if grid not in DEFAULTS:
+        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
+    if method not in ("BDF", "Radau", "LSODA", "explicit"):
+        raise ParameterError("method", method, "'BDF', 'Radau', 'LSODA' or 'explicit'")
+    if method == "explicit" and (dt is None or not dt > 0):
+        raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
+    if backend not in ("numba", "numpy"):
+        raise ParameterError("backend", backend, "'numba' or 'numpy'")
+    d = DEFAULTS[grid]
+    if interface_width is not None:
+        check_positive("interface_width", interface_width)
+    if domain is not None:
+        check_positive("domain", domain)
+    if cells is not None and (int(cells) != cells or cells < 16):
+        raise ParameterError("cells", cells, "an integer >= 16")
+    # resolution first (needs a domain guess), then the domain check
+    if domain is None:
+        h = d["dr"] if cells is None else None
+        eps0 = interface_width or (d["eps_cells"] * h if h else 0.05)
+        domain = _default_domain(params, tau_end, eps0)
+    if cells is None:
+        cells = int(math.ceil(domain / d["dr"])) * (2 if grid == "cartesian" else 1)
+    h = domain / cells if grid == "polar" else 2 * domain / cells
+    eps = interface_width if interface_width is not None else d["eps_cells"] * h
+    need = _expected_extent(params, tau_end, eps) if check_domain else 0.0
+    if domain < need:
+        raise ParameterError("domain", domain, f">= {need:.4g} for tau_end = {tau_end:g}",
+                             hint="the expected biofilm radius plus 8 eps would not fit")
+
+    if grid == "polar":
+        g = PolarSymGrid(domain, cells)
+        eq = EulerianPolarPDE(params, interface_width=eps)
+        r = g.axes_coords[0]
+        fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
+    else:
+        g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
+        eq = EulerianCartesianPDE(params, interface_width=eps)
+        X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
+        fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
+    names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
+    state = FieldCollection([ScalarField(g, f, label=nm) for f, nm in zip(fields, names)])
+
+    from . import results
+
+    measure = results.make_measure(g, eq.constants, grid)
+    health = HealthTracker(save_every, measure=measure, eps=eps, nominal_width=nominal_width(eps),
+                           domain=domain, mass_tolerance=mass_tolerance, width_tolerance=width_tolerance)
+    trackers = [health, "consistency"]
+    if progress:
+        trackers.append("progress")
+
+    t0 = time.perf_counter()
+    if method == "explicit":
+        solver_kw = dict(solver="euler", adaptive=False, dt=dt)
+    else:
+        nf, n = len(names), state.data[0].size
+        kw = dict(method=method, rtol=rtol, atol=atol)
+        if method in ("BDF", "Radau"):
+            if grid == "polar":
+                kw["jac_sparsity"] = _band_pattern(nf, n, 2)
+            else:
+                kw["jac_sparsity"] = results.cartesian_pattern(nf, cells)
+        else:
+            kw.update(lband=2 if grid == "polar" else None, uband=2 if grid == "polar" else None)
+        solver_kw = dict(solver=ScipySolver, **kw)
+    try:
+        eq.solve(state, t_range=tau_end, tracker=trackers, backend=backend, **solver_kw)
+    except ConvergenceError:
+        raise
+    except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
+        t_fail = health.times[-1] if health.times else 0.0
+        raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
+    wall = time.perf_counter() - t0
+    if not health.times or health.times[-1] < tau_end - 1e-6 * max(1.0, tau_end):
+        raise ConvergenceError("run stopped before tau_end (non-finite data caught by the consistency tracker)",
+                               tau=health.times[-1] if health.times else 0.0)
+    return results.build_dataset(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
+                                 method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
+
+
+def _expected_extent(params, tau_end, eps) -> float:
+    from .domain import required_domain
+
+    return required_domain(params, tau_end, eps)
+
+
+def _default_domain(params, tau_end, eps) -> float:
+    return 0.5 * math.ceil(2.0 * (_expected_extent(params, tau_end, eps) + 0.2))
