@@ -1,1 +1,11 @@
-"""nutrient3d solver (see its issue / SPEC)."""
+"""nutrient3d: FiPy models of the nutrient in the agar block under a kinematic biofilm (SPEC 4, SI IIE).
+
+The production model is axisymmetric (`solve_axisymmetric`); `solve_box` is a genuinely 3D
+check, `solve_column` the 1D vertical model of Fig. S2C and `solve_plane` the depth-averaged
+thin-agar limit. See `nutrient3d.models` for the equations and `nutrient3d.stepper` for the
+flux treatment and the time stepping. This package imports no other solver.
+"""
+
+from .models import DEFAULTS, solve, solve_axisymmetric, solve_box, solve_column, solve_plane
+
+__all__ = ["DEFAULTS", "solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane"]

@@ -1,0 +1,381 @@
+r"""Implicit time stepping of the agar nutrient with the Monod surface flux (FiPy).
+
+Solves, on any `Geometry` (axisymmetric, column, plane or 3D box),
+
+.. math::
+
+    \partial_\tau c = \nabla\cdot(D \nabla c), \qquad
+    -D\,\partial_z c = w\,J_0\,\phi(c_s) \text{ at } z = 0, \qquad
+    \frac{dr_b}{d\tau} = \frac{1}{r_b}\int_0^{r_b} k_a(c_s)\,r\,dr,
+
+with zero flux on every other boundary, c = 1 at tau = 0, r_b(0) = 1,
+phi(c) = c/(K + c) and k_a = `AgarParameters.growth_law().areal_rate`.
+
+Surface flux, exact at the face (SPEC 8): the surface value c_s under the
+covered part of a top face is eliminated with the half-cell balance
+D (c_P - c_s)/d = J_0 phi(c_s) (d = centre-to-face distance), a quadratic with
+one non-negative root. The face then removes U = w A G(c_P), G = D (c_P - c_s)/d,
+where w is the exact covered fraction of the face for the current r_b (the
+partially covered rim face included). G is Newton-linearised in c_P:
+G' = a m/(a + m) with a = D/d, m = J_0 phi'(c_s) (conductances in series).
+For d = 0 (the plane model) c_s = c_P.
+
+Time stepping: variable-step BDF2 (BDF1 for the first, tiny, step) for c and
+r_b together. Within a step the linearised flux and r_b are swept (Newton for c,
+fixed point for r_b, which enters only through w and is weakly coupled) until
+the change of both is below ``newton_tol``; usually two linear solves. The local
+error is estimated from the difference between the BDF2 solution and a
+quadratic extrapolation of the last three steps (Milne's device): with the
+error constants C_c (BDF2) and C_p (extrapolation) of the current step sizes,
+both computed exactly on t^3/6, err = C_c/(C_p - C_c) (y_BDF2 - y_pred). The
+step is accepted when max |err|/(tol max(|y|, floor)) <= 1 over c and r_b and
+resized by 0.9 E^(-1/3). The cumulative uptake is advanced with the same BDF2
+formula from the linearised flux actually used, so nutrient in the agar plus
+uptake is conserved to the linear-solver tolerance.
+
+FiPy pitfall (SPEC 8): the default solver criterion can skip a linear solve on
+graded meshes; the solver here gets an explicit ``tolerance=1e-12`` and the
+first step checks that c changed.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+
+from chemomech import ConvergenceError, ParameterError, monod_derivative
+
+__all__ = ["surface_elimination", "NutrientStepper", "bdf2_coefficients", "error_constants"]
+
+log = logging.getLogger(__name__)
+
+
+def surface_elimination(c_cell, distance, diffusivity, uptake, half_rate):
+    """Surface value c_s and face flux G(c_P) = J_0 phi(c_s) with dG/dc_P (see module docstring).
+
+    >>> s, g, dg = surface_elimination(np.array([1.0]), np.array([0.0]), 1.0, 2.0, 1.0)
+    >>> float(s[0]), float(g[0])
+    (1.0, 1.0)
+    """
+    cp = np.maximum(np.asarray(c_cell, float), 0.0)
+    d = np.asarray(distance, float)
+    K, J = half_rate, uptake
+    s = cp.copy()
+    elim = d > 0
+    if np.any(elim):
+        a = diffusivity / d[elim]
+        c = cp[elim]
+        b = a * K - a * c + J          # a s^2 + b s - a K c = 0
+        q = a * K * c
+        disc = np.sqrt(b * b + 4 * a * q)
+        s[elim] = np.where(b > 0, 2 * q / np.maximum(b + disc, 1e-300), (disc - b) / (2 * a))
+    g = J * s / (K + s)
+    m = J * monod_derivative(s, K)
+    dg = m.copy()
+    if np.any(elim):
+        a = diffusivity / d[elim]
+        dg[elim] = a * m[elim] / (a + m[elim])
+    return s, g, dg
+
+
+def bdf2_coefficients(h, h_prev):
+    """(a0, a1, a2) of a0 y+ - a1 y - a2' ... : a0 y^{n+1} - a1 y^n + a2 y^{n-1} = h f(y^{n+1})."""
+    if h_prev is None:
+        return 1.0, 1.0, 0.0
+    w = h / h_prev
+    return (1 + 2 * w) / (1 + w), 1 + w, w * w / (1 + w)
+
+
+def error_constants(h, h1, h2):
+    """Error constants on y''' of the BDF2 step (C_c) and of the quadratic extrapolation (C_p).
+
+    Both are exact for y = t^3/6; for equal steps C_c = -2 h^3/9 and C_p = h^3.
+
+    >>> cc, cp = error_constants(1.0, 1.0, 1.0); round(cc, 12), cp
+    (-0.222222222222, 1.0)
+    """
+    a0, a1, a2 = bdf2_coefficients(h, h1)
+    lte = a1 * h**3 / 6 - a2 * (h + h1) ** 3 / 6
+    return lte / a0, h * (h + h1) * (h + h1 + h2) / 6
+
+
+def _extrapolate(ts, ys, t):
+    """Lagrange polynomial through (ts[i], ys[i]) evaluated at t (ys: list of arrays)."""
+    out = 0.0
+    for i, ti in enumerate(ts):
+        li = 1.0
+        for j, tj in enumerate(ts):
+            if j != i:
+                li *= (t - tj) / (ti - tj)
+        out = out + li * ys[i]
+    return out
+
+
+class NutrientStepper:
+    """Adaptive BDF2 integration of the nutrient and the biofilm radius on one `Geometry`.
+
+    Parameters
+    ----------
+    geometry : Geometry
+        Mesh and uptake surface (`nutrient3d.meshes`).
+    params : chemomech.AgarParameters
+        D, K, J_0 and the growth law (J_0 is replaced by ``uptake`` if given).
+    uptake : float, optional
+        The flux scale J in G = J phi(c_s) (the plane model passes J_0/H_s).
+    tol : float
+        Local error tolerance (relative, floor ``floor`` on |c|).
+    newton_tol : float
+        Stop sweeping when max |change| of c and r_b is below this (default tol/100).
+    solver : str
+        'lu' (`LinearLUSolver`) or 'pcg' (`LinearPCGSolver`), both with ``solver_tolerance``.
+    solver_tolerance : float or 'default'
+        Linear solver tolerance ('default' reproduces FiPy's default; see SPEC 8).
+    """
+
+    def __init__(self, geometry, params, *, uptake=None, tol=1e-4, newton_tol=None, floor=1e-3,
+                 dt0=1e-6, dt_max=0.25, max_sweeps=8, solver="lu", solver_tolerance=1e-12,
+                 backend="matrix", r_stop=None):
+        import fipy as fp
+
+        if not (tol > 0 and math.isfinite(tol)):
+            raise ParameterError("tol", tol, "(0, inf)")
+        self.g = geometry
+        self.p = params
+        self.J = params.surface_uptake if uptake is None else float(uptake)
+        if self.J < 0:
+            raise ParameterError("surface_uptake", self.J, "[0, inf)")
+        self.D = params.diffusivity
+        self.K = params.half_rate
+        self.law = params.growth_law()
+        self.tol, self.floor = tol, floor
+        self.newton_tol = tol / 100 if newton_tol is None else newton_tol
+        self.dt0, self.dt_max, self.max_sweeps = dt0, dt_max, max_sweeps
+        self.r_stop = r_stop
+        mesh = geometry.mesh
+        self.var = fp.CellVariable(mesh=mesh, value=1.0)
+        self.lhs = fp.CellVariable(mesh=mesh, value=0.0)
+        self.rhs = fp.CellVariable(mesh=mesh, value=0.0)
+        Dface = fp.FaceVariable(mesh=mesh, value=self.D * geometry.face_mask)
+        self.eq = fp.ImplicitSourceTerm(coeff=self.lhs) == fp.DiffusionTerm(coeff=Dface) + self.rhs
+        kw = {} if solver_tolerance == "default" else {"tolerance": solver_tolerance}
+        if solver == "lu":
+            self.solver = fp.LinearLUSolver(**kw)
+        elif solver == "pcg":
+            self.solver = fp.LinearPCGSolver(iterations=2000, **kw)
+        else:
+            raise ParameterError("solver", solver, "'lu' or 'pcg'")
+        self.ncell = mesh.numberOfCells
+        self.vol = geometry.volumes
+        self.wvol = np.where(geometry.active, geometry.volumes, 0.0)
+        self.stats = {"steps": 0, "rejected": 0, "sweeps": 0, "newton_failures": 0}
+        if backend not in ("fipy", "matrix"):
+            raise ParameterError("backend", backend, "'fipy' or 'matrix'")
+        self.backend = backend
+        self.solver_name = solver
+        self.solver_tolerance = 1e-12 if solver_tolerance == "default" else solver_tolerance
+        if backend == "matrix":
+            self._assemble_diffusion(fp)
+
+    def _assemble_diffusion(self, fp):
+        """Take FiPy's assembled diffusion matrix once and check the cell-term scaling against FiPy.
+
+        FiPy assembles ``lhs c == div(D grad c) + rhs`` as L c = b with L = L_D + diag(V lhs),
+        b = V rhs; L_D is constant, so the fast path rebuilds only the diagonal each sweep.
+        """
+        import scipy.sparse as sp
+
+        rng = np.random.default_rng(0)
+        probe_l, probe_r = 1.0 + rng.random(self.ncell), rng.random(self.ncell)
+        self.lhs.value, self.rhs.value = probe_l, probe_r
+        fsol = fp.LinearLUSolver(tolerance=1e-12)
+        fsol = self.eq._prepareLinearSystem(self.var, fsol, (), None)
+        L = sp.csr_matrix(fsol.matrix.matrix)
+        b = np.asarray(fsol.RHSvector, float)
+        self.L_D = (L - sp.diags(self.vol * probe_l)).tocsc()
+        if not np.allclose(b, self.vol * probe_r, rtol=1e-12, atol=0):
+            raise RuntimeError("FiPy right-hand side scaling differs from V * rhs")
+        check = self.L_D @ np.ones(self.ncell)
+        if np.max(np.abs(check)) > 1e-10 * abs(self.L_D).max():
+            raise RuntimeError("FiPy diffusion matrix does not annihilate constants")
+
+    def _linear_solve(self, lhs, rhs, guess):
+        """Solve (L_D + diag(V lhs)) c = V rhs: FiPy's own solve (reference) or the reused matrix."""
+        if self.backend == "fipy":
+            self.lhs.value = lhs
+            self.rhs.value = rhs
+            self.var.value = guess
+            self.eq.solve(var=self.var, solver=self.solver)
+            return np.array(self.var.value)
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        A = (self.L_D + sp.diags(self.vol * lhs)).tocsc()
+        b = self.vol * rhs
+        if self.solver_name == "lu":
+            return spla.splu(A).solve(b)
+        d = A.diagonal()
+        M = sp.diags(1.0 / d)
+        x, info = spla.cg(A, b, x0=guess, rtol=self.solver_tolerance, atol=0.0, M=M, maxiter=5000)
+        if info != 0:
+            raise ConvergenceError(f"PCG did not converge (info={info})")
+        return x
+
+    # -- the model pieces ---------------------------------------------------------------------
+    def surface(self, c, r_b):
+        """(w, c_s, G, G') of every uptake element for cell values c and radius r_b."""
+        g = self.g
+        w = np.clip(g.covered(r_b), 0.0, 1.0)
+        s, G, dG = surface_elimination(c[g.cells], g.distance, self.D, self.J, self.K)
+        return w, s, G, dG
+
+    def radius_rate(self, c, r_b):
+        """d r_b/dtau from the surface concentration (growth integral over the covered faces)."""
+        g = self.g
+        w, s, _, _ = self.surface(c, r_b)
+        ka = self.law.areal_rate(s)
+        if g.rate_factor is None:
+            return 0.5 * r_b * np.sum(w * g.areas * ka) / np.sum(g.areas)
+        return g.rate_factor / r_b * np.sum(w * g.areas * ka)
+
+    def total(self, c):
+        """Nutrient in the agar (whole block)."""
+        return self.g.measure * float(np.dot(self.wvol, c))
+
+    # -- one implicit step ----------------------------------------------------------------------
+    def _solve_step(self, h, h_prev, hist, guess):
+        """Sweep the BDF2 system from the guess; returns (c, r_b, uptake rate) or None."""
+        a0, a1, a2 = bdf2_coefficients(h, h_prev)
+        c_n, r_n = hist[-1][1], hist[-1][2]
+        c_prev, r_prev = (hist[-2][1], hist[-2][2]) if h_prev is not None else (0.0, 0.0)
+        c_hist = (a1 * c_n - a2 * c_prev) / h
+        r_hist = a1 * r_n - a2 * r_prev
+        c_it, r_it = guess
+        g = self.g
+        for sweep in range(self.max_sweeps):
+            w, s, G, dG = self.surface(c_it, r_it)
+            U = w * g.areas * G
+            dU = w * g.areas * dG
+            S0 = np.bincount(g.cells, U, self.ncell) / self.vol
+            S1 = np.bincount(g.cells, dU, self.ncell) / self.vol
+            c_new = self._linear_solve(a0 / h + S1, c_hist - S0 + S1 * c_it, c_it)
+            self.stats["sweeps"] += 1
+            if not np.all(np.isfinite(c_new)):
+                return None
+            r_new = (r_hist + h * self.radius_rate(c_new, r_it)) / a0
+            change = max(np.max(np.abs(c_new - c_it)), abs(r_new - r_it))
+            rate = g.measure * float(np.sum(U + dU * (c_new - c_it)[g.cells]))
+            c_it, r_it = c_new, r_new
+            if change <= self.newton_tol:
+                return c_it, r_it, rate
+        self.stats["newton_failures"] += 1
+        return None
+
+    # -- the run --------------------------------------------------------------------------------
+    def run(self, tau_end, save_times, *, progress=False, wall_limit=None):
+        """Integrate to ``tau_end``; returns dict of arrays at ``save_times`` (quadratic dense output).
+
+        Keys: tau, c (ntimes, ncells), r_b, uptake_total, nutrient_total, plus 'stats'.
+        """
+        save_times = np.asarray(save_times, float)
+        c0 = np.ones(self.ncell)
+        M0 = self.total(c0)
+        hist = [(0.0, c0, 1.0, 0.0)]           # (tau, c, r_b, cumulative uptake)
+        out = {"tau": [], "c": [], "r_b": [], "uptake_total": []}
+        k_save = 0
+
+        def emit_until(t_hi):
+            nonlocal k_save
+            while k_save < len(save_times) and save_times[k_save] <= t_hi + 1e-12:
+                ts = save_times[k_save]
+                pts = hist[-3:] if len(hist) >= 3 else hist[-2:]
+                tt = [p[0] for p in pts]
+                out["tau"].append(ts)
+                out["c"].append(_extrapolate(tt, [p[1] for p in pts], ts))
+                out["r_b"].append(float(_extrapolate(tt, [p[2] for p in pts], ts)))
+                out["uptake_total"].append(float(_extrapolate(tt, [p[3] for p in pts], ts)))
+                k_save += 1
+
+        emit_until(0.0)
+        h, h_prev = self.dt0, None
+        t0 = time.perf_counter()
+        bar = None
+        if progress:
+            from tqdm.auto import tqdm
+            bar = tqdm(total=float(tau_end), desc=f"nutrient3d {self.g.kind}", leave=False)
+        t = 0.0
+        while t < tau_end * (1 - 1e-12):
+            h = min(h, self.dt_max, tau_end - t)
+            if h < 1e-12:
+                raise ConvergenceError(f"time step fell to {h:.3g}", tau=t)
+            if len(hist) >= 3:
+                ts = [p[0] for p in hist[-3:]]
+                guess_c = _extrapolate(ts, [p[1] for p in hist[-3:]], t + h)
+                guess_r = float(_extrapolate(ts, [p[2] for p in hist[-3:]], t + h))
+            else:
+                guess_c, guess_r = hist[-1][1], hist[-1][2]
+            res = self._solve_step(h, h_prev, hist, (guess_c, guess_r))
+            if res is None:
+                self.stats["rejected"] += 1
+                h *= 0.25
+                continue
+            c_new, r_new, rate = res
+            if len(hist) == 1 and np.array_equal(c_new, hist[-1][1]) and self.J > 0:
+                raise ConvergenceError("the first step left c unchanged: a linear solve was skipped "
+                                       "(solver tolerance too loose?)", tau=h)
+            # error control (BDF2 steps with three history points)
+            E = 0.0
+            if len(hist) >= 3:
+                h1 = hist[-1][0] - hist[-2][0]
+                h2 = hist[-2][0] - hist[-3][0]
+                cc, cp = error_constants(h, h1, h2)
+                f = cc / (cp - cc)
+                ec = np.max(np.abs(f * (c_new - guess_c)) / (self.tol * np.maximum(np.abs(c_new), self.floor)))
+                er = abs(f * (r_new - guess_r)) / (self.tol * r_new)
+                E = max(ec, er)
+                if E > 1.0:
+                    self.stats["rejected"] += 1
+                    h *= max(0.2, 0.9 * E ** (-1 / 3))
+                    continue
+            a0, a1, a2 = bdf2_coefficients(h, h_prev)
+            Q_n = hist[-1][3]
+            Q_prev = hist[-2][3] if h_prev is not None else 0.0
+            Q_new = (a1 * Q_n - a2 * Q_prev + h * rate) / a0
+            t += h
+            if r_new >= self.g.r_limit:
+                raise ConvergenceError(f"the biofilm (r_b = {r_new:.4g}) outgrew the agar block "
+                                       f"(R_s = {self.g.r_limit:g})", tau=t)
+            if self.r_stop is not None and r_new > self.r_stop:
+                raise RimOutsideBand(r_new, t)
+            hist.append((t, c_new, r_new, Q_new))
+            hist = hist[-4:]
+            self.stats["steps"] += 1
+            emit_until(t)
+            if bar is not None:
+                bar.update(h)
+            if wall_limit is not None and time.perf_counter() - t0 > wall_limit:
+                raise ConvergenceError(f"wall-time limit {wall_limit} s reached", tau=t)
+            h_prev = h
+            if len(hist) >= 4:
+                h = h * min(2.0, max(0.2, 0.9 * max(E, 1e-10) ** (-1 / 3)))
+            else:
+                h = h  # keep the start-up steps equal until the estimator has three points
+        if bar is not None:
+            bar.close()
+        emit_until(tau_end + 1e-9)
+        res = {k: np.asarray(v) for k, v in out.items()}
+        res["nutrient_total"] = np.array([self.total(c) for c in res["c"]])
+        res["initial_total"] = M0
+        self.stats["wall_s"] = time.perf_counter() - t0
+        res["stats"] = dict(self.stats)
+        return res
+
+
+class RimOutsideBand(ConvergenceError):
+    """The biofilm rim left the finely resolved band of the mesh (the caller widens it)."""
+
+    def __init__(self, r_b, tau):
+        self.r_b = r_b
+        super().__init__(f"rim r_b = {r_b:.4g} left the fine band", tau=tau)
