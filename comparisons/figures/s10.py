@@ -1,0 +1,96 @@
+"""SI Fig. S10: stress-anisotropy range with and without nutrient limitation, and the nutrient-rich zone width.
+
+A: alpha versus r/r_b at t = 30 h, xi = 20, nutrient-limited growth (solid) and uniform
+growth (dotted), the region alpha > 0.1 shaded. B: anisotropy range Delta r_alpha / r_b
+(the measure of {r : alpha > 0.1} over r_b) versus xi at 30 h for both. C: Delta r_alpha/r_b
+and the width Delta r_c of the nutrient-rich zone c > 0.5 (mm) versus t, xi = 20. The paper:
+the anisotropy range grows as the nutrient-rich zone narrows, and stays near zero for uniform
+growth.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+NAME = "s10"
+T_H = 30.0
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import ModelParameters, Scales
+    from chemomech.results import write_atomic
+    from lagrangian import solve
+    from lagrangian.analysis import measure_above
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sc = Scales()
+    nodes = 51 if quick else 101
+    tau30 = float(sc.from_h(T_H))
+
+    def arange_(d):
+        return measure_above(d.r.values, d.anisotropy.values, 0.1) / float(d.r_b)
+
+    main = solve(ModelParameters(), tau_end=5.0, save_every=0.25, nodes=nodes, progress=progress)
+    unif = solve(ModelParameters(uniform_growth=True), tau_end=tau30, save_every=tau30, nodes=nodes,
+                 progress=progress)
+    xis = np.exp(np.linspace(np.log(2), np.log(200), 4 if quick else 10))
+    rng = {"nutrient-limited": [], "uniform": []}
+    for xi in xis:
+        for key, uni in (("nutrient-limited", False), ("uniform", True)):
+            d = solve(ModelParameters(friction=float(xi), uniform_growth=uni), tau_end=tau30, save_every=tau30,
+                      nodes=nodes, progress=progress).isel(tau=-1)
+            rng[key].append(arange_(d))
+    t_h = sc.to_h(main.tau.values)
+    a_t = np.array([arange_(main.isel(tau=k)) for k in range(main.tau.size)])
+    c_t = np.array([sc.to_mm(measure_above(main.r.values[k], main.c.values[k], 0.5)) for k in range(main.tau.size)])
+
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(14, 4))
+    d30 = main.sel(tau=tau30, method="nearest")
+    x = d30.r.values / float(d30.r_b)
+    a.plot(x, d30.anisotropy.values, "k-", label="nutrient-limited")
+    a.fill_between(x, 0, 1, where=d30.anisotropy.values > 0.1, color="0.5", alpha=0.25, lw=0)
+    du = unif.isel(tau=-1)
+    a.plot(du.r.values / float(du.r_b), du.anisotropy.values, "k:", label="uniform growth")
+    a.set(xlabel="r/r_b", ylabel="alpha", title=f"A: t = {T_H:g} h, xi = 20")
+    a.legend(fontsize=8)
+    b.semilogx(xis, rng["nutrient-limited"], "k-o", ms=3, label="nutrient-limited")
+    b.semilogx(xis, rng["uniform"], "k:o", ms=3, label="uniform growth")
+    b.set(xlabel="xi", ylabel="Delta r_alpha / r_b", title=f"B: anisotropy range, t = {T_H:g} h")
+    b.legend(fontsize=8)
+    c.plot(t_h, a_t, "k-", label="Delta r_alpha / r_b")
+    c.set(xlabel="t (h)", ylabel="Delta r_alpha / r_b", title="C: xi = 20")
+    c2 = c.twinx()
+    c2.plot(t_h, c_t, "g--", label="Delta r_c (c > 0.5)")
+    c2.set_ylabel("Delta r_c (mm)", color="g")
+    c.legend(loc="upper left", fontsize=8)
+    c2.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    plt.close(fig)
+    data = xr.Dataset({"anisotropy_range_nutrient": ("xi", rng["nutrient-limited"]),
+                       "anisotropy_range_uniform": ("xi", rng["uniform"]),
+                       "anisotropy_range_vs_t": ("t_h", a_t), "nutrient_zone_width_mm": ("t_h", c_t)},
+                      coords={"xi": xis, "t_h": t_h})
+    write_atomic(data, out_dir / f"{NAME}.nc")
+    k30 = int(np.argmin(np.abs(t_h - T_H)))
+    print(f"{NAME}: at t = {T_H:g} h, xi = 20: Delta r_alpha/r_b = {a_t[k30]:.3f} (nutrient-limited), "
+          f"{arange_(du):.3f} (uniform; paper: close to zero)")
+    print(f"  Delta r_c (mm): " + ", ".join(f"{t_h[k]:.0f} h {c_t[k]:.2f}" for k in range(0, t_h.size, 4)))
+    print(f"  Delta r_alpha/r_b: " + ", ".join(f"{t_h[k]:.0f} h {a_t[k]:.3f}" for k in range(0, t_h.size, 4)))
+    return {"anisotropy_range_30h": float(a_t[k30]), "anisotropy_range_uniform_30h": float(arange_(du)),
+            "xi": xis.tolist(), "range_nutrient": rng["nutrient-limited"], "range_uniform": rng["uniform"]}
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    make(a.out, quick=a.quick)

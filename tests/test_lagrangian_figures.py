@@ -1,0 +1,38 @@
+"""Every Lagrangian figure runs in quick mode and writes its picture and data (cheap checks)."""
+
+import importlib
+
+import numpy as np
+import pytest
+
+FIGURES = ["fig2", "fig3", "s6", "s7", "s8", "s10"]
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_figure_quick(name, tmp_path, capsys):
+    mod = importlib.import_module(f"comparisons.figures.{name}")
+    out = mod.make(tmp_path, quick=True, progress=False)
+    assert (tmp_path / f"{name}.png").stat().st_size > 1000
+    assert (tmp_path / f"{name}.nc").exists() or (tmp_path / f"{name}.csv").exists()
+    assert isinstance(out, dict) and out
+    assert name in capsys.readouterr().out
+
+
+def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
+    """The paper fitted xi = 20, Q_0 = 2 by minimising this MSD: it must beat a mis-fitted friction."""
+    from chemomech import ModelParameters
+    from lagrangian import solve
+    from lagrangian.analysis import velocity_msd
+
+    fitted = velocity_msd(solve(ModelParameters(), tau_end=1.7, save_every=0.1, nodes=51))["msd"]
+    off = velocity_msd(solve(ModelParameters(friction=200.0), tau_end=1.7, save_every=0.1, nodes=51))["msd"]
+    assert fitted < off
+
+
+def test_measure_above_and_max_hoop():
+    from lagrangian.analysis import max_hoop_compression, measure_above
+
+    x = np.linspace(0, 1, 101)
+    assert measure_above(x, np.sin(np.pi * x), 0.5) == pytest.approx(2 / 3, abs=1e-3)
+    r, s, a = max_hoop_compression(x, -np.exp(-((x - 0.3137) ** 2) / 0.01), x)
+    assert r == pytest.approx(0.3137, abs=1e-4) and s == pytest.approx(1.0, abs=1e-3)
