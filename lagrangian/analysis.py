@@ -78,7 +78,7 @@ def velocity_msd(ds, hours=(1, 6, 16), scales=None, data_dir: Path | None = None
 def measure_above(x, y, level):
     """Length of {x : y(x) > level} for the piecewise-linear interpolant of nodal y (x increasing).
 
-    >>> measure_above([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], 0.5)
+    >>> float(measure_above([0.0, 1.0, 2.0], [0.0, 1.0, 0.0], 0.5))
     1.0
     """
     x = np.asarray(x, dtype=float)
