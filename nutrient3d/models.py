@@ -43,7 +43,7 @@ from .stepper import NutrientStepper, RimOutsideBand
 __all__ = ["solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane", "DEFAULTS"]
 
 #: default numerical settings of the production model (chosen by the convergence test)
-DEFAULTS = {"dr": 0.025, "dz": 0.02, "ratio": 1.2, "tol": 1e-3}
+DEFAULTS = {"dr": 0.025, "dz": 0.02, "ratio": 1.1, "tol": 1e-3}
 
 
 def _save_times(tau_end, save_every):
