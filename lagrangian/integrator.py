@@ -20,7 +20,10 @@ weights ``((1 - w)/3, (3w + 1)/3, d/3)``,
 components), measured in the RMS norm weighted by ``atol + rtol |y|``.
 Output between steps is the cubic Hermite interpolant (third order).
 
-A step whose Newton iteration diverges, or whose state is not admissible
+The Jacobian is kept across steps (as in scipy's BDF and Radau) and
+re-evaluated when a simplified-Newton iteration fails or converges slowly;
+the LU factors are recomputed whenever h changes. A step whose Newton
+iteration diverges with a fresh Jacobian, or whose state is not admissible
 (``check`` returns a reason), is retried with a quarter of the step; below
 ``hmin`` the integrator raises `ConvergenceError` with the time and the reason.
 """
@@ -65,15 +68,21 @@ class TRBDF2:
         Returns a reason when a state is inadmissible (step rejected).
     held : index array, optional
         Unknowns held at their initial value (Dirichlet data; their rows of f are 0).
+    reuse_jacobian : bool
+        Keep the Jacobian across steps (refactoring only when h changes) until a
+        Newton iteration fails or needs more than three iterations.
     """
 
     def __init__(self, fun, jac, kl, ku, *, rtol=1e-3, atol=1e-3, fixed_step=None, check=None,
-                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None):
+                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None, reuse_jacobian=True):
         self.fun, self.jac, self.kl, self.ku = fun, jac, kl, ku
         self.rtol, self.atol = rtol, atol
         self.fixed_step = fixed_step
         self.check = check
         self.held = held
+        self.reuse_jacobian = reuse_jacobian
+        self._dh = None
+        self._slow = False
         self.h0, self.hmin, self.hmax = h0, hmin, hmax
         self.newton_tol, self.max_newton = newton_tol, max_newton
         self.stats = StepStats(steps=0, rejected=0, newton=0, f_evals=0, jac_evals=0, factorisations=0)
@@ -115,6 +124,7 @@ class TRBDF2:
                 if rate >= 0.9:
                     return None, f"Newton iteration diverging (rate {rate:.2f})"
                 if nrm * rate / (1 - rate) < self.newton_tol:
+                    self._slow = self._slow or k >= 3
                     return (z, self._f(z)), None
             elif nrm < 1e-3 * self.newton_tol:
                 return (z, self._f(z)), None
@@ -136,6 +146,8 @@ class TRBDF2:
         eps = 1e-12 * max(1.0, abs(t_end))
         reason = "step size below the floor"
         h_free = h
+        jab, fac, h_fac, fresh = None, None, None, False
+        y_prev, h_prev = None, None
         while t < t_end - eps:
             h = min(h_free, self.hmax)
             nxt = stops[np.searchsorted(stops, t + eps, side="right")]
@@ -145,25 +157,31 @@ class TRBDF2:
             if h < self.hmin:
                 raise ConvergenceError(f"step size {h:.3g} below the floor {self.hmin:.3g}; last failure: {reason}", tau=t)
             scale = self.atol + self.rtol * np.abs(y)
-            jab = self.jac(y)
-            self.stats["jac_evals"] += 1
-            fac = self._factor(jab, h)
+            if jab is None:
+                jab = self.jac(y)
+                self.stats["jac_evals"] += 1
+                fresh, fac = True, None
+            if fac is None or h != h_fac:
+                fac, h_fac = self._factor(jab, h), h
             if fac is None:
                 reason, h_free = "singular iteration matrix", h / 4
                 self.stats["rejected"] += 1
                 continue
             self._dh = D * h
+            self._slow = False
             # stage 1: trapezoidal rule to t + gamma h
-            out, reason = self._newton(fac, y + self._dh * f, y.copy(), scale)
+            # predictor: linear extrapolation of the previous step (follows the slow manifold)
+            z0 = y + (GAMMA * h / h_prev) * (y - y_prev) if y_prev is not None else y.copy()
+            out, reason = self._newton(fac, y + self._dh * f, z0, scale)
+            if out is not None:
+                yg, fg = out
+                # stage 2: BDF2 to t + h, predictor: linear extrapolation through y, yg
+                base = y + W * h * (f + fg)
+                out, reason = self._newton(fac, base, y + (yg - y) / GAMMA, scale)
             if out is None:
-                h_free = h / 4
-                self.stats["rejected"] += 1
-                continue
-            yg, fg = out
-            # stage 2: BDF2 to t + h, predictor: linear extrapolation through y, yg
-            base = y + W * h * (f + fg)
-            out, reason = self._newton(fac, base, y + (yg - y) / GAMMA, scale)
-            if out is None:
+                if not fresh:  # retry the same step with a fresh Jacobian
+                    jab = None
+                    continue
                 h_free = h / 4
                 self.stats["rejected"] += 1
                 continue
@@ -191,8 +209,12 @@ class TRBDF2:
             t_new = nxt if h == nxt - t else t + h
             if on_step is not None:
                 on_step(t, y, f, t_new, y1, f1)
+            y_prev, h_prev = y, t_new - t
             t, y, f = t_new, y1, f1
             self.stats["steps"] += 1
+            fresh = False
+            if not self.reuse_jacobian or self._slow:
+                jab = None
             if self.fixed_step is None:
                 h_new = h * min(5.0, max(0.2, fac_h))
                 h_free = max(h_new, h_free) if clipped else h_new

@@ -100,7 +100,8 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     progress : bool
         Show a tqdm bar (it appears only if the run lasts more than 2 s).
     fixed_step : float, optional
-        Constant time step without error control (for convergence studies).
+        Constant time step without error control (for convergence studies); `rtol`
+        then only sets the Newton tolerance (0.03 rtol in the weighted norm).
 
     Returns
     -------

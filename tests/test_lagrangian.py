@@ -35,8 +35,9 @@ def test_space_convergence_order_is_two():
 
 
 def test_time_convergence_order_is_two():
-    """TR-BDF2 is second order: fixed steps 0.1, 0.05, 0.025, 0.0125 to tau = 3."""
-    q = np.array([_quantities(solve(ModelParameters(), nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0))
+    """TR-BDF2 is second order: fixed steps 0.1, 0.05, 0.025, 0.0125 to tau = 3 (rtol: Newton tolerance only)."""
+    q = np.array([_quantities(solve(ModelParameters(), nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0,
+                                    rtol=1e-9))
                   for dt in (0.1, 0.05, 0.025, 0.0125)])
     d = np.abs(np.diff(q, axis=0))
     for k in range(2):
