@@ -35,13 +35,14 @@ def test_space_convergence_order_is_two():
 
 
 def test_time_convergence_order_is_two():
-    """TR-BDF2 is second order: fixed steps 0.1, 0.05, 0.025, 0.0125 to tau = 3 (rtol: Newton tolerance only)."""
-    q = np.array([_quantities(solve(ModelParameters(), nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0,
-                                    rtol=1e-9))
-                  for dt in (0.1, 0.05, 0.025, 0.0125)])
-    d = np.abs(np.diff(q, axis=0))
+    """TR-BDF2 is second order: fixed steps 0.05 ... 0.00625 to tau = 3 (rtol: Newton tolerance only)."""
+    steps = (0.05, 0.025, 0.0125, 0.00625)
+    runs = [solve(ModelParameters(), nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0, rtol=1e-7)
+            for dt in steps]
+    assert all(ds.attrs["stats_rejected"] == 0 for ds in runs)  # really constant steps
+    d = np.abs(np.diff(np.array([_quantities(ds) for ds in runs]), axis=0))
     for k in range(2):
-        assert abs(_slope(np.array([0.1, 0.05, 0.025]), d[:, k]) - 2.0) < 0.3, d[:, k]
+        assert abs(_slope(np.array(steps[:-1]), d[:, k]) - 2.0) < 0.3, d[:, k]
 
 
 @pytest.fixture(scope="module")
