@@ -283,6 +283,9 @@ class ForceBalanceModel:
         is poor; the exact solution satisfies the condition, so the rim stress is
         recovered with it. Newton in ln F_rr from the extrapolated value.
         """
+        if self.nu is None and not self.p.wrinkling:
+            # incompressible: F_rr - lambda^6/(F_rr^3 F_tt^2) = 0  =>  F_rr = lambda^{3/2} F_tt^{-1/2}
+            return float(lam**1.5 / np.sqrt(Ftt))
         x = np.log(Frr0)
         for _ in range(40):
             F = np.exp(x)

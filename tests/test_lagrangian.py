@@ -244,3 +244,24 @@ def test_cli_run_writes_schema(tmp_path):
     for name in ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy", "r_b"):
         assert name in ds
     assert ds.attrs["solver"] == "lagrangian" and ds.attrs["nodes"] == 41 and ds.attrs["wall_time"] > 0
+
+
+def test_default_resolution_meets_the_accuracy_bar():
+    """Issue bar: default settings within 2e-3 (relative) of a much finer run in r_b(5) and sigma_tt(0, 5).
+
+    The reference (801 nodes, rtol 2e-7) is itself within ~2e-5 of the benchmark's finest run
+    (1601 nodes, rtol 1e-8; benchmarks/lagrangian_convergence.py).
+    """
+    ds = solve(ModelParameters())
+    ref = solve(ModelParameters(), nodes=801, rtol=2e-7, save_every=5.0)
+    for q in (lambda d: d.r_b[-1], lambda d: d.sigma_tt.isel(tau=-1, R0=0)):
+        assert abs(float(q(ds)) / float(q(ref)) - 1) < 2e-3
+
+
+@pytest.mark.parametrize("modname", ["lagrangian.mesh", "lagrangian.solver", "lagrangian.analysis"])
+def test_doctests(modname):
+    import doctest
+    import importlib
+
+    failures, _ = doctest.testmod(importlib.import_module(modname))
+    assert failures == 0
