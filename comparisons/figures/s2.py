@@ -1,0 +1,134 @@
+"""SI Fig. S2: nutrient in the thick agar (model C): c(r, z) at 20 h, c(0, z, t) with its erf collapse, Monod factor at the centre ~ t^(-1/2) vs the 1D column.
+
+Panels (SPEC 4): (A) c(r, z) at t = 20 h with contours 0.2 ... 0.8 and the biofilm drawn on
+top; (B) c(0, z, t) at 20, 30, 40, 50 h, inset: (c - c_0)/(1 - c_0) against
+|z| tau^(-1/2) with the master curve erf(|z|/(2 sqrt(D tau))); (C) the Monod factor
+c_0/(c_0 + K) at r = z = 0 against t, log-log, model C and the 1D column, with the slope -1/2
+guide. The measured local slopes over t = 10-50 h and the collapse residuals are printed and
+written beside the figure: at H_s = 3 the decay is steeper than -1/2 once sqrt(D tau) nears
+H_s (depletion from below), and the centre of C is richer than the 1D column.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+TIMES = (2.0, 3.0, 4.0, 5.0)        # 20, 30, 40, 50 h
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Draw Fig. S2 into ``out_dir/s2.png`` with its data in ``out_dir/s2.nc``; returns the numbers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import Scales
+    from nutrient3d.analysis import collapse_residual, erf_master, local_slope
+    from nutrient3d.scenes import parameter_text, scene_parameters, scene_run
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sc = Scales()
+    p = scene_parameters("C")
+    D, K = p.diffusivity, p.half_rate
+    dsC = scene_run(out_dir, "C", quick=quick, progress=progress)
+    ds1 = scene_run(out_dir, "1d", quick=quick, progress=progress)
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8), constrained_layout=True)
+    # (A) c(r, z) at 20 h
+    ax = axes[0]
+    snap = dsC.sel(tau=2.0, method="nearest")
+    rb = float(snap.r_b)
+    rmax = min(p.radius, 3.0 * rb)
+    sub = snap.c.where(dsC.r <= rmax, drop=True)
+    R, Z = np.meshgrid(sc.to_mm(sub.r.values), sc.to_mm(sub.z.values), indexing="ij")
+    pcm = ax.contourf(R, Z, sub.values, levels=np.linspace(0, 1, 21), cmap="viridis")
+    cs = ax.contour(R, Z, sub.values, levels=[0.2, 0.4, 0.6, 0.8], colors="w", linewidths=0.8)
+    ax.clabel(cs, fmt="%.1f", fontsize=7)
+    ax.plot([0, sc.to_mm(rb)], [0, 0], color="tab:red", lw=5, solid_capstyle="butt", label="biofilm")
+    fig.colorbar(pcm, ax=ax, label="c / c_0")
+    ax.set(xlabel="r (mm)", ylabel="z (mm)", title=f"(A) model C, t = {sc.to_h(2.0):.0f} h")
+    ax.legend(loc="lower right", fontsize=8)
+
+    # (B) c(0, z, t) and the collapse
+    ax = axes[1]
+    ins = ax.inset_axes([0.5, 0.1, 0.45, 0.45])
+    col = dsC.c.isel(r=0)
+    z = dsC.z.values
+    residuals = {}
+    for k, t in enumerate(TIMES):
+        prof = col.sel(tau=t, method="nearest").values
+        c0 = float(dsC.c_center.sel(tau=t, method="nearest"))
+        color = plt.cm.plasma(k / len(TIMES))
+        ax.plot(sc.to_mm(z), prof, color=color, label=f"{sc.to_h(t):.0f} h")
+        ins.plot(np.abs(z) / np.sqrt(t), (prof - c0) / (1 - c0), color=color, lw=1)
+        residuals[t] = collapse_residual(z, prof, c0, t, D)
+    x = np.linspace(0, np.abs(z).max() / np.sqrt(TIMES[0]), 200)
+    ins.plot(x, erf_master(x, 1.0, D), "k--", lw=1, label="erf(x/2 sqrt D)")
+    ins.set(xlabel="|z| tau^-1/2", ylabel="(c - c_0)/(1 - c_0)", xlim=(0, 3 * np.sqrt(D) * 2))
+    ins.tick_params(labelsize=6)
+    ins.xaxis.label.set_size(7)
+    ins.yaxis.label.set_size(7)
+    ins.legend(fontsize=6, loc="lower right")
+    ax.set(xlabel="z (mm)", ylabel="c(0, z, t) / c_0", title="(B) model C, centre profiles")
+    ax.legend(fontsize=8, loc="upper left")
+
+    # (C) Monod factor at the centre vs t, log-log
+    ax = axes[2]
+    slopes = {}
+    for ds, lab, sty in ((dsC, "3D (model C)", "-"), (ds1, "1D column", "--")):
+        sel = ds.tau > 0
+        c0 = ds.c_center[sel]
+        monod = c0 / (c0 + K)
+        ax.loglog(sc.to_h(ds.tau[sel]), monod, sty, label=lab)
+        w = ds.tau[sel] >= 1.0
+        s = local_slope(ds.tau[sel][w], monod[w])
+        slopes[lab] = (float(s.min()), float(s.max()))
+    tt = np.array([10.0, 50.0])
+    anchor = float((dsC.c_center / (dsC.c_center + K)).sel(tau=1.0, method="nearest"))
+    ax.loglog(tt, 1.3 * anchor * (tt / 10.0) ** -0.5, "k:", label="slope -1/2")
+    ax.set(xlabel="t (h)", ylabel="c_0 / (c_0 + K) at r = z = 0", title="(C) centre Monod factor")
+    ax.legend(fontsize=8)
+    txt = "\n".join(f"{k}: local slope {a:.2f} .. {b:.2f} (t = 10-50 h)" for k, (a, b) in slopes.items())
+    ax.text(0.03, 0.03, txt, transform=ax.transAxes, fontsize=7, va="bottom")
+    fig.suptitle(parameter_text(p, "model C") + ("   [quick]" if quick else ""), fontsize=9)
+    fig.savefig(out_dir / "s2.png", dpi=130)
+    plt.close(fig)
+
+    data = xr.Dataset(
+        {"c_20h": (("r", "z"), sub.values), "c_center_profiles": (("t_profile", "z"),
+                                                                   np.array([col.sel(tau=t, method="nearest").values for t in TIMES])),
+         "monod_center_C": (("tau",), (dsC.c_center / (dsC.c_center + K)).values),
+         "monod_center_1d": (("tau_1d",), (ds1.c_center / (ds1.c_center + K)).values),
+         "collapse_residual": (("t_profile",), [residuals[t] for t in TIMES])},
+        coords={"r": sub.r.values, "z": z, "t_profile": list(TIMES), "tau": dsC.tau.values, "tau_1d": ds1.tau.values})
+    data.attrs.update(description="Fig. S2, model C and the 1D column; dimensionless (R_b0 = 2 mm, tau_0 = 10 h)",
+                      parameters=parameter_text(p, "model C"), quick=int(quick),
+                      slope_C=str(slopes["3D (model C)"]), slope_1d=str(slopes["1D column"]))
+    from chemomech.results import write_atomic
+    write_atomic(data, out_dir / "s2.nc")
+
+    summary = {"slope_C_range": slopes["3D (model C)"], "slope_1d_range": slopes["1D column"],
+               "collapse_residual": residuals, "c_center_C_50h": float(dsC.c_center[-1]),
+               "c_center_1d_50h": float(ds1.c_center[-1])}
+    print("Fig. S2 (paper: centre Monod factor decays like t^(-1/2); profiles collapse onto erf)")
+    for k, (a, b) in slopes.items():
+        print(f"  {k}: local log-log slope over t = 10-50 h: {a:.3f} .. {b:.3f} (paper: -1/2)")
+    print("  collapse residual max|c - c0 - (1 - c0) erf| at 20/30/40/50 h: "
+          + ", ".join(f"{residuals[t]:.3f}" for t in TIMES))
+    print(f"  c(0, 0, 50 h): model C {summary['c_center_C_50h']:.4f}, 1D column {summary['c_center_1d_50h']:.4f}")
+    return summary
+
+
+if __name__ == "__main__":
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    make(a.out, quick=a.quick)
