@@ -104,7 +104,11 @@ class TRBDF2:
         return self.fun(y)
 
     def _newton(self, fac, base, z, scale):
-        """Solve z = base + d h f(z) by simplified Newton; returns (z, f(z)) or a failure reason."""
+        """Solve z = base + d h f(z) by simplified Newton; returns (z, f(z)) or a failure reason.
+
+        The returned f(z) is (z - base)/(d h), the value the stage equation assigns
+        (saves an evaluation; the difference to f(z) is below the Newton tolerance).
+        """
         prev = None
         for k in range(self.max_newton):
             fz = self._f(z)
@@ -125,9 +129,9 @@ class TRBDF2:
                     return None, f"Newton iteration diverging (rate {rate:.2f})"
                 if nrm * rate / (1 - rate) < self.newton_tol:
                     self._slow = self._slow or k >= 3
-                    return (z, self._f(z)), None
+                    return (z, (z - base) / self._dh), None
             elif nrm < 1e-3 * self.newton_tol:
-                return (z, self._f(z)), None
+                return (z, (z - base) / self._dh), None
             prev = nrm
         return None, f"Newton iteration not converged in {self.max_newton} iterations"
 

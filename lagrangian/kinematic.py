@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import add_nutrient_jacobian, nutrient_rate
+from .model import BandBuilder, add_nutrient_jacobian, nutrient_rate
 
 __all__ = ["KinematicModel"]
 
@@ -84,17 +84,19 @@ class KinematicModel:
         f[1::2] = nutrient_rate(c, K, adv, cmass, upt, self.p.half_rate)
         return f
 
-    def _add(self, ab, rows, cols, vals):
-        ab[self.kl + self.ku + rows - cols, cols] += vals
+    @staticmethod
+    def _add(ab, rows, cols, vals):
+        ab.add(rows, cols, vals)
 
     def jac(self, y):
         lam, c = self.split(y)
         r, v, K, adv, cmass, upt = self._terms(lam, c)
-        ab = np.zeros(self._ab_shape)
+        ab = BandBuilder(self.n, self.kl, self.ku)
         idx = np.arange(self.N)
         self._add(ab, 2 * idx, 2 * idx, self.law.rate(c))
         self._add(ab, 2 * idx, 2 * idx + 1, self.law.rate_derivative(c) * lam)
         add_nutrient_jacobian(self._add, ab, c, K, adv, cmass, upt, self.p.half_rate, 2, 1)
+        ab = ab.array()
         row = 2 * (self.N - 1) + 1
         cols = np.arange(max(0, row - self.ku), min(self.n, row + self.kl + 1))
         ab[self.kl + self.ku + row - cols, cols] = 0.0

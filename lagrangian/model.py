@@ -38,7 +38,25 @@ import numpy as np
 from chemomech import kinematics, monod, monod_derivative, piola_stress, piola_stress_derivatives, plane_stress
 from chemomech import anisotropy, wrinkle_closure
 
-__all__ = ["ForceBalanceModel", "nutrient_rate", "add_nutrient_jacobian"]
+__all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian"]
+
+
+class BandBuilder:
+    """Banded matrix in LAPACK storage, ab[kl + ku + i - j, j] = A[i, j], filled by `add`.
+
+    Each `add` call must not repeat a (row, col) pair (fancy-index accumulation);
+    repeated calls accumulate. Measured faster here than one bincount over all triples.
+    """
+
+    def __init__(self, n, kl, ku):
+        self.kl, self.ku = kl, ku
+        self.ab = np.zeros((2 * kl + ku + 1, n))
+
+    def add(self, rows, cols, vals):
+        self.ab[self.kl + self.ku + rows - cols, cols] += vals
+
+    def array(self):
+        return self.ab
 
 
 def nutrient_rate(c, K, adv, cmass, upt, half_rate):
@@ -48,13 +66,10 @@ def nutrient_rate(c, K, adv, cmass, upt, half_rate):
     equally between the element's nodes), cmass_i = sum_e J_e int phi_i R0, upt_i the
     uptake weight Q_0 int lambda_g^2 phi_i R0 (lumped).
     """
-    dc = np.diff(c)
-    flux = K * dc
-    a = adv * dc
-    rate = np.zeros(c.size)
-    rate[:-1] += flux + a
-    rate[1:] += -flux + a
-    rate -= upt * monod(c, half_rate)
+    dc = c[1:] - c[:-1]
+    rate = -upt * monod(c, half_rate)
+    rate[:-1] += (K + adv) * dc
+    rate[1:] += (adv - K) * dc
     rate /= cmass
     rate[-1] = 0.0
     return rate
@@ -168,10 +183,11 @@ class ForceBalanceModel:
     def _nutrient_terms(self, c, lam, v, r, Frr, Ftt):
         m = self.mesh
         rm = 0.5 * (r[:-1] + r[1:])
-        K = self.D * rm / (Frr * m.h)
+        K = self.D * rm / (r[1:] - r[:-1])          # D r(M_e)/(F_rr h_e)
         adv = 0.25 * rm * (v[:-1] + v[1:])
         cmass = m.lump(Frr * Ftt)
-        upt = self.Q0 * m.lump(0.5 * (lam[:-1] ** 2 + lam[1:] ** 2))
+        l2 = lam * lam
+        upt = self.Q0 * m.lump(0.5 * (l2[:-1] + l2[1:]))
         return K, adv, cmass, upt
 
     def _nutrient_rate(self, c, lam, v, r, Frr, Ftt):
@@ -179,8 +195,9 @@ class ForceBalanceModel:
         return nutrient_rate(c, K, adv, cmass, upt, self.p.half_rate)
 
     # ----------------------------------------------------------------- Jacobian
-    def _add(self, ab, rows, cols, vals):
-        ab[self.kl + self.ku + rows - cols, cols] += vals
+    @staticmethod
+    def _add(ab, rows, cols, vals):
+        ab.add(rows, cols, vals)
 
     def jac(self, y):
         r, lam, c = self.split(y)
@@ -188,7 +205,7 @@ class ForceBalanceModel:
         Frr, Ftt, lm = self.element_kinematics(r, lam)
         v, mass = self.velocity(r, lam, Frr, Ftt, lm)
         d = self.element_stress_derivatives(Frr, Ftt, lm)
-        ab = np.zeros(self._ab_shape)
+        ab = BandBuilder(self.n, self.kl, self.ku)
         e = np.arange(N - 1)
         # dA_e, dB_e with respect to r_e, r_{e+1}, lam_e, lam_{e+1}
         hinv = 1.0 / m.h
@@ -261,6 +278,7 @@ class ForceBalanceModel:
             du = -s * phi[node] * self.Q0 * W
             self._add(ab, 3 * node + 2, 3 * e + 1, du * lam[e])
             self._add(ab, 3 * node + 2, 3 * (e + 1) + 1, du * lam[e + 1])
+        ab = ab.array()
         # zero the rows of held unknowns (r_0, c_{N-1})
         for row in (0, 3 * (N - 1) + 2):
             cols = np.arange(max(0, row - self.ku), min(self.n, row + self.kl + 1))
