@@ -1,5 +1,10 @@
 """Expected biofilm radius, for sizing and checking the fixed Eulerian domain.
 
+The expected radius r_b(tau_end) is predicted by a coarse run (41 nodes) of the
+Lagrangian solver (`lagrangian.solve`, about 0.1 s) when that package is
+installed; it only sizes the domain and never enters the Eulerian solution.
+Without it, the upper bound below is used.
+
 The friction-free (kinematic, SPEC section 3) nutrient-limited biofilm bounds
 the radius of the frictional one from above: friction only slows the
 spreading, and elastic compression (J_e < 1) only shrinks the area for a given
@@ -18,13 +23,14 @@ is exactly e^tau.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
 from chemomech import ModelParameters
 
-__all__ = ["kinematic_radius", "required_domain"]
+__all__ = ["kinematic_radius", "expected_radius", "required_domain"]
 
 
 def kinematic_radius(params: ModelParameters, tau_end: float, *, cells: int = 40) -> float:
@@ -55,10 +61,30 @@ def kinematic_radius(params: ModelParameters, tau_end: float, *, cells: int = 40
     return float(sol.y[n, -1])
 
 
-def required_domain(params: ModelParameters, tau_end: float, eps: float) -> float:
-    """Smallest admissible domain radius: the expected radius plus room for the diffuse layer.
+@functools.lru_cache(maxsize=64)
+def expected_radius(params: ModelParameters, tau_end: float) -> float:
+    """Predicted r_b(tau_end): coarse Lagrangian run if available, else `kinematic_radius`.
 
-    The expected radius is `kinematic_radius`; the rim needs 8 eps outside it
-    (phi < 1e-6 there) plus 0.1 for the ghost flow.
+    Friction-free runs use `kinematic_radius` (exact model of the xi = 0 scene).
     """
-    return kinematic_radius(params, tau_end) + 8.0 * eps + 0.1
+    if params.friction > 0:
+        try:
+            from lagrangian import solve as lagrangian_solve
+        except ImportError:
+            pass
+        else:
+            try:
+                ds = lagrangian_solve(params, tau_end=tau_end, save_every=tau_end, nodes=41)
+                return float(ds["r_b"][-1])
+            except Exception:  # noqa: BLE001 - any failure of the predictor: fall back to the bound
+                pass
+    return kinematic_radius(params, tau_end)
+
+
+def required_domain(params: ModelParameters, tau_end: float, eps: float) -> float:
+    """Smallest admissible domain radius: 1.02 x the expected radius plus room for the layer.
+
+    The rim needs 8 eps outside it (phi < 1e-6 there) plus 0.1 for the ghost flow;
+    the 2% cover the error of the coarse prediction.
+    """
+    return 1.02 * expected_radius(params, float(tau_end)) + 8.0 * eps + 0.1

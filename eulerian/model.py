@@ -40,7 +40,13 @@ Why this form has the paper's sharp limit (eps -> 0):
   decays to 1 over the length sqrt(D/kappa) = eps/sqrt(beta) -> 0: the rim
   condition c = 1 is recovered. A fixed relaxation rate would instead give an
   exterior boundary layer of fixed width sqrt(D/kappa) and a nutrient-poorer
-  rim in the limit (the earlier attempt of SPEC section 8);
+  rim in the limit (the earlier attempt of SPEC section 8). Across the layer
+  (s = d/eps) the inner problem is u'' = beta (1 + tanh s)/2 u for u = c - 1,
+  whose solution is linear, u ~ s - s0(beta), inside: the penalty acts as a
+  Dirichlet condition at d = s0 eps. beta = 4 gives s0 = -1/2 (pinned half a
+  width inside the rim: too much nutrient, r_b(1.5) +0.9% at eps = 0.055),
+  beta = 1.7533 gives s0 = 0, so the O(eps) error of the rim condition
+  vanishes (`effective_rim_offset` computes s0; a test checks beta*);
 * the phase field has a fixed width eps in the *lab* frame. It is built from
   the local signed distance to the rim |chi| = 1,
   d = (|chi| - 1)/|grad |chi||, phi = (1 - tanh(d/eps))/2. A phase field
@@ -75,8 +81,9 @@ __all__ = ["PACK", "pack_parameters", "phase_from_distance", "PHI_CUT", "NUTRIEN
 
 #: phase-field value below which the velocity is continued by the ghost flow
 PHI_CUT = 1e-5
-#: beta in kappa = beta D / eps^2 (exterior nutrient penetration length eps/sqrt(beta))
-NUTRIENT_PENALTY = 4.0
+#: beta in kappa = beta D / eps^2, chosen so that the penalised layer acts as c = 1 exactly
+#: on the rim phi = 1/2 (see `effective_rim_offset`; beta* solves offset(beta) = 0)
+NUTRIENT_PENALTY = 1.7532756881
 
 #: index of each constant in the packed parameter vector used by the kernels
 PACK = {name: i for i, name in enumerate(
@@ -108,6 +115,21 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
     for k, i in PACK.items():
         out[i] = vals[k]
     return out
+
+
+def effective_rim_offset(beta: float, *, span: float = 30.0) -> float:
+    """s0(beta): where the penalised nutrient layer acts as c = 1, in units of eps from the rim.
+
+    Solves u'' = beta (1 + tanh s)/2 u from s = +span (decaying solution) to
+    s = -span and extrapolates the linear interior solution to u = 0.
+    """
+    from scipy.integrate import solve_ivp
+
+    k = math.sqrt(beta)
+    sol = solve_ivp(lambda s, y: [y[1], beta * 0.5 * (1.0 + math.tanh(s)) * y[0]], (span, -span),
+                    [1.0, -k], rtol=1e-11, atol=1e-14)
+    u, du = sol.y[:, -1]
+    return -span - u / du
 
 
 def phase_from_distance(d, eps):

@@ -1,9 +1,15 @@
 """Running the Eulerian phase-field model: `solve` -> shared-schema xarray Dataset.
 
 Time integration: the right-hand side is numba-compiled (`make_evolution_rate`)
-and integrated by scipy's stiff BDF integrator through py-pde's `ScipySolver`
-with a banded Jacobian sparsity pattern (finite-difference Jacobian on
-column groups). The stiffness comes from the quasi-static force balance: v is
+and integrated by scipy's LSODA (stiff BDF branch after automatic switching)
+through py-pde's `ScipySolver`. LSODA is given a banded finite-difference
+Jacobian of half-width 2 in the flattened state (fields stacked), which holds
+the coupling within each field but not across fields: a quasi-Newton
+iteration that converges because the step-size control checks the error.
+``method='BDF'`` uses the exact block-banded sparsity pattern instead and
+gives the same r_b to 1e-6, but its finite-difference Jacobian wastes time on
+the columns of s that nothing depends on (about 17x slower at the defaults,
+measured). The stiffness comes from the quasi-static force balance: v is
 a second-order differential expression of the reference map, so R0 obeys a
 nonlinear diffusion equation with diffusivity ~ (stiffness)/xi that grows
 with the stresses. py-pde's own implicit solvers iterate by fixed point and
@@ -35,7 +41,7 @@ _log = logging.getLogger(__name__)
 
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {
-    "polar": dict(dr=0.0125, eps_cells=2.0),
+    "polar": dict(dr=0.02, eps_cells=2.0),
     "cartesian": dict(dr=0.08, eps_cells=1.6),
 }
 
@@ -51,7 +57,7 @@ def _band_pattern(nfields: int, n: int, band: int):
 
 def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_every: float = 0.1,
           grid: str = "polar", cells: int | None = None, interface_width: float | None = None,
-          domain: float | None = None, method: str = "BDF", dt: float | None = None,
+          domain: float | None = None, method: str = "LSODA", dt: float | None = None,
           rtol: float = 1e-5, atol: float = 1e-8, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True):
@@ -70,15 +76,16 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         [-domain, domain]^2 (no symmetry assumed).
     cells : int, optional
         Cells across the domain radius (polar) or per side (cartesian); default from
-        `DEFAULTS` (dr = 0.0125 polar, 0.08 cartesian).
+        `DEFAULTS` (dr = 0.02 polar, 0.08 cartesian).
     interface_width : float, optional
         eps, lab-frame interface width (default 2 dr polar, 1.6 dx cartesian).
     domain : float, optional
         Domain radius (half side); default the expected r_b(tau_end) plus room for the
         layer. A domain too small for the expected radius raises `ParameterError`.
-    method : {'BDF', 'Radau', 'LSODA', 'explicit'}
-        Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`) or
-        py-pde's explicit Euler with fixed step `dt`.
+    method : {'LSODA', 'BDF', 'Radau', 'explicit', 'runge-kutta'}
+        Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`;
+        default LSODA), py-pde's explicit Euler with fixed step `dt`, or py-pde's
+        adaptive explicit Runge-Kutta (used for the Cartesian grid).
     dt : float, optional
         Fixed step for ``method='explicit'`` (required there).
     rtol, atol : float
@@ -117,8 +124,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
     if grid not in DEFAULTS:
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
-    if method not in ("BDF", "Radau", "LSODA", "explicit"):
-        raise ParameterError("method", method, "'BDF', 'Radau', 'LSODA' or 'explicit'")
+    if method not in ("BDF", "Radau", "LSODA", "explicit", "runge-kutta"):
+        raise ParameterError("method", method, "'LSODA', 'BDF', 'Radau', 'explicit' or 'runge-kutta'")
     if method == "explicit" and (dt is None or not dt > 0):
         raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
     if backend not in ("numba", "numpy"):
@@ -169,6 +176,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     t0 = time.perf_counter()
     if method == "explicit":
         solver_kw = dict(solver="euler", adaptive=False, dt=dt)
+    elif method == "runge-kutta":
+        solver_kw = dict(solver="runge-kutta", adaptive=True, tolerance=rtol, dt=dt or 1e-4)
     else:
         nf, n = len(names), state.data[0].size
         kw = dict(method=method, rtol=rtol, atol=atol)
