@@ -58,7 +58,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     _, profiles = _sweep(xi_curves, tau30, nodes, progress)
     table, _ = _sweep(xi_sweep, tau30, nodes, progress)
 
-    fig, ax = plt.subplots(3, 3, figsize=(13, 11))
+    fig, ax = plt.subplots(3, 4, figsize=(17, 11))
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(TIMES_H)))
     for j, (xi, ds) in enumerate(runs.items()):
         for h, col in zip(TIMES_H, colors):
@@ -79,18 +79,20 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax[1, 2].plot(x, a, color=col)
         ax[1, 2].axvline(xs, color=col, ls=":", lw=0.8)
     ax[0, 2].set(title=f"D: sigma_tt/sigma_tt(0), t = {T_SWEEP_H:g} h", xlabel="r/r_b")
-    ax[1, 2].set(title="D: alpha (dotted: r*)", xlabel="r/r_b")
+    ax[1, 2].set(title="D: alpha (dotted: r*)", xlabel="r/r_b", ylabel="alpha")
     ax[0, 2].legend(fontsize=7)
     xi, rstar, astar, sstar, sedge, scen = table[:, 0], table[:, 1], table[:, 2], table[:, 3], table[:, 4], table[:, 5]
-    a2 = ax[2, 2]
-    a2.semilogx(xi, rstar, "k-", label="r*/r_b")
-    a2.semilogx(xi, astar, "m-", label="alpha*")
-    a2.semilogx(xi, sstar / sstar.max(), "b-", label="|sigma*| (norm.)")
-    a2.semilogx(xi, sedge / sstar.max(), "b:", label="|sigma_tt(edge)| (norm.)")
-    a2.semilogx(xi, scen / sstar.max(), "b--", label="|sigma_tt(0)| (norm.)")
-    a2.set(title=f"E-F: xi sweep, t = {T_SWEEP_H:g} h (max |sigma*| = {sc.to_kPa(sstar.max()):.3g} kPa)",
-           xlabel="xi")
-    a2.legend(fontsize=7)
+    ax[2, 2].semilogx(xi, rstar, "k-", label="r*/r_b")
+    ax[2, 2].semilogx(xi, astar, "m-", label="alpha*")
+    ax[2, 2].set(title=f"E: t = {T_SWEEP_H:g} h", xlabel="xi")
+    ax[2, 2].legend(fontsize=8)
+    ax[0, 3].loglog(xi, sc.to_kPa(sstar), "k-", label="|sigma_tt| at r*")
+    ax[0, 3].loglog(xi, sc.to_kPa(sedge), "k:", label="edge")
+    ax[0, 3].loglog(xi, sc.to_kPa(scen), "k--", label="centre")
+    ax[0, 3].set(title=f"F: t = {T_SWEEP_H:g} h", xlabel="xi", ylabel="|sigma_tt| (kPa)")
+    ax[0, 3].legend(fontsize=8)
+    ax[1, 3].axis("off")
+    ax[2, 3].axis("off")
     fig.tight_layout()
     fig.savefig(out_dir / f"{NAME}.png", dpi=110)
     plt.close(fig)
