@@ -100,17 +100,17 @@ def main(argv=None):
         rows.append(row)
         print(f"{'trbdf2':<10}{nodes:>6}{rtol:>9.0e}{wall:>9.4f}{row['steps']:>7}{row['err_rb']:>10.2e}"
               f"{row['err_sigma_tt0']:>11.2e}{row['err_c']:>10.2e}" + ("  <- default" if row["default"] else ""))
-    for rtol in (1e-4, 1e-5):
+    for nodes, rtol in ((DEFAULT_NODES, 1e-4), (DEFAULT_NODES, 1e-5), (201, 1e-5)):
         best, out = np.inf, None
         for _ in range(args.repeat):
-            q, wall, nfev = scipy_bdf(DEFAULT_NODES, rtol)
+            q, wall, nfev = scipy_bdf(nodes, rtol)
             best = min(best, wall)
         rb, st, c = q
-        row = dict(solver="scipy_bdf", nodes=DEFAULT_NODES, rtol=rtol, wall_s=best, steps=int(nfev),
+        row = dict(solver="scipy_bdf", nodes=nodes, rtol=rtol, wall_s=best, steps=int(nfev),
                    err_rb=abs(rb / rb_ref - 1), err_sigma_tt0=abs(st / st_ref - 1),
                    err_c=float(np.abs(c - c_ref).max()), default=0)
         rows.append(row)
-        print(f"{'scipy_bdf':<10}{DEFAULT_NODES:>6}{rtol:>9.0e}{best:>9.4f}{nfev:>7}{row['err_rb']:>10.2e}"
+        print(f"{'scipy_bdf':<10}{nodes:>6}{rtol:>9.0e}{best:>9.4f}{nfev:>7}{row['err_rb']:>10.2e}"
               f"{row['err_sigma_tt0']:>11.2e}{row['err_c']:>10.2e}  (nfev in 'steps')")
     args.out.mkdir(parents=True, exist_ok=True)
     with open(args.out / "lagrangian_convergence.csv", "w", newline="") as fh:
