@@ -62,3 +62,33 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
         "steps": int(ds.attrs.get("stats_steps", 0)),
         "rejected": int(ds.attrs.get("stats_rejected", 0)),
     }
+
+
+def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz, tol, ratio=None, tau_end=5.0,
+                     surface_uptake=None):
+    """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end."""
+    from chemomech import AGAR_MODELS, ConvergenceError
+    from nutrient3d import solve
+
+    p = AGAR_MODELS[model]
+    if surface_uptake is not None:
+        p = p.replace(surface_uptake=surface_uptake)
+    t0 = time.perf_counter()
+    try:
+        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, dr=dr, dz=dz, tol=tol, ratio=ratio)
+    except ConvergenceError as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    return {"status": "ok", "wall": float(ds.attrs.get("num_wall_s", time.perf_counter() - t0)),
+            "tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(),
+            "c_center": ds["c_center"].values.tolist(), "cells": int(ds.attrs.get("cells", 0))}
+
+
+def model_a_point(*, nodes=None, rtol=None, tau_end=5.0):
+    """The reduced 2D model A (Lagrangian kinematic mode, SPEC 4): r_b(tau) at tau = 0, 0.5, ..."""
+    from chemomech import GrowthLaw, reduced_model_parameters
+    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL, solve
+
+    ds = solve(reduced_model_parameters(), kinematic=True, growth_law=GrowthLaw.areal(0.5), tau_end=tau_end,
+               save_every=0.5, nodes=nodes or DEFAULT_NODES, rtol=rtol or DEFAULT_RTOL)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time"]), "tau": ds["tau"].values.tolist(),
+            "r_b": ds["r_b"].values.tolist(), "c_center": ds["c"].isel(R0=0).values.tolist()}

@@ -10,6 +10,11 @@ Families (a family whose solver is not installed is skipped and said so):
 
 * Lagrangian: nodes x time tolerance, default scene (xi = 20, tau 0 -> 5); reference:
   the finest run; error = max relative error of r_b(5) and sigma_tt(0, 5).
+* nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
+  finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0-5.
+* model choice: the reduced 2D model A (Lagrangian kinematic mode) against the full 3D
+  thin-agar model B, error in r_b(tau) relative to a fine B run (paper's parameters: the
+  two differ by the physics, not the numerics, see SPEC 4).
 """
 
 from __future__ import annotations
@@ -54,7 +59,56 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(5), sigma_tt(0,5)", points=points)
 
 
-FAMILIES = [("lagrangian", _lagrangian_family)]
+def _nutrient3d_family(cache, quick, progress, scheduler=None):
+    from nutrient3d import DEFAULTS
+
+    from comparisons.studies import nutrient3d_point
+
+    base = dict(model="C", geometry="axisymmetric")
+    if quick:
+        ladder, ref = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3)], (0.05, 0.04, 1e-3)
+    else:
+        ladder = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3), (0.1, 0.08, 1e-3), (0.05, 0.04, 1e-3),
+                  (0.05, 0.04, 3e-4), (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])]
+        ref = (0.0125, 0.01, 3e-4)
+    settings = [dict(base, dr=a, dz=b, tol=t) for a, b, t in ladder]
+    refs = dict(base, dr=ref[0], dz=ref[1], tol=ref[2])
+    res = run_sweep(nutrient3d_point, [refs] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
+                    progress=progress, desc="nutrient3d")
+    r_ref = res[0]
+    points = []
+    for s, r in zip(settings, res[1:]):
+        err = np.inf if r["status"] != "ok" else max(relative_error(r["r_b"], r_ref["r_b"]),
+                                                     relative_error(r["c_center"], r_ref["c_center"]))
+        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
+                           default=(s["dr"], s["dz"], s["tol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])))
+    return dict(name="nutrient3d, model C (r, z) FiPy, tau 0-5",
+                reference=f"finest run: dr {ref[0]:g}, dz {ref[1]:g}, tol {ref[2]:g}",
+                metric="max rel. error of r_b(tau), c(0,0,tau)", points=points)
+
+
+def _model_choice_family(cache, quick, progress, scheduler=None):
+    """Reduced 2D model A versus the full 3D thin-agar model B (same expansion, SPEC 4)."""
+    from comparisons.studies import model_a_point, nutrient3d_point
+
+    ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, tol=1e-3)
+    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, tol=3e-3)]
+    res = run_sweep(nutrient3d_point, [ref] + candidates, cache_dir=cache, workers=1, scheduler=scheduler,
+                    progress=progress, desc="model choice")
+    a = run_sweep(model_a_point, [dict()], cache_dir=cache, workers=1, progress=False)[0]
+    r_ref = res[0]
+    points = [dict(settings=dict(model="A: reduced 2D (Lagrangian kinematic)"),
+                   error=relative_error(a["r_b"], r_ref["r_b"]), wall=a["wall"], status="ok", default=True)]
+    for s, r in zip(candidates, res[1:]):
+        points.append(dict(settings=s, error=relative_error(r["r_b"], r_ref["r_b"]), wall=r["wall"],
+                           status=r["status"], default=False))
+    return dict(name="model choice: reduced 2D (A) vs full 3D thin agar (B)",
+                reference=f"model B, dr {ref['dr']:g}, dz {ref['dz']:g} (paper's J_0 = 0.26)",
+                metric="max rel. error of r_b(tau), tau 0-5", points=points)
+
+
+FAMILIES = [("lagrangian", _lagrangian_family), ("nutrient3d", _nutrient3d_family),
+            ("model-choice", _model_choice_family)]
 
 
 def _draw(families, path):
