@@ -120,7 +120,8 @@ class TRBDF2:
                 dz[self.held] = 0.0
             z = z + dz
             self.stats["newton"] += 1
-            nrm = np.sqrt(np.mean((dz / scale) ** 2))
+            w = dz / scale
+            nrm = math.sqrt(w.dot(w) / w.size)
             if not np.isfinite(nrm):
                 return None, "non-finite Newton update"
             if prev is not None:
