@@ -1,6 +1,27 @@
 """Lagrangian solver: the flat axisymmetric chemo-mechanical biofilm model in material coordinates.
 
 ``from lagrangian import solve``; see `lagrangian.solver.solve` (SPEC sections 3 and 7).
+
+Design (design orders: 2 in space, 2 in time)
+---------------------------------------------
+* `mesh`: nodes on R0 in [0, 1], geometric element sizes graded towards the rim
+  (h_centre/h_rim = ``grading``, default 300: the rim material is stretched by
+  F_rr ~ 400 at tau = 5).
+* `model`: P1 finite elements with midpoint quadrature and lumped masses; the
+  quasi-static velocity is eliminated by the lumped force balance; the nutrient
+  equation in material coordinates; analytic banded Jacobian.
+* `kinematic`: the friction-free mode (area law, J_e = 1), model A of SPEC 4.
+* `integrator`: adaptive L-stable TR-BDF2 with banded LAPACK LU, Jacobian reuse,
+  step rejection and `ConvergenceError` below a floor.
+* `analysis`: post-processing for the figures (MSD against the velocity data, r*,
+  anisotropy range, T_1).
+
+Verification (tests/test_lagrangian*.py): observed orders 2.0 in space and time,
+the free edge, alpha >= 0, volume and area bookkeeping, xi -> 0 uniform growth,
+the kinematic area law at the nodes, model A against an independent
+current-frame solver, the Jacobian against finite differences, and the SI III
+stage I/II scalings as measured exponents.
+
 The solver is imported lazily so that ``biofilm --help`` (which imports
 `lagrangian.cli`) does not load scipy.
 """

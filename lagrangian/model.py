@@ -35,8 +35,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from chemomech import kinematics, monod, monod_derivative, piola_stress, piola_stress_derivatives, plane_stress
-from chemomech import anisotropy, wrinkle_closure
+from chemomech import (anisotropy, monod, monod_derivative, piola_stress, piola_stress_derivatives, plane_stress,
+                       wrinkle_closure)
 
 __all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian"]
 
@@ -342,7 +342,13 @@ class ForceBalanceModel:
         return Frr, Ftt
 
     def fields(self, y):
-        """Nodal output fields of the shared schema (dict of arrays)."""
+        """Nodal output fields of the shared schema (dict of arrays).
+
+        Stresses at the nodes come from the recovered nodal stretches (`nodal_stretch`:
+        the derivative of the quadratic through neighbouring nodes inside, the odd fit
+        r = a R0 + b R0^3 at the centre, the free-edge condition at the rim) and
+        `chemomech.plane_stress` (+ `wrinkle_closure` when sigma_c is finite).
+        """
         r, lam, c = self.split(y)
         Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
         v, _ = self.velocity(r, lam, Frr_e, Ftt_e, lm)

@@ -5,8 +5,10 @@ P1 finite elements on a material mesh graded towards the rim, one-point
 (midpoint) quadrature and lumped masses (second order in space); the
 quasi-static velocity eliminated through the lumped force balance, so the
 semi-discrete system is a stiff ODE in (r, lambda_g, c) with a banded
-Jacobian (kl = ku = 4), integrated by an adaptive L-stable TR-BDF2 (second
-order in time) with an analytic banded Jacobian and one banded LU per step.
+Jacobian (kl = 8, ku = 5), integrated by an adaptive L-stable TR-BDF2 (second
+order in time) with an analytic banded Jacobian, kept across steps, and a
+banded LU (LAPACK dgbtrf) refactored when the step changes. Steps land on the
+output times, so saved states are step end points.
 """
 
 from __future__ import annotations
