@@ -61,7 +61,9 @@ Why this form has the paper's sharp limit (eps -> 0):
   + phi_cut/(phi + phi_cut) v_ext.
 
 Friction-free runs (xi = 0) use the kinematic mode of SPEC section 3:
-J_e = 1, gamma = 1, no stresses, and v from div v = 2 k_g(c) phi.
+J_e = 1, gamma = 1, no stresses, and v from div v = 2 k_g(c) on the whole
+domain (the ghost material outside grows too, so the rim moves with the
+biofilm material; polar grid only).
 
 The state fields are (R0 = |chi| in the polar case, or chi_x, chi_y), the
 log growth stretch q = ln lambda_g, c and the cumulative mass source density

@@ -27,6 +27,11 @@ edge R0 is extrapolated linearly, q has zero gradient and c = 1. The velocity
 is continued outside the biofilm by v_i += w_i v_{i-1} r_{i-1}/r_i with
 w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
 
+Kinematic mode (xi = 0, SPEC section 3): J_e = 1, gamma = rho = 1, no stress,
+and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
+outside grows too (c = 1 there), so that v is smooth across the interface and
+the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr.
+
 `polar_rate_numpy` is the readable reference that calls the `chemomech`
 laws; `polar_rate_numba` is the compiled loop that the solver uses. A test
 checks that they agree.
@@ -77,7 +82,7 @@ def polar_diagnostics(data, dr, p):
         gamma = np.ones(n)
         srr = stt = np.zeros(n)
         rho = np.ones(n)
-        rv_face = np.concatenate([[0.0], np.cumsum(2 * kg * phi * r * dr)])
+        rv_face = np.concatenate([[0.0], np.cumsum(2 * kg * r * dr)])
         v = 0.5 * (rv_face[:-1] + rv_face[1:]) / r
     else:
         gamma, srr, stt = incompressible_stress(F_rr / lam, F_tt / lam)
@@ -162,7 +167,7 @@ def polar_rate_numba(data, dr, p, out):
         phi[i] = ph
         if kin:
             rho[i] = 1.0
-            rv_hi = rv_lo + 2.0 * _growth_rate(c[i], p) * ph * r * dr
+            rv_hi = rv_lo + 2.0 * _growth_rate(c[i], p) * r * dr
             v[i] = 0.5 * (rv_lo + rv_hi) / r
             rv_lo = rv_hi
             continue

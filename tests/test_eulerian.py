@@ -1,0 +1,166 @@
+"""Tests of the Eulerian phase-field solver (default suite: coarse, ~1-2 minutes in all).
+
+Every check compares with something independent: an exact solution (uniform
+friction-free growth r_b = e^tau), a conservation law (biofilm mass versus the
+integrated growth), another implementation (numpy vs numba right-hand side),
+another model (the Lagrangian solver), or a measured failure boundary.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from chemomech import ConvergenceError, ModelParameters, ParameterError
+from eulerian import solve
+from eulerian.model import NUTRIENT_PENALTY, effective_rim_offset, pack_parameters
+
+XI20 = ModelParameters(friction=20.0)
+
+
+def _state(grid_radius=3.0, n=120, *, seed=0):
+    """A non-trivial state: compressed centre, stretched rim, nutrient dip, some noise."""
+    from pde import FieldCollection, PolarSymGrid, ScalarField
+
+    g = PolarSymGrid(grid_radius, n)
+    r = g.axes_coords[0]
+    rng = np.random.default_rng(seed)
+    R0 = r / (1.4 + 0.3 * np.tanh(r - 1.2)) + 1e-3 * rng.random(n) * r
+    q = 0.8 * np.exp(-((r - 1.6) ** 2)) + 0.01 * rng.random(n)
+    c = 0.4 + 0.6 / (1 + np.exp(-(r - 1.4) / 0.2))
+    s = 0.1 * rng.random(n)
+    return FieldCollection([ScalarField(g, a) for a in (R0, q, c, s)])
+
+
+@pytest.mark.parametrize("friction", [20.0, 0.0])
+def test_numpy_and_numba_rhs_agree(friction):
+    from eulerian.pde_classes import EulerianPolarPDE
+
+    state = _state()
+    eq = EulerianPolarPDE(ModelParameters(friction=friction), interface_width=0.06)
+    ref = eq.evolution_rate(state.copy()).data
+    fast = eq.make_evolution_rate(state, "numba")(state.data.copy(), 0.0)
+    assert np.all(np.isfinite(ref))
+    scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10
+    # py-pde's own check of the compiled rhs against evolution_rate
+    from pde.backends import get_backend
+
+    rhs = get_backend("numba").make_pde_rhs(eq, state)
+    eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
+
+
+def test_penalty_makes_rim_an_exact_dirichlet_condition():
+    # beta* = NUTRIENT_PENALTY puts the effective c = 1 on phi = 1/2; beta = 4 half a width inside
+    assert abs(effective_rim_offset(NUTRIENT_PENALTY)) < 1e-6
+    assert effective_rim_offset(4.0) == pytest.approx(-0.5, abs=1e-6)
+    p = pack_parameters(XI20, 0.05)
+    assert p[10] == pytest.approx(NUTRIENT_PENALTY * XI20.diffusivity / 0.05**2)
+
+
+def test_uniform_friction_free_growth_is_exponential():
+    params = ModelParameters(friction=0.0, uniform_growth=True)
+    errs = []
+    for cells in (65, 130):
+        ds = solve(params, tau_end=1.5, save_every=0.5, cells=cells, domain=6.5)
+        err = np.abs(ds["r_b"].values / np.exp(ds["tau"].values) - 1.0)
+        errs.append(err.max())
+    assert errs[1] < 1e-3
+    assert errs[1] < errs[0] / 2  # converges with the grid (observed ~ second order)
+
+
+def test_mass_bookkeeping_converges_with_eps_and_dx():
+    """Biofilm mass int phi rho dA = initial mass + int int 2 k_g phi rho dA dtau, error O(eps^2)."""
+    drifts = []
+    for cells in (56, 112):
+        ds = solve(XI20, tau_end=1.0, save_every=0.25, cells=cells, domain=2.8)
+        m, m0, prod = ds["mass"].values, ds["mass"].values[0], ds["mass_produced"].values
+        assert m[-1] > 2.0 * m0  # the biofilm grew (mass e^{2 k tau}-like)
+        drifts.append(np.max(np.abs(m - m0 - prod) / m))
+    eps = [2 * 2.8 / 56, 2 * 2.8 / 112]
+    assert drifts[1] < 0.5 * eps[1] ** 1  # well inside the O(eps) bound ...
+    assert drifts[0] / drifts[1] > 2.5  # ... and better than first order in (dx, eps) together
+
+
+def test_agrees_with_lagrangian_coarse():
+    lagrangian = pytest.importorskip("lagrangian")
+    tau = 1.5
+    lag = lagrangian.solve(XI20, tau_end=tau, save_every=0.5)
+    eul = solve(XI20, tau_end=tau, save_every=0.5, cells=125, domain=3.0)  # dx 0.024, eps 0.048
+    eps = eul.attrs["interface_width"]
+    rb_l, rb_e = lag["r_b"].values, eul["r_b"].values
+    assert np.max(np.abs(rb_e / rb_l - 1)) < 0.005
+    # profiles in the interior, 4 eps away from the rim, interpolated to the lab grid
+    last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
+    r = eul["r"].values
+    inside = r < rb_e[-1] - 4 * eps
+    for name, tol in (("v", 0.03), ("c", 0.01), ("sigma_tt", 0.05)):
+        ref = np.interp(r[inside], last_l["r"].values, last_l[name].values)
+        got = last_e[name].values[inside]
+        scale = np.max(np.abs(ref))
+        assert np.max(np.abs(got - ref)) < tol * scale, name
+
+
+def test_too_large_explicit_step_is_caught():
+    kw = dict(tau_end=0.5, save_every=0.05, cells=60, domain=2.4, method="explicit")
+    ok = solve(XI20, dt=4e-4, **kw)  # inside the measured stability boundary at dx = 0.04
+    assert ok["r_b"].values[-1] == pytest.approx(1.2196, rel=2e-3)
+    with pytest.raises(ConvergenceError, match="non-finite") as info:
+        solve(XI20, dt=1.6e-3, **kw)
+    assert info.value.tau is not None and info.value.tau < 0.5
+
+
+def test_too_small_interface_width_is_caught():
+    with pytest.raises(ConvergenceError, match="interface wider than allowed"):
+        solve(XI20, tau_end=1.0, save_every=0.1, cells=100, domain=2.5, interface_width=0.3 * 0.025)
+
+
+def test_mass_drift_threshold_is_enforced():
+    # a coarse interface drifts by ~0.6% (measured): a 0.1% threshold must stop the run
+    with pytest.raises(ConvergenceError, match="mass drift"):
+        solve(XI20, tau_end=0.5, save_every=0.1, cells=50, domain=2.5, mass_tolerance=1e-3)
+
+
+def test_bad_input_raises_parameter_error():
+    with pytest.raises(ParameterError, match="domain"):
+        solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
+    with pytest.raises(ParameterError, match="grid"):
+        solve(XI20, grid="spherical")
+    with pytest.raises(ParameterError, match="poisson_ratio"):
+        solve(ModelParameters(poisson_ratio=0.3))
+    with pytest.raises(ParameterError, match="dt"):
+        solve(XI20, method="explicit")
+    with pytest.raises(ParameterError, match="cells"):
+        solve(XI20, cells=4)
+    with pytest.raises(ParameterError, match="interface_width"):
+        solve(XI20, interface_width=-1.0)
+
+
+def test_result_schema():
+    ds = solve(XI20, tau_end=0.2, save_every=0.1, cells=40, domain=2.0)
+    for name in ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr",
+                 "sigma_tt", "anisotropy"):
+        assert ds[name].dims == ("tau", "r")
+    assert ds["r_b"].dims == ("tau",)
+    assert ds.attrs["solver"] == "eulerian" and ds.attrs["friction"] == 20.0
+    np.testing.assert_allclose(ds["tau"].values, [0.0, 0.1, 0.2], atol=1e-12)
+    # r_b is where the phase field is 1/2 and the reference map crosses 1
+    j = -1
+    r, ph = ds["r"].values, ds["phase"].values[j]
+    i = np.nonzero(ph < 0.5)[0][0]
+    assert r[i - 1] <= ds["r_b"].values[j] <= r[i]
+    assert math.isfinite(float(ds["sigma_tt"].values[j, 0]))
+
+
+def test_cli_runs(tmp_path):
+    from chemomech.cli import main
+
+    out = tmp_path / "e.nc"
+    rc = main(["run", "eulerian", "--tau-end", "0.2", "--save-every", "0.1", "--cells", "40",
+               "--domain", "2.0", "--no-progress", "--out", str(out)])
+    assert rc == 0 and out.exists()
+    rc = main(["run", "eulerian", "--tau-end", "3", "--domain", "2.0", "--no-progress",
+               "--out", str(tmp_path / "bad.nc")])
+    assert rc == 2 and not (tmp_path / "bad.nc").exists()
