@@ -43,7 +43,7 @@ from .stepper import NutrientStepper, RimOutsideBand
 __all__ = ["solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane", "DEFAULTS"]
 
 #: default numerical settings of the production model (chosen by the convergence test)
-DEFAULTS = {"dr": 0.025, "dz": 0.02, "ratio": 1.1, "tol": 1e-3}
+DEFAULTS = {"dr": 0.025, "dz": 0.015, "ratio": 1.08, "tol": 2.5e-4}
 
 
 def _save_times(tau_end, save_every):
@@ -142,7 +142,7 @@ def _run_with_band(build, params, *, tau_end, save_every, tol, r_band, progress,
 
 def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, tol=None,
                        dr_max=1.0, dz_max=0.25, r_band=None, smear=None, backend="matrix",
-                       solver_tolerance=1e-12, progress=False):
+                       solver_tolerance=1e-12, inner_factor=2.0, progress=False):
     """The production model on the graded (r, z) `CylindricalGrid2D` (see module docstring).
 
     Parameters
@@ -160,8 +160,9 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
     """
     dr, dz = dr or DEFAULTS["dr"], dz or DEFAULTS["dz"]
     ratio, tol = ratio or DEFAULTS["ratio"], tol or DEFAULTS["tol"]
-    settings = dict(dr=dr, dz=dz, ratio=ratio, tol=tol, dr_max=dr_max, dz_max=dz_max, backend=backend)
-    kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, smear=smear)
+    settings = dict(dr=dr, dz=dz, ratio=ratio, tol=tol, dr_max=dr_max, dz_max=dz_max, backend=backend,
+                    inner_factor=inner_factor)
+    kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, smear=smear, inner_factor=inner_factor)
     build = lambda band: axisymmetric_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                                r_hi=band[1], **kw)
     coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=4 * dr, dz=4 * dz, r_lo=0.9,

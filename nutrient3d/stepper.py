@@ -29,7 +29,9 @@ quadratic extrapolation of the last three steps (Milne's device): with the
 error constants C_c (BDF2) and C_p (extrapolation) of the current step sizes,
 both computed exactly on t^3/6, err = C_c/(C_p - C_c) (y_BDF2 - y_pred). The
 step is accepted when max |err|/(tol max(|y|, floor)) <= 1 over c and r_b and
-resized by 0.9 E^(-1/3). The cumulative uptake is advanced with the same BDF2
+resized by 0.9 E^(-1/3) (at most x2, so the step ratio stays below BDF2's zero-stability
+bound 1 + sqrt 2). Steps land on the save times (the remainder, or half of it when the step
+covers more than half), so saved values are step values, not interpolants. The cumulative uptake is advanced with the same BDF2
 formula from the linearised flux actually used, so nutrient in the agar plus
 uptake is conserved to the linear-solver tolerance.
 
@@ -275,7 +277,7 @@ class NutrientStepper:
 
     # -- the run --------------------------------------------------------------------------------
     def run(self, tau_end, save_times, *, progress=False, wall_limit=None):
-        """Integrate to ``tau_end``; returns dict of arrays at ``save_times`` (quadratic dense output).
+        """Integrate to ``tau_end``; returns dict of arrays at ``save_times`` (steps land on them).
 
         Keys: tau, c (ntimes, ncells), r_b, uptake_total, nutrient_total, plus 'stats'.
         """
@@ -290,12 +292,13 @@ class NutrientStepper:
             nonlocal k_save
             while k_save < len(save_times) and save_times[k_save] <= t_hi + 1e-12:
                 ts = save_times[k_save]
-                pts = hist[-3:] if len(hist) >= 3 else hist[-2:]
-                tt = [p[0] for p in pts]
+                last = hist[-1]
+                if abs(last[0] - ts) > 1e-9 * max(1.0, ts):
+                    raise RuntimeError(f"step missed the save time {ts}")  # pragma: no cover
                 out["tau"].append(ts)
-                out["c"].append(_extrapolate(tt, [p[1] for p in pts], ts))
-                out["r_b"].append(float(_extrapolate(tt, [p[2] for p in pts], ts)))
-                out["uptake_total"].append(float(_extrapolate(tt, [p[3] for p in pts], ts)))
+                out["c"].append(last[1])
+                out["r_b"].append(float(last[2]))
+                out["uptake_total"].append(float(last[3]))
                 k_save += 1
 
         emit_until(0.0)
@@ -307,7 +310,17 @@ class NutrientStepper:
             bar = tqdm(total=float(tau_end), desc=f"nutrient3d {self.g.kind}", leave=False)
         t = 0.0
         while t < tau_end * (1 - 1e-12):
-            h = min(h, self.dt_max, tau_end - t)
+            h = min(h, self.dt_max)
+            # land exactly on the next save time (or tau_end) without a tiny step: take the
+            # remainder if h reaches it, half of it if h covers more than half
+            t_next = save_times[k_save] if k_save < len(save_times) else tau_end
+            t_next = min(t_next, tau_end)
+            remaining = t_next - t
+            landing = h >= remaining * (1 - 1e-9)
+            if landing:
+                h = remaining
+            elif h > 0.5 * remaining:
+                h = 0.5 * remaining
             if h < 1e-12:
                 raise ConvergenceError(f"time step fell to {h:.3g}", tau=t)
             if len(hist) >= 3:
@@ -343,7 +356,7 @@ class NutrientStepper:
             Q_n = hist[-1][3]
             Q_prev = hist[-2][3] if h_prev is not None else 0.0
             Q_new = (a1 * Q_n - a2 * Q_prev + h * rate) / a0
-            t += h
+            t = t_next if landing else t + h
             if r_new >= self.g.r_limit:
                 raise ConvergenceError(f"the biofilm (r_b = {r_new:.4g}) outgrew the agar block "
                                        f"(R_s = {self.g.r_limit:g})", tau=t)

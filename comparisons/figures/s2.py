@@ -45,9 +45,13 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     rb = float(snap.r_b)
     rmax = min(p.radius, 3.0 * rb)
     sub = snap.c.where(dsC.r <= rmax, drop=True)
-    R, Z = np.meshgrid(sc.to_mm(sub.r.values), sc.to_mm(sub.z.values), indexing="ij")
-    pcm = ax.contourf(R, Z, sub.values, levels=np.linspace(0, 1, 21), cmap="viridis")
-    cs = ax.contour(R, Z, sub.values, levels=[0.2, 0.4, 0.6, 0.8], colors="w", linewidths=0.8)
+    # cell values plus the surface row z = 0 (c_s, the value the biofilm sees)
+    surf = snap.c_surface.where(dsC.r <= rmax, drop=True).values
+    vals = np.concatenate([sub.values, surf[:, None]], axis=1)
+    zz = np.append(sub.z.values, 0.0)
+    R, Z = np.meshgrid(sc.to_mm(sub.r.values), sc.to_mm(zz), indexing="ij")
+    pcm = ax.contourf(R, Z, vals, levels=np.linspace(0, 1, 21), cmap="viridis")
+    cs = ax.contour(R, Z, vals, levels=[0.2, 0.4, 0.6, 0.8], colors="w", linewidths=0.8)
     ax.clabel(cs, fmt="%.1f", fontsize=7)
     ax.plot([0, sc.to_mm(rb)], [0, 0], color="tab:red", lw=5, solid_capstyle="butt", label="biofilm")
     fig.colorbar(pcm, ax=ax, label="c / c_0")
@@ -100,12 +104,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     plt.close(fig)
 
     data = xr.Dataset(
-        {"c_20h": (("r", "z"), sub.values), "c_center_profiles": (("t_profile", "z"),
+        {"c_20h": (("r", "z_20h"), vals), "c_center_profiles": (("t_profile", "z"),
                                                                    np.array([col.sel(tau=t, method="nearest").values for t in TIMES])),
          "monod_center_C": (("tau",), (dsC.c_center / (dsC.c_center + K)).values),
          "monod_center_1d": (("tau_1d",), (ds1.c_center / (ds1.c_center + K)).values),
          "collapse_residual": (("t_profile",), [residuals[t] for t in TIMES])},
-        coords={"r": sub.r.values, "z": z, "t_profile": list(TIMES), "tau": dsC.tau.values, "tau_1d": ds1.tau.values})
+        coords={"r": sub.r.values, "z_20h": zz, "z": z, "t_profile": list(TIMES), "tau": dsC.tau.values, "tau_1d": ds1.tau.values})
     data.attrs.update(description="Fig. S2, model C and the 1D column; dimensionless (R_b0 = 2 mm, tau_0 = 10 h)",
                       parameters=parameter_text(p, "model C"), quick=int(quick),
                       slope_C=str(slopes["3D (model C)"]), slope_1d=str(slopes["1D column"]))

@@ -1,0 +1,44 @@
+"""Grid and time-step convergence of the production model at its default resolution (slow).
+
+Issue 4's bar: c(0, 0, tau) and r_b(tau) change by less than 1e-3 (relative, every saved tau
+in (0, 5]) under halving of the spacing and of the step. Halving the spacing halves every
+cell: dr, dz, dr_max, dz_max and (ratio - 1) (halving dr and dz alone would keep the graded
+cells). Halving the step: the BDF2 local error scales as h^3, so tol/8 halves the steps
+(the step counts are printed to show it).
+"""
+
+import numpy as np
+import pytest
+
+from chemomech import AGAR_MODELS
+import nutrient3d as n3
+from nutrient3d.models import DEFAULTS
+
+
+def _halved(num):
+    return dict(dr=num["dr"] / 2, dz=num["dz"] / 2, ratio=1 + (num["ratio"] - 1) / 2, tol=num["tol"],
+                dr_max=0.5, dz_max=0.125)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["B", "C"])
+def test_grid_and_step_convergence(name):
+    p = AGAR_MODELS[name]
+    base = dict(DEFAULTS)
+    if name == "B":
+        base["dz"] = p.depth / 8
+    a = n3.solve_axisymmetric(p, **base)
+    band = (a.attrs["num_r_band_lo"], a.attrs["num_r_band_hi"])
+    step = n3.solve_axisymmetric(p, **{**base, "tol": base["tol"] / 8}, r_band=band)
+    grid = n3.solve_axisymmetric(p, **_halved(base), r_band=band)
+    out = {}
+    for lab, ds in (("step", step), ("grid", grid)):
+        dc = np.abs(ds.c_center / a.c_center - 1)[1:]
+        drb = np.abs(ds.r_b / a.r_b - 1)[1:]
+        out[lab] = (float(dc.max()), float(drb.max()))
+        print(f"{name} {lab}: steps {a.attrs['stat_steps']} -> {ds.attrs['stat_steps']}, cells "
+              f"{a.attrs['cells']} -> {ds.attrs['cells']}; max rel change c(0,0,tau) {out[lab][0]:.2e} "
+              f"(at tau = {float(a.tau[1:][int(dc.argmax())]):.1f}), r_b {out[lab][1]:.2e}; "
+              f"wall {ds.attrs['num_wall_s']:.0f} s")
+    for lab in out:
+        assert out[lab][0] < 1e-3 and out[lab][1] < 1e-3
