@@ -235,9 +235,11 @@ class ForceBalanceModel:
             Jv[node, o + 7] += dl
         Jv[0] = 0.0
         idx = np.arange(N)
-        for o in range(-3, 5):
-            ok = (3 * idx + o >= 0) & (3 * idx + o < self.n)
-            self._add(ab, 3 * idx[ok], 3 * idx[ok] + o, Jv[ok, o + 3])
+        offs = np.arange(-3, 5)
+        rows = np.broadcast_to(3 * idx[:, None], (N, 8))
+        cols = 3 * idx[:, None] + offs[None, :]
+        ok = (cols >= 0) & (cols < self.n)
+        self._add(ab, rows[ok], cols[ok], Jv[ok])
         # growth
         self._add(ab, 3 * idx + 1, 3 * idx + 1, self.law.rate(c))
         self._add(ab, 3 * idx + 1, 3 * idx + 2, self.law.rate_derivative(c) * lam)
@@ -256,10 +258,10 @@ class ForceBalanceModel:
         for sft in (-1, 0, 1):
             i = idx[max(0, -sft):N - max(0, sft)]
             j = i + sft
-            for o in range(-3, 5):
-                col = 3 * j + o
-                ok = (col >= 0) & (col < self.n)
-                self._add(ab, 3 * i[ok] + 2, col[ok], B[i[ok], sft + 1] * Jv[j[ok], o + 3])
+            col = 3 * j[:, None] + offs[None, :]
+            row = np.broadcast_to(3 * i[:, None] + 2, col.shape)
+            ok = (col >= 0) & (col < self.n)
+            self._add(ab, row[ok], col[ok], (B[i, sft + 1][:, None] * Jv[j])[ok])
         # nutrient coefficients' own dependence on r (K_e, adv_e, J_e) and on lambda (uptake)
         rate = nutrient_rate(c, K, adv, cmass, upt, self.p.half_rate)
         dr_ = np.diff(r)
