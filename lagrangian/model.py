@@ -24,9 +24,9 @@ Nutrient (same weak form, lumped mass, central advection):
 Growth: d lambda_g,i/dtau = k_g(c_i) lambda_g,i.
 
 The Jacobian is assembled analytically from `chemomech.piola_stress_derivatives`
-(dS/dF, dS/dlambda_g) and is complete except for dq/dF with wrinkling: friction-
-mass derivative, the stiff advective coupling c <- v(r, lambda) (chain rule),
-and the dependence of the diffusion, advection, mass and uptake coefficients
+(dS/dF, dS/dlambda_g; with wrinkling, central differences of the relaxed
+stresses and of q) and is complete: friction-mass derivative (with dq/dF),
+the stiff advective coupling c <- v(r, lambda) (chain rule), and the dependence of the diffusion, advection, mass and uptake coefficients
 on r and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
 (checked against finite differences in the tests).
 """
@@ -152,6 +152,7 @@ class ForceBalanceModel:
             Sd = self.element_stress(*dn)
             out["rr_" + name] = (Su[0] - Sd[0]) / (2 * h)
             out["tt_" + name] = (Su[1] - Sd[1]) / (2 * h)
+            out["q_" + name] = (Su[2] - Sd[2]) / (2 * h)
         return out
 
     # ---------------------------------------------------------- right-hand side
@@ -220,6 +221,12 @@ class ForceBalanceModel:
         q = np.broadcast_to(q, Frr.shape)
         dJ0 = self.xi * q * (-Ftt * hinv + Frr * half_M)   # d(xi q F_rr F_tt)/dr_e
         dJ1 = self.xi * q * (Ftt * hinv + Frr * half_M)    # ... /dr_{e+1}
+        dJl = np.zeros_like(Frr)                           # ... /dlambda_{e or e+1}
+        if "q_Frr" in d:  # wrinkling: q depends on the stretches through the closure
+            J = self.xi * Frr * Ftt
+            dJ0 = dJ0 + J * (-d["q_Frr"] * hinv + d["q_Ftt"] * half_M)
+            dJ1 = dJ1 + J * (d["q_Frr"] * hinv + d["q_Ftt"] * half_M)
+            dJl = 0.5 * J * d["q_lam"]
         inv = np.zeros(N)
         inv[1:] = 1.0 / mass[1:]
         # Jv[i, o]: dv_i/dy[3i + o], o = -3..4 -> column o + 3
@@ -231,8 +238,8 @@ class ForceBalanceModel:
             Jv[node, o + 3] += s * (sA * dA["r0"] - 0.5 * dB["r0"]) - mv * dJ0
             Jv[node, o + 6] += s * (sA * dA["r1"] - 0.5 * dB["r1"]) - mv * dJ1
             dl = s * (sA * dA["l"] - 0.5 * dB["l"])
-            Jv[node, o + 4] += dl
-            Jv[node, o + 7] += dl
+            Jv[node, o + 4] += dl - mv * dJl
+            Jv[node, o + 7] += dl - mv * dJl
         Jv[0] = 0.0
         idx = np.arange(N)
         offs = np.arange(-3, 5)

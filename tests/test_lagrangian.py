@@ -140,7 +140,7 @@ def test_jacobian_matches_finite_differences(params):
     y[0::3] = R * (1.5 + 0.3 * R**2)
     y[1::3] = 1.4 + 0.3 * np.sin(7 * R)
     y[2::3] = 0.3 + 0.7 * R**2
-    _compare_jacobian(model, y, rel=1e-4 if params.critical_stress == np.inf else 2e-2)
+    _compare_jacobian(model, y, rel=1e-4 if params.critical_stress == np.inf else 1e-3)
 
 
 def test_kinematic_jacobian_c_block():
