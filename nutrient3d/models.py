@@ -177,12 +177,12 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
 
 
 def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, tol=None, dr_max=1.0,
-                r_band=None, progress=False):
+                r_band=None, inner_factor=2.0, progress=False):
     """Depth-averaged plane model: uptake (J_0/H_s) phi(c) per unit volume under the biofilm."""
     dr, ratio, tol = dr or DEFAULTS["dr"], ratio or DEFAULTS["ratio"], tol or DEFAULTS["tol"]
     J = params.surface_uptake / params.depth
     build = lambda band: plane_geometry(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
-                                        dr_max=dr_max)
+                                        dr_max=dr_max, inner_factor=inner_factor)
     coarse = lambda: plane_geometry(params.radius, dr=4 * dr, r_lo=0.9, r_hi=0.5 * params.radius,
                                     ratio=ratio, dr_max=dr_max)
     t0 = time.perf_counter()
@@ -212,13 +212,13 @@ def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, to
 
 
 def solve_box(params, *, tau_end=5.0, save_every=0.1, dr=0.1, dz=0.05, ratio=1.3, tol=None, dr_max=3.0,
-              dz_max=0.5, r_band=None, progress=False):
+              dz_max=0.5, r_band=None, inner_factor=2.0, progress=False):
     """Genuinely 3D quarter cylinder on a Cartesian `Grid3D` (coarse check of the axisymmetric reduction).
 
     The linear systems are solved by Jacobi-preconditioned conjugate gradients to 1e-12.
     """
     tol = tol or DEFAULTS["tol"]
-    kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max)
+    kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, inner_factor=inner_factor)
     build = lambda band: box_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                       r_hi=band[1], **kw)
     coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=2 * dr, dz=2 * dz, r_lo=0.9,

@@ -12,13 +12,29 @@ from chemomech import AGAR_MODELS
 from .cache import cached
 from .models import DEFAULTS, solve_axisymmetric, solve_column
 
-__all__ = ["NUMERICS", "scene_parameters", "scene_run", "parameter_text"]
+__all__ = ["NUMERICS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
 
 #: numerical settings of the figure runs: full (the converged defaults) and quick
 NUMERICS = {
     False: dict(DEFAULTS),
     True: {"dr": 0.1, "dz": 0.05, "ratio": 1.2, "tol": 3e-3},
 }
+
+
+def scene_numerics(name, quick=False, params=None):
+    """Numerical settings of the figure run of model ``name``.
+
+    Model B's centre concentration is exponentially small (c ~ exp(-r_b/l), l = sqrt(D H_s/J_0)
+    = 0.36): its relative accuracy needs dr = 0.0125 everywhere (inner_factor 1) and
+    dz = H_s/8 (measured in tests/test_nutrient3d_convergence.py).
+    """
+    num = dict(NUMERICS[bool(quick)])
+    if name == "B":
+        p = params if params is not None else AGAR_MODELS["B"]
+        num["dz"] = min(num["dz"], p.depth / 8)
+        if not quick:
+            num.update(dr=0.0125, inner_factor=1.0)
+    return num
 
 
 def scene_parameters(name, **changes):
@@ -30,11 +46,9 @@ def scene_parameters(name, **changes):
 def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_every=0.1, **changes):
     """Cached run of model ``name`` in {"B", "C", "1d"} with parameter changes."""
     p = scene_parameters(name, **changes)
-    num = dict(NUMERICS[bool(quick)])
-    if name in ("B",):
-        num["dz"] = min(num["dz"], p.depth / 8)
+    num = scene_numerics(name, quick, p)
     key = {"model": name, "params": repr(p), "tau_end": tau_end, "save_every": save_every, **num,
-           "version": 1}
+           "version": 2}
     if name == "1d":
         compute = lambda: solve_column(p, tau_end=tau_end, save_every=save_every, dz=num["dz"],
                                        ratio=num["ratio"], tol=num["tol"], progress=progress)

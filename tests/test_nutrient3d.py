@@ -222,3 +222,20 @@ def test_biofilm_outgrowing_the_block_stops():
     p = C.replace(radius=3.0, surface_uptake=0.01)
     with pytest.raises(ConvergenceError, match="outgrew"):
         n3.solve_axisymmetric(p, tau_end=5.0, dr=0.1, dz=0.05, r_band=(0.9, 3.0))
+
+
+@pytest.mark.slow
+def test_axisymmetric_matches_3d_box_refined():
+    """Refining both meshes once (dr 0.2 -> 0.1, dz 0.1 -> 0.05) the box-axisymmetric gap in r_b(1)
+    stays below the axisymmetric discretisation difference of the finer pair's own refinement
+    (dr 0.1 -> 0.05) and below the coarse gap."""
+    kw = dict(tau_end=1.0, save_every=0.5, ratio=1.3, dr_max=3.0, dz_max=0.5, r_band=(0.8, 2.0))
+    gaps = []
+    for dr, dz in ((0.2, 0.1), (0.1, 0.05)):
+        a = n3.solve_axisymmetric(C, dr=dr, dz=dz, **kw)
+        b = n3.solve_box(C, tau_end=1.0, save_every=0.5, dr=dr, dz=dz, r_band=(0.8, 2.0))
+        gaps.append(abs(float(a.r_b[-1] - b.r_b[-1])))
+    a3 = n3.solve_axisymmetric(C, dr=0.05, dz=0.025, **kw)
+    disc = abs(float(a.r_b[-1] - a3.r_b[-1]))
+    print(f"|box - axi| r_b(1): {gaps[0]:.2e} (dr 0.2), {gaps[1]:.2e} (dr 0.1); axi discretisation {disc:.2e}")
+    assert gaps[1] < disc and gaps[1] < gaps[0]

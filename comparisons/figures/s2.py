@@ -60,7 +60,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     # (B) c(0, z, t) and the collapse
     ax = axes[1]
-    ins = ax.inset_axes([0.5, 0.1, 0.45, 0.45])
+    ins = ax.inset_axes([0.1, 0.08, 0.42, 0.42])
     col = dsC.c.isel(r=0)
     z = dsC.z.values
     residuals = {}
@@ -68,7 +68,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         prof = col.sel(tau=t, method="nearest").values
         c0 = float(dsC.c_center.sel(tau=t, method="nearest"))
         color = plt.cm.plasma(k / len(TIMES))
-        ax.plot(sc.to_mm(z), prof, color=color, label=f"{sc.to_h(t):.0f} h")
+        ax.plot(sc.to_mm(np.append(z, 0.0)), np.append(prof, c0), color=color, label=f"{sc.to_h(t):.0f} h")
         ins.plot(np.abs(z) / np.sqrt(t), (prof - c0) / (1 - c0), color=color, lw=1)
         residuals[t] = collapse_residual(z, prof, c0, t, D)
     x = np.linspace(0, np.abs(z).max() / np.sqrt(TIMES[0]), 200)
@@ -79,7 +79,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ins.yaxis.label.set_size(7)
     ins.legend(fontsize=6, loc="lower right")
     ax.set(xlabel="z (mm)", ylabel="c(0, z, t) / c_0", title="(B) model C, centre profiles")
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="upper right")
 
     # (C) Monod factor at the centre vs t, log-log
     ax = axes[2]
