@@ -92,3 +92,15 @@ def model_a_point(*, nodes=None, rtol=None, tau_end=5.0):
                save_every=0.5, nodes=nodes or DEFAULT_NODES, rtol=rtol or DEFAULT_RTOL)
     return {"status": "ok", "wall": float(ds.attrs["wall_time"]), "tau": ds["tau"].values.tolist(),
             "r_b": ds["r_b"].values.tolist(), "c_center": ds["c"].isel(R0=0).values.tolist()}
+
+
+def lagrangian_profile(*, friction, tau, nodes, rtol=None):
+    """Lagrangian state at one time tau: r, sigma_tt, anisotropy on the nodes, and r_b (fig3's xi sweep)."""
+    from chemomech import ModelParameters
+    from lagrangian import DEFAULT_RTOL, solve
+
+    d = solve(ModelParameters(friction=float(friction)), tau_end=tau, save_every=tau, nodes=nodes,
+              rtol=rtol or DEFAULT_RTOL).isel(tau=-1)
+    return {"r": d["r"].values.tolist(), "sigma_tt": d["sigma_tt"].values.tolist(),
+            "anisotropy": d["anisotropy"].values.tolist(), "r_b": float(d["r_b"]),
+            "wall": float(d.attrs["wall_time"])}

@@ -20,20 +20,21 @@ TIMES_H = (10, 20, 30, 40, 50)
 T_SWEEP_H = 30.0
 
 
-def _sweep(xis, tau, nodes, progress):
-    from chemomech import ModelParameters
-    from lagrangian import solve
+def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
+    """The xi sweep through the shared sweep runner (parallel, cached in ``cache``)."""
+    from comparisons.studies import lagrangian_profile
+    from comparisons.sweep import run_sweep
     from lagrangian.analysis import max_hoop_compression
 
+    runs = run_sweep(lagrangian_profile, [dict(friction=float(xi), tau=tau, nodes=nodes) for xi in xis],
+                     cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep")
     rows, profiles = [], {}
-    for xi in xis:
-        d = solve(ModelParameters(friction=float(xi)), tau_end=tau, save_every=tau, nodes=nodes,
-                  progress=progress).isel(tau=-1)
-        r = d.r.values
-        rs, ss, als = max_hoop_compression(r, d.sigma_tt.values, d.anisotropy.values)
-        rb = float(d.r_b)
-        rows.append((xi, rs / rb, als, ss, -float(d.sigma_tt[-1]), -float(d.sigma_tt[0]), rb))
-        profiles[xi] = (r / rb, d.sigma_tt.values / d.sigma_tt.values[0], d.anisotropy.values, rs / rb)
+    for xi, d in zip(xis, runs):
+        r, stt, alpha = (np.asarray(d[k]) for k in ("r", "sigma_tt", "anisotropy"))
+        rs, ss, als = max_hoop_compression(r, stt, alpha)
+        rb = d["r_b"]
+        rows.append((xi, rs / rb, als, ss, -float(stt[-1]), -float(stt[0]), rb))
+        profiles[xi] = (r / rb, stt / stt[0], alpha, rs / rb)
     return np.array(rows), profiles
 
 
@@ -55,8 +56,10 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     tau30 = float(sc.from_h(T_SWEEP_H))
     xi_curves = np.exp([0.7, 1.7, 2.7, 3.7, 4.7])
     xi_sweep = np.exp(np.linspace(0.7, 5.3, 6 if quick else 19))
-    _, profiles = _sweep(xi_curves, tau30, nodes, progress)
-    table, _ = _sweep(xi_sweep, tau30, nodes, progress)
+    cache = out_dir / "cache" / ("fig3-quick" if quick else "fig3")
+    scheduler = opts.get("scheduler")
+    _, profiles = _sweep(xi_curves, tau30, nodes, progress, cache, scheduler)
+    table, _ = _sweep(xi_sweep, tau30, nodes, progress, cache, scheduler)
 
     fig, ax = plt.subplots(3, 4, figsize=(17, 11))
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(TIMES_H)))

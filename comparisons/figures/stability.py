@@ -1,6 +1,7 @@
 """Stability maps: stable / inaccurate / unstable runs over (time step, resolution) per method.
 
-Every cell of a map is a real run with a fixed time step (no error control), cached by its
+Every cell of a map is a real run with a fixed time step (no error control; the Lagrangian
+Newton tolerance is then rtol = 1e-7), cached by its
 parameters in ``OUT/cache/stability``, and classified by the solver's own failure detection:
 
 * ``unstable``: the solver stopped with a ConvergenceError (Newton failure, non-finite data,
@@ -49,7 +50,7 @@ def _lagrangian_map(cache, quick, progress, scheduler=None):
     steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
-    grid = [dict(nodes=n, rtol=1e-3, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
+    grid = [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
     res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian map")
     cells = []
     for s, r in zip(grid, res):
@@ -71,7 +72,7 @@ def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     refs = run_sweep(lagrangian_point, [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end)
                                         for x in xis], cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                      desc="lagrangian xi refs")
-    grid = [dict(nodes=DEFAULT_NODES, rtol=1e-3, friction=x, tau_end=tau_end, fixed_step=dt)
+    grid = [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end, fixed_step=dt)
             for x in xis for dt in steps]
     res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian xi")
     cells = []
