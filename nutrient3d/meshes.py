@@ -56,25 +56,28 @@ class Geometry:
 
 
 def graded(h0: float, length: float, ratio: float, h_max: float) -> np.ndarray:
-    """Cell sizes starting at ``h0`` and growing by ``ratio`` (capped at ``h_max``) to fill ``length``.
+    """Cell sizes starting at exactly ``h0`` and growing by ``ratio`` (capped at ``h_max``) to fill ``length``.
 
-    The sizes are rescaled by a common factor (between 1/ratio and 1) so that they sum to
-    ``length`` exactly.
+    All cells but the first are rescaled by a common factor (within about [2/3, 3/2]) so that
+    the sizes sum to ``length`` exactly.
 
-    >>> h = graded(0.1, 1.0, 1.5, 0.4); round(float(h.sum()), 12), len(h)
-    (1.0, 5)
+    >>> h = graded(0.1, 1.0, 1.5, 0.4); round(float(h.sum()), 12), len(h), float(h[0])
+    (1.0, 4, 0.1)
     """
     if length <= 0:
         return np.zeros(0)
+    if h0 >= length:
+        return np.array([float(length)])
     sizes, total, h = [], 0.0, h0
     while total < length * (1 - 1e-12):
         sizes.append(h)
         total += h
         h = min(h * ratio, h_max)
     sizes = np.asarray(sizes)
-    if len(sizes) > 1 and total - length > 0.5 * sizes[-1]:
+    if len(sizes) > 2 and total - length > 0.5 * sizes[-1]:
         sizes = sizes[:-1]
-    return sizes * (length / sizes.sum())
+    rest = sizes[1:]
+    return np.concatenate([[h0], rest * ((length - h0) / rest.sum())])
 
 
 def _check_spacing(dr, dz, ratio):
