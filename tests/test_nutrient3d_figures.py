@@ -39,3 +39,31 @@ def test_s3_quick_calibrated(tmp_path):
     for name in ("B", "C"):
         cal = out["calibration"][name]
         assert cal["rms_misfit_fit"] < cal["rms_misfit_paper"]
+
+
+def test_cli_runs_write_the_schema(tmp_path):
+    from chemomech.cli import main
+    from chemomech.results import read_result
+
+    out = tmp_path / "c1d.nc"
+    assert main(["run", "nutrient3d", "--model", "1d", "--tau-end", "0.5", "--no-progress", "--out", str(out)]) == 0
+    ds = read_result(out)
+    for v in ("c", "c_surface", "uptake_total", "c_center", "r_b"):
+        assert v in ds
+    assert ds.c.dims == ("tau", "r", "z") and ds.attrs["solver"] == "nutrient3d"
+    assert main(["run", "nutrient3d", "--model", "B", "--uptake", "-1", "--out", str(tmp_path / "x.nc")]) == 2
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_cli_model_a_dispatches_to_lagrangian(tmp_path):
+    from nutrient3d.calibration import model_a_available
+
+    if not model_a_available():
+        pytest.skip("lagrangian not importable")
+    from chemomech.cli import main
+    from chemomech.results import read_result
+
+    out = tmp_path / "a.nc"
+    assert main(["run", "nutrient3d", "--model", "A", "--tau-end", "0.5", "--no-progress", "--out", str(out)]) == 0
+    ds = read_result(out)
+    assert ds.attrs["solver"] == "lagrangian" and float(ds.r_b[-1]) > 1.0
