@@ -105,6 +105,13 @@ def build_dataset(health, g, eq, *, grid, params, eps, domain, method, dt, rtol,
     ds["mass_produced"] = ("tau", np.array([m["produced"] for m in health.metrics]))
     ds["mass_produced"].attrs.update(long_name="integrated growth int int 2 k_g phi rho dA dtau",
                                      units="rho_0 R_b0^2")
+    if "r_b_spread" in health.metrics[0]:
+        ds["r_b_spread"] = ("tau", np.array([m["r_b_spread"] for m in health.metrics]))
+        ds["r_b_spread"].attrs.update(long_name="max - min of r_b over 8 rays (axisymmetry defect)",
+                                      units="R_b0")
+        ds["r_b_area"] = ("tau", np.array([m["r_b_area"] for m in health.metrics]))
+        ds["r_b_area"].attrs.update(long_name="sqrt(int phi dA / pi)", units="R_b0")
+        ds["r_b"].attrs["note"] = "mean over 8 rays of the crossing |chi| = 1"
     ds["interface_width"] = ("tau", np.array([m["width"] for m in health.metrics]))
     ds["interface_width"].attrs.update(long_name="lab-frame distance phi = 0.9 -> 0.1", units="R_b0")
     extra = dict(grid=grid, cells=int(cells), interface_width=float(eps), domain=float(domain),

@@ -120,6 +120,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
 
     params = params or ModelParameters()
     check_supported(params)
+    if grid == "cartesian" and params.friction == 0:
+        raise ParameterError("friction", params.friction, "> 0 on the Cartesian grid (kinematic mode is polar-only)")
     check_positive("tau_end", tau_end)
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
     if grid not in DEFAULTS:
