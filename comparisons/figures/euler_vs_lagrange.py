@@ -1,0 +1,145 @@
+"""Eulerian phase-field solver versus the Lagrangian reference: r_b(t) and profiles at xi = 20 and 4.
+
+For each friction (rows), the top panels overlay the two solvers: the biofilm
+radius r_b(t) and, at several times, the radial velocity v, the nutrient c, the
+hoop and radial stresses sigma_tt, sigma_rr and the thickness h = gamma H
+versus the lab radius r; the panels below show Eulerian minus Lagrangian (the
+Lagrangian fields interpolated to the Eulerian lab grid, inside both biofilms).
+The paper solves only the Lagrangian form (SI IID); the Eulerian form is its
+"phase field approach" (SPEC section 5).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+NAME = "euler-vs-lagrange"
+FIELDS = (("v", "v (um/min)"), ("c", "c / c_0"), ("sigma_tt", "sigma_tt (kPa)"),
+          ("sigma_rr", "sigma_rr (kPa)"), ("vertical_stretch", "thickness h (um)"))
+
+
+def _convert(name, values, sc):
+    if name == "v":
+        return sc.velocity_um_per_min(values)
+    if name.startswith("sigma"):
+        return sc.to_kPa(values)
+    if name == "vertical_stretch":
+        return sc.thickness_to_um(values)
+    return np.asarray(values)
+
+
+def _run(friction, tau_end, quick, progress):
+    from chemomech import ModelParameters
+    from eulerian import solve as esolve
+    from lagrangian import solve as lsolve
+
+    params = ModelParameters(friction=friction)
+    lag = lsolve(params, tau_end=tau_end, save_every=0.1)
+    kw = {}
+    if quick:  # coarse: dr = 0.04, eps = 0.08 (the default is dr = 0.02, eps = 0.04)
+        from eulerian.solver import _default_domain
+
+        kw["domain"] = _default_domain(params, tau_end, 0.08)
+        kw["cells"] = int(np.ceil(kw["domain"] / 0.04))
+    eul = esolve(params, tau_end=tau_end, save_every=0.1, progress=progress, **kw)
+    return lag, eul
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Run both solvers at xi = 20 and 4, draw the comparison, write NAME.png and NAME.nc."""
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import Scales
+    from chemomech.results import write_atomic
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sc = Scales()
+    frictions = (20.0, 4.0)
+    tau_end = 1.0 if quick else 3.0
+    times = (0.5, 1.0) if quick else (1.0, 2.0, 3.0)
+    r_plot = np.linspace(0.0, 6.5, 651)
+    summary, rows = {}, []
+    fig, axes = plt.subplots(4, 6, figsize=(22, 12), sharex="col",
+                             gridspec_kw=dict(height_ratios=[2, 1, 2, 1]))
+    colors = plt.cm.viridis(np.linspace(0.1, 0.85, len(times)))
+    for k, xi in enumerate(frictions):
+        lag, eul = _run(xi, tau_end, quick, progress)
+        top, bot = axes[2 * k], axes[2 * k + 1]
+        t_h = sc.to_h(eul["tau"].values)
+        rb_l = lag["r_b"].interp(tau=eul["tau"]).values
+        rb_e = eul["r_b"].values
+        top[0].plot(t_h, sc.to_mm(rb_l), "k-", label="Lagrangian")
+        top[0].plot(t_h, sc.to_mm(rb_e), "r--", label="Eulerian")
+        top[0].set_ylabel(f"xi = {xi:g}\nr_b (mm)")
+        top[0].legend(fontsize=8)
+        bot[0].plot(t_h, 100 * (rb_e / rb_l - 1), "r-")
+        bot[0].set_ylabel("r_b rel. diff (%)")
+        bot[0].set_xlabel("t (h)")
+        eps = eul.attrs["interface_width"]
+        prof = {}
+        for name, label in FIELDS:
+            prof[name] = np.full((2, len(times), r_plot.size), np.nan)
+        for j, tau in enumerate(times):
+            e = eul.sel(tau=tau, method="nearest")
+            ll = lag.sel(tau=tau, method="nearest")
+            r = eul["r"].values
+            inside = (e["phase"].values >= 0.5) & (r <= float(ll["r_b"]))
+            for col, (name, label) in enumerate(FIELDS, start=1):
+                ref = np.interp(r[inside], ll["r"].values, ll[name].values)
+                got = e[name].values[inside]
+                top[col].plot(sc.to_mm(ll["r"].values), _convert(name, ll[name].values, sc), "-",
+                              color=colors[j], label=f"{sc.to_h(tau):.0f} h" if col == 1 else None)
+                top[col].plot(sc.to_mm(r[inside]), _convert(name, got, sc), "--", color=colors[j])
+                bot[col].plot(sc.to_mm(r[inside]), _convert(name, got, sc) - _convert(name, ref, sc),
+                              "-", color=colors[j])
+                prof[name][0, j] = np.interp(r_plot, r[inside], got, left=np.nan, right=np.nan)
+                prof[name][1, j] = np.interp(r_plot, r[inside], ref, left=np.nan, right=np.nan)
+                top[col].set_ylabel(label)
+                bot[col].set_ylabel("Euler - Lagrange")
+                bot[col].set_xlabel("r (mm)")
+                interior = r[inside] < float(e["r_b"]) - 4 * eps
+                if interior.any():
+                    err = float(np.max(np.abs(got[interior] - ref[interior])) / np.max(np.abs(ref)))
+                    key = f"xi{xi:g}_{name}_max_rel_diff_interior"
+                    summary[key] = max(summary.get(key, 0.0), err)
+        top[1].legend(fontsize=8, title="solid: Lagrangian\ndashed: Eulerian")
+        summary[f"xi{xi:g}_r_b_end_mm_lagrangian"] = float(sc.to_mm(rb_l[-1]))
+        summary[f"xi{xi:g}_r_b_end_mm_eulerian"] = float(sc.to_mm(rb_e[-1]))
+        summary[f"xi{xi:g}_r_b_max_rel_diff"] = float(np.max(np.abs(rb_e / rb_l - 1)))
+        summary[f"xi{xi:g}_eulerian_wall_s"] = float(eul.attrs["wall_time_s"])
+        rows.append(xr.Dataset(
+            {"r_b_eulerian": (("tau",), rb_e), "r_b_lagrangian": (("tau",), rb_l),
+             **{f"{n}_eulerian": (("tau_profile", "r"), prof[n][0]) for n, _ in FIELDS},
+             **{f"{n}_lagrangian": (("tau_profile", "r"), prof[n][1]) for n, _ in FIELDS}},
+            coords={"tau": eul["tau"].values, "tau_profile": list(times), "r": r_plot}).expand_dims(friction=[xi]))
+        rows[-1].attrs[f"eulerian_cells_xi{xi:g}"] = int(eul.attrs["cells"])
+        rows[-1].attrs[f"eulerian_interface_width_xi{xi:g}"] = float(eps)
+    fig.suptitle("Eulerian phase field (dashed) vs Lagrangian (solid)" + (" [quick]" if quick else ""))
+    fig.tight_layout()
+    png = out_dir / f"{NAME}.png"
+    fig.savefig(png, dpi=90 if quick else 120)
+    plt.close(fig)
+    ds = xr.concat(rows, dim="friction", combine_attrs="drop_conflicts")
+    ds.attrs.update({k: v for r_ in rows for k, v in r_.attrs.items()})
+    ds.attrs["units"] = "dimensionless (scales in chemomech.Scales: 2 mm, 10 h, 1 kPa, 50 um)"
+    write_atomic(ds, out_dir / f"{NAME}.nc")
+    print(f"{NAME}: r_b at {sc.to_h(tau_end):.0f} h (the paper solves the Lagrangian form only):")
+    for xi in frictions:
+        print(f"  xi = {xi:g}: Lagrangian {summary[f'xi{xi:g}_r_b_end_mm_lagrangian']:.3f} mm, "
+              f"Eulerian {summary[f'xi{xi:g}_r_b_end_mm_eulerian']:.3f} mm, "
+              f"max |rel diff| over t {100 * summary[f'xi{xi:g}_r_b_max_rel_diff']:.2f}%")
+    print(f"  wrote {png}")
+    return summary
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("figures"))
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    make(a.out, quick=a.quick)
