@@ -25,15 +25,16 @@ def scene_numerics(name, quick=False, params=None):
     """Numerical settings of the figure run of model ``name``.
 
     Model B's centre concentration is exponentially small (c ~ exp(-r_b/l), l = sqrt(D H_s/J_0)
-    = 0.36): its relative accuracy needs dr = 0.0125 everywhere (inner_factor 1) and
-    dz = H_s/8 (measured in tests/test_nutrient3d_convergence.py).
+    = 0.36) and falls from 1 to 0.01 by tau = 0.6: its relative accuracy needs dr = 0.0125
+    everywhere (inner_factor 1), dz = H_s/8 and tol = 5e-5 (measured in
+    tests/test_nutrient3d_convergence.py; B stays cheap, ~1700 cells).
     """
     num = dict(NUMERICS[bool(quick)])
     if name == "B":
         p = params if params is not None else AGAR_MODELS["B"]
         num["dz"] = min(num["dz"], p.depth / 8)
         if not quick:
-            num.update(dr=0.0125, inner_factor=1.0)
+            num.update(dr=0.0125, inner_factor=1.0, tol=5e-5)
     return num
 
 

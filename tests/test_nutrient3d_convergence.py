@@ -7,8 +7,9 @@ cells). Halving the step: the BDF2 local error scales as h^3, so tol/8 halves th
 (the step counts are printed to show it).
 
 Model B: its centre concentration is exponentially small (c(0,0,5) ~ 7e-5, c ~ exp(-r_b/l),
-l = 0.36), so its *relative* change is amplified; measured at the figure settings
-(dr = 0.0125): 1.2e-3 (grid, tau = 5) and 1.5e-3 (step, tau = 0.5), just above the bar.
+l = 0.36), so its *relative* change is amplified: measured at dr = 0.0125, tol = 2.5e-4,
+1.2e-3 (grid, tau = 5, where c = 7e-5) and 1.7e-3 (step, tau = 0.6), just above the bar;
+the figure settings therefore use tol = 5e-5 for B.
 For B the test asserts the relative bar where c(0,0,tau) >= 0.01 and an absolute change
 below 1e-5 c_0 elsewhere, and prints the relative numbers (reported, not hidden).
 """
