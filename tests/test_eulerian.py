@@ -52,6 +52,32 @@ def test_numpy_and_numba_rhs_agree(friction):
     eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
 
 
+def test_cartesian_numpy_and_numba_rhs_agree_and_respect_symmetry():
+    from pde import CartesianGrid, FieldCollection, ScalarField
+
+    from eulerian.pde_classes import EulerianCartesianPDE
+
+    L, n = 2.0, 32
+    g = CartesianGrid([[-L, L], [-L, L]], [n, n])
+    X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
+    R = np.hypot(X, Y)
+    f = 1.0 / (1.3 + 0.2 * np.tanh(R - 1.0))
+    fields = [X * f, Y * f, 0.5 * np.exp(-R**2), 0.5 + 0.5 * np.tanh(R - 1.0), 0 * X]
+    eq = EulerianCartesianPDE(XI20, interface_width=0.2)
+    sym = FieldCollection([ScalarField(g, a) for a in fields])
+    ref = eq.evolution_rate(sym.copy()).data
+    # a radially symmetric state has a rate symmetric under x <-> y (chi_x <-> chi_y)
+    np.testing.assert_allclose(ref[0], ref[1].T, atol=1e-12 * np.abs(ref[0]).max())
+    np.testing.assert_allclose(ref[3], ref[3].T, atol=1e-12 * np.abs(ref[3]).max())
+    rng = np.random.default_rng(1)
+    fields[0] = fields[0] + 1e-3 * rng.random(X.shape)  # break the symmetry for the consistency check
+    state = FieldCollection([ScalarField(g, a) for a in fields])
+    ref = eq.evolution_rate(state.copy()).data
+    fast = eq.make_evolution_rate(state, "numba")(state.data.copy(), 0.0)
+    scale = np.max(np.abs(ref).reshape(5, -1), axis=1)[:, None, None]
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10
+
+
 def test_penalty_makes_rim_an_exact_dirichlet_condition():
     # beta* = NUTRIENT_PENALTY puts the effective c = 1 on phi = 1/2; beta = 4 half a width inside
     assert abs(effective_rim_offset(NUTRIENT_PENALTY)) < 1e-6
@@ -110,6 +136,10 @@ def test_too_large_explicit_step_is_caught():
     with pytest.raises(ConvergenceError, match="non-finite") as info:
         solve(XI20, dt=1.6e-3, **kw)
     assert info.value.tau is not None and info.value.tau < 0.5
+    # twice the stable step survives the first stage but fails once the stresses have grown
+    with pytest.raises(ConvergenceError, match="non-finite") as info:
+        solve(XI20, dt=8e-4, **kw)
+    assert 0.2 < info.value.tau < 0.5
 
 
 def test_too_small_interface_width_is_caught():
