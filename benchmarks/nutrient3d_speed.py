@@ -40,15 +40,15 @@ def main(quick=False):
 
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
     B, C = AGAR_MODELS["B"], AGAR_MODELS["C"]
-    dflt = dict(n3.DEFAULTS)
-    scale = {"dr": 2, "dz": 2} if quick else {}
-    for k, v in scale.items():
-        dflt[k] *= v
-    print("\n1. figure set at the default resolution", dflt)
+    from nutrient3d.scenes import scene_numerics
+
+    nums = {n: scene_numerics(n, quick) for n in ("B", "C")}
+    dflt = nums["C"]
+    print("\n1. figure set at the figure resolution (scenes.scene_numerics):", nums)
     total = 0.0
     res = {}
     for name, p in (("B", B), ("C", C)):
-        kw = dict(dflt, dz=min(dflt["dz"], p.depth / 8))
+        kw = nums[name]
         res[name], w = _timed(n3.solve_axisymmetric, p, **kw)
         total += w
         print(f"   model {name}: {w:6.1f} s  cells {res[name].attrs['cells']}, steps {res[name].attrs['stat_steps']}, "
@@ -71,7 +71,7 @@ def main(quick=False):
 
     print("\n2. accuracy")
     for name, p in (("B", B), ("C", C)):
-        kw = dict(dflt, dz=min(dflt["dz"], p.depth / 8), tol=dflt["tol"] / 8)
+        kw = dict(nums[name], tol=nums[name]["tol"] / 8)
         band = (res[name].attrs["num_r_band_lo"], res[name].attrs["num_r_band_hi"])
         fine, w = _timed(n3.solve_axisymmetric, p, r_band=band, **kw)
         dc = float(np.max(np.abs(fine.c_center / res[name].c_center - 1)[1:]))
@@ -94,17 +94,24 @@ def main(quick=False):
     print("\n4. FiPy solver-tolerance pitfall: model C to tau = 1, FiPy eq.solve with LinearLUSolver")
     from fipy import LinearLUSolver
     print(f"   FiPy default: tolerance {LinearLUSolver().tolerance}, criterion {LinearLUSolver().criterion!r}")
-    for tol_s in ("default", 1e-12):
-        try:
-            ds, w = _timed(n3.solve_axisymmetric, C, tau_end=1.0, save_every=0.5, dr=0.1, dz=0.02, ratio=1.15,
-                           backend="fipy", solver_tolerance=tol_s, r_band=(0.9, 2.0))
-            print(f"   tolerance {tol_s!s:>8}: c(0,0,1) = {float(ds.c_center[-1]):.5f}, r_b(1) = "
-                  f"{float(ds.r_b[-1]):.5f}, {w:.1f} s, steps {ds.attrs['stat_steps']}, sweeps {ds.attrs['stat_sweeps']}")
-        except ConvergenceError as exc:
-            print(f"   tolerance {tol_s!s:>8}: stopped: {exc}")
+    from nutrient3d.meshes import axisymmetric_geometry
+    from nutrient3d.stepper import NutrientStepper
 
+    g = axisymmetric_geometry(C.radius, C.depth, dr=0.1, dz=0.02, r_lo=0.9, r_hi=2.0, ratio=1.15)
+    for tol_s, guard in (("default", True), ("default", False), (1e-12, True)):
+        st = NutrientStepper(g, C, tol=n3.DEFAULTS["tol"], backend="fipy", solver_tolerance=tol_s, guard=guard)
+        t0 = time.perf_counter()
+        try:
+            r = st.run(1.0, [0.0, 1.0])
+        except ConvergenceError as exc:
+            print(f"   tolerance {tol_s!s:>8} (skip guard on): stopped: {exc}")
+            continue
+        c00 = float(st.surface(r["c"][-1], r["r_b"][-1])[1][0])
+        print(f"   tolerance {tol_s!s:>8} (skip guard {'on' if guard else 'off'}): c(0,0,1) = {c00:.5f}, "
+              f"r_b(1) = {r['r_b'][-1]:.5f}, {time.perf_counter() - t0:.1f} s, steps {r['stats']['steps']}, "
+              f"sweeps {r['stats']['sweeps']}")
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="coarser spacing (x2) for a fast look")
+    ap.add_argument("--quick", action="store_true", help="the figures' quick settings, for a fast look")
     main(quick=ap.parse_args().quick)

@@ -139,7 +139,7 @@ class NutrientStepper:
 
     def __init__(self, geometry, params, *, uptake=None, tol=1e-4, newton_tol=None, floor=1e-3,
                  dt0=1e-6, dt_max=0.25, max_sweeps=8, solver="lu", solver_tolerance=1e-12,
-                 backend="matrix", r_stop=None):
+                 backend="matrix", r_stop=None, guard=True):
         import fipy as fp
 
         if not (tol > 0 and math.isfinite(tol)):
@@ -156,6 +156,7 @@ class NutrientStepper:
         self.newton_tol = tol / 100 if newton_tol is None else newton_tol
         self.dt0, self.dt_max, self.max_sweeps = dt0, dt_max, max_sweeps
         self.r_stop = r_stop
+        self.guard = guard
         mesh = geometry.mesh
         self.var = fp.CellVariable(mesh=mesh, value=1.0)
         self.lhs = fp.CellVariable(mesh=mesh, value=0.0)
@@ -335,7 +336,7 @@ class NutrientStepper:
                 h *= 0.25
                 continue
             c_new, r_new, rate = res
-            if len(hist) == 1 and np.array_equal(c_new, hist[-1][1]) and self.J > 0:
+            if self.guard and len(hist) == 1 and np.array_equal(c_new, hist[-1][1]) and self.J > 0:
                 raise ConvergenceError("the first step left c unchanged: a linear solve was skipped "
                                        "(solver tolerance too loose?)", tau=h)
             # error control (BDF2 steps with three history points)
