@@ -47,7 +47,7 @@ def _classify(r, ref, keys, tol):
 def _lagrangian_map(cache, quick, progress, scheduler=None):
     xi, tau_end, tol = 200.0, 3.0, 1e-3
     nodes = [21, 41, 81] if quick else [21, 41, 81, 161]
-    steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    steps = [1.0, 0.3, 0.1, 0.03] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
     grid = [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
@@ -68,7 +68,7 @@ def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
 
     tau_end, tol = 3.0, 1e-3
     xis = [2.0, 20.0, 200.0] if quick else [2.0, 6.0, 20.0, 60.0, 200.0]
-    steps = [3.0, 1.0, 0.3, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    steps = [1.0, 0.3, 0.1, 0.03] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end)
                                         for x in xis], cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                      desc="lagrangian xi refs")
