@@ -60,7 +60,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     # (B) c(0, z, t) and the collapse
     ax = axes[1]
-    ins = ax.inset_axes([0.1, 0.08, 0.42, 0.42])
+    ins = ax.inset_axes([0.14, 0.16, 0.38, 0.36])
     col = dsC.c.isel(r=0)
     z = dsC.z.values
     residuals = {}
