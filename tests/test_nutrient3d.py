@@ -239,3 +239,20 @@ def test_axisymmetric_matches_3d_box_refined():
     disc = abs(float(a.r_b[-1] - a3.r_b[-1]))
     print(f"|box - axi| r_b(1): {gaps[0]:.2e} (dr 0.2), {gaps[1]:.2e} (dr 0.1); axi discretisation {disc:.2e}")
     assert gaps[1] < disc and gaps[1] < gaps[0]
+
+
+def test_against_spec_measured_facts():
+    """SPEC section 8 records values measured by an earlier, independent implementation at D = 1.733:
+    model C c(0, 0, 1) = 0.3459 (with a tight solver tolerance); thin agar B r_b(5) = 3.1657 and the
+    depth-averaged plane model 3.1669. Agreement to 1e-3 relative (their stated digits)."""
+    from nutrient3d.scenes import scene_numerics
+
+    Bd, Cd = B.replace(diffusivity=1.733), C.replace(diffusivity=1.733)
+    c = n3.solve_axisymmetric(Cd, tau_end=1.0, save_every=0.5, **scene_numerics("C"))
+    b = n3.solve_axisymmetric(Bd, **scene_numerics("B", params=Bd))
+    pl = n3.solve_plane(Bd, dr=0.0125, inner_factor=1.0, tol=5e-5)
+    print(f"D = 1.733: C c(0,0,1) = {float(c.c_center[-1]):.5f} (SPEC 0.3459); B r_b(5) = {float(b.r_b[-1]):.5f} "
+          f"(3.1657); plane r_b(5) = {float(pl.r_b[-1]):.5f} (3.1669)")
+    assert float(c.c_center[-1]) == pytest.approx(0.3459, rel=1e-3)
+    assert float(b.r_b[-1]) == pytest.approx(3.1657, rel=1e-3)
+    assert float(pl.r_b[-1]) == pytest.approx(3.1669, rel=1e-3)
