@@ -17,7 +17,8 @@ zero flux elsewhere, c(tau = 0) = 1, r_b(0) = 1, k_a = 2 phi(c) (SPEC 4), on
   dc/dtau = D lap c - (J_0/H_s) phi(c) under the biofilm, zero flux at R_s.
 
 Each returns the shared result schema (SPEC 7): ``c`` on (tau, r, z) (box: x, y, z),
-``c_surface`` on (tau, r) (box: x, y), ``c_center(tau)`` = c(0, 0, tau),
+``c_surface`` on (tau, r) (box: x, y), ``c_center(tau)`` = c(0, 0, tau) (the surface value over
+the axis cell, second order in dr),
 ``uptake_total(tau)``, ``r_b(tau)``, plus ``nutrient_total(tau)`` (the nutrient left in the
 agar) and the run statistics as attributes.
 
