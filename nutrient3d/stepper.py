@@ -135,6 +135,16 @@ class NutrientStepper:
         'lu' (`LinearLUSolver`) or 'pcg' (`LinearPCGSolver`), both with ``solver_tolerance``.
     solver_tolerance : float or 'default'
         Linear solver tolerance ('default' reproduces FiPy's default; see SPEC 8).
+    backend : str
+        'matrix' (default): FiPy assembles the diffusion matrix once (checked against FiPy's own
+        assembly of the full equation), each sweep adds the diagonal and solves with scipy;
+        'fipy': FiPy's ``eq.solve`` every sweep (the reference; a test checks they agree).
+    dt0, dt_max, max_sweeps : float, float, int
+        First step, largest step, sweeps before a step is retried with h/4.
+    r_stop : float, optional
+        Raise `RimOutsideBand` when r_b passes it (the caller widens the fine band).
+    guard : bool
+        Stop with `ConvergenceError` if the first step leaves c unchanged (a skipped solve).
     """
 
     def __init__(self, geometry, params, *, uptake=None, tol=1e-4, newton_tol=None, floor=1e-3,
