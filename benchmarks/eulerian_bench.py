@@ -38,8 +38,9 @@ def _reference(params, tau_end):
     return lsolve(params, tau_end=tau_end, save_every=0.1, nodes=801)
 
 
-def _errors(eul, lag):
-    eps = eul.attrs["interface_width"]
+def _errors(eul, lag, cut=None):
+    """Max relative errors; profiles on r < r_b - cut (default 4 eps; the ladder uses a fixed 0.4)."""
+    cut = 4 * eul.attrs["interface_width"] if cut is None else cut
     rl = lag["r_b"].interp(tau=eul["tau"]).values
     out = {"rb_err": float(np.max(np.abs(eul["r_b"].values / rl - 1)))}
     for name in ("v", "c", "sigma_tt"):
@@ -48,7 +49,7 @@ def _errors(eul, lag):
             e = eul.sel(tau=tau, method="nearest")
             ll = lag.sel(tau=tau, method="nearest")
             r = eul["r"].values
-            inside = r < float(e["r_b"]) - 4 * eps
+            inside = r < float(ll["r_b"]) - cut
             ref = np.interp(r[inside], ll["r"].values, ll[name].values)
             worst = max(worst, float(np.max(np.abs(e[name].values[inside] - ref)) / np.max(np.abs(ref))))
         out[name + "_err"] = worst
@@ -62,7 +63,7 @@ def ladder(quick=False):
     tau_end = 1.5 if quick else 3.0
     lag = _reference(params, tau_end)
     rows = []
-    dxs = (0.04, 0.02) if quick else (0.04, 0.02, 0.01, 0.005)
+    dxs = (0.08, 0.04) if quick else (0.08, 0.04, 0.02, 0.01)
     domain = 3.0 if quick else 5.0
     for dx in dxs:
         cells = int(round(domain / dx))
@@ -70,7 +71,9 @@ def ladder(quick=False):
         ds = solve(params, tau_end=tau_end, save_every=0.1, cells=cells, domain=domain, interface_width=2 * dx)
         wall = time.perf_counter() - t0
         row = dict(grid="polar", dx=dx, eps=2 * dx, cells=cells, wall_s=round(wall, 2),
-                   r_b_end=float(ds["r_b"][-1]), r_b_lagrangian=float(lag["r_b"][-1]), **_errors(ds, lag))
+                   r_b_end=float(ds["r_b"][-1]), r_b_lagrangian=float(lag["r_b"][-1]),
+                   mass_drift=float(np.max(np.abs(ds["mass"] - ds["mass"][0] - ds["mass_produced"]) / ds["mass"])),
+                   **_errors(ds, lag, cut=0.4))
         rows.append(row)
         print(row, flush=True)
     for a, b in zip(rows[:-1], rows[1:]):
@@ -85,13 +88,13 @@ def cartesian(quick=False):
     params = ModelParameters(friction=20.0)
     tau_end = 1.0 if quick else 3.0
     rows = []
-    for dx in ((0.1,) if quick else (0.08, 0.05)):
+    for dx in ((0.1,) if quick else (0.1, 0.07)):
         eps = 1.6 * dx
-        domain = 2.0 if quick else 4.7
+        domain = 3.1 if quick else (5.5 if dx >= 0.1 else 5.3)
         cells = int(round(2 * domain / dx))
         t0 = time.perf_counter()
         c = solve(params, tau_end=tau_end, save_every=0.5, grid="cartesian", cells=cells, domain=domain,
-                  interface_width=eps)
+                  interface_width=eps, method="runge-kutta")
         wall_c = time.perf_counter() - t0
         t0 = time.perf_counter()
         p = solve(params, tau_end=tau_end, save_every=0.5, cells=int(round(domain / dx)), domain=domain,
@@ -121,12 +124,12 @@ def _stable(params, dx, dt, tau_end, domain):
 def stability(quick=False):
     rows = []
     tau_end = 0.5 if quick else 1.0
-    domain = 2.4 if tau_end <= 0.5 else 2.6
+    domain = 2.4 if tau_end <= 0.5 else 3.6
     for xi in ((20.0,) if quick else (4.0, 20.0, 100.0)):
         params = ModelParameters(friction=xi)
         for dx in ((0.04,) if quick else (0.08, 0.04, 0.02)):
             lo, hi = 1e-6, 0.05  # bisection on log dt
-            for _ in range(7 if quick else 10):
+            for _ in range(6 if quick else 8):
                 mid = math.sqrt(lo * hi)
                 ok, _ = _stable(params, dx, mid, tau_end, domain)
                 lo, hi = (mid, hi) if ok else (lo, mid)

@@ -300,6 +300,10 @@ def cartesian_measure(grid, p):
     angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
 
     def measure(data):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return _measure(data)
+
+    def _measure(data):
         from .results import crossing
 
         X, Y = data[0], data[1]

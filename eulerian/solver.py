@@ -57,7 +57,7 @@ def _band_pattern(nfields: int, n: int, band: int):
 
 def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_every: float = 0.1,
           grid: str = "polar", cells: int | None = None, interface_width: float | None = None,
-          domain: float | None = None, method: str = "LSODA", dt: float | None = None,
+          domain: float | None = None, method: str | None = None, dt: float | None = None,
           rtol: float = 1e-5, atol: float = 1e-8, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True):
@@ -82,10 +82,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     domain : float, optional
         Domain radius (half side); default the expected r_b(tau_end) plus room for the
         layer. A domain too small for the expected radius raises `ParameterError`.
-    method : {'LSODA', 'BDF', 'Radau', 'explicit', 'runge-kutta'}
+    method : {'LSODA', 'BDF', 'Radau', 'explicit', 'runge-kutta'}, optional
         Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`;
-        default LSODA), py-pde's explicit Euler with fixed step `dt`, or py-pde's
-        adaptive explicit Runge-Kutta (used for the Cartesian grid).
+        default LSODA on the polar grid), py-pde's explicit Euler with fixed step `dt`,
+        or py-pde's adaptive explicit Runge-Kutta (default on the Cartesian grid, where
+        it was faster than banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured
+        side by side under load).
     dt : float, optional
         Fixed step for ``method='explicit'`` (required there).
     rtol, atol : float
@@ -126,6 +128,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
     if grid not in DEFAULTS:
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
+    if method is None:
+        method = "LSODA" if grid == "polar" else "runge-kutta"
     if method not in ("BDF", "Radau", "LSODA", "explicit", "runge-kutta"):
         raise ParameterError("method", method, "'LSODA', 'BDF', 'Radau', 'explicit' or 'runge-kutta'")
     if method == "explicit" and (dt is None or not dt > 0):
@@ -189,7 +193,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             else:
                 kw["jac_sparsity"] = results.cartesian_pattern(nf, cells)
         else:
-            kw.update(lband=2 if grid == "polar" else None, uband=2 if grid == "polar" else None)
+            band = 2 if grid == "polar" else cells + 1  # 3-point (polar) / 9-point (cartesian) stencil
+            kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
     try:
         eq.solve(state, t_range=tau_end, tracker=trackers, backend=backend, **solver_kw)

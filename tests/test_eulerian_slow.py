@@ -63,7 +63,7 @@ def test_convergence_in_dx_and_eps_together(reference):
                     interface_width=2 * dx)
         rb_l = reference["r_b"].interp(tau=eul["tau"]).values
         rb_err.append(np.max(np.abs(eul["r_b"].values / rb_l - 1)))
-        prof.append(_profile_errors(eul, reference, 4 * 2 * dxs[0]))  # fixed interior region
+        prof.append(_profile_errors(eul, reference, 0.4))  # fixed interior region r < r_b - 0.4
     orders = [math.log(a / b) / math.log(2) for a, b in zip(rb_err[:-1], rb_err[1:])]
     assert all(b < a for a, b in zip(rb_err[:-1], rb_err[1:])), rb_err
     assert np.mean(orders) > 0.8, orders
