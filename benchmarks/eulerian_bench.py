@@ -137,7 +137,7 @@ def stability(quick=False):
             bad, msg = _stable(params, dx, hi * 1.05, tau_end, domain)
             row = dict(xi=xi, dx=dx, tau_end=tau_end, dt_stable=lo, dt_unstable=hi,
                        scaled=lo * 1.0 / (xi * dx**2), r_b_at_stable=float(ds["r_b"][-1]) if ok else float("nan"),
-                       failure_above=msg if isinstance(msg, str) else "none")
+                       failure_above=msg if isinstance(msg, str) else "ran at 1.05 dt_unstable (fuzzy boundary)")
             rows.append(row)
             print(row, flush=True)
     return rows

@@ -143,7 +143,7 @@ def _rate(data, dx, dy, x0, y0, p):
         xx[:, j] = xc
     for i in range(n):
         yy[i, :] = yc
-    r2 = xx * xx + yy * yy
+    r2 = np.maximum(xx * xx + yy * yy, 0.25 * (dx * dx + dy * dy))  # finite in a cell at the origin
     w = pc / (phi + pc)
     vx = vx + w * Q / (2 * np.pi) * xx / r2
     vy = vy + w * Q / (2 * np.pi) * yy / r2
@@ -259,7 +259,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
             y = y0 + (j + 0.5) * dy
-            w = pc / (phi[i, j] + pc) * Q / (2 * np.pi) / (x * x + y * y)
+            w = pc / (phi[i, j] + pc) * Q / (2 * np.pi) / max(x * x + y * y, 0.25 * (dx * dx + dy * dy))
             ux = vx[i, j] + w * x
             uy = vy[i, j] + w * y
             uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)

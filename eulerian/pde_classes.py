@@ -3,7 +3,10 @@
 Each class has a numpy `evolution_rate` (the readable reference) and a
 `make_evolution_rate(state, backend)` that returns the numba-compiled
 right-hand side for the numba backend (py-pde 0.59 ignores an override of
-`_make_pde_rhs_numba`; see SPEC section 8). The equations are in
+`_make_pde_rhs_numba`; see SPEC section 8). The compiled rhs raises
+`FloatingPointError` on a non-finite result: py-pde's adaptive explicit
+stepper would otherwise retry a NaN step at dt_min forever (measured), and
+scipy's integrators are stopped by py-pde on NaN anyway. The equations are in
 `eulerian.model`, `eulerian.polar` and `eulerian.cartesian`.
 """
 
@@ -77,7 +80,10 @@ class EulerianPolarPDE(_EulerianBase):
 
         @nb.njit(error_model="numpy")
         def rhs(data, t):
-            return polar_rate_numba(data, dr, p, np.empty_like(data))
+            out = polar_rate_numba(data, dr, p, np.empty_like(data))
+            if not np.all(np.isfinite(out)):
+                raise FloatingPointError("non-finite right-hand side")
+            return out
 
         return rhs
 
@@ -107,6 +113,9 @@ class EulerianCartesianPDE(_EulerianBase):
 
         @nb.njit(error_model="numpy")
         def rhs(data, t):
-            return cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
+            out = cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
+            if not np.all(np.isfinite(out)):
+                raise FloatingPointError("non-finite right-hand side")
+            return out
 
         return rhs

@@ -204,7 +204,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         t_fail = health.times[-1] if health.times else 0.0
         raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
     wall = time.perf_counter() - t0
-    if not health.times or health.times[-1] < tau_end - 1e-6 * max(1.0, tau_end):
+    slack = max(1e-6 * max(1.0, tau_end), 1.01 * (dt or 0.0))  # a fixed step may stop short by < dt
+    if not health.times or health.times[-1] < tau_end - slack:
         raise ConvergenceError("run stopped before tau_end (non-finite data caught by the consistency tracker)",
                                tau=health.times[-1] if health.times else 0.0)
     return results.build_dataset(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
