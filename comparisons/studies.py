@@ -104,3 +104,32 @@ def lagrangian_profile(*, friction, tau, nodes, rtol=None):
     return {"r": d["r"].values.tolist(), "sigma_tt": d["sigma_tt"].values.tolist(),
             "anisotropy": d["anisotropy"].values.tolist(), "r_b": float(d["r_b"]),
             "wall": float(d.attrs["wall_time"])}
+
+
+def column_fixed_step_point(*, dz, dt=None, max_sweeps=4, tau_end=5.0, tol=1e-3):
+    """The 1D agar column of Fig. S2C (model C's parameters) stepped by FiPy + Newton-linearised
+    Monod flux with a fixed step ``dt`` (None: the adaptive BDF2 reference at ``tol``).
+
+    With a fixed step the error control is switched off (tol = 1e9, dt0 = dt_max = dt) and
+    each step may sweep the linearised flux ``max_sweeps`` times; a step whose sweeps do not
+    converge is retried at dt/4 by the stepper (counted in ``rejected``).
+    """
+    from chemomech import AGAR_MODELS, ConvergenceError
+    from nutrient3d.meshes import column_geometry
+    from nutrient3d.stepper import NutrientStepper
+
+    p = AGAR_MODELS["C"]
+    g = column_geometry(p.depth, dz=dz)
+    if dt is None:
+        st = NutrientStepper(g, p, tol=tol)
+    else:
+        st = NutrientStepper(g, p, tol=1e9, newton_tol=1e-9, dt0=dt, dt_max=dt, max_sweeps=max_sweeps)
+    t0 = time.perf_counter()
+    try:
+        res = st.run(tau_end, np.linspace(0.0, tau_end, 11))
+    except (ConvergenceError, FloatingPointError) as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    # cells run bottom to top: the last one is under the surface z = 0
+    return {"status": "ok", "wall": time.perf_counter() - t0, "r_b": list(map(float, res["r_b"])),
+            "c_top": [float(c[-1]) for c in res["c"]], "rejected": int(st.stats["rejected"] + st.stats["newton_failures"]),
+            "steps": int(st.stats["steps"])}

@@ -15,6 +15,9 @@ parameters in ``OUT/cache/stability``, and classified by the solver's own failur
 Maps (a method whose solver is not installed is skipped and said so):
 
 * Lagrangian, TR-BDF2 with a fixed step over (step, friction xi = 2..200) at the default nodes;
+* FiPy 1D agar column (Fig. S2C, model C) with the Newton-linearised Monod flux, BDF2 with a
+  fixed step over (step, surface cell size); reference: adaptive BDF2 (tol 1e-6) at the same dz;
+  tolerance 1e-3 in r_b and the surface concentration;
 * Lagrangian, TR-BDF2 with a fixed step at high friction (xi = 200, tau 0 -> 3); reference: the
   adaptive run (rtol 1e-7) at the same node count; tolerance 1e-3 in r_b(3) and sigma_tt(0, 3).
 """
@@ -56,7 +59,7 @@ def _lagrangian_map(cache, quick, progress, scheduler=None):
     for s, r in zip(grid, res):
         ref = refs[nodes.index(s["nodes"])]
         cls, err = _classify(r, ref, ("r_b", "sigma_tt0"), tol)
-        cells.append(dict(x=s["fixed_step"], y=s["nodes"], cls=cls, error=err, message=r.get("message", ""),
+        cells.append(dict(x=s["fixed_step"], y=s["nodes"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""),
                           settings=s))
     return dict(name=f"Lagrangian TR-BDF2, fixed step, xi = {xi:g}", xlabel="time step dtau",
                 ylabel="mesh nodes", reference="adaptive run (rtol 1e-7) at the same nodes",
@@ -78,14 +81,34 @@ def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     cells = []
     for s, r in zip(grid, res):
         cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b", "sigma_tt0"), tol)
-        cells.append(dict(x=s["fixed_step"], y=s["friction"], cls=cls, error=err, message=r.get("message", ""),
+        cells.append(dict(x=s["fixed_step"], y=s["friction"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""),
                           settings=s))
     return dict(name=f"Lagrangian TR-BDF2, fixed step, {DEFAULT_NODES} nodes", xlabel="time step dtau",
                 ylabel="friction xi", reference="adaptive run (rtol 1e-7) at the same xi",
                 tolerance=tol, cells=cells)
 
 
-MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map)]
+def _nutrient_map(cache, quick, progress, scheduler=None):
+    from comparisons.studies import column_fixed_step_point
+
+    tol = 1e-3
+    dzs = [0.08, 0.04, 0.02] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
+    steps = [1.0, 0.1, 0.01] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
+    refs = run_sweep(column_fixed_step_point, [dict(dz=dz, tol=1e-6) for dz in dzs], cache_dir=cache, workers=1,
+                     scheduler=scheduler, progress=progress, desc="nutrient refs")
+    grid = [dict(dz=dz, dt=dt, max_sweeps=4) for dz in dzs for dt in steps]
+    res = run_sweep(column_fixed_step_point, grid, cache_dir=cache, workers=1, scheduler=scheduler,
+                    progress=progress, desc="nutrient map")
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, refs[dzs.index(s["dz"])], ("r_b", "c_top"), tol)
+        cells.append(dict(x=s["dt"], y=s["dz"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""), settings=s))
+    return dict(name="FiPy 1D column (model C), BDF2 fixed step,\nNewton-linearised Monod flux, 4 sweeps",
+                xlabel="time step dtau", ylabel="surface cell dz", reference="adaptive BDF2 (tol 1e-6), same dz",
+                tolerance=tol, cells=cells)
+
+
+MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map), ("nutrient", _nutrient_map)]
 
 
 def _draw(maps, path):
@@ -108,11 +131,12 @@ def _draw(maps, path):
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
         for c in m["cells"]:
             if np.isfinite(c["error"]):
-                ax.text(xs.index(c["x"]), ys.index(c["y"]), f"{c['error']:.0e}", ha="center", va="center",
-                        fontsize=7)
+                label = f"{c['error']:.0e}" + (f"\n{c['rejected']} cut" if c.get("rejected") else "")
+                ax.text(xs.index(c["x"]), ys.index(c["y"]), label, ha="center", va="center", fontsize=6.5)
         ax.set_xlabel(m["xlabel"])
         ax.set_ylabel(m["ylabel"])
-        ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}", fontsize=8)
+        ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}\n"
+                     "cell: error vs ref, steps the solver had to cut", fontsize=8)
     fig.legend(handles=[Patch(color=colours[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=130)
@@ -132,10 +156,11 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     _draw(maps, out_dir / f"{NAME}.png")
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["map", "x", "y", "class", "error", "settings", "message"])
+        w.writerow(["map", "x", "y", "class", "error", "steps_cut", "settings", "message"])
         for m in maps:
             for c in m["cells"]:
-                w.writerow([m["name"], c["x"], c["y"], c["cls"], c["error"], json.dumps(c["settings"]), c["message"]])
+                w.writerow([m["name"].replace("\n", " "), c["x"], c["y"], c["cls"], c["error"], c.get("rejected", 0),
+                            json.dumps(c["settings"]), c["message"]])
     summary = {}
     for m in maps:
         counts = {k: sum(c["cls"] == k for c in m["cells"]) for k in CLASSES}
