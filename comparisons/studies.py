@@ -64,7 +64,7 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
     }
 
 
-def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz, tol, ratio=None, tau_end=5.0,
+def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, tol, ratio=None, tau_end=5.0,
                      surface_uptake=None):
     """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end."""
     from chemomech import AGAR_MODELS, ConvergenceError
@@ -75,7 +75,8 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz, tol, ratio=N
         p = p.replace(surface_uptake=surface_uptake)
     t0 = time.perf_counter()
     try:
-        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, dr=dr, dz=dz, tol=tol, ratio=ratio)
+        spacing = dict(dr=dr) if geometry == "plane" else dict(dr=dr, dz=dz)
+        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, tol=tol, ratio=ratio, **spacing)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs.get("num_wall_s", time.perf_counter() - t0)),

@@ -12,9 +12,10 @@ Families (a family whose solver is not installed is skipped and said so):
   the finest run; error = max relative error of r_b(5) and sigma_tt(0, 5).
 * nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
   finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0-5.
-* model choice: the reduced 2D model A (Lagrangian kinematic mode) against the full 3D
-  thin-agar model B, error in r_b(tau) relative to a fine B run (paper's parameters: the
-  two differ by the physics, not the numerics, see SPEC 4).
+* model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
+  relative to a fine B run: model A (Lagrangian kinematic mode, c = 1 at the rim, paper's
+  parameters: it differs from B by its physics, SPEC 4) and the depth-averaged plane model
+  (uptake J_0/H_s, the exact thin-agar limit), beside a coarse full-3D B run.
 """
 
 from __future__ import annotations
@@ -92,17 +93,19 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
     from comparisons.studies import model_a_point, nutrient3d_point
 
     ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, tol=1e-3)
-    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, tol=3e-3)]
+    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, tol=3e-3),
+                  dict(model="B", geometry="plane", dr=0.1, tol=3e-3),
+                  dict(model="B", geometry="plane", dr=0.05, tol=1e-3)]
     res = run_sweep(nutrient3d_point, [ref] + candidates, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="model choice")
     a = run_sweep(model_a_point, [dict()], cache_dir=cache, workers=1, progress=False)[0]
     r_ref = res[0]
     points = [dict(settings=dict(model="A: reduced 2D (Lagrangian kinematic)"),
-                   error=relative_error(a["r_b"], r_ref["r_b"]), wall=a["wall"], status="ok", default=True)]
+                   error=relative_error(a["r_b"], r_ref["r_b"]), wall=a["wall"], status="ok", default=False)]
     for s, r in zip(candidates, res[1:]):
         points.append(dict(settings=s, error=relative_error(r["r_b"], r_ref["r_b"]), wall=r["wall"],
                            status=r["status"], default=False))
-    return dict(name="model choice: reduced 2D (A) vs full 3D thin agar (B)",
+    return dict(name="model choice: reduced 2D (A; depth-averaged plane) vs full 3D thin agar (B)",
                 reference=f"model B, dr {ref['dr']:g}, dz {ref['dz']:g} (paper's J_0 = 0.26)",
                 metric="max rel. error of r_b(tau), tau 0-5", points=points)
 
