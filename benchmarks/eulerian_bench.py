@@ -64,7 +64,7 @@ def ladder(quick=False):
     lag = _reference(params, tau_end)
     rows = []
     dxs = (0.08, 0.04) if quick else (0.08, 0.04, 0.02, 0.01)
-    domain = 3.0 if quick else 5.0
+    domain = 3.0 if quick else 5.6
     for dx in dxs:
         cells = int(round(domain / dx))
         t0 = time.perf_counter()

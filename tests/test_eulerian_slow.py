@@ -59,7 +59,7 @@ def test_convergence_in_dx_and_eps_together(reference):
     dxs = (0.08, 0.04, 0.02, 0.01)
     rb_err, prof = [], []
     for dx in dxs:
-        eul = solve(XI20, tau_end=3.0, save_every=0.1, cells=int(round(5.0 / dx)), domain=5.0,
+        eul = solve(XI20, tau_end=3.0, save_every=0.1, cells=int(round(5.6 / dx)), domain=5.6,
                     interface_width=2 * dx)
         rb_l = reference["r_b"].interp(tau=eul["tau"]).values
         rb_err.append(np.max(np.abs(eul["r_b"].values / rb_l - 1)))
