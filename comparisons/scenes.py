@@ -12,8 +12,10 @@ Reductions and their checks:
   identical result (no wrinkle anywhere) -- exact;
 * kinematic at zero friction: the force-balance model at small friction
   (``CHECK_FRICTION``) -- exact for uniform growth (r = R0 e^tau, stress free);
-* axisymmetric: the Eulerian Cartesian 2D run of the same scene (when the scene is run by
-  the Eulerian solver).
+* axisymmetric agar scene: the genuinely 3D FiPy mesh (`nutrient3d.solve_box`) against the
+  axisymmetric (r, z) model at the same coarse spacing;
+* axisymmetric biofilm scene (``check_symmetry=True``, minutes): the Eulerian 2D Cartesian
+  run against the Eulerian polar run of the same scene.
 """
 
 from __future__ import annotations
@@ -56,7 +58,31 @@ def _r_b_difference(a, b) -> float:
     return float(np.max(np.abs(a["r_b"].values - rb_b) / np.abs(rb_b)))
 
 
-def run_scene(scene: Scene, *, check: bool = False, **numerics):
+def _run_nutrient3d(scene: Scene, choice: ModelChoice, geometry=None, **numerics):
+    from nutrient3d import solve
+
+    geometry = geometry or ("axisymmetric" if choice.geometry == "axisymmetric" else "box")
+    return solve(scene.agar, geometry=geometry, tau_end=scene.tau_end, save_every=scene.save_every, **numerics)
+
+
+def _run_eulerian(scene: Scene, choice: ModelChoice, grid=None, **numerics):
+    from eulerian import solve
+
+    grid = grid or ("polar" if choice.geometry == "axisymmetric" else "cartesian")
+    return solve(scene.params, tau_end=scene.tau_end, save_every=scene.save_every, grid=grid, **numerics)
+
+
+def _agar_check(scene, choice, ds, numerics):
+    coarse = {k: numerics[k] for k in ("dr", "dz") if k in numerics} or dict(dr=0.2, dz=0.1)
+    axi = _run_nutrient3d(scene, choice, geometry="axisymmetric", **coarse)
+    box = _run_nutrient3d(scene, choice, geometry="box", **coarse)
+    ds.attrs["check_model"] = f"nutrient3d genuinely 3D mesh vs axisymmetric at {coarse}"
+    ds.attrs["check_r_b_difference"] = _r_b_difference(box, axi)
+    ds.attrs["check_c_center_difference"] = float(np.max(np.abs(box["c_center"].values - axi["c_center"].values)))
+    return ds
+
+
+def run_scene(scene: Scene, *, check: bool = False, check_symmetry: bool = False, **numerics):
     """Run ``scene`` with the least model it needs.
 
     Parameters
@@ -65,7 +91,11 @@ def run_scene(scene: Scene, *, check: bool = False, **numerics):
     check : bool
         Also run the fuller model and record the measured difference in the attributes.
     **numerics
-        Solver-specific numerical options (e.g. ``nodes``, ``rtol`` for the Lagrangian solver).
+        Solver-specific numerical options (e.g. ``nodes``, ``rtol`` for the Lagrangian solver,
+        ``dr``, ``dz`` for nutrient3d, ``cells`` for the Eulerian solver).
+    check_symmetry : bool
+        For an axisymmetric biofilm scene, also run the Eulerian polar and 2D Cartesian grids and
+        record their r_b difference (minutes of compute).
 
     Returns
     -------
@@ -73,8 +103,14 @@ def run_scene(scene: Scene, *, check: bool = False, **numerics):
         The result in the shared schema, with ``model_*`` (and ``check_*``) attributes.
     """
     choice = least_model(scene)
-    if choice.solver != "lagrangian":
-        raise NotImplementedError(f"run_scene: the {choice.solver} path is not wired yet")
+    if choice.solver == "nutrient3d":
+        ds = _run_nutrient3d(scene, choice, **numerics)
+        ds.attrs.update(choice.as_attrs())
+        return _agar_check(scene, choice, ds, numerics) if check else ds
+    if choice.solver == "eulerian":
+        ds = _run_eulerian(scene, choice, **numerics)
+        ds.attrs.update(choice.as_attrs())
+        return ds
     if choice.mechanics == "wrinkling":
         # decide from a flat run whether the closure is needed at all
         flat = _run_lagrangian(scene, choice._replace(mechanics="flat"), **numerics)
@@ -99,4 +135,9 @@ def run_scene(scene: Scene, *, check: bool = False, **numerics):
             ds.attrs["check_r_b_difference"] = _r_b_difference(ds, fuller)
             ds.attrs["check_field_difference"] = float(np.max(np.abs(ds["r"].values - fuller["r"].values)
                                                               / np.maximum(np.abs(fuller["r_b"].values), 1e-300)[:, None]))
+    if check_symmetry and choice.geometry == "axisymmetric":
+        polar = _run_eulerian(scene, choice, grid="polar")
+        cart = _run_eulerian(scene, choice, grid="cartesian")
+        ds.attrs["check_symmetry_model"] = "eulerian cartesian 2D vs eulerian polar"
+        ds.attrs["check_symmetry_r_b_difference"] = _r_b_difference(cart, polar)
     return ds

@@ -43,3 +43,29 @@ def test_kinematic_reduction_is_the_zero_friction_limit(monkeypatch):
     np.testing.assert_allclose(ds["r_b"].values, np.exp(ds["tau"].values), rtol=1e-5)
     slope = np.polyfit(np.log(xis), np.log(diffs), 1)[0]
     assert slope == pytest.approx(1.0, abs=0.1)
+
+
+def test_agar_scene_axisymmetric_reduction_checked_against_3d_mesh():
+    from chemomech import AGAR_MODELS
+    from nutrient3d import solve
+
+    scene = Scene(params=ModelParameters(friction=0.0), agar=AGAR_MODELS["C"], tau_end=1.0, save_every=0.5)
+    ds = scenes.run_scene(scene, check=True, dr=0.2, dz=0.1)
+    assert ds.attrs["model_solver"] == "nutrient3d" and ds.attrs["model_geometry"] == "axisymmetric"
+    # the 3D mesh differs from the axisymmetric model by less than the axisymmetric model's own
+    # discretisation difference under one refinement
+    fine = solve(AGAR_MODELS["C"], tau_end=1.0, save_every=0.5, dr=0.1, dz=0.05)
+    refinement = float(np.max(np.abs(fine["r_b"].values - ds["r_b"].values) / fine["r_b"].values))
+    assert ds.attrs["check_r_b_difference"] < refinement
+
+
+@pytest.mark.slow
+def test_non_axisymmetric_scene_runs_eulerian_cartesian_and_symmetry_check():
+    scene = Scene(params=ModelParameters(friction=20.0), tau_end=0.5, save_every=0.25)
+    ds = scenes.run_scene(scene, check_symmetry=True)
+    assert ds.attrs["model_solver"] == "lagrangian"
+    # polar and Cartesian Eulerian grids agree on r_b within 1 % (the Eulerian r_b tolerance of issue 5)
+    assert ds.attrs["check_symmetry_r_b_difference"] < 1e-2
+    cart = scenes.run_scene(Scene(params=ModelParameters(friction=20.0), axisymmetric=False, tau_end=0.5,
+                                  save_every=0.25))
+    assert cart.attrs["model_solver"] == "eulerian" and cart.attrs["model_geometry"] == "cartesian"
