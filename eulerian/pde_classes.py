@@ -4,9 +4,13 @@ Each class has a numpy `evolution_rate` (the readable reference) and a
 `make_evolution_rate(state, backend)` that returns the numba-compiled
 right-hand side for the numba backend (py-pde 0.59 ignores an override of
 `_make_pde_rhs_numba`; see SPEC section 8). The compiled rhs raises
-`FloatingPointError` on a non-finite result: py-pde's adaptive explicit
-stepper would otherwise retry a NaN step at dt_min forever (measured), and
-scipy's integrators are stopped by py-pde on NaN anyway. The equations are in
+`FloatingPointError` on a non-finite result when ``on_nonfinite='raise'``
+(explicit steppers: py-pde's adaptive stepper would otherwise retry a NaN
+step at dt_min forever, measured). With ``on_nonfinite='reject'`` (scipy's
+implicit integrators) non-finite entries are replaced by 1e20, so that a
+Newton iterate or trial step that leaves the admissible states (a folded
+map) fails the error test and the step is retried smaller, instead of py-pde
+aborting the run on NaN. The equations are in
 `eulerian.model`, `eulerian.polar` and `eulerian.cartesian`.
 """
 
@@ -33,8 +37,9 @@ class _EulerianBase(PDEBase):
     explicit_time_dependence = False
     complex_valued = False
 
-    def __init__(self, params: ModelParameters, *, interface_width: float):
+    def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise"):
         super().__init__()
+        self.on_nonfinite = on_nonfinite
         self.params = params
         self.interface_width = float(interface_width)
         self.constants = pack_parameters(params, self.interface_width)
@@ -78,11 +83,18 @@ class EulerianPolarPDE(_EulerianBase):
         dr = float(grid.discretization[0])
         p = self.constants.copy()
 
+        reject = self.on_nonfinite == "reject"
+
         @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = polar_rate_numba(data, dr, p, np.empty_like(data))
             if not np.all(np.isfinite(out)):
-                raise FloatingPointError("non-finite right-hand side")
+                if not reject:
+                    raise FloatingPointError("non-finite right-hand side")
+                flat = out.ravel()
+                for k in range(flat.size):
+                    if not np.isfinite(flat[k]):
+                        flat[k] = 1e20
             return out
 
         return rhs
@@ -111,11 +123,18 @@ class EulerianCartesianPDE(_EulerianBase):
         x0, y0 = (float(a[0]) for a in grid.axes_bounds)
         p = self.constants.copy()
 
+        reject = self.on_nonfinite == "reject"
+
         @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
             if not np.all(np.isfinite(out)):
-                raise FloatingPointError("non-finite right-hand side")
+                if not reject:
+                    raise FloatingPointError("non-finite right-hand side")
+                flat = out.ravel()
+                for k in range(flat.size):
+                    if not np.isfinite(flat[k]):
+                        flat[k] = 1e20
             return out
 
         return rhs

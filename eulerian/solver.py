@@ -157,14 +157,15 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("domain", domain, f">= {need:.4g} for tau_end = {tau_end:g}",
                              hint="the expected biofilm radius plus 8 eps would not fit")
 
+    policy = "reject" if method in ("LSODA", "BDF", "Radau") else "raise"
     if grid == "polar":
         g = PolarSymGrid(domain, cells)
-        eq = EulerianPolarPDE(params, interface_width=eps)
+        eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy)
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
-        eq = EulerianCartesianPDE(params, interface_width=eps)
+        eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
