@@ -136,8 +136,13 @@ def run_scene(scene: Scene, *, check: bool = False, check_symmetry: bool = False
             ds.attrs["check_field_difference"] = float(np.max(np.abs(ds["r"].values - fuller["r"].values)
                                                               / np.maximum(np.abs(fuller["r_b"].values), 1e-300)[:, None]))
     if check_symmetry and choice.geometry == "axisymmetric":
-        polar = _run_eulerian(scene, choice, grid="polar")
         cart = _run_eulerian(scene, choice, grid="cartesian")
-        ds.attrs["check_symmetry_model"] = "eulerian cartesian 2D vs eulerian polar"
+        a = cart.attrs
+        # the polar run at the Cartesian run's spacing and interface width
+        polar = _run_eulerian(scene, choice, grid="polar", cells=int(round(a["cells"] / 2)), domain=a["domain"],
+                              interface_width=a["interface_width"])
+        ds.attrs["check_symmetry_model"] = ("eulerian cartesian 2D vs eulerian polar at the same dx = "
+                                            f"{2 * a['domain'] / a['cells']:.3g}, eps = {a['interface_width']:.3g}")
+        ds.attrs["check_symmetry_spread"] = float(np.max(cart["r_b_spread"].values / cart["r_b"].values))
         ds.attrs["check_symmetry_r_b_difference"] = _r_b_difference(cart, polar)
     return ds

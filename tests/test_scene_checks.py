@@ -64,8 +64,10 @@ def test_non_axisymmetric_scene_runs_eulerian_cartesian_and_symmetry_check():
     scene = Scene(params=ModelParameters(friction=20.0), tau_end=0.5, save_every=0.25)
     ds = scenes.run_scene(scene, check_symmetry=True)
     assert ds.attrs["model_solver"] == "lagrangian"
-    # polar and Cartesian Eulerian grids agree on r_b within 1 % (the Eulerian r_b tolerance of issue 5)
+    # polar and Cartesian Eulerian grids at the same (dx, eps) agree on r_b within 1 % (the Eulerian
+    # r_b tolerance of issue 5), and the Cartesian run stays round (r_b over 8 rays within 0.5 %)
     assert ds.attrs["check_symmetry_r_b_difference"] < 1e-2
+    assert ds.attrs["check_symmetry_spread"] < 5e-3
     cart = scenes.run_scene(Scene(params=ModelParameters(friction=20.0), axisymmetric=False, tau_end=0.5,
                                   save_every=0.25))
     assert cart.attrs["model_solver"] == "eulerian" and cart.attrs["model_geometry"] == "cartesian"
