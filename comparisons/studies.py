@@ -134,3 +134,44 @@ def column_fixed_step_point(*, dz, dt=None, max_sweeps=4, tau_end=5.0, tol=1e-3)
     return {"status": "ok", "wall": time.perf_counter() - t0, "r_b": list(map(float, res["r_b"])),
             "c_top": [float(c[-1]) for c in res["c"]], "rejected": int(st.stats["rejected"] + st.stats["newton_failures"]),
             "steps": int(st.stats["steps"])}
+
+
+def lagrangian_series(*, friction=20.0, tau_end=3.0, save_every=0.5, nodes=801, rtol=1e-7):
+    """Lagrangian r_b(tau) (the reference of the Eulerian families)."""
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    ds = solve(ModelParameters(friction=friction), tau_end=tau_end, save_every=save_every, nodes=nodes, rtol=rtol)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time"]), "tau": ds["tau"].values.tolist(),
+            "r_b": ds["r_b"].values.tolist()}
+
+
+def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every=0.5, method=None, dt=None,
+                   grid="polar"):
+    """One Eulerian run on a domain sized for tau_end with spacing dx and eps = eps_factor dx."""
+    from chemomech import ConvergenceError, ModelParameters
+    from eulerian import solve
+    from eulerian.domain import required_domain
+
+    p = ModelParameters(friction=friction)
+    eps = eps_factor * dx
+    domain = required_domain(p, tau_end, eps) + 4 * dx
+    cells = int(np.ceil(domain / dx))
+    t0 = time.perf_counter()
+    try:
+        ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx, interface_width=eps,
+                   method=method, dt=dt, grid=grid)
+    except ConvergenceError as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    return {"status": "ok", "wall": float(ds.attrs.get("wall_time_s", time.perf_counter() - t0)),
+            "tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(), "cells": cells,
+            "mass_drift": _mass_drift(ds)}
+
+
+def _mass_drift(ds):
+    """|M - (M_0 + produced)| / (M_0 + produced) at the last time (Eulerian bookkeeping)."""
+    if "mass" not in ds or "mass_produced" not in ds:
+        return float("nan")
+    m, prod = ds["mass"].values, ds["mass_produced"].values
+    expected = m[0] + prod[-1]
+    return float(abs(m[-1] - expected) / expected)

@@ -10,6 +10,8 @@ Families (a family whose solver is not installed is skipped and said so):
 
 * Lagrangian: nodes x time tolerance, default scene (xi = 20, tau 0 -> 5); reference:
   the finest run; error = max relative error of r_b(5) and sigma_tt(0, 5).
+* Eulerian: polar grid, (dx, eps = 2 dx or dx) with LSODA and explicit Euler at fixed steps;
+  reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
 * nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
   finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0-5.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
@@ -110,7 +112,34 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(tau), tau 0-5", points=points)
 
 
-FAMILIES = [("lagrangian", _lagrangian_family), ("nutrient3d", _nutrient3d_family),
+def _eulerian_family(cache, quick, progress, scheduler=None):
+    """Eulerian polar grid: (dx, eps = 2 dx) with LSODA, and explicit Euler; reference: the Lagrangian solver."""
+    from comparisons.studies import eulerian_point, lagrangian_series
+
+    tau_end = 1.5 if quick else 3.0
+    ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401 if quick else 801)], cache_dir=cache,
+                    workers=1, progress=False)[0]
+    if quick:
+        settings = [dict(dx=0.1), dict(dx=0.08), dict(dx=0.08, method="explicit", dt=1e-3)]
+    else:
+        settings = [dict(dx=0.1), dict(dx=0.08), dict(dx=0.04), dict(dx=0.02), dict(dx=0.01),
+                    dict(dx=0.04, eps_factor=1.0), dict(dx=0.02, eps_factor=1.0),
+                    dict(dx=0.08, method="explicit", dt=5e-4), dict(dx=0.04, method="explicit", dt=1.2e-4)]
+    settings = [dict(s, tau_end=tau_end) for s in settings]
+    res = run_sweep(eulerian_point, settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc="eulerian")
+    points = []
+    for s, r in zip(settings, res):
+        err = np.inf if r["status"] != "ok" else relative_error(r["r_b"], np.interp(r["tau"], ref["tau"], ref["r_b"]))
+        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
+                           default=(s["dx"] == 0.02 and "method" not in s and "eps_factor" not in s)))
+    return dict(name=f"Eulerian phase field, polar grid (xi = 20, tau 0-{tau_end:g})",
+                reference="the Lagrangian solver (801 nodes, rtol 1e-7)" if not quick else
+                "the Lagrangian solver (401 nodes, rtol 1e-7)",
+                metric="max rel. difference of r_b(tau)", points=points)
+
+
+FAMILIES = [("lagrangian", _lagrangian_family), ("eulerian", _eulerian_family), ("nutrient3d", _nutrient3d_family),
             ("model-choice", _model_choice_family)]
 
 
