@@ -18,6 +18,10 @@ Maps (a method whose solver is not installed is skipped and said so):
 * FiPy 1D agar column (Fig. S2C, model C) with the Newton-linearised Monod flux, BDF2 with a
   fixed step over (step, surface cell size); reference: adaptive BDF2 (tol 1e-6) at the same dz;
   tolerance 1e-3 in r_b and the surface concentration;
+* Eulerian phase field (polar): explicit Euler over (step, dx) at xi = 20 and over (step, xi) at
+  dx = 0.08, reference LSODA at the same setting (tolerance 1e-3 in r_b); and LSODA over the
+  interface width eps/dx and dx, reference the Lagrangian solver (tolerance 1 % in r_b), where the
+  solver's width and mass-drift checks stop runs whose interface is not resolved;
 * Lagrangian, TR-BDF2 with a fixed step at high friction (xi = 200, tau 0 -> 3); reference: the
   adaptive run (rtol 1e-7) at the same node count; tolerance 1e-3 in r_b(3) and sigma_tt(0, 3).
 """
@@ -93,7 +97,7 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
 
     tol = 1e-3
     dzs = [0.08, 0.04, 0.02] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
-    steps = [1.0, 0.1, 0.01] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
+    steps = [1.0, 0.1, 0.003] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
     refs = run_sweep(column_fixed_step_point, [dict(dz=dz, tol=1e-6) for dz in dzs], cache_dir=cache, workers=1,
                      scheduler=scheduler, progress=progress, desc="nutrient refs")
     grid = [dict(dz=dz, dt=dt, max_sweeps=4) for dz in dzs for dt in steps]
@@ -108,7 +112,77 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
                 tolerance=tol, cells=cells)
 
 
-MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map), ("nutrient", _nutrient_map)]
+def _eulerian_refs(cache, dxs, tau_end, progress, scheduler, friction=20.0):
+    from comparisons.studies import eulerian_point
+
+    return run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=friction) for dx in dxs],
+                     cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="eulerian refs")
+
+
+def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
+    """Explicit Euler over (dt, dx) at xi = 20 to tau = 1; reference: LSODA at the same dx."""
+    from comparisons.studies import eulerian_point
+
+    tau_end, tol = 1.0, 1e-3
+    dxs = [0.1, 0.08] if quick else [0.1, 0.08, 0.04]
+    steps = [2e-3, 5e-4, 1.25e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
+    refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler)
+    grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt) for dx in dxs for dt in steps]
+    res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc="eulerian explicit")
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, refs[dxs.index(s["dx"])], ("r_b",), tol)
+        cells.append(dict(x=s["dt"], y=s["dx"], cls=cls, error=err, message=r.get("message", ""), settings=s))
+    return dict(name="Eulerian polar, explicit Euler, xi = 20, tau 0-1", xlabel="time step dtau",
+                ylabel="grid spacing dx (eps = 2 dx)", reference="LSODA at the same dx", tolerance=tol, cells=cells)
+
+
+def _eulerian_xi_map(cache, quick, progress, scheduler=None):
+    """Explicit Euler over (dt, xi) at dx = 0.08; the stable step grows with xi (SI: stiffness)."""
+    from comparisons.studies import eulerian_point
+
+    tau_end, tol, dx = 1.0, 1e-3, 0.08
+    xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
+    steps = [2e-3, 5e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
+    refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x) for x in xis], cache_dir=cache,
+                     workers=1, scheduler=scheduler, progress=progress, desc="eulerian xi refs")
+    grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt) for x in xis for dt in steps]
+    res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc="eulerian explicit xi")
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b",), tol)
+        cells.append(dict(x=s["dt"], y=s["friction"], cls=cls, error=err, message=r.get("message", ""),
+                          settings=s))
+    return dict(name=f"Eulerian polar, explicit Euler, dx = {dx:g}, tau 0-1", xlabel="time step dtau",
+                ylabel="friction xi", reference="LSODA at the same xi", tolerance=tol, cells=cells)
+
+
+def _eulerian_eps_map(cache, quick, progress, scheduler=None):
+    """LSODA over (eps/dx, dx) at xi = 20 to tau = 1; reference: the Lagrangian solver (1 % in r_b)."""
+    from comparisons.studies import eulerian_point, lagrangian_series
+
+    tau_end, tol = 1.0, 1e-2
+    ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401)], cache_dir=cache, workers=1,
+                    progress=False)[0]
+    dxs = [0.1, 0.08] if quick else [0.1, 0.08, 0.04]
+    factors = [0.25, 1.0, 2.0] if quick else [0.2, 0.3, 0.4, 0.6, 1.0, 2.0, 3.0]
+    grid = [dict(dx=dx, tau_end=tau_end, eps_factor=f) for dx in dxs for f in factors]
+    res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc="eulerian eps")
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, ref, ("r_b",), tol)
+        cells.append(dict(x=s["eps_factor"], y=s["dx"], cls=cls, error=err, message=r.get("message", ""),
+                          settings=s))
+    return dict(name="Eulerian polar, LSODA, interface width, xi = 20, tau 0-1", xlabel="eps / dx",
+                ylabel="grid spacing dx", reference="the Lagrangian solver (401 nodes)", tolerance=tol, cells=cells)
+
+
+MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map), ("nutrient", _nutrient_map),
+        ("eulerian-explicit", _eulerian_explicit_map), ("eulerian-xi", _eulerian_xi_map),
+        ("eulerian-eps", _eulerian_eps_map)]
 
 
 def _draw(maps, path):
@@ -118,8 +192,12 @@ def _draw(maps, path):
 
     colours = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
     n = len(maps)
-    fig, axes = plt.subplots(1, n, figsize=(5.0 * n, 4.2), squeeze=False)
-    for ax, m in zip(axes[0], maps):
+    ncol = min(n, 3)
+    nrow = (n + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.6 * ncol, 4.6 * nrow), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax, m in zip(axes.flat, maps):
         xs = sorted({c["x"] for c in m["cells"]})
         ys = sorted({c["y"] for c in m["cells"]})
         Z = np.full((len(ys), len(xs)), np.nan)
@@ -138,7 +216,7 @@ def _draw(maps, path):
         ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}\n"
                      "cell: error vs ref, steps the solver had to cut", fontsize=8)
     fig.legend(handles=[Patch(color=colours[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
