@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import register_jitable
 
-__all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "growth_law_coefficients"]
+__all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "incompressible_membrane_2d_k",
+           "growth_law_coefficients"]
 
 
 @register_jitable
@@ -49,3 +50,20 @@ def incompressible_membrane_k(Fe_rr, Fe_tt):
     g = 1.0 / (Fe_rr * Fe_tt)
     g2 = g * g
     return g, g * (Fe_rr * Fe_rr - g2), g * (Fe_tt * Fe_tt - g2)
+
+
+@register_jitable
+def incompressible_membrane_2d_k(F11, F12, F21, F22, lam):
+    """gamma and T = gamma sigma (xx, xy, yy) of the incompressible law for a general in-plane F.
+
+    F_e = F/lambda_g (isotropic growth), gamma = 1/det F_e = lambda_g^2/det F and
+    sigma = F_e F_e^T - gamma^2 I (the tensor form of `incompressible_stress`; for a diagonal
+    F it reduces to it).
+    """
+    l2 = lam * lam
+    gamma = l2 / (F11 * F22 - F12 * F21)
+    g2 = gamma * gamma
+    b11 = (F11 * F11 + F12 * F12) / l2
+    b12 = (F11 * F21 + F12 * F22) / l2
+    b22 = (F21 * F21 + F22 * F22) / l2
+    return gamma, gamma * (b11 - g2), gamma * b12, gamma * (b22 - g2)

@@ -38,6 +38,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from chemomech.kernels import incompressible_membrane_2d_k
+
 from .model import PACK
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
@@ -74,15 +76,8 @@ def _pad(a, mode):
 def _tension(a11, a12, a21, a22, chx, chy, lam, eps):
     """phi, rho and T = gamma sigma (components xx, xy, yy) from grad chi, chi and lambda_g."""
     det = a11 * a22 - a12 * a21
-    # F = A^-1
-    f11, f12, f21, f22 = a22 / det, -a12 / det, -a21 / det, a11 / det
-    l2 = lam * lam
-    gamma = l2 * det
-    b11 = (f11 * f11 + f12 * f12) / l2  # F_e F_e^T
-    b12 = (f11 * f21 + f12 * f22) / l2
-    b22 = (f21 * f21 + f22 * f22) / l2
-    g2 = gamma * gamma
-    Txx, Txy, Tyy = gamma * (b11 - g2), gamma * b12, gamma * (b22 - g2)
+    # F = A^-1; the law is chemomech's (`chemomech.kernels.incompressible_membrane_2d_k`)
+    gamma, Txx, Txy, Tyy = incompressible_membrane_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
     nrm = np.sqrt(chx * chx + chy * chy)
     inv = 1.0 / np.maximum(nrm, 1e-12)
     gx = (a11 * chx + a21 * chy) * inv  # A^T chi/|chi|
@@ -179,23 +174,8 @@ def cartesian_rate_numpy(data, grid, p):
 _pad_nb = nb.njit(cache=True, error_model="numpy")(_pad)
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps):
-    """Scalar mirror of `_tension` (incompressible law of chemomech, written out for numba)."""
-    det = a11 * a22 - a12 * a21
-    f11, f12, f21, f22 = a22 / det, -a12 / det, -a21 / det, a11 / det
-    l2 = lam * lam
-    gamma = l2 * det
-    g2 = gamma * gamma
-    Txx = gamma * ((f11 * f11 + f12 * f12) / l2 - g2)
-    Txy = gamma * (f11 * f21 + f12 * f22) / l2
-    Tyy = gamma * ((f21 * f21 + f22 * f22) / l2 - g2)
-    nrm = np.sqrt(chx * chx + chy * chy)
-    inv = 1.0 / max(nrm, 1e-12)
-    gx = (a11 * chx + a21 * chy) * inv
-    gy = (a12 * chx + a22 * chy) * inv
-    d = (nrm - 1.0) / np.sqrt(gx * gx + gy * gy)
-    return 0.5 * (1.0 - np.tanh(d / eps)), gamma, Txx, Txy, Tyy
+#: the scalar (compiled) form of `_tension`: one definition for numpy and numba
+_tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
 @nb.njit(cache=True, error_model="numpy")

@@ -44,6 +44,7 @@ import numpy as np
 
 from chemomech import incompressible_stress
 from chemomech.growth import GrowthLaw, monod
+from chemomech.kernels import growth_rate_k, incompressible_membrane_k, monod_k
 
 from .model import PACK
 
@@ -131,18 +132,15 @@ def polar_rate_numpy(data, dr, p):
 
 @nb.njit(cache=True, error_model="numpy")
 def _growth_rate(c, p):
-    if p[_UNI] != 0.0:
-        return p[_G]
-    cc = max(c, 0.0)
-    return p[_KR] + (p[_G] - p[_KR]) * cc / (p[_K] + cc) / p[_PREF]
+    """chemomech's growth law k_g(c) (`chemomech.kernels.growth_rate_k`) with packed coefficients."""
+    return growth_rate_k(c, p[_K], p[_KR], p[_G], p[_PREF], p[_UNI] != 0.0)
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _rr_tension(F_rr, F_tt, lam):
-    """gamma sigma_rr of the incompressible law (mirror of chemomech.incompressible_stress)."""
-    a, b = F_rr / lam, F_tt / lam
-    g = 1.0 / (a * b)
-    return g * (a * a - g * g), g
+    """gamma sigma_rr and gamma of chemomech's incompressible law (`chemomech.kernels`)."""
+    g, Trr, _ = incompressible_membrane_k(F_rr / lam, F_tt / lam)
+    return Trr, g
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -171,10 +169,8 @@ def polar_rate_numba(data, dr, p, out):
             v[i] = 0.5 * (rv_lo + rv_hi) / r
             rv_lo = rv_hi
             continue
-        a, b = 1.0 / G / lam, r / R0[i] / lam
-        g = 1.0 / (a * b)
+        g, _, Ttt = incompressible_membrane_k(1.0 / G / lam, r / R0[i] / lam)
         rho[i] = g
-        Ttt = g * (b * b - g * g)
         # upper face
         rf = (i + 1) * dr
         R0f = 0.5 * (R0[i] + Rp)
@@ -202,8 +198,7 @@ def polar_rate_numba(data, dr, p, out):
         out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
         out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
         lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
-        cc = max(c[i], 0.0)
-        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * cc / (p[_K] + cc)
+        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_K])
                      - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
         out[3, i] = 2.0 * kg * phi[i] * rho[i]
     return out

@@ -48,3 +48,19 @@ def test_kernels_callable_inside_jitted_code():
     law = GrowthLaw.normalised(0.5, 0.15)
     coef = growth_law_coefficients(law)
     np.testing.assert_allclose(loop(C, np.array(coef[:4])), law.rate(C), rtol=1e-15)
+
+
+def test_membrane_2d_kernel_reduces_to_axisymmetric_and_is_frame_invariant():
+    from chemomech.kernels import incompressible_membrane_2d_k
+
+    a, b, lam = 1.3, 0.7, 1.1
+    g, nrr, ntt = incompressible_membrane_k(a / lam, b / lam)
+    g2, txx, txy, tyy = incompressible_membrane_2d_k(a, 0.0, 0.0, b, lam)
+    np.testing.assert_allclose([g2, txx, txy, tyy], [g, nrr, 0.0, ntt], rtol=1e-14, atol=1e-15)
+    # a rotation R of the current frame (F -> R F) rotates T: T' = R T R^T
+    th = 0.4
+    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    F = R @ np.diag([a, b])
+    g3, sxx, sxy, syy = numba.njit(incompressible_membrane_2d_k)(F[0, 0], F[0, 1], F[1, 0], F[1, 1], lam)
+    T = R @ np.diag([nrr, ntt]) @ R.T
+    np.testing.assert_allclose([g3, sxx, sxy, syy], [g, T[0, 0], T[0, 1], T[1, 1]], rtol=1e-12, atol=1e-14)
