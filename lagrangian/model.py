@@ -361,6 +361,16 @@ class ForceBalanceModel:
         r, lam, c = self.split(y)
         Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
         v, _ = self.velocity(r, lam, Frr_e, Ftt_e, lm)
+        # The rim node's lumped force balance is the stiffest mode: its v_N is set by the
+        # error-controlled gap r_N - r_{N-1} and is noise (it grew with refinement: 2.0 vs 4.3
+        # at 101 vs 401 nodes, xi = 4, tau = 1, while dr_b/dtau = 1.288). Report the rim
+        # velocity by quadratic extrapolation in R0 from the three inner nodes instead; a test
+        # checks it against dr_b/dtau.
+        R = self.mesh.nodes
+        if R.size >= 4:
+            v = v.copy()
+            x = R[-4:-1]
+            v[-1] = float(np.polyval(np.polyfit(x - R[-1], v[-4:-1], 2), 0.0))
         Frr, Ftt = self.nodal_stretch(r, lam)
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)

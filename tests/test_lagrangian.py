@@ -265,3 +265,17 @@ def test_doctests(modname):
 
     failures, _ = doctest.testmod(importlib.import_module(modname))
     assert failures == 0
+
+
+def test_rim_velocity_is_the_rim_speed():
+    """The reported v(R0 = 1) equals dr_b/dtau (centred differences of the saved r_b) at two resolutions."""
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    for nodes in (101, 401):
+        d = solve(ModelParameters(friction=4.0), tau_end=1.2, save_every=0.01, nodes=nodes, rtol=1e-6)
+        rb, t = d["r_b"].values, d["tau"].values
+        drb = (rb[2:] - rb[:-2]) / (t[2:] - t[:-2])
+        v_rim = d["v"].values[1:-1, -1]
+        # centred differences are O(dtau^2 r_b''') ~ 1e-4 accurate here
+        assert np.max(np.abs(v_rim[10:] - drb[10:]) / drb[10:]) < 2e-3, nodes
