@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError, check_finite, check_positive, check_range
+from .errors import ParameterError, check_positive, check_range
 
 __all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs"]
 

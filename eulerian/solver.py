@@ -125,7 +125,6 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     """
     from pde import CartesianGrid, FieldCollection, PolarSymGrid, ScalarField, ScipySolver
 
-    from .domain import required_domain
     from .pde_classes import EulerianCartesianPDE, EulerianPolarPDE
     from .trackers import HealthTracker
 

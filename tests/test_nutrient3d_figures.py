@@ -1,8 +1,6 @@
 """Quick modes of Figs. S2 and S3 (and the calibration, slow): files written, numbers returned."""
 
-import math
 
-import numpy as np
 import pytest
 
 from comparisons.figures import make_figure

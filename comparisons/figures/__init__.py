@@ -18,7 +18,7 @@ import importlib
 import inspect
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name"]
+__all__ = ["available", "make_figure", "module_name", "script_main"]
 
 _HERE = Path(__file__).parent
 
@@ -58,3 +58,12 @@ def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=Tru
     if "progress" in params:
         kwargs["progress"] = progress
     return mod.make(out_dir, quick=quick, **kwargs)
+
+
+def script_main(module_file):
+    """``python -m comparisons.figures.NAME [--out DIR] [--quick] ...``: the same as ``biofilm figure NAME``."""
+    import sys
+
+    from chemomech.cli import main
+
+    sys.exit(main(["figure", Path(module_file).stem.replace("_", "-"), *sys.argv[1:]]))

@@ -22,7 +22,6 @@ Families (a family whose solver is not installed is skipped and said so):
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import platform
@@ -210,8 +209,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("figures"))
-    ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args()
-    make(a.out, quick=a.quick)
+    from comparisons.figures import script_main
+
+    script_main(__file__)

@@ -10,7 +10,6 @@ growth.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -82,15 +81,13 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     k30 = int(np.argmin(np.abs(t_h - T_H)))
     print(f"{NAME}: at t = {T_H:g} h, xi = 20: Delta r_alpha/r_b = {a_t[k30]:.3f} (nutrient-limited), "
           f"{arange_(du):.3f} (uniform; paper: close to zero)")
-    print(f"  Delta r_c (mm): " + ", ".join(f"{t_h[k]:.0f} h {c_t[k]:.2f}" for k in range(0, t_h.size, 4)))
-    print(f"  Delta r_alpha/r_b: " + ", ".join(f"{t_h[k]:.0f} h {a_t[k]:.3f}" for k in range(0, t_h.size, 4)))
+    print("  Delta r_c (mm): " + ", ".join(f"{t_h[k]:.0f} h {c_t[k]:.2f}" for k in range(0, t_h.size, 4)))
+    print("  Delta r_alpha/r_b: " + ", ".join(f"{t_h[k]:.0f} h {a_t[k]:.3f}" for k in range(0, t_h.size, 4)))
     return {"anisotropy_range_30h": float(a_t[k30]), "anisotropy_range_uniform_30h": float(arange_(du)),
             "xi": xis.tolist(), "range_nutrient": rng["nutrient-limited"], "range_uniform": rng["uniform"]}
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("figures"))
-    ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args()
-    make(a.out, quick=a.quick)
+    from comparisons.figures import script_main
+
+    script_main(__file__)

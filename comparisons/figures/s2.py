@@ -129,10 +129,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    import argparse
+    from comparisons.figures import script_main
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("figures"))
-    ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args()
-    make(a.out, quick=a.quick)
+    script_main(__file__)

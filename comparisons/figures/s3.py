@@ -27,7 +27,6 @@ def _draw(out_png, runs, params, *, title, quick):
     from matplotlib.colors import Normalize
 
     from chemomech import Scales
-    from nutrient3d.scenes import parameter_text
 
     sc = Scales()
     fig, axes = plt.subplots(1, 4, figsize=(18, 4.6), constrained_layout=True)
@@ -142,11 +141,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate
 
 
 if __name__ == "__main__":
-    import argparse
+    from comparisons.figures import script_main
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("figures"))
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--calibrate", action="store_true")
-    a = ap.parse_args()
-    make(a.out, quick=a.quick, calibrate=a.calibrate)
+    script_main(__file__)

@@ -10,7 +10,6 @@ uses the threshold 1e-12, below what a discretised tail resolves; 1e-8 is used h
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -91,8 +90,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("figures"))
-    ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args()
-    make(a.out, quick=a.quick)
+    from comparisons.figures import script_main
+
+    script_main(__file__)
