@@ -13,7 +13,7 @@ Families (a family whose solver is not installed is skipped and said so):
 * Eulerian: polar grid, (dx, eps = 2 dx or dx) with LSODA and explicit Euler at fixed steps;
   reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
 * nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
-  finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0-5.
+  finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0.5-5.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
   relative to a fine B run: model A (Lagrangian kinematic mode, c = 1 at the rim, paper's
   parameters: it differs from B by its physics, SPEC 4) and the depth-averaged plane model
@@ -80,13 +80,15 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
     r_ref = res[0]
     points = []
     for s, r in zip(settings, res[1:]):
+        # c(0, 0, tau = 0) is the surface value of the discontinuous start (c = 1 with a flux at the
+        # face), which depends on dz by construction: compare from the first saved tau > 0
         err = np.inf if r["status"] != "ok" else max(relative_error(r["r_b"], r_ref["r_b"]),
-                                                     relative_error(r["c_center"], r_ref["c_center"]))
+                                                     relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
                            default=(s["dr"], s["dz"], s["tol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])))
     return dict(name="nutrient3d, model C (r, z) FiPy, tau 0-5",
                 reference=f"finest run: dr {ref[0]:g}, dz {ref[1]:g}, tol {ref[2]:g}",
-                metric="max rel. error of r_b(tau), c(0,0,tau)", points=points)
+                metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
 
 def _model_choice_family(cache, quick, progress, scheduler=None):
@@ -146,8 +148,12 @@ def _draw(families, path):
     import matplotlib.pyplot as plt
 
     n = len(families)
-    fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 4.4), squeeze=False)
-    for ax, fam in zip(axes[0], families):
+    ncol = min(n, 2)
+    nrow = (n + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.8 * nrow), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax, fam in zip(axes.flat, families):
         pts = [p for p in fam["points"] if np.isfinite(p["error"]) and p["error"] > 0]
         wall = np.array([p["wall"] for p in pts])
         err = np.array([p["error"] for p in pts])
