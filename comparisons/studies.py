@@ -76,7 +76,9 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, tol, ra
     t0 = time.perf_counter()
     try:
         spacing = dict(dr=dr) if geometry == "plane" else dict(dr=dr, dz=dz)
-        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, tol=tol, ratio=ratio, **spacing)
+        if ratio is not None:
+            spacing["ratio"] = ratio
+        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, tol=tol, **spacing)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs.get("num_wall_s", time.perf_counter() - t0)),

@@ -14,6 +14,8 @@ Families (a family whose solver is not installed is skipped and said so):
   reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
 * nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
   finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0.5-5.
+* nutrient3d mesh: the genuinely 3D FiPy mesh (Grid3D quarter cylinder) against the axisymmetric
+  (r, z) model at the same spacings; reference: a fine axisymmetric run; model C, tau 0-1.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
   relative to a fine B run: model A (Lagrangian kinematic mode, c = 1 at the rim, paper's
   parameters: it differs from B by its physics, SPEC 4) and the depth-averaged plane model
@@ -91,6 +93,28 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
 
+def _mesh_family(cache, quick, progress, scheduler=None):
+    """The genuinely 3D FiPy mesh against the axisymmetric (r, z) model, model C to tau = 1."""
+    from comparisons.studies import nutrient3d_point
+
+    ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, tol=1e-4, tau_end=1.0)
+    spacings = [(0.2, 0.1), (0.1, 0.05)] if quick else [(0.2, 0.1), (0.1, 0.05), (0.07, 0.035)]
+    settings = [dict(model="C", geometry=g, dr=a, dz=b, tol=1e-3, tau_end=1.0)
+                for g in ("box", "axisymmetric") for a, b in spacings]
+    res = run_sweep(nutrient3d_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
+                    progress=progress, desc="3D mesh vs axisymmetric")
+    r_ref = res[0]
+    points = []
+    for s, r in zip(settings, res[1:]):
+        err = np.inf if r["status"] != "ok" else max(relative_error(r["r_b"], r_ref["r_b"]),
+                                                     relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
+        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"], default=False,
+                           marker="s" if s["geometry"] == "box" else "o"))
+    return dict(name="nutrient3d: 3D Grid3D mesh (squares) vs axisymmetric (r, z) (circles), model C, tau 0-1",
+                reference="axisymmetric, dr 0.025, dz 0.0125, tol 1e-4",
+                metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
+
+
 def _model_choice_family(cache, quick, progress, scheduler=None):
     """Reduced 2D model A versus the full 3D thin-agar model B (same expansion, SPEC 4)."""
     from comparisons.studies import model_a_point, nutrient3d_point
@@ -141,7 +165,7 @@ def _eulerian_family(cache, quick, progress, scheduler=None):
 
 
 FAMILIES = [("lagrangian", _lagrangian_family), ("eulerian", _eulerian_family), ("nutrient3d", _nutrient3d_family),
-            ("model-choice", _model_choice_family)]
+            ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
 
 
 def _draw(families, path):
@@ -157,7 +181,9 @@ def _draw(families, path):
         pts = [p for p in fam["points"] if np.isfinite(p["error"]) and p["error"] > 0]
         wall = np.array([p["wall"] for p in pts])
         err = np.array([p["error"] for p in pts])
-        ax.loglog(wall, err, "o", color="0.55", ms=5, label="runs")
+        for mk in sorted({p.get("marker", "o") for p in pts}):
+            sel = np.array([p.get("marker", "o") == mk for p in pts])
+            ax.loglog(wall[sel], err[sel], mk, color="0.55", ms=5, label="runs" if mk == "o" else "runs (3D mesh)")
         front = pareto_front(wall, err)
         ax.loglog(wall[front], err[front], "-", color="C3", lw=1.5, label="Pareto front")
         for p in pts:
