@@ -177,3 +177,29 @@ def _mass_drift(ds):
     m, prod = ds["mass"].values, ds["mass_produced"].values
     expected = m[0] + prod[-1]
     return float(abs(m[-1] - expected) / expected)
+
+
+def run_parts(parts, cache_dir, *, quick, progress, scheduler=None):
+    """Run the (key, function) parts of a study figure; a part whose solver is missing is skipped.
+
+    Returns (results, skipped): each function's result, and ``"key: reason"`` for the skipped ones.
+    """
+    results, skipped = [], []
+    for key, fn in parts:
+        try:
+            results.append(fn(cache_dir / key, quick, progress, scheduler))
+        except ImportError as exc:
+            skipped.append(f"{key}: {exc}")
+    return results, skipped
+
+
+def grid_axes(n, *, ncol, width, height):
+    """A figure with n panels on a grid of ``ncol`` columns (unused panels hidden)."""
+    import matplotlib.pyplot as plt
+
+    ncol = min(n, ncol)
+    nrow = (n + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(width * ncol, height * nrow), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.studies import lagrangian_point, pareto_front, relative_error
+from comparisons.studies import grid_axes, lagrangian_point, pareto_front, relative_error, run_parts
 from comparisons.sweep import run_sweep
 
 NAME = "accuracy-cost"
@@ -172,12 +172,8 @@ def _draw(families, path):
     import matplotlib.pyplot as plt
 
     n = len(families)
-    ncol = min(n, 2)
-    nrow = (n + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.8 * nrow), squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    for ax, fam in zip(axes.flat, families):
+    fig, axes = grid_axes(n, ncol=2, width=6.4, height=4.8)
+    for ax, fam in zip(axes, families):
         pts = [p for p in fam["points"] if np.isfinite(p["error"]) and p["error"] > 0]
         wall = np.array([p["wall"] for p in pts])
         err = np.array([p["error"] for p in pts])
@@ -205,12 +201,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    families, skipped = [], []
-    for key, fn in FAMILIES:
-        try:
-            families.append(fn(cache / key, quick, progress, scheduler))
-        except ImportError as exc:
-            skipped.append(f"{key}: {exc}")
+    families, skipped = run_parts(FAMILIES, cache, quick=quick, progress=progress, scheduler=scheduler)
     _draw(families, out_dir / f"{NAME}.png")
     machine = f"{platform.machine()} {platform.node()}"
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.studies import lagrangian_point, relative_error
+from comparisons.studies import grid_axes, lagrangian_point, relative_error, run_parts
 from comparisons.sweep import run_sweep
 
 NAME = "stability"
@@ -191,12 +191,8 @@ def _draw(maps, path):
 
     colours = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
     n = len(maps)
-    ncol = min(n, 3)
-    nrow = (n + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(5.6 * ncol, 4.6 * nrow), squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    for ax, m in zip(axes.flat, maps):
+    fig, axes = grid_axes(n, ncol=3, width=5.6, height=4.6)
+    for ax, m in zip(axes, maps):
         xs = sorted({c["x"] for c in m["cells"]})
         ys = sorted({c["y"] for c in m["cells"]})
         Z = np.full((len(ys), len(xs)), np.nan)
@@ -224,12 +220,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    maps, skipped = [], []
-    for key, fn in MAPS:
-        try:
-            maps.append(fn(cache / key, quick, progress, scheduler))
-        except ImportError as exc:
-            skipped.append(f"{key}: {exc}")
+    maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
     _draw(maps, out_dir / f"{NAME}.png")
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
