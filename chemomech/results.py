@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import hashlib
+import json
+import logging
 import os
 import platform
 import time
@@ -18,7 +21,8 @@ from pathlib import Path
 
 from .parameters import Scales, as_attrs
 
-__all__ = ["VARIABLE_ATTRS", "finalize_dataset", "write_atomic", "read_result", "machine_info"]
+__all__ = ["VARIABLE_ATTRS", "finalize_dataset", "write_atomic", "read_result", "machine_info", "key_digest",
+           "cached_run"]
 
 #: long names and units of the shared variables (values are dimensionless)
 VARIABLE_ATTRS = {
@@ -117,3 +121,24 @@ def read_result(path):
 
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def key_digest(key, length: int = 20) -> str:
+    """Stable hex digest of a JSON-serialisable key (sorted keys; other objects by repr)."""
+    text = json.dumps(key, sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:length]
+
+
+def cached_run(cache_dir, name: str, key: dict, compute):
+    """The dataset stored as ``cache_dir/NAME-<digest of key>.nc``, or ``compute()`` stored there first.
+
+    The key must hold every parameter that changes the result (physics and numerics).
+    """
+    path = Path(cache_dir) / f"{name}-{key_digest(key)}.nc"
+    if path.exists():
+        logging.getLogger(__name__).info("using cached %s", path)
+        return read_result(path)
+    ds = compute()
+    ds.attrs["cache_key"] = json.dumps(key, sort_keys=True, default=repr)
+    write_atomic(ds, path)
+    return ds

@@ -21,7 +21,6 @@ Example
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import logging
 import math
@@ -64,9 +63,9 @@ def _task_name(task) -> str:
 
 def cache_key(task, kwargs: dict) -> str:
     """Stable hash of the task's qualified name and its parameters."""
-    blob = json.dumps({"task": _task_name(task), "kwargs": _jsonable(kwargs), "v": CACHE_VERSION},
-                      sort_keys=True)
-    return hashlib.sha256(blob.encode()).hexdigest()[:20]
+    from chemomech.results import key_digest
+
+    return key_digest({"task": _task_name(task), "kwargs": _jsonable(kwargs), "v": CACHE_VERSION})
 
 
 def _paths(cache_dir: Path, task, kwargs):

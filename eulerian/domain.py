@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from chemomech import ModelParameters
+from chemomech import ModelParameters, monod
 
 __all__ = ["kinematic_radius", "expected_radius", "required_domain"]
 
@@ -53,7 +53,7 @@ def kinematic_radius(params: ModelParameters, tau_end: float, *, cells: int = 40
         cg = np.concatenate([[c[0]], c, [2.0 - c[-1]]])
         lap = (sf[1:] * (cg[2:] - cg[1:-1]) - sf[:-1] * (cg[1:-1] - cg[:-2])) / (s * ds * ds)
         grad = (cg[2:] - cg[:-2]) / (2 * ds)
-        dc = D / rb**2 * lap + s * (rate / rb) * grad - Q0 * np.maximum(c, 0) / (K + np.maximum(c, 0))
+        dc = D / rb**2 * lap + s * (rate / rb) * grad - Q0 * monod(c, K)
         return np.concatenate([dc, [rate]])
 
     sol = solve_ivp(rhs, (0.0, tau_end), np.concatenate([np.ones(n), [1.0]]), method="BDF",

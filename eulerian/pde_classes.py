@@ -27,6 +27,19 @@ from .model import pack_parameters
 __all__ = ["EulerianPolarPDE", "EulerianCartesianPDE"]
 
 
+@nb.njit(error_model="numpy", cache=True)
+def _guard_nonfinite(out, reject):
+    """Raise on a non-finite rhs, or (``reject``) replace its non-finite entries by 1e20 (see module doc)."""
+    if not np.all(np.isfinite(out)):
+        if not reject:
+            raise FloatingPointError("non-finite right-hand side")
+        flat = out.ravel()
+        for k in range(flat.size):
+            if not np.isfinite(flat[k]):
+                flat[k] = 1e20
+    return out
+
+
 def _backend_name(backend) -> str:
     return backend if isinstance(backend, str) else getattr(backend, "name", str(backend))
 
@@ -88,14 +101,7 @@ class EulerianPolarPDE(_EulerianBase):
         @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = polar_rate_numba(data, dr, p, np.empty_like(data))
-            if not np.all(np.isfinite(out)):
-                if not reject:
-                    raise FloatingPointError("non-finite right-hand side")
-                flat = out.ravel()
-                for k in range(flat.size):
-                    if not np.isfinite(flat[k]):
-                        flat[k] = 1e20
-            return out
+            return _guard_nonfinite(out, reject)
 
         return rhs
 
@@ -128,13 +134,6 @@ class EulerianCartesianPDE(_EulerianBase):
         @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
-            if not np.all(np.isfinite(out)):
-                if not reject:
-                    raise FloatingPointError("non-finite right-hand side")
-                flat = out.ravel()
-                for k in range(flat.size):
-                    if not np.isfinite(flat[k]):
-                        flat[k] = 1e20
-            return out
+            return _guard_nonfinite(out, reject)
 
         return rhs

@@ -17,12 +17,14 @@ the requested resolution and the residual reported. This module is the one place
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from chemomech import ConvergenceError
 
-from .cache import cached
+from chemomech.results import cached_run
+
 from .scenes import scene_parameters, scene_run
 
 __all__ = ["model_a_available", "model_a_run", "calibrate_uptake", "PAPER_UPTAKE"]
@@ -54,7 +56,7 @@ def model_a_run(out_dir, *, tau_end=5.0, save_every=0.1, quick=False):
                      save_every=save_every, nodes=nodes)
 
     key = {"model": "A", "params": repr(mp), "tau_end": tau_end, "save_every": save_every, "nodes": nodes}
-    return cached(out_dir, "A", key, compute)
+    return cached_run(Path(out_dir) / "cache", "A", key, compute)
 
 
 def _misfit(ds, target):

@@ -7,9 +7,12 @@ column with C's parameters), computed once per parameter set and resolution and 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from chemomech import AGAR_MODELS
 
-from .cache import cached
+from chemomech.results import cached_run
+
 from .models import DEFAULTS, solve_axisymmetric, solve_column
 
 __all__ = ["NUMERICS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
@@ -56,7 +59,7 @@ def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_e
     else:
         compute = lambda: solve_axisymmetric(p, tau_end=tau_end, save_every=save_every, progress=progress,
                                              **num)
-    return cached(out_dir, name, key, compute)
+    return cached_run(Path(out_dir) / "cache", name, key, compute)
 
 
 def parameter_text(p, label):

@@ -48,7 +48,7 @@ import time
 
 import numpy as np
 
-from chemomech import ConvergenceError, ParameterError, monod_derivative
+from chemomech import ConvergenceError, ParameterError, monod, monod_derivative
 
 __all__ = ["surface_elimination", "NutrientStepper", "bdf2_coefficients", "error_constants"]
 
@@ -74,7 +74,7 @@ def surface_elimination(c_cell, distance, diffusivity, uptake, half_rate):
         q = a * K * c
         disc = np.sqrt(b * b + 4 * a * q)
         s[elim] = np.where(b > 0, 2 * q / np.maximum(b + disc, 1e-300), (disc - b) / (2 * a))
-    g = J * s / (K + s)
+    g = J * monod(s, K)
     m = J * monod_derivative(s, K)
     dg = m.copy()
     if np.any(elim):

@@ -63,6 +63,17 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(5), sigma_tt(0,5)", points=points)
 
 
+def _nutrient_error(r, r_ref):
+    """max relative error of r_b(tau) and c(0, 0, tau > 0); inf for a failed run.
+
+    c(0, 0, tau = 0) is the surface value of the discontinuous start (c = 1 with a flux at the
+    face), which depends on dz by construction: it is compared from the first saved tau > 0.
+    """
+    if r["status"] != "ok":
+        return np.inf
+    return max(relative_error(r["r_b"], r_ref["r_b"]), relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
+
+
 def _nutrient3d_family(cache, quick, progress, scheduler=None):
     from nutrient3d import DEFAULTS
 
@@ -82,10 +93,7 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
     r_ref = res[0]
     points = []
     for s, r in zip(settings, res[1:]):
-        # c(0, 0, tau = 0) is the surface value of the discontinuous start (c = 1 with a flux at the
-        # face), which depends on dz by construction: compare from the first saved tau > 0
-        err = np.inf if r["status"] != "ok" else max(relative_error(r["r_b"], r_ref["r_b"]),
-                                                     relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
+        err = _nutrient_error(r, r_ref)
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
                            default=(s["dr"], s["dz"], s["tol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])))
     return dict(name="nutrient3d, model C (r, z) FiPy, tau 0-5",
@@ -106,8 +114,7 @@ def _mesh_family(cache, quick, progress, scheduler=None):
     r_ref = res[0]
     points = []
     for s, r in zip(settings, res[1:]):
-        err = np.inf if r["status"] != "ok" else max(relative_error(r["r_b"], r_ref["r_b"]),
-                                                     relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
+        err = _nutrient_error(r, r_ref)
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"], default=False,
                            marker="s" if s["geometry"] == "box" else "o"))
     return dict(name="nutrient3d: 3D Grid3D mesh (squares) vs axisymmetric (r, z) (circles), model C, tau 0-1",

@@ -50,6 +50,16 @@ def _classify(r, ref, keys, tol):
     return ("stable" if err <= tol else "inaccurate"), err
 
 
+def _cells(grid, res, ref_of, keys, tol, x, y):
+    """One classified map cell per run: settings ``grid[i]``, result ``res[i]``, reference ``ref_of(settings)``."""
+    cells = []
+    for s, r in zip(grid, res):
+        cls, err = _classify(r, ref_of(s), keys, tol)
+        cells.append(dict(x=s[x], y=s[y], cls=cls, error=err, rejected=r.get("rejected", 0),
+                          message=r.get("message", ""), settings=s))
+    return cells
+
+
 def _lagrangian_map(cache, quick, progress, scheduler=None):
     xi, tau_end, tol = 200.0, 3.0, 1e-3
     nodes = [21, 41, 81] if quick else [21, 41, 81, 161]
@@ -58,12 +68,7 @@ def _lagrangian_map(cache, quick, progress, scheduler=None):
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
     grid = [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
     res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian map")
-    cells = []
-    for s, r in zip(grid, res):
-        ref = refs[nodes.index(s["nodes"])]
-        cls, err = _classify(r, ref, ("r_b", "sigma_tt0"), tol)
-        cells.append(dict(x=s["fixed_step"], y=s["nodes"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""),
-                          settings=s))
+    cells = _cells(grid, res, lambda s: refs[nodes.index(s["nodes"])], ("r_b", "sigma_tt0"), tol, "fixed_step", "nodes")
     return dict(name=f"Lagrangian TR-BDF2, fixed step, xi = {xi:g}", xlabel="time step dtau",
                 ylabel="mesh nodes", reference="adaptive run (rtol 1e-7) at the same nodes",
                 tolerance=tol, cells=cells)
@@ -81,11 +86,8 @@ def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     grid = [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end, fixed_step=dt)
             for x in xis for dt in steps]
     res = run_sweep(lagrangian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian xi")
-    cells = []
-    for s, r in zip(grid, res):
-        cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b", "sigma_tt0"), tol)
-        cells.append(dict(x=s["fixed_step"], y=s["friction"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""),
-                          settings=s))
+    cells = _cells(grid, res, lambda s: refs[xis.index(s["friction"])], ("r_b", "sigma_tt0"), tol, "fixed_step",
+                   "friction")
     return dict(name=f"Lagrangian TR-BDF2, fixed step, {DEFAULT_NODES} nodes", xlabel="time step dtau",
                 ylabel="friction xi", reference="adaptive run (rtol 1e-7) at the same xi",
                 tolerance=tol, cells=cells)
@@ -102,10 +104,7 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
     grid = [dict(dz=dz, dt=dt, max_sweeps=4) for dz in dzs for dt in steps]
     res = run_sweep(column_fixed_step_point, grid, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="nutrient map")
-    cells = []
-    for s, r in zip(grid, res):
-        cls, err = _classify(r, refs[dzs.index(s["dz"])], ("r_b", "c_top"), tol)
-        cells.append(dict(x=s["dt"], y=s["dz"], cls=cls, error=err, rejected=r.get("rejected", 0), message=r.get("message", ""), settings=s))
+    cells = _cells(grid, res, lambda s: refs[dzs.index(s["dz"])], ("r_b", "c_top"), tol, "dt", "dz")
     return dict(name="FiPy 1D column (model C), BDF2 fixed step,\nNewton-linearised Monod flux, 4 sweeps",
                 xlabel="time step dtau", ylabel="surface cell dz", reference="adaptive BDF2 (tol 1e-6), same dz",
                 tolerance=tol, cells=cells)
@@ -129,10 +128,7 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
     grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt) for dx in dxs for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit")
-    cells = []
-    for s, r in zip(grid, res):
-        cls, err = _classify(r, refs[dxs.index(s["dx"])], ("r_b",), tol)
-        cells.append(dict(x=s["dt"], y=s["dx"], cls=cls, error=err, message=r.get("message", ""), settings=s))
+    cells = _cells(grid, res, lambda s: refs[dxs.index(s["dx"])], ("r_b",), tol, "dt", "dx")
     return dict(name="Eulerian polar, explicit Euler, xi = 20, tau 0-1", xlabel="time step dtau",
                 ylabel="grid spacing dx (eps = 2 dx)", reference="LSODA at the same dx", tolerance=tol, cells=cells)
 
@@ -149,11 +145,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt) for x in xis for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit xi")
-    cells = []
-    for s, r in zip(grid, res):
-        cls, err = _classify(r, refs[xis.index(s["friction"])], ("r_b",), tol)
-        cells.append(dict(x=s["dt"], y=s["friction"], cls=cls, error=err, message=r.get("message", ""),
-                          settings=s))
+    cells = _cells(grid, res, lambda s: refs[xis.index(s["friction"])], ("r_b",), tol, "dt", "friction")
     return dict(name=f"Eulerian polar, explicit Euler, dx = {dx:g}, tau 0-1", xlabel="time step dtau",
                 ylabel="friction xi", reference="LSODA at the same xi", tolerance=tol, cells=cells)
 
@@ -170,11 +162,7 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
     grid = [dict(dx=dx, tau_end=tau_end, eps_factor=f) for dx in dxs for f in factors]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian eps")
-    cells = []
-    for s, r in zip(grid, res):
-        cls, err = _classify(r, ref, ("r_b",), tol)
-        cells.append(dict(x=s["eps_factor"], y=s["dx"], cls=cls, error=err, message=r.get("message", ""),
-                          settings=s))
+    cells = _cells(grid, res, lambda s: ref, ("r_b",), tol, "eps_factor", "dx")
     return dict(name="Eulerian polar, LSODA, interface width, xi = 20, tau 0-1", xlabel="eps / dx",
                 ylabel="grid spacing dx", reference="the Lagrangian solver (401 nodes)", tolerance=tol, cells=cells)
 
