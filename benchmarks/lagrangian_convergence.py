@@ -35,7 +35,7 @@ def _timed(fn, repeat):
     best, out = np.inf, None
     for _ in range(repeat):
         out = fn()
-        best = min(best, out.attrs["wall_time"] if hasattr(out, "attrs") and "wall_time" in out.attrs else np.inf)
+        best = min(best, out.attrs["wall_time_s"] if hasattr(out, "attrs") and "wall_time_s" in out.attrs else np.inf)
     return out, best
 
 
@@ -87,7 +87,7 @@ def main(argv=None):
     ref_ds = solve(p, nodes=finest[0], rtol=finest[1])
     rb_ref, st_ref, c_ref = _quantities(ref_ds)
     print(f"finest: nodes {finest[0]}, rtol {finest[1]:g}: r_b(5) = {rb_ref:.8f}, sigma_tt(0,5) = {st_ref:.8f}, "
-          f"{ref_ds.attrs['wall_time']:.2f} s, {ref_ds.attrs['stats_steps']} steps")
+          f"{ref_ds.attrs['wall_time_s']:.2f} s, {ref_ds.attrs['stats_steps']} steps")
     rows = []
     hdr = f"{'solver':<10}{'nodes':>6}{'rtol':>9}{'wall s':>9}{'steps':>7}{'err r_b':>10}{'err s_tt0':>11}{'err c':>10}"
     print(hdr)

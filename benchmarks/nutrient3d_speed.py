@@ -1,4 +1,4 @@
-"""Wall time and accuracy of the nutrient3d models, and the FiPy solver-tolerance pitfall (SPEC 8).
+"""Wall time and accuracy of the nutrient3d models, and the FiPy solver-tolerance pitfall (docs/model.md section 13).
 
 Prints, measured side by side in one run (wall times are inflated when other jobs share the
 machine; compare the ratios):
@@ -36,11 +36,11 @@ def main(quick=False):
     from chemomech import AGAR_MODELS, AgarParameters, ConvergenceError
     import nutrient3d as n3
     from nutrient3d.analysis import linear_uptake_surface
-    from nutrient3d.calibration import model_a_available
+    from comparisons.calibration import model_a_available
 
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
     B, C = AGAR_MODELS["B"], AGAR_MODELS["C"]
-    from nutrient3d.scenes import scene_numerics
+    from comparisons.agar import scene_numerics
 
     nums = {n: scene_numerics(n, quick) for n in ("B", "C")}
     dflt = nums["C"]
@@ -51,10 +51,10 @@ def main(quick=False):
         kw = nums[name]
         res[name], w = _timed(n3.solve_axisymmetric, p, **kw)
         total += w
-        print(f"   model {name}: {w:6.1f} s  cells {res[name].attrs['cells']}, steps {res[name].attrs['stat_steps']}, "
-              f"sweeps {res[name].attrs['stat_sweeps']}; r_b(5) = {float(res[name].r_b[-1]):.5f}, "
+        print(f"   model {name}: {w:6.1f} s  cells {res[name].attrs['cells']}, steps {res[name].attrs['stats_steps']}, "
+              f"sweeps {res[name].attrs['stats_sweeps']}; r_b(5) = {float(res[name].r_b[-1]):.5f}, "
               f"c(0,0,5) = {float(res[name].c_center[-1]):.5f}")
-    d1, w = _timed(n3.solve_column, C, dz=dflt["dz"], ratio=dflt["ratio"], tol=dflt["tol"])
+    d1, w = _timed(n3.solve_column, C, dz=dflt["dz"], ratio=dflt["ratio"], rtol=dflt["rtol"])
     total += w
     print(f"   1D column: {w:6.1f} s  c(0,0,5) = {float(d1.c_center[-1]):.5f}")
     if model_a_available():
@@ -71,16 +71,16 @@ def main(quick=False):
 
     print("\n2. accuracy")
     for name, p in (("B", B), ("C", C)):
-        kw = dict(nums[name], tol=nums[name]["tol"] / 8)
-        band = (res[name].attrs["num_r_band_lo"], res[name].attrs["num_r_band_hi"])
+        kw = dict(nums[name], rtol=nums[name]["rtol"] / 8)
+        band = (res[name].attrs["r_band_lo"], res[name].attrs["r_band_hi"])
         fine, w = _timed(n3.solve_axisymmetric, p, r_band=band, **kw)
         dc = float(np.max(np.abs(fine.c_center / res[name].c_center - 1)[1:]))
         drb = float(np.max(np.abs(fine.r_b / res[name].r_b - 1)))
-        print(f"   model {name} temporal error (vs tol/8, {fine.attrs['stat_steps']} steps, {w:.1f} s): "
+        print(f"   model {name} temporal error (vs tol/8, {fine.attrs['stats_steps']} steps, {w:.1f} s): "
               f"c(0,0,tau) {dc:.1e}, r_b {drb:.1e} (relative, max over tau)")
     h = 5.5
     pl = AgarParameters(depth=10.0, half_rate=1e6, surface_uptake=h * 1e6)
-    dl, w = _timed(n3.solve_column, pl, tau_end=2.0, save_every=0.25, tol=1e-5, dz_max=0.5)
+    dl, w = _timed(n3.solve_column, pl, tau_end=2.0, save_every=0.25, rtol=1e-5, dz_max=0.5)
     err = float(np.max(np.abs(dl.c_center.values[1:] - linear_uptake_surface(dl.tau.values[1:], h, pl.diffusivity))))
     print(f"   1D column vs closed-form linear uptake (h = 5.5, tau <= 2): max |error| {err:.1e} ({w:.2f} s)")
 

@@ -1,28 +1,43 @@
 """chemomech: the shared growth-and-mechanics core of the biofilm study tool.
 
-The one place where the physics lives (SPEC section 2): parameters and
+The one place where the physics lives (docs/model.md section 3): parameters and
 scales, the Monod law and growth law, the axisymmetric kinematics and
 neo-Hookean plane-stress laws, the stress anisotropy, the wrinkling closure,
 and the leading-angle relation. Every solver imports its laws from here.
 """
 
-from .errors import ConvergenceError, ParameterError
-from .growth import GrowthLaw, monod, monod_derivative
-from .leading_angle import leading_angle, max_scaled_friction
-from .mechanics import (
-    anisotropy,
-    compressible_stress,
-    incompressible_stress,
-    kinematics,
-    piola_stress,
-    piola_stress_derivatives,
-    plane_stress,
-)
-from .parameters import AGAR_MODELS, AgarParameters, ModelParameters, Scales, reduced_model_parameters
-from .wrinkling import critical_stress, friction_factor, landau_energy, wrinkle_closure
+#: public name -> submodule; imported on first use so that light commands (``--help``) stay light
+_LAZY = {
+    "ConvergenceError": "errors", "Interrupted": "errors", "ParameterError": "errors",
+    "GrowthLaw": "growth", "monod": "growth", "monod_derivative": "growth",
+    "leading_angle": "leading_angle", "max_scaled_friction": "leading_angle",
+    "anisotropy": "mechanics", "compressible_stress": "mechanics", "incompressible_stress": "mechanics",
+    "kinematics": "mechanics", "piola_stress": "mechanics", "piola_stress_derivatives": "mechanics",
+    "plane_stress": "mechanics",
+    "AGAR_MODELS": "parameters", "AgarParameters": "parameters", "ModelParameters": "parameters",
+    "Scales": "parameters", "reduced_model_parameters": "parameters",
+    "critical_stress": "wrinkling", "friction_factor": "wrinkling", "landau_energy": "wrinkling",
+    "wrinkle_closure": "wrinkling",
+}
 
-__all__ = [
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'chemomech' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
+__all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "ConvergenceError",
+    "Interrupted",
     "ParameterError",
     "GrowthLaw",
     "monod",

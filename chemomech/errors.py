@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["ParameterError", "ConvergenceError", "check_range", "check_positive", "check_finite"]
+__all__ = ["ParameterError", "ConvergenceError", "Interrupted", "check_range", "check_positive", "check_finite"]
 
 
 class ParameterError(ValueError):
@@ -52,6 +52,19 @@ class ConvergenceError(RuntimeError):
         if tau is not None:
             message = f"at tau = {tau:.6g}: {message}"
         super().__init__(message)
+
+
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by the user (Ctrl-C, or SIGTERM turned into it by the command line).
+
+    It is a `KeyboardInterrupt`, so code that does not know it still stops; ``tau`` is
+    the last time the solver had reached (None: before the first step).
+    """
+
+    def __init__(self, tau: float | None = None):
+        self.tau = tau
+        where = "before the first step" if tau is None else f"at tau = {tau:.6g}"
+        super().__init__(f"interrupted {where}")
 
 
 def check_finite(name: str, value) -> float:

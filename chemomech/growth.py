@@ -1,4 +1,4 @@
-"""Monod uptake and the one parametrised growth law (SPEC section 2).
+"""Monod uptake and the one parametrised growth law (docs/model.md section 3).
 
 .. math::
 
@@ -10,7 +10,7 @@ d lambda_g/dtau = k_g(c) lambda_g at a fixed material point, and the areal
 density (or area) grows at the areal rate k_a = 2 k_g (`GrowthLaw.areal_rate`).
 
 * ``normalised`` (main model): g = 1, phi_ref = phi(1), so k_g(1) = 1 and k_g(0) = k_r;
-* ``areal`` (3D-vs-2D scenes, SPEC 4): areal rate k_a = 2 phi(c), i.e. k_g = phi(c)
+* ``areal`` (3D-vs-2D scenes, docs/model.md section 5): areal rate k_a = 2 phi(c), i.e. k_g = phi(c)
   (phi_ref = 1, k_r = 0, g = 1);
 * ``uniform``: k_g == 1 everywhere (SI III).
 """

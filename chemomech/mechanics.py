@@ -1,4 +1,4 @@
-"""Axisymmetric kinematics and neo-Hookean plane-stress laws (SPEC section 2).
+"""Axisymmetric kinematics and neo-Hookean plane-stress laws (docs/model.md section 3).
 
 Kinematics in material coordinates R0 (axisymmetric, flat film):
 

@@ -1,4 +1,4 @@
-"""Parameters and dimensional scales (SPEC section 1; SI Table S2).
+"""Parameters and dimensional scales (docs/model.md section 1; SI Table S2).
 
 Everything in the solvers is dimensionless. Lengths are scaled by the initial
 biofilm radius R_b0, times by tau_0 = 1/k_g^max, stresses by the biofilm shear
@@ -15,9 +15,14 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-import numpy as np
 
 from .errors import ParameterError, check_positive, check_range
+
+
+def _array(x):
+    import numpy as np  # here, not at module level: `--help` imports this module
+
+    return np.asarray(x)
 
 __all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs"]
 
@@ -55,19 +60,19 @@ class Scales:
 
     def to_mm(self, x):
         """Dimensionless length -> mm."""
-        return np.asarray(x) * self.length_mm
+        return _array(x) * self.length_mm
 
     def from_mm(self, x_mm):
         """mm -> dimensionless length."""
-        return np.asarray(x_mm) / self.length_mm
+        return _array(x_mm) / self.length_mm
 
     def to_h(self, tau):
         """Dimensionless time -> hours."""
-        return np.asarray(tau) * self.time_h
+        return _array(tau) * self.time_h
 
     def from_h(self, t_h):
         """hours -> dimensionless time."""
-        return np.asarray(t_h) / self.time_h
+        return _array(t_h) / self.time_h
 
     @property
     def velocity_um_per_min_unit(self) -> float:
@@ -76,24 +81,24 @@ class Scales:
 
     def velocity_um_per_min(self, v):
         """Dimensionless velocity -> um/min."""
-        return np.asarray(v) * self.velocity_um_per_min_unit
+        return _array(v) * self.velocity_um_per_min_unit
 
     def velocity_from_um_per_min(self, v_um_min):
         """um/min -> dimensionless velocity."""
-        return np.asarray(v_um_min) / self.velocity_um_per_min_unit
+        return _array(v_um_min) / self.velocity_um_per_min_unit
 
     def to_kPa(self, sigma):
         """Dimensionless stress -> kPa."""
-        return np.asarray(sigma) * self.stress_kPa
+        return _array(sigma) * self.stress_kPa
 
     def thickness_to_um(self, gamma):
         """Vertical stretch gamma -> thickness h = gamma H in um."""
-        return np.asarray(gamma) * self.thickness_um
+        return _array(gamma) * self.thickness_um
 
 
 @dataclass(frozen=True)
 class ModelParameters:
-    """Dimensionless parameters of the flat chemo-mechanical model (SPEC 1-3).
+    """Dimensionless parameters of the flat chemo-mechanical model (docs/model.md section 1-3).
 
     Parameters
     ----------
@@ -176,7 +181,7 @@ class ModelParameters:
 
 @dataclass(frozen=True)
 class AgarParameters:
-    """Nutrient diffusion in a cylindrical agar block under a kinematic biofilm (SPEC 4).
+    """Nutrient diffusion in a cylindrical agar block under a kinematic biofilm (docs/model.md section 5).
 
     Parameters
     ----------
@@ -189,7 +194,7 @@ class AgarParameters:
     surface_uptake : float
         J_0, maximum uptake flux out of the agar at z = 0 under the biofilm (>= 0; default 2.2).
     diffusivity : float
-        D, nutrient diffusivity in the agar (> 0; default 2/3, see SPEC 4 on the choice).
+        D, nutrient diffusivity in the agar (> 0; default 2/3, see docs/model.md section 5 on the choice).
     growth_factor : float
         The areal growth rate is k_a = growth_factor * phi(c) (default 2), i.e. the
         growth stretch rate is k_g = k_a/2.
@@ -220,7 +225,7 @@ class AgarParameters:
         return dataclasses.replace(self, **changes)
 
 
-#: SPEC section 4 model parameters. "A" is the reduced 2D model: it uses
+#: docs/model.md section 5 model parameters. "A" is the reduced 2D model: it uses
 #: ModelParameters-like values (uptake Q_0 = 2, K = 0.5, a_c^-2 = 3, D = Q_0 a_c^2 = 2/3).
 AGAR_MODELS = {
     "B": AgarParameters(radius=22.5, depth=0.05, half_rate=0.4, surface_uptake=0.26),
@@ -229,7 +234,7 @@ AGAR_MODELS = {
 
 
 def reduced_model_parameters() -> ModelParameters:
-    """Model A of SPEC 4: the reduced 2D nutrient model, K = 0.5, Q_0 = 2, a_c^-2 = 3 (D = 2/3).
+    """Model A of docs/model.md section 5: the reduced 2D nutrient model, K = 0.5, Q_0 = 2, a_c^-2 = 3 (D = 2/3).
 
     Its growth law is ``GrowthLaw.areal(0.5)`` (areal rate 2 phi(c)), not the
     normalised law of `ModelParameters.growth_law`; friction is 0 (kinematic mode).

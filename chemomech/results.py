@@ -1,28 +1,49 @@
-"""The shared result schema (SPEC section 7) and atomic netCDF output.
+"""The shared result schema (docs/model.md section 8), netCDF output and the run cache.
 
-Every solver returns an ``xarray.Dataset`` with dimensionless values, the time
-coordinate ``tau``, the biofilm radius ``r_b(tau)``, the scales as attributes
-(``scale_length_mm`` ...) and every run parameter as attributes. Results are
-written to ``FILE.nc.tmp`` and renamed to ``FILE.nc`` only when complete, so
-an interrupted or failed run leaves no half-written file.
+Every solver builds a `Result` (coordinates, variables with their dimensions, and
+attributes) and, unless asked for the light object, returns it as an
+``xarray.Dataset``. The attributes follow one rule for every solver:
+
+* ``solver``, the scales (``scale_length_mm`` ...), every physical parameter under its
+  field name, the machine (``machine_*``) and the creation time;
+* the numerical settings under their own names (``nodes``, ``cells``, ``dr``, ``rtol`` ...);
+* ``wall_time_s``: the solver's wall time in seconds (setup excluded, see each solver);
+* ``stats_<name>``: integer run statistics (steps, rejected steps, solves ...).
+
+Output times follow one rule, `save_times`: 0, h, 2h, ... and always tau_end.
+
+Files are written by `write_atomic` straight through netCDF4 (no dask scheduler is
+started): to a temporary file in the target folder, renamed when complete, removed on
+any failure or interrupt, so no half-written file is ever left.
+
+`cached_run` is the one keyed run cache; its entries cannot lie (see its docstring).
 """
 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import dataclasses
+import functools
 import hashlib
 import json
 import logging
+import math
 import os
 import platform
+import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from .parameters import Scales, as_attrs
 
-__all__ = ["VARIABLE_ATTRS", "finalize_dataset", "write_atomic", "read_result", "machine_info", "key_digest",
-           "cached_run"]
+__all__ = ["VARIABLE_ATTRS", "Result", "make_result", "save_times", "write_atomic", "read_result",
+           "machine_info", "key_digest", "source_digest", "data_checksum", "cached_run", "fresh_cache",
+           "cache_is_fresh", "check_output_path", "package_version"]
+
+log = logging.getLogger(__name__)
 
 #: long names and units of the shared variables (values are dimensionless)
 VARIABLE_ATTRS = {
@@ -49,6 +70,26 @@ VARIABLE_ATTRS = {
 }
 
 
+def save_times(tau_end: float, save_every: float) -> np.ndarray:
+    """The saved times of every solver: 0, h, 2h, ... (h = save_every) and always tau_end.
+
+    A multiple of h within 1e-9 tau_end of tau_end is replaced by tau_end itself
+    (no near-duplicate last time).
+
+    >>> save_times(1.0, 0.3).tolist()
+    [0.0, 0.3, 0.6, 0.8999999999999999, 1.0]
+    >>> save_times(1.0, 0.25).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    """
+    n = int(math.floor(tau_end / save_every + 1e-9))
+    t = np.arange(n + 1) * save_every
+    if tau_end - t[-1] > 1e-9 * tau_end:
+        t = np.append(t, tau_end)
+    else:
+        t[-1] = tau_end
+    return t
+
+
 def machine_info() -> dict:
     """A few facts about the machine a result was computed on."""
     return {
@@ -59,59 +100,202 @@ def machine_info() -> dict:
     }
 
 
-def finalize_dataset(ds, *, solver: str, params=None, scales: Scales | None = None, extra: dict | None = None):
-    """Attach the schema's attributes: units, scales, parameters, solver and machine.
+def package_version() -> str:
+    """The installed version of this distribution ('unknown' when run from a bare source tree)."""
+    try:
+        from importlib.metadata import version
+
+        return version("biofilm-chemomech")
+    except Exception:  # noqa: BLE001 - metadata missing: not installed
+        return "unknown"
+
+
+def _attr_value(v):
+    if v is None:
+        return "none"
+    if isinstance(v, (bool, np.bool_)):
+        return int(v)
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, (np.floating,)):
+        return float(v)
+    if isinstance(v, (int, float, str)):
+        return v
+    if isinstance(v, (list, tuple, np.ndarray)):
+        arr = np.asarray(v)
+        if arr.dtype.kind in "biuf":
+            return arr
+    return str(v)
+
+
+class Result:
+    """A solver's output: coordinates, variables and attributes, without xarray.
+
+    The command line writes it straight to netCDF (`write_atomic`); `to_dataset`
+    gives the ``xarray.Dataset`` every ``solve`` returns by default.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        The solver's result (modified in place and returned).
+    coords : dict
+        Dimension name -> 1D array (the index coordinates, in dimension order).
+    variables : dict
+        Name -> ``(dims, array)`` or ``(dims, array, attrs)``.
+    attrs : dict
+        Global attributes.
+    """
+
+    def __init__(self, coords: dict, variables: dict, attrs: dict | None = None):
+        self.coords = {k: np.asarray(v) for k, v in coords.items()}
+        self.variables = {}
+        for name, spec in variables.items():
+            dims, arr = spec[0], np.asarray(spec[1])
+            vattrs = dict(spec[2]) if len(spec) > 2 else {}
+            dims = (dims,) if isinstance(dims, str) else tuple(dims)
+            if arr.ndim != len(dims):
+                raise ValueError(f"variable {name!r}: {arr.ndim}-dimensional data for dims {dims}")
+            self.variables[name] = (dims, arr, vattrs)
+        self.attrs = dict(attrs or {})
+        for name, (long_name, units) in VARIABLE_ATTRS.items():
+            target = self.variables[name][2] if name in self.variables else None
+            if target is not None:
+                target.setdefault("long_name", long_name)
+                target.setdefault("units", "dimensionless, scaled by " + units)
+        self.coord_attrs = {}
+        for name in self.coords:
+            if name in VARIABLE_ATTRS:
+                long_name, units = VARIABLE_ATTRS[name]
+                self.coord_attrs[name] = {"long_name": long_name, "units": "dimensionless, scaled by " + units}
+
+    def __contains__(self, name):
+        return name in self.variables or name in self.coords
+
+    def __getitem__(self, name):
+        """The array of a variable or coordinate."""
+        if name in self.variables:
+            return self.variables[name][1]
+        return self.coords[name]
+
+    def to_dataset(self):
+        """The same content as an ``xarray.Dataset``."""
+        import xarray as xr
+
+        ds = xr.Dataset({k: (d, a, dict(at)) for k, (d, a, at) in self.variables.items()},
+                        coords={k: (k, v, dict(self.coord_attrs.get(k, {}))) for k, v in self.coords.items()},
+                        attrs=dict(self.attrs))
+        return ds
+
+
+def make_result(*, solver: str, coords: dict, variables: dict, params=None, settings: dict | None = None,
+                stats: dict | None = None, wall_time_s: float | None = None, scales: Scales | None = None,
+                extra: dict | None = None) -> Result:
+    """A `Result` with the shared attributes (module docstring) attached.
+
+    Parameters
+    ----------
     solver : str
-        Name of the solver (``'lagrangian'``, ``'eulerian'``, ``'nutrient3d'``).
+        ``'lagrangian'``, ``'eulerian'`` or ``'nutrient3d'``.
+    coords, variables : dict
+        As for `Result`.
     params : dataclass or sequence of dataclasses, optional
         Parameter objects; their fields become attributes.
-    scales : Scales, optional
-        Dimensional scales (default `Scales()`).
-    extra : dict, optional
-        More attributes (numerical settings, wall time, ...).
+    settings : dict
+        The numerical settings that actually ran, under their own names.
+    stats : dict
+        Integer run statistics, stored as ``stats_<name>``.
+    wall_time_s : float
+        Solver wall time (s).
+    extra : dict
+        Further attributes (method descriptions, notes).
     """
     scales = scales or Scales()
-    for name, (long_name, units) in VARIABLE_ATTRS.items():
-        if name in ds.variables:
-            ds[name].attrs.setdefault("long_name", long_name)
-            ds[name].attrs.setdefault("units", "dimensionless, scaled by " + units)
-    ds.attrs["solver"] = solver
-    ds.attrs.update(as_attrs(scales, "scale_"))
+    attrs = {"solver": solver, "package_version": package_version()}
+    attrs.update(as_attrs(scales, "scale_"))
     if params is not None:
-        plist = params if isinstance(params, (list, tuple)) else [params]
-        for p in plist:
+        for p in params if isinstance(params, (list, tuple)) else [params]:
             if dataclasses.is_dataclass(p):
-                ds.attrs.update(as_attrs(p))
-    ds.attrs.update({f"machine_{k}": v for k, v in machine_info().items()})
-    ds.attrs["created"] = time.strftime("%Y-%m-%dT%H:%M:%S")
-    for k, v in (extra or {}).items():
-        if v is None:
-            v = "none"
-        elif isinstance(v, bool):
-            v = int(v)
-        ds.attrs[k] = v
-    return ds
+                attrs.update(as_attrs(p))
+    attrs.update({f"machine_{k}": v for k, v in machine_info().items()})
+    attrs["created"] = time.strftime("%Y-%m-%dT%H:%M:%S")
+    for k, v in (settings or {}).items():
+        attrs[k] = v
+    for k, v in (stats or {}).items():
+        attrs[f"stats_{k}"] = int(v)
+    if wall_time_s is not None:
+        attrs["wall_time_s"] = float(wall_time_s)
+    attrs.update(extra or {})
+    return Result(coords, variables, {k: _attr_value(v) for k, v in attrs.items()})
 
 
-def write_atomic(ds, path) -> Path:
-    """Write ``ds`` to netCDF at ``path`` via a temporary file renamed on success.
+# ------------------------------------------------------------------ netCDF
 
-    Nothing is left at ``path`` (nor the temporary) if writing fails.
+def _parts(obj):
+    """(coords {name: (dims, array, attrs)}, variables {name: (dims, array, attrs)}, attrs) of a Result or Dataset."""
+    if isinstance(obj, Result):
+        coords = {k: ((k,), v, obj.coord_attrs.get(k, {})) for k, v in obj.coords.items()}
+        return coords, obj.variables, obj.attrs
+    coords, variables = {}, {}
+    for name, var in obj.variables.items():
+        entry = (tuple(var.dims), np.asarray(var.values), dict(var.attrs))
+        if name in obj.dims and var.dims == (name,):
+            coords[name] = entry
+        else:
+            variables[name] = entry
+    return coords, variables, dict(obj.attrs)
+
+
+def _nc_dtype(arr):
+    if arr.dtype.kind in "US" or arr.dtype == object:
+        return str, arr.astype(str)
+    if arr.dtype.kind == "b":
+        return "i1", arr.astype("i1")
+    return arr.dtype, arr
+
+
+def _write_netcdf(obj, path: Path):
+    import netCDF4
+
+    coords, variables, attrs = _parts(obj)
+    dims = {}
+    for dset in (coords, variables):
+        for name, (d, arr, _) in dset.items():
+            for dim, n in zip(d, arr.shape):
+                if dims.setdefault(dim, n) != n:
+                    raise ValueError(f"dimension {dim!r} has lengths {dims[dim]} and {n} ({name!r})")
+    with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
+        for dim, n in dims.items():
+            nc.createDimension(dim, n)
+        for dset in (coords, variables):
+            for name, (d, arr, vattrs) in dset.items():
+                dtype, data = _nc_dtype(arr)
+                var = nc.createVariable(name, dtype, d)
+                if data.ndim == 0:
+                    var.assignValue(data)
+                else:
+                    var[...] = data
+                for k, v in vattrs.items():
+                    var.setncattr(k, _attr_value(v))
+        for k, v in attrs.items():
+            nc.setncattr(k, _attr_value(v))
+
+
+def write_atomic(obj, path) -> Path:
+    """Write a `Result` or an ``xarray.Dataset`` to netCDF at ``path``, atomically.
+
+    The data go to a uniquely named temporary file in the same folder, renamed to
+    ``path`` when complete. On any failure or interrupt (KeyboardInterrupt, and SIGTERM
+    once the command line has turned it into one) the temporary file is removed and
+    ``path`` is left as it was.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        _write_netcdf(obj, Path(tmp))
         os.replace(tmp, path)
     finally:
         with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
+            os.unlink(tmp)
     return path
 
 
@@ -123,22 +307,152 @@ def read_result(path):
         return ds.load()
 
 
+def check_output_path(path, *, flag: str = "--out"):
+    """Refuse, before any work, an output file that could not be written.
+
+    The path must not be a directory; its parent must be a directory or creatable
+    (no component a file) and writable. Raises `ParameterError` naming ``flag``.
+    """
+    from .errors import ParameterError
+
+    path = Path(path)
+    if path.is_dir():
+        raise ParameterError(flag, str(path), "a file path, not an existing directory")
+    parent = path.parent if str(path.parent) else Path(".")
+    probe = parent
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ParameterError(flag, str(path), f"a path whose folders can exist ({probe} is a file)")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ParameterError(flag, str(path), f"a writable location ({probe} is not writable)")
+    if probe == parent and path.exists() and not os.access(path, os.W_OK):
+        raise ParameterError(flag, str(path), "a writable file")
+    try:  # a real write test in the nearest existing folder (catches read-only and virtual file systems)
+        if probe == parent:
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=parent)
+            os.close(fd)
+            os.unlink(tmp)
+        else:
+            os.rmdir(tempfile.mkdtemp(prefix=".probe.", dir=probe))
+    except OSError as exc:
+        raise ParameterError(flag, str(path), f"a writable location ({exc.strerror} in {probe})") from None
+    return path
+
+
+# ------------------------------------------------------------------ cache
+
 def key_digest(key, length: int = 20) -> str:
     """Stable hex digest of a JSON-serialisable key (sorted keys; other objects by repr)."""
     text = json.dumps(key, sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:length]
 
 
-def cached_run(cache_dir, name: str, key: dict, compute):
-    """The dataset stored as ``cache_dir/NAME-<digest of key>.nc``, or ``compute()`` stored there first.
+@functools.lru_cache(maxsize=None)
+def source_digest(*packages: str) -> str:
+    """Digest of the source of the named packages (every ``.py`` file, path and content).
 
-    The key must hold every parameter that changes the result (physics and numerics).
+    A cache key that carries it changes whenever the code that produced a result
+    changes, so a cached entry is never served to code that would compute otherwise.
+    Names may be packages (``'lagrangian'``) or modules (``'comparisons.studies'``).
     """
-    path = Path(cache_dir) / f"{name}-{key_digest(key)}.nc"
-    if path.exists():
-        logging.getLogger(__name__).info("using cached %s", path)
-        return read_result(path)
+    import importlib.util
+
+    h = hashlib.sha256()
+    for name in sorted(set(packages)):
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            raise ValueError(f"source_digest: cannot locate {name!r}")
+        origin = Path(spec.origin)
+        files = sorted(origin.parent.rglob("*.py")) if origin.name == "__init__.py" else [origin]
+        for f in files:
+            h.update(f"{name}:{f.relative_to(origin.parent)}\n".encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()[:20]
+
+
+def data_checksum(obj) -> str:
+    """sha256 of every variable's name, dimensions, dtype and bytes (attributes excluded)."""
+    coords, variables, _ = _parts(obj)
+    h = hashlib.sha256()
+    for name, (d, arr, _) in sorted({**coords, **variables}.items()):
+        dtype, data = _nc_dtype(np.asarray(arr))
+        data = np.ascontiguousarray(data)
+        h.update(f"{name}|{','.join(d)}|{data.dtype.str if dtype is not str else 'str'}|{data.shape}\n".encode())
+        h.update(data.tobytes() if dtype is not str else "\x00".join(data.ravel().tolist()).encode())
+    return h.hexdigest()
+
+
+_FRESH = contextvars.ContextVar("chemomech_fresh_cache", default=False)
+
+
+@contextlib.contextmanager
+def fresh_cache(on: bool = True):
+    """Within this block `cached_run` and the sweep runner ignore (and overwrite) cached entries."""
+    token = _FRESH.set(bool(on))
+    try:
+        yield
+    finally:
+        _FRESH.reset(token)
+
+
+def cache_is_fresh() -> bool:
+    """True inside `fresh_cache` (``--fresh`` on the command line)."""
+    return _FRESH.get()
+
+
+def full_key(key: dict, packages) -> dict:
+    """The stored key: the caller's key plus the package version and the source digest."""
+    return {"key": key, "package_version": package_version(), "source": source_digest(*packages),
+            "source_packages": sorted(packages)}
+
+
+#: the packages whose code produces a solver result
+SOLVER_PACKAGES = ("chemomech", "lagrangian", "eulerian", "nutrient3d")
+
+
+def load_verified(path: Path, stored_key: dict):
+    """The dataset cached at ``path`` if its stored key and checksum match, else None (one warning)."""
+    try:
+        ds = read_result(path)
+    except Exception as exc:  # noqa: BLE001 - unreadable entry: recompute
+        log.warning("cache entry %s is unreadable (%s): recomputing", path, type(exc).__name__)
+        return None
+    text = json.dumps(stored_key, sort_keys=True, default=repr)
+    if ds.attrs.get("cache_key") != text:
+        log.warning("cache entry %s was made for another key or code version: recomputing", path)
+        return None
+    if ds.attrs.get("cache_checksum") != data_checksum(ds):
+        log.warning("cache entry %s fails its checksum: recomputing", path)
+        return None
+    return ds
+
+
+def cached_run(cache_dir, name: str, key: dict, compute, *, packages=SOLVER_PACKAGES):
+    """The dataset stored as ``cache_dir/NAME-<digest>.nc``, or ``compute()`` stored there first.
+
+    The cache cannot lie:
+
+    * the digest covers ``key`` (every parameter that changes the result, physics and
+      numerics), the package version and `source_digest` of ``packages``;
+    * each entry stores that full key and a `data_checksum` of its data, both verified on
+      read; an unreadable or mismatched entry is recomputed with one warning and replaced
+      atomically;
+    * inside `fresh_cache` (``--fresh``) entries are ignored and overwritten.
+
+    ``compute`` may return a `Result` or an ``xarray.Dataset``; a Dataset is returned.
+    """
+    stored_key = full_key(key, packages)
+    path = Path(cache_dir) / f"{name}-{key_digest(stored_key)}.nc"
+    if path.exists() and not cache_is_fresh():
+        ds = load_verified(path, stored_key)
+        if ds is not None:
+            log.info("using cached %s", path)
+            return ds
     ds = compute()
-    ds.attrs["cache_key"] = json.dumps(key, sort_keys=True, default=repr)
+    if isinstance(ds, Result):
+        ds = ds.to_dataset()
+    ds.attrs["cache_key"] = json.dumps(stored_key, sort_keys=True, default=repr)
+    ds.attrs["cache_checksum"] = data_checksum(ds)
     write_atomic(ds, path)
     return ds

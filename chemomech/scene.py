@@ -1,4 +1,4 @@
-"""Scenes and the rule that picks the least model a scene needs (SPEC section 6).
+"""Scenes and the rule that picks the least model a scene needs (docs/model.md section 7).
 
 A `Scene` is one physical set-up: parameters, geometry, which physics, the
 times to save and the accuracy its comparison states. Every solver accepts a
@@ -49,7 +49,7 @@ class Scene:
         Relative accuracy the comparison of this scene states (> 0).
     growth : str
         ``'auto'`` (the parameters' law; areal 2 phi(c) for agar scenes), or
-        ``'areal'`` to force the areal law k_a = 2 phi(c) (SPEC 4, model A).
+        ``'areal'`` to force the areal law k_a = 2 phi(c) (docs/model.md section 5, model A).
     """
 
     name: str = "default"

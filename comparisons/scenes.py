@@ -66,7 +66,7 @@ def _run_nutrient3d(scene: Scene, choice: ModelChoice, geometry=None, **numerics
 
 
 def _run_eulerian(scene: Scene, choice: ModelChoice, grid=None, **numerics):
-    from eulerian import solve
+    from .predict import eulerian_solve as solve
 
     grid = grid or ("polar" if choice.geometry == "axisymmetric" else "cartesian")
     return solve(scene.params, tau_end=scene.tau_end, save_every=scene.save_every, grid=grid, **numerics)

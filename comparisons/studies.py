@@ -55,7 +55,7 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
     end = ds.isel(tau=-1)
     return {
         "status": "ok",
-        "wall": float(ds.attrs["wall_time"]),
+        "wall": float(ds.attrs["wall_time_s"]),
         "r_b": float(end["r_b"]),
         "sigma_tt0": float(end["sigma_tt"][0]),
         "c_profile": np.interp(PROFILE_R0, ds["R0"].values, end["c"].values).tolist(),
@@ -64,7 +64,7 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
     }
 
 
-def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, tol, ratio=None, tau_end=5.0,
+def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, rtol, ratio=None, tau_end=5.0,
                      surface_uptake=None):
     """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end."""
     from chemomech import AGAR_MODELS, ConvergenceError
@@ -78,22 +78,22 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, tol, ra
         spacing = dict(dr=dr) if geometry == "plane" else dict(dr=dr, dz=dz)
         if ratio is not None:
             spacing["ratio"] = ratio
-        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, tol=tol, **spacing)
+        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, rtol=rtol, **spacing)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
-    return {"status": "ok", "wall": float(ds.attrs.get("num_wall_s", time.perf_counter() - t0)),
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),
             "tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(),
             "c_center": ds["c_center"].values.tolist(), "cells": int(ds.attrs.get("cells", 0))}
 
 
 def model_a_point(*, nodes=None, rtol=None, tau_end=5.0):
-    """The reduced 2D model A (Lagrangian kinematic mode, SPEC 4): r_b(tau) at tau = 0, 0.5, ..."""
+    """The reduced 2D model A (Lagrangian kinematic mode, docs/model.md section 5): r_b(tau) at tau = 0, 0.5, ..."""
     from chemomech import GrowthLaw, reduced_model_parameters
     from lagrangian import DEFAULT_NODES, DEFAULT_RTOL, solve
 
     ds = solve(reduced_model_parameters(), kinematic=True, growth_law=GrowthLaw.areal(0.5), tau_end=tau_end,
                save_every=0.5, nodes=nodes or DEFAULT_NODES, rtol=rtol or DEFAULT_RTOL)
-    return {"status": "ok", "wall": float(ds.attrs["wall_time"]), "tau": ds["tau"].values.tolist(),
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "tau": ds["tau"].values.tolist(),
             "r_b": ds["r_b"].values.tolist(), "c_center": ds["c"].isel(R0=0).values.tolist()}
 
 
@@ -106,7 +106,7 @@ def lagrangian_profile(*, friction, tau, nodes, rtol=None):
               rtol=rtol or DEFAULT_RTOL).isel(tau=-1)
     return {"r": d["r"].values.tolist(), "sigma_tt": d["sigma_tt"].values.tolist(),
             "anisotropy": d["anisotropy"].values.tolist(), "r_b": float(d["r_b"]),
-            "wall": float(d.attrs["wall_time"])}
+            "wall": float(d.attrs["wall_time_s"])}
 
 
 def column_fixed_step_point(*, dz, dt=None, max_sweeps=4, tau_end=5.0, tol=1e-3):
@@ -144,7 +144,7 @@ def lagrangian_series(*, friction=20.0, tau_end=3.0, save_every=0.5, nodes=801, 
     from lagrangian import solve
 
     ds = solve(ModelParameters(friction=friction), tau_end=tau_end, save_every=save_every, nodes=nodes, rtol=rtol)
-    return {"status": "ok", "wall": float(ds.attrs["wall_time"]), "tau": ds["tau"].values.tolist(),
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "tau": ds["tau"].values.tolist(),
             "r_b": ds["r_b"].values.tolist()}
 
 
@@ -155,17 +155,20 @@ def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every
     from eulerian import solve
     from eulerian.domain import required_domain
 
+    from .predict import expected_radius
+
     p = ModelParameters(friction=friction)
     eps = eps_factor * dx
-    domain = required_domain(p, tau_end, eps) + 4 * dx
+    rb = expected_radius(p, tau_end)
+    domain = required_domain(p, tau_end, eps, rb) + 4 * dx
     cells = int(np.ceil(domain / dx))
     t0 = time.perf_counter()
     try:
         ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx, interface_width=eps,
-                   method=method, dt=dt, grid=grid)
+                   method=method, dt=dt, grid=grid, expected_radius=rb)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
-    return {"status": "ok", "wall": float(ds.attrs.get("wall_time_s", time.perf_counter() - t0)),
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),
             "tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(), "cells": cells,
             "mass_drift": _mass_drift(ds)}
 

@@ -7,7 +7,9 @@ over a list of keyword dictionaries. It runs locally in parallel by default
 given a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
 
 Every finished run is written to a cache folder at once, keyed by the task's
-qualified name and its parameters (netCDF for datasets, JSON for dicts), in
+qualified name, its parameters, the package version and a digest of the code's
+source (netCDF for datasets, JSON for dicts; each entry stores its key and a
+checksum of its data, verified on read), in
 the process that collects results, so an interrupted sweep resumes without
 recomputing and no finished result is lost. Writes are atomic (temporary
 file + rename).
@@ -33,7 +35,6 @@ import numpy as np
 __all__ = ["run_sweep", "cache_key", "cached_result", "SweepError"]
 
 log = logging.getLogger(__name__)
-CACHE_VERSION = 1
 
 
 class SweepError(RuntimeError):
@@ -61,11 +62,22 @@ def _task_name(task) -> str:
     return f"{task.__module__}.{task.__qualname__}"
 
 
+def _stored_key(task, kwargs) -> dict:
+    """What a cache entry is for: the task, its parameters, the package version and the code's digest.
+
+    The digest covers the core and the solvers and the task's own module
+    (`chemomech.results.source_digest`), so an entry made by other code is never served.
+    """
+    from chemomech.results import SOLVER_PACKAGES, full_key
+
+    return full_key({"task": _task_name(task), "kwargs": _jsonable(kwargs)}, SOLVER_PACKAGES + (task.__module__,))
+
+
 def cache_key(task, kwargs: dict) -> str:
-    """Stable hash of the task's qualified name and its parameters."""
+    """Stable hash of the task's qualified name, its parameters, the version and the source digest."""
     from chemomech.results import key_digest
 
-    return key_digest({"task": _task_name(task), "kwargs": _jsonable(kwargs), "v": CACHE_VERSION})
+    return key_digest(_stored_key(task, kwargs))
 
 
 def _paths(cache_dir: Path, task, kwargs):
@@ -73,30 +85,65 @@ def _paths(cache_dir: Path, task, kwargs):
     return cache_dir / f"{stem}.nc", cache_dir / f"{stem}.json"
 
 
-def cached_result(task, kwargs, cache_dir):
-    """The cached result of ``task(**kwargs)``, or None."""
-    nc, js = _paths(Path(cache_dir), task, kwargs)
-    if nc.exists():
-        from chemomech.results import read_result
+def _json_checksum(result) -> str:
+    import hashlib
 
-        return read_result(nc)
+    return hashlib.sha256(json.dumps(result, sort_keys=True).encode()).hexdigest()
+
+
+def cached_result(task, kwargs, cache_dir):
+    """The cached result of ``task(**kwargs)``, or None (absent, unreadable or not matching: one warning).
+
+    Inside `chemomech.results.fresh_cache` (``--fresh``) the cache is ignored.
+    """
+    from chemomech.results import cache_is_fresh, load_verified
+
+    if cache_is_fresh():
+        return None
+    nc, js = _paths(Path(cache_dir), task, kwargs)
+    stored = _stored_key(task, kwargs)
+    if nc.exists():
+        return load_verified(nc, stored)
     if js.exists():
-        return json.loads(js.read_text())["result"]
+        try:
+            entry = json.loads(js.read_text())
+            ok = entry.get("key") == json.loads(json.dumps(stored, default=repr)) and \
+                entry.get("checksum") == _json_checksum(entry["result"])
+        except (ValueError, KeyError, TypeError, AttributeError) as exc:
+            log.warning("cache entry %s is unreadable (%s): recomputing", js, type(exc).__name__)
+            return None
+        if not ok:
+            log.warning("cache entry %s does not match its key or checksum: recomputing", js)
+            return None
+        return entry["result"]
     return None
 
 
 def _store(result, task, kwargs, cache_dir: Path):
-    nc, js = _paths(cache_dir, task, kwargs)
-    if isinstance(result, dict):
-        tmp = js.with_name(js.name + ".tmp")
-        tmp.write_text(json.dumps({"task": _task_name(task), "kwargs": _jsonable(kwargs),
-                                   "result": _jsonable_result(result)}, indent=1))
-        os.replace(tmp, js)
-    else:
-        from chemomech.results import write_atomic
+    import tempfile
 
+    nc, js = _paths(cache_dir, task, kwargs)
+    stored = _stored_key(task, kwargs)
+    if isinstance(result, dict):
+        body = _jsonable_result(result)
+        fd, tmp = tempfile.mkstemp(prefix=f".{js.name}.", suffix=".tmp", dir=cache_dir)
+        try:
+            with os.fdopen(fd, "w") as f:
+                json.dump({"key": json.loads(json.dumps(stored, default=repr)), "checksum": _json_checksum(body),
+                           "result": body}, f, indent=1)
+            os.replace(tmp, js)
+        finally:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+    else:
+        from chemomech.results import Result, data_checksum, write_atomic
+
+        if isinstance(result, Result):
+            result = result.to_dataset()
         result.attrs["sweep_task"] = _task_name(task)
         result.attrs["sweep_kwargs"] = json.dumps(_jsonable(kwargs), sort_keys=True)
+        result.attrs["cache_key"] = json.dumps(stored, sort_keys=True, default=repr)
+        result.attrs["cache_checksum"] = data_checksum(result)
         write_atomic(result, nc)
 
 
@@ -141,7 +188,7 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
         If True (default) a failing task raises `SweepError` after the other finished results
         are stored; if False its result is ``{"error": message}`` (not cached).
     """
-    from tqdm.auto import tqdm
+    from chemomech.progress import progress_bar
 
     cache_dir = Path(cache_dir)
     cache_dir.mkdir(parents=True, exist_ok=True)
@@ -149,8 +196,8 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
     results = [cached_result(task, kw, cache_dir) for kw in param_list]
     todo = [i for i, r in enumerate(results) if r is None]
     log.info("sweep %s: %d runs, %d cached", _task_name(task), len(param_list), len(param_list) - len(todo))
-    bar = tqdm(total=len(param_list), initial=len(param_list) - len(todo), desc=desc or task.__name__,
-               disable=not progress)
+    bar = progress_bar(len(param_list), desc or task.__name__, progress, unit="run", delay=0.0)
+    bar.update(len(param_list) - len(todo))
     errors = []
 
     def collect(i, fut_result, exc):

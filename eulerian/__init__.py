@@ -1,4 +1,4 @@
-"""Eulerian phase-field solver of the biofilm chemo-mechanics model (SPEC section 5).
+"""Eulerian phase-field solver of the biofilm chemo-mechanics model (docs/model.md section 6).
 
 ``from eulerian import solve``; see `eulerian.solver.solve`. The model and its
 diffuse-domain form are documented in `eulerian.model`; the discretisations in

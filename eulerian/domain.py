@@ -1,11 +1,11 @@
 """Expected biofilm radius, for sizing and checking the fixed Eulerian domain.
 
-The expected radius r_b(tau_end) is predicted by a coarse run (41 nodes) of the
-Lagrangian solver (`lagrangian.solve`, about 0.1 s) when that package is
-installed; it only sizes the domain and never enters the Eulerian solution.
-Without it, the upper bound below is used.
+The expected radius r_b(tau_end) is passed in by the caller when it has one
+(`comparisons` predicts it by a coarse Lagrangian run); it only sizes the domain
+and never enters the Eulerian solution. Without it, the upper bound below is
+used: this package imports no other solver.
 
-The friction-free (kinematic, SPEC section 3) nutrient-limited biofilm bounds
+The friction-free (kinematic, docs/model.md section 4) nutrient-limited biofilm bounds
 the radius of the frictional one from above: friction only slows the
 spreading, and elastic compression (J_e < 1) only shrinks the area for a given
 mass, while its higher density lowers c and hence the growth. The bound is
@@ -61,30 +61,27 @@ def kinematic_radius(params: ModelParameters, tau_end: float, *, cells: int = 40
     return float(sol.y[n, -1])
 
 
-@functools.lru_cache(maxsize=64)
-def expected_radius(params: ModelParameters, tau_end: float) -> float:
-    """Predicted r_b(tau_end): coarse Lagrangian run if available, else `kinematic_radius`.
+def expected_radius(params: ModelParameters, tau_end: float, radius: float | None = None) -> float:
+    """Predicted r_b(tau_end): ``radius`` when the caller knows it, else `kinematic_radius`.
 
-    Friction-free runs use `kinematic_radius` (exact model of the xi = 0 scene).
+    The Eulerian solver imports no other solver: a caller that has a better prediction
+    (``comparisons`` passes a coarse Lagrangian run's radius) hands it in; otherwise the
+    friction-free upper bound sizes the domain (larger, so never too small).
     """
-    if params.friction > 0:
-        try:
-            from lagrangian import solve as lagrangian_solve
-        except ImportError:
-            pass
-        else:
-            try:
-                ds = lagrangian_solve(params, tau_end=tau_end, save_every=tau_end, nodes=41)
-                return float(ds["r_b"][-1])
-            except Exception:  # noqa: BLE001 - any failure of the predictor: fall back to the bound
-                pass
+    if radius is not None:
+        return float(radius)
+    return _kinematic_radius_cached(params, float(tau_end))
+
+
+@functools.lru_cache(maxsize=64)
+def _kinematic_radius_cached(params, tau_end):
     return kinematic_radius(params, tau_end)
 
 
-def required_domain(params: ModelParameters, tau_end: float, eps: float) -> float:
+def required_domain(params: ModelParameters, tau_end: float, eps: float, radius: float | None = None) -> float:
     """Smallest admissible domain radius: 1.02 x the expected radius plus room for the layer.
 
     The rim needs 8 eps outside it (phi < 1e-6 there) plus 0.1 for the ghost flow;
     the 2% cover the error of the coarse prediction.
     """
-    return 1.02 * expected_radius(params, float(tau_end)) + 8.0 * eps + 0.1
+    return 1.02 * expected_radius(params, float(tau_end), radius) + 8.0 * eps + 0.1

@@ -1,6 +1,6 @@
 """The diffuse-domain (phase-field) form of the Eulerian model and its constants.
 
-Sharp model (SPEC section 5, SI "Eulerian formulation"), lab frame x, on the
+Sharp model (docs/model.md section 6, SI "Eulerian formulation"), lab frame x, on the
 biofilm Omega(tau) = {|chi| < 1}:
 
 .. math::
@@ -40,7 +40,7 @@ Why this form has the paper's sharp limit (eps -> 0):
   decays to 1 over the length sqrt(D/kappa) = eps/sqrt(beta) -> 0: the rim
   condition c = 1 is recovered. A fixed relaxation rate would instead give an
   exterior boundary layer of fixed width sqrt(D/kappa) and a nutrient-poorer
-  rim in the limit (the earlier attempt of SPEC section 8). Across the layer
+  rim in the limit (the earlier attempt of docs/model.md section 13). Across the layer
   (s = d/eps) the inner problem is u'' = beta (1 + tanh s)/2 u for u = c - 1,
   whose solution is linear, u ~ s - s0(beta), inside: the penalty acts as a
   Dirichlet condition at d = s0 eps. beta = 4 gives s0 = -1/2 (pinned half a
@@ -60,7 +60,7 @@ Why this form has the paper's sharp limit (eps -> 0):
   the layer). The blend is smooth: v = div(phi T)/(xi (phi + phi_cut))
   + phi_cut/(phi + phi_cut) v_ext.
 
-Friction-free runs (xi = 0) use the kinematic mode of SPEC section 3:
+Friction-free runs (xi = 0) use the kinematic mode of docs/model.md section 4:
 J_e = 1, gamma = 1, no stresses, and v from div v = 2 k_g(c) on the whole
 domain (the ghost material outside grows too, so the rim moves with the
 biofilm material; polar grid only).

@@ -3,7 +3,7 @@
 Each class has a numpy `evolution_rate` (the readable reference) and a
 `make_evolution_rate(state, backend)` that returns the numba-compiled
 right-hand side for the numba backend (py-pde 0.59 ignores an override of
-`_make_pde_rhs_numba`; see SPEC section 8). The compiled rhs raises
+`_make_pde_rhs_numba`; see docs/model.md section 13). The compiled rhs raises
 `FloatingPointError` on a non-finite result when ``on_nonfinite='raise'``
 (explicit steppers: py-pde's adaptive stepper would otherwise retry a NaN
 step at dt_min forever, measured). With ``on_nonfinite='reject'`` (scipy's

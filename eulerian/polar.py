@@ -27,7 +27,7 @@ edge R0 is extrapolated linearly, q has zero gradient and c = 1. The velocity
 is continued outside the biofilm by v_i += w_i v_{i-1} r_{i-1}/r_i with
 w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
 
-Kinematic mode (xi = 0, SPEC section 3): J_e = 1, gamma = rho = 1, no stress,
+Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
 outside grows too (c = 1 there), so that v is smooth across the interface and
 the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr.

@@ -63,11 +63,9 @@ def make_measure(g, p, grid):
     return cartesian_measure(g, p)
 
 
-def build_dataset(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, atol, wall, cells):
-    """xarray Dataset in the shared schema from the recorded states."""
-    import xarray as xr
-
-    from chemomech.results import finalize_dataset
+def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, atol, wall, cells):
+    """`chemomech.results.Result` in the shared schema from the recorded states."""
+    from chemomech.results import make_result
 
     tau = np.asarray(health.times)
     p = eq.constants
@@ -94,32 +92,34 @@ def build_dataset(health, g, eq, *, grid, params, eps, domain, method, dt, rtol,
         arr, coords = cartesian_fields(health, g, p)
         dims = ("tau", "x", "y")
         coords = {"tau": tau, **coords}
-    ds = xr.Dataset({k: (dims, v) for k, v in arr.items()}, coords=coords)
-    ds["anisotropy"] = (dims, anisotropy(arr["sigma_rr"], arr["sigma_tt"]))
-    ds["anisotropy"] = ds["anisotropy"].where(np.isfinite(arr["sigma_rr"]))
-    for k in ("v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy"):
-        ds[k].attrs["note"] = "NaN outside the biofilm (phase < 1/2)"
-    ds["r_b"] = ("tau", np.array([m["r_b"] for m in health.metrics]))
-    ds["mass"] = ("tau", np.array([m["mass"] for m in health.metrics]))
-    ds["mass"].attrs.update(long_name="biofilm mass int phi rho dA", units="rho_0 R_b0^2")
-    ds["mass_produced"] = ("tau", np.array([m["produced"] for m in health.metrics]))
-    ds["mass_produced"].attrs.update(long_name="integrated growth int int 2 k_g phi rho dA dtau",
-                                     units="rho_0 R_b0^2")
+    outside = {"note": "NaN outside the biofilm (phase < 1/2)"}
+    masked = ("v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt")
+    variables = {k: (dims, v, outside if k in masked else {}) for k, v in arr.items()}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        alpha = anisotropy(arr["sigma_rr"], arr["sigma_tt"])
+    alpha = np.where(np.isfinite(arr["sigma_rr"]), alpha, np.nan)
+    variables["anisotropy"] = (dims, alpha, outside)
+    series = lambda key: np.array([m[key] for m in health.metrics])
+    rb_attrs = {}
+    variables["mass"] = ("tau", series("mass"), {"long_name": "biofilm mass int phi rho dA", "units": "rho_0 R_b0^2"})
+    variables["mass_produced"] = ("tau", series("produced"),
+                                  {"long_name": "integrated growth int int 2 k_g phi rho dA dtau",
+                                   "units": "rho_0 R_b0^2"})
     if "r_b_spread" in health.metrics[0]:
-        ds["r_b_spread"] = ("tau", np.array([m["r_b_spread"] for m in health.metrics]))
-        ds["r_b_spread"].attrs.update(long_name="max - min of r_b over 8 rays (axisymmetry defect)",
-                                      units="R_b0")
-        ds["r_b_area"] = ("tau", np.array([m["r_b_area"] for m in health.metrics]))
-        ds["r_b_area"].attrs.update(long_name="sqrt(int phi dA / pi)", units="R_b0")
-        ds["r_b"].attrs["note"] = "mean over 8 rays of the crossing |chi| = 1"
-    ds["interface_width"] = ("tau", np.array([m["width"] for m in health.metrics]))
-    ds["interface_width"].attrs.update(long_name="lab-frame distance phi = 0.9 -> 0.1", units="R_b0")
-    extra = dict(grid=grid, cells=int(cells), interface_width=float(eps), domain=float(domain),
-                 time_integrator=method if method != "explicit" else "explicit Euler (py-pde)",
-                 dt=dt, rtol=rtol, atol=atol, wall_time_s=float(wall),
+        variables["r_b_spread"] = ("tau", series("r_b_spread"),
+                                   {"long_name": "max - min of r_b over 8 rays (axisymmetry defect)", "units": "R_b0"})
+        variables["r_b_area"] = ("tau", series("r_b_area"), {"long_name": "sqrt(int phi dA / pi)", "units": "R_b0"})
+        rb_attrs["note"] = "mean over 8 rays of the crossing |chi| = 1"
+    variables["r_b"] = ("tau", series("r_b"), rb_attrs)
+    variables["interface_width"] = ("tau", series("width"),
+                                    {"long_name": "lab-frame distance phi = 0.9 -> 0.1", "units": "R_b0"})
+    settings = dict(grid=grid, cells=int(cells), interface_width=float(eps), domain=float(domain),
+                    method=method, dt=dt, rtol=rtol, atol=atol)
+    extra = dict(time_integrator=method if method != "explicit" else "explicit Euler (py-pde)",
                  transport="first-order upwind (flux splitting)",
                  force_balance="v = div(phi gamma sigma)/(xi phi) (algebraic in the state)")
-    return finalize_dataset(ds, solver="eulerian", params=params, extra=extra)
+    return make_result(solver="eulerian", coords=coords, variables=variables, params=params, settings=settings,
+                       stats={"saved_states": len(health.times)}, wall_time_s=wall, extra=extra)
 
 
 def cartesian_pattern(nfields, cells):

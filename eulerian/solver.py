@@ -13,7 +13,7 @@ measured). The stiffness comes from the quasi-static force balance: v is
 a second-order differential expression of the reference map, so R0 obeys a
 nonlinear diffusion equation with diffusivity ~ (stiffness)/xi that grows
 with the stresses. py-pde's own implicit solvers iterate by fixed point and
-fail here (SPEC section 8). ``method='explicit'`` runs py-pde's explicit Euler
+fail here (docs/model.md section 13). ``method='explicit'`` runs py-pde's explicit Euler
 with a fixed step, for the stability study.
 
 Measured here (xi = 20, tau 0 -> 3, against the Lagrangian solver with 801
@@ -39,20 +39,17 @@ import time
 
 import numpy as np
 
-from chemomech import ConvergenceError, ModelParameters, ParameterError
+from chemomech import ConvergenceError, Interrupted, ModelParameters, ParameterError
 from chemomech.errors import check_positive, check_range
+from chemomech.progress import progress_bar
 
+from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, METHODS
 from .model import check_supported, nominal_width
 
 __all__ = ["solve", "DEFAULTS"]
 
 _log = logging.getLogger(__name__)
 
-#: default numerical settings per grid (cells across the domain radius, eps in cells)
-DEFAULTS = {
-    "polar": dict(dr=0.02, eps_cells=2.0),
-    "cartesian": dict(dr=0.08, eps_cells=1.6),
-}
 
 
 def _band_pattern(nfields: int, n: int, band: int):
@@ -67,9 +64,9 @@ def _band_pattern(nfields: int, n: int, band: int):
 def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_every: float = 0.1,
           grid: str = "polar", cells: int | None = None, interface_width: float | None = None,
           domain: float | None = None, method: str | None = None, dt: float | None = None,
-          rtol: float = 1e-5, atol: float = 1e-8, mass_tolerance: float = 0.02,
+          rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
-          check_domain: bool = True):
+          check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
@@ -104,17 +101,23 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     mass_tolerance, width_tolerance : float
         Failure thresholds of `eulerian.trackers.HealthTracker`.
     progress : bool
-        Show py-pde's progress bar.
+        Show a progress bar over tau (`chemomech.progress`; py-pde's own bar is never used).
     backend : {'numba', 'numpy'}
         Right-hand side implementation (numpy is the slow reference).
     check_domain : bool
         Check the domain against the expected radius before the run (the run-time
         edge check of `HealthTracker` is always on).
+    expected_radius : float, optional
+        Predicted r_b(tau_end), used only to size and check the domain; default the
+        friction-free upper bound `eulerian.domain.kinematic_radius`.
+
+    dataset : bool
+        False: return the light `chemomech.results.Result` instead of the Dataset.
 
     Returns
     -------
     xarray.Dataset
-        Shared schema (SPEC section 7): dims (tau, r) or (tau, x, y).
+        Shared schema (docs/model.md section 8): dims (tau, r) or (tau, x, y).
 
     Raises
     ------
@@ -123,11 +126,6 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     ConvergenceError
         The run blew up or lost accuracy (message names the cause and tau).
     """
-    from pde import CartesianGrid, FieldCollection, PolarSymGrid, ScalarField, ScipySolver
-
-    from .pde_classes import EulerianCartesianPDE, EulerianPolarPDE
-    from .trackers import HealthTracker
-
     params = params or ModelParameters()
     check_supported(params)
     if grid == "cartesian" and params.friction == 0:
@@ -137,8 +135,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if grid not in DEFAULTS:
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     if method is None:
-        method = "LSODA" if grid == "polar" else "runge-kutta"
-    if method not in ("BDF", "Radau", "LSODA", "explicit", "runge-kutta"):
+        method = DEFAULTS[grid]["method"]
+    check_range("rtol", rtol, 1e-12, 0.1)
+    check_range("atol", atol, 0, 1, lo_open=True)
+    if method not in METHODS:
         raise ParameterError("method", method, "'LSODA', 'BDF', 'Radau', 'explicit' or 'runge-kutta'")
     if method == "explicit" and (dt is None or not dt > 0):
         raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
@@ -155,15 +155,23 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if domain is None:
         h = d["dr"] if cells is None else None
         eps0 = interface_width or (d["eps_cells"] * h if h else 0.05)
-        domain = _default_domain(params, tau_end, eps0)
+        domain = _default_domain(params, tau_end, eps0, expected_radius)
     if cells is None:
         cells = int(math.ceil(domain / d["dr"])) * (2 if grid == "cartesian" else 1)
     h = domain / cells if grid == "polar" else 2 * domain / cells
     eps = interface_width if interface_width is not None else d["eps_cells"] * h
-    need = _expected_extent(params, tau_end, eps) if check_domain else 0.0
+    need = _expected_extent(params, tau_end, eps, expected_radius) if check_domain else 0.0
     if domain < need:
         raise ParameterError("domain", domain, f">= {need:.4g} for tau_end = {tau_end:g}",
                              hint="the expected biofilm radius plus 8 eps would not fit")
+
+    _check_resources(grid, cells, method, tau_end, save_every, dt)
+
+    from pde import CartesianGrid, FieldCollection, PolarSymGrid, ScalarField, ScipySolver
+
+    from .pde_classes import EulerianCartesianPDE, EulerianPolarPDE
+    from .trackers import HealthTracker
+
 
     policy = "reject" if method in ("LSODA", "BDF", "Radau") else "raise"
     if grid == "polar":
@@ -182,11 +190,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     from . import results
 
     measure = results.make_measure(g, eq.constants, grid)
+    bar = progress_bar(tau_end, f"eulerian {grid}", progress)
     health = HealthTracker(save_every, measure=measure, eps=eps, nominal_width=nominal_width(eps),
-                           domain=domain, mass_tolerance=mass_tolerance, width_tolerance=width_tolerance)
+                           domain=domain, mass_tolerance=mass_tolerance, width_tolerance=width_tolerance, bar=bar)
     trackers = [health, "consistency"]
-    if progress:
-        trackers.append("progress")
 
     t0 = time.perf_counter()
     if method == "explicit":
@@ -209,23 +216,51 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         eq.solve(state, t_range=tau_end, tracker=trackers, backend=backend, **solver_kw)
     except ConvergenceError:
         raise
+    except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)
+        raise Interrupted(health.times[-1] if health.times else None) from None
     except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
         t_fail = health.times[-1] if health.times else 0.0
         raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
+    finally:
+        bar.close()
+    info = getattr(eq, "diagnostics", {}).get("controller", {})
+    if "interrupt" in str(info.get("stop_reason", "")).lower():
+        # py-pde catches Ctrl-C and returns normally: pass the interrupt on, with the time reached
+        raise Interrupted(health.times[-1] if health.times else None)
     wall = time.perf_counter() - t0
     slack = max(1e-6 * max(1.0, tau_end), 1.01 * (dt or 0.0))  # a fixed step may stop short by < dt
     if not health.times or health.times[-1] < tau_end - slack:
         raise ConvergenceError("run stopped before tau_end (non-finite data caught by the consistency tracker)",
                                tau=health.times[-1] if health.times else 0.0)
-    return results.build_dataset(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
-                                 method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
+    res = results.build_result(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
+                               method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
+    return res.to_dataset() if dataset else res
 
 
-def _expected_extent(params, tau_end, eps) -> float:
+#: bytes per cell besides the saved states: fields, stencils, integrator work (measured upper bounds)
+BYTES_PER_CELL = {"polar": 5000, "cartesian": 3000}
+
+
+def _check_resources(grid, cells, method, tau_end, save_every, dt):
+    """Refuse, before any work, a grid that would not fit in memory or a fixed step with too many steps."""
+    from chemomech.limits import check_memory, check_steps
+
+    n = cells if grid == "polar" else cells * cells
+    nf = 4 if grid == "polar" else 5
+    n_saved = int(tau_end / save_every) + 2
+    estimate = n * (BYTES_PER_CELL[grid] + 8 * (nf + 10) * n_saved)
+    if grid == "cartesian" and method in ("LSODA", "BDF", "Radau"):
+        estimate += 8 * nf * n * (3 * cells + 3)  # banded/sparse Jacobian of the 9-point stencil
+    check_memory(f"{grid} grid of {n:,} cells", estimate, flags="cells")
+    if method == "explicit":
+        check_steps("dt", dt, tau_end / dt)
+
+
+def _expected_extent(params, tau_end, eps, radius=None) -> float:
     from .domain import required_domain
 
-    return required_domain(params, tau_end, eps)
+    return required_domain(params, tau_end, eps, radius)
 
 
-def _default_domain(params, tau_end, eps) -> float:
-    return 0.5 * math.ceil(2.0 * (_expected_extent(params, tau_end, eps) + 0.2))
+def _default_domain(params, tau_end, eps, radius=None) -> float:
+    return 0.5 * math.ceil(2.0 * (_expected_extent(params, tau_end, eps, radius) + 0.2))

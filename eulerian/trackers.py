@@ -46,8 +46,9 @@ class HealthTracker(TrackerBase):
     name = "eulerian_health"
 
     def __init__(self, interrupts, *, measure, eps, nominal_width, domain, mass_tolerance=0.02,
-                 width_tolerance=2.0):
+                 width_tolerance=2.0, bar=None):
         super().__init__(interrupts=interrupts)
+        self.bar = bar
         self.measure = measure
         self.eps = eps
         self.nominal_width = nominal_width
@@ -87,4 +88,6 @@ class HealthTracker(TrackerBase):
         self.times.append(float(t))
         self.states.append(data.copy())
         self.metrics.append(m)
+        if self.bar is not None:
+            self.bar.update(float(t) - self.bar.n)
         _log.debug("tau=%.4g r_b=%.5g drift=%.2e width ratio=%.3g", t, m["r_b"], drift, ratio)

@@ -1,6 +1,6 @@
 """Lagrangian solver: the flat axisymmetric chemo-mechanical biofilm model in material coordinates.
 
-``from lagrangian import solve``; see `lagrangian.solver.solve` (SPEC sections 3 and 7).
+``from lagrangian import solve``; see `lagrangian.solver.solve` (docs/model.md sections 4 and 8).
 
 Design (design orders: 2 in space, 2 in time)
 ---------------------------------------------
@@ -10,7 +10,7 @@ Design (design orders: 2 in space, 2 in time)
 * `model`: P1 finite elements with midpoint quadrature and lumped masses; the
   quasi-static velocity is eliminated by the lumped force balance; the nutrient
   equation in material coordinates; analytic banded Jacobian.
-* `kinematic`: the friction-free mode (area law, J_e = 1), model A of SPEC 4.
+* `kinematic`: the friction-free mode (area law, J_e = 1), model A of docs/model.md section 5.
 * `integrator`: adaptive L-stable TR-BDF2 with banded LAPACK LU, Jacobian reuse,
   step rejection and `ConvergenceError` below a floor.
 * `analysis`: post-processing for the figures (MSD against the velocity data, r*,

@@ -1,4 +1,4 @@
-r"""Kinematic (friction-free) flat model, SPEC section 3: J_e = 1, gamma = 1, no force balance.
+r"""Kinematic (friction-free) flat model, docs/model.md section 4: J_e = 1, gamma = 1, no force balance.
 
 State per node i (interleaved): ``y[2i] = lambda_g,i``, ``y[2i+1] = c_i`` (c_{N-1} = 1 held).
 The position follows from the area law, integrated exactly for the P1
@@ -10,14 +10,14 @@ interpolant of lambda_g^2 (the same hat weights as the lumped mass):
     v_i = \frac{1}{r_i}\int_0^{R_i} k_a(c)\,\lambda_g^2 R\,dR,\quad k_a = 2 k_g,
 
 so v is the exact time derivative of r at the nodes (d lambda_g^2/dtau = k_a lambda_g^2).
-In current coordinates this is d r_b/dtau = (1/r_b) int_0^{r_b} k_a r dr (SPEC 4).
+In current coordinates this is d r_b/dtau = (1/r_b) int_0^{r_b} k_a r dr (docs/model.md section 5).
 Nutrient, with J = lambda_g^2 (J_e = 1):
 
 .. math::
 
     \partial_\tau c|_{R_0} - \frac{c' v}{F_{rr}} = \frac{1}{J R_0}\Big(\frac{D r c'}{F_{rr}}\Big)' - Q_0\phi(c),
 
-which is dc/dtau = D lap c - Q_0 phi(c) on r < r_b(tau), c(r_b) = 1 (model A of SPEC 4).
+which is dc/dtau = D lap c - Q_0 phi(c) on r < r_b(tau), c(r_b) = 1 (model A of docs/model.md section 5).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-r"""Semi-discrete flat model with force balance (SPEC section 3), P1 finite elements in R0.
+r"""Semi-discrete flat model with force balance (docs/model.md section 4), P1 finite elements in R0.
 
 State per node i (interleaved, so the Jacobian is banded): ``y[3i] = r_i``,
 ``y[3i+1] = lambda_g,i``, ``y[3i+2] = c_i``; r_0 = 0 and c_{N-1} = 1 are held.

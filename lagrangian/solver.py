@@ -1,4 +1,4 @@
-"""`solve`: run the flat Lagrangian model and return the shared result schema (SPEC 3, 7).
+"""`solve`: run the flat Lagrangian model and return the shared result schema (docs/model.md sections 4, 8).
 
 Design (see the module docstrings of `mesh`, `model`, `kinematic` and `integrator`):
 P1 finite elements on a material mesh graded towards the rim, one-point
@@ -19,8 +19,11 @@ import time
 
 import numpy as np
 
-from chemomech import ConvergenceError, GrowthLaw, ModelParameters, ParameterError
+from chemomech import ConvergenceError, GrowthLaw, Interrupted, ModelParameters, ParameterError
 from chemomech.errors import check_finite
+from chemomech.limits import check_memory, check_steps
+from chemomech.progress import progress_bar
+from chemomech.results import make_result, save_times
 
 from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
 from .integrator import TRBDF2, hermite
@@ -31,21 +34,14 @@ from .model import ForceBalanceModel
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
 
 
+#: bytes per node besides the saved fields: state, banded Jacobian and LU (3 fields x 14 bands), work
+#: arrays (an upper bound read off a 10^6-node run)
+BYTES_PER_NODE = 3000
+
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
 
 
-def save_times(tau_end: float, save_every: float) -> np.ndarray:
-    """0, save_every, 2 save_every, ... and tau_end (always included)."""
-    n = int(math.floor(tau_end / save_every + 1e-9))
-    t = np.arange(n + 1) * save_every
-    if tau_end - t[-1] > 1e-9 * tau_end:
-        t = np.append(t, tau_end)
-    else:
-        t[-1] = tau_end
-    return t
-
-
-def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law):
+def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law, fixed_step):
     if not isinstance(params, ModelParameters):
         raise ParameterError("params", params, "a chemomech.ModelParameters")
     tau_end = check_finite("tau_end", tau_end)
@@ -64,12 +60,27 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
     if not kinematic and params.friction <= 0:
         raise ParameterError("friction", params.friction, "(0, inf) with force balance",
                              hint="xi = 0 is the kinematic mode: pass kinematic=True")
+    if kinematic and (params.poisson_ratio is not None or params.wrinkling):
+        name, value = (("poisson_ratio", params.poisson_ratio) if params.poisson_ratio is not None
+                       else ("critical_stress", params.critical_stress))
+        raise ParameterError(name, value, "its default (None / inf) in kinematic mode",
+                             hint="the kinematic mode is stress-free: it would be ignored")
+    if not (1.0 <= grading <= 1e4):
+        raise ParameterError("grading", grading, "[1, 1e4]")
+    if fixed_step is not None:
+        fixed_step = check_finite("fixed_step", fixed_step)
+        if not (0 < fixed_step <= tau_end):
+            raise ParameterError("fixed_step", fixed_step, f"(0, tau_end = {tau_end:g}]")
+        check_steps("fixed_step", fixed_step, tau_end / fixed_step)
+    n_saved = int(tau_end / save_every) + 2
+    check_memory(f"{int(nodes):,} nodes", int(nodes) * (BYTES_PER_NODE + 8 * (len(FIELDS) + 2) * n_saved),
+                 flags="nodes")
     return tau_end, save_every, rtol
 
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=DEFAULT_NODES,
           grading=DEFAULT_GRADING, rtol=DEFAULT_RTOL, kinematic=False, growth_law: GrowthLaw | None = None,
-          progress=False, fixed_step=None):
+          progress=False, fixed_step=None, atol=None, dataset=True):
     """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
 
     .. math::
@@ -93,10 +104,11 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         Number of mesh nodes (>= 3).
     grading : float
         h_centre/h_rim of the geometric mesh (>= 1).
-    rtol : float
-        Relative (and absolute) local error tolerance of the time integrator.
+    rtol, atol : float
+        Relative and absolute local error tolerances of the time integrator (error
+        weights atol + rtol |y|); ``atol`` defaults to ``rtol``.
     kinematic : bool
-        Friction-free mode of SPEC 3 (the reduced model A of SPEC 4).
+        Friction-free mode (``params.friction`` is not used; the result records friction = 0) of docs/model.md section 4 (the reduced model A of docs/model.md section 5).
     growth_law : chemomech.GrowthLaw, optional
         Default ``params.growth_law()``.
     progress : bool
@@ -110,7 +122,9 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     xarray.Dataset
         Dims (tau, R0); variables r, v, c, growth_stretch, vertical_stretch, sigma_rr,
         sigma_tt, anisotropy (+ amplitude, shape with wrinkling) and r_b(tau);
-        attribute ``wall_time`` (solver seconds).
+        run attributes of docs/model.md section 8 (``wall_time_s``, ``stats_*``, the settings).
+        With ``dataset=False``: the same content as a `chemomech.results.Result`
+        (no xarray import; the command line writes it straight to netCDF).
 
     Raises
     ------
@@ -128,7 +142,9 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     1.6487
     """
     tau_end, save_every, rtol = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
-                                          growth_law)
+                                          growth_law, fixed_step)
+    if kinematic:
+        params = dataclasses.replace(params, friction=0.0)  # what runs, and what the result records
     law = growth_law if growth_law is not None else params.growth_law()
     mesh = graded_mesh(int(nodes), grading)
     Model = KinematicModel if kinematic else ForceBalanceModel
@@ -143,10 +159,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         for name, val in model.fields(y).items():
             data[name][k] = val
 
-    from tqdm.auto import tqdm
-
-    bar = tqdm(total=tau_end, disable=not progress, delay=2.0, desc="lagrangian", unit="tau",
-               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} [{elapsed}<{remaining}]")
+    bar = progress_bar(tau_end, "lagrangian", progress, delay=2.0)
 
     def on_step(t0, y0, f0, t1, y1, f1):
         k = saved[0]
@@ -159,41 +172,40 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
                 store(k, yk)
             k += 1
         saved[0] = k
+        reached[0] = t1
         bar.update(t1 - t0)
 
-    integ = TRBDF2(model.rhs, model.jac, model.kl, model.ku, rtol=rtol, atol=rtol, fixed_step=fixed_step,
+    atol = rtol if atol is None else atol
+    integ = TRBDF2(model.rhs, model.jac, model.kl, model.ku, rtol=rtol, atol=atol, fixed_step=fixed_step,
                    check=model.check, held=model.held, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end))
     t_start = time.perf_counter()
     y0 = model.initial_state()
     store(0, y0)
     saved[0] = 1
+    reached = [0.0]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         try:
             integ.integrate(y0, 0.0, tau_end, on_step, stops=times[1:])
+        except KeyboardInterrupt:
+            raise Interrupted(reached[0]) from None
         finally:
             bar.close()
     wall = time.perf_counter() - t_start
     for name, arr in data.items():
         if not np.all(np.isfinite(arr)):
             raise ConvergenceError(f"non-finite {name} in the result", tau=float(times[saved[0] - 1]))
-    return _dataset(times, mesh, data, params, law, wall, integ.stats,
-                    dict(nodes=int(nodes), grading=float(grading), rtol=rtol, kinematic=bool(kinematic),
-                         fixed_step=fixed_step if fixed_step is not None else "none"))
+    res = _result(times, mesh, data, params, law, wall, integ.stats,
+                  dict(nodes=int(nodes), grading=float(grading), rtol=rtol, atol=atol, kinematic=bool(kinematic),
+                       fixed_step=fixed_step))
+    return res.to_dataset() if dataset else res
 
 
-def _dataset(times, mesh, data, params, law, wall, stats, settings):
-    import xarray as xr
-
-    from chemomech.results import finalize_dataset
-
-    ds = xr.Dataset({k: (("tau", "R0"), v) for k, v in data.items()},
-                    coords={"tau": times, "R0": mesh.nodes})
-    ds["r_b"] = ds["r"].isel(R0=-1).drop_vars("R0")
-    extra = dict(settings)
-    extra.update({f"growth_law_{f.name}": getattr(law, f.name) for f in dataclasses.fields(law)})
-    extra.update({f"stats_{k}": int(v) for k, v in stats.items()})
-    extra["wall_time"] = float(wall)
+def _result(times, mesh, data, params, law, wall, stats, settings):
+    variables = {k: (("tau", "R0"), v) for k, v in data.items()}
+    variables["r_b"] = (("tau",), data["r"][:, -1].copy())
+    extra = {f"growth_law_{f.name}": getattr(law, f.name) for f in dataclasses.fields(law)}
     extra["method"] = "P1 FEM (lumped), graded mesh, TR-BDF2 with banded analytic Jacobian"
     if settings["kinematic"]:
         extra["note"] = "kinematic mode: no force balance, stresses reported as 0, J_e = gamma = 1"
-    return finalize_dataset(ds, solver="lagrangian", params=params, extra=extra)
+    return make_result(solver="lagrangian", coords={"tau": times, "R0": mesh.nodes}, variables=variables,
+                       params=params, settings=settings, stats=stats, wall_time_s=wall, extra=extra)

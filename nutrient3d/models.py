@@ -1,4 +1,4 @@
-r"""The agar nutrient models of SPEC section 4 and their result datasets.
+r"""The agar nutrient models of docs/model.md section 5 and their result datasets.
 
 All four solve the same physics (see `nutrient3d.stepper`):
 
@@ -8,7 +8,7 @@ All four solve the same physics (see `nutrient3d.stepper`):
     -D\,\partial_z c = J_0\,\phi(c) \text{ at } z = 0,\ r < r_b(\tau), \qquad
     \frac{dr_b}{d\tau} = \frac{1}{r_b}\int_0^{r_b} k_a(c(r, 0))\,r\,dr,
 
-zero flux elsewhere, c(tau = 0) = 1, r_b(0) = 1, k_a = 2 phi(c) (SPEC 4), on
+zero flux elsewhere, c(tau = 0) = 1, r_b(0) = 1, k_a = 2 phi(c) (docs/model.md section 5), on
 
 * `solve_axisymmetric`: the (r, z) cylinder [0, R_s] x [-H_s, 0] (production model; B and C);
 * `solve_box`: a genuinely 3D quarter cylinder on a Cartesian `Grid3D` (check of the reduction);
@@ -16,7 +16,7 @@ zero flux elsewhere, c(tau = 0) = 1, r_b(0) = 1, k_a = 2 phi(c) (SPEC 4), on
 * `solve_plane`: the depth-averaged plane model of the thin-agar limit,
   dc/dtau = D lap c - (J_0/H_s) phi(c) under the biofilm, zero flux at R_s.
 
-Each returns the shared result schema (SPEC 7): ``c`` on (tau, r, z) (box: x, y, z),
+Each returns the shared result schema (docs/model.md section 8): ``c`` on (tau, r, z) (box: x, y, z),
 ``c_surface`` on (tau, r) (box: x, y), ``c_center(tau)`` = c(0, 0, tau) (the surface value over
 the axis cell, second order in dr),
 ``uptake_total(tau)``, ``r_b(tau)``, plus ``nutrient_total(tau)`` (the nutrient left in the
@@ -36,25 +36,56 @@ import time
 import numpy as np
 
 from chemomech import ParameterError
-from chemomech.errors import check_positive
+from chemomech.errors import check_positive, check_range
+from chemomech.results import save_times
 
 from .meshes import axisymmetric_geometry, box_geometry, column_geometry, plane_geometry
 from .stepper import NutrientStepper, RimOutsideBand
 
 __all__ = ["solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane", "DEFAULTS"]
 
-#: default numerical settings of the production model (chosen by the convergence test)
-DEFAULTS = {"dr": 0.025, "dz": 0.015, "ratio": 1.08, "tol": 2.5e-4}
+from .defaults import ATOL_FACTOR, BOX_DEFAULTS, BYTES_PER_CELL, DEFAULTS, DR_LIMIT, DZ_LIMIT
 
 
-def _save_times(tau_end, save_every):
-    check_positive("tau_end", tau_end)
-    check_positive("save_every", save_every)
-    n = int(math.floor(tau_end / save_every + 1e-9))
-    t = np.arange(n + 1) * save_every
-    if t[-1] < tau_end - 1e-12:
-        t = np.append(t, tau_end)
-    return t
+def _spacing(name, value, default, limit, what):
+    if value is None:
+        return float(default)
+    v = check_positive(name, value)
+    if v > limit:
+        raise ParameterError(name, value, f"(0, {limit:g}] ({what})")
+    return v
+
+
+def _numerics(params, *, dr=None, dz=None, ratio=None, rtol=None, atol=None, tau_end=5.0, save_every=0.1,
+              defaults=DEFAULTS, uses=("dr", "dz")):
+    """Validated numerical settings (no silent replacement of a bad value by the default)."""
+    from chemomech import AgarParameters
+
+    if not isinstance(params, AgarParameters):
+        raise ParameterError("params", params, "a chemomech.AgarParameters")
+    tau_end = check_positive("tau_end", tau_end)
+    check_range("save_every", save_every, 0, tau_end, lo_open=True)
+    out = {}
+    if "dr" in uses:
+        out["dr"] = _spacing("dr", dr, defaults["dr"], min(DR_LIMIT, params.radius / 4),
+                             f"below {DR_LIMIT:g} and R_s/4 = {params.radius / 4:g}: the biofilm and the agar "
+                             "radius need several cells")
+    if "dz" in uses:
+        out["dz"] = _spacing("dz", dz, defaults["dz"], min(DZ_LIMIT, params.depth / 2),
+                             f"below {DZ_LIMIT:g} and H_s/2 = {params.depth / 2:g}: the agar depth needs at "
+                             "least two cells")
+    out["ratio"] = check_range("ratio", defaults["ratio"] if ratio is None else ratio, 1.0, 2.0)
+    out["rtol"] = check_range("rtol", DEFAULTS["rtol"] if rtol is None else rtol, 0.0, 0.1, lo_open=True)
+    out["atol"] = (ATOL_FACTOR * out["rtol"] if atol is None
+                   else check_range("atol", atol, 0.0, 1.0, lo_open=True))
+    return out
+
+
+def _check_memory(kind, cells, n_saved):
+    from chemomech.limits import check_memory
+
+    check_memory(f"nutrient3d {kind} mesh of {cells:,} cells",
+                 cells * (BYTES_PER_CELL[kind] + 8 * (n_saved + 4)), flags="--dr/--dz/--ratio")
 
 
 def _surface_values(st, c, r_b):
@@ -63,10 +94,8 @@ def _surface_values(st, c, r_b):
     return np.where(w > 0, s, c[st.g.cells])
 
 
-def _dataset(st, res, params, *, model, settings, dims):
-    import xarray as xr
-
-    from chemomech.results import finalize_dataset
+def _result(st, res, params, *, model, settings, wall, dataset=True):
+    from chemomech.results import make_result
 
     g = st.g
     tau = res["tau"]
@@ -111,29 +140,34 @@ def _dataset(st, res, params, *, model, settings, dims):
     data["r_b"] = (("tau",), res["r_b"])
     data["uptake_total"] = (("tau",), res["uptake_total"])
     data["nutrient_total"] = (("tau",), res["nutrient_total"])
-    ds = xr.Dataset(data, coords=coords)
-    ds["nutrient_total"].attrs.update(long_name="nutrient left in the agar", units="dimensionless, c_0 R_b0^3")
-    extra = {"model": model, "geometry": g.kind, "initial_total": res["initial_total"],
-             "cells": int(st.ncell), **{f"num_{k}": v for k, v in settings.items()},
-             **{f"stat_{k}": v for k, v in res["stats"].items()},
+    data["nutrient_total"] = (("tau",), res["nutrient_total"],
+                              {"long_name": "nutrient left in the agar", "units": "dimensionless, c_0 R_b0^3"})
+    settings = {"model": model, "geometry": g.kind, "cells": int(st.ncell), **settings}
+    extra = {"initial_total": res["initial_total"],
              "time_stepping": "variable-step BDF2, Milne error estimate, Newton-linearised face flux"}
-    return finalize_dataset(ds, solver="nutrient3d", params=params, extra=extra)
+    out = make_result(solver="nutrient3d", coords=coords, variables=data, params=params, settings=settings,
+                      stats=res["stats"], wall_time_s=wall, extra=extra)
+    return out.to_dataset() if dataset else out
 
 
-def _run_with_band(build, params, *, tau_end, save_every, tol, r_band, progress, backend, solver,
+def _run_with_band(build, params, *, tau_end, save_every, rtol, atol, r_band, progress, assembly, solver,
                    coarse_build, uptake=None, solver_tolerance=1e-12):
-    times = _save_times(tau_end, save_every)
+    times = save_times(tau_end, save_every)
+    tol, floor = rtol, atol / rtol
+    backend = assembly
     if r_band is None:
         g0 = coarse_build()
         st0 = NutrientStepper(g0, params, uptake=uptake, tol=min(10 * tol, 1e-2), backend=backend,
-                              solver=solver)
+                              solver=solver, floor=floor)
         rb_end = float(st0.run(tau_end, [0.0, tau_end])["r_b"][-1])
         r_band = (0.9, rb_end + 0.3)
     for attempt in range(4):
         g = build(r_band)
+        if attempt == 0:
+            _check_memory(g.kind, int(np.count_nonzero(g.active)), len(times))
         st = NutrientStepper(g, params, uptake=uptake, tol=tol, backend=backend, solver=solver,
                              r_stop=r_band[1] if r_band[1] < g.r_limit else None,
-                             solver_tolerance=solver_tolerance)
+                             solver_tolerance=solver_tolerance, floor=floor)
         try:
             return st, st.run(tau_end, times, progress=progress), r_band
         except RimOutsideBand as exc:
@@ -141,9 +175,30 @@ def _run_with_band(build, params, *, tau_end, save_every, tol, r_band, progress,
     raise RuntimeError("could not place the fine band around the rim")  # pragma: no cover
 
 
-def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, tol=None,
-                       dr_max=1.0, dz_max=0.25, r_band=None, smear=None, backend="matrix",
-                       solver_tolerance=1e-12, inner_factor=2.0, progress=False):
+_COMMON_DOC = """
+    tau_end : float
+        Final time (> 0; units tau_0 = 10 h).
+    save_every : float
+        Interval of saved times (0 < save_every <= tau_end); `chemomech.results.save_times`.
+    rtol, atol : float
+        Relative and absolute local time-error tolerances of the BDF2 controller (a step
+        is accepted when |err| <= rtol max(|y|, atol/rtol)); default ``DEFAULTS['rtol']``
+        and ``ATOL_FACTOR * rtol``.
+    progress : bool
+        Show a progress bar over tau.
+    dataset : bool
+        False: return the light `chemomech.results.Result` instead of the Dataset.
+
+    Returns
+    -------
+    xarray.Dataset
+        The shared schema (module docstring), run attributes of docs/model.md section 8.
+"""
+
+
+def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, rtol=None,
+                       atol=None, dr_max=1.0, dz_max=0.25, r_band=None, smear=None, assembly="matrix",
+                       solver_tolerance=1e-12, inner_factor=2.0, progress=False, dataset=True):
     """The production model on the graded (r, z) `CylindricalGrid2D` (see module docstring).
 
     Parameters
@@ -151,92 +206,145 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
     params : chemomech.AgarParameters
         R_s, H_s, K, J_0, D (dimensionless, units R_b0, tau_0, c_0).
     dr, dz : float
-        Fine radial spacing on the rim band and vertical spacing at z = 0 (defaults `DEFAULTS`).
+        Fine radial spacing on the rim band (0 < dr <= min(0.25, R_s/4)) and vertical
+        spacing at z = 0 (0 < dz <= min(0.5, H_s/2)); defaults `DEFAULTS`.
     ratio : float
-        Growth ratio of neighbouring cells away from the fine regions.
-    tol : float
-        Local time-error tolerance of the BDF2 controller.
+        Growth ratio of neighbouring cells away from the fine regions, in [1, 2].
     r_band : (float, float), optional
         Fine radial band; default from a coarse pre-run.
-    """
-    dr, dz = dr or DEFAULTS["dr"], dz or DEFAULTS["dz"]
-    ratio, tol = ratio or DEFAULTS["ratio"], tol or DEFAULTS["tol"]
-    settings = dict(dr=dr, dz=dz, ratio=ratio, tol=tol, dr_max=dr_max, dz_max=dz_max, backend=backend,
-                    inner_factor=inner_factor)
+    assembly : {'matrix', 'fipy'}
+        'matrix': FiPy assembles the diffusion matrix once and scipy solves each sweep;
+        'fipy': FiPy's own ``eq.solve`` every sweep (the reference).
+    """ + _COMMON_DOC
+    num = _numerics(params, dr=dr, dz=dz, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end,
+                    save_every=save_every)
+    dr, dz, ratio = num["dr"], num["dz"], num["ratio"]
+    settings = dict(num, dr_max=dr_max, dz_max=dz_max, assembly=assembly, inner_factor=inner_factor)
     kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, smear=smear, inner_factor=inner_factor)
     build = lambda band: axisymmetric_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                                r_hi=band[1], **kw)
-    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=4 * dr, dz=4 * dz, r_lo=0.9,
-                                           r_hi=0.5 * params.radius, ratio=ratio, dr_max=dr_max,
+    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=4 * dr, dz=min(4 * dz, params.depth / 2),
+                                           r_lo=0.9, r_hi=0.5 * params.radius, ratio=ratio, dr_max=dr_max,
                                            dz_max=dz_max)
     t0 = time.perf_counter()
-    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, tol=tol,
-                                   r_band=r_band, progress=progress, backend=backend, solver="lu",
-                                   coarse_build=coarse, solver_tolerance=solver_tolerance)
-    settings.update(r_band_lo=band[0], r_band_hi=band[1], wall_s=time.perf_counter() - t0)
-    return _dataset(st, res, params, model="axisymmetric", settings=settings, dims=("r", "z"))
+    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
+                                   atol=num["atol"], r_band=r_band, progress=progress, assembly=assembly,
+                                   solver="lu", coarse_build=coarse, solver_tolerance=solver_tolerance)
+    settings.update(r_band_lo=band[0], r_band_hi=band[1])
+    return _result(st, res, params, model="axisymmetric", settings=settings, wall=time.perf_counter() - t0,
+                   dataset=dataset)
 
 
-def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, tol=None, dr_max=1.0,
-                r_band=None, inner_factor=2.0, progress=False):
-    """Depth-averaged plane model: uptake (J_0/H_s) phi(c) per unit volume under the biofilm."""
-    dr, ratio, tol = dr or DEFAULTS["dr"], ratio or DEFAULTS["ratio"], tol or DEFAULTS["tol"]
+def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rtol=None, atol=None, dr_max=1.0,
+                r_band=None, inner_factor=2.0, progress=False, dataset=True):
+    """Depth-averaged plane model: uptake (J_0/H_s) phi(c) per unit volume under the biofilm.
+
+    Parameters
+    ----------
+    params : chemomech.AgarParameters
+    dr, ratio : float
+        As for `solve_axisymmetric`.
+    """ + _COMMON_DOC
+    num = _numerics(params, dr=dr, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end, save_every=save_every,
+                    uses=("dr",))
+    dr, ratio = num["dr"], num["ratio"]
     J = params.surface_uptake / params.depth
     build = lambda band: plane_geometry(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
                                         dr_max=dr_max, inner_factor=inner_factor)
     coarse = lambda: plane_geometry(params.radius, dr=4 * dr, r_lo=0.9, r_hi=0.5 * params.radius,
                                     ratio=ratio, dr_max=dr_max)
     t0 = time.perf_counter()
-    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, tol=tol,
-                                   r_band=r_band, progress=progress, backend="matrix", solver="lu",
-                                   coarse_build=coarse, uptake=J)
-    settings = dict(dr=dr, ratio=ratio, tol=tol, r_band_lo=band[0], r_band_hi=band[1],
-                    wall_s=time.perf_counter() - t0)
-    return _dataset(st, res, params, model="plane", settings=settings, dims=("r", "z"))
+    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
+                                   atol=num["atol"], r_band=r_band, progress=progress, assembly="matrix",
+                                   solver="lu", coarse_build=coarse, uptake=J)
+    settings = dict(num, dr_max=dr_max, inner_factor=inner_factor, r_band_lo=band[0], r_band_hi=band[1])
+    return _result(st, res, params, model="plane", settings=settings, wall=time.perf_counter() - t0,
+                   dataset=dataset)
 
 
-def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, tol=None, dz_max=0.25,
-                 backend="matrix", solver_tolerance=1e-12, progress=False):
+def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rtol=None, atol=None, dz_max=0.25,
+                 assembly="matrix", solver_tolerance=1e-12, progress=False, dataset=True):
     """The 1D vertical column z in [-H_s, 0] under a uniformly covered surface (Fig. S2C).
 
     r_b(tau) is that of a uniform biofilm fed by the column's surface value,
     d r_b/dtau = r_b k_a(c_s)/2.
-    """
-    dz, ratio, tol = dz or DEFAULTS["dz"], ratio or DEFAULTS["ratio"], tol or DEFAULTS["tol"]
+
+    Parameters
+    ----------
+    params : chemomech.AgarParameters
+    dz, ratio : float
+        As for `solve_axisymmetric`.
+    """ + _COMMON_DOC
+    num = _numerics(params, dz=dz, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end, save_every=save_every,
+                    uses=("dz",))
     t0 = time.perf_counter()
-    g = column_geometry(params.depth, dz=dz, ratio=ratio, dz_max=dz_max)
-    st = NutrientStepper(g, params, tol=tol, backend=backend, solver_tolerance=solver_tolerance)
-    res = st.run(tau_end, _save_times(tau_end, save_every), progress=progress)
-    settings = dict(dz=dz, ratio=ratio, tol=tol, dz_max=dz_max, backend=backend,
-                    wall_s=time.perf_counter() - t0)
-    return _dataset(st, res, params, model="column", settings=settings, dims=("r", "z"))
+    times = save_times(tau_end, save_every)
+    g = column_geometry(params.depth, dz=num["dz"], ratio=num["ratio"], dz_max=dz_max)
+    _check_memory("column", len(g.spacing["z"]), len(times))
+    st = NutrientStepper(g, params, tol=num["rtol"], floor=num["atol"] / num["rtol"], backend=assembly,
+                         solver_tolerance=solver_tolerance)
+    res = st.run(tau_end, times, progress=progress)
+    settings = dict(num, dz_max=dz_max, assembly=assembly)
+    return _result(st, res, params, model="column", settings=settings, wall=time.perf_counter() - t0,
+                   dataset=dataset)
 
 
-def solve_box(params, *, tau_end=5.0, save_every=0.1, dr=0.1, dz=0.05, ratio=1.3, tol=None, dr_max=3.0,
-              dz_max=0.5, r_band=None, inner_factor=2.0, progress=False):
+def solve_box(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, rtol=None, atol=None,
+              dr_max=3.0, dz_max=0.5, r_band=None, inner_factor=2.0, progress=False, dataset=True):
     """Genuinely 3D quarter cylinder on a Cartesian `Grid3D` (coarse check of the axisymmetric reduction).
 
     The linear systems are solved by Jacobi-preconditioned conjugate gradients to 1e-12.
-    """
-    tol = tol or DEFAULTS["tol"]
+
+    Parameters
+    ----------
+    params : chemomech.AgarParameters
+    dr, dz, ratio : float
+        As for `solve_axisymmetric`; defaults `BOX_DEFAULTS` (coarse: the box is a check).
+    """ + _COMMON_DOC
+    num = _numerics(params, dr=dr, dz=dz, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end,
+                    save_every=save_every, defaults={**BOX_DEFAULTS, "rtol": DEFAULTS["rtol"]})
+    dr, dz, ratio = num["dr"], num["dz"], num["ratio"]
     kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, inner_factor=inner_factor)
     build = lambda band: box_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                       r_hi=band[1], **kw)
-    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=2 * dr, dz=2 * dz, r_lo=0.9,
-                                           r_hi=0.5 * params.radius, **kw)
+    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=2 * dr, dz=min(2 * dz, params.depth / 2),
+                                           r_lo=0.9, r_hi=0.5 * params.radius, **kw)
     t0 = time.perf_counter()
-    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, tol=tol,
-                                   r_band=r_band, progress=progress, backend="matrix", solver="pcg",
-                                   coarse_build=coarse)
-    settings = dict(dr=dr, dz=dz, ratio=ratio, tol=tol, dr_max=dr_max, dz_max=dz_max,
-                    r_band_lo=band[0], r_band_hi=band[1], wall_s=time.perf_counter() - t0)
-    return _dataset(st, res, params, model="box", settings=settings, dims=("x", "y", "z"))
+    st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
+                                   atol=num["atol"], r_band=r_band, progress=progress, assembly="matrix",
+                                   solver="pcg", coarse_build=coarse)
+    settings = dict(num, dr_max=dr_max, dz_max=dz_max, r_band_lo=band[0], r_band_hi=band[1])
+    return _result(st, res, params, model="box", settings=settings, wall=time.perf_counter() - t0,
+                   dataset=dataset)
 
 
-def solve(params, *, geometry="axisymmetric", **options):
-    """Dispatch to `solve_axisymmetric`, `solve_box`, `solve_column` or `solve_plane`."""
-    funcs = {"axisymmetric": solve_axisymmetric, "box": solve_box, "column": solve_column,
-             "plane": solve_plane}
+GEOMETRIES = ("axisymmetric", "box", "column", "plane")
+
+
+def solve(params, *, geometry="axisymmetric", tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None,
+          rtol=None, atol=None, progress=False, dataset=True):
+    """Run one agar model; the common entry point with the other solvers' argument names.
+
+    Parameters
+    ----------
+    params : chemomech.AgarParameters
+        The agar scene (model B or C of `chemomech.AGAR_MODELS`, or changed).
+    geometry : {'axisymmetric', 'box', 'column', 'plane'}
+        `solve_axisymmetric` (production), `solve_box` (3D check), `solve_column` (1D, Fig.
+        S2C; no ``dr``) or `solve_plane` (depth-averaged thin-agar limit; no ``dz``).
+    dr, dz, ratio : float, optional
+        Spacings and grading (defaults per geometry); a spacing the geometry does not
+        have must be None.
+    """ + _COMMON_DOC
+    funcs = {"axisymmetric": solve_axisymmetric, "box": solve_box, "column": solve_column, "plane": solve_plane}
     if geometry not in funcs:
         raise ParameterError("geometry", geometry, "one of " + ", ".join(funcs))
-    return funcs[geometry](params, **options)
+    kw = dict(tau_end=tau_end, save_every=save_every, ratio=ratio, rtol=rtol, atol=atol, progress=progress,
+              dataset=dataset)
+    for name, value, absent in (("dr", dr, "column"), ("dz", dz, "plane")):
+        if geometry == absent:
+            if value is not None:
+                raise ParameterError(name, value, f"None for geometry '{geometry}' (it has no {name})")
+        else:
+            kw[name] = value
+    return funcs[geometry](params, **kw)

@@ -11,7 +11,7 @@ Solves, on any `Geometry` (axisymmetric, column, plane or 3D box),
 with zero flux on every other boundary, c = 1 at tau = 0, r_b(0) = 1,
 phi(c) = c/(K + c) and k_a = `AgarParameters.growth_law().areal_rate`.
 
-Surface flux, exact at the face (SPEC 8): the surface value c_s under the
+Surface flux, exact at the face (docs/model.md section 13): the surface value c_s under the
 covered part of a top face is eliminated with the half-cell balance
 D (c_P - c_s)/d = J_0 phi(c_s) (d = centre-to-face distance), a quadratic with
 one non-negative root. The face then removes U = w A G(c_P), G = D (c_P - c_s)/d,
@@ -35,7 +35,7 @@ covers more than half), so saved values are step values, not interpolants. The c
 formula from the linearised flux actually used, so nutrient in the agar plus
 uptake is conserved to the linear-solver tolerance.
 
-FiPy pitfall (SPEC 8): the default solver criterion can skip a linear solve on
+FiPy pitfall (docs/model.md section 13): the default solver criterion can skip a linear solve on
 graded meshes; the solver here gets an explicit ``tolerance=1e-12`` and the
 first step checks that c changed.
 """
@@ -48,7 +48,7 @@ import time
 
 import numpy as np
 
-from chemomech import ConvergenceError, ParameterError, monod, monod_derivative
+from chemomech import ConvergenceError, Interrupted, ParameterError, monod, monod_derivative
 
 __all__ = ["surface_elimination", "NutrientStepper", "bdf2_coefficients", "error_constants"]
 
@@ -134,7 +134,7 @@ class NutrientStepper:
     solver : str
         'lu' (`LinearLUSolver`) or 'pcg' (`LinearPCGSolver`), both with ``solver_tolerance``.
     solver_tolerance : float or 'default'
-        Linear solver tolerance ('default' reproduces FiPy's default; see SPEC 8).
+        Linear solver tolerance ('default' reproduces FiPy's default; see docs/model.md section 13).
     backend : str
         'matrix' (default): FiPy assembles the diffusion matrix once (checked against FiPy's own
         assembly of the full equation), each sweep adds the diagonal and solves with scipy;
@@ -291,7 +291,15 @@ class NutrientStepper:
         """Integrate to ``tau_end``; returns dict of arrays at ``save_times`` (steps land on them).
 
         Keys: tau, c (ntimes, ncells), r_b, uptake_total, nutrient_total, plus 'stats'.
+        An interrupt (Ctrl-C) stops it with `chemomech.Interrupted` naming the time reached.
         """
+        self.t_reached = None
+        try:
+            return self._run(tau_end, save_times, progress=progress, wall_limit=wall_limit)
+        except KeyboardInterrupt:
+            raise Interrupted(self.t_reached) from None
+
+    def _run(self, tau_end, save_times, *, progress=False, wall_limit=None):
         save_times = np.asarray(save_times, float)
         c0 = np.ones(self.ncell)
         M0 = self.total(c0)
@@ -315,10 +323,9 @@ class NutrientStepper:
         emit_until(0.0)
         h, h_prev = self.dt0, None
         t0 = time.perf_counter()
-        bar = None
-        if progress:
-            from tqdm.auto import tqdm
-            bar = tqdm(total=float(tau_end), desc=f"nutrient3d {self.g.kind}", leave=False)
+        from chemomech.progress import progress_bar
+
+        bar = progress_bar(float(tau_end), f"nutrient3d {self.g.kind}", progress)
         t = 0.0
         while t < tau_end * (1 - 1e-12):
             h = min(h, self.dt_max)
@@ -374,6 +381,7 @@ class NutrientStepper:
             if self.r_stop is not None and r_new > self.r_stop:
                 raise RimOutsideBand(r_new, t)
             hist.append((t, c_new, r_new, Q_new))
+            self.t_reached = t
             hist = hist[-4:]
             self.stats["steps"] += 1
             emit_until(t)
@@ -392,8 +400,8 @@ class NutrientStepper:
         res = {k: np.asarray(v) for k, v in out.items()}
         res["nutrient_total"] = np.array([self.total(c) for c in res["c"]])
         res["initial_total"] = M0
-        self.stats["wall_s"] = time.perf_counter() - t0
-        res["stats"] = dict(self.stats)
+        res["stats"] = {k: v for k, v in self.stats.items()}
+        res["wall_s"] = time.perf_counter() - t0
         return res
 
 

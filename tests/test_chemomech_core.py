@@ -15,7 +15,7 @@ from chemomech import (
     max_scaled_friction,
     monod,
 )
-from chemomech.results import finalize_dataset, read_result, write_atomic
+from chemomech.results import data_checksum, make_result, read_result, write_atomic
 
 
 # --- leading angle ---------------------------------------------------------------------------
@@ -150,22 +150,36 @@ def test_bad_growth_law_and_mechanics_input():
 # --- results ---------------------------------------------------------------------------------
 
 def test_atomic_write_round_trip_and_no_partial_file(tmp_path, monkeypatch):
-    import xarray as xr
+    import chemomech.results as results
 
-    ds = xr.Dataset({"r_b": ("tau", np.array([1.0, 1.5]))}, coords={"tau": [0.0, 1.0]})
-    finalize_dataset(ds, solver="test", params=ModelParameters())
-    out = write_atomic(ds, tmp_path / "a" / "run.nc")
+    res = make_result(solver="test", coords={"tau": np.array([0.0, 1.0])},
+                      variables={"r_b": ("tau", np.array([1.0, 1.5]))}, params=ModelParameters(),
+                      settings={"nodes": 5, "fixed_step": None}, stats={"steps": 3}, wall_time_s=0.25)
+    out = write_atomic(res, tmp_path / "a" / "run.nc")
     back = read_result(out)
     np.testing.assert_array_equal(back["r_b"], [1.0, 1.5])
     assert back.attrs["friction"] == 20.0 and back.attrs["scale_length_mm"] == 2.0
+    assert back.attrs["wall_time_s"] == 0.25 and back.attrs["stats_steps"] == 3 and back.attrs["fixed_step"] == "none"
     assert "units" in back["r_b"].attrs
+    assert data_checksum(back) == data_checksum(res) == data_checksum(res.to_dataset())
+    write_atomic(back, tmp_path / "c.nc")  # an xarray Dataset writes the same way
+    assert data_checksum(read_result(tmp_path / "c.nc")) == data_checksum(res)
 
-    def boom(self, path, *a, **k):
+    def boom(obj, path):
         open(path, "w").write("partial")
         raise OSError("disk full")
 
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    monkeypatch.setattr(results, "_write_netcdf", boom)
     with pytest.raises(OSError):
-        write_atomic(ds, tmp_path / "b.nc")
+        write_atomic(res, tmp_path / "b.nc")
     assert not (tmp_path / "b.nc").exists()
-    assert not (tmp_path / "b.nc.tmp").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "c.nc"]  # no temporary left behind
+
+
+def test_save_times_rule_is_shared():
+    import lagrangian.solver
+    from chemomech.results import save_times
+
+    assert save_times(1.0, 0.3).tolist() == [0.0, 0.3, 0.6, 0.8999999999999999, 1.0]
+    assert save_times(5.0, 0.1)[-1] == 5.0 and len(save_times(5.0, 0.1)) == 51
+    assert lagrangian.solver.save_times is save_times

@@ -1,25 +1,22 @@
 """The command line works, and the docstring examples of the core are true."""
 
-import doctest
-import importlib
 import subprocess
 import sys
 
 import pytest
 
-CORE_MODULES = ["chemomech.errors", "chemomech.growth", "chemomech.mechanics", "chemomech.parameters",
-                "chemomech.wrinkling", "chemomech.leading_angle"]
+def test_doctests_are_collected_from_every_package():
+    """pytest runs with --doctest-modules over every package (pyproject), so no module's examples are skipped."""
+    import tomllib
+    from pathlib import Path
 
-
-@pytest.mark.parametrize("modname", CORE_MODULES)
-def test_doctests(modname):
-    mod = importlib.import_module(modname)
-    failures, _ = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
-    assert failures == 0
+    cfg = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
+    assert "--doctest-modules" in cfg["addopts"]
+    assert set(cfg["testpaths"]) >= {"chemomech", "lagrangian", "eulerian", "nutrient3d", "comparisons"}
 
 
 def _biofilm(*args):
-    return subprocess.run([sys.executable, "-m", "chemomech", *args], capture_output=True, text=True, timeout=120)
+    return subprocess.run([sys.executable, "-m", "comparisons", *args], capture_output=True, text=True, timeout=120)
 
 
 def test_help_and_figure_list():

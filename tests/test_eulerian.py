@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from chemomech import ConvergenceError, ModelParameters, ParameterError
-from eulerian import solve
+from comparisons.predict import eulerian_solve as solve  # domain checked against the Lagrangian radius
 from eulerian.model import NUTRIENT_PENALTY, effective_rim_offset, pack_parameters
 
 XI20 = ModelParameters(friction=20.0)
@@ -185,7 +185,7 @@ def test_result_schema():
 
 
 def test_cli_runs(tmp_path):
-    from chemomech.cli import main
+    from comparisons.cli import main
 
     out = tmp_path / "e.nc"
     rc = main(["run", "eulerian", "--tau-end", "0.2", "--save-every", "0.1", "--cells", "40",

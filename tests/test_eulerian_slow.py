@@ -43,7 +43,9 @@ def reference():
 def test_default_run_agrees_with_lagrangian(reference):
     from eulerian import solve
 
-    eul = solve(XI20)  # defaults: tau 0 -> 3, dr = 0.02, eps = 0.04
+    from comparisons.predict import expected_radius
+
+    eul = solve(XI20, expected_radius=expected_radius(XI20, 3.0))  # defaults: tau 0 -> 3, dr = 0.02, eps = 0.04
     eps = eul.attrs["interface_width"]
     rb_l = reference["r_b"].interp(tau=eul["tau"]).values
     assert np.max(np.abs(eul["r_b"].values / rb_l - 1)) < 0.01

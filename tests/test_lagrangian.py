@@ -221,7 +221,7 @@ def test_integrator_gives_up_with_convergence_error():
 def test_failed_run_leaves_no_file(tmp_path, monkeypatch):
     """A run that cannot converge (Newton allowed no iteration) exits 3 and writes nothing."""
     import lagrangian.solver as solver_mod
-    from chemomech.cli import main
+    from comparisons.cli import main
 
     class Failing(TRBDF2):
         def __init__(self, *a, **k):
@@ -235,7 +235,7 @@ def test_failed_run_leaves_no_file(tmp_path, monkeypatch):
 
 
 def test_cli_run_writes_schema(tmp_path):
-    from chemomech.cli import main
+    from comparisons.cli import main
     from chemomech.results import read_result
 
     out = tmp_path / "x.nc"
@@ -243,7 +243,7 @@ def test_cli_run_writes_schema(tmp_path):
     ds = read_result(out)
     for name in ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy", "r_b"):
         assert name in ds
-    assert ds.attrs["solver"] == "lagrangian" and ds.attrs["nodes"] == 41 and ds.attrs["wall_time"] > 0
+    assert ds.attrs["solver"] == "lagrangian" and ds.attrs["nodes"] == 41 and ds.attrs["wall_time_s"] > 0
 
 
 def test_default_resolution_meets_the_accuracy_bar():
@@ -258,7 +258,7 @@ def test_default_resolution_meets_the_accuracy_bar():
         assert abs(float(q(ds)) / float(q(ref)) - 1) < 2e-3
 
 
-@pytest.mark.parametrize("modname", ["lagrangian.mesh", "lagrangian.solver", "lagrangian.analysis"])
+@pytest.mark.parametrize("modname", ["lagrangian.mesh", "lagrangian.solver", "comparisons.analysis"])
 def test_doctests(modname):
     import doctest
     import importlib

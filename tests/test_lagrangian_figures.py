@@ -22,7 +22,7 @@ def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
     """The paper fitted xi = 20, Q_0 = 2 by minimising this MSD: it must beat a mis-fitted friction."""
     from chemomech import ModelParameters
     from lagrangian import solve
-    from lagrangian.analysis import velocity_msd
+    from comparisons.analysis import velocity_msd
 
     fitted = velocity_msd(solve(ModelParameters(), tau_end=1.7, save_every=0.1, nodes=51))["msd"]
     off = velocity_msd(solve(ModelParameters(friction=200.0), tau_end=1.7, save_every=0.1, nodes=51))["msd"]
@@ -30,7 +30,7 @@ def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
 
 
 def test_measure_above_and_max_hoop():
-    from lagrangian.analysis import max_hoop_compression, measure_above
+    from comparisons.analysis import max_hoop_compression, measure_above
 
     x = np.linspace(0, 1, 101)
     assert measure_above(x, np.sin(np.pi * x), 0.5) == pytest.approx(2 / 3, abs=1e-3)

@@ -1,4 +1,4 @@
-"""Kinematic (friction-free) mode of the Lagrangian solver (SPEC 3; model A of SPEC 4)."""
+"""Kinematic (friction-free) mode of the Lagrangian solver (docs/model.md section 4; model A of docs/model.md section 5)."""
 
 import numpy as np
 import pytest

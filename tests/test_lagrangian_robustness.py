@@ -31,7 +31,7 @@ def test_default_accuracy_against_the_benchmark_finest_run():
 @pytest.mark.slow
 def test_stage1_tail_resolution_for_the_threshold():
     """u(1/2) above 1e-8 agrees within 5 % between 101 and 201 nodes (the s7 / T_1 threshold choice)."""
-    from lagrangian.analysis import stage1_duration
+    from comparisons.analysis import stage1_duration
 
     T = [stage1_duration(solve(ModelParameters(uniform_growth=True, friction=20.0), tau_end=0.1,
                                save_every=0.0005, nodes=n, grading=10, rtol=1e-7), 1e-8) for n in (101, 201)]

@@ -1,4 +1,4 @@
-"""nutrient3d: conservation, limits, analytic solutions, the 3D check and bad input (SPEC 4).
+"""nutrient3d: conservation, limits, analytic solutions, the 3D check and bad input (docs/model.md section 5).
 
 Every tolerance below is derived in the test's docstring; measured values are printed
 (``pytest -s``) so the report can quote them.
@@ -65,15 +65,15 @@ def test_fast_path_matches_fipy_solve():
     """
     p = C
     kw = dict(tau_end=0.3, save_every=0.1, dr=0.2, dz=0.1, r_band=(0.9, 1.5))
-    a = n3.solve_axisymmetric(p, backend="matrix", **kw)
-    b = n3.solve_axisymmetric(p, backend="fipy", **kw)
-    assert a.attrs["stat_steps"] == b.attrs["stat_steps"]
+    a = n3.solve_axisymmetric(p, assembly="matrix", **kw)
+    b = n3.solve_axisymmetric(p, assembly="fipy", **kw)
+    assert a.attrs["stats_steps"] == b.attrs["stats_steps"]
     assert np.max(np.abs(a.c.values - b.c.values)) < 1e-8
     assert np.max(np.abs(a.r_b.values - b.r_b.values)) < 1e-8
 
 
 def test_first_step_changes_c():
-    """SPEC 8 pitfall guard: every solve changes c (here: the first sweep moves the surface cell)."""
+    """docs/model.md section 13 pitfall guard: every solve changes c (here: the first sweep moves the surface cell)."""
     g = axisymmetric_geometry(C.radius, C.depth, dr=0.2, dz=0.1, r_lo=0.9, r_hi=1.5)
     st = NutrientStepper(g, C, tol=1e-3, backend="fipy")
     res = st.run(1e-3, [0.0, 1e-3])
@@ -117,7 +117,7 @@ def test_deep_column_half_power_and_erf_collapse():
     in [0, c_0] (see `analysis.linear_uptake_profile`), so the residual must be below c_0(tau).
     """
     p = C.replace(depth=150.0)
-    ds = n3.solve_column(p, tau_end=200.0, save_every=10.0, dz_max=2.0, tol=1e-4)
+    ds = n3.solve_column(p, tau_end=200.0, save_every=10.0, dz_max=2.0, rtol=1e-4)
     c0 = ds.c_center.values
     tau = ds.tau.values
     slope = math.log(c0[20] / c0[10]) / math.log(2.0)
@@ -164,7 +164,7 @@ def test_column_against_linear_uptake_solution():
     p = AgarParameters(depth=10.0, half_rate=1e6, surface_uptake=h * 1e6)
     errs = []
     for dz, ratio in ((0.04, 1.2), (0.02, 1.1)):
-        ds = n3.solve_column(p, tau_end=2.0, save_every=0.25, dz=dz, ratio=ratio, tol=1e-5, dz_max=0.5)
+        ds = n3.solve_column(p, tau_end=2.0, save_every=0.25, dz=dz, ratio=ratio, rtol=1e-5, dz_max=0.5)
         tau = ds.tau.values[1:]
         exact = linear_uptake_surface(tau, h, p.diffusivity)
         err = float(np.max(np.abs(ds.c_center.values[1:] - exact)))
@@ -242,16 +242,16 @@ def test_axisymmetric_matches_3d_box_refined():
 
 
 def test_against_spec_measured_facts():
-    """SPEC section 8 records values measured by an earlier, independent implementation at D = 1.733:
+    """docs/model.md section 13 records values measured by an earlier, independent implementation at D = 1.733:
     model C c(0, 0, 1) = 0.3459 (with a tight solver tolerance); thin agar B r_b(5) = 3.1657 and the
     depth-averaged plane model 3.1669. Agreement to 1e-3 relative (their stated digits)."""
-    from nutrient3d.scenes import scene_numerics
+    from comparisons.agar import scene_numerics
 
     Bd, Cd = B.replace(diffusivity=1.733), C.replace(diffusivity=1.733)
     c = n3.solve_axisymmetric(Cd, tau_end=1.0, save_every=0.5, **scene_numerics("C"))
     b = n3.solve_axisymmetric(Bd, **scene_numerics("B", params=Bd))
-    pl = n3.solve_plane(Bd, dr=0.0125, inner_factor=1.0, tol=5e-5)
-    print(f"D = 1.733: C c(0,0,1) = {float(c.c_center[-1]):.5f} (SPEC 0.3459); B r_b(5) = {float(b.r_b[-1]):.5f} "
+    pl = n3.solve_plane(Bd, dr=0.0125, inner_factor=1.0, rtol=5e-5)
+    print(f"D = 1.733: C c(0,0,1) = {float(c.c_center[-1]):.5f} (independent measurement 0.3459, docs/model.md section 13); B r_b(5) = {float(b.r_b[-1]):.5f} "
           f"(3.1657); plane r_b(5) = {float(pl.r_b[-1]):.5f} (3.1669)")
     assert float(c.c_center[-1]) == pytest.approx(0.3459, rel=1e-3)
     assert float(b.r_b[-1]) == pytest.approx(3.1657, rel=1e-3)

@@ -19,7 +19,7 @@ import pytest
 
 from chemomech import AGAR_MODELS
 import nutrient3d as n3
-from nutrient3d.scenes import scene_numerics
+from comparisons.agar import scene_numerics
 
 
 def _halved(num):
@@ -33,18 +33,18 @@ def test_grid_and_step_convergence(name):
     p = AGAR_MODELS[name]
     base = scene_numerics(name)         # the settings of the figure runs
     a = n3.solve_axisymmetric(p, **base)
-    band = (a.attrs["num_r_band_lo"], a.attrs["num_r_band_hi"])
-    step = n3.solve_axisymmetric(p, **{**base, "tol": base["tol"] / 8}, r_band=band)
+    band = (a.attrs["r_band_lo"], a.attrs["r_band_hi"])
+    step = n3.solve_axisymmetric(p, **{**base, "rtol": base["rtol"] / 8}, r_band=band)
     grid = n3.solve_axisymmetric(p, **_halved(base), r_band=band)
     out = {}
     for lab, ds in (("step", step), ("grid", grid)):
         dc = np.abs(ds.c_center / a.c_center - 1)[1:]
         drb = np.abs(ds.r_b / a.r_b - 1)[1:]
         out[lab] = (float(dc.max()), float(drb.max()))
-        print(f"{name} {lab}: steps {a.attrs['stat_steps']} -> {ds.attrs['stat_steps']}, cells "
+        print(f"{name} {lab}: steps {a.attrs['stats_steps']} -> {ds.attrs['stats_steps']}, cells "
               f"{a.attrs['cells']} -> {ds.attrs['cells']}; max rel change c(0,0,tau) {out[lab][0]:.2e} "
               f"(at tau = {float(a.tau[1:][int(dc.argmax())]):.1f}), r_b {out[lab][1]:.2e}; "
-              f"wall {ds.attrs['num_wall_s']:.0f} s")
+              f"wall {ds.attrs['wall_time_s']:.0f} s")
     for lab, ds in (("step", step), ("grid", grid)):
         assert out[lab][1] < 1e-3
         if name == "C":

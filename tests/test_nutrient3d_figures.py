@@ -40,7 +40,7 @@ def test_s3_quick_calibrated(tmp_path):
 
 
 def test_cli_runs_write_the_schema(tmp_path):
-    from chemomech.cli import main
+    from comparisons.cli import main
     from chemomech.results import read_result
 
     out = tmp_path / "c1d.nc"
@@ -54,11 +54,11 @@ def test_cli_runs_write_the_schema(tmp_path):
 
 
 def test_cli_model_a_dispatches_to_lagrangian(tmp_path):
-    from nutrient3d.calibration import model_a_available
+    from comparisons.calibration import model_a_available
 
     if not model_a_available():
         pytest.skip("lagrangian not importable")
-    from chemomech.cli import main
+    from comparisons.cli import main
     from chemomech.results import read_result
 
     out = tmp_path / "a.nc"

@@ -43,12 +43,19 @@ def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=Tru
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if name == "all":
-        from tqdm.auto import tqdm
+        from chemomech.progress import progress_bar
 
         results = {}
         names = list(available())
-        for fig in tqdm(names, desc="figures", disable=not progress):
-            results[fig] = make_figure(fig, out_dir, quick=quick, progress=progress, **options)
+        bar = progress_bar(len(names), "figures", progress, unit="figure", delay=0.0, leave=True)
+        try:
+            for fig in names:
+                if hasattr(bar, "set_postfix_str"):
+                    bar.set_postfix_str(fig)
+                results[fig] = make_figure(fig, out_dir, quick=quick, progress=progress, **options)
+                bar.update(1)
+        finally:
+            bar.close()
         print(f"all figures written to {out_dir.resolve()}")
         return results
     mod = importlib.import_module(f"{__name__}.{module_name(name)}")
@@ -64,6 +71,6 @@ def script_main(module_file):
     """``python -m comparisons.figures.NAME [--out DIR] [--quick] ...``: the same as ``biofilm figure NAME``."""
     import sys
 
-    from chemomech.cli import main
+    from comparisons.cli import main
 
     sys.exit(main(["figure", Path(module_file).stem.replace("_", "-"), *sys.argv[1:]]))

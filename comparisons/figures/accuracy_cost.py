@@ -18,7 +18,7 @@ Families (a family whose solver is not installed is skipped and said so):
   (r, z) model at the same spacings; reference: a fine axisymmetric run; model C, tau 0-1.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
   relative to a fine B run: model A (Lagrangian kinematic mode, c = 1 at the rim, paper's
-  parameters: it differs from B by its physics, SPEC 4) and the depth-averaged plane model
+  parameters: it differs from B by its physics, docs/model.md section 5) and the depth-averaged plane model
   (uptake J_0/H_s, the exact thin-agar limit), beside a coarse full-3D B run.
 """
 
@@ -84,10 +84,10 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
         ladder, ref = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3)], (0.05, 0.04, 1e-3)
     else:
         ladder = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3), (0.1, 0.08, 1e-3), (0.05, 0.04, 1e-3),
-                  (0.05, 0.04, 3e-4), (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])]
+                  (0.05, 0.04, 3e-4), (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])]
         ref = (0.0125, 0.01, 3e-4)
-    settings = [dict(base, dr=a, dz=b, tol=t) for a, b, t in ladder]
-    refs = dict(base, dr=ref[0], dz=ref[1], tol=ref[2])
+    settings = [dict(base, dr=a, dz=b, rtol=t) for a, b, t in ladder]
+    refs = dict(base, dr=ref[0], dz=ref[1], rtol=ref[2])
     res = run_sweep(nutrient3d_point, [refs] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="nutrient3d")
     r_ref = res[0]
@@ -95,7 +95,7 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
     for s, r in zip(settings, res[1:]):
         err = _nutrient_error(r, r_ref)
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
-                           default=(s["dr"], s["dz"], s["tol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["tol"])))
+                           default=(s["dr"], s["dz"], s["rtol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])))
     return dict(name="nutrient3d, model C (r, z) FiPy, tau 0-5",
                 reference=f"finest run: dr {ref[0]:g}, dz {ref[1]:g}, tol {ref[2]:g}",
                 metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
@@ -105,9 +105,9 @@ def _mesh_family(cache, quick, progress, scheduler=None):
     """The genuinely 3D FiPy mesh against the axisymmetric (r, z) model, model C to tau = 1."""
     from comparisons.studies import nutrient3d_point
 
-    ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, tol=1e-4, tau_end=1.0)
+    ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, rtol=1e-4, tau_end=1.0)
     spacings = [(0.2, 0.1), (0.1, 0.05)] if quick else [(0.2, 0.1), (0.1, 0.05), (0.07, 0.035)]
-    settings = [dict(model="C", geometry=g, dr=a, dz=b, tol=1e-3, tau_end=1.0)
+    settings = [dict(model="C", geometry=g, dr=a, dz=b, rtol=1e-3, tau_end=1.0)
                 for g in ("box", "axisymmetric") for a, b in spacings]
     res = run_sweep(nutrient3d_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="3D mesh vs axisymmetric")
@@ -123,13 +123,13 @@ def _mesh_family(cache, quick, progress, scheduler=None):
 
 
 def _model_choice_family(cache, quick, progress, scheduler=None):
-    """Reduced 2D model A versus the full 3D thin-agar model B (same expansion, SPEC 4)."""
+    """Reduced 2D model A versus the full 3D thin-agar model B (same expansion, docs/model.md section 5)."""
     from comparisons.studies import model_a_point, nutrient3d_point
 
-    ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, tol=1e-3)
-    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, tol=3e-3),
-                  dict(model="B", geometry="plane", dr=0.1, tol=3e-3),
-                  dict(model="B", geometry="plane", dr=0.05, tol=1e-3)]
+    ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, rtol=1e-3)
+    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, rtol=3e-3),
+                  dict(model="B", geometry="plane", dr=0.1, rtol=3e-3),
+                  dict(model="B", geometry="plane", dr=0.05, rtol=1e-3)]
     res = run_sweep(nutrient3d_point, [ref] + candidates, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="model choice")
     a = run_sweep(model_a_point, [dict()], cache_dir=cache, workers=1, progress=False)[0]

@@ -6,7 +6,7 @@ hoop and radial stresses sigma_tt, sigma_rr and the thickness h = gamma H
 versus the lab radius r; the panels below show Eulerian minus Lagrangian (the
 Lagrangian fields interpolated to the Eulerian lab grid, inside both biofilms).
 The paper solves only the Lagrangian form (SI IID); the Eulerian form is its
-"phase field approach" (SPEC section 5).
+"phase field approach" (docs/model.md section 6).
 """
 
 from __future__ import annotations
@@ -32,8 +32,9 @@ def _convert(name, values, sc):
 
 def _run(friction, tau_end, quick, progress):
     from chemomech import ModelParameters
-    from eulerian import solve as esolve
     from lagrangian import solve as lsolve
+
+    from ..predict import eulerian_solve as esolve, expected_radius
 
     params = ModelParameters(friction=friction)
     lag = lsolve(params, tau_end=tau_end, save_every=0.1)
@@ -41,7 +42,7 @@ def _run(friction, tau_end, quick, progress):
     if quick:  # coarse: dr = 0.04, eps = 0.08 (the default is dr = 0.02, eps = 0.04)
         from eulerian.solver import _default_domain
 
-        kw["domain"] = _default_domain(params, tau_end, 0.08)
+        kw["domain"] = _default_domain(params, tau_end, 0.08, expected_radius(params, tau_end))
         kw["cells"] = int(np.ceil(kw["domain"] / 0.04))
     eul = esolve(params, tau_end=tau_end, save_every=0.1, progress=progress, **kw)
     return lag, eul

@@ -2,7 +2,7 @@
 
 Panel C: c versus r (mm) at t = 1, 6, 16, 30, 50 h, the active growth zone c > 0.5
 shaded. Panel D: v (um/min) versus r (mm) at the same times; the measured velocity
-profiles of a biofilm on 0.7 % agar (``../shared/data/fei2021/velocity_profile_agar0.7_t{1,6,16}h.csv``,
+profiles of a biofilm on 0.7 % agar (``comparisons/data/fei2021/velocity_profile_agar0.7_t{1,6,16}h.csv``, shipped with the package,
 mean +- std) drawn as bands at 1, 6 and 16 h. Prints the normalised mean squared
 distance (MSD) of the Methods ("Fitting parameters from the velocity profiles") for
 the three published times (the paper fitted 40 times and found its minimum at
@@ -26,7 +26,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
     from lagrangian import solve
-    from lagrangian.analysis import fei2021_dir, read_velocity_profile, velocity_msd
+    from comparisons.analysis import fei2021_dir, read_velocity_profile, velocity_msd
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -23,7 +23,7 @@ def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
     """The xi sweep through the shared sweep runner (parallel, cached in ``cache``)."""
     from comparisons.studies import lagrangian_profile
     from comparisons.sweep import run_sweep
-    from lagrangian.analysis import max_hoop_compression
+    from comparisons.analysis import max_hoop_compression
 
     runs = run_sweep(lagrangian_profile, [dict(friction=float(xi), tau=tau, nodes=nodes) for xi in xis],
                      cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep")

@@ -25,7 +25,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
     from lagrangian import solve
-    from lagrangian.analysis import measure_above
+    from comparisons.analysis import measure_above
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,6 @@
 """SI Fig. S2: nutrient in the thick agar (model C): c(r, z) at 20 h, c(0, z, t) with its erf collapse, Monod factor at the centre ~ t^(-1/2) vs the 1D column.
 
-Panels (SPEC 4): (A) c(r, z) at t = 20 h with contours 0.2 ... 0.8 and the biofilm drawn on
+Panels (docs/model.md section 5): (A) c(r, z) at t = 20 h with contours 0.2 ... 0.8 and the biofilm drawn on
 top; (B) c(0, z, t) at 20, 30, 40, 50 h, inset: (c - c_0)/(1 - c_0) against
 |z| tau^(-1/2) with the master curve erf(|z|/(2 sqrt(D tau))); (C) the Monod factor
 c_0/(c_0 + K) at r = z = 0 against t, log-log, model C and the 1D column, with the slope -1/2
@@ -28,7 +28,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import Scales
     from nutrient3d.analysis import collapse_residual, erf_master, local_slope
-    from nutrient3d.scenes import parameter_text, scene_parameters, scene_run
+    from comparisons.agar import parameter_text, scene_parameters, scene_run
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,6 @@
 """SI Fig. S3: reduced 2D model (A) vs full 3D thin (B) and thick (C) agar: surface nutrient c(r, 0)/K under the biofilm coloured by time, and r_b(t).
 
-Panels (SPEC 4): (A-C) c(r, z = 0)/K against r inside the biofilm at t = 0, 5, ..., 50 h
+Panels (docs/model.md section 5): (A-C) c(r, z = 0)/K against r inside the biofilm at t = 0, 5, ..., 50 h
 (colour = time) for models A, B and C; (D) r_b(t) of the three. Drawn with the paper's
 J_0 (B: 0.26, C: 2.2) into ``s3.png``; with ``calibrate=True`` (``biofilm figure s3
 --calibrate``) J_0 of B and C is also fitted so that r_b(t) matches model A's over
@@ -90,8 +90,8 @@ def _write_data(path, runs, extra_attrs):
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate: bool = False, **opts) -> dict:
     """Draw Fig. S3 (and with ``calibrate`` the calibrated version); returns the numbers."""
     from chemomech import reduced_model_parameters
-    from nutrient3d.calibration import PAPER_UPTAKE, calibrate_uptake, model_a_available, model_a_run
-    from nutrient3d.scenes import parameter_text, scene_parameters, scene_run
+    from comparisons.calibration import PAPER_UPTAKE, calibrate_uptake, model_a_available, model_a_run
+    from comparisons.agar import parameter_text, scene_parameters, scene_run
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -36,7 +36,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import ModelParameters
     from chemomech.results import write_atomic
     from lagrangian import solve
-    from lagrangian.analysis import stage1_duration
+    from comparisons.analysis import stage1_duration
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,6 @@
 """Post-processing of Lagrangian results for the paper's figures (Figs. 2-3, S6-S8, S10).
 
-Pure functions of a result Dataset (schema of SPEC 7); no plotting here.
+Pure functions of a result Dataset (schema of docs/model.md section 8); no plotting here.
 """
 
 from __future__ import annotations
@@ -18,13 +18,17 @@ V0_UM_PER_MIN = 3.0
 
 
 def fei2021_dir() -> Path:
-    """The experimental data folder ``../shared/data/fei2021`` relative to the repository root."""
-    repo = Path(__file__).resolve().parent.parent
-    path = (repo / ".." / "shared" / "data" / "fei2021").resolve()
-    if not path.is_dir():
-        raise FileNotFoundError(
-            f"experimental data folder not found: {path} (expected ../shared/data/fei2021 next to the "
-            "repository, holding velocity_profile_agar0.7_t{1,6,16}h.csv)")
+    """The experimental data of the paper, shipped with the package (`comparisons/data/fei2021`).
+
+    Loaded through `importlib.resources`, so it works from an installed wheel as from a
+    clone; the files and their columns are described in ``README.md`` beside them and in
+    docs/model.md section 12.
+    """
+    from importlib.resources import files
+
+    path = Path(str(files("comparisons.data") / "fei2021"))
+    if not (path / "kymograph_agar0.7.csv").is_file():
+        raise FileNotFoundError(f"the packaged experimental data is missing from {path}: reinstall the package")
     return path
 
 

@@ -1,6 +1,6 @@
 r"""Model A (the reduced 2D model, from the Lagrangian solver) and the J_0 calibration of B and C.
 
-SPEC 4: the paper chose its parameters "such that the three models result in similar biofilm
+docs/model.md section 5: the paper chose its parameters "such that the three models result in similar biofilm
 expansion dynamics", but with its J_0 values they do not. `calibrate_uptake` fits J_0 of
 model B or C (K, D, H_s kept) so that r_b(tau) matches model A's in least squares over the
 saved times in [0, tau_end]:
@@ -25,11 +25,11 @@ from chemomech import ConvergenceError
 
 from chemomech.results import cached_run
 
-from .scenes import scene_parameters, scene_run
+from .agar import scene_parameters, scene_run
 
 __all__ = ["model_a_available", "model_a_run", "calibrate_uptake", "PAPER_UPTAKE"]
 
-#: J_0 of the paper (SPEC 4)
+#: J_0 of the paper (docs/model.md section 5)
 PAPER_UPTAKE = {"B": 0.26, "C": 2.2}
 
 

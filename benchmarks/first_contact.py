@@ -1,0 +1,126 @@
+"""First contact, measured: what a new user waits for, now and at the baseline commit, side by side.
+
+Prints, for this working tree and for a checkout of the baseline commit (default 8c0f01e,
+the first round's last landing) run alternately in the same invocation:
+
+1. ``biofilm run lagrangian --no-progress`` (default scene, whole process; bar <= 1.0 s),
+2. ``biofilm --help`` (bar <= 0.5 s),
+3. ``biofilm figure all --quick`` from an empty output folder (bar <= 60 s),
+4. the default test suite, ``python -m pytest -q`` (bar <= 120 s),
+
+each as wall seconds (median of ``--repeat`` runs for 1-2, one run for 3-4) and as the
+ratio now / baseline. Every run is cold: fresh bytecode and numba caches
+(``PYTHONPYCACHEPREFIX`` and ``NUMBA_CACHE_DIR`` point to new empty folders), as on a fresh
+clone. The baseline reads its experimental data from ``../shared`` beside its checkout: this
+script puts a copy of the packaged data there. The baseline is called through
+``python -c 'from chemomech.cli import main'`` (it is not installed); the current tree through
+its installed ``biofilm`` console script.
+
+Usage::
+
+    python benchmarks/first_contact.py                 # all four (about 15 minutes on 2 cores)
+    python benchmarks/first_contact.py --only run help # the quick ones
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BARS = {"run": 1.0, "help": 0.5, "figures": 60.0, "tests": 120.0}
+LABELS = {"run": "biofilm run lagrangian --no-progress", "help": "biofilm --help",
+          "figures": "biofilm figure all --quick (empty cache)", "tests": "python -m pytest -q (default suite)"}
+
+
+def machine() -> str:
+    mem = ""
+    try:
+        with open("/proc/meminfo") as f:
+            mem = f"{int(f.readline().split()[1]) / 2**20:.1f} GiB"
+    except OSError:
+        pass
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    return (f"{platform.machine()}, {os.cpu_count()} cores, {mem}, Python {platform.python_version()}, "
+            f"load average {load:.2f} at start")
+
+
+def checkout_baseline(commit: str, tmp: Path) -> Path:
+    base = tmp / "base"
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(base), commit], check=True)
+    data = tmp / "shared" / "data" / "fei2021"
+    shutil.copytree(ROOT / "comparisons" / "data" / "fei2021", data)
+    return base
+
+
+def commands(kind: str, tree: Path, out: Path, baseline: bool):
+    """(argv, cwd, extra environment) of one measured command."""
+    if baseline:
+        cli = [sys.executable, "-c", "import sys; from chemomech.cli import main; sys.exit(main())"]
+        env = {"PYTHONPATH": str(tree)}
+    else:
+        exe = shutil.which("biofilm")
+        cli = [exe] if exe else [sys.executable, "-m", "comparisons"]
+        env = {"PYTHONPATH": str(tree)}
+    if kind == "run":
+        return cli + ["run", "lagrangian", "--no-progress", "--out", str(out / "lagrangian.nc")], tree, env
+    if kind == "help":
+        return cli + ["--help"], tree, env
+    if kind == "figures":
+        return cli + ["figure", "all", "--quick", "--no-progress", "--out", str(out / "figures")], tree, env
+    return [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], tree, env
+
+
+def timed(argv, cwd, env, tmp: Path) -> float:
+    fresh = Path(tempfile.mkdtemp(dir=tmp))
+    full = dict(os.environ, **env, PYTHONPYCACHEPREFIX=str(fresh / "pyc"), NUMBA_CACHE_DIR=str(fresh / "numba"),
+                MPLCONFIGDIR=str(fresh / "mpl"))
+    t0 = time.perf_counter()
+    res = subprocess.run(argv, cwd=cwd, env=full, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if res.returncode != 0:
+        tail = (res.stdout + res.stderr).strip().splitlines()[-5:]
+        raise SystemExit(f"command failed ({res.returncode}): {' '.join(map(str, argv))}\n" + "\n".join(tail))
+    return wall
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", default="8c0f01e", help="commit to compare with (default 8c0f01e)")
+    ap.add_argument("--only", nargs="+", choices=list(BARS), default=list(BARS), help="which measurements")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of the short commands (median; default 3)")
+    args = ap.parse_args(argv)
+
+    print(f"machine: {machine()}")
+    tmp = Path(tempfile.mkdtemp(prefix="first_contact-"))
+    base = checkout_baseline(args.baseline, tmp)
+    try:
+        rows = []
+        for kind in args.only:
+            n = args.repeat if kind in ("run", "help") else 1
+            walls = {"now": [], "base": []}
+            for _ in range(n):  # alternate, so both see the same machine load
+                for label, tree, is_base in (("now", ROOT, False), ("base", base, True)):
+                    out = Path(tempfile.mkdtemp(dir=tmp))
+                    walls[label].append(timed(*commands(kind, tree, out, is_base), tmp))
+            now, old = statistics.median(walls["now"]), statistics.median(walls["base"])
+            ok = "meets" if now <= BARS[kind] else "MISSES"
+            rows.append((kind, now, old))
+            print(f"{LABELS[kind]:<44} now {now:8.2f} s   baseline {old:8.2f} s   ratio {now / old:6.3f}   "
+                  f"bar {BARS[kind]:g} s: {ok}", flush=True)
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=False)
+        shutil.rmtree(tmp, ignore_errors=True)
+    return rows
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,238 @@
+"""The ``biofilm`` command line (docs/model.md section 8).
+
+``biofilm run SOLVER [options] --out FILE.nc`` runs one scene and writes its result;
+``biofilm figure NAME [--out DIR] [--quick]`` reproduces one figure;
+``biofilm figure --list`` names them all.
+
+Every option is validated before any work starts (`comparisons.commands`), the output
+path included. Errors are one line; the exit code says what happened:
+
+* 0 done; 2 bad input (the message names the flag, the value and the allowed range);
+* 3 numerical failure (where and why); 130 interrupted (Ctrl-C or SIGTERM: "interrupted
+  at tau = ..."; no partial or temporary file is left, and finished figure runs stay
+  in the cache).
+
+Heavy libraries are imported only by the command that needs them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import importlib
+import logging
+import signal
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["main", "build_parser", "SOLVERS", "EXIT_BAD_INPUT", "EXIT_NUMERICAL", "EXIT_INTERRUPTED"]
+
+EXIT_BAD_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 2, 3, 130
+
+#: solver name -> module of `comparisons.commands`
+SOLVERS = {name: f"comparisons.commands.{name}" for name in ("lagrangian", "eulerian", "nutrient3d")}
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line (the flag and what is wrong), exit code 2."""
+
+    def error(self, message):
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="biofilm",
+        description="Chemo-mechanics of bacterial biofilms on agar: run solvers, reproduce figures. "
+                    "Units and the model: docs/model.md.",
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress messages")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    prun = sub.add_parser("run", help="run one scene with one solver and write its result",
+                          description="Run one scene with one solver and write its result (netCDF). "
+                                      "All values are dimensionless (docs/model.md section 1).")
+    rsub = prun.add_subparsers(dest="solver", metavar="SOLVER", parser_class=_Parser)
+    for name, modname in SOLVERS.items():
+        mod = importlib.import_module(modname)
+        sp = rsub.add_parser(name, help=mod.DESCRIPTION, description=mod.DESCRIPTION)
+        mod.add_arguments(sp)
+        o = sp.add_argument_group("output")
+        o.add_argument("--out", type=Path, default=None, metavar="FILE.nc",
+                       help=f"result file, netCDF (default results/{name}.nc)")
+        o.add_argument("--no-progress", action="store_true", help="do not show a progress bar")
+        sp.set_defaults(_module=modname)
+
+    pfig = sub.add_parser("figure", help="reproduce a figure of the paper (or a comparison)",
+                          description="Reproduce one figure: writes DIR/NAME.png and its data, "
+                                      "and prints the numbers the paper states for it.")
+    pfig.add_argument("name", nargs="?", help="figure name (see --list), or 'all'")
+    pfig.add_argument("--list", action="store_true", help="list the available figures")
+    pfig.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR",
+                      help="output folder (default figures)")
+    pfig.add_argument("--quick", action="store_true", help="coarse, fast version (for tests)")
+    pfig.add_argument("--calibrate", action="store_true",
+                      help="(s3) also fit J_0 of models B and C to model A and draw the calibrated figure")
+    pfig.add_argument("--fresh", action="store_true", help="ignore (and overwrite) cached runs")
+    pfig.add_argument("--no-progress", action="store_true", help="do not show progress bars")
+    pfig.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                      help="run the figure's parameter sweeps on a Dask distributed cluster "
+                           "(e.g. tcp://host:8786; default: local processes)")
+    return parser
+
+
+def _err(prefix: str, msg: str):
+    print(f"{prefix}: {msg}", file=sys.stderr)
+
+
+def _flag_message(exc, flags: dict) -> str:
+    """The message of a `ParameterError`, with the core's parameter name replaced by its flag."""
+    flag = flags.get(exc.name, exc.name)
+    msg = f"{flag} = {exc.value!r} is out of range; allowed: {exc.allowed}"
+    hint = str(exc).split(f"allowed: {exc.allowed}", 1)[-1].strip()
+    return msg + (f" {hint}" if hint else "")
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    """SIGTERM raises KeyboardInterrupt, so it is handled (and cleaned up after) like Ctrl-C."""
+    def handler(signum, frame):
+        raise KeyboardInterrupt("SIGTERM")
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _cmd_run(args) -> int:
+    if getattr(args, "solver", None) is None:
+        _err("biofilm run", "name a solver: " + ", ".join(SOLVERS))
+        return EXIT_BAD_INPUT
+    from chemomech.errors import ConvergenceError, ParameterError
+
+    prefix = f"biofilm run {args.solver}"
+    mod = importlib.import_module(args._module)
+    out = args.out or Path("results") / f"{args.solver}.nc"
+    try:
+        from chemomech.results import check_output_path
+
+        s = mod.settings(args)
+        check_output_path(out)
+    except ParameterError as exc:
+        _err(prefix, _flag_message(exc, getattr(mod, "FLAGS", {})))
+        return EXIT_BAD_INPUT
+    t0 = time.perf_counter()
+    try:
+        res = mod.run(s, progress=not args.no_progress)
+        wall = time.perf_counter() - t0
+        from chemomech.results import write_atomic
+
+        write_atomic(res, out)
+    except ParameterError as exc:
+        _err(prefix, _flag_message(exc, getattr(mod, "FLAGS", {})))
+        return EXIT_BAD_INPUT
+    except ConvergenceError as exc:
+        _err(prefix, f"stopped, nothing written: {exc}")
+        return EXIT_NUMERICAL
+    except KeyboardInterrupt as exc:
+        where = str(exc) if str(exc).startswith("interrupted") else "interrupted"
+        _err(prefix, f"{where}; nothing written")
+        return EXIT_INTERRUPTED
+    msg = f"wrote {out}  ({wall:.2f} s)"
+    if "r_b" in res:
+        msg += f"  r_b(tau={float(res['tau'][-1]):g}) = {float(res['r_b'][-1]):.6g}"
+    print(msg)
+    return 0
+
+
+def _cmd_figure(args) -> int:
+    from .figures import available
+
+    figs = available()
+    if args.list or not args.name:
+        width = max(len(n) for n in figs) if figs else 4
+        for name, desc in figs.items():
+            print(f"{name:<{width}}  {desc}")
+        if not args.list:
+            _err("biofilm figure", "name a figure (above) or 'all'")
+            return EXIT_BAD_INPUT
+        return 0
+    prefix = f"biofilm figure {args.name}"
+    if args.name != "all" and args.name not in figs:
+        _err("biofilm figure", f"unknown figure {args.name!r}; available: {', '.join(figs)}, all")
+        return EXIT_BAD_INPUT
+    if args.calibrate and args.name not in ("s3", "all"):
+        _err(prefix, "--calibrate applies to s3 (and all) only")
+        return EXIT_BAD_INPUT
+    from chemomech.errors import ConvergenceError, ParameterError
+
+    try:
+        if args.out.exists() and not args.out.is_dir():
+            raise ParameterError("--out", str(args.out), "a folder (this path is a file)")
+        from chemomech.results import check_output_path
+
+        check_output_path(args.out / f"{args.name}.png", flag="--out")
+    except ParameterError as exc:
+        _err(prefix, _flag_message(exc, {}))
+        return EXIT_BAD_INPUT
+    from chemomech.results import fresh_cache
+
+    from .figures import make_figure
+
+    try:
+        with fresh_cache(args.fresh), _quiet_bars(not args.no_progress):
+            make_figure(args.name, out_dir=args.out, quick=args.quick, calibrate=args.calibrate,
+                        progress=not args.no_progress, scheduler=args.scheduler)
+    except ParameterError as exc:
+        _err(prefix, str(exc))
+        return EXIT_BAD_INPUT
+    except ConvergenceError as exc:
+        _err(prefix, f"stopped: {exc}")
+        return EXIT_NUMERICAL
+    except KeyboardInterrupt:
+        _err(prefix, f"interrupted; finished runs are kept in {args.out / 'cache'}")
+        return EXIT_INTERRUPTED
+    return 0
+
+
+@contextlib.contextmanager
+def _quiet_bars(progress: bool):
+    """Log lines go through tqdm while bars are shown, so they do not break a bar."""
+    if not progress:
+        yield
+        return
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    from chemomech.progress import prints_above_bars
+
+    with logging_redirect_tqdm(), prints_above_bars():
+        yield
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    with _sigterm_as_interrupt():
+        try:
+            if args.command == "run":
+                return _cmd_run(args)
+            if args.command == "figure":
+                return _cmd_figure(args)
+        except KeyboardInterrupt:
+            _err("biofilm", "interrupted")
+            return EXIT_INTERRUPTED
+    parser.print_help()
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,85 @@
+"""``biofilm run lagrangian``: the axisymmetric model in material coordinates (docs/model.md section 4).
+
+Only argparse and `lagrangian.defaults` at import time; the solver is imported by `run`.
+"""
+
+from __future__ import annotations
+
+import math
+
+from . import add_time_options, flag_error, fmt, in_range, positive_int, refuse, time_settings
+
+__all__ = ["DESCRIPTION", "add_arguments", "settings", "run", "FLAGS"]
+
+DESCRIPTION = "axisymmetric chemo-mechanical model in material coordinates (the reference solver)"
+FRICTION = 20.0
+TAU_END, SAVE_EVERY, TAU_LIMIT = 5.0, 0.1, 20.0
+#: core parameter names -> the flags that set them
+FLAGS = {"friction": "--friction", "poisson_ratio": "--compressible", "critical_stress": "--critical-stress",
+         "nodes": "--nodes", "grading": "--grading", "rtol": "--rtol", "tau_end": "--tau-end",
+         "save_every": "--save-every", "fixed_step": "--fixed-step"}
+
+
+def add_arguments(parser):
+    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+
+    g = parser.add_argument_group("physics")
+    g.add_argument("--friction", type=float, default=None, metavar="XI",
+                   help=f"dimensionless friction xi, > 0 (default {fmt(FRICTION)}; not with --kinematic)")
+    g.add_argument("--kinematic", action="store_true",
+                   help="friction-free kinematic mode (J_e = 1, area law, no force balance)")
+    g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
+    g.add_argument("--compressible", type=float, default=None, metavar="NU",
+                   help="compressible neo-Hookean law with Poisson ratio NU in (0, 0.5) (default: incompressible)")
+    g.add_argument("--critical-stress", type=float, default=None, metavar="SIGMA_C",
+                   help="critical wrinkling stress / G_b, in (0, inf] (default inf: no wrinkling)")
+    add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
+    n = parser.add_argument_group("numerics")
+    n.add_argument("--nodes", type=int, default=None, metavar="N",
+                   help=f"mesh nodes on R0 in [0, 1], >= 3 (default {DEFAULT_NODES})")
+    n.add_argument("--grading", type=float, default=None, metavar="G",
+                   help=f"mesh grading h_centre/h_rim, in [1, 1e4] (default {fmt(DEFAULT_GRADING)})")
+    n.add_argument("--rtol", type=float, default=None,
+                   help=f"local error tolerance of TR-BDF2, in [1e-10, 0.1] (default {fmt(DEFAULT_RTOL)})")
+    n.add_argument("--fixed-step", type=float, default=None, metavar="DTAU",
+                   help="constant time step without error control (default: adaptive)")
+
+
+def settings(args) -> dict:
+    """Validated settings of one run (raises `ParameterError` naming the flag)."""
+    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+
+    out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
+    out["kinematic"] = bool(args.kinematic)
+    if args.kinematic:
+        refuse(args, {"friction": "--friction", "compressible": "--compressible",
+                      "critical_stress": "--critical-stress"},
+               "with --kinematic (friction-free, stress-free mode)")
+        out["friction"] = 0.0
+    else:
+        out["friction"] = FRICTION if args.friction is None else in_range("--friction", args.friction, 0, 1e6,
+                                                                          lo_open=True)
+    out["uniform_growth"] = bool(args.uniform_growth)
+    out["poisson_ratio"] = (None if args.compressible is None
+                            else in_range("--compressible", args.compressible, 0, 0.5, lo_open=True, hi_open=True))
+    out["critical_stress"] = (math.inf if args.critical_stress is None
+                              else in_range("--critical-stress", args.critical_stress, 0, None, lo_open=True,
+                                            allow_inf=True))
+    out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
+    out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
+    out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
+    out["fixed_step"] = (None if args.fixed_step is None
+                         else in_range("--fixed-step", args.fixed_step, 0, out["tau_end"], lo_open=True))
+    return out  # memory and step-count limits: checked by the solver before it starts (`FLAGS` names them)
+
+
+def run(s: dict, progress: bool):
+    """Run the validated settings; returns a `chemomech.results.Result`."""
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    params = ModelParameters(friction=s["friction"], uniform_growth=s["uniform_growth"],
+                             poisson_ratio=s["poisson_ratio"], critical_stress=s["critical_stress"])
+    return solve(params, tau_end=s["tau_end"], save_every=s["save_every"], nodes=s["nodes"], grading=s["grading"],
+                 rtol=s["rtol"], kinematic=s["kinematic"], fixed_step=s["fixed_step"], progress=progress,
+                 dataset=False)
