@@ -19,7 +19,8 @@ from .mechanics import (
     plane_stress,
 )
 from .parameters import AGAR_MODELS, AgarParameters, ModelParameters, Scales, reduced_model_parameters
-from .wrinkling import critical_stress, friction_factor, landau_energy, wrinkle_closure
+from .wrinkling import (CLOSURES, WrinkleRegime, critical_stress, friction_factor, landau_energy, wrinkle_closure,
+                        wrinkle_closure_derivatives, wrinkle_regime)
 
 __all__ = [
     "ConvergenceError",
@@ -45,5 +46,9 @@ __all__ = [
     "friction_factor",
     "landau_energy",
     "wrinkle_closure",
+    "wrinkle_closure_derivatives",
+    "wrinkle_regime",
+    "WrinkleRegime",
+    "CLOSURES",
 ]
 __version__ = "0.1.0"

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError, check_positive, check_range
+from .wrinkling import DEFAULT_CLOSURE, check_closure
 
 __all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs"]
 
@@ -111,6 +112,10 @@ class ModelParameters:
         sigma_c / G_b, critical wrinkling stress (> 0; ``inf`` disables wrinkling, the default).
     wrinkle_shape : float
         b, wrinkle shape constant in (0, 1) (default 2/3; isotropic stress gives S = 1 only for 2/3).
+    closure : str
+        Wrinkling closure, ``'script'`` (default: the authors' published script, with which the
+        paper's figures were made) or ``'si'`` (derived from SI VI); see `chemomech.wrinkling`
+        and docs/model.md section 9. Used only when ``critical_stress`` is finite.
     poisson_ratio : float or None
         nu in (0, 1/2) for the compressible neo-Hookean law; None (default) is incompressible.
     uniform_growth : bool
@@ -124,6 +129,7 @@ class ModelParameters:
     residual_growth: float = 0.15
     critical_stress: float = math.inf
     wrinkle_shape: float = 2.0 / 3.0
+    closure: str = DEFAULT_CLOSURE
     poisson_ratio: float | None = None
     uniform_growth: bool = False
 
@@ -137,6 +143,7 @@ class ModelParameters:
         if not (isinstance(cs, (int, float)) and (cs == math.inf or (math.isfinite(cs) and cs > 0))):
             raise ParameterError("critical_stress", cs, "(0, inf]")
         check_range("wrinkle_shape", self.wrinkle_shape, 0, 1, lo_open=True, hi_open=True)
+        check_closure(self.closure)
         if self.poisson_ratio is not None:
             check_range("poisson_ratio", self.poisson_ratio, 0, 0.5, lo_open=True, hi_open=True)
 

@@ -135,7 +135,7 @@ class ForceBalanceModel:
             Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
             return Srr, Stt, 1.0
         gamma, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
-        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b)
+        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.p.closure, vertical_stretch=gamma)
         return gamma * wr.sigma_rr * Ftt, gamma * wr.sigma_tt * Frr, wr.friction_factor
 
     def element_stress_derivatives(self, Frr, Ftt, lm):
@@ -375,7 +375,7 @@ class ForceBalanceModel:
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
         if self.p.wrinkling:
-            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b)
+            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.p.closure, vertical_stretch=gamma)
             srr, stt = wr.sigma_rr, wr.sigma_tt
             out["amplitude"], out["shape"] = wr.amplitude, wr.shape
         out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
