@@ -17,6 +17,7 @@ from .mechanics import (
     piola_stress,
     piola_stress_derivatives,
     plane_stress,
+    plane_stress_derivatives,
 )
 from .parameters import AGAR_MODELS, AgarParameters, ModelParameters, Scales, reduced_model_parameters
 from .wrinkling import (CLOSURES, WrinkleRegime, critical_stress, friction_factor, landau_energy, wrinkle_closure,
@@ -37,6 +38,7 @@ __all__ = [
     "piola_stress",
     "piola_stress_derivatives",
     "plane_stress",
+    "plane_stress_derivatives",
     "AGAR_MODELS",
     "AgarParameters",
     "ModelParameters",

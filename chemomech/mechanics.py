@@ -45,6 +45,7 @@ __all__ = [
     "compressible_vertical_stretch",
     "piola_stress",
     "piola_stress_derivatives",
+    "plane_stress_derivatives",
     "anisotropy",
     "lame_ratio",
 ]
@@ -211,6 +212,52 @@ def piola_stress_derivatives(F_rr, F_tt, growth_stretch, poisson_ratio=None):
         Sd = piola_stress(*dn, poisson_ratio)
         out["rr_" + name] = (Su[0] - Sd[0]) / (2 * h)
         out["tt_" + name] = (Su[1] - Sd[1]) / (2 * h)
+    return out
+
+
+def plane_stress_derivatives(F_rr, F_tt, growth_stretch, poisson_ratio=None):
+    """Partial derivatives of (gamma, sigma_rr, sigma_tt) of `plane_stress` with respect to F_rr, F_tt, lambda_g.
+
+    The stresses are those of the flat film at F_e = F/lambda_g (dimensionless, scaled
+    by G_b). Returns a dict with keys ``'g_Frr', 'g_Ftt', 'g_lam', 'rr_Frr', ...,
+    'tt_lam'``. Analytic for the incompressible law (gamma = lambda_g^2/(F_rr F_tt),
+    sigma_ii = (F_ii/lambda_g)^2 - gamma^2); central differences (relative step 1e-6)
+    for the compressible law.
+
+    >>> d = plane_stress_derivatives(1.0, 1.0, 1.0)
+    >>> float(d["g_Frr"]), float(d["rr_Frr"]), float(d["tt_Frr"]), float(d["rr_lam"])
+    (-1.0, 4.0, 2.0, -6.0)
+    """
+    F_rr = np.asarray(F_rr, dtype=float)
+    F_tt = np.asarray(F_tt, dtype=float)
+    lam = np.asarray(growth_stretch, dtype=float)
+    if poisson_ratio is None:
+        g = lam**2 / (F_rr * F_tt)
+        g2 = g * g
+        il2 = 1.0 / lam**2
+        return {
+            "g_Frr": -g / F_rr,
+            "g_Ftt": -g / F_tt,
+            "g_lam": 2 * g / lam,
+            "rr_Frr": 2 * F_rr * il2 + 2 * g2 / F_rr,
+            "rr_Ftt": 2 * g2 / F_tt,
+            "rr_lam": -2 * F_rr**2 * il2 / lam - 4 * g2 / lam,
+            "tt_Frr": 2 * g2 / F_rr,
+            "tt_Ftt": 2 * F_tt * il2 + 2 * g2 / F_tt,
+            "tt_lam": -2 * F_tt**2 * il2 / lam - 4 * g2 / lam,
+        }
+    out = {}
+    args = [F_rr, F_tt, lam]
+    for i, name in enumerate(("Frr", "Ftt", "lam")):
+        h = 1e-6 * np.maximum(np.abs(args[i]), 1e-3)
+        up = list(args)
+        dn = list(args)
+        up[i] = args[i] + h
+        dn[i] = args[i] - h
+        su = plane_stress(up[0] / up[2], up[1] / up[2], poisson_ratio)
+        sd = plane_stress(dn[0] / dn[2], dn[1] / dn[2], poisson_ratio)
+        for k, key in enumerate(("g_", "rr_", "tt_")):
+            out[key + name] = (su[k] - sd[k]) / (2 * h)
     return out
 
 

@@ -1,4 +1,4 @@
-"""Post-processing of Lagrangian results for the paper's figures (Figs. 2-3, S6-S8, S10).
+"""Post-processing of Lagrangian results for the paper's figures (Figs. 2-3, 4, S6-S8, S10).
 
 Pure functions of a result Dataset (schema of SPEC 7); no plotting here.
 """
@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["fei2021_dir", "read_velocity_profile", "read_kymograph", "velocity_msd", "measure_above",
-           "max_hoop_compression", "stage1_duration"]
+           "max_hoop_compression", "stage1_duration", "prestress", "pattern_extent", "wrinkle_onset"]
 
 #: characteristic scales of the Methods' normalised squared distance
 L0_MM = 5.0
@@ -123,3 +123,75 @@ def stage1_duration(ds, threshold=1e-8, R0=0.5):
         return float("nan")
     lo, hi = np.log(max(u[k - 1], 1e-300)), np.log(u[k])
     return float(np.interp(np.log(threshold), [lo, hi], tau[k - 1:k + 1]))
+
+
+def prestress(ds):
+    """Flat-film pre-stresses (s0_rr, s0_tt) / G_b at the nodes, arrays (tau, R0), incompressible law.
+
+    Recovered from the saved r, lambda_g and gamma: F_e,tt = r/(R0 lambda_g),
+    F_e,rr = 1/(gamma F_e,tt), s0_ii = F_e,ii^2 - gamma^2; at R0 = 0 (isotropy)
+    F_e = gamma^(-1/2). In a wrinkled run these are the closure's inputs, whereas
+    sigma_rr and sigma_tt are the relaxed stresses (docs/model.md section 9).
+    """
+    if ds.attrs.get("poisson_ratio", "none") != "none":
+        raise ValueError("prestress: the incompressible law only (poisson_ratio = none)")
+    R0 = ds.R0.values
+    r, lam, g = ds.r.values, ds.growth_stretch.values, ds.vertical_stretch.values
+    att = np.empty_like(r)
+    att[:, 1:] = r[:, 1:] / (R0[1:] * lam[:, 1:])
+    att[:, 0] = g[:, 0] ** -0.5
+    arr = 1.0 / (g * att)
+    return arr**2 - g**2, att**2 - g**2
+
+
+def _outer_crossing(x, m):
+    """Largest x where the piecewise-linear m changes from >= 0 (inside) to < 0 going outward; nan if m < 0 everywhere."""
+    inside = m >= 0
+    if not inside.any():
+        return float("nan")
+    k = int(np.flatnonzero(inside)[-1])
+    if k == len(x) - 1:
+        return float(x[-1])
+    return float(x[k] + (x[k + 1] - x[k]) * m[k] / (m[k] - m[k + 1]))
+
+
+def pattern_extent(ds, sigma_c=None):
+    """Outer radius r of the wrinkled and the zigzag regions at each saved time (nan where absent).
+
+    The regions are the closure's (both closures share them, docs/model.md section 9):
+    wrinkled where D = |s0_tt| - sigma_c >= 0, zigzag where 2|s0_rr| - |s0_tt| - sigma_c >= 0,
+    with the pre-stresses of `prestress`. Each boundary is the outermost zero of the
+    piecewise-linear margin on the current radius r (second order in the mesh size),
+    the rim r_b if the region reaches it.
+
+    Returns
+    -------
+    dict of ndarray (tau,)
+        ``wrinkled_outer``, ``zigzag_outer`` (current radius, units of R_b0 = 2 mm).
+    """
+    sc = float(ds.attrs["critical_stress"] if sigma_c is None else sigma_c)
+    srr0, stt0 = prestress(ds)
+    D = -stt0 - sc
+    Z = -2 * srr0 + stt0 - sc
+    r = ds.r.values
+    return dict(wrinkled_outer=np.array([_outer_crossing(r[k], D[k]) for k in range(r.shape[0])]),
+                zigzag_outer=np.array([_outer_crossing(r[k], Z[k]) for k in range(r.shape[0])]))
+
+
+def wrinkle_onset(ds):
+    """First saved time with wrinkles, and where: (tau, R0 range, r/r_b range) of the nodes with A~ > 0.
+
+    Returns None if the run never wrinkles. The time resolution is the save interval.
+    """
+    if "amplitude" not in ds:
+        return None
+    A = ds.amplitude.values
+    on = (A > 0).any(axis=1)
+    if not on.any():
+        return None
+    k = int(np.argmax(on))
+    j = np.flatnonzero(A[k] > 0)
+    R0 = ds.R0.values
+    x = ds.r.values[k] / ds.r.values[k, -1]
+    return dict(tau=float(ds.tau.values[k]), R0=(float(R0[j[0]]), float(R0[j[-1]])),
+                r_over_rb=(float(x[j[0]]), float(x[j[-1]])), index=k)

@@ -137,11 +137,15 @@ class TRBDF2:
         return None, f"Newton iteration not converged in {self.max_newton} iterations"
 
     # -------------------------------------------------------------- integration
-    def integrate(self, y0, t0, t_end, on_step=None, stops=()):
+    def integrate(self, y0, t0, t_end, on_step=None, stops=(), after_step=None):
         """Integrate from t0 to t_end; ``on_step(t0, y0, f0, t1, y1, f1)`` after each accepted step.
 
         Steps are shortened to land exactly on every time in `stops` (output
         times), so that saved states are step end points, not interpolants.
+        ``after_step(t1, y1)``, called after `on_step`, may change switches that
+        `fun` keeps frozen during a step (e.g. regime flags); it returns True if it
+        did, and then f(y1) is re-evaluated and the Jacobian refreshed, so every
+        step sees one smooth right-hand side and a consistent Jacobian.
         Returns the final state y(t_end).
         """
         t, y = float(t0), np.array(y0, dtype=float)
@@ -220,6 +224,8 @@ class TRBDF2:
             fresh = False
             if not self.reuse_jacobian or self._slow:
                 jab = None
+            if after_step is not None and after_step(t, y):
+                f, jab = self._f(y), None
             if self.fixed_step is None:
                 h_new = h * min(5.0, max(0.2, fac_h))
                 h_free = max(h_new, h_free) if clipped else h_new

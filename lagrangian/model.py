@@ -24,21 +24,37 @@ Nutrient (same weak form, lumped mass, central advection):
 Growth: d lambda_g,i/dtau = k_g(c_i) lambda_g,i.
 
 The Jacobian is assembled analytically from `chemomech.piola_stress_derivatives`
-(dS/dF, dS/dlambda_g; with wrinkling, central differences of the relaxed
-stresses and of q) and is complete: friction-mass derivative (with dq/dF),
+(dS/dF, dS/dlambda_g; with wrinkling, the chain rule through
+`chemomech.plane_stress_derivatives` and `chemomech.wrinkle_closure_derivatives`
+for the relaxed stresses and q) and is complete: friction-mass derivative (with dq/dF),
 the stiff advective coupling c <- v(r, lambda) (chain rule), and the dependence of the diffusion, advection, mass and uptake coefficients
 on r and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
 (checked against finite differences in the tests).
+
+Wrinkling (finite sigma_c; docs/model.md section 9): at each midpoint the flat
+pre-stress s0 = `chemomech.plane_stress` goes through `chemomech.wrinkle_closure`
+(``params.closure``: 'script' or 'si'), S_rr = gamma sigma_rr F_tt and
+S_tt = gamma sigma_tt F_rr use the relaxed stresses, and the friction mass gets the
+closure's q (the script's q = 1 + A~^2/(2 gamma^2) with gamma the vertical stretch of
+the pre-stressed film). Flat elements keep `chemomech.piola_stress`, so a run is
+bitwise the flat run until the first element wrinkles. The script closure's regime
+tests are taken on the current state (``wrinkle_regime='current'``, default) or, as
+in the published script, on the previous accepted step (``'previous'``: per-element
+flags frozen during a step, updated by `update_regime` after it).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from chemomech import (anisotropy, monod, monod_derivative, piola_stress, piola_stress_derivatives, plane_stress,
-                       wrinkle_closure)
+from chemomech import (ParameterError, anisotropy, monod, monod_derivative, piola_stress, piola_stress_derivatives,
+                       plane_stress, plane_stress_derivatives, wrinkle_closure, wrinkle_closure_derivatives,
+                       wrinkle_regime)
 
-__all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian"]
+__all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian", "REGIMES"]
+
+#: Where the script closure takes its regime tests: the current state, or the previous accepted step.
+REGIMES = ("current", "previous")
 
 
 class BandBuilder:
@@ -97,8 +113,16 @@ class ForceBalanceModel:
     nvar = 3
     kl, ku = 8, 5
 
-    def __init__(self, mesh, params, growth_law):
+    def __init__(self, mesh, params, growth_law, *, wrinkle_regime="current"):
         self.mesh, self.p, self.law = mesh, params, growth_law
+        if wrinkle_regime not in REGIMES:
+            raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
+        if wrinkle_regime == "previous" and params.closure != "script":
+            raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
+                                 hint="the previous-step regime test belongs to the script closure")
+        self.closure = params.closure
+        self.lagged = params.wrinkling and wrinkle_regime == "previous"
+        self.regime = None  # per-element WrinkleRegime flags, frozen during a step (lagged mode)
         self.N = mesh.n
         self.nu = params.poisson_ratio
         self.D = params.diffusivity
@@ -129,31 +153,64 @@ class ForceBalanceModel:
         lm = 0.5 * (lam[:-1] + lam[1:])
         return Frr, Ftt, lm
 
-    def element_stress(self, Frr, Ftt, lm):
-        """Piola stresses S_rr, S_tt and friction factor q at element midpoints (relaxed if wrinkled)."""
-        if not self.p.wrinkling:
-            Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
-            return Srr, Stt, 1.0
+    def _closure(self, Frr, Ftt, lm, regime=None):
         gamma, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
-        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.p.closure, vertical_stretch=gamma)
-        return gamma * wr.sigma_rr * Ftt, gamma * wr.sigma_tt * Frr, wr.friction_factor
+        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.closure, vertical_stretch=gamma,
+                             regime=regime)
+        return gamma, srr, stt, wr
+
+    def element_stress(self, Frr, Ftt, lm, *, current=False):
+        """Piola stresses S_rr, S_tt and friction factor q at element midpoints (relaxed if wrinkled).
+
+        Flat elements use `chemomech.piola_stress` whether or not wrinkling is on, so a
+        wrinkling run is bitwise the flat run until the first element wrinkles. The
+        closure's regime is the frozen one (`update_regime`) unless ``current`` is True.
+        """
+        Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
+        if not self.p.wrinkling:
+            return Srr, Stt, 1.0
+        gamma, _, _, wr = self._closure(Frr, Ftt, lm, None if current else self.regime)
+        on = wr.phase > 0
+        if on.any():
+            Srr = np.where(on, gamma * wr.sigma_rr * Ftt, Srr)
+            Stt = np.where(on, gamma * wr.sigma_tt * Frr, Stt)
+        return Srr, Stt, wr.friction_factor
 
     def element_stress_derivatives(self, Frr, Ftt, lm):
+        """d(S_rr, S_tt, q)/d(F_rr, F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure)."""
+        d = piola_stress_derivatives(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
-            return piola_stress_derivatives(Frr, Ftt, lm, self.nu)
-        out = {}
-        args = [Frr, Ftt, lm]
-        for i, name in enumerate(("Frr", "Ftt", "lam")):
-            h = 1e-6 * np.abs(args[i])
-            up, dn = list(args), list(args)
-            up[i] = args[i] + h
-            dn[i] = args[i] - h
-            Su = self.element_stress(*up)
-            Sd = self.element_stress(*dn)
-            out["rr_" + name] = (Su[0] - Sd[0]) / (2 * h)
-            out["tt_" + name] = (Su[1] - Sd[1]) / (2 * h)
-            out["q_" + name] = (Su[2] - Sd[2]) / (2 * h)
-        return out
+            return d
+        gamma, srr, stt, wr = self._closure(Frr, Ftt, lm, self.regime)
+        on = wr.phase > 0
+        cd = wrinkle_closure_derivatives(srr, stt, self.sigma_c, self.b, closure=self.closure,
+                                         vertical_stretch=gamma, regime=self.regime)
+        pd = plane_stress_derivatives(Frr, Ftt, lm, self.nu)
+        for x in ("Frr", "Ftt", "lam"):
+            ds_rr = cd["rr_srr"] * pd["rr_" + x] + cd["rr_stt"] * pd["tt_" + x]
+            ds_tt = cd["tt_srr"] * pd["rr_" + x] + cd["tt_stt"] * pd["tt_" + x]
+            dg = pd["g_" + x]
+            dSrr = (dg * wr.sigma_rr + gamma * ds_rr) * Ftt + (gamma * wr.sigma_rr if x == "Ftt" else 0.0)
+            dStt = (dg * wr.sigma_tt + gamma * ds_tt) * Frr + (gamma * wr.sigma_tt if x == "Frr" else 0.0)
+            d["rr_" + x] = np.where(on, dSrr, d["rr_" + x])
+            d["tt_" + x] = np.where(on, dStt, d["tt_" + x])
+            d["q_" + x] = cd["q_srr"] * pd["rr_" + x] + cd["q_stt"] * pd["tt_" + x] + cd["q_gamma"] * dg
+        return d
+
+    def update_regime(self, y) -> bool:
+        """Freeze the script closure's regime flags at state y (previous-step regime only).
+
+        Returns True when a flag changed, i.e. the right-hand side changed: the
+        integrator then re-evaluates f(y) and the Jacobian (`TRBDF2.integrate`'s ``after_step``).
+        """
+        if not self.lagged:
+            return False
+        r, lam, _ = self.split(y)
+        Frr, Ftt, lm = self.element_kinematics(r, lam)
+        _, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
+        new = wrinkle_regime(srr, stt, self.sigma_c)
+        old, self.regime = self.regime, new
+        return old is None or any(not np.array_equal(a, b) for a, b in zip(old, new))
 
     # ---------------------------------------------------------- right-hand side
     def velocity(self, r, lam, Frr, Ftt, lm):
@@ -308,17 +365,30 @@ class ForceBalanceModel:
         The weak form imposes S_rr(1) = 0 only in the limit h -> 0, and the rim
         layer is so stretched (F_rr ~ e^{9 tau/8}) that extrapolating F_rr there
         is poor; the exact solution satisfies the condition, so the rim stress is
-        recovered with it. Newton in ln F_rr from the extrapolated value.
+        recovered with it. Incompressible law, in elastic stretches a = F/lambda_g:
+        flat, a_rr^2 = gamma^2 gives F_rr = lambda^{3/2} F_tt^{-1/2}; if that root has
+        D = |s0_tt| - sigma_c > 0 the rim is in stripes (zigzag needs sigma_rr = -sigma_c)
+        and, for both closures, sigma_rr = s0_rr + D/2 = 0 is the quadratic
+        x^2 - x (a_tt^2 + sigma_c)/2 - 1/(2 a_tt^2) = 0 in x = a_rr^2. Compressible law:
+        Newton in ln F_rr from the extrapolated value.
         """
-        if self.nu is None and not self.p.wrinkling:
+        if self.nu is None:
             # incompressible: F_rr - lambda^6/(F_rr^3 F_tt^2) = 0  =>  F_rr = lambda^{3/2} F_tt^{-1/2}
-            return float(lam**1.5 / np.sqrt(Ftt))
+            F = float(lam**1.5 / np.sqrt(Ftt))
+            if self.p.wrinkling:
+                att = Ftt / lam
+                D = 1.0 / att - att**2 - self.sigma_c   # gamma^2 = 1/a_tt at the flat root
+                if D > 0:
+                    B = 0.5 * (att**2 + self.sigma_c)
+                    x = 0.5 * (B + np.sqrt(B * B + 2.0 / att**2))
+                    F = float(lam * np.sqrt(x))
+            return F
         x = np.log(Frr0)
         for _ in range(40):
             F = np.exp(x)
-            g = self.element_stress(np.array([F]), np.array([Ftt]), np.array([lam]))[0][0]
+            g = self.element_stress(np.array([F]), np.array([Ftt]), np.array([lam]), current=True)[0][0]
             dF = 1e-7 * F
-            g2 = self.element_stress(np.array([F + dF]), np.array([Ftt]), np.array([lam]))[0][0]
+            g2 = self.element_stress(np.array([F + dF]), np.array([Ftt]), np.array([lam]), current=True)[0][0]
             slope = (g2 - g) / dF * F
             if not np.isfinite(slope) or slope <= 0:
                 return Frr0
@@ -374,8 +444,8 @@ class ForceBalanceModel:
         Frr, Ftt = self.nodal_stretch(r, lam)
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
-        if self.p.wrinkling:
-            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.p.closure, vertical_stretch=gamma)
+        if self.p.wrinkling:  # current-state regime at the nodes, whatever the solver's regime
+            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.closure, vertical_stretch=gamma)
             srr, stt = wr.sigma_rr, wr.sigma_tt
             out["amplitude"], out["shape"] = wr.amplitude, wr.shape
         out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))

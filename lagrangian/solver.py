@@ -26,7 +26,7 @@ from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
 from .integrator import TRBDF2, hermite
 from .kinematic import KinematicModel
 from .mesh import graded_mesh
-from .model import ForceBalanceModel
+from .model import REGIMES, ForceBalanceModel
 
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
 
@@ -69,7 +69,7 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=DEFAULT_NODES,
           grading=DEFAULT_GRADING, rtol=DEFAULT_RTOL, kinematic=False, growth_law: GrowthLaw | None = None,
-          progress=False, fixed_step=None):
+          progress=False, fixed_step=None, wrinkle_regime="current"):
     """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
 
     .. math::
@@ -104,6 +104,16 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     fixed_step : float, optional
         Constant time step without error control (for convergence studies); `rtol`
         then only sets the Newton tolerance (0.03 rtol in the weighted norm).
+    wrinkle_regime : {'current', 'previous'}
+        Where the script closure (``params.closure == 'script'``) takes its regime tests
+        D >= 0 and D - 2 D12 >= 0 (docs/model.md section 9). ``'current'`` (default): on
+        the state itself, so the right-hand side is a function of the state and the
+        result converges to the same limit as any time step. ``'previous'``: as the
+        published script, on the last accepted step, with per-element flags frozen
+        during a step and updated after it (the Jacobian is refreshed when a flag
+        changes); entering a regime then lags by one step, an O(dtau) effect that
+        depends on the step size. Outputs (amplitude, shape, stresses) are always
+        evaluated on the saved state's current regime.
 
     Returns
     -------
@@ -129,10 +139,12 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     """
     tau_end, save_every, rtol = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
                                           growth_law)
+    if wrinkle_regime not in REGIMES:
+        raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
     law = growth_law if growth_law is not None else params.growth_law()
     mesh = graded_mesh(int(nodes), grading)
-    Model = KinematicModel if kinematic else ForceBalanceModel
-    model = Model(mesh, params, law)
+    model = (KinematicModel(mesh, params, law) if kinematic
+             else ForceBalanceModel(mesh, params, law, wrinkle_regime=wrinkle_regime))
     times = save_times(tau_end, save_every)
     wrinkles = params.wrinkling and not kinematic
     names = FIELDS + (("amplitude", "shape") if wrinkles else ())
@@ -167,9 +179,13 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     y0 = model.initial_state()
     store(0, y0)
     saved[0] = 1
+    after_step = None
+    if getattr(model, "lagged", False):
+        model.update_regime(y0)
+        after_step = lambda t, y: model.update_regime(y)  # noqa: E731
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         try:
-            integ.integrate(y0, 0.0, tau_end, on_step, stops=times[1:])
+            integ.integrate(y0, 0.0, tau_end, on_step, stops=times[1:], after_step=after_step)
         finally:
             bar.close()
     wall = time.perf_counter() - t_start
@@ -178,7 +194,8 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
             raise ConvergenceError(f"non-finite {name} in the result", tau=float(times[saved[0] - 1]))
     return _dataset(times, mesh, data, params, law, wall, integ.stats,
                     dict(nodes=int(nodes), grading=float(grading), rtol=rtol, kinematic=bool(kinematic),
-                         fixed_step=fixed_step if fixed_step is not None else "none"))
+                         fixed_step=fixed_step if fixed_step is not None else "none",
+                         wrinkle_regime=wrinkle_regime))
 
 
 def _dataset(times, mesh, data, params, law, wall, stats, settings):

@@ -1,0 +1,118 @@
+"""The Lagrangian solver with both wrinkling closures: flat until onset, onset where the flat run first
+reaches sigma_c, slower expansion after it, the invariants, the Jacobian, and the previous-step regime."""
+
+import numpy as np
+import pytest
+
+from chemomech import CLOSURES, ModelParameters, ParameterError
+from lagrangian import solve
+from lagrangian.analysis import pattern_extent, prestress, wrinkle_onset
+from lagrangian.mesh import graded_mesh
+from lagrangian.model import ForceBalanceModel
+
+XI, SC = 4.0, 2.08  # the Fig. 4D scene (softer agar): onset near tau = 1
+RUN = dict(tau_end=2.5, save_every=0.05, nodes=61)
+
+
+@pytest.fixture(scope="module")
+def flat():
+    return solve(ModelParameters(friction=XI), **RUN)
+
+
+@pytest.fixture(scope="module", params=CLOSURES)
+def wrinkled(request):
+    return solve(ModelParameters(friction=XI, critical_stress=SC, closure=request.param), **RUN)
+
+
+def test_identical_to_the_flat_run_until_the_first_onset(flat, wrinkled):
+    k = wrinkle_onset(wrinkled)["index"]
+    assert k > 5
+    for name in ("r", "c", "growth_stretch", "sigma_tt", "sigma_rr", "v"):
+        np.testing.assert_array_equal(wrinkled[name].values[:k], flat[name].values[:k], err_msg=name)
+    assert not np.array_equal(wrinkled.r.values[k + 1], flat.r.values[k + 1])
+
+
+def test_onset_where_and_when_the_flat_hoop_compression_first_reaches_sigma_c(flat, wrinkled):
+    on = wrinkle_onset(wrinkled)
+    reached = (-flat.sigma_tt.values >= SC).any(axis=1)
+    k_flat = int(np.argmax(reached))
+    assert abs(on["index"] - k_flat) <= 1                      # within one save interval
+    j_flat = int(np.argmax(-flat.sigma_tt.values[k_flat]))
+    _, stt0 = prestress(wrinkled)
+    j_wr = int(np.argmax(-stt0[on["index"]]))
+    assert abs(j_wr - j_flat) <= 1                             # within one node
+    assert on["R0"][0] <= wrinkled.R0.values[j_flat] <= on["R0"][1]
+
+
+def test_wrinkling_slows_the_expansion(flat, wrinkled):
+    k = wrinkle_onset(wrinkled)["index"]
+    rw, rf = wrinkled.r_b.values, flat.r_b.values
+    assert np.all(rw[k + 1:] < rf[k + 1:])
+    assert rw[-1] < 0.99 * rf[-1]
+
+
+def test_relaxed_stresses_obey_the_closure_invariants(wrinkled):
+    A, S = wrinkled.amplitude.values, wrinkled.shape.values
+    stt, srr = wrinkled.sigma_tt.values, wrinkled.sigma_rr.values
+    assert A.max() > 0 and A.min() >= 0 and S.max() > 0 and S.max() <= 1
+    np.testing.assert_array_equal(stt[A > 0], -SC)
+    np.testing.assert_array_equal(srr[S > 0], -SC)
+    assert np.all(stt >= -SC) and np.all(srr >= -SC)
+    k = int(np.searchsorted(wrinkled.tau.values, 1.5))  # the pattern is still inside the biofilm
+    ext = pattern_extent(wrinkled)
+    outer = ext["wrinkled_outer"][k]
+    assert ext["zigzag_outer"][k] < outer < float(wrinkled.r_b[k])
+    x = wrinkled.r.values[k]
+    assert np.all(A[k][x < outer - 0.05] > 0) and np.all(A[k][x > outer + 0.05] == 0)
+    zig = ext["zigzag_outer"][k]
+    assert np.all(S[k][x < zig - 0.05] > 0) and np.all(S[k][x > zig + 0.05] == 0)
+
+
+@pytest.mark.parametrize("closure, regime", [("script", "current"), ("script", "previous"), ("si", "current")])
+def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime):
+    p = ModelParameters(friction=XI, critical_stress=SC, closure=closure)
+    ds = solve(p, tau_end=1.4, save_every=1.4, nodes=15, grading=20.0)
+    model = ForceBalanceModel(graded_mesh(15, 20.0), p, p.growth_law(), wrinkle_regime=regime)
+    y = np.empty(model.n)
+    y[0::3], y[1::3], y[2::3] = (ds[k].values[-1] for k in ("r", "growth_stretch", "c"))
+    model.update_regime(y)
+    Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
+    phase = model._closure(Frr, Ftt, lm)[3].phase
+    assert (phase == 1).any() and (phase == 2).any() and (phase == 0).any()
+    ab = model.jac(y)
+    J = np.zeros((model.n, model.n))
+    for i in range(model.n):
+        for j in range(max(0, i - model.kl), min(model.n, i + model.ku + 1)):
+            J[i, j] = ab[model.kl + model.ku + i - j, j]
+    keep = np.setdiff1d(np.arange(model.n), model.held)
+    for j in keep:
+        up, dn = y.copy(), y.copy()
+        h = 1e-6 * max(1.0, abs(y[j]))
+        up[j] += h
+        dn[j] -= h
+        col = (model.rhs(up) - model.rhs(dn)) / (2 * h)   # the state is away from the regime boundaries
+        np.testing.assert_allclose(J[keep, j], col[keep], atol=1e-7 * np.abs(J).max(), err_msg=f"column {j}")
+
+
+def test_previous_step_regime_lags_by_one_step():
+    """The script's lagged regime converges to the current-state one as dtau -> 0 (fixed steps).
+
+    Each element enters its regime up to one step late, an O(dtau) change of the rate for
+    O(dtau) time: measured ~dtau^1.9 here, so the lag is no worse than the integrator's error.
+    """
+    p = ModelParameters(friction=XI, critical_stress=SC, closure="script")
+    diff = []
+    for dt in (0.04, 0.02):
+        run = dict(tau_end=1.6, save_every=0.8, nodes=31, fixed_step=dt, rtol=1e-6)
+        cur, lag = solve(p, **run), solve(p, wrinkle_regime="previous", **run)
+        diff.append(abs(float(lag.r_b[-1]) - float(cur.r_b[-1])))
+    assert diff[1] > 0
+    assert 2.5 < diff[0] / diff[1] < 5.0
+    assert diff[1] < 1e-4 * float(cur.r_b[-1])
+
+
+def test_previous_step_regime_needs_the_script_closure():
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=SC, closure="si"), wrinkle_regime="previous", tau_end=0.1)
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=SC), wrinkle_regime="lagged", tau_end=0.1)
