@@ -252,38 +252,52 @@ def wrinkle_regime(sigma_rr0, sigma_tt0, sigma_c) -> WrinkleRegime:
 
 
 def _si_closure(srr, stt, sigma_c, b):
-    """SI-derived closure on broadcast arrays: (A~, S~, sigma_rr, sigma_tt, phase)."""
+    """SI-derived closure on broadcast arrays: (A~, S~, sigma_rr, sigma_tt, phase).
+
+    The branches that no element takes are skipped (same values, fewer array passes).
+    """
     # compressions (positive when compressive), primary = larger
     c_rr = -srr
     c_tt = -stt
     swap = c_rr > c_tt
-    c1 = np.where(swap, c_rr, c_tt)
-    c2 = np.where(swap, c_tt, c_rr)
+    swapped = bool(swap.any())
+    if swapped:
+        c1 = np.where(swap, c_rr, c_tt)
+        c2 = np.where(swap, c_tt, c_rr)
+    else:
+        c1, c2 = c_tt, c_rr
     s1 = -c1
     s2 = -c2
     a = c1 - sigma_c
     d = c2 - sigma_c
     flat = a <= 0
+    if flat.all():
+        z = np.zeros_like(a)
+        return z, z.copy(), srr.copy(), stt.copy(), np.zeros(a.shape, dtype=int)
     zig = (~flat) & (2 * d > a)
     # stripes
     X = np.where(flat, 0.0, a)
     S2 = np.zeros_like(a)
     r1 = np.where(flat, s1, -sigma_c)
     r2 = np.where(flat, s2, s2 + 0.5 * np.maximum(a, 0.0))
-    # zigzag: e = C^{-1} (a, d)
-    e1 = (2 * a - d) / 6.0
-    e2 = (2 * d - a) / 6.0
-    Xz = 4 * e1 - 4 * b * e2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        S2z = np.where(zig, 4 * e2 / (3 * np.where(zig, Xz, 1.0)), 0.0)
-    X = np.where(zig, Xz, X)
-    S2 = np.where(zig, np.clip(S2z, 0.0, 1.0), S2)
-    r1 = np.where(zig, -sigma_c, r1)
-    r2 = np.where(zig, -sigma_c, r2)
+    if zig.any():
+        # zigzag: e = C^{-1} (a, d)
+        e1 = (2 * a - d) / 6.0
+        e2 = (2 * d - a) / 6.0
+        Xz = 4 * e1 - 4 * b * e2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            S2z = np.where(zig, 4 * e2 / (3 * np.where(zig, Xz, 1.0)), 0.0)
+        X = np.where(zig, Xz, X)
+        S2 = np.where(zig, np.clip(S2z, 0.0, 1.0), S2)
+        r1 = np.where(zig, -sigma_c, r1)
+        r2 = np.where(zig, -sigma_c, r2)
     A = np.sqrt(np.maximum(X, 0.0))
     S = np.sqrt(S2)
-    sig_rr = np.where(swap, r1, r2)
-    sig_tt = np.where(swap, r2, r1)
+    if swapped:
+        sig_rr = np.where(swap, r1, r2)
+        sig_tt = np.where(swap, r2, r1)
+    else:
+        sig_rr, sig_tt = r2, r1
     phase = np.where(flat, 0, np.where(zig, 2, 1))
     return A, S, sig_rr, sig_tt, phase
 
