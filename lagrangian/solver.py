@@ -111,9 +111,12 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         result converges to the same limit as any time step. ``'previous'``: as the
         published script, on the last accepted step, with per-element flags frozen
         during a step and updated after it (the Jacobian is refreshed when a flag
-        changes); entering a regime then lags by one step, an O(dtau) effect that
-        depends on the step size. Outputs (amplitude, shape, stresses) are always
-        evaluated on the saved state's current regime.
+        changes); entering a regime then lags by one step, a step-size dependent
+        effect (measured ~dtau^1.9 with fixed steps). On Fig. 4C/4D at the defaults it
+        changes r_b(6) by 4e-4/5e-4 and the zigzag boundary at tau = 6 by -0.004/-0.03,
+        within that boundary's own discretisation error (benchmarks/lagrangian_wrinkling.py),
+        and costs ~30 % more (a Jacobian refresh at every flag change). Outputs
+        (amplitude, shape, stresses) are always evaluated on the saved state's current regime.
 
     Returns
     -------
