@@ -11,7 +11,7 @@ the first round's last landing) run alternately in the same invocation:
 each as wall seconds (median of ``--repeat`` runs for 1-2, one run for 3-4) and as the
 ratio now / baseline. Every run is cold: fresh bytecode and numba caches
 (``PYTHONPYCACHEPREFIX`` and ``NUMBA_CACHE_DIR`` point to new empty folders), as on a fresh
-clone. The baseline reads its experimental data from ``../shared`` beside its checkout: this
+clone. The baseline reads its experimental data from a ``shared`` folder beside its checkout: this
 script puts a copy of the packaged data there. The baseline is called through
 ``python -c 'from chemomech.cli import main'`` (it is not installed); the current tree through
 its installed ``biofilm`` console script.

@@ -13,11 +13,12 @@ _LAZY = {
     "leading_angle": "leading_angle", "max_scaled_friction": "leading_angle",
     "anisotropy": "mechanics", "compressible_stress": "mechanics", "incompressible_stress": "mechanics",
     "kinematics": "mechanics", "piola_stress": "mechanics", "piola_stress_derivatives": "mechanics",
-    "plane_stress": "mechanics",
+    "plane_stress": "mechanics", "plane_stress_derivatives": "mechanics",
     "AGAR_MODELS": "parameters", "AgarParameters": "parameters", "ModelParameters": "parameters",
     "Scales": "parameters", "reduced_model_parameters": "parameters",
     "critical_stress": "wrinkling", "friction_factor": "wrinkling", "landau_energy": "wrinkling",
-    "wrinkle_closure": "wrinkling",
+    "wrinkle_closure": "wrinkling", "CLOSURES": "wrinkling", "WrinkleRegime": "wrinkling",
+    "wrinkle_closure_derivatives": "wrinkling", "wrinkle_regime": "wrinkling",
 }
 
 
@@ -51,6 +52,7 @@ __all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "piola_stress",
     "piola_stress_derivatives",
     "plane_stress",
+    "plane_stress_derivatives",
     "AGAR_MODELS",
     "AgarParameters",
     "ModelParameters",
@@ -60,5 +62,9 @@ __all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "friction_factor",
     "landau_energy",
     "wrinkle_closure",
+    "wrinkle_closure_derivatives",
+    "wrinkle_regime",
+    "WrinkleRegime",
+    "CLOSURES",
 ]
 __version__ = "0.1.0"
