@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 
 from .errors import ParameterError, check_positive, check_range
-from .wrinkling import DEFAULT_CLOSURE, check_closure
+from .closures import DEFAULT_CLOSURE, check_closure
 
 
 def _array(x):

@@ -121,16 +121,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .closures import CLOSURES, DEFAULT_CLOSURE, check_closure
 from .errors import ParameterError, check_positive
 
 __all__ = ["WrinkleState", "WrinkleRegime", "CLOSURES", "DEFAULT_CLOSURE", "check_closure", "wrinkle_closure",
            "wrinkle_closure_derivatives", "wrinkle_regime", "landau_energy", "friction_factor", "critical_stress"]
-
-#: The closures `wrinkle_closure` implements (docs/model.md section 9).
-CLOSURES = ("si", "script")
-#: The published script's closure, with which the paper's figures were made.
-DEFAULT_CLOSURE = "script"
-
 
 class WrinkleState(NamedTuple):
     """Result of the closure (arrays broadcast like the inputs; all dimensionless)."""
@@ -158,18 +153,6 @@ def critical_stress(shear_ratio):
     """
     check_positive("shear_ratio", shear_ratio)
     return (3.0 * shear_ratio) ** (2.0 / 3.0)
-
-
-def check_closure(closure) -> str:
-    """Return `closure` if it names a closure of `CLOSURES`, else raise `ParameterError`.
-
-    >>> check_closure("si")
-    'si'
-    """
-    if not isinstance(closure, str) or closure not in CLOSURES:
-        raise ParameterError("closure", closure, " or ".join(repr(c) for c in CLOSURES),
-                             hint="'script': the published FEniCS script; 'si': derived from SI VI")
-    return closure
 
 
 def _check_shape_constant(b):

@@ -27,6 +27,8 @@ LAGRANGIAN = [
     (["--critical-stress", "0"], "--critical-stress"),
     (["--critical-stress", "-1"], "--critical-stress"),
     (["--critical-stress", "nan"], "--critical-stress"),
+    (["--closure", "si"], "--closure"),  # no wrinkling without --critical-stress
+    (["--critical-stress", "9", "--closure", "fenics"], "--closure"),
     (["--nodes", "2"], "--nodes"),
     (["--nodes", "10000000"], "--nodes"),  # memory estimate above the budget
     (["--nodes", "abc"], "--nodes"),

@@ -15,13 +15,15 @@ DESCRIPTION = "axisymmetric chemo-mechanical model in material coordinates (the 
 FRICTION = 20.0
 TAU_END, SAVE_EVERY, TAU_LIMIT = 5.0, 0.1, 20.0
 #: core parameter names -> the flags that set them
-FLAGS = {"friction": "--friction", "poisson_ratio": "--compressible", "critical_stress": "--critical-stress",
+FLAGS = {"closure": "--closure", "friction": "--friction", "poisson_ratio": "--compressible", "critical_stress": "--critical-stress",
          "nodes": "--nodes", "grading": "--grading", "rtol": "--rtol", "tau_end": "--tau-end",
          "save_every": "--save-every", "fixed_step": "--fixed-step"}
 
 
 def add_arguments(parser):
     from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+
+    from chemomech.closures import CLOSURES, DEFAULT_CLOSURE
 
     g = parser.add_argument_group("physics")
     g.add_argument("--friction", type=float, default=None, metavar="XI",
@@ -33,6 +35,10 @@ def add_arguments(parser):
                    help="compressible neo-Hookean law with Poisson ratio NU in (0, 0.5) (default: incompressible)")
     g.add_argument("--critical-stress", type=float, default=None, metavar="SIGMA_C",
                    help="critical wrinkling stress / G_b, in (0, inf] (default inf: no wrinkling)")
+    g.add_argument("--closure", choices=CLOSURES, default=None,
+                   help=f"wrinkling closure (with --critical-stress): 'script', the authors' published FEniCS "
+                        f"script, which made the paper's panels; 'si', derived from the SI (docs/model.md "
+                        f"section 9) (default {DEFAULT_CLOSURE})")
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--nodes", type=int, default=None, metavar="N",
@@ -53,7 +59,7 @@ def settings(args) -> dict:
     out["kinematic"] = bool(args.kinematic)
     if args.kinematic:
         refuse(args, {"friction": "--friction", "compressible": "--compressible",
-                      "critical_stress": "--critical-stress"},
+                      "critical_stress": "--critical-stress", "closure": "--closure"},
                "with --kinematic (friction-free, stress-free mode)")
         out["friction"] = 0.0
     else:
@@ -65,6 +71,11 @@ def settings(args) -> dict:
     out["critical_stress"] = (math.inf if args.critical_stress is None
                               else in_range("--critical-stress", args.critical_stress, 0, None, lo_open=True,
                                             allow_inf=True))
+    if args.closure is not None and math.isinf(out["critical_stress"]):
+        raise flag_error("--closure", args.closure, "not given", hint="it applies with --critical-stress only")
+    from chemomech.closures import DEFAULT_CLOSURE
+
+    out["closure"] = args.closure or DEFAULT_CLOSURE
     out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
     out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
     out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
@@ -79,7 +90,8 @@ def run(s: dict, progress: bool):
     from lagrangian import solve
 
     params = ModelParameters(friction=s["friction"], uniform_growth=s["uniform_growth"],
-                             poisson_ratio=s["poisson_ratio"], critical_stress=s["critical_stress"])
+                             poisson_ratio=s["poisson_ratio"], critical_stress=s["critical_stress"],
+                             closure=s["closure"])
     return solve(params, tau_end=s["tau_end"], save_every=s["save_every"], nodes=s["nodes"], grading=s["grading"],
                  rtol=s["rtol"], kinematic=s["kinematic"], fixed_step=s["fixed_step"], progress=progress,
                  dataset=False)
