@@ -134,7 +134,11 @@ def _cmd_run(args) -> int:
         wall = time.perf_counter() - t0
         from chemomech.results import write_atomic
 
-        write_atomic(res, out)
+        try:
+            write_atomic(res, out)
+        except KeyboardInterrupt:
+            _err(prefix, f"interrupted while writing {out}; nothing written")
+            return EXIT_INTERRUPTED
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, getattr(mod, "FLAGS", {})))
         return EXIT_BAD_INPUT

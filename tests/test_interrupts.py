@@ -1,0 +1,84 @@
+"""Ctrl-C and SIGTERM stop a real run with "interrupted at tau = ...", exit code 130, and no file.
+
+Each test starts ``biofilm run`` as a separate process, waits until its progress bar shows
+that the time stepping has begun, sends the signal, and checks the message, the exit code
+and that the output folder is empty (no result, no temporary file).
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+
+def _interrupt(tmp_path, args, marker, sig, timeout=120.0):
+    out = tmp_path / "out"
+    out.mkdir()
+    proc = subprocess.Popen([sys.executable, "-m", "comparisons", "run", *args, "--out", str(out / "x.nc")],
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    buf = []
+    reader = threading.Thread(target=lambda: buf.extend(iter(lambda: proc.stderr.read(1), "")), daemon=True)
+    reader.start()
+    deadline = time.time() + timeout
+    while marker not in "".join(buf) and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted: " + "".join(buf)[-300:]
+    time.sleep(0.3)
+    proc.send_signal(sig)
+    proc.wait(timeout=60)
+    reader.join(timeout=5)
+    err = "".join(buf)
+    return proc.returncode, err, sorted(p.name for p in out.iterdir())
+
+
+# a long Lagrangian run: fixed steps of 2e-5 over tau 0-6 (minutes), so the signal lands mid-run
+LAGRANGIAN = ["lagrangian", "--nodes", "201", "--fixed-step", "2e-5", "--tau-end", "6"]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_lagrangian_interrupt(tmp_path, sig):
+    code, err, files = _interrupt(tmp_path, LAGRANGIAN, "lagrangian", sig)
+    assert code == 130, err[-300:]
+    assert "interrupted at tau = " in err and "Traceback" not in err
+    assert files == []
+
+
+def test_nutrient3d_interrupt(tmp_path):
+    # the vertical column at a tight tolerance to tau = 50: about 10 s, its bar shows at once
+    code, err, files = _interrupt(tmp_path, ["nutrient3d", "--model", "1d", "--rtol", "1e-7", "--tau-end", "50"],
+                                  "nutrient3d", signal.SIGTERM)
+    assert code == 130, err[-300:]
+    assert "interrupted at tau = " in err and "Traceback" not in err
+    assert files == []
+
+
+def test_eulerian_interrupt(tmp_path):
+    """py-pde catches Ctrl-C itself and returns normally; the solver must still report the interrupt."""
+    code, err, files = _interrupt(tmp_path, ["eulerian", "--tau-end", "3"], "eulerian polar", signal.SIGINT,
+                                  timeout=300)
+    assert code == 130, err[-300:]
+    assert "interrupted at tau = " in err and "Traceback" not in err
+    assert "non-finite" not in err
+    assert files == []
+
+
+def test_interrupt_during_the_write_leaves_no_file(tmp_path, monkeypatch):
+    """The write itself interrupted (as by SIGTERM): neither the file nor its temporary remain."""
+    import numpy as np
+
+    import chemomech.results as results
+
+    def interrupted(obj, path):
+        path.write_bytes(b"half a file")
+        raise KeyboardInterrupt("SIGTERM")
+
+    monkeypatch.setattr(results, "_write_netcdf", interrupted)
+    res = results.make_result(solver="t", coords={"tau": np.zeros(1)}, variables={"r_b": ("tau", np.ones(1))})
+    with pytest.raises(KeyboardInterrupt):
+        results.write_atomic(res, tmp_path / "x.nc")
+    assert list(tmp_path.iterdir()) == []
