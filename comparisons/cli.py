@@ -21,6 +21,7 @@ import argparse
 import contextlib
 import importlib
 import logging
+import os
 import signal
 import sys
 import time
@@ -29,6 +30,12 @@ from pathlib import Path
 __all__ = ["main", "build_parser", "SOLVERS", "EXIT_BAD_INPUT", "EXIT_NUMERICAL", "EXIT_INTERRUPTED"]
 
 EXIT_BAD_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 2, 3, 130
+
+# One BLAS thread unless the user chose otherwise: the solves here are small or sparse, and on
+# 2 cores multithreaded OpenBLAS made the FiPy 3D box 1.5-5x slower (measured); sweep workers
+# inherit it. Set before numpy is first imported (this module imports no numpy).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 #: solver name -> module of `comparisons.commands`
 SOLVERS = {name: f"comparisons.commands.{name}" for name in ("lagrangian", "eulerian", "nutrient3d")}

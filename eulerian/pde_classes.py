@@ -50,9 +50,13 @@ class _EulerianBase(PDEBase):
     explicit_time_dependence = False
     complex_valued = False
 
-    def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise"):
+    def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise",
+                 python_caller: bool = False):
         super().__init__()
         self.on_nonfinite = on_nonfinite
+        #: the rhs is called from Python (scipy's integrators): skip compiling a closure around
+        #: the cached kernel (2-7 s per solve, measured) and call the kernel directly
+        self.python_caller = python_caller
         self.params = params
         self.interface_width = float(interface_width)
         self.constants = pack_parameters(params, self.interface_width)
@@ -62,9 +66,13 @@ class _EulerianBase(PDEBase):
         out.data[...] = self._numpy_rate(state.data, state.grid)
         return out
 
+    #: the rhs implementation: 'numba' (compiled kernels) or 'numpy' (the slow reference); set by
+    #: `eulerian.solve`, independent of the backend py-pde compiles its own stepper with
+    kernel = None
+
     def make_evolution_rate(self, state, backend):
         grid = state.grid
-        if _backend_name(backend) != "numba":
+        if (self.kernel or _backend_name(backend)) != "numba":
             numpy_rate = self._numpy_rate
 
             def rhs_numpy(data, t):
@@ -98,12 +106,11 @@ class EulerianPolarPDE(_EulerianBase):
 
         reject = self.on_nonfinite == "reject"
 
-        @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = polar_rate_numba(data, dr, p, np.empty_like(data))
             return _guard_nonfinite(out, reject)
 
-        return rhs
+        return rhs if self.python_caller else nb.njit(error_model="numpy")(rhs)
 
 
 class EulerianCartesianPDE(_EulerianBase):
@@ -131,9 +138,8 @@ class EulerianCartesianPDE(_EulerianBase):
 
         reject = self.on_nonfinite == "reject"
 
-        @nb.njit(error_model="numpy")
         def rhs(data, t):
             out = cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
             return _guard_nonfinite(out, reject)
 
-        return rhs
+        return rhs if self.python_caller else nb.njit(error_model="numpy")(rhs)

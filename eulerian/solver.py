@@ -174,14 +174,19 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
 
 
     policy = "reject" if method in ("LSODA", "BDF", "Radau") else "raise"
+    # scipy's integrators call the rhs from Python; so does explicit Euler, stepped by py-pde's
+    # Python loop: compiling py-pde's numba stepper around the rhs cost 2-7 s per solve, more
+    # than the fixed steps themselves (measured)
+    python_caller = method in ("LSODA", "BDF", "Radau", "explicit")
+    pde_backend = "numpy" if method == "explicit" else backend
     if grid == "polar":
         g = PolarSymGrid(domain, cells)
-        eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy)
+        eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller)
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
-        eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy)
+        eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
@@ -193,7 +198,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     bar = progress_bar(tau_end, f"eulerian {grid}", progress)
     health = HealthTracker(save_every, measure=measure, eps=eps, nominal_width=nominal_width(eps),
                            domain=domain, mass_tolerance=mass_tolerance, width_tolerance=width_tolerance, bar=bar)
-    trackers = [health, "consistency"]
+    # py-pde's consistency tracker interrupts every second of *real* time by default, which
+    # restarts LSODA at clock-dependent points (identical runs differed in the 8th digit, and
+    # more under load): check at the saved times instead, where the health tracker stops too
+    from pde.trackers import ConsistencyTracker
+
+    trackers = [health, ConsistencyTracker(interrupts=save_every)]
 
     t0 = time.perf_counter()
     if method == "explicit":
@@ -213,7 +223,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
     try:
-        eq.solve(state, t_range=tau_end, tracker=trackers, backend=backend, **solver_kw)
+        eq.kernel = backend
+        eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
     except ConvergenceError:
         raise
     except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)

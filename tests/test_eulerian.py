@@ -52,6 +52,7 @@ def test_numpy_and_numba_rhs_agree(friction):
     eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
 
 
+@pytest.mark.slow  # stiff stepping / compiling the Cartesian kernel (40 s each cold)
 def test_cartesian_numpy_and_numba_rhs_agree_and_respect_symmetry():
     from pde import CartesianGrid, FieldCollection, ScalarField
 
@@ -97,6 +98,7 @@ def test_uniform_friction_free_growth_is_exponential():
     assert errs[1] < errs[0] / 2  # converges with the grid (observed ~ second order)
 
 
+@pytest.mark.slow  # stiff stepping / compiling the Cartesian kernel (40 s each cold)
 def test_mass_bookkeeping_converges_with_eps_and_dx():
     """Biofilm mass int phi rho dA = initial mass + int int 2 k_g phi rho dA dtau, error O(eps^2)."""
     drifts = []

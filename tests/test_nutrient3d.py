@@ -130,6 +130,7 @@ def test_deep_column_half_power_and_erf_collapse():
         assert res < c0[k]
 
 
+@pytest.mark.slow  # full-resolution FiPy runs (20 s each)
 def test_model_C_and_column_at_paper_depth_report():
     r"""H_s = 3 (the paper's block): measure the local slope over tau in [1, 5] and the collapse residual.
 
@@ -241,7 +242,8 @@ def test_axisymmetric_matches_3d_box_refined():
     assert gaps[1] < disc and gaps[1] < gaps[0]
 
 
-def test_against_spec_measured_facts():
+@pytest.mark.slow  # full-resolution FiPy runs (20 s each)
+def test_against_independently_measured_facts():
     """docs/model.md section 13 records values measured by an earlier, independent implementation at D = 1.733:
     model C c(0, 0, 1) = 0.3459 (with a tight solver tolerance); thin agar B r_b(5) = 3.1657 and the
     depth-averaged plane model 3.1669. Agreement to 1e-3 relative (their stated digits)."""

@@ -41,7 +41,7 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
     from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
 
     if quick:
-        nodes, rtols, ref = [21, 41, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
+        nodes, rtols, ref = [21, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
     else:
         nodes, rtols, ref = [21, 41, 61, 101, 161, 241], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-7)
     settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
@@ -81,7 +81,8 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
 
     base = dict(model="C", geometry="axisymmetric")
     if quick:
-        ladder, ref = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3)], (0.05, 0.04, 1e-3)
+        ladder, ref = [(0.2, 0.16, 1e-2), (0.2, 0.16, 3e-3)], (0.1, 0.08, 1e-3)
+        base["tau_end"] = 2.0
     else:
         ladder = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3), (0.1, 0.08, 1e-3), (0.05, 0.04, 1e-3),
                   (0.05, 0.04, 3e-4), (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])]
@@ -96,7 +97,7 @@ def _nutrient3d_family(cache, quick, progress, scheduler=None):
         err = _nutrient_error(r, r_ref)
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
                            default=(s["dr"], s["dz"], s["rtol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])))
-    return dict(name="nutrient3d, model C (r, z) FiPy, tau 0-5",
+    return dict(name=f"nutrient3d, model C (r, z) FiPy, tau 0-{base.get('tau_end', 5.0):g}",
                 reference=f"finest run: dr {ref[0]:g}, dz {ref[1]:g}, tol {ref[2]:g}",
                 metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
@@ -106,7 +107,9 @@ def _mesh_family(cache, quick, progress, scheduler=None):
     from comparisons.studies import nutrient3d_point
 
     ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, rtol=1e-4, tau_end=1.0)
-    spacings = [(0.2, 0.1), (0.1, 0.05)] if quick else [(0.2, 0.1), (0.1, 0.05), (0.07, 0.035)]
+    if quick:
+        ref.update(dr=0.1, dz=0.05, rtol=1e-3)
+    spacings = [(0.2, 0.1)] if quick else [(0.2, 0.1), (0.1, 0.05), (0.07, 0.035)]
     settings = [dict(model="C", geometry=g, dr=a, dz=b, rtol=1e-3, tau_end=1.0)
                 for g in ("box", "axisymmetric") for a, b in spacings]
     res = run_sweep(nutrient3d_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
@@ -118,7 +121,7 @@ def _mesh_family(cache, quick, progress, scheduler=None):
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"], default=False,
                            marker="s" if s["geometry"] == "box" else "o"))
     return dict(name="nutrient3d: 3D Grid3D mesh (squares) vs axisymmetric (r, z) (circles), model C, tau 0-1",
-                reference="axisymmetric, dr 0.025, dz 0.0125, tol 1e-4",
+                reference=f"axisymmetric, dr {ref['dr']:g}, dz {ref['dz']:g}, rtol {ref['rtol']:g}",
                 metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
 
@@ -127,9 +130,9 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
     from comparisons.studies import model_a_point, nutrient3d_point
 
     ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, rtol=1e-3)
-    candidates = [dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, rtol=3e-3),
-                  dict(model="B", geometry="plane", dr=0.1, rtol=3e-3),
-                  dict(model="B", geometry="plane", dr=0.05, rtol=1e-3)]
+    candidates = [dict(model="B", geometry="plane", dr=0.1, rtol=3e-3), dict(model="B", geometry="plane", dr=0.05, rtol=1e-3)]
+    if not quick:
+        candidates.insert(0, dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, rtol=3e-3))
     res = run_sweep(nutrient3d_point, [ref] + candidates, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="model choice")
     a = run_sweep(model_a_point, [dict()], cache_dir=cache, workers=1, progress=False)[0]
@@ -148,11 +151,11 @@ def _eulerian_family(cache, quick, progress, scheduler=None):
     """Eulerian polar grid: (dx, eps = 2 dx) with LSODA, and explicit Euler; reference: the Lagrangian solver."""
     from comparisons.studies import eulerian_point, lagrangian_series
 
-    tau_end = 1.5 if quick else 3.0
+    tau_end = 1.0 if quick else 3.0
     ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401 if quick else 801)], cache_dir=cache,
                     workers=1, progress=False)[0]
     if quick:
-        settings = [dict(dx=0.1), dict(dx=0.08), dict(dx=0.08, method="explicit", dt=1e-3)]
+        settings = [dict(dx=0.1), dict(dx=0.1, method="explicit", dt=1e-3)]
     else:
         settings = [dict(dx=0.1), dict(dx=0.08), dict(dx=0.04), dict(dx=0.02), dict(dx=0.01),
                     dict(dx=0.04, eps_factor=1.0), dict(dx=0.02, eps_factor=1.0),

@@ -62,8 +62,8 @@ def _cells(grid, res, ref_of, keys, tol, x, y):
 
 def _lagrangian_map(cache, quick, progress, scheduler=None):
     xi, tau_end, tol = 200.0, 3.0, 1e-3
-    nodes = [21, 41, 81] if quick else [21, 41, 81, 161]
-    steps = [1.0, 0.3, 0.1, 0.03] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    nodes = [21, 41] if quick else [21, 41, 81, 161]
+    steps = [1.0, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
     grid = [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end, fixed_step=dt) for n in nodes for dt in steps]
@@ -78,8 +78,8 @@ def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     from lagrangian import DEFAULT_NODES
 
     tau_end, tol = 3.0, 1e-3
-    xis = [2.0, 20.0, 200.0] if quick else [2.0, 6.0, 20.0, 60.0, 200.0]
-    steps = [1.0, 0.3, 0.1, 0.03] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
+    xis = [2.0, 200.0] if quick else [2.0, 6.0, 20.0, 60.0, 200.0]
+    steps = [1.0, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=DEFAULT_NODES, rtol=1e-7, friction=x, tau_end=tau_end)
                                         for x in xis], cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                      desc="lagrangian xi refs")
@@ -97,11 +97,12 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
     from comparisons.studies import column_fixed_step_point
 
     tol = 1e-3
-    dzs = [0.08, 0.04, 0.02] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
-    steps = [1.0, 0.1, 0.003] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
-    refs = run_sweep(column_fixed_step_point, [dict(dz=dz, tol=1e-6) for dz in dzs], cache_dir=cache, workers=1,
-                     scheduler=scheduler, progress=progress, desc="nutrient refs")
-    grid = [dict(dz=dz, dt=dt, max_sweeps=4) for dz in dzs for dt in steps]
+    dzs = [0.08, 0.04] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
+    steps = [1.0, 0.01] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
+    span = dict(tau_end=1.0) if quick else {}  # quick: the start-up layer only, where the cuts happen
+    refs = run_sweep(column_fixed_step_point, [dict(dz=dz, tol=1e-6, **span) for dz in dzs], cache_dir=cache,
+                     workers=1, scheduler=scheduler, progress=progress, desc="nutrient refs")
+    grid = [dict(dz=dz, dt=dt, max_sweeps=4, **span) for dz in dzs for dt in steps]
     res = run_sweep(column_fixed_step_point, grid, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="nutrient map")
     cells = _cells(grid, res, lambda s: refs[dzs.index(s["dz"])], ("r_b", "c_top"), tol, "dt", "dz")
@@ -122,8 +123,8 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
     from comparisons.studies import eulerian_point
 
     tau_end, tol = 1.0, 1e-3
-    dxs = [0.1, 0.08] if quick else [0.1, 0.08, 0.04]
-    steps = [2e-3, 5e-4, 1.25e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
+    dxs = [0.1] if quick else [0.1, 0.08, 0.04]
+    steps = [2e-3, 5e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
     refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler)
     grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt) for dx in dxs for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
@@ -139,7 +140,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
 
     tau_end, tol, dx = 1.0, 1e-3, 0.08
     xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
-    steps = [2e-3, 5e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
+    steps = [2e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
     refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x) for x in xis], cache_dir=cache,
                      workers=1, scheduler=scheduler, progress=progress, desc="eulerian xi refs")
     grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt) for x in xis for dt in steps]
@@ -157,8 +158,8 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
     tau_end, tol = 1.0, 1e-2
     ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401)], cache_dir=cache, workers=1,
                     progress=False)[0]
-    dxs = [0.1, 0.08] if quick else [0.1, 0.08, 0.04]
-    factors = [0.25, 1.0, 2.0] if quick else [0.2, 0.3, 0.4, 0.6, 1.0, 2.0, 3.0]
+    dxs = [0.1] if quick else [0.1, 0.08, 0.04]
+    factors = [0.25, 2.0] if quick else [0.2, 0.3, 0.4, 0.6, 1.0, 2.0, 3.0]
     grid = [dict(dx=dx, tau_end=tau_end, eps_factor=f) for dx in dxs for f in factors]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian eps")
