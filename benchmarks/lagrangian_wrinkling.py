@@ -105,12 +105,12 @@ def main(argv=None):
             p = ModelParameters(closure=closure, **kw)
             _run(p, tau_end=0.5)  # warm-up
             runs = [_run(p, save_every=0.1) for _ in range(args.repeat)]
-            row = dict(_metrics(runs[0]), wall_time=min(r.attrs["wall_time"] for r in runs),
+            row = dict(_metrics(runs[0]), wall_time=min(r.attrs["wall_time_s"] for r in runs),
                        steps=int(runs[0].attrs["stats_steps"]), onset=_onset(p_flat, p))
             if closure == "script":
                 lag = [_run(p, save_every=0.1, wrinkle_regime="previous") for _ in range(args.repeat)]
                 m = _metrics(lag[0])
-                row["previous_regime"] = dict(m, wall_time=min(r.attrs["wall_time"] for r in lag),
+                row["previous_regime"] = dict(m, wall_time=min(r.attrs["wall_time_s"] for r in lag),
                                               diff={k: m[k] - row[k] for k in keys})
             if not args.quick:
                 row["space"] = _orders([_metrics(_run(p, nodes=n, rtol=1e-8)) for n in SPACE], keys)
