@@ -206,3 +206,48 @@ def grid_axes(n, *, ncol, width, height):
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return fig, list(axes.flat[:n])
+
+
+def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=101):
+    """One Lagrangian run with wrinkling (``critical_stress = inf``: the flat run), as a Dataset.
+
+    The wrinkle-morphology figures (fig4, s11, s12, kymograph-vs-experiment; docs/model.md
+    section 9) share these runs through the sweep cache.
+    """
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
+    return solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes)
+
+
+def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):
+    """One flat Lagrangian run at friction xi, reduced by `onset_series` to what decides the first
+    wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9)."""
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    ds = solve(ModelParameters(friction=float(friction)), tau_end=tau_end, save_every=save_every, nodes=nodes)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), **onset_series(ds)}
+
+
+def onset_series(ds):
+    """Per-save series of a *flat* run that decide the first wrinkle onset for every sigma_c.
+
+    A run with wrinkling equals the flat run until its first onset, so these series of the
+    flat pre-stresses (the stresses of a flat run) give the onset for every sigma_c at once
+    (`comparisons.wrinkles.onsets`; docs/model.md section 9): ``hoop_max`` = max_R |s0_tt|,
+    ``hoop_max_x`` its r/r_b, ``zigzag_level`` = max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|)
+    (zigzag at the first wrinkled save iff sigma_c is below it), and ``hoop_centre``,
+    ``hoop_edge``, ``hoop_outer_max`` (max over r/r_b >= 1/2), ``r_b``, as lists.
+    """
+    if "amplitude" in ds:
+        raise ValueError("onset_series: needs a flat run (critical_stress = inf), not one with wrinkling")
+    ctt, crr = -ds["sigma_tt"].values, -ds["sigma_rr"].values
+    x = ds["r"].values / ds["r"].values[:, -1:]
+    j = ctt.argmax(axis=1)
+    rows = np.arange(ctt.shape[0])
+    return {"tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(), "hoop_max": ctt.max(axis=1).tolist(),
+            "hoop_max_x": x[rows, j].tolist(), "zigzag_level": np.minimum(ctt, 2 * crr - ctt).max(axis=1).tolist(),
+            "hoop_centre": ctt[:, 0].tolist(), "hoop_edge": ctt[:, -1].tolist(),
+            "hoop_outer_max": np.where(x >= 0.5, ctt, -np.inf).max(axis=1).tolist()}

@@ -1,0 +1,53 @@
+"""Drawing helpers shared by the wrinkle figures (fig4, s12, kymograph-vs-experiment): the 2D colour code.
+
+Not a figure (the registry skips modules whose name starts with ``_``). The kymograph bins
+are coloured by (A~, S~) with one 2D code, a bilinear blend of four corner colours: light
+to dark with the amplitude A~ (0 .. ``amax``), blue (stripes, S~ = 0) to red (zigzag,
+S~ = 1); grey where the film is flat (A~ = 0), white outside the biofilm
+(docs/model.md section 9.4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["colour_code", "draw_key", "FLAT_GREY", "CURVES"]
+
+FLAT_GREY = np.array([0.72, 0.72, 0.72])
+#: (A~/amax, S~) corner -> RGB
+_CORNERS = {(0, 0): (0.66, 0.84, 1.00), (1, 0): (0.02, 0.16, 0.52),
+            (0, 1): (1.00, 0.84, 0.45), (1, 1): (0.58, 0.00, 0.04)}
+#: line styles of the kymograph curves
+CURVES = {"edge": dict(color="k", ls="-", lw=1.6, label="biofilm edge"),
+          "wrinkled_outer": dict(color="k", ls=":", lw=1.6, label="stripe region, outer boundary"),
+          "wrinkled_inner": dict(color="0.25", ls="-.", lw=1.2, label="stripe region, inner boundary"),
+          "zigzag_outer": dict(color="k", ls="--", lw=1.4, label="zigzag region, outer boundary")}
+
+
+def colour_code(A, S, amax):
+    """RGB image (..., 3) of (A~, S~): the 2D code above; grey where A~ = 0, white where nan."""
+    A = np.asarray(A, float)
+    S = np.asarray(S, float)
+    a = np.clip(np.nan_to_num(A) / amax, 0.0, 1.0)[..., None]
+    s = np.clip(np.nan_to_num(S), 0.0, 1.0)[..., None]
+    c = {k: np.array(v) for k, v in _CORNERS.items()}
+    rgb = (1 - a) * (1 - s) * c[0, 0] + a * (1 - s) * c[1, 0] + (1 - a) * s * c[0, 1] + a * s * c[1, 1]
+    rgb = np.where((np.nan_to_num(A) == 0)[..., None], FLAT_GREY, rgb)
+    return np.where(np.isnan(A)[..., None], 1.0, rgb)
+
+
+def draw_key(ax, amax, bounds=(0.62, 0.08, 0.3, 0.3), fontsize=7):
+    """The 2D colour key as an inset image of ``ax`` (axes A~ and S~), at ``bounds`` in axes fraction."""
+    ins = ax.inset_axes(bounds)
+    a = np.linspace(0.0, amax, 64)
+    s = np.linspace(0.0, 1.0, 32)
+    A, S = np.meshgrid(a, s)
+    A[:, 0] = 0.0
+    ins.imshow(colour_code(A, S, amax), origin="lower", extent=(0, amax, 0, 1), aspect="auto")
+    ins.set_xlabel("A~ (grey: flat)", fontsize=fontsize, labelpad=1)
+    ins.set_ylabel("S~", fontsize=fontsize, labelpad=1)
+    ins.set_xticks([0, round(amax, 1)])
+    ins.set_yticks([0, 1])
+    ins.tick_params(labelsize=fontsize - 1, length=2, pad=1)
+    ins.set_title("stripes (S~ = 0) .. zigzag (S~ = 1)", fontsize=fontsize - 1, pad=2)
+    return ins

@@ -1,0 +1,267 @@
+r"""Wrinkle morphology: scenes, onset, pattern boundaries and kymographs (docs/model.md section 9).
+
+Pure functions of Lagrangian results (the schema of docs/model.md section 8) and of the
+compact flat-run series of `comparisons.studies.flat_onset_series`; the runs themselves go
+through the sweep runner (`scene_runs`), cached in the figure folder.
+
+**Onset from the flat run.** A run with wrinkling is the flat run until the first element
+wrinkles, so the first onset is decided by the flat run alone: it is the first time the
+largest flat hoop compression reaches the critical stress,
+
+.. math::
+
+    \tau_\mathrm{on}(\sigma_c) = \min\{\tau : \max_R |s^0_{\theta\theta}|(R, \tau) \ge \sigma_c\},
+
+at the place of that maximum. The first pattern is zigzag if, at the first save after the
+onset, some wrinkled element also passes the closure's secondary test
+``2|s0_rr| > |s0_tt| + sigma_c``, i.e. if ``sigma_c < max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|)``
+(the "zigzag level" of the series); otherwise stripes. At the centre the film is isotropic, so
+a centre-first onset is zigzag at once; anywhere else the anisotropy makes it stripes.
+One flat run per friction xi thus gives the onset for every sigma_c (`onsets`).
+
+**Where.** The onset place is the node of largest hoop compression at the first save at or
+after the onset, as r/r_b; ``"centre"`` if r/r_b < 1/2, else ``"rim"`` (`RIM_FROM`).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["SCENES", "REFERENCE", "RIM_FROM", "NUMERICS", "scaled_critical_stress", "scene_runs", "onsets",
+           "run_onset", "pattern_bounds", "kymograph", "place_name", "elastic_stretches", "strain_phases",
+           "on_normalised_radius"]
+
+#: the published script's scene (Fig. 4C): (xi, sigma_c), the reference of the xi^(2/3) scaling
+REFERENCE = (36.0, 9.0)
+#: r/r_b from which an onset counts as at the rim
+RIM_FROM = 0.5
+#: numerical settings of the figure runs: full and quick (tau 0-6 in both)
+NUMERICS = {False: dict(nodes=101, save_every=0.01), True: dict(nodes=41, save_every=0.1)}
+
+
+def scaled_critical_stress(friction, reference=REFERENCE):
+    """sigma_c scaled like xi^(2/3) from ``reference = (xi_ref, sigma_ref)`` (docs/model.md section 9.4).
+
+    sigma_c ~ G_s^(2/3) (thin film on a thick substrate) and xi ~ G_s (friction proportional
+    to the substrate modulus, Methods), so sigma_c = sigma_ref (xi/xi_ref)^(2/3).
+
+    >>> round(scaled_critical_stress(4.0), 3)
+    2.08
+    """
+    xi_ref, s_ref = reference
+    return float(s_ref * (float(friction) / xi_ref) ** (2.0 / 3.0))
+
+
+#: main Fig. 4C (the script's defaults) and 4D (softer agar, sigma_c scaled from 4C)
+SCENES = {"4C": dict(friction=36.0, critical_stress=9.0),
+          "4D": dict(friction=4.0, critical_stress=scaled_critical_stress(4.0))}
+
+
+def place_name(r_over_rb):
+    """``'centre'`` or ``'rim'`` for an onset at r/r_b (``RIM_FROM`` = 1/2 splits them)."""
+    return "rim" if r_over_rb >= RIM_FROM else "centre"
+
+
+def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, scheduler=None):
+    """Lagrangian runs ``[(friction, critical_stress, closure), ...]`` through the sweep runner, cached.
+
+    ``critical_stress = inf`` is the flat run (its closure is then irrelevant and recorded as
+    'script'). Returns the datasets in order.
+    """
+    from .studies import wrinkled_run
+    from .sweep import run_sweep
+
+    num = NUMERICS[bool(quick)]
+    kw = [dict(friction=float(xi), critical_stress=float(sc), closure=closure if math.isfinite(sc) else "script",
+               tau_end=float(tau_end), **num) for xi, sc, closure in runs]
+    return run_sweep(wrinkled_run, kw, cache_dir=Path(cache_dir), scheduler=scheduler, progress=progress,
+                     desc="wrinkle scenes")
+
+
+def onsets(series, critical_stresses):
+    """First onset of wrinkling for each sigma_c from one flat run's series (the exact shortcut).
+
+    Parameters
+    ----------
+    series : dict
+        `comparisons.studies.flat_onset_series` output: per save ``tau``, ``hoop_max``
+        (max_R |s0_tt|), ``hoop_max_x`` (its r/r_b), ``zigzag_level``
+        (max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|)).
+    critical_stresses : array_like
+        sigma_c values (> 0, in G_b).
+
+    Returns
+    -------
+    dict of ndarray
+        ``tau`` (linear interpolation of the hoop maximum between saves; nan: no onset by
+        the last save), ``r_over_rb`` (place, at the first save at or after onset),
+        ``zigzag`` (bool: the first pattern is zigzag), ``index`` (that save; -1 if none),
+        ``rim`` (bool).
+
+    >>> s = dict(tau=[0.0, 1.0, 2.0], hoop_max=[0.0, 1.0, 3.0], hoop_max_x=[0.0, 0.0, 0.9],
+    ...          zigzag_level=[0.0, 1.0, 1.0])
+    >>> out = onsets(s, [0.5, 2.0, 5.0])
+    >>> out["tau"].tolist(), out["r_over_rb"].tolist()[:2], out["zigzag"].tolist()
+    ([0.5, 1.5, nan], [0.0, 0.9], [True, False, False])
+    """
+    tau = np.asarray(series["tau"], float)
+    M = np.maximum.accumulate(np.asarray(series["hoop_max"], float))
+    x = np.asarray(series["hoop_max_x"], float)
+    Z = np.asarray(series["zigzag_level"], float)
+    sc = np.atleast_1d(np.asarray(critical_stresses, float))
+    k = np.searchsorted(M, sc, side="left")          # first save with M >= sigma_c (M is non-decreasing)
+    ok = (k < len(tau)) & (k > 0)
+    kk = np.clip(k, 1, len(tau) - 1)
+    m0, m1 = M[kk - 1], M[kk]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(m1 > m0, (sc - m0) / (m1 - m0), 1.0)
+    t_on = np.where(ok, tau[kk - 1] + frac * (tau[kk] - tau[kk - 1]), np.nan)
+    place = np.where(ok, x[kk], np.nan)
+    zig = ok & (Z[kk] > sc)
+    return dict(tau=t_on, r_over_rb=place, zigzag=zig, index=np.where(ok, kk, -1),
+                rim=ok & (place >= RIM_FROM))
+
+
+def _hoop_levels(ds):
+    """Per save: max_R |s0_tt|, its node, and the zigzag level, from the pre-stresses of ``ds``."""
+    from .analysis import prestress
+
+    srr0, stt0 = prestress(ds)
+    ctt, crr = -stt0, -srr0
+    return ctt.max(axis=1), ctt.argmax(axis=1), np.minimum(ctt, 2 * crr - ctt).max(axis=1)
+
+
+def run_onset(ds, sigma_c=None):
+    """Onset of a run *with* wrinkling, read from its own output (to check the flat-run shortcut).
+
+    The first save with A~ > 0 anywhere; the time is interpolated where the largest
+    pre-stress |s0_tt| reaches sigma_c between that save and the one before (the run is
+    flat until then); the place is the node of largest |s0_tt| there (r/r_b), as in `onsets`. ``zigzag`` says
+    whether S~ > 0 anywhere at that save; ``zigzag_tau`` is the first zigzag time, likewise
+    interpolated on the zigzag level (nan if never). None if the run never wrinkles.
+    """
+    if "amplitude" not in ds:
+        return None
+    sc = float(ds.attrs["critical_stress"] if sigma_c is None else sigma_c)
+    A, S, tau = ds.amplitude.values, ds.shape.values, ds.tau.values
+    on = (A > 0).any(axis=1)
+    if not on.any():
+        return None
+    M, J, Z = _hoop_levels(ds)
+
+    def crossing(flags, level):
+        k = int(np.argmax(flags))
+        if not flags.any():
+            return float("nan"), -1
+        if k == 0:
+            return float(tau[0]), 0
+        lo, hi = level[k - 1], level[k]
+        f = (sc - lo) / (hi - lo) if hi > lo else 1.0
+        return float(tau[k - 1] + np.clip(f, 0.0, 1.0) * (tau[k] - tau[k - 1])), k
+
+    t_on, k = crossing(on, M)
+    j = int(J[k])
+    t_zz, kz = crossing((S > 0).any(axis=1), Z)
+    x = ds.r.values / ds.r.values[:, -1:]
+    return dict(tau=t_on, index=k, r_over_rb=float(x[k, j]), zigzag=bool((S[k] > 0).any()), zigzag_tau=t_zz,
+                zigzag_index=kz, zigzag_r_over_rb=float(x[kz, int(np.argmax(S[kz]))]) if kz >= 0 else float("nan"))
+
+
+def _crossings(r, m):
+    """Inner and outer boundary of {m >= 0} on the piecewise-linear m(r): (inner, outer); nan if empty.
+
+    The inner one is 0 if the region contains the centre; the outer one is r_b if it reaches the rim.
+    """
+    inside = m >= 0
+    if not inside.any():
+        return float("nan"), float("nan")
+    i, k = int(np.flatnonzero(inside)[0]), int(np.flatnonzero(inside)[-1])
+    inner = 0.0 if i == 0 else float(r[i - 1] + (r[i] - r[i - 1]) * m[i - 1] / (m[i - 1] - m[i]))
+    outer = float(r[-1]) if k == len(r) - 1 else float(r[k] + (r[k + 1] - r[k]) * m[k] / (m[k] - m[k + 1]))
+    return inner, outer
+
+
+def pattern_bounds(ds, sigma_c=None):
+    """Boundaries of the wrinkled (stripe) and zigzag regions at each save, in units of R_b0 (nan: absent).
+
+    The regions of the closure on the run's pre-stresses (D = |s0_tt| - sigma_c >= 0 and
+    2|s0_rr| - |s0_tt| - sigma_c >= 0 with D >= 0); each boundary is the zero of the
+    piecewise-linear margin on the current radius. ``wrinkled_outer`` and ``zigzag_outer``
+    agree with `comparisons.analysis.pattern_extent`; ``wrinkled_inner`` is the innermost
+    edge of the wrinkled region (0 when it contains the centre).
+    """
+    from .analysis import prestress
+
+    sc = float(ds.attrs["critical_stress"] if sigma_c is None else sigma_c)
+    srr0, stt0 = prestress(ds)
+    D = -stt0 - sc
+    Z = np.minimum(D, -2 * srr0 + stt0 - sc)
+    r = ds.r.values
+    w = np.array([_crossings(r[k], D[k]) for k in range(r.shape[0])])
+    z = np.array([_crossings(r[k], Z[k]) for k in range(r.shape[0])])
+    return dict(wrinkled_inner=w[:, 0], wrinkled_outer=w[:, 1], zigzag_inner=z[:, 0], zigzag_outer=z[:, 1])
+
+
+def kymograph(ds, r_edges, *, normalised=False):
+    """A~ and S~ binned on (tau, r): node values interpolated at the bin centres (r in units of R_b0).
+
+    Returns (A, S, inside): arrays (tau, bin); ``inside`` is False beyond the edge r_b, where A
+    and S are nan. A run without wrinkling gives A = S = 0 inside. ``normalised``: the bins are
+    in r/r_b instead.
+    """
+    rc = 0.5 * (np.asarray(r_edges[1:]) + np.asarray(r_edges[:-1]))
+    r = ds.r.values / ds.r.values[:, -1:] if normalised else ds.r.values
+    nt = r.shape[0]
+    A = np.full((nt, rc.size), np.nan)
+    S = np.full((nt, rc.size), np.nan)
+    amp = ds.amplitude.values if "amplitude" in ds else np.zeros_like(r)
+    shp = ds.shape.values if "shape" in ds else np.zeros_like(r)
+    for k in range(nt):
+        inside = rc <= r[k, -1]
+        A[k, inside] = np.interp(rc[inside], r[k], amp[k])
+        S[k, inside] = np.interp(rc[inside], r[k], shp[k])
+    return A, S, rc[None, :] <= r[:, -1:]
+
+
+def elastic_stretches(ds):
+    """Elastic stretches (F_e,rr, F_e,tt) of the flat film at the nodes, arrays (tau, R0), incompressible law.
+
+    F_e,tt = r/(R0 lambda_g), F_e,rr = 1/(gamma F_e,tt), and F_e = gamma^(-1/2) at R0 = 0, as
+    in `comparisons.analysis.prestress`; the pre-strains are |eps0_ii| = 1 - F_e,ii.
+    """
+    R0 = ds.R0.values
+    r, lam, g = ds.r.values, ds.growth_stretch.values, ds.vertical_stretch.values
+    att = np.empty_like(r)
+    att[:, 1:] = r[:, 1:] / (R0[1:] * lam[:, 1:])
+    att[:, 0] = g[:, 0] ** -0.5
+    return 1.0 / (g * att), att
+
+
+def strain_phases(eps_tt, eps_rr, sigma_c, closure="script"):
+    """The closure's regime on a grid of pre-strains |eps0_ii| = 1 - F_e,ii (incompressible plane stress).
+
+    The pre-stresses are `chemomech.plane_stress` of F_e = 1 - eps; below the diagonal
+    (|eps_tt| >= |eps_rr|) the hoop compression is primary: 0 flat, 1 stripes, 2 zigzag; above it
+    the roles of rr and tt swap (the closure applied to the swapped pre-stresses): 3 rings,
+    4 distorted rings.
+
+    >>> strain_phases([0.0, 0.3, 0.0], [0.0, 0.0, 0.3], 1.0).tolist()
+    [0, 1, 3]
+    """
+    from chemomech import plane_stress, wrinkle_closure
+
+    ett, err = np.broadcast_arrays(np.asarray(eps_tt, float), np.asarray(eps_rr, float))
+    _, srr, stt = plane_stress(1.0 - err, 1.0 - ett)
+    hoop = ett >= err
+    p_tt = wrinkle_closure(srr, stt, sigma_c, closure=closure).phase
+    p_rr = wrinkle_closure(stt, srr, sigma_c, closure=closure).phase
+    return np.where(hoop, p_tt, np.where(p_rr > 0, p_rr + 2, 0))
+
+
+def on_normalised_radius(ds, field, x):
+    """A nodal field (tau, R0) interpolated at each save onto the normalised radius x = r/r_b (tau, x)."""
+    r = ds.r.values / ds.r.values[:, -1:]
+    return np.array([np.interp(x, r[k], field[k]) for k in range(r.shape[0])])
