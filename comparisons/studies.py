@@ -237,9 +237,10 @@ def onset_series(ds):
     A run with wrinkling equals the flat run until its first onset, so these series of the
     flat pre-stresses (the stresses of a flat run) give the onset for every sigma_c at once
     (`comparisons.wrinkles.onsets`; docs/model.md section 9): ``hoop_max`` = max_R |s0_tt|,
-    ``hoop_max_x`` its r/r_b, ``zigzag_level`` = max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|)
-    (zigzag at the first wrinkled save iff sigma_c is below it), and ``hoop_centre``,
-    ``hoop_edge``, ``hoop_outer_max`` (max over r/r_b >= 1/2), ``r_b``, as lists.
+    ``hoop_max_x`` its r/r_b, ``zigzag_level`` = max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|) (some
+    wrinkled element is zigzag iff sigma_c is below it), and ``hoop_centre``,
+    ``hoop_edge``, ``hoop_off_centre_max`` (max over r/r_b >= 1/4, away from the central
+    plateau), ``r_b``, as lists.
     """
     if "amplitude" in ds:
         raise ValueError("onset_series: needs a flat run (critical_stress = inf), not one with wrinkling")
@@ -250,4 +251,4 @@ def onset_series(ds):
     return {"tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(), "hoop_max": ctt.max(axis=1).tolist(),
             "hoop_max_x": x[rows, j].tolist(), "zigzag_level": np.minimum(ctt, 2 * crr - ctt).max(axis=1).tolist(),
             "hoop_centre": ctt[:, 0].tolist(), "hoop_edge": ctt[:, -1].tolist(),
-            "hoop_outer_max": np.where(x >= 0.5, ctt, -np.inf).max(axis=1).tolist()}
+            "hoop_off_centre_max": np.where(x >= 0.25, ctt, -np.inf).max(axis=1).tolist()}

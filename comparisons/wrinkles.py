@@ -13,9 +13,12 @@ largest flat hoop compression reaches the critical stress,
     \tau_\mathrm{on}(\sigma_c) = \min\{\tau : \max_R |s^0_{\theta\theta}|(R, \tau) \ge \sigma_c\},
 
 at the place of that maximum. The first pattern is zigzag if, at the first save after the
-onset, some wrinkled element also passes the closure's secondary test
+onset, some wrinkled element (|s0_tt| >= sigma_c) also passes the closure's secondary test
 ``2|s0_rr| > |s0_tt| + sigma_c``, i.e. if ``sigma_c < max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|)``
-(the "zigzag level" of the series); otherwise stripes. At the centre the film is isotropic, so
+(the "zigzag level" of the series); otherwise stripes. Judging the set rather than the node of
+the maximum matters on the broad, nearly isotropic central plateau of |s0_tt|, where the
+maximum hops between the centre and its neighbours but the first wrinkled patch holds the
+centre. At the centre the film is isotropic, so
 a centre-first onset is zigzag at once; anywhere else the anisotropy makes it stripes.
 One flat run per friction xi thus gives the onset for every sigma_c (`onsets`).
 
