@@ -143,7 +143,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.suptitle("Main Fig. 4C-D: wrinkle kymographs, colour = (A~, S~) (grey: flat, white: outside the biofilm)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
     plt.close(fig)
 
     scenes, closures = list(SCENES), list(CLOSURES)

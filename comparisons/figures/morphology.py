@@ -138,7 +138,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax2.legend(fontsize=8, loc="lower right")
     fig.suptitle("Morphology map from one flat run per xi (exact until the first onset; both closures)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
     plt.close(fig)
 
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:
