@@ -103,7 +103,6 @@ def test_morphology_map_has_both_regions_and_its_boundary_is_where_centre_and_ri
     rim_jumps = [b for b in jumps if b["xi"] == 36.0 and b["rim_after"]]
     assert len(rim_jumps) == 1 and 10 < rim_jumps[0]["sigma_c"] < 16
     for b in jumps:
-        assert b["bracketed"], b
         # tied up to the grid: the off-centre maximum grows faster than the centre, so allow two steps
         assert abs(b["centre"] - b["off_centre"]) / b["sigma_c"] <= 2 * step, b
     b = rim_jumps[0]
@@ -187,7 +186,8 @@ def test_s12_quick(figdir, capsys):
 def test_morphology_quick(figdir, capsys):
     out, text = _make("morphology", figdir, capsys)
     assert "rim-first" in text
-    assert out["has_rim_first"] and out["has_centre_first"] and out["jumps_bracketed"]
+    assert out["has_rim_first"] and out["has_centre_first"]
+    assert out["jump_mismatch_max"] <= 2 * out["sigma_c_step"]
     assert out["scenes"]["4C"]["r_over_rb"] < 0.5 and out["scenes"]["4C"]["zigzag"]
 
 

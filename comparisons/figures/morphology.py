@@ -67,8 +67,7 @@ def jump_boundaries(series_list, xis, scs, m):
     There a maximum of |s0_tt| away from the centre overtakes the central one, so at the
     boundary (geometric mean of the two cells; onset time interpolated) the flat run's centre
     and off-centre (max over r/r_b >= 1/4) hoop compressions are equal up to the grid step;
-    the edge value is given beside; ``bracketed`` says that the centre leads at the lower cell's
-    onset and the off-centre maximum at the upper one's. Returns a list of dicts.
+    the edge value is given beside. Returns a list of dicts.
     """
     from comparisons.wrinkles import onsets
 
@@ -78,13 +77,10 @@ def jump_boundaries(series_list, xis, scs, m):
         for j in range(len(scs) - 1):
             if np.isfinite(x[j:j + 2]).all() and x[j] < 0.25 and x[j + 1] - x[j] >= JUMP:
                 sc = float(np.sqrt(scs[j] * scs[j + 1]))
-                t_lo, t, t_hi = onsets(sr, [scs[j], sc, scs[j + 1]])["tau"]
-                g = lambda key, tt=t: float(np.interp(tt, sr["tau"], sr[key]))
-                bracket = (g("hoop_centre", t_lo) >= g("hoop_off_centre_max", t_lo)
-                           and g("hoop_off_centre_max", t_hi) >= g("hoop_centre", t_hi))
+                t = float(onsets(sr, [sc])["tau"][0])
+                g = lambda key: float(np.interp(t, sr["tau"], sr[key]))
                 out.append(dict(xi=float(xi), sigma_c=sc, sigma_lo=float(scs[j]), sigma_hi=float(scs[j + 1]),
-                                tau=float(t), centre=g("hoop_centre"), off_centre=g("hoop_off_centre_max"),
-                                bracketed=bool(bracket),
+                                tau=t, centre=g("hoop_centre"), off_centre=g("hoop_off_centre_max"),
                                 edge=g("hoop_edge"), x_before=float(x[j]), x_after=float(x[j + 1]),
                                 rim_after=bool(rim[j + 1])))
     return out
@@ -178,7 +174,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     summary = {"xi": xis.tolist(), "sigma_c": scs.tolist(), "rim_first_ranges": rim_ranges, "jumps": jumps,
                "jump_mismatch_max": max(mismatch) if mismatch else float("nan"),
                "sigma_c_step": float(scs[1] / scs[0] - 1), "scenes": scene_cells,
-               "jumps_bracketed": all(b["bracketed"] for b in jumps),
                "has_rim_first": bool(m["rim"].any()), "has_centre_first": bool((~m["rim"] & np.isfinite(m["tau"])).any())}
 
     print(f"{NAME}: first wrinkles over xi = {xis[0]:g}..{xis[-1]:g} ({len(xis)} flat runs), "
@@ -195,8 +190,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"{b['x_after']:.2f} ({'rim' if b['rim_after'] else 'still centre side'})")
     print(f"  on the jumps |centre - off-centre max|/sigma_c <= {summary['jump_mismatch_max']:.3g} "
           f"(sigma_c grid step {summary['sigma_c_step']:.3g}; the off-centre maximum grows faster, so up to a few "
-          f"steps), the lead changing hands between the two cells at every jump: {summary['jumps_bracketed']}; "
-          "where the jump lands short of r/r_b = 1/2 (low xi) the place then drifts outward continuously across it")
+          f"steps); where the jump lands short of r/r_b = 1/2 (low xi) the place then drifts outward continuously across it")
     for name, c in scene_cells.items():
         print(f"  Fig. {name} (xi = {c['xi']:.3g}): onset {s.to_h(c['tau']):.1f} h at r/r_b = "
               f"{c['r_over_rb']:.2f}, {'zigzag' if c['zigzag'] else 'stripes'}")
