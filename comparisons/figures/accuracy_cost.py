@@ -151,7 +151,7 @@ def _eulerian_family(cache, quick, progress, scheduler=None):
     """Eulerian polar grid: (dx, eps = 2 dx) with LSODA, and explicit Euler; reference: the Lagrangian solver."""
     from comparisons.studies import eulerian_point, lagrangian_series
 
-    tau_end = 1.0 if quick else 3.0
+    tau_end = 0.5 if quick else 3.0
     ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401 if quick else 801)], cache_dir=cache,
                     workers=1, progress=False)[0]
     if quick:

@@ -122,7 +122,7 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
     """Explicit Euler over (dt, dx) at xi = 20 to tau = 1; reference: LSODA at the same dx."""
     from comparisons.studies import eulerian_point
 
-    tau_end, tol = 1.0, 1e-3
+    tau_end, tol = (0.5 if quick else 1.0), 1e-3
     dxs = [0.1] if quick else [0.1, 0.08, 0.04]
     steps = [2e-3, 5e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
     refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler)
@@ -130,7 +130,7 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit")
     cells = _cells(grid, res, lambda s: refs[dxs.index(s["dx"])], ("r_b",), tol, "dt", "dx")
-    return dict(name="Eulerian polar, explicit Euler, xi = 20, tau 0-1", xlabel="time step dtau",
+    return dict(name=f"Eulerian polar, explicit Euler, xi = 20, tau 0-{tau_end:g}", xlabel="time step dtau",
                 ylabel="grid spacing dx (eps = 2 dx)", reference="LSODA at the same dx", tolerance=tol, cells=cells)
 
 
@@ -138,7 +138,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     """Explicit Euler over (dt, xi) at dx = 0.08; the stable step grows with xi (SI: stiffness)."""
     from comparisons.studies import eulerian_point
 
-    tau_end, tol, dx = 1.0, 1e-3, 0.08
+    tau_end, tol, dx = (0.5 if quick else 1.0), 1e-3, 0.08
     xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
     steps = [2e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
     refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x) for x in xis], cache_dir=cache,
@@ -147,7 +147,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit xi")
     cells = _cells(grid, res, lambda s: refs[xis.index(s["friction"])], ("r_b",), tol, "dt", "friction")
-    return dict(name=f"Eulerian polar, explicit Euler, dx = {dx:g}, tau 0-1", xlabel="time step dtau",
+    return dict(name=f"Eulerian polar, explicit Euler, dx = {dx:g}, tau 0-{tau_end:g}", xlabel="time step dtau",
                 ylabel="friction xi", reference="LSODA at the same xi", tolerance=tol, cells=cells)
 
 
@@ -155,7 +155,7 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
     """LSODA over (eps/dx, dx) at xi = 20 to tau = 1; reference: the Lagrangian solver (1 % in r_b)."""
     from comparisons.studies import eulerian_point, lagrangian_series
 
-    tau_end, tol = 1.0, 1e-2
+    tau_end, tol = (0.5 if quick else 1.0), 1e-2
     ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401)], cache_dir=cache, workers=1,
                     progress=False)[0]
     dxs = [0.1] if quick else [0.1, 0.08, 0.04]
@@ -164,7 +164,7 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian eps")
     cells = _cells(grid, res, lambda s: ref, ("r_b",), tol, "eps_factor", "dx")
-    return dict(name="Eulerian polar, LSODA, interface width, xi = 20, tau 0-1", xlabel="eps / dx",
+    return dict(name=f"Eulerian polar, LSODA, interface width, xi = 20, tau 0-{tau_end:g}", xlabel="eps / dx",
                 ylabel="grid spacing dx", reference="the Lagrangian solver (401 nodes)", tolerance=tol, cells=cells)
 
 
