@@ -5,6 +5,7 @@ import math
 import pytest
 
 
+@pytest.mark.slow  # 15-30 s; the default suite keeps test_eulerian.py::test_agrees_with_lagrangian_coarse
 def test_euler_vs_lagrange_quick(tmp_path):
     pytest.importorskip("lagrangian")
     import xarray as xr

@@ -14,6 +14,7 @@ def test_pareto_front():
     assert pareto_front(cost, err) == [0, 2, 4]
 
 
+@pytest.mark.slow  # 20-40 s each: the Eulerian parts; the default suite runs the others below
 @pytest.mark.parametrize("name", ["accuracy-cost", "stability"])
 def test_study_figure_quick(tmp_path, name):
     summary = make_figure(name, tmp_path, quick=True, progress=False)
@@ -23,3 +24,30 @@ def test_study_figure_quick(tmp_path, name):
     # a second call finds every run in the cache (nothing recomputed): same numbers
     again = make_figure(name, tmp_path, quick=True, progress=False)
     assert again == summary
+
+
+@pytest.mark.parametrize("module, keys", [
+    ("accuracy_cost", ("lagrangian", "model-choice")),
+    ("stability", ("lagrangian", "lagrangian-xi", "nutrient")),
+])
+def test_study_parts_quick(tmp_path, module, keys):
+    """The non-Eulerian parts of the study figures on real quick runs, cached on a second call."""
+    import importlib
+
+    from comparisons.studies import run_parts
+
+    mod = importlib.import_module(f"comparisons.figures.{module}")
+    table = dict(getattr(mod, "FAMILIES", None) or getattr(mod, "MAPS"))
+    parts = [(k, table[k]) for k in keys]
+    first, skipped = run_parts(parts, tmp_path, quick=True, progress=False)
+    assert not skipped and len(first) == len(keys)
+    for part in first:
+        items = part.get("points") or part.get("cells")
+        assert items, part["name"]
+        if "points" in part:  # accuracy-cost: every point ran and has a finite cost
+            assert all(p["status"] == "ok" and p["wall"] > 0 for p in part["points"]), part["name"]
+        else:  # stability: every cell classified by the solver's own detection
+            assert all(c["cls"] in mod.CLASSES for c in part["cells"])
+    again, _ = run_parts(parts, tmp_path, quick=True, progress=False)
+    assert [len(a.get("points") or a.get("cells")) for a in again] == [len(f.get("points") or f.get("cells"))
+                                                                       for f in first]

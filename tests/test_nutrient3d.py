@@ -176,6 +176,7 @@ def test_column_against_linear_uptake_solution():
     assert errs[0] / errs[1] > 2.5
 
 
+@pytest.mark.slow  # the default suite keeps the same comparison in test_scene_checks.py (run_scene's check)
 def test_axisymmetric_matches_3d_box():
     """Coarse 3D quarter box vs the axisymmetric model at the same spacing: their difference in r_b(1)
     and c(r, 0) inside the biofilm must be below the axisymmetric model's own discretisation
