@@ -9,9 +9,10 @@ the first round's last landing) run alternately in the same invocation:
 4. the default test suite, ``python -m pytest -q`` (bar <= 120 s),
 
 each as wall seconds (median of ``--repeat`` runs for 1-2, one run for 3-4) and as the
-ratio now / baseline. Every run is cold: fresh bytecode and numba caches
-(``PYTHONPYCACHEPREFIX`` and ``NUMBA_CACHE_DIR`` point to new empty folders), as on a fresh
-clone. The baseline reads its experimental data from a ``shared`` folder beside its checkout: this
+ratio now / baseline. Every run is cold, as on a fresh clone: the tree's ``__pycache__``
+folders are removed and no bytecode is written (``PYTHONDONTWRITEBYTECODE``), numba's cache
+is a new empty folder (``NUMBA_CACHE_DIR``). The installed libraries keep the bytecode pip
+compiled at install time, and matplotlib its font cache (built once per machine). The baseline reads its experimental data from a ``shared`` folder beside its checkout: this
 script puts a copy of the packaged data there. The baseline is called through
 ``python -c 'from chemomech.cli import main'`` (it is not installed); the current tree through
 its installed ``biofilm`` console script.
@@ -81,8 +82,9 @@ def commands(kind: str, tree: Path, out: Path, baseline: bool):
 
 def timed(argv, cwd, env, tmp: Path) -> float:
     fresh = Path(tempfile.mkdtemp(dir=tmp))
-    full = dict(os.environ, **env, PYTHONPYCACHEPREFIX=str(fresh / "pyc"), NUMBA_CACHE_DIR=str(fresh / "numba"),
-                MPLCONFIGDIR=str(fresh / "mpl"))
+    for cache in Path(cwd).rglob("__pycache__"):
+        shutil.rmtree(cache, ignore_errors=True)
+    full = dict(os.environ, **env, PYTHONDONTWRITEBYTECODE="1", NUMBA_CACHE_DIR=str(fresh / "numba"))
     t0 = time.perf_counter()
     res = subprocess.run(argv, cwd=cwd, env=full, capture_output=True, text=True)
     wall = time.perf_counter() - t0
