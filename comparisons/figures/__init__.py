@@ -38,26 +38,82 @@ def available() -> dict:
     return out
 
 
+def _figure_job(name, out_dir, quick, options, fresh):
+    """One figure in a worker process: its printed summary captured, returned with its result."""
+    import contextlib
+    import io
+
+    from chemomech.results import fresh_cache
+
+    text = io.StringIO()
+    try:
+        with contextlib.redirect_stdout(text), fresh_cache(fresh):
+            summary = make_figure(name, out_dir, quick=quick, progress=False, **options)
+        import pickle
+
+        pickle.dumps(summary)
+    except KeyboardInterrupt:
+        raise
+    except Exception as exc:  # noqa: BLE001 - reported by the parent, after the other figures
+        return name, None, text.getvalue(), f"{type(exc).__name__}: {exc}"
+    return name, summary, text.getvalue(), None
+
+
+#: made first: the longest, and those whose cached runs others reuse (fig4: s11, s12; s2: s3)
+_FIRST = ("accuracy-cost", "stability", "fig4", "s2", "euler-vs-lagrange", "kymograph-vs-experiment")
+
+
+def _make_all(out_dir, *, quick, progress, workers=None, **options):
+    """Every figure, on ``workers`` processes (default: one per core, at most 2 figures at a time).
+
+    Each figure's printed numbers appear as a block when it is done; a failing figure does
+    not stop the others, and the failures are raised together at the end.
+    """
+    import multiprocessing
+    import os
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from chemomech.progress import progress_bar
+    from chemomech.results import cache_is_fresh
+
+    names = list(available())
+    order = [n for n in _FIRST if n in names] + [n for n in names if n not in _FIRST]
+    n = workers or min(2, os.cpu_count() or 1)
+    results, errors = {}, []
+    bar = progress_bar(len(names), "figures", progress, unit="figure", delay=0.0, leave=True)
+    try:
+        if n <= 1:
+            jobs = (_figure_job(f, out_dir, quick, options, cache_is_fresh()) for f in order)
+            done = iter(jobs)
+        else:
+            pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
+            futs = [pool.submit(_figure_job, f, out_dir, quick, options, cache_is_fresh()) for f in order]
+            done = (f.result() for f in as_completed(futs))
+        for name, summary, text, error in done:
+            print(f"--- {name}\n{text.rstrip()}" + (f"\nFAILED: {error}" if error else ""))
+            if error:
+                errors.append(f"{name}: {error}")
+            else:
+                results[name] = summary
+            bar.update(1)
+    finally:
+        bar.close()
+        if n > 1:
+            pool.shutdown(wait=False, cancel_futures=True)
+    print(f"all figures written to {Path(out_dir).resolve()}")
+    if errors:
+        from chemomech.errors import ConvergenceError
+
+        raise ConvergenceError(f"{len(errors)} of {len(names)} figures failed: " + "; ".join(errors))
+    return {name: results[name] for name in names}
+
+
 def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=True, **options):
-    """Make one figure (or every figure for ``name='all'``); returns its summary dict."""
+    """Make one figure (or every figure for ``name='all'``, two at a time); returns its summary dict."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     if name == "all":
-        from chemomech.progress import progress_bar
-
-        results = {}
-        names = list(available())
-        bar = progress_bar(len(names), "figures", progress, unit="figure", delay=0.0, leave=True)
-        try:
-            for fig in names:
-                if hasattr(bar, "set_postfix_str"):
-                    bar.set_postfix_str(fig)
-                results[fig] = make_figure(fig, out_dir, quick=quick, progress=progress, **options)
-                bar.update(1)
-        finally:
-            bar.close()
-        print(f"all figures written to {out_dir.resolve()}")
-        return results
+        return _make_all(out_dir, quick=quick, progress=progress, **options)
     mod = importlib.import_module(f"{__name__}.{module_name(name)}")
     params = inspect.signature(mod.make).parameters
     takes_any = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
