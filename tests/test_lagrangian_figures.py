@@ -36,3 +36,17 @@ def test_measure_above_and_max_hoop():
     assert measure_above(x, np.sin(np.pi * x), 0.5) == pytest.approx(2 / 3, abs=1e-3)
     r, s, a = max_hoop_compression(x, -np.exp(-((x - 0.3137) ** 2) / 0.01), x)
     assert r == pytest.approx(0.3137, abs=1e-4) and s == pytest.approx(1.0, abs=1e-3)
+
+
+def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatch, capsys):
+    """`figure all` on two worker processes: every figure written, each printed block whole,
+    and a failing figure reported after the others finished (here: a name with no module)."""
+    import comparisons.figures as figures
+    from chemomech import ConvergenceError
+
+    monkeypatch.setattr(figures, "available", lambda: {"fig2": "", "s6": "", "no-such": ""})
+    with pytest.raises(ConvergenceError, match="1 of 3 figures failed: no-such"):
+        figures.make_figure("all", tmp_path, quick=True, progress=False, workers=2)
+    out = capsys.readouterr().out
+    assert (tmp_path / "fig2.png").exists() and (tmp_path / "s6.png").exists()
+    assert "--- fig2\nfig2: xi = 20" in out and "--- s6\ns6:" in out
