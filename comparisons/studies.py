@@ -252,3 +252,27 @@ def onset_series(ds):
             "hoop_max_x": x[rows, j].tolist(), "zigzag_level": np.minimum(ctt, 2 * crr - ctt).max(axis=1).tolist(),
             "hoop_centre": ctt[:, 0].tolist(), "hoop_edge": ctt[:, -1].tolist(),
             "hoop_off_centre_max": np.where(x >= 0.25, ctt, -np.inf).max(axis=1).tolist()}
+
+
+def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stress=9.0, closure="script",
+                   tau_end=6.0):
+    """One wrinkled Lagrangian run of the Fig. 4C scene: r_b and the pattern boundaries at tau_end.
+
+    The accuracy-cost figure's wrinkled family and the stability figure's wrinkled map
+    (docs/model.md section 9); boundaries from `comparisons.analysis.pattern_extent`.
+    """
+    from chemomech import ConvergenceError, ModelParameters
+    from lagrangian import solve
+
+    from .analysis import pattern_extent
+
+    p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
+    t0 = time.perf_counter()
+    try:
+        ds = solve(p, tau_end=tau_end, save_every=tau_end / 2, nodes=nodes, rtol=rtol, fixed_step=fixed_step)
+    except ConvergenceError as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    pe = pattern_extent(ds)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "r_b": float(ds.r_b[-1]),
+            "stripe_outer_mid": float(pe["wrinkled_outer"][1]), "zigzag_outer": float(pe["zigzag_outer"][-1]),
+            "steps": int(ds.attrs.get("stats_steps", 0)), "rejected": int(ds.attrs.get("stats_rejected", 0))}

@@ -116,3 +116,55 @@ def test_previous_step_regime_needs_the_script_closure():
         solve(ModelParameters(critical_stress=SC, closure="si"), wrinkle_regime="previous", tau_end=0.1)
     with pytest.raises(ParameterError, match="wrinkle_regime"):
         solve(ModelParameters(critical_stress=SC), wrinkle_regime="lagged", tau_end=0.1)
+
+
+# --- convergence of wrinkled runs (the closure switches on and off inside the run) ----------
+
+def _wrinkled_ladder(closure, nodes, **kw):
+    from comparisons.studies import wrinkled_point
+
+    return [wrinkled_point(nodes=n, closure=closure, **kw) for n in nodes]
+
+
+def _orders(runs, key):
+    vals = np.array([r[key] for r in runs])
+    d = np.abs(np.diff(vals))
+    return np.log2(d[:-1] / d[1:])
+
+
+def test_wrinkled_space_convergence_orders():
+    """Fig. 4C scene, script closure, nodes 51/101/201 at rtol 1e-8: r_b(6) and the stripe boundary
+    (tau = 3) converge at order >= 1.4 (measured 1.61 and 2.07; 1.83 and 2.16 on 101/201/401), the
+    zigzag boundary (tau = 6), whose margin has a kink, at least at order 0.8 (measured 1.54; 0.98
+    on 101/201/401)."""
+    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-8)
+    assert _orders(runs, "r_b")[0] > 1.4
+    assert _orders(runs, "stripe_outer_mid")[0] > 1.4
+    assert _orders(runs, "zigzag_outer")[0] > 0.8
+
+
+@pytest.mark.slow  # 10 s: the fixed step 0.01 takes 600 steps
+def test_wrinkled_time_convergence_with_fixed_steps():
+    """Fixed steps 0.04 and 0.01 against the adaptive run (rtol 1e-8) at 101 nodes: the errors of
+    r_b(6), the stripe boundary (tau 3) and the zigzag boundary (tau 6) all shrink at least 4-fold
+    over the two halvings, i.e. at least first order (measured 17x, 5.6x, 12x; the boundaries move in
+    steps as the closure switches node by node, so the order is not clean: docs/model.md section 9)."""
+    from comparisons.studies import wrinkled_point
+
+    ref = wrinkled_point(nodes=101, rtol=1e-8)
+    coarse, fine = (wrinkled_point(nodes=101, rtol=1e-6, fixed_step=h) for h in (0.04, 0.01))
+    for key in ("r_b", "stripe_outer_mid", "zigzag_outer"):
+        e_coarse, e_fine = abs(coarse[key] - ref[key]), abs(fine[key] - ref[key])
+        assert e_fine < e_coarse / 4, (key, e_coarse, e_fine)
+    assert abs(coarse["r_b"] / ref["r_b"] - 1) < 3e-5  # measured 1.5e-5
+
+
+@pytest.mark.slow
+def test_wrinkled_space_convergence_orders_fine_both_closures():
+    """The same ladder one level finer (101/201/401), both closures: r_b and the stripe boundary at
+    order >= 1.5 (script 1.83 / 2.16, SI 1.76 / 2.18), the zigzag boundary shrinking (script 0.98)."""
+    for closure in ("script", "si"):
+        runs = _wrinkled_ladder(closure, (101, 201, 401), rtol=1e-8)
+        assert _orders(runs, "r_b")[0] > 1.5, closure
+        assert _orders(runs, "stripe_outer_mid")[0] > 1.5, closure
+        assert _orders(runs, "zigzag_outer")[0] > 0.8, closure

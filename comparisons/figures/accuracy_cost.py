@@ -63,6 +63,36 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(5), sigma_tt(0,5)", points=points)
 
 
+def _wrinkled_family(cache, quick, progress, scheduler=None):
+    """The wrinkled Lagrangian solver (Fig. 4C scene, script closure) over nodes and rtol."""
+    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
+
+    from comparisons.studies import wrinkled_point
+
+    if quick:
+        nodes, rtols, ref = [51, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
+    else:
+        nodes, rtols, ref = [51, 101, 201, 401], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-8)
+    settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
+    res = run_sweep(wrinkled_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
+                    progress=progress, desc="lagrangian wrinkled")
+    r_ref = res[0]
+    points = []
+    for s, r in zip(settings, res[1:]):
+        if r["status"] != "ok":
+            err = np.inf
+        else:  # r_b relative; the pattern boundaries relative to r_b
+            err = max(abs(r["r_b"] / r_ref["r_b"] - 1),
+                      abs(r["stripe_outer_mid"] - r_ref["stripe_outer_mid"]) / r_ref["r_b"],
+                      abs(r["zigzag_outer"] - r_ref["zigzag_outer"]) / r_ref["r_b"])
+        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
+                           default=(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL)))
+    return dict(name="Lagrangian, wrinkled (Fig. 4C: xi = 36, sigma_c = 9, script closure, tau 0-6)",
+                reference=f"finest run: {ref['nodes']} nodes, rtol {ref['rtol']:g}",
+                metric="max of rel. error r_b(6), stripe (tau 3) and zigzag (tau 6) boundaries / r_b",
+                points=points)
+
+
 def _nutrient_error(r, r_ref):
     """max relative error of r_b(tau) and c(0, 0, tau > 0); inf for a failed run.
 
@@ -174,7 +204,7 @@ def _eulerian_family(cache, quick, progress, scheduler=None):
                 metric="max rel. difference of r_b(tau)", points=points)
 
 
-FAMILIES = [("lagrangian", _lagrangian_family), ("eulerian", _eulerian_family), ("nutrient3d", _nutrient3d_family),
+FAMILIES = [("lagrangian", _lagrangian_family), ("lagrangian-wrinkled", _wrinkled_family), ("eulerian", _eulerian_family), ("nutrient3d", _nutrient3d_family),
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
 
 

@@ -74,6 +74,25 @@ def _lagrangian_map(cache, quick, progress, scheduler=None):
                 tolerance=tol, cells=cells)
 
 
+def _wrinkled_map(cache, quick, progress, scheduler=None):
+    """Wrinkled Lagrangian run (Fig. 4C scene, script closure), fixed step against nodes, tau 0-6."""
+    from comparisons.studies import wrinkled_point
+
+    tol = 1e-3
+    nodes = [51] if quick else [51, 101, 201]
+    steps = [0.3, 0.1] if quick else [1.0, 0.3, 0.1, 0.03, 0.01]
+    refs = run_sweep(wrinkled_point, [dict(nodes=n, rtol=1e-8) for n in nodes], cache_dir=cache, workers=1,
+                     scheduler=scheduler, progress=progress, desc="wrinkled refs")
+    grid = [dict(nodes=n, rtol=1e-6, fixed_step=dt) for n in nodes for dt in steps]
+    res = run_sweep(wrinkled_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc="wrinkled map")
+    cells = _cells(grid, res, lambda s: refs[nodes.index(s["nodes"])], ("r_b", "zigzag_outer"), tol,
+                   "fixed_step", "nodes")
+    return dict(name="Lagrangian TR-BDF2, wrinkled (xi = 36, sigma_c = 9), fixed step", xlabel="time step dtau",
+                ylabel="mesh nodes", reference="adaptive run (rtol 1e-8) at the same nodes", tolerance=tol,
+                cells=cells)
+
+
 def _lagrangian_xi_map(cache, quick, progress, scheduler=None):
     from lagrangian import DEFAULT_NODES
 
@@ -168,7 +187,7 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
                 ylabel="grid spacing dx", reference="the Lagrangian solver (401 nodes)", tolerance=tol, cells=cells)
 
 
-MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-xi", _lagrangian_xi_map), ("nutrient", _nutrient_map),
+MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-wrinkled", _wrinkled_map), ("lagrangian-xi", _lagrangian_xi_map), ("nutrient", _nutrient_map),
         ("eulerian-explicit", _eulerian_explicit_map), ("eulerian-xi", _eulerian_xi_map),
         ("eulerian-eps", _eulerian_eps_map)]
 
