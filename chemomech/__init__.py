@@ -3,7 +3,7 @@
 The one place where the physics lives (docs/model.md section 3): parameters and
 scales, the Monod law and growth law, the axisymmetric kinematics and
 neo-Hookean plane-stress laws, the stress anisotropy, the wrinkling closure,
-and the leading-angle relation. Every solver imports its laws from here.
+the elasto-plastic laws (docs/model.md section 10) and the leading-angle relation. Every solver imports its laws from here.
 """
 
 #: public name -> submodule; imported on first use so that light commands (``--help``) stay light
@@ -19,6 +19,8 @@ _LAZY = {
     "critical_stress": "wrinkling", "friction_factor": "wrinkling", "landau_energy": "wrinkling",
     "wrinkle_closure": "wrinkling", "CLOSURES": "wrinkling", "WrinkleRegime": "wrinkling",
     "wrinkle_closure_derivatives": "wrinkling", "wrinkle_regime": "wrinkling",
+    "PLASTICITY_LAWS": "parameters", "PlasticLaw": "plasticity", "PlasticHistory": "plasticity",
+    "deformation_stress": "plasticity", "von_mises_stress": "plasticity", "return_map": "plasticity",
 }
 
 
@@ -66,5 +68,11 @@ __all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "wrinkle_regime",
     "WrinkleRegime",
     "CLOSURES",
+    "PLASTICITY_LAWS",
+    "PlasticLaw",
+    "PlasticHistory",
+    "deformation_stress",
+    "von_mises_stress",
+    "return_map",
 ]
 __version__ = "0.1.0"

@@ -12,7 +12,8 @@ density (or area) grows at the areal rate k_a = 2 k_g (`GrowthLaw.areal_rate`).
 * ``normalised`` (main model): g = 1, phi_ref = phi(1), so k_g(1) = 1 and k_g(0) = k_r;
 * ``areal`` (3D-vs-2D scenes, docs/model.md section 5): areal rate k_a = 2 phi(c), i.e. k_g = phi(c)
   (phi_ref = 1, k_r = 0, g = 1);
-* ``uniform``: k_g == 1 everywhere (SI III).
+* ``uniform``: k_g == 1 everywhere (SI III);
+* ``stopped``: k_g == 0 (growth switched off, e.g. a biofilm moved to 4 C; docs/model.md section 10).
 """
 
 from __future__ import annotations
@@ -73,7 +74,7 @@ class GrowthLaw:
     def __post_init__(self):
         check_positive("half_rate", self.half_rate)
         check_range("residual_growth", self.residual, 0, 1, hi_open=True)
-        check_positive("growth_factor", self.gain)
+        check_range("growth_factor", self.gain, 0, None, lo_open=not self.is_uniform)
 
     @classmethod
     def normalised(cls, half_rate=0.5, residual=0.15):
@@ -93,6 +94,11 @@ class GrowthLaw:
     def uniform(cls, rate=1.0):
         """k == rate everywhere."""
         return cls(half_rate=1.0, residual=0.0, gain=rate, normalise=False, is_uniform=True)
+
+    @classmethod
+    def stopped(cls):
+        """k == 0 everywhere: no growth (`ModelParameters.growth_until`)."""
+        return cls(half_rate=1.0, residual=0.0, gain=0.0, normalise=False, is_uniform=True)
 
     @property
     def _phi_ref(self) -> float:

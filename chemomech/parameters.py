@@ -25,7 +25,10 @@ def _array(x):
 
     return np.asarray(x)
 
-__all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs"]
+__all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs", "PLASTICITY_LAWS"]
+
+#: The elasto-plastic laws of `chemomech.plasticity` (docs/model.md section 10); None is elastic.
+PLASTICITY_LAWS = ("deformation", "von-mises")
 
 
 @dataclass(frozen=True)
@@ -125,6 +128,20 @@ class ModelParameters:
         nu in (0, 1/2) for the compressible neo-Hookean law; None (default) is incompressible.
     uniform_growth : bool
         If True, k_g == 1 everywhere (SI III stage I-II analysis).
+    plasticity : str or None
+        Elasto-plastic law of docs/model.md section 10: ``'deformation'`` (power-law deformation
+        theory), ``'von-mises'`` (von Mises, linear isotropic hardening) or None (elastic, the
+        default). Incompressible and flat only (no ``poisson_ratio``, no wrinkling).
+    yield_stress : float
+        sigma_Y0 / G_b, initial yield stress (> 0; default inf, the elastic limit; SI: 0.2).
+        Only with ``plasticity``.
+    hardening_exponent : float
+        n, power of deformation theory, in (1, 100] (default 2, the SI's).
+    plastic_modulus : float
+        G' / G_b, von Mises plastic (hardening) modulus, in (0, 1) (default 0.1, the SI's);
+        the yielding tangent is G'/(1 + G').
+    growth_until : float
+        tau at which growth stops (k_g = 0 afterwards; default inf: never). See `growth_law_at`.
     """
 
     friction: float = 20.0
@@ -137,6 +154,11 @@ class ModelParameters:
     closure: str = DEFAULT_CLOSURE
     poisson_ratio: float | None = None
     uniform_growth: bool = False
+    plasticity: str | None = None
+    yield_stress: float = math.inf
+    hardening_exponent: float = 2.0
+    plastic_modulus: float = 0.1
+    growth_until: float = math.inf
 
     def __post_init__(self):
         check_range("friction", self.friction, 0, None)
@@ -151,6 +173,31 @@ class ModelParameters:
         check_closure(self.closure)
         if self.poisson_ratio is not None:
             check_range("poisson_ratio", self.poisson_ratio, 0, 0.5, lo_open=True, hi_open=True)
+        self._check_plasticity()
+        gu = self.growth_until
+        if not (isinstance(gu, (int, float)) and (gu == math.inf or (math.isfinite(gu) and gu > 0))):
+            raise ParameterError("growth_until", gu, "(0, inf]")
+
+    def _check_plasticity(self):
+        law = self.plasticity
+        if law is not None and law not in PLASTICITY_LAWS:
+            raise ParameterError("plasticity", law, "None or " + " or ".join(map(repr, PLASTICITY_LAWS)))
+        ys = self.yield_stress
+        if not (isinstance(ys, (int, float)) and (ys == math.inf or (math.isfinite(ys) and ys > 0))):
+            raise ParameterError("yield_stress", ys, "(0, inf]")
+        check_range("hardening_exponent", self.hardening_exponent, 1, 100, lo_open=True)
+        check_range("plastic_modulus", self.plastic_modulus, 0, 1, lo_open=True, hi_open=True)
+        if law is None:
+            if math.isfinite(ys):
+                raise ParameterError("yield_stress", ys, "inf without plasticity",
+                                     hint="set plasticity='deformation' or 'von-mises'")
+            return
+        if self.poisson_ratio is not None:
+            raise ParameterError("poisson_ratio", self.poisson_ratio, "None with plasticity",
+                                 hint="the elasto-plastic laws are written for the incompressible film")
+        if math.isfinite(self.critical_stress):
+            raise ParameterError("critical_stress", self.critical_stress, "inf with plasticity",
+                                 hint="wrinkling of an elasto-plastic film is not implemented")
 
     @property
     def diffusivity(self) -> float:
@@ -180,6 +227,27 @@ class ModelParameters:
         if self.uniform_growth:
             return GrowthLaw.uniform()
         return GrowthLaw.normalised(self.half_rate, self.residual_growth)
+
+    def growth_law_at(self, tau, law=None):
+        """The growth law in force at time tau: `law` (default `growth_law`) before ``growth_until``,
+        `GrowthLaw.stopped` (k_g = 0) from it on.
+
+        >>> ModelParameters(growth_until=3.0).growth_law_at(3.0).rate(1.0).item()
+        0.0
+        """
+        from .growth import GrowthLaw
+
+        if tau >= self.growth_until:
+            return GrowthLaw.stopped()
+        return self.growth_law() if law is None else law
+
+    def plastic_law(self):
+        """The `chemomech.plasticity.PlasticLaw` of this parameter set (None if elastic)."""
+        if self.plasticity is None:
+            return None
+        from .plasticity import PlasticLaw
+
+        return PlasticLaw(self.plasticity, self.yield_stress, self.hardening_exponent, self.plastic_modulus)
 
     def replace(self, **changes) -> "ModelParameters":
         """A copy with some fields changed (validated again)."""

@@ -66,6 +66,7 @@ VARIABLE_ATTRS = {
     "anisotropy": ("stress anisotropy alpha", "1"),
     "amplitude": ("wrinkle amplitude A~ = k_w A", "1"),
     "shape": ("wrinkle shape S~", "1"),
+    "plastic_strain": ("equivalent plastic strain (eps_bar_p; e - sigma_e in deformation theory)", "G_b = 1 kPa"),
     "phase": ("diffuse interface (1 inside the biofilm)", "1"),
 }
 
