@@ -41,6 +41,20 @@ bitwise the flat run until the first element wrinkles. The script closure's regi
 tests are taken on the current state (``wrinkle_regime='current'``, default) or, as
 in the published script, on the previous accepted step (``'previous'``: per-element
 flags frozen during a step, updated by `update_regime` after it).
+
+Elasto-plastic laws (``params.plasticity``; docs/model.md section 10): the element stresses,
+their derivatives and the free-edge root come from `chemomech.PlasticLaw`. Deformation
+theory is history-free. Von Mises carries its history (E^p_rr, E^p_tt, eps_bar_p) per
+element midpoint, the quadrature point of the stresses: it is frozen during a step (both
+TR-BDF2 stages return from the history of the last accepted step), and `update_history`
+applies the radial return at the accepted state after the step (the same pattern as the
+previous-step wrinkle regime). The stress at the accepted state is unchanged by the update
+(the return ends on the surface), so only the Jacobian is refreshed, and only when the set of
+yielding elements changes. This is backward-Euler integration of the flow rule with the
+step of the integrator: exact for proportional loading, first order in dtau where the
+loading path turns (measured in tests/test_lagrangian_plasticity.py). Nodal output stresses
+return from the element history interpolated linearly to the nodes (constant beyond the end
+midpoints).
 """
 
 from __future__ import annotations
@@ -121,6 +135,8 @@ class ForceBalanceModel:
             raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
                                  hint="the previous-step regime test belongs to the script closure")
         self.closure = params.closure
+        self.plastic = params.plastic_law()  # None: elastic
+        self.history = None if self.plastic is None else self.plastic.initial_history(mesh.n - 1)
         self.lagged = params.wrinkling and wrinkle_regime == "previous"
         self.regime = None  # per-element WrinkleRegime flags, frozen during a step (lagged mode)
         self.N = mesh.n
@@ -166,6 +182,9 @@ class ForceBalanceModel:
         wrinkling run is bitwise the flat run until the first element wrinkles. The
         closure's regime is the frozen one (`update_regime`) unless ``current`` is True.
         """
+        if self.plastic is not None:
+            Srr, Stt = self.plastic.piola_stress(Frr, Ftt, lm, self.history)
+            return Srr, Stt, 1.0
         Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
             return Srr, Stt, 1.0
@@ -178,6 +197,8 @@ class ForceBalanceModel:
 
     def element_stress_derivatives(self, Frr, Ftt, lm):
         """d(S_rr, S_tt, q)/d(F_rr, F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure)."""
+        if self.plastic is not None:
+            return self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
         d = piola_stress_derivatives(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
             return d
@@ -196,6 +217,31 @@ class ForceBalanceModel:
             d["tt_" + x] = np.where(on, dStt, d["tt_" + x])
             d["q_" + x] = cd["q_srr"] * pd["rr_" + x] + cd["q_stt"] * pd["tt_" + x] + cd["q_gamma"] * dg
         return d
+
+    def update_history(self, y) -> bool:
+        """Von Mises: radial return at the accepted state y, which becomes the frozen history.
+
+        Returns True when the set of yielding elements changed (the integrator then refreshes
+        the Jacobian, whose tangent is elastic or plastic per element); False otherwise and for
+        history-free laws. The stress at y itself is the same before and after the update.
+        """
+        if self.history is None:
+            return False
+        r, lam, _ = self.split(y)
+        Frr, Ftt, lm = self.element_kinematics(r, lam)
+        new = self.plastic.update(Frr / lm, Ftt / lm, self.history)
+        changed = not np.array_equal(new.yielding, self.history.yielding)
+        self.history = new
+        return changed
+
+    def after_step(self, y) -> bool:
+        """Everything frozen during a step and refreshed after it (regime flags, plastic history)."""
+        return bool(self.update_regime(y)) | bool(self.update_history(y))
+
+    @property
+    def has_step_state(self) -> bool:
+        """True if `after_step` must be called after each accepted step."""
+        return self.lagged or self.history is not None
 
     def update_regime(self, y) -> bool:
         """Freeze the script closure's regime flags at state y (previous-step regime only).
@@ -372,6 +418,11 @@ class ForceBalanceModel:
         x^2 - x (a_tt^2 + sigma_c)/2 - 1/(2 a_tt^2) = 0 in x = a_rr^2. Compressible law:
         Newton in ln F_rr from the extrapolated value.
         """
+        if self.plastic is not None:
+            h = self.history
+            if h is not None:
+                h = type(h)(*(float(a[-1]) for a in h))   # the rim element's history
+            return self.plastic.rim_stretch(Ftt, lam, h)
         if self.nu is None:
             # incompressible: F_rr - lambda^6/(F_rr^3 F_tt^2) = 0  =>  F_rr = lambda^{3/2} F_tt^{-1/2}
             F = float(lam**1.5 / np.sqrt(Ftt))
@@ -442,6 +493,13 @@ class ForceBalanceModel:
             x = R[-4:-1]
             v[-1] = float(np.polyval(np.polyfit(x - R[-1], v[-4:-1], 2), 0.0))
         Frr, Ftt = self.nodal_stretch(r, lam)
+        if self.plastic is not None:
+            h = None if self.history is None else self.history.at(self.mesh.nodes, self.mesh.mid)
+            gamma, srr, stt = self.plastic.plane_stress(Frr / lam, Ftt / lam, h)
+            out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma,
+                       plastic_strain=self.plastic.plastic_strain(Frr / lam, Ftt / lam, h))
+            out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
+            return out
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
         if self.p.wrinkling:  # current-state regime at the nodes, whatever the solver's regime

@@ -60,8 +60,9 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
     if not kinematic and params.friction <= 0:
         raise ParameterError("friction", params.friction, "(0, inf) with force balance",
                              hint="xi = 0 is the kinematic mode: pass kinematic=True")
-    if kinematic and (params.poisson_ratio is not None or params.wrinkling):
+    if kinematic and (params.poisson_ratio is not None or params.wrinkling or params.plasticity is not None):
         name, value = (("poisson_ratio", params.poisson_ratio) if params.poisson_ratio is not None
+                       else ("plasticity", params.plasticity) if params.plasticity is not None
                        else ("critical_stress", params.critical_stress))
         raise ParameterError(name, value, "its default (None / inf) in kinematic mode",
                              hint="the kinematic mode is stress-free: it would be ignored")
@@ -166,7 +167,8 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
              else ForceBalanceModel(mesh, params, law, wrinkle_regime=wrinkle_regime))
     times = save_times(tau_end, save_every)
     wrinkles = params.wrinkling and not kinematic
-    names = FIELDS + (("amplitude", "shape") if wrinkles else ())
+    names = FIELDS + (("amplitude", "shape") if wrinkles else ()) + (
+        ("plastic_strain",) if params.plasticity is not None and not kinematic else ())
     data = {k: np.empty((times.size, mesh.n)) for k in names}
     saved = [0]
 
@@ -199,12 +201,21 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     saved[0] = 1
     reached = [0.0]
     after_step = None
-    if getattr(model, "lagged", False):
+    stepwise = getattr(model, "has_step_state", False)   # previous-step regime, plastic history
+    stop_growth = params.growth_until < tau_end
+    if stepwise:
         model.update_regime(y0)
-        after_step = lambda t, y: model.update_regime(y)  # noqa: E731
+    if stepwise or stop_growth:
+        def after_step(t, y):
+            changed = model.after_step(y) if stepwise else False
+            if stop_growth and t >= params.growth_until - 1e-12 and model.law.gain > 0:
+                model.law = params.growth_law_at(t, law)   # k_g = 0 from here on
+                changed = True
+            return changed
+    stops = times[1:] if not stop_growth else np.union1d(times[1:], [params.growth_until])
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         try:
-            integ.integrate(y0, 0.0, tau_end, on_step, stops=times[1:], after_step=after_step)
+            integ.integrate(y0, 0.0, tau_end, on_step, stops=stops, after_step=after_step)
         except KeyboardInterrupt:
             raise Interrupted(reached[0]) from None
         finally:
