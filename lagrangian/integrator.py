@@ -22,8 +22,11 @@ Output between steps is the cubic Hermite interpolant (third order).
 
 The Jacobian is kept across steps (as in scipy's BDF and Radau) and
 re-evaluated when a simplified-Newton iteration fails or converges slowly;
-the LU factors are recomputed whenever h changes. A step whose Newton
-iteration diverges with a fresh Jacobian, or whose state is not admissible
+the LU factors are recomputed whenever h changes. With ``jacobian_at_iterate``
+(for right-hand sides with kinks, e.g. yielding), a Newton failure with a fresh
+Jacobian is retried once more at the same h with the Jacobian at the last
+Newton iterate, whose branch (elastic or plastic) is the one the step enters. A
+step whose Newton iteration still diverges, or whose state is not admissible
 (``check`` returns a reason), is retried with a quarter of the step; below
 ``hmin`` the integrator raises `ConvergenceError` with the time and the reason.
 """
@@ -71,16 +74,22 @@ class TRBDF2:
     reuse_jacobian : bool
         Keep the Jacobian across steps (refactoring only when h changes) until a
         Newton iteration fails or needs more than three iterations.
+    jacobian_at_iterate : bool
+        After a failure with a fresh Jacobian, retry once with the Jacobian at the
+        last Newton iterate before shortening the step (default False).
     """
 
     def __init__(self, fun, jac, kl, ku, *, rtol=1e-3, atol=1e-3, fixed_step=None, check=None,
-                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None, reuse_jacobian=True):
+                 h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None, reuse_jacobian=True,
+                 jacobian_at_iterate=False):
         self.fun, self.jac, self.kl, self.ku = fun, jac, kl, ku
         self.rtol, self.atol = rtol, atol
         self.fixed_step = fixed_step
         self.check = check
         self.held = held
         self.reuse_jacobian = reuse_jacobian
+        self.jacobian_at_iterate = jacobian_at_iterate
+        self._last = None
         self._dh = None
         self._slow = False
         self.h0, self.hmin, self.hmax = h0, hmin, hmax
@@ -120,6 +129,8 @@ class TRBDF2:
                 dz[self.held] = 0.0
             z = z + dz
             self.stats["newton"] += 1
+            if np.all(np.isfinite(z)):
+                self._last = z
             w = dz / scale
             nrm = math.sqrt(w.dot(w) / w.size)
             if not np.isfinite(nrm):
@@ -156,6 +167,7 @@ class TRBDF2:
         reason = "step size below the floor"
         h_free = h
         jab, fac, h_fac, fresh = None, None, None, False
+        moved = False  # Jacobian already taken at a Newton iterate for this step (jacobian_at_iterate)
         y_prev, h_prev = None, None
         while t < t_end - eps:
             h = min(h_free, self.hmax)
@@ -191,6 +203,11 @@ class TRBDF2:
                 if not fresh:  # retry the same step with a fresh Jacobian
                     jab = None
                     continue
+                if self.jacobian_at_iterate and not moved and self._last is not None:
+                    jab, fac, moved = self.jac(self._last), None, True
+                    self.stats["jac_evals"] += 1
+                    continue
+                moved = False
                 h_free = h / 4
                 self.stats["rejected"] += 1
                 continue
@@ -221,7 +238,7 @@ class TRBDF2:
             y_prev, h_prev = y, t_new - t
             t, y, f = t_new, y1, f1
             self.stats["steps"] += 1
-            fresh = False
+            fresh, moved = False, False
             if not self.reuse_jacobian or self._slow:
                 jab = None
             if after_step is not None and after_step(t, y):

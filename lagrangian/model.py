@@ -405,7 +405,7 @@ class ForceBalanceModel:
         return None
 
     # ------------------------------------------------------------ derived fields
-    def rim_stretch(self, Frr0, Ftt, lam):
+    def rim_stretch(self, Frr0, Ftt, lam, history=None):
         """F_rr at the rim from the free-edge condition S_rr(F_rr, F_tt, lambda_g) = 0 (relaxed stress).
 
         The weak form imposes S_rr(1) = 0 only in the limit h -> 0, and the rim
@@ -419,7 +419,7 @@ class ForceBalanceModel:
         Newton in ln F_rr from the extrapolated value.
         """
         if self.plastic is not None:
-            h = self.history
+            h = self.history if history is None else history
             if h is not None:
                 h = type(h)(*(float(a[-1]) for a in h))   # the rim element's history
             return self.plastic.rim_stretch(Ftt, lam, h)
@@ -449,7 +449,7 @@ class ForceBalanceModel:
                 return float(np.exp(x))
         return Frr0
 
-    def nodal_stretch(self, r, lam=None):
+    def nodal_stretch(self, r, lam=None, history=None):
         """Nodal F_rr (second-order recovery; free-edge condition at the rim) and F_tt = r/R0."""
         m = self.mesh
         R = m.nodes
@@ -461,7 +461,7 @@ class ForceBalanceModel:
         ha, hb = m.h[-2], m.h[-1]
         Frr[-1] = De[-1] + hb * (De[-1] - De[-2]) / (ha + hb)
         if lam is not None:
-            Frr[-1] = self.rim_stretch(max(Frr[-1], De[-1]), r[-1], lam[-1])
+            Frr[-1] = self.rim_stretch(max(Frr[-1], De[-1]), r[-1], lam[-1], history)
         # centre: r odd in R0, r = a R + b R^3 through nodes 1 and 2
         R1, R2 = R[1], R[2]
         a = (r[1] * R2**3 - r[2] * R1**3) / (R1 * R2**3 - R2 * R1**3)
@@ -492,14 +492,21 @@ class ForceBalanceModel:
             v = v.copy()
             x = R[-4:-1]
             v[-1] = float(np.polyval(np.polyfit(x - R[-1], v[-4:-1], 2), 0.0))
-        Frr, Ftt = self.nodal_stretch(r, lam)
         if self.plastic is not None:
-            h = None if self.history is None else self.history.at(self.mesh.nodes, self.mesh.mid)
+            # von Mises: the element history after the return at y (a function of y and the frozen
+            # history), interpolated to the nodes; returning at the nodes from the frozen history
+            # instead gave an output that did not converge with the step (interpolated returns)
+            h = h_el = None
+            if self.history is not None:
+                h_el = self.plastic.update(Frr_e / lm, Ftt_e / lm, self.history)
+                h = h_el.at(self.mesh.nodes, self.mesh.mid)
+            Frr, Ftt = self.nodal_stretch(r, lam, h_el)
             gamma, srr, stt = self.plastic.plane_stress(Frr / lam, Ftt / lam, h)
             out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma,
                        plastic_strain=self.plastic.plastic_strain(Frr / lam, Ftt / lam, h))
             out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
             return out
+        Frr, Ftt = self.nodal_stretch(r, lam)
         gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
         out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
         if self.p.wrinkling:  # current-state regime at the nodes, whatever the solver's regime

@@ -194,7 +194,8 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
 
     atol = rtol if atol is None else atol
     integ = TRBDF2(model.rhs, model.jac, model.kl, model.ku, rtol=rtol, atol=atol, fixed_step=fixed_step,
-                   check=model.check, held=model.held, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end))
+                   check=model.check, held=model.held, h0=min(1e-2, tau_end / 10), hmin=1e-9 * max(1.0, tau_end),
+                   jacobian_at_iterate=params.plasticity is not None and not kinematic)
     t_start = time.perf_counter()
     y0 = model.initial_state()
     store(0, y0)
