@@ -61,6 +61,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import ParameterError
+from .mechanics import piola_stress, piola_stress_derivatives
 from .parameters import PLASTICITY_LAWS
 
 __all__ = ["PLASTICITY_LAWS", "PlasticHistory", "PlasticLaw", "deviatoric_deformation", "equivalent_stress",
@@ -297,8 +298,15 @@ class PlasticLaw:
         e = equivalent_stress(*E)
         return e - deformation_equivalent_stress(e, self.yield_stress, self.hardening_exponent)[0]
 
+    @property
+    def elastic(self) -> bool:
+        """sigma_Y0 = inf: the elastic law, whose Piola stresses are `chemomech.piola_stress` itself."""
+        return math.isinf(self.yield_stress)
+
     def piola_stress(self, F_rr, F_tt, lam, history=None):
         """S_rr = gamma sigma_rr F_tt and S_tt = gamma sigma_tt F_rr at F_e = F/lambda_g."""
+        if self.elastic:
+            return piola_stress(F_rr, F_tt, lam)
         g, srr, stt = self.plane_stress(np.asarray(F_rr) / lam, np.asarray(F_tt) / lam, history)
         return g * srr * F_tt, g * stt * F_rr
 
@@ -347,6 +355,8 @@ class PlasticLaw:
 
     def piola_stress_derivatives(self, F_rr, F_tt, lam, history=None):
         """d(S_rr, S_tt)/d(F_rr, F_tt, lambda_g); keys as `chemomech.piola_stress_derivatives`."""
+        if self.elastic:
+            return piola_stress_derivatives(F_rr, F_tt, lam)
         F_rr = np.asarray(F_rr, dtype=float)
         F_tt = np.asarray(F_tt, dtype=float)
         g, srr, stt = self.plane_stress(F_rr / lam, F_tt / lam, history)

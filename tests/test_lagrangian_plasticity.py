@@ -1,0 +1,108 @@
+"""The Lagrangian solver with the elasto-plastic laws (docs/model.md section 10): the elastic limit,
+the Jacobian, the observed orders in space and time of both laws, and the two SI VII claims.
+
+Measured orders (xi = 4, sigma_Y0 = 0.2, tau = 2-3): deformation theory 2 in space and time; von
+Mises 2 in space and 1 in time: its history is frozen during a step and returned after it
+(backward Euler for the flow rule), which is the splitting error, first order in dtau.
+"""
+
+import numpy as np
+import pytest
+
+from chemomech import ModelParameters, ParameterError
+from lagrangian import solve
+from lagrangian.mesh import graded_mesh
+from lagrangian.model import ForceBalanceModel
+
+XI = 4.0
+DEF = ModelParameters(friction=XI, plasticity="deformation", yield_stress=0.2, hardening_exponent=2.0)
+VM = ModelParameters(friction=XI, plasticity="von-mises", yield_stress=0.2, plastic_modulus=0.1)
+
+
+def _slope(h, err):
+    return np.polyfit(np.log(h), np.log(err), 1)[0]
+
+
+def _q(ds):
+    """r_b, sigma_tt at the centre and the R0-weighted L2 norm of sigma_tt (rim node left out)."""
+    s, R = ds.sigma_tt.values[-1, :-1], ds.R0.values[:-1]
+    return np.array([float(ds.r_b[-1]), float(ds.sigma_tt[-1, 0]), np.sqrt(np.trapezoid(s**2 * R, R))])
+
+
+@pytest.mark.parametrize("law", ["deformation", "von-mises"])
+def test_infinite_yield_stress_is_the_elastic_run(law):
+    el = solve(ModelParameters(friction=XI), tau_end=2.0, save_every=0.5, nodes=31)
+    pl = solve(ModelParameters(friction=XI, plasticity=law), tau_end=2.0, save_every=0.5, nodes=31)
+    for name in ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt"):
+        np.testing.assert_allclose(pl[name].values, el[name].values, rtol=1e-12, atol=1e-12, err_msg=name)
+    assert float(np.abs(pl.plastic_strain).max()) == 0.0
+
+
+@pytest.mark.parametrize("params", [DEF, VM], ids=["deformation", "von-mises"])
+def test_jacobian_matches_finite_differences(params):
+    from test_lagrangian import _compare_jacobian
+
+    ds = solve(params, tau_end=1.0, save_every=1.0, nodes=12, grading=5.0)
+    model = ForceBalanceModel(graded_mesh(12, 5.0), params, params.growth_law())
+    y = np.empty(model.n)
+    y[0::3], y[1::3], y[2::3] = (ds[k].values[-1] for k in ("r", "growth_stretch", "c"))
+    if model.history is not None:   # a yielded history, and a state a little further along the path
+        y0 = y.copy()
+        y0[0::3] *= 0.999
+        model.update_history(y0)
+    _compare_jacobian(model, y, rel=1e-4)
+
+
+@pytest.mark.parametrize("params", [DEF, VM], ids=["deformation", "von-mises"])
+def test_space_convergence_order_is_two(params):
+    """Successive differences over N - 1 = 25, 50, 100, 200 elements at tau = 2.
+
+    Von Mises: r_b and the L2 norm of sigma_tt converge at order 2; the centre value only at
+    ~1 (measured 0.9-1.1): the history has kinks where the yield and unloading fronts passed,
+    and the nodal value interpolates it across them.
+    """
+    q = np.array([_q(solve(params, nodes=n, rtol=1e-7, tau_end=2.0, save_every=2.0)) for n in (26, 51, 101, 201)])
+    d = np.abs(np.diff(q, axis=0))
+    h = 1.0 / np.array([25, 50, 100])
+    for k, name in enumerate(("r_b", "sigma_tt(0)", "|sigma_tt|_2")):
+        if params.plasticity == "von-mises" and k == 1:
+            assert 0.7 < _slope(h, d[:, k]) < 1.5, (name, _slope(h, d[:, k]), d[:, k])
+            continue
+        assert abs(_slope(h, d[:, k]) - 2.0) < 0.3, (name, _slope(h, d[:, k]), d[:, k])
+
+
+def test_time_convergence_order_deformation_theory_is_two():
+    steps = (0.04, 0.02, 0.01, 0.005)
+    runs = [solve(DEF, nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0, rtol=1e-7) for dt in steps]
+    d = np.abs(np.diff(np.array([_q(ds) for ds in runs]), axis=0))
+    for k in range(2):
+        assert abs(_slope(np.array(steps[:-1]), d[:, k]) - 2.0) < 0.3, d[:, k]
+
+
+def _vm_time(ds):
+    return np.array([float(ds.sigma_tt[-1, 0]), float(ds.plastic_strain[-1, 0]), float(ds.sigma_tt[-1, 20])])
+
+
+def test_time_convergence_order_von_mises_is_one():
+    """The splitting error: history frozen during a step, returned after it (backward-Euler flow rule).
+
+    Fixed steps 0.04 ... 0.005 to tau = 2 (41 nodes): sigma_tt and eps_bar_p at the centre and
+    sigma_tt at mid-radius converge at order 1 (measured 1.0-1.1), not 2; r_b's differences
+    are ~1e-5, at the Newton tolerance. The error at dtau = 0.005 is ~2e-5 in sigma_tt(0).
+    """
+    steps = (0.04, 0.02, 0.01, 0.005)
+    runs = [solve(VM, nodes=41, fixed_step=dt, tau_end=2.0, save_every=2.0, rtol=1e-7) for dt in steps]
+    d = np.abs(np.diff(np.array([_vm_time(ds) for ds in runs]), axis=0))
+    for k in range(3):
+        assert 0.8 < _slope(np.array(steps[:-1]), d[:, k]) < 1.4, d[:, k]
+
+
+@pytest.mark.slow
+def test_time_error_von_mises_against_a_fine_step():
+    """Errors against dtau = 0.00125 (the same measure as above, without successive differences)."""
+    steps = (0.04, 0.02, 0.01, 0.005, 0.00125)
+    q = np.array([_vm_time(solve(VM, nodes=41, fixed_step=dt, tau_end=2.0, save_every=2.0, rtol=1e-7))
+                  for dt in steps])
+    e = np.abs(q[:-1] - q[-1])
+    for k in range(3):
+        assert 0.8 < _slope(np.array(steps[:-1]), e[:, k]) < 1.5, e[:, k]
