@@ -44,6 +44,22 @@ LAGRANGIAN = [
     (["--fixed-step", "1e-9"], "--fixed-step"),  # step count above the limit
     (["--fixed-step", "0"], "--fixed-step"),
     (["--no-such-flag"], "--no-such-flag"),
+    (["--plasticity", "plastic"], "--plasticity"),
+    (["--yield-stress", "0.2"], "--yield-stress"),          # plastic flags need --plasticity
+    (["--plastic-modulus", "0.1"], "--plastic-modulus"),
+    (["--hardening-exponent", "2"], "--hardening-exponent"),
+    (["--plasticity", "von-mises", "--yield-stress", "0"], "--yield-stress"),
+    (["--plasticity", "von-mises", "--yield-stress", "-1"], "--yield-stress"),
+    (["--plasticity", "von-mises", "--yield-stress", "nan"], "--yield-stress"),
+    (["--plasticity", "deformation", "--hardening-exponent", "1"], "--hardening-exponent"),
+    (["--plasticity", "deformation", "--hardening-exponent", "1000"], "--hardening-exponent"),
+    (["--plasticity", "von-mises", "--plastic-modulus", "0"], "--plastic-modulus"),
+    (["--plasticity", "von-mises", "--plastic-modulus", "1.5"], "--plastic-modulus"),
+    (["--plasticity", "von-mises", "--hardening-exponent", "2"], "--hardening-exponent"),
+    (["--plasticity", "deformation", "--plastic-modulus", "0.1"], "--plastic-modulus"),
+    (["--plasticity", "von-mises", "--compressible", "0.3"], "--compressible"),
+    (["--plasticity", "von-mises", "--critical-stress", "2"], "--critical-stress"),
+    (["--kinematic", "--plasticity", "von-mises"], "--plasticity"),
 ]
 EULERIAN = [
     (["--cells", "4"], "--cells"),

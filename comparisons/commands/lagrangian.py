@@ -17,7 +17,19 @@ TAU_END, SAVE_EVERY, TAU_LIMIT = 5.0, 0.1, 20.0
 #: core parameter names -> the flags that set them
 FLAGS = {"closure": "--closure", "friction": "--friction", "poisson_ratio": "--compressible", "critical_stress": "--critical-stress",
          "nodes": "--nodes", "grading": "--grading", "rtol": "--rtol", "tau_end": "--tau-end",
-         "save_every": "--save-every", "fixed_step": "--fixed-step"}
+         "save_every": "--save-every", "fixed_step": "--fixed-step", "plasticity": "--plasticity",
+         "yield_stress": "--yield-stress", "hardening_exponent": "--hardening-exponent",
+         "plastic_modulus": "--plastic-modulus"}
+
+
+def _plastic_defaults():
+    """The plastic parameters' defaults, read from `chemomech.ModelParameters` (stated once)."""
+    import dataclasses
+
+    from chemomech.parameters import ModelParameters
+
+    return {f.name: f.default for f in dataclasses.fields(ModelParameters)
+            if f.name in ("yield_stress", "hardening_exponent", "plastic_modulus")}
 
 
 def add_arguments(parser):
@@ -39,6 +51,22 @@ def add_arguments(parser):
                    help=f"wrinkling closure (with --critical-stress): 'script', the authors' published FEniCS "
                         f"script, which made the paper's panels; 'si', derived from the SI (docs/model.md "
                         f"section 9) (default {DEFAULT_CLOSURE})")
+    from chemomech.parameters import PLASTICITY_LAWS
+
+    d = _plastic_defaults()
+    g.add_argument("--plasticity", choices=PLASTICITY_LAWS, default=None,
+                   help="elasto-plastic law (docs/model.md section 10): 'deformation' (power-law deformation "
+                        "theory) or 'von-mises' (linear isotropic hardening); incompressible and flat only "
+                        "(default: elastic)")
+    g.add_argument("--yield-stress", type=float, default=None, metavar="SIGMA_Y0",
+                   help=f"initial yield stress / G_b, in (0, inf] (with --plasticity; default "
+                        f"{fmt(d['yield_stress'])}: the elastic limit; the SI uses 0.2)")
+    g.add_argument("--hardening-exponent", type=float, default=None, metavar="N",
+                   help=f"power n of deformation theory, in (1, 100] (with --plasticity deformation; default "
+                        f"{fmt(d['hardening_exponent'])})")
+    g.add_argument("--plastic-modulus", type=float, default=None, metavar="G",
+                   help=f"plastic modulus G'/G_b of von Mises hardening, in (0, 1) (with --plasticity "
+                        f"von-mises; default {fmt(d['plastic_modulus'])})")
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--nodes", type=int, default=None, metavar="N",
@@ -59,7 +87,7 @@ def settings(args) -> dict:
     out["kinematic"] = bool(args.kinematic)
     if args.kinematic:
         refuse(args, {"friction": "--friction", "compressible": "--compressible",
-                      "critical_stress": "--critical-stress", "closure": "--closure"},
+                      "critical_stress": "--critical-stress", "closure": "--closure", "plasticity": "--plasticity"},
                "with --kinematic (friction-free, stress-free mode)")
         out["friction"] = 0.0
     else:
@@ -76,12 +104,37 @@ def settings(args) -> dict:
     from chemomech.closures import DEFAULT_CLOSURE
 
     out["closure"] = args.closure or DEFAULT_CLOSURE
+    out.update(_plastic_settings(args, out))
     out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
     out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
     out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
     out["fixed_step"] = (None if args.fixed_step is None
                          else in_range("--fixed-step", args.fixed_step, 0, out["tau_end"], lo_open=True))
     return out  # memory and step-count limits: checked by the solver before it starts (`FLAGS` names them)
+
+
+def _plastic_settings(args, out) -> dict:
+    d = _plastic_defaults()
+    law = args.plasticity
+    if law is None:
+        refuse(args, {"yield_stress": "--yield-stress", "hardening_exponent": "--hardening-exponent",
+                      "plastic_modulus": "--plastic-modulus"}, "without --plasticity")
+        return dict(plasticity=None, **d)
+    if out["poisson_ratio"] is not None:
+        raise flag_error("--compressible", args.compressible, "not given",
+                         hint="the elasto-plastic laws are incompressible")
+    if not math.isinf(out["critical_stress"]):
+        raise flag_error("--critical-stress", args.critical_stress, "not given",
+                         hint="wrinkling of an elasto-plastic film is not implemented")
+    refuse(args, {"deformation": {"plastic_modulus": "--plastic-modulus"},
+                  "von-mises": {"hardening_exponent": "--hardening-exponent"}}[law], f"with --plasticity {law}")
+    ys = d["yield_stress"] if args.yield_stress is None else in_range("--yield-stress", args.yield_stress, 0, None,
+                                                                       lo_open=True, allow_inf=True)
+    n = (d["hardening_exponent"] if args.hardening_exponent is None
+         else in_range("--hardening-exponent", args.hardening_exponent, 1, 100, lo_open=True))
+    g = (d["plastic_modulus"] if args.plastic_modulus is None
+         else in_range("--plastic-modulus", args.plastic_modulus, 0, 1, lo_open=True, hi_open=True))
+    return dict(plasticity=law, yield_stress=ys, hardening_exponent=n, plastic_modulus=g)
 
 
 def run(s: dict, progress: bool):
@@ -91,7 +144,8 @@ def run(s: dict, progress: bool):
 
     params = ModelParameters(friction=s["friction"], uniform_growth=s["uniform_growth"],
                              poisson_ratio=s["poisson_ratio"], critical_stress=s["critical_stress"],
-                             closure=s["closure"])
+                             closure=s["closure"], plasticity=s["plasticity"], yield_stress=s["yield_stress"],
+                             hardening_exponent=s["hardening_exponent"], plastic_modulus=s["plastic_modulus"])
     return solve(params, tau_end=s["tau_end"], save_every=s["save_every"], nodes=s["nodes"], grading=s["grading"],
                  rtol=s["rtol"], kinematic=s["kinematic"], fixed_step=s["fixed_step"], progress=progress,
                  dataset=False)
