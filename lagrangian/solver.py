@@ -117,6 +117,11 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     fixed_step : float, optional
         Constant time step without error control (for convergence studies); `rtol`
         then only sets the Newton tolerance (0.03 rtol in the weighted norm).
+    params.growth_until : float
+        If finite and before tau_end, a step lands on it and growth is switched off there
+        (`chemomech.ModelParameters.growth_law_at`: k_g = 0 afterwards; the nutrient is still
+        taken up). The von Mises history and the previous-step regime flags are refreshed after
+        each accepted step through the same hook.
     wrinkle_regime : {'current', 'previous'}
         Where the script closure (``params.closure == 'script'``) takes its regime tests
         D >= 0 and D - 2 D12 >= 0 (docs/model.md section 9). ``'current'`` (default): on
@@ -209,11 +214,13 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     if stepwise or stop_growth:
         def after_step(t, y):
             changed = model.after_step(y) if stepwise else False
-            if stop_growth and t >= params.growth_until - 1e-12 and model.law.gain > 0:
-                model.law = params.growth_law_at(t, law)   # k_g = 0 from here on
+            if stop_growth and t >= params.growth_until - 1e-9 * tau_end and model.law.gain > 0:
+                model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
                 changed = True
             return changed
-    stops = times[1:] if not stop_growth else np.union1d(times[1:], [params.growth_until])
+    stops = times[1:]
+    if stop_growth and not np.any(np.abs(stops - params.growth_until) <= 1e-9 * tau_end):
+        stops = np.sort(np.append(stops, params.growth_until))   # a step lands where growth stops
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         try:
             integ.integrate(y0, 0.0, tau_end, on_step, stops=stops, after_step=after_step)

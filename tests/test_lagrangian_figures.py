@@ -5,7 +5,7 @@ import importlib
 import numpy as np
 import pytest
 
-FIGURES = ["fig2", "fig3", "s6", "s7", "s8", "s10"]
+FIGURES = ["fig2", "fig3", "s6", "s7", "s8", "s10", "s13", "s14"]
 
 
 @pytest.mark.parametrize("name", FIGURES)

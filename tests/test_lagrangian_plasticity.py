@@ -106,3 +106,55 @@ def test_time_error_von_mises_against_a_fine_step():
     e = np.abs(q[:-1] - q[-1])
     for k in range(3):
         assert 0.8 < _slope(np.array(steps[:-1]), e[:, k]) < 1.5, e[:, k]
+
+
+def test_growth_stops_at_growth_until():
+    base = solve(ModelParameters(friction=XI), tau_end=1.0, save_every=0.1, nodes=21)
+    ds = solve(ModelParameters(friction=XI, growth_until=0.5), tau_end=1.0, save_every=0.1, nodes=21)
+    lam = ds.growth_stretch.values
+    k = int(np.argmin(np.abs(ds.tau.values - 0.5)))
+    np.testing.assert_allclose(ds.r.values[: k + 1], base.r.values[: k + 1], rtol=1e-6)
+    np.testing.assert_array_equal(lam[k:], np.broadcast_to(lam[k], lam[k:].shape))
+    assert np.all(lam[k] > 1.0)
+
+
+@pytest.fixture(scope="module")
+def s14_runs():
+    from comparisons.figures.s14 import run_rows
+
+    return run_rows(nodes=31, save_every=0.5)
+
+
+def test_yielded_film_moves_like_an_elastic_film_with_a_larger_friction(s14_runs):
+    """SI VII: B-D similar kinematics; the plastic stresses are much smaller than the elastic ones.
+
+    Measured (31 nodes): best elastic xi' for von Mises (C) ~35 (RMS r_b misfit ~1.8 %), for
+    deformation theory (B) ~54 (~4.5 %); the SI's xi G_b/G'_tangent = 44 for C; xi = 4 misses by > 30 %.
+    """
+    from comparisons.figures.s14 import effective_friction_grid, peak_hoop, rb_misfit
+
+    fits = effective_friction_grid({k: s14_runs[k] for k in ("B", "C")}, nodes=31)
+    assert 20 < fits["C"]["xi"] < 50 and fits["C"]["misfit"] < 0.03
+    assert 30 < fits["B"]["xi"] < 80 and fits["B"]["misfit"] < 0.06
+    for k in ("B", "C"):
+        assert rb_misfit(s14_runs["A"], s14_runs[k]) > 10 * fits[k]["misfit"]
+        assert rb_misfit(s14_runs["D"], s14_runs[k]) < 0.12                      # row D (xi = 30)
+        for tau in (3.0, 4.5, 6.0):
+            assert peak_hoop(s14_runs[k], tau) < 0.3 * peak_hoop(s14_runs["A"], tau)
+
+
+def test_with_von_mises_the_stresses_fall_when_growth_stops_while_the_deformation_stays():
+    """SI VII (data not shown there): growth off at tau = 3 (30 h), watched for 5 h.
+
+    Measured (51 nodes): von Mises mean |sigma_tt| falls by ~75 % while r_b moves 2.3 %; the
+    elastic film (xi = 4) loses ~23 % of its stress and moves 6.9 %.
+    """
+    out = {}
+    for name, kw in (("elastic", {}), ("von-mises", dict(plasticity="von-mises", yield_stress=0.2))):
+        ds = solve(ModelParameters(friction=XI, growth_until=3.0, **kw), tau_end=3.5, save_every=0.5, nodes=31)
+        s0, s1 = (float(np.abs(ds.sigma_tt.sel(tau=t).values).mean()) for t in (3.0, 3.5))
+        r0, r1 = (float(ds.r_b.sel(tau=t)) for t in (3.0, 3.5))
+        out[name] = (1 - s1 / s0, r1 / r0 - 1)
+    drop, moved = out["von-mises"]
+    assert drop > 0.6 and moved < 0.03
+    assert out["elastic"][0] < 0.4 and out["elastic"][1] > 2 * moved
