@@ -9,7 +9,8 @@ Design (design orders: 2 in space, 2 in time)
   F_rr ~ 400 at tau = 5).
 * `model`: P1 finite elements with midpoint quadrature and lumped masses; the
   quasi-static velocity is eliminated by the lumped force balance; the nutrient
-  equation in material coordinates; analytic banded Jacobian.
+  equation in material coordinates; analytic banded Jacobian; the elasto-plastic laws of
+  docs/model.md section 10 (von Mises history per element, frozen during a step).
 * `kinematic`: the friction-free mode (area law, J_e = 1), model A of docs/model.md section 5.
 * `integrator`: adaptive L-stable TR-BDF2 with banded LAPACK LU, Jacobian reuse,
   step rejection and `ConvergenceError` below a floor.
