@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["fei2021_dir", "read_velocity_profile", "read_kymograph", "velocity_msd", "measure_above",
+__all__ = ["fei2021_dir", "read_velocity_profile", "read_kymograph", "kymograph_edge", "curve_squared_distances",
+           "methods_msd", "velocity_msd", "measure_above",
            "max_hoop_compression", "stage1_duration", "prestress", "pattern_extent", "wrinkle_onset"]
 
 #: characteristic scales of the Methods' normalised squared distance
@@ -48,35 +49,88 @@ def read_kymograph(data_dir: Path | None = None):
     return d[:, 0], d[:, 1]
 
 
+def curve_squared_distances(r_exp, v_exp, r_model, v_model, *, length=L0_MM, velocity=V0_UM_PER_MIN):
+    """Normalised squared distance of each measured point to a model profile (Methods).
+
+    .. math::
+
+        \\Delta s_i^2 = \\min_r \\Big[\\Big(\\frac{\\hat r_i - r}{L_0}\\Big)^2
+                       + \\Big(\\frac{\\hat v_i - v(r)}{V_0}\\Big)^2\\Big]
+
+    with ``v(r)`` the piecewise-linear profile through the model's nodes
+    ``(r_model, v_model)`` on ``0 <= r <= r_b`` (the minimum is exact: each point is
+    projected on every segment). Lengths in mm, velocities in um/min; ``L_0 = 5 mm``,
+    ``V_0 = 3 um/min`` by default.
+
+    >>> float(curve_squared_distances([0.0], [3.0], [0.0, 5.0], [0.0, 0.0])[0])
+    1.0
+    """
+    p = np.column_stack([np.asarray(r_exp, float) / length, np.asarray(v_exp, float) / velocity])
+    q = np.column_stack([np.asarray(r_model, float) / length, np.asarray(v_model, float) / velocity])
+    a, b = q[:-1], q[1:]
+    ab = b - a
+    den = np.maximum(np.einsum("kj,kj->k", ab, ab), 1e-300)
+    ap = p[:, None, :] - a[None, :, :]
+    t = np.clip(np.einsum("ikj,kj->ik", ap, ab) / den, 0.0, 1.0)
+    d = ap - t[..., None] * ab[None, :, :]
+    return np.einsum("ikj,ikj->ik", d, d).min(axis=1)
+
+
+def methods_msd(squared_distances_per_time) -> dict:
+    """The Methods' normalised MSD from the squared distances of each time.
+
+    .. math::
+
+        \\mathrm{MSD} = \\frac{1}{N_t}\\sum_{j=1}^{N_t} \\frac{1}{N_j + 1}
+                         \\sum_{i=1}^{N_j + 1} \\Delta s_{i,j}^2
+
+    Each time ``t_j`` contributes the mean over its ``N_j`` profile points and its one
+    edge point (the Methods' normalisation ``1/((N_j + 1) N_t)`` with ``N_j`` inside the
+    sum over times: SI Fig. S1A is a time average of per-time MSDs, S1B plots them).
+
+    >>> methods_msd([[0.0, 1.0], [1.0, 1.0, 1.0, 1.0]])["msd"]
+    0.75
+    """
+    per = [float(np.mean(np.asarray(sq, float))) for sq in squared_distances_per_time]
+    return {"msd": float(np.mean(per)), "per_time": per}
+
+
+def kymograph_edge(hours, data_dir: Path | None = None):
+    """Measured (biofilm radius in mm, edge velocity in um/min) at ``hours`` from the 0.7 % kymograph.
+
+    The edge velocity is the kymograph's central difference (``numpy.gradient``), linearly
+    interpolated in time.
+    """
+    tk, rk = read_kymograph(data_dir)
+    vk = np.gradient(rk, tk) * 1000.0 / 60.0  # mm/h -> um/min
+    return np.interp(hours, tk, rk), np.interp(hours, tk, vk)
+
+
 def velocity_msd(ds, hours=(1, 6, 16), scales=None, data_dir: Path | None = None) -> dict:
     """Normalised mean squared distance between simulated and measured velocity profiles (Methods).
 
-    For every measured point (r_i, v_i) at time t_j,
-    Delta s^2 = min_r [((r_i - r)/L0)^2 + ((v_i - v(r, t_j))/V0)^2], L0 = 5 mm, V0 = 3 um/min,
-    plus one point per time for (biofilm radius, edge velocity) against the kymograph
-    (edge velocity from its central differences); MSD is the mean over all points.
-    Only the three published profiles (1, 6, 16 h) are available, not the paper's 40 times.
+    For every measured point (r_i, v_i) at time t_j, `curve_squared_distances` with
+    L0 = 5 mm, V0 = 3 um/min, plus one point per time for (biofilm radius, edge velocity)
+    against the kymograph (`kymograph_edge`); the MSD is `methods_msd`, the mean over
+    times of each time's mean. Only the three published profiles (1, 6, 16 h) are
+    available, not the paper's 40 times (docs/model.md section 11, item 10).
+    ``per_time`` maps each hour to its mean.
     """
     from chemomech import Scales
 
     sc = scales or Scales()
-    tk, rk = read_kymograph(data_dir)
-    vk = np.gradient(rk, tk) * 1000.0 / 60.0  # mm/h -> um/min
-    per_time = {}
-    allsq = []
-    for h in hours:
+    rk, vk = kymograph_edge(np.asarray(hours, float), data_dir)
+    sq = []
+    for j, h in enumerate(hours):
         r_exp, v_exp, _ = read_velocity_profile(h, data_dir)
         d = ds.sel(tau=float(sc.from_h(h)), method="nearest")
         r_mm = np.asarray(sc.to_mm(d.r.values))
         v = np.asarray(sc.velocity_um_per_min(d.v.values))
-        rr = np.linspace(0.0, r_mm[-1], 2001)
-        vv = np.interp(rr, r_mm, v)
-        sq = [np.min(((ri - rr) / L0_MM) ** 2 + ((vi - vv) / V0_UM_PER_MIN) ** 2) for ri, vi in zip(r_exp, v_exp)]
-        sq.append(((np.interp(h, tk, rk) - r_mm[-1]) / L0_MM) ** 2
-                  + ((np.interp(h, tk, vk) - v[-1]) / V0_UM_PER_MIN) ** 2)
-        per_time[h] = float(np.mean(sq))
-        allsq.extend(sq)
-    return {"msd": float(np.mean(allsq)), "per_time": per_time}
+        pts = curve_squared_distances(r_exp, v_exp, r_mm, v)
+        edge = ((rk[j] - r_mm[-1]) / L0_MM) ** 2 + ((vk[j] - v[-1]) / V0_UM_PER_MIN) ** 2
+        sq.append(np.append(pts, edge))
+    out = methods_msd(sq)
+    return {"msd": out["msd"], "per_time": dict(zip(hours, out["per_time"]))}
 
 
 def measure_above(x, y, level):
