@@ -2,7 +2,9 @@
 
 ``biofilm run SOLVER [options] --out FILE.nc`` runs one scene and writes its result;
 ``biofilm figure NAME [--out DIR] [--quick]`` reproduces one figure;
-``biofilm figure --list`` names them all.
+``biofilm figure --list`` names them all;
+``biofilm fit velocity [--data DIR] [--scheduler ADDRESS] [--out DIR] [--quick]`` fits the
+friction xi and the uptake rate Q_0 to velocity profiles (`comparisons.fitting`).
 
 Every option is validated before any work starts (`comparisons.commands`), the output
 path included. Errors are one line; the exit code says what happened:
@@ -86,6 +88,33 @@ def build_parser() -> argparse.ArgumentParser:
     pfig.add_argument("--scheduler", default=None, metavar="ADDRESS",
                       help="run the figure's parameter sweeps on a Dask distributed cluster "
                            "(e.g. tcp://host:8786; default: local processes)")
+
+    pfit = sub.add_parser("fit", help="fit model parameters to measured data",
+                          description="Fit model parameters to measured data (docs/model.md section 12).")
+    fsub = pfit.add_subparsers(dest="target", metavar="TARGET", parser_class=_Parser)
+    from .fit_defaults import FRICTION_RANGE, FULL, NEAR_FRACTION, QUICK, UPTAKE_RANGE
+
+    pv = fsub.add_parser(
+        "velocity", help="fit xi and Q_0 to velocity profiles (SI Fig. S1)",
+        description=f"Fit the friction xi and the uptake rate Q_0 to velocity profiles by the Methods' "
+                    f"normalised MSD: a log-spaced grid (xi {FRICTION_RANGE[0]:g}-{FRICTION_RANGE[1]:g}, "
+                    f"Q_0 {UPTAKE_RANGE[0]:g}-{UPTAKE_RANGE[1]:g}; {FULL.grid[0]} x {FULL.grid[1]}, quick "
+                    f"{QUICK.grid[0]} x {QUICK.grid[1]}) through the cached sweep runner, then Nelder-Mead from "
+                    f"its best point; uncertainty: the region MSD <= {1 + NEAR_FRACTION:g} MSD* and a bootstrap "
+                    f"over the measured points. Writes DIR/fit-velocity.nc and prints the numbers.")
+    pv.add_argument("--data", type=Path, default=None, metavar="DIR",
+                    help="folder of velocity_profile_<tag>_t<H>h.csv files and one kymograph_<tag>.csv "
+                         "(the packaged format; default: the published 0.7 %% agar data)")
+    pv.add_argument("--out", type=Path, default=Path("results") / "fit", metavar="DIR",
+                    help="output folder: DIR/fit-velocity.nc and the run cache DIR/cache (default results/fit)")
+    pv.add_argument("--quick", action="store_true", help="coarse grid and mesh, fast (for tests)")
+    pv.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="run the grid on a Dask distributed cluster (e.g. tcp://host:8786; default: local processes)")
+    pv.add_argument("--bootstrap", type=int, default=None, metavar="N",
+                    help=f"bootstrap replicates over the measured points (default {FULL.bootstrap}, "
+                         f"quick {QUICK.bootstrap}; 0: none)")
+    pv.add_argument("--fresh", action="store_true", help="ignore (and overwrite) cached runs")
+    pv.add_argument("--no-progress", action="store_true", help="do not show progress bars")
     return parser
 
 
@@ -213,6 +242,61 @@ def _cmd_figure(args) -> int:
     return 0
 
 
+def _cmd_fit(args) -> int:
+    if getattr(args, "target", None) is None:
+        _err("biofilm fit", "name what to fit: velocity")
+        return EXIT_BAD_INPUT
+    prefix = f"biofilm fit {args.target}"
+    from chemomech.errors import ConvergenceError, ParameterError
+
+    from .fit_defaults import MAX_BOOTSTRAP
+    from .fitting import DataError, fit_cache_dir, read_velocity_data
+
+    try:
+        if args.bootstrap is not None and not (0 <= args.bootstrap <= MAX_BOOTSTRAP):
+            raise ParameterError("--bootstrap", args.bootstrap, f"0 ... {MAX_BOOTSTRAP}")
+        if args.out.exists() and not args.out.is_dir():
+            raise ParameterError("--out", str(args.out), "a folder (this path is a file)")
+        from chemomech.results import check_output_path
+
+        out_file = args.out / "fit-velocity.nc"
+        check_output_path(out_file, flag="--out")
+    except ParameterError as exc:
+        _err(prefix, _flag_message(exc, {}))
+        return EXIT_BAD_INPUT
+    try:
+        read_velocity_data(args.data)
+    except DataError as exc:
+        _err(prefix, f"--data {args.data if args.data is not None else '(packaged data)'}: {exc}")
+        return EXIT_BAD_INPUT
+    from chemomech.results import fresh_cache, write_atomic
+
+    from .fitting import fit_velocity, summary_lines
+
+    cache = fit_cache_dir(args.out, args.quick)
+    try:
+        with fresh_cache(args.fresh), _quiet_bars(not args.no_progress):
+            ds = fit_velocity(args.data, quick=args.quick, cache_dir=cache, scheduler=args.scheduler,
+                              progress=not args.no_progress, bootstrap=args.bootstrap)
+        write_atomic(ds, out_file)
+    except (OSError, TimeoutError) as exc:
+        if args.scheduler is None:
+            raise
+        _err(prefix, f"--scheduler {args.scheduler}: cannot use the cluster ({type(exc).__name__}: {exc})")
+        return EXIT_BAD_INPUT
+    except ConvergenceError as exc:
+        _err(prefix, f"stopped: {exc}")
+        return EXIT_NUMERICAL
+    except KeyboardInterrupt:
+        _err(prefix, f"interrupted; finished runs are kept in {cache}")
+        return EXIT_INTERRUPTED
+    print(f"{prefix}: xi and Q_0 from the Methods' normalised MSD (docs/model.md section 11, item 10)")
+    for line in summary_lines(ds):
+        print(f"  {line}")
+    print(f"wrote {out_file}")
+    return 0
+
+
 @contextlib.contextmanager
 def _quiet_bars(progress: bool):
     """Log lines go through tqdm while bars are shown, so they do not break a bar."""
@@ -238,6 +322,8 @@ def main(argv=None) -> int:
                 return _cmd_run(args)
             if args.command == "figure":
                 return _cmd_figure(args)
+            if args.command == "fit":
+                return _cmd_fit(args)
         except KeyboardInterrupt:
             _err("biofilm", "interrupted")
             return EXIT_INTERRUPTED
