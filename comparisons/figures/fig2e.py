@@ -1,0 +1,217 @@
+r"""Main Fig. 2E and SI Fig. S9: the leading angle phi versus the normalised friction eta v_b / G_b (main Eq. 3).
+
+Theory (docs/model.md section 3, "Leading angle"; `chemomech.leading_angle`):
+
+.. math::
+
+    \tan^2\phi = \frac{\tan\phi_0 + \zeta}{1/\tan\phi_0 - \zeta},\qquad
+    \zeta = F_{e,\theta\theta}\,\frac{\eta v_b}{G_b},
+
+drawn for each measured rest angle ``phi_0``: A (main Fig. 2E) at ``F_e,tt = 0.8``; B
+(SI Fig. S9) as the band ``F_e,tt`` in (0.7, 0.9). A steady angle exists only for
+``zeta < 1/tan(phi_0)``: each curve ends at ``eta v_b/G_b = 1/(F_e,tt tan phi_0)`` (marked x,
+with phi -> 90 degrees), and C shows the plane (``eta v_b/G_b``, ``phi_0``) with the region
+where Eq. 3 has no steady solution shaded (the edge bulges out and tumbles).
+
+How the columns of ``comparisons/data/fei2021/leading_angle.csv`` are read
+(docs/model.md sections 11 item 11 and 12):
+
+* ``steady_slope_mean/std`` is the steady edge slope ``tan(phi)``, so ``phi = arctan``
+  (error bars ``arctan(mean +- std)``, asymmetric in degrees; slopes 0.40-1.85 are
+  22-62 degrees, whereas read as radians 1.85 would exceed 90 degrees);
+* ``initial_value_mean`` is the initial slope ``tan(phi_0)``, measured 12 h after
+  inoculation; it gives each concentration's ``phi_0``;
+* ``scaled_friction_mean/std`` is the authors' ``eta v_b/G_b`` without the factor
+  ``F_e,tt``, inferred as the Methods say: ``(eta/G_b)* = xi* (H/R_b0)/(R_b0/tau_0)``
+  from their fit ``xi* = 20`` on 0.7 % agar, scaled by ``G_s/G_b`` relative to 0.7 %
+  and multiplied by the measured ``v_b``. (Check: at 0.7 % the same formula gives
+  2.5 h/mm x v_b = 0.45 for v_b = 3 um/min, between the 0.6 % and 0.8 % values.)
+  The moduli and velocities behind it are not published, but the column is
+  proportional to ``xi*``; the friction inferred from *our* fit (`comparisons.fitting`)
+  is therefore the column times ``xi*_fit / 20`` (filled circles), the authors' values
+  are drawn too (open circles). Horizontal error bars (dashed, as in the paper) are the
+  column's std rescaled, with the fit's relative bootstrap uncertainty of ``xi*`` added
+  in quadrature.
+
+The vertical line is 0.7 % agar itself: ``(eta/G_b)* v_b`` with the fitted ``xi*`` and
+the kymograph's mean edge speed over 14-38 h (the 24-48 h after inoculation in which
+the steady angles were measured; no angle is published for 0.7 %).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+NAME = "fig2e"
+#: F_e,tt of main Fig. 2E and the band of SI Fig. S9
+F_MAIN = 0.8
+F_BAND = (0.7, 0.9)
+#: kymograph window of the steady angles: 24-48 h after inoculation = 14-38 h after expansion starts
+STEADY_WINDOW_H = (14.0, 38.0)
+
+
+def read_leading_angle(data_dir=None) -> dict:
+    """The columns of ``leading_angle.csv`` (main Fig. 2E), as arrays by name."""
+    from comparisons.analysis import fei2021_dir
+
+    path = (Path(data_dir) if data_dir else fei2021_dir()) / "leading_angle.csv"
+    d = np.genfromtxt(path, delimiter=",", names=True)
+    return {name: np.asarray(d[name], float) for name in d.dtype.names}
+
+
+def steady_angle(x, phi0, f_tt):
+    """phi (radians) of main Eq. 3 at eta v_b/G_b = ``x``, NaN where no steady angle exists."""
+    from chemomech.leading_angle import leading_angle, max_scaled_friction
+
+    x = np.asarray(x, float)
+    zeta = f_tt * x
+    ok = zeta < max_scaled_friction(phi0) * (1 - 1e-9)
+    out = np.full(x.shape, np.nan)
+    out[ok] = leading_angle(zeta[ok], phi0)
+    return out
+
+
+def friction_per_velocity(friction, scales=None):
+    """(eta/G_b)* in h/mm from the dimensionless xi (Methods): xi (H/R_b0) / (R_b0/tau_0)."""
+    from chemomech import Scales
+
+    sc = scales or Scales()
+    return friction * (sc.thickness_um / 1000.0 / sc.length_mm) / (sc.length_mm / sc.time_h)
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    import matplotlib.pyplot as plt
+    import xarray as xr
+    from matplotlib.lines import Line2D
+
+    from chemomech.leading_angle import max_scaled_friction
+    from chemomech.results import write_atomic
+    from comparisons.analysis import read_kymograph
+    from comparisons.fitting import fit_cache_dir, fit_velocity
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress)
+    xi_fit, xi_paper = fit.attrs["friction_opt"], fit.attrs["paper_friction"]
+    rel_xi = 0.5 * (np.log(fit.attrs["bootstrap_friction_p84"]) - np.log(fit.attrs["bootstrap_friction_p16"]))
+    rel_xi = float(rel_xi) if np.isfinite(rel_xi) else 0.0
+    scale = xi_fit / xi_paper
+
+    d = read_leading_angle()
+    agar = d["agar_percent"]
+    phi0 = np.arctan(d["initial_value_mean"])
+    phi = np.arctan(d["steady_slope_mean"])
+    phi_lo = np.arctan(np.maximum(d["steady_slope_mean"] - d["steady_slope_std"], 0.0))
+    phi_hi = np.arctan(d["steady_slope_mean"] + d["steady_slope_std"])
+    x_auth, sx_auth = d["scaled_friction_mean"], d["scaled_friction_std"]
+    x_fit = x_auth * scale
+    sx_fit = np.hypot(sx_auth * scale, x_fit * rel_xi)
+
+    tk, rk = read_kymograph()
+    win = (tk >= STEADY_WINDOW_H[0]) & (tk <= STEADY_WINDOW_H[1])
+    vb_07 = float(np.polyfit(tk[win], rk[win], 1)[0])  # mm/h
+    x07_fit, x07_paper = friction_per_velocity(xi_fit) * vb_07, friction_per_velocity(xi_paper) * vb_07
+
+    f_all = (F_BAND[0], F_MAIN, F_BAND[1])
+    x_star = np.array([[max_scaled_friction(p0) / f for f in f_all] for p0 in phi0])  # (agar, F)
+    x_max = max(2.5, 1.3 * float(np.max(x_auth + sx_auth)))
+    xg = np.linspace(0.0, x_max, 301 if quick else 1201)
+    theory = np.array([[np.degrees(steady_angle(xg, p0, f)) for f in f_all] for p0 in phi0])  # (agar, F, x)
+
+    deg = np.degrees
+    cmap = plt.cm.plasma
+    pmin, pmax = deg(phi0.min()) - 3, deg(phi0.max()) + 3
+    col = [cmap((deg(p) - pmin) / (pmax - pmin)) for p in phi0]
+    fig, axs = plt.subplots(1, 3, figsize=(19, 5.8), layout="constrained")
+    for k, ax in enumerate(axs[:2]):
+        for i in range(agar.size):
+            if k == 0:
+                ax.plot(xg, theory[i, 1], ":", color=col[i], lw=2)
+                xs_ = x_star[i, 1]
+            else:
+                lo, hi = theory[i, 0], np.where(np.isnan(theory[i, 2]) & ~np.isnan(theory[i, 0]), 90.0, theory[i, 2])
+                ax.fill_between(xg, lo, hi, where=~np.isnan(lo), color=col[i], alpha=0.3, lw=0)
+                ax.plot(xg, theory[i, 1], ":", color=col[i], lw=1)
+                xs_ = x_star[i, 2]  # the band's first divergence (F_e,tt = 0.9)
+            if xs_ <= x_max:
+                ax.plot([xs_], [90.0], "x", color=col[i], ms=10, mew=2)
+            yerr = [[deg(phi[i] - phi_lo[i])], [deg(phi_hi[i] - phi[i])]]
+            ax.errorbar(x_fit[i], deg(phi[i]), yerr=yerr, xerr=sx_fit[i], fmt="o", color=col[i], mec="k", ms=8,
+                        capsize=3, label=f"{agar[i]:g} % agar, phi_0 = {deg(phi0[i]):.0f} deg")[-1][0].set_linestyle("--")
+            ax.errorbar(x_auth[i], deg(phi[i]), yerr=yerr, fmt="o", mfc="none", color=col[i], ms=8, capsize=0,
+                        alpha=0.6)
+        ax.axvline(x07_fit, color="k", lw=0.8, ls="-.")
+        ax.text(x07_fit, 3, " 0.7 % (fit)", fontsize=8, rotation=90, va="bottom")
+        ax.set(xlabel="normalised friction eta v_b / G_b (dimensionless)", ylabel="leading angle phi (degrees)",
+               xlim=(0, x_max), ylim=(0, 92))
+    axs[0].set_title(f"A (main Fig. 2E): Eq. 3 with F_e,tt = {F_MAIN:g}")
+    axs[1].set_title(f"B (SI Fig. S9): band F_e,tt in ({F_BAND[0]:g}, {F_BAND[1]:g})")
+    handles = axs[0].get_legend_handles_labels()[0] + [
+        Line2D([], [], ls="", marker="o", color="k", mfc="k", label=f"friction from our fit, xi* = {xi_fit:.3g}"),
+        Line2D([], [], ls="", marker="o", color="k", mfc="none", label=f"authors' friction (xi* = {xi_paper:g})"),
+        Line2D([], [], ls="", marker="x", color="k", mew=2, label="no steady angle beyond (phi -> 90 deg)")]
+    axs[0].legend(handles=handles, fontsize=7.5, loc="lower right")
+
+    ax = axs[2]
+    pg = np.radians(np.linspace(1.0, 45.0, 200))
+    bound = {f: 1.0 / (f * np.tan(pg)) for f in f_all}
+    ax.fill_betweenx(deg(pg), bound[F_BAND[1]], x_max, color="0.8", label="no steady angle for any F_e,tt in band")
+    ax.fill_betweenx(deg(pg), bound[F_BAND[0]], bound[F_BAND[1]], color="0.9",
+                     label="no steady angle for some F_e,tt")
+    for f, ls in zip(f_all, ("--", "-", ":")):
+        ax.plot(bound[f], deg(pg), "k", ls=ls, lw=1, label=f"eta v_b/G_b = 1/(F_e,tt tan phi_0), F_e,tt = {f:g}")
+    for i in range(agar.size):
+        ax.errorbar(x_fit[i], deg(phi0[i]), xerr=sx_fit[i], fmt="o", color=col[i], mec="k", ms=8, capsize=3)
+        ax.plot(x_auth[i], deg(phi0[i]), "o", mfc="none", color=col[i], ms=8)
+        ax.annotate(f"{agar[i]:g} %", (x_fit[i], deg(phi0[i])), textcoords="offset points", xytext=(6, 4), fontsize=8)
+    ax.set(xlabel="normalised friction eta v_b / G_b (dimensionless)", ylabel="rest angle phi_0 (degrees)",
+           xlim=(0, x_max), ylim=(0, 45), title="C: where main Eq. 3 has a steady angle")
+    ax.legend(fontsize=7.5, loc="upper right")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(pmin, pmax))
+    fig.colorbar(sm, ax=axs[1], label="rest angle phi_0 (degrees)", fraction=0.05, pad=0.02)
+    fig.suptitle("Leading angle versus friction (data: comparisons/data/fei2021/leading_angle.csv, "
+                 "mean +- std, n = 3)" + ("  [quick]" if quick else ""))
+    fig.savefig(out_dir / f"{NAME}.png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+    phi_pred = np.array([[np.degrees(steady_angle(x, p0, F_MAIN)) for x in (xf, xa)]
+                         for p0, xf, xa in zip(phi0, x_fit, x_auth)])
+    steady = x_fit * F_BAND[1] < max_scaled_friction(phi0)
+    out = xr.Dataset(
+        {"phi_theory_deg": (("agar", "f_tt", "x"), theory, {"long_name": "leading angle of main Eq. 3 "
+                                                                            "(NaN: no steady angle)", "units": "deg"}),
+         "no_steady_from": (("agar", "f_tt"), x_star, {"long_name": "1/(F_e,tt tan phi_0): Eq. 3 has no steady "
+                                                                     "angle at or beyond"}),
+         "phi0_deg": ("agar", deg(phi0)), "phi_deg": ("agar", deg(phi)), "phi_lo_deg": ("agar", deg(phi_lo)),
+         "phi_hi_deg": ("agar", deg(phi_hi)), "friction_fit": ("agar", x_fit), "friction_fit_std": ("agar", sx_fit),
+         "friction_authors": ("agar", x_auth), "friction_authors_std": ("agar", sx_auth),
+         "phi_pred_fit_deg": ("agar", phi_pred[:, 0], {"long_name": f"Eq. 3 at F_e,tt = {F_MAIN} and the fit's friction"}),
+         "phi_pred_authors_deg": ("agar", phi_pred[:, 1])},
+        coords={"agar": ("agar", agar, {"units": "% agar"}), "f_tt": ("f_tt", np.array(f_all)),
+                "x": ("x", xg, {"long_name": "eta v_b / G_b"})},
+        attrs={"friction_fit_xi": xi_fit, "friction_paper_xi": xi_paper, "friction_rescale": scale,
+               "xi_relative_uncertainty": rel_xi, "edge_speed_0.7_mm_per_h": vb_07,
+               "friction_0.7_fit": x07_fit, "friction_0.7_paper": x07_paper,
+               "data": "leading_angle.csv; kymograph_agar0.7.csv (v_b at 0.7 %)"})
+    write_atomic(out, out_dir / f"{NAME}.nc")
+
+    print(f"{NAME}: leading angle (main Eq. 3), F_e,tt = {F_MAIN:g} (band {F_BAND[0]:g}-{F_BAND[1]:g})")
+    print(f"  friction rescaled by xi*_fit / 20 = {xi_fit:.3g} / {xi_paper:g} = {scale:.3f}; 0.7 % agar: "
+          f"v_b = {vb_07 * 1000 / 60:.2f} um/min over {STEADY_WINDOW_H[0]:g}-{STEADY_WINDOW_H[1]:g} h, "
+          f"eta v_b/G_b = {x07_fit:.3f} (with xi = 20: {x07_paper:.3f})")
+    for i in range(agar.size):
+        print(f"  {agar[i]:g} %: phi_0 = {deg(phi0[i]):.1f} deg, measured phi = {deg(phi[i]):.1f} deg; "
+              f"eta v_b/G_b = {x_fit[i]:.3f} (authors {x_auth[i]:.3f}); Eq. 3 gives {phi_pred[i, 0]:.1f} deg "
+              f"(authors' friction {phi_pred[i, 1]:.1f}); no steady angle beyond {x_star[i, 2]:.2f}-{x_star[i, 0]:.2f}"
+              + ("" if steady[i] else "  [beyond: no steady angle]"))
+    return {"phi0_deg": deg(phi0).tolist(), "phi_deg": deg(phi).tolist(), "friction_fit": x_fit.tolist(),
+            "phi_pred_fit_deg": phi_pred[:, 0].tolist(), "phi_pred_authors_deg": phi_pred[:, 1].tolist(),
+            "no_steady_from": x_star.tolist(), "friction_0.7": x07_fit}
+
+
+if __name__ == "__main__":
+    from comparisons.figures import script_main
+
+    script_main(__file__)
