@@ -11,7 +11,8 @@ import numpy as np
 
 __all__ = ["fei2021_dir", "read_velocity_profile", "read_kymograph", "kymograph_edge", "curve_squared_distances",
            "methods_msd", "velocity_msd", "measure_above",
-           "max_hoop_compression", "stage1_duration", "prestress", "pattern_extent", "wrinkle_onset"]
+           "max_hoop_compression", "stage1_duration", "prestress", "pattern_extent", "wrinkle_onset",
+           "kinematic_stages"]
 
 #: characteristic scales of the Methods' normalised squared distance
 L0_MM = 5.0
@@ -253,3 +254,39 @@ def wrinkle_onset(ds):
     x = ds.r.values[k] / ds.r.values[k, -1]
     return dict(tau=float(ds.tau.values[k]), R0=(float(R0[j[0]]), float(R0[j[-1]])),
                 r_over_rb=(float(x[j[0]]), float(x[j[-1]])), index=k)
+
+
+def kinematic_stages(ds, level=0.5):
+    """Where the model puts the three kinematic stages of SI III, from its velocity profiles.
+
+    The measure is the velocity at half the radius relative to uniform expansion,
+    ``rho(tau) = v(r_b/2) / (v_b/2)``: 0 while the interior is immobile and only the
+    edge moves (stage I), 1 for uniform expansion ``v ~ r`` (stage II), falling again
+    when the nutrient-starved centre slows while the edge keeps moving (stage III).
+    Stage II is taken to start when ``rho`` first rises through ``level`` (midway between
+    the two limits by default) and stage III to start when it first falls back below it
+    (linear interpolation between saved times).
+
+    Returns
+    -------
+    dict
+        ``tau`` and ``rho`` (arrays), ``stage2_start`` and ``stage3_start`` (tau; nan if not
+        reached) and ``rho_max``.
+    """
+    tau = ds.tau.values
+    r, v = ds.r.values, ds.v.values
+    rho = np.full(tau.size, np.nan)
+    for k in range(tau.size):
+        if v[k, -1] > 0:
+            rho[k] = np.interp(0.5 * r[k, -1], r[k], v[k]) / (0.5 * v[k, -1])
+
+    def crossing(start, rising):
+        for k in range(max(start, 1), tau.size):
+            a, b = rho[k - 1], rho[k]
+            if np.isfinite(a) and np.isfinite(b) and ((a < level <= b) if rising else (a >= level > b)):
+                return float(tau[k - 1] + (tau[k] - tau[k - 1]) * (level - a) / (b - a)), k
+        return float("nan"), tau.size
+
+    t2, k2 = crossing(1, True)
+    t3, _ = crossing(k2, False)
+    return {"tau": tau, "rho": rho, "stage2_start": t2, "stage3_start": t3, "rho_max": float(np.nanmax(rho))}
