@@ -54,5 +54,5 @@ class FitSettings:
 
 
 FULL = FitSettings()
-QUICK = FitSettings(grid=(4, 4), nodes=31, xatol=5e-2, maxiter=15, stencil=4, halfwidth=0.4, widenings=1,
+QUICK = FitSettings(grid=(4, 4), nodes=31, xatol=5e-2, maxiter=10, stencil=4, halfwidth=0.4, widenings=0,
                     bootstrap=100)

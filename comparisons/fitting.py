@@ -73,7 +73,7 @@ from comparisons.analysis import L0_MM, V0_UM_PER_MIN, curve_squared_distances, 
 from comparisons.fit_defaults import FRICTION_RANGE, FULL, NEAR_FRACTION, QUICK, UPTAKE_RANGE, FitSettings
 
 __all__ = ["FRICTION_RANGE", "UPTAKE_RANGE", "NEAR_FRACTION", "FitSettings", "FULL", "QUICK", "DataError",
-           "VelocityData", "read_velocity_data", "model_profiles", "model_runs", "squared_distances", "msd", "fit_velocity",
+           "VelocityData", "read_velocity_data", "model_profiles", "model_runs", "grid_axes", "squared_distances", "msd", "fit_velocity",
            "summary_lines", "write_synthetic_data", "fit_cache_dir", "PROFILE_COLUMNS", "KYMOGRAPH_COLUMNS"]
 
 log = logging.getLogger(__name__)
@@ -262,6 +262,11 @@ def model_runs(points, data: VelocityData, settings: FitSettings, cache_dir, sch
                      desc=desc, workers=workers)
 
 
+def grid_axes(settings: FitSettings):
+    """The fit grid's ``xi`` and ``Q_0`` values (log-spaced over `FRICTION_RANGE`, `UPTAKE_RANGE`)."""
+    return np.geomspace(*FRICTION_RANGE, settings.grid[0]), np.geomspace(*UPTAKE_RANGE, settings.grid[1])
+
+
 def _spline_min(lx, lq, z, fine=121):
     """Minimum of the bicubic spline through z(lx, lq): (lx*, lq*, z*, on_edge) and the fine grid."""
     from scipy.interpolate import RectBivariateSpline
@@ -318,8 +323,7 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
     nboot = st.bootstrap if bootstrap is None else int(bootstrap)
     data = read_velocity_data(data_dir)
     cache_dir = Path(cache_dir)
-    xs = np.geomspace(*FRICTION_RANGE, st.grid[0])
-    qs = np.geomspace(*UPTAKE_RANGE, st.grid[1])
+    xs, qs = grid_axes(st)
     nt = len(data.hours)
 
     # 1. the grid
@@ -490,11 +494,12 @@ def summary_lines(ds) -> list:
 
 
 def write_synthetic_data(folder, friction, uptake_rate, *, template=None, seed=0, nodes=FULL.nodes,
-                         radius_noise_mm=None):
+                         radius_noise_mm=None, velocity_noise=True):
     """Write velocity profiles and a kymograph that the model itself made, with measured-size noise.
 
     The profiles are the model's ``v`` at the template's radii (those inside the model's
-    biofilm) plus Gaussian noise of the template's ``v_std``; the kymograph is the model's
+    biofilm) plus Gaussian noise of the template's ``v_std`` (none if ``velocity_noise`` is
+    False); the kymograph is the model's
     ``r_b`` every 15 min from 0 to the last time plus Gaussian noise of ``radius_noise_mm``
     (default: the template kymograph's own scatter, estimated from its second differences).
     For checking that the fit recovers known parameters. Returns the folder.
@@ -514,7 +519,7 @@ def write_synthetic_data(folder, friction, uptake_rate, *, template=None, seed=0
         d = ds.sel(tau=float(sc.from_h(h)), method="nearest")
         r_m, v_m = sc.to_mm(d.r.values), sc.velocity_um_per_min(d.v.values)
         keep = r_t <= r_m[-1]
-        v = np.interp(r_t[keep], r_m, v_m) + rng.normal(0.0, 1.0, keep.sum()) * s_t[keep]
+        v = np.interp(r_t[keep], r_m, v_m) + rng.normal(0.0, 1.0, keep.sum()) * s_t[keep] * velocity_noise
         rows = np.column_stack([r_t[keep], v, s_t[keep]])
         np.savetxt(folder / f"velocity_profile_synthetic_t{h:g}h.csv", rows, delimiter=",", fmt="%.6g",
                    header=",".join(PROFILE_COLUMNS), comments="")

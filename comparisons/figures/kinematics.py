@@ -54,7 +54,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     runs, stages, rb, vb, rel = {}, {}, {}, {}, {}
     for key, (xi, q) in sets.items():
         ds = solve(ModelParameters(friction=xi, uptake_rate=q), tau_end=float(sc.from_h(T_END_H)),
-                   save_every=0.1 if quick else 0.025, nodes=51 if quick else 101, progress=progress)
+                   save_every=0.1 if quick else 0.025, nodes=31 if quick else 101, progress=progress)
         runs[key] = ds
         stages[key] = kinematic_stages(ds)
         t_h = np.asarray(sc.to_h(ds.tau.values))
