@@ -3,7 +3,7 @@
 A: log10 of the normalised MSD (Methods, "Fitting parameters from the velocity
 profiles") over the log-spaced grid of `comparisons.fitting`, with the Nelder-Mead
 optimum (star), the paper's xi = 20, Q_0 = 2 (circle), the near-optimal region
-MSD <= 1.1 MSD* (white contour, from the stencil around the optimum) and the bootstrap
+MSD <= 1.1 MSD* (cyan contour, from the stencil around the optimum, which reaches beyond the grid) and the bootstrap
 minima (dots). B: the MSD of each time at the optimum and at (20, 2) (SI Fig. S1B,
 which the paper plots for 40 times). C: the model's velocity profiles at the optimum
 (solid) and at (20, 2) (dotted) over the measured 0.7 % agar profiles (mean +- std,
@@ -48,7 +48,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     fig.colorbar(mesh, ax=axa, label="log10 normalised MSD")
     sx, sq = fit.stencil_friction.values, fit.stencil_uptake_rate.values
     level = (1 + a["near_fraction"]) * a["msd_opt"]
-    axa.contour(sx, sq, fit.stencil_msd.values.T, levels=[level], colors="w", linewidths=1.5)
+    axa.contour(sx, sq, fit.stencil_msd.values.T, levels=[level], colors="cyan", linewidths=1.5)
     axa.plot(fit.bootstrap_friction, fit.bootstrap_uptake_rate, ".", color="0.85", ms=2, alpha=0.6)
     axa.plot(*opt, "*", color="red", ms=16, mec="k")
     axa.plot(*paper, "o", color="orange", ms=10, mec="k")
@@ -64,7 +64,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
                                label=f"optimum xi = {opt[0]:.3g}, Q_0 = {opt[1]:.3g}"),
                         Line2D([], [], ls="", marker="o", color="orange", mec="k",
                                label=f"paper xi = {paper[0]:g}, Q_0 = {paper[1]:g}"),
-                        Line2D([], [], color="w", label=f"MSD <= {1 + a['near_fraction']:g} MSD*"),
+                        Line2D([], [], color="cyan", label=f"MSD <= {1 + a['near_fraction']:g} MSD* (stencil)"),
                         Line2D([], [], ls="", marker=".", color="0.6", label="bootstrap minima")],
                fontsize=8, loc="lower right", facecolor="0.4", labelcolor="w", framealpha=0.8)
 
