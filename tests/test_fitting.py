@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
@@ -124,12 +125,12 @@ def test_grid_sweep_resumes_after_the_process_is_killed(tmp_path, caplog):
     from comparisons.fitting import model_runs
 
     cache = tmp_path / "cache"
-    st = FitSettings(grid=(5, 5), nodes=51)
+    st = FitSettings(grid=(4, 4), nodes=31)
     script = tmp_path / "run.py"
     script.write_text(textwrap.dedent(f"""
         from comparisons.fit_defaults import FitSettings
         from comparisons.fitting import fit_velocity
-        fit_velocity(settings=FitSettings(grid=(5, 5), nodes=51), cache_dir={str(cache)!r}, progress=False,
+        fit_velocity(settings=FitSettings(grid=(4, 4), nodes=31), cache_dir={str(cache)!r}, progress=False,
                      workers=1)
     """))
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
@@ -142,22 +143,41 @@ def test_grid_sweep_resumes_after_the_process_is_killed(tmp_path, caplog):
         proc.kill()
         proc.wait()
     done = len(list(cache.glob("*.json")))
-    assert 4 <= done < 25, f"the sweep was not killed mid-grid ({done} of 25 runs cached)"
+    assert 4 <= done < 16, f"the sweep was not killed mid-grid ({done} of 16 runs cached)"
     data = read_velocity_data()
     xs, qs = grid_axes(st)
     caplog.set_level("INFO", logger="comparisons.sweep")
     runs = model_runs([(x, q) for x in xs for q in qs], data, st, cache, workers=1)
-    assert len(runs) == 25 and all("r_mm" in r for r in runs)
-    assert f"25 runs, {done} cached" in caplog.text  # only the rest was computed
-    assert len(list(cache.glob("*.json"))) == 25
+    assert len(runs) == 16 and all("r_mm" in r for r in runs)
+    assert f"16 runs, {done} cached" in caplog.text  # only the rest was computed
+    assert len(list(cache.glob("*.json"))) == 16
 
 
 # ------------------------------------------------------------------------------ the command line
+@contextlib.contextmanager
+def _shared(tmp_path_factory, name):
+    """A folder shared by the xdist workers of this run, held under a lock (the first worker fills it)."""
+    import fcntl
+
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent
+    folder = root / name
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(root / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield folder
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 @pytest.fixture(scope="module")
 def quick_out(tmp_path_factory):
-    """One quick fit through the command line; the figures below reuse its cache."""
-    out = tmp_path_factory.mktemp("quick")
-    assert main(["fit", "velocity", "--quick", "--out", str(out), "--no-progress", "--bootstrap", "50"]) == 0
+    """One quick fit through the command line, shared by the xdist workers; the figures reuse its cache."""
+    with _shared(tmp_path_factory, "fit-quick") as out:
+        if not (out / "fit-velocity.nc").exists():
+            assert main(["fit", "velocity", "--quick", "--out", str(out), "--no-progress", "--bootstrap", "50"]) == 0
     return out
 
 
@@ -173,18 +193,23 @@ def test_fit_command_writes_the_landscape_optimum_and_uncertainty(quick_out, cap
 
 
 @pytest.fixture(scope="module")
-def figures(quick_out):
-    """The three quick figures, made once on the quick fit's cache; their printed output is kept."""
-    import contextlib
+def figures(quick_out, tmp_path_factory):
+    """The three quick figures, made once (under the shared folder's lock) on the quick fit's cache."""
     import io
+    import pickle
 
     from comparisons.figures import make_figure
 
-    made = {}
-    for name in ("s1", "fig2e", "kinematics"):
-        buf = io.StringIO()
-        with contextlib.redirect_stdout(buf):
-            made[name] = (make_figure(name, quick_out, quick=True, progress=False), buf.getvalue())
+    with _shared(tmp_path_factory, "fit-quick") as out:
+        store = out / "figures.pickle"
+        if store.exists():
+            return pickle.loads(store.read_bytes())
+        made = {}
+        for name in ("s1", "fig2e", "kinematics"):
+            buf = io.StringIO()
+            with contextlib.redirect_stdout(buf):
+                made[name] = (make_figure(name, out, quick=True, progress=False), buf.getvalue())
+        store.write_bytes(pickle.dumps(made))
     return made
 
 

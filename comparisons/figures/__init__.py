@@ -59,8 +59,9 @@ def _figure_job(name, out_dir, quick, options, fresh):
     return name, summary, text.getvalue(), None
 
 
-#: made first: the longest, and those whose cached runs others reuse (fig4: s11, s12; s2: s3)
-_FIRST = ("accuracy-cost", "stability", "fig4", "s2", "euler-vs-lagrange", "kymograph-vs-experiment")
+#: made first: the longest, and those whose cached runs others reuse (fig4: s11, s12; s2: s3; s1: the fit
+#: that fig2e and kinematics read)
+_FIRST = ("accuracy-cost", "s1", "stability", "fig4", "s2", "euler-vs-lagrange", "kymograph-vs-experiment")
 
 
 def _make_all(out_dir, *, quick, progress, workers=None, **options):
