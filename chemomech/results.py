@@ -101,6 +101,7 @@ def machine_info() -> dict:
     }
 
 
+@functools.lru_cache(maxsize=1)
 def package_version() -> str:
     """The installed version of this distribution ('unknown' when run from a bare source tree)."""
     try:
