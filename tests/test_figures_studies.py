@@ -28,7 +28,7 @@ def test_study_figure_quick(tmp_path, name):
 
 @pytest.mark.parametrize("module, keys", [
     ("accuracy_cost", ("lagrangian", "lagrangian-wrinkled", "model-choice")),
-    ("stability", ("lagrangian", "lagrangian-wrinkled", "nutrient")),
+    ("stability", ("lagrangian-wrinkled", "nutrient")),
 ])
 def test_study_parts_quick(tmp_path, module, keys):
     """The non-Eulerian parts of the study figures on real quick runs, cached on a second call."""

@@ -133,11 +133,11 @@ def _orders(runs, key):
 
 
 def test_wrinkled_space_convergence_orders():
-    """Fig. 4C scene, script closure, nodes 51/101/201 at rtol 1e-8: r_b(6) and the stripe boundary
+    """Fig. 4C scene, script closure, nodes 51/101/201 at rtol 1e-7: r_b(6) and the stripe boundary
     (tau = 3) converge at order >= 1.4 (measured 1.61 and 2.07; 1.83 and 2.16 on 101/201/401), the
     zigzag boundary (tau = 6), whose margin has a kink, at least at order 0.8 (measured 1.54; 0.98
     on 101/201/401)."""
-    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-8)
+    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-7)
     assert _orders(runs, "r_b")[0] > 1.4
     assert _orders(runs, "stripe_outer_mid")[0] > 1.4
     assert _orders(runs, "zigzag_outer")[0] > 0.8

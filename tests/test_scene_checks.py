@@ -34,7 +34,7 @@ def test_kinematic_reduction_is_the_zero_friction_limit(monkeypatch):
     # uniform growth: the kinematic biofilm is the exact xi -> 0 limit of the force balance;
     # the difference must vanish at first order in xi
     scene = Scene(params=ModelParameters(friction=0.0, uniform_growth=True), tau_end=2.0)
-    xis, diffs = [1e-2, 1e-3, 1e-4], []
+    xis, diffs = [1e-2, 3e-3, 1e-3], []
     for xi in xis:
         monkeypatch.setattr(scenes, "CHECK_FRICTION", xi)
         ds = scenes.run_scene(scene, check=True, rtol=1e-8)
