@@ -41,7 +41,7 @@ def _lagrangian_family(cache, quick, progress, scheduler=None):
     from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
 
     if quick:
-        nodes, rtols, ref = [21, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
+        nodes, rtols, ref = [21, 101], [1e-3], dict(nodes=201, rtol=1e-6)
     else:
         nodes, rtols, ref = [21, 41, 61, 101, 161, 241], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-7)
     settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
@@ -70,7 +70,7 @@ def _wrinkled_family(cache, quick, progress, scheduler=None):
     from comparisons.studies import wrinkled_point
 
     if quick:
-        nodes, rtols, ref = [51, 101], [1e-3, 3e-5], dict(nodes=201, rtol=1e-6)
+        nodes, rtols, ref = [51, 101], [1e-3], dict(nodes=201, rtol=1e-6)
     else:
         nodes, rtols, ref = [51, 101, 201, 401], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-8)
     settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]

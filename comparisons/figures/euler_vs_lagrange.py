@@ -60,8 +60,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
     frictions = (20.0, 4.0)
-    tau_end = 1.0 if quick else 3.0
-    times = (0.5, 1.0) if quick else (1.0, 2.0, 3.0)
+    tau_end = 0.5 if quick else 3.0
+    times = (0.25, 0.5) if quick else (1.0, 2.0, 3.0)
     r_plot = np.linspace(0.0, 6.5, 651)
     summary, rows = {}, []
     fig, axes = plt.subplots(4, 6, figsize=(22, 12), sharex="col",

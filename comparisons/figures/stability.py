@@ -81,7 +81,8 @@ def _wrinkled_map(cache, quick, progress, scheduler=None):
     tol = 1e-3
     nodes = [51] if quick else [51, 101, 201]
     steps = [0.3, 0.1] if quick else [1.0, 0.3, 0.1, 0.03, 0.01]
-    refs = run_sweep(wrinkled_point, [dict(nodes=n, rtol=1e-8) for n in nodes], cache_dir=cache, workers=1,
+    ref_rtol = 1e-7 if quick else 1e-8
+    refs = run_sweep(wrinkled_point, [dict(nodes=n, rtol=ref_rtol) for n in nodes], cache_dir=cache, workers=1,
                      scheduler=scheduler, progress=progress, desc="wrinkled refs")
     grid = [dict(nodes=n, rtol=1e-6, fixed_step=dt) for n in nodes for dt in steps]
     res = run_sweep(wrinkled_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
@@ -89,7 +90,7 @@ def _wrinkled_map(cache, quick, progress, scheduler=None):
     cells = _cells(grid, res, lambda s: refs[nodes.index(s["nodes"])], ("r_b", "zigzag_outer"), tol,
                    "fixed_step", "nodes")
     return dict(name="Lagrangian TR-BDF2, wrinkled (xi = 36, sigma_c = 9), fixed step", xlabel="time step dtau",
-                ylabel="mesh nodes", reference="adaptive run (rtol 1e-8) at the same nodes", tolerance=tol,
+                ylabel="mesh nodes", reference=f"adaptive run (rtol {ref_rtol:g}) at the same nodes", tolerance=tol,
                 cells=cells)
 
 
@@ -157,7 +158,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     """Explicit Euler over (dt, xi) at dx = 0.08; the stable step grows with xi (SI: stiffness)."""
     from comparisons.studies import eulerian_point
 
-    tau_end, tol, dx = (0.5 if quick else 1.0), 1e-3, 0.08
+    tau_end, tol, dx = (0.5 if quick else 1.0), 1e-3, (0.1 if quick else 0.08)
     xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
     steps = [2e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
     refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x) for x in xis], cache_dir=cache,
