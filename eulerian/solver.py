@@ -21,9 +21,8 @@ nodes; see benchmarks/eulerian_bench.py): with eps = 2 dx, the max relative
 r_b error over tau is 1.8%, 0.54%, 0.20%, 0.084% for dx = 0.08, 0.04, 0.02,
 0.01 (observed order 1.7, 1.4, 1.3); interior v, c, sigma_tt errors converge
 at order ~1 (first-order upwind transport); the mass drift at order ~1.8.
-The default (dr = 0.02, eps = 0.04, 250 cells) took 71-73 s of wall time on a 2-core machine
-(measured with `biofilm run eulerian --grid polar --tau-end 3`; `benchmarks/eulerian_bench.py`
-measures it against the Lagrangian solver).
+The wall time of the default (dr = 0.02, eps = 0.04, 250 cells) is what
+`benchmarks/eulerian_bench.py` prints, beside its error against the Lagrangian solver.
 The largest stable explicit Euler step (to tau = 1) scales as dx^2 and
 grows sublinearly with xi: dt*/dx^2 ~ 0.09 (xi = 4), 0.19 (20), 0.4 (100).
 
