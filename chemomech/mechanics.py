@@ -200,19 +200,7 @@ def piola_stress_derivatives(F_rr, F_tt, growth_stretch, poisson_ratio=None):
             "tt_Ftt": 1 + 3 * b / F_tt,
             "tt_lam": -6 * b / lam,
         }
-    out = {}
-    args = [F_rr, F_tt, lam]
-    for i, name in enumerate(("Frr", "Ftt", "lam")):
-        h = 1e-6 * np.maximum(np.abs(args[i]), 1e-3)
-        up = list(args)
-        dn = list(args)
-        up[i] = args[i] + h
-        dn[i] = args[i] - h
-        Su = piola_stress(*up, poisson_ratio)
-        Sd = piola_stress(*dn, poisson_ratio)
-        out["rr_" + name] = (Su[0] - Sd[0]) / (2 * h)
-        out["tt_" + name] = (Su[1] - Sd[1]) / (2 * h)
-    return out
+    return _central_differences(lambda *a: piola_stress(*a, poisson_ratio), (F_rr, F_tt, lam), ("rr_", "tt_"))
 
 
 def plane_stress_derivatives(F_rr, F_tt, growth_stretch, poisson_ratio=None):
@@ -246,18 +234,21 @@ def plane_stress_derivatives(F_rr, F_tt, growth_stretch, poisson_ratio=None):
             "tt_Ftt": 2 * F_tt * il2 + 2 * g2 / F_tt,
             "tt_lam": -2 * F_tt**2 * il2 / lam - 4 * g2 / lam,
         }
+    return _central_differences(lambda Frr, Ftt, lm: plane_stress(Frr / lm, Ftt / lm, poisson_ratio),
+                                (F_rr, F_tt, lam), ("g_", "rr_", "tt_"))
+
+
+def _central_differences(fun, args, keys):
+    """d fun_k / d args_i by central differences (relative step 1e-6), as {keys[k] + name_i: ...}."""
     out = {}
-    args = [F_rr, F_tt, lam]
     for i, name in enumerate(("Frr", "Ftt", "lam")):
         h = 1e-6 * np.maximum(np.abs(args[i]), 1e-3)
-        up = list(args)
-        dn = list(args)
+        up, dn = list(args), list(args)
         up[i] = args[i] + h
         dn[i] = args[i] - h
-        su = plane_stress(up[0] / up[2], up[1] / up[2], poisson_ratio)
-        sd = plane_stress(dn[0] / dn[2], dn[1] / dn[2], poisson_ratio)
-        for k, key in enumerate(("g_", "rr_", "tt_")):
-            out[key + name] = (su[k] - sd[k]) / (2 * h)
+        fu, fd = fun(*up), fun(*dn)
+        for k, key in enumerate(keys):
+            out[key + name] = (fu[k] - fd[k]) / (2 * h)
     return out
 
 

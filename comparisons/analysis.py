@@ -194,13 +194,23 @@ def prestress(ds):
     """
     if ds.attrs.get("poisson_ratio", "none") != "none":
         raise ValueError("prestress: the incompressible law only (poisson_ratio = none)")
+    arr, att = elastic_stretches(ds)
+    g = ds.vertical_stretch.values
+    return arr**2 - g**2, att**2 - g**2
+
+
+def elastic_stretches(ds):
+    """Elastic stretches (F_e,rr, F_e,tt) of the flat film at the nodes, arrays (tau, R0), incompressible law.
+
+    F_e,tt = r/(R0 lambda_g), F_e,rr = 1/(gamma F_e,tt), and F_e = gamma^(-1/2) at R0 = 0 (see
+    `prestress`); the pre-strains are |eps0_ii| = 1 - F_e,ii.
+    """
     R0 = ds.R0.values
     r, lam, g = ds.r.values, ds.growth_stretch.values, ds.vertical_stretch.values
     att = np.empty_like(r)
     att[:, 1:] = r[:, 1:] / (R0[1:] * lam[:, 1:])
     att[:, 0] = g[:, 0] ** -0.5
-    arr = 1.0 / (g * att)
-    return arr**2 - g**2, att**2 - g**2
+    return 1.0 / (g * att), att
 
 
 def _outer_crossing(x, m):

@@ -214,11 +214,7 @@ def _cmd_figure(args) -> int:
     from chemomech.errors import ConvergenceError, ParameterError
 
     try:
-        if args.out.exists() and not args.out.is_dir():
-            raise ParameterError("--out", str(args.out), "a folder (this path is a file)")
-        from chemomech.results import check_output_path
-
-        check_output_path(args.out / f"{args.name}.png", flag="--out")
+        _check_out_folder(args.out, f"{args.name}.png")
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, {}))
         return EXIT_BAD_INPUT
@@ -242,6 +238,16 @@ def _cmd_figure(args) -> int:
     return 0
 
 
+def _check_out_folder(folder: Path, filename: str) -> Path:
+    """``folder/filename``, refused (`ParameterError` naming ``--out``) if it could not be written."""
+    from chemomech.errors import ParameterError
+    from chemomech.results import check_output_path
+
+    if folder.exists() and not folder.is_dir():
+        raise ParameterError("--out", str(folder), "a folder (this path is a file)")
+    return check_output_path(folder / filename, flag="--out")
+
+
 def _cmd_fit(args) -> int:
     if getattr(args, "target", None) is None:
         _err("biofilm fit", "name what to fit: velocity")
@@ -255,12 +261,7 @@ def _cmd_fit(args) -> int:
     try:
         if args.bootstrap is not None and not (0 <= args.bootstrap <= MAX_BOOTSTRAP):
             raise ParameterError("--bootstrap", args.bootstrap, f"0 ... {MAX_BOOTSTRAP}")
-        if args.out.exists() and not args.out.is_dir():
-            raise ParameterError("--out", str(args.out), "a folder (this path is a file)")
-        from chemomech.results import check_output_path
-
-        out_file = args.out / "fit-velocity.nc"
-        check_output_path(out_file, flag="--out")
+        out_file = _check_out_folder(args.out, "fit-velocity.nc")
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, {}))
         return EXIT_BAD_INPUT

@@ -70,7 +70,8 @@ def _stored_key(task, kwargs) -> dict:
     """
     from chemomech.results import SOLVER_PACKAGES, full_key
 
-    return full_key({"task": _task_name(task), "kwargs": _jsonable(kwargs)}, SOLVER_PACKAGES + (task.__module__,))
+    key = full_key({"task": _task_name(task), "kwargs": _jsonable(kwargs)}, SOLVER_PACKAGES + (task.__module__,))
+    return json.loads(json.dumps(key, default=repr))  # as stored: JSON values only
 
 
 def cache_key(task, kwargs: dict) -> str:
@@ -107,7 +108,7 @@ def cached_result(task, kwargs, cache_dir):
     if js.exists():
         try:
             entry = json.loads(js.read_text())
-            ok = entry.get("key") == json.loads(json.dumps(stored, default=repr)) and \
+            ok = entry.get("key") == stored and \
                 entry.get("checksum") == _json_checksum(entry["result"])
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
             log.warning("cache entry %s is unreadable (%s): recomputing", js, type(exc).__name__)
@@ -129,7 +130,7 @@ def _store(result, task, kwargs, cache_dir: Path):
         fd, tmp = tempfile.mkstemp(prefix=f".{js.name}.", suffix=".tmp", dir=cache_dir)
         try:
             with os.fdopen(fd, "w") as f:
-                json.dump({"key": json.loads(json.dumps(stored, default=repr)), "checksum": _json_checksum(body),
+                json.dump({"key": stored, "checksum": _json_checksum(body),
                            "result": body}, f, indent=1)
             os.replace(tmp, js)
         finally:

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["SCENES", "REFERENCE", "RIM_FROM", "NUMERICS", "scaled_critical_stress", "scene_runs", "onsets",
-           "run_onset", "pattern_bounds", "kymograph", "place_name", "elastic_stretches", "strain_phases",
+           "run_onset", "pattern_bounds", "kymograph", "place_name", "strain_phases",
            "on_normalised_radius"]
 
 #: the published script's scene (Fig. 4C): (xi, sigma_c), the reference of the xi^(2/3) scaling
@@ -178,13 +178,14 @@ def _crossings(r, m):
 
     The inner one is 0 if the region contains the centre; the outer one is r_b if it reaches the rim.
     """
+    from .analysis import _outer_crossing
+
     inside = m >= 0
     if not inside.any():
         return float("nan"), float("nan")
-    i, k = int(np.flatnonzero(inside)[0]), int(np.flatnonzero(inside)[-1])
+    i = int(np.flatnonzero(inside)[0])
     inner = 0.0 if i == 0 else float(r[i - 1] + (r[i] - r[i - 1]) * m[i - 1] / (m[i - 1] - m[i]))
-    outer = float(r[-1]) if k == len(r) - 1 else float(r[k] + (r[k + 1] - r[k]) * m[k] / (m[k] - m[k + 1]))
-    return inner, outer
+    return inner, _outer_crossing(r, m)
 
 
 def pattern_bounds(ds, sigma_c=None):
@@ -227,20 +228,6 @@ def kymograph(ds, r_edges, *, normalised=False):
         A[k, inside] = np.interp(rc[inside], r[k], amp[k])
         S[k, inside] = np.interp(rc[inside], r[k], shp[k])
     return A, S, rc[None, :] <= r[:, -1:]
-
-
-def elastic_stretches(ds):
-    """Elastic stretches (F_e,rr, F_e,tt) of the flat film at the nodes, arrays (tau, R0), incompressible law.
-
-    F_e,tt = r/(R0 lambda_g), F_e,rr = 1/(gamma F_e,tt), and F_e = gamma^(-1/2) at R0 = 0, as
-    in `comparisons.analysis.prestress`; the pre-strains are |eps0_ii| = 1 - F_e,ii.
-    """
-    R0 = ds.R0.values
-    r, lam, g = ds.r.values, ds.growth_stretch.values, ds.vertical_stretch.values
-    att = np.empty_like(r)
-    att[:, 1:] = r[:, 1:] / (R0[1:] * lam[:, 1:])
-    att[:, 0] = g[:, 0] ** -0.5
-    return 1.0 / (g * att), att
 
 
 def strain_phases(eps_tt, eps_rr, sigma_c, closure="script"):

@@ -51,9 +51,13 @@ class _EulerianBase(PDEBase):
     complex_valued = False
 
     def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise",
-                 python_caller: bool = False):
+                 python_caller: bool = False, kernel: str | None = None):
         super().__init__()
         self.on_nonfinite = on_nonfinite
+        #: the rhs implementation: 'numba' (compiled kernels) or 'numpy' (the slow reference);
+        #: None follows the backend py-pde asks for. Independent of the backend py-pde compiles
+        #: its own stepper with.
+        self.kernel = kernel
         #: the rhs is called from Python (scipy's integrators): skip compiling a closure around
         #: the cached kernel (2-7 s per solve, measured) and call the kernel directly
         self.python_caller = python_caller
@@ -65,10 +69,6 @@ class _EulerianBase(PDEBase):
         out = state.copy()
         out.data[...] = self._numpy_rate(state.data, state.grid)
         return out
-
-    #: the rhs implementation: 'numba' (compiled kernels) or 'numpy' (the slow reference); set by
-    #: `eulerian.solve`, independent of the backend py-pde compiles its own stepper with
-    kernel = None
 
     def make_evolution_rate(self, state, backend):
         grid = state.grid

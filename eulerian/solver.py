@@ -182,12 +182,14 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     pde_backend = "numpy" if method == "explicit" else backend
     if grid == "polar":
         g = PolarSymGrid(domain, cells)
-        eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller)
+        eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
+                              kernel=backend)
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
-        eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller)
+        eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
+                              kernel=backend)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
@@ -224,7 +226,6 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
     try:
-        eq.kernel = backend
         eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
     except ConvergenceError:
         raise

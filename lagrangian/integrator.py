@@ -129,12 +129,12 @@ class TRBDF2:
                 dz[self.held] = 0.0
             z = z + dz
             self.stats["newton"] += 1
-            if np.all(np.isfinite(z)):
-                self._last = z
             w = dz / scale
             nrm = math.sqrt(w.dot(w) / w.size)
             if not np.isfinite(nrm):
                 return None, "non-finite Newton update"
+            if self.jacobian_at_iterate:  # only then read, by the retry below (a finite update: z finite)
+                self._last = z
             if prev is not None:
                 rate = nrm / prev
                 if rate >= 0.9:

@@ -49,5 +49,4 @@ def test_study_parts_quick(tmp_path, module, keys):
         else:  # stability: every cell classified by the solver's own detection
             assert all(c["cls"] in mod.CLASSES for c in part["cells"])
     again, _ = run_parts(parts, tmp_path, quick=True, progress=False)
-    assert [len(a.get("points") or a.get("cells")) for a in again] == [len(f.get("points") or f.get("cells"))
-                                                                       for f in first]
+    assert again == first  # every run served by the cache: the same numbers, walls included

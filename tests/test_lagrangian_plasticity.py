@@ -12,15 +12,12 @@ import pytest
 from chemomech import ModelParameters, ParameterError
 from lagrangian import solve
 from lagrangian.mesh import graded_mesh
+from test_lagrangian import _slope  # the tests folder is on the path (pytest rootdir), as below
 from lagrangian.model import ForceBalanceModel
 
 XI = 4.0
 DEF = ModelParameters(friction=XI, plasticity="deformation", yield_stress=0.2, hardening_exponent=2.0)
 VM = ModelParameters(friction=XI, plasticity="von-mises", yield_stress=0.2, plastic_modulus=0.1)
-
-
-def _slope(h, err):
-    return np.polyfit(np.log(h), np.log(err), 1)[0]
 
 
 def _q(ds):
@@ -146,8 +143,9 @@ def test_yielded_film_moves_like_an_elastic_film_with_a_larger_friction(s14_runs
 def test_with_von_mises_the_stresses_fall_when_growth_stops_while_the_deformation_stays():
     """SI VII (data not shown there): growth off at tau = 3 (30 h), watched for 5 h.
 
-    Measured (51 nodes): von Mises mean |sigma_tt| falls by ~75 % while r_b moves 2.3 %; the
-    elastic film (xi = 4) loses ~23 % of its stress and moves 6.9 %.
+    Measured at the 31 nodes run here: von Mises mean |sigma_tt| falls by 65 % while r_b moves
+    2.3 %; the elastic film (xi = 4) loses 22 % of its stress and moves 6.9 % (at 51 nodes: ~75 %,
+    2.3 %, 23 %, 6.9 %).
     """
     out = {}
     for name, kw in (("elastic", {}), ("von-mises", dict(plasticity="von-mises", yield_stress=0.2))):

@@ -53,7 +53,7 @@ def test_first_onset_is_where_the_hoop_prestress_first_reaches_sigma_c(wrinkled)
         assert not (A[:k] > 0).any()
         np.testing.assert_array_equal(A[k] > 0, -stt0[k] > sc, err_msg=f"{xi}, {sc}")
         j = int(np.argmax(-stt0[k]))
-        assert A[k, j] == A[k].max() or ds.attrs["closure"] == "si"
+        assert A[k, j] == A[k].max()
 
 
 @pytest.mark.parametrize("closure", ["script", "si"])

@@ -18,11 +18,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["flag_error", "finite", "in_range", "positive_int", "refuse", "fmt", "COMMON_FLAGS"]
-
-#: the physical parameter names of the core -> the flags that set them (for messages)
-COMMON_FLAGS = {"friction": "--friction", "tau_end": "--tau-end", "save_every": "--save-every"}
-
+__all__ = ["flag_error", "in_range", "positive_int", "refuse", "fmt", "add_time_options", "time_settings"]
 
 def fmt(value) -> str:
     """A default as the help states it."""
@@ -36,12 +32,6 @@ def flag_error(flag: str, value, allowed: str, hint: str = ""):
     from chemomech import ParameterError
 
     return ParameterError(flag, value, allowed, hint=hint)
-
-
-def finite(flag: str, value) -> float:
-    if not (isinstance(value, (int, float)) and math.isfinite(value)):
-        raise flag_error(flag, value, "a finite number")
-    return float(value)
 
 
 def in_range(flag: str, value, lo=None, hi=None, *, lo_open=False, hi_open=False, allow_inf=False) -> float:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from . import add_time_options, flag_error, fmt, in_range, positive_int, refuse, time_settings
+from . import add_time_options, fmt, in_range, positive_int, refuse, time_settings
 
 __all__ = ["DESCRIPTION", "add_arguments", "settings", "run", "FLAGS", "APPLIES"]
 
@@ -80,10 +80,6 @@ def add_arguments(parser):
 
 def settings(args) -> dict:
     """Validated settings of one run (raises `ParameterError` naming the flag)."""
-    from nutrient3d.defaults import DR_LIMIT, DZ_LIMIT
-
-    from chemomech.parameters import AGAR_MODELS
-
     model = args.model
     out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     out["model"] = model
@@ -96,18 +92,9 @@ def settings(args) -> dict:
     out["mesh"] = args.mesh or "axisymmetric"
     out["rtol"] = None if args.rtol is None else in_range("--rtol", args.rtol, 0, 0.1, lo_open=True)
     out["nodes"] = None if args.nodes is None else positive_int("--nodes", args.nodes, 3)
-    if model == "A":
-        return out
-    base = AGAR_MODELS["B" if model in ("B", "plane") else "C"]
-    radius = base.radius if out["radius"] is None else out["radius"]
-    depth = base.depth if out["depth"] is None else out["depth"]
-    for dest, flag, limit, what in (("dr", "--dr", min(DR_LIMIT, radius / 4), f"min({fmt(DR_LIMIT)}, R_s/4)"),
-                                    ("dz", "--dz", min(DZ_LIMIT, depth / 2), f"min({fmt(DZ_LIMIT)}, H_s/2)")):
-        v = getattr(args, dest)
-        out[dest] = None if v is None else in_range(flag, v, 0, limit, lo_open=True)
-        if v is not None and v > limit:  # pragma: no cover - in_range raised
-            raise flag_error(flag, v, f"(0, {what}]")
-    out["ratio"] = None if args.ratio is None else in_range("--ratio", args.ratio, 1, 2)
+    # the spacings and the grading are checked by `nutrient3d.solve` before any work, against the
+    # limits of `nutrient3d.defaults` (FLAGS names them on the command line)
+    out.update(dr=args.dr, dz=args.dz, ratio=args.ratio)
     return out
 
 

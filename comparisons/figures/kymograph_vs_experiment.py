@@ -114,7 +114,8 @@ def fit_critical_stress(t_target_h, cache, *, quick=False, progress=False, sched
     runs = run_sweep(wrinkled_run, [dict(friction=XI_07, critical_stress=float(g), closure="script", tau_end=tau_end,
                                          **num) for g in grid], cache_dir=cache, scheduler=scheduler,
                      progress=progress, desc="sigma_c grid")
-    taus = np.array([tau_end + 1.0 if run_onset(d) is None else run_onset(d)["tau"] for d in runs])
+    onsets = [run_onset(d) for d in runs]
+    taus = np.array([tau_end + 1.0 if on is None else on["tau"] for on in onsets])
     f = taus - target
     k = int(np.argmax(f > 0))
     if not (f[0] < 0 < f[-1]) or k == 0:
@@ -174,7 +175,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import Scales
     from chemomech.results import write_atomic
     from comparisons.figures._wrinkle_plot import CURVES
-    from comparisons.wrinkles import pattern_bounds, place_name, scene_runs
+    from comparisons.wrinkles import pattern_bounds, place_name, scaled_critical_stress, scene_runs
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -184,7 +185,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     cache = out_dir / "cache" / ("kymo-fit-quick" if quick else "kymo-fit")
     sc07, fit = fit_critical_stress(dat["0.7"]["radial"]["t_h"], cache, quick=quick, progress=progress,
                                     scheduler=opts.get("scheduler"))
-    sc04 = sc07 * (XI_04 / XI_07) ** (2.0 / 3.0)
+    sc04 = scaled_critical_stress(XI_04, reference=(XI_07, sc07))
     ratio, power = friction_ratio_from_leading_angle()
     scenes = {"0.7": (XI_07, sc07), "0.4": (XI_04, sc04)}
     need = needed_critical_stress(XI_04, dat["0.4"]["radial"]["t_h"], cache, quick=quick)

@@ -29,7 +29,7 @@ EPS_RANGE = {"4D": (-0.3, 0.55), "4C": (-0.6, 0.9)}
 
 def _paths(flat):
     """Pre-strains (|eps_tt|, |eps_rr|) of the centre and the edge along the flat run."""
-    from comparisons.wrinkles import elastic_stretches
+    from comparisons.analysis import elastic_stretches
 
     frr, ftt = elastic_stretches(flat)
     return {"centre": (1 - ftt[:, 0], 1 - frr[:, 0]), "edge": (1 - ftt[:, -1], 1 - frr[:, -1])}

@@ -80,9 +80,10 @@ def effective_friction_grid(targets: dict, xis=(10.0, 20.0, 35.0, 60.0, 100.0), 
     for k, tgt in targets.items():
         m = np.array([rb_misfit(ds, tgt) for ds in runs])
         j = int(np.clip(np.argmin(m), 1, len(xis) - 2))
-        a, b, _ = np.polyfit(lx[j - 1:j + 2], m[j - 1:j + 2], 2)
+        coef = np.polyfit(lx[j - 1:j + 2], m[j - 1:j + 2], 2)
+        a, b, _ = coef
         x = float(np.clip(-b / (2 * a), lx[0], lx[-1])) if a > 0 else float(lx[np.argmin(m)])
-        out[k] = {"xi": float(np.exp(x)), "misfit": float(np.polyval(np.polyfit(lx[j - 1:j + 2], m[j - 1:j + 2], 2), x)),
+        out[k] = {"xi": float(np.exp(x)), "misfit": float(np.polyval(coef, x)),
                   "evaluations": len(xis)}
     return out
 
