@@ -36,9 +36,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg.lapack import dgbtrf, dgbtrs
-
 from chemomech import ConvergenceError
+
+from .lapack import load as _load_lapack
+
+dgbtrf, dgbtrs = _load_lapack()
 
 __all__ = ["TRBDF2", "StepStats"]
 
