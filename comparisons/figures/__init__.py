@@ -42,10 +42,12 @@ def _figure_job(name, out_dir, quick, options, fresh):
     """One figure in a worker process: its printed summary captured, returned with its result."""
     import contextlib
     import io
+    import time
 
     from chemomech.results import fresh_cache
 
     text = io.StringIO()
+    start = time.perf_counter()
     try:
         with contextlib.redirect_stdout(text), fresh_cache(fresh):
             summary = make_figure(name, out_dir, quick=quick, progress=False, **options)
@@ -56,6 +58,7 @@ def _figure_job(name, out_dir, quick, options, fresh):
         raise
     except Exception as exc:  # noqa: BLE001 - reported by the parent, after the other figures
         return name, None, text.getvalue(), f"{type(exc).__name__}: {exc}"
+    print(f"  ({name} made in {time.perf_counter() - start:.1f} s of wall time)", file=text)
     return name, summary, text.getvalue(), None
 
 
