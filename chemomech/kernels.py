@@ -1,19 +1,46 @@
 """Scalar kernels of the core laws, compilable by numba.
 
-The same laws as `chemomech.growth` and `chemomech.mechanics`, written with plain
-arithmetic and ``np.maximum`` only, so that one definition serves numpy arrays and
-``numba.njit``-compiled loops: each kernel is ``register_jitable``, so it can be called
-directly from inside an ``@numba.njit`` function (or compiled alone with ``numba.njit(kernel)``). `tests/test_chemomech_kernels.py` checks that each kernel,
-plain and compiled, equals the array law it mirrors.
+Two kinds. The first (`monod_k`, `growth_rate_k`, `incompressible_membrane_k`,
+`incompressible_membrane_2d_k`) are the laws of `chemomech.growth` and
+`chemomech.mechanics` written with plain arithmetic and ``np.maximum`` only, so that one
+definition serves numpy arrays and ``numba.njit``-compiled loops: each is
+``register_jitable``, callable from inside an ``@numba.njit`` function (or compiled alone
+with ``numba.njit(kernel)``).
+
+The second are compiled scalar kernels (``numba.njit(cache=True)``) of the full film law,
+for the Eulerian solvers to call per cell or face, each a transcription of the array law
+it names (the readable reference):
+
+* `plane_stress_k` / `membrane_k`: the flat-film stress of the incompressible law,
+  the compressible law (`chemomech.compressible_stress`, Newton for gamma) and
+  deformation-theory plasticity (`chemomech.plasticity.deformation_stress`), chosen by
+  the codes `LAW_INCOMPRESSIBLE`, `LAW_COMPRESSIBLE`, `LAW_DEFORMATION`;
+* `wrinkle_closure_k` (`chemomech.wrinkle_closure`, codes `CLOSURE_SCRIPT`,
+  `CLOSURE_SI`) with the script's regime flags `wrinkle_regime_k`;
+* `film_stress_k`: both in the Lagrangian model's order, T = gamma sigma (relaxed),
+  A~^2, S~^2, q; `film_stress_2d_k` the same for a general in-plane F (principal frame
+  of B = F_e F_e^T, roles stated there).
+
+`tests/test_chemomech_kernels.py` checks each kernel, plain and compiled, against the
+array law it mirrors.
 """
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 from numba.extending import register_jitable
 
+from .closures import check_closure
+from .errors import ParameterError
+from .mechanics import lame_ratio
+
 __all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "incompressible_membrane_2d_k",
-           "growth_law_coefficients"]
+           "growth_law_coefficients", "LAW_INCOMPRESSIBLE", "LAW_COMPRESSIBLE", "LAW_DEFORMATION",
+           "CLOSURE_SCRIPT", "CLOSURE_SI", "PHASE_FLAT", "PHASE_STRIPES", "PHASE_ZIGZAG", "law_code",
+           "closure_code", "law_arguments", "compressible_vertical_stretch_k", "deformation_factor_k",
+           "plane_stress_k", "membrane_k", "wrinkle_regime_k", "wrinkle_closure_k", "film_stress_k",
+           "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k"]
 
 
 @register_jitable
@@ -67,3 +94,328 @@ def incompressible_membrane_2d_k(F11, F12, F21, F22, lam):
     b12 = (F11 * F21 + F12 * F22) / l2
     b22 = (F21 * F21 + F22 * F22) / l2
     return gamma, gamma * (b11 - g2), gamma * b12, gamma * (b22 - g2)
+
+
+# ---------------------------------------------------------------------------------------------
+# Compiled scalar kernels of the full film law (elastic laws, deformation theory, closures).
+#
+# Each is a scalar transcription of the array law named in its docstring (`chemomech.mechanics`,
+# `chemomech.plasticity`, `chemomech.wrinkling`), compiled with ``numba.njit`` so the Eulerian
+# kernels can call it per cell or face; the array laws are the readable references and
+# tests/test_chemomech_kernels.py checks every kernel against them (to ~1e-12 relative).
+
+#: Law codes of `plane_stress_k`: incompressible neo-Hookean, compressible neo-Hookean
+#: (Lambda = `lame`), deformation-theory plasticity (incompressible elastic part).
+LAW_INCOMPRESSIBLE = 0
+LAW_COMPRESSIBLE = 1
+LAW_DEFORMATION = 2
+#: Closure codes of `wrinkle_closure_k` (the names of `chemomech.closures.CLOSURES`).
+CLOSURE_SCRIPT = 0
+CLOSURE_SI = 1
+#: Phases returned by the closure kernels (as `WrinkleState.phase`).
+PHASE_FLAT, PHASE_STRIPES, PHASE_ZIGZAG = 0, 1, 2
+
+_jit = nb.njit(cache=True, error_model="numpy")
+
+
+def law_code(poisson_ratio=None, plasticity=None):
+    """The law code of `plane_stress_k` for a `poisson_ratio` (None: incompressible) or `plasticity`.
+
+    >>> law_code(), law_code(0.37), law_code(plasticity="deformation")
+    (0, 1, 2)
+    """
+    if plasticity is not None:
+        if plasticity != "deformation":
+            raise ParameterError("plasticity", plasticity, "None or 'deformation'",
+                                 hint="the von Mises law carries a history and has no scalar kernel")
+        if poisson_ratio is not None:
+            raise ParameterError("poisson_ratio", poisson_ratio, "None with plasticity")
+        return LAW_DEFORMATION
+    return LAW_INCOMPRESSIBLE if poisson_ratio is None else LAW_COMPRESSIBLE
+
+
+def closure_code(closure) -> int:
+    """The closure code of `wrinkle_closure_k` for a closure name of `chemomech.closures.CLOSURES`.
+
+    >>> closure_code("script"), closure_code("si")
+    (0, 1)
+    """
+    return CLOSURE_SI if check_closure(closure) == "si" else CLOSURE_SCRIPT
+
+
+def law_arguments(params):
+    """(law, lame, yield_stress, exponent, sigma_c, b, closure) of a `chemomech.ModelParameters`.
+
+    The positional arguments that `film_stress_k` and `film_stress_2d_k` take after the
+    stretches (and before the regime flags); lame is inf for the incompressible laws.
+    """
+    law = law_code(params.poisson_ratio, params.plasticity)
+    lame = lame_ratio(params.poisson_ratio)
+    return (law, float(lame), float(params.yield_stress), float(params.hardening_exponent),
+            float(params.critical_stress), float(params.wrinkle_shape), closure_code(params.closure))
+
+
+@_jit
+def compressible_vertical_stretch_k(Je, lame):
+    """gamma solving (gamma^2 - 1) + Lambda ln(gamma J_e) = 0 (see `compressible_vertical_stretch`).
+
+    Newton in y = ln gamma from y0 = max(0, -ln J_e), monotone (convex increasing residual);
+    same tolerance (1e-14) and iteration cap (60) as the array law.
+    """
+    lnJe = np.log(Je)
+    y = max(0.0, -lnJe)
+    for _ in range(60):
+        e2 = np.exp(2 * y)
+        g = e2 - 1.0 + lame * (y + lnJe)
+        step = g / (2 * e2 + lame)
+        y = y - step
+        if abs(step) <= 1e-14 * (1 + abs(y)):
+            break
+    return np.exp(y)
+
+
+@_jit
+def deformation_factor_k(e, yield_stress, exponent):
+    """c = sigma_e/e = 1/(1 + x^n), x = sigma_e/sigma_Y0, e = sigma_e (1 + x^n) (see `deformation_factor`).
+
+    Newton on x + x^(n+1) = e/sigma_Y0 from x0 = min(a, a^(1/(n+1))), as
+    `chemomech.plasticity.deformation_equivalent_stress` (tolerance 1e-14, at most 200 steps).
+    """
+    if np.isinf(yield_stress):
+        return 1.0
+    n = exponent
+    a = abs(e) / yield_stress
+    x = min(a, a ** (1.0 / (n + 1.0)))
+    for _ in range(200):
+        xn = x**n
+        step = (x + xn * x - a) / (1.0 + (n + 1.0) * xn)
+        x = x - step
+        if abs(step) <= 1e-14 * max(x, 1e-300):
+            break
+    x = (yield_stress * x) / yield_stress   # as the array law: sigma_e, then x = sigma_e/sigma_Y0
+    return 1.0 / (1.0 + x**n)
+
+
+@_jit
+def plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent):
+    """gamma, sigma_rr, sigma_tt (Cauchy / G_b) of the flat film at principal elastic stretches.
+
+    Parameters
+    ----------
+    Fe_rr, Fe_tt : float
+        Principal elastic stretches a_rr, a_tt (F_e = F/lambda_g; dimensionless).
+    law : int
+        `LAW_INCOMPRESSIBLE` (`incompressible_stress`: gamma = 1/(a_rr a_tt),
+        sigma = a^2 - gamma^2), `LAW_COMPRESSIBLE` (`compressible_stress` with
+        Lambda = `lame`: gamma from `compressible_vertical_stretch_k`,
+        sigma = (a^2 + Lambda ln(gamma J_e) - 1)/(gamma J_e)) or `LAW_DEFORMATION`
+        (`deformation_stress`: c(e) times the incompressible stress, e the von Mises
+        measure of E = B - tr(B)/3 I).
+    lame : float
+        Lambda = lambda_b/G_b (compressible law only).
+    yield_stress, exponent : float
+        sigma_Y0/G_b and n of deformation theory (inf: the elastic law).
+    """
+    if law == LAW_COMPRESSIBLE:
+        Je = Fe_rr * Fe_tt
+        gamma = compressible_vertical_stretch_k(Je, lame)
+        j3 = gamma * Je
+        iso = lame * np.log(j3) - 1.0
+        return gamma, (Fe_rr * Fe_rr + iso) / j3, (Fe_tt * Fe_tt + iso) / j3
+    gamma = 1.0 / (Fe_rr * Fe_tt)
+    Br = Fe_rr * Fe_rr
+    Bt = Fe_tt * Fe_tt
+    Bz = gamma * gamma
+    if law == LAW_DEFORMATION and not np.isinf(yield_stress):
+        m = (Br + Bt + Bz) / 3.0
+        Er, Et, Ez = Br - m, Bt - m, Bz - m
+        e = np.sqrt(1.5 * (Er * Er + Et * Et + Ez * Ez))
+        c = deformation_factor_k(e, yield_stress, exponent)
+        return gamma, c * (Br - Bz), c * (Bt - Bz)
+    return gamma, Br - Bz, Bt - Bz
+
+
+@_jit
+def membrane_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent):
+    """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt of the flat film (`plane_stress_k`).
+
+    The products gamma sigma are the membrane (thickness-integrated) stresses per H G_b.
+    """
+    g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
+    return g, g * srr, g * stt
+
+
+@_jit
+def wrinkle_regime_k(s_rr0, s_tt0, sigma_c):
+    """The script closure's regime flags (wrinkled: D >= 0, zigzag: D - 2 D12 >= 0) (`wrinkle_regime`).
+
+    D = -s0_tt - sigma_c, D12 = s0_rr - s0_tt. Passed, from the previous step, as the
+    ``regime_wrinkled, regime_zigzag`` arguments of `wrinkle_closure_k`.
+    """
+    D = -s_tt0 - sigma_c
+    D12 = s_rr0 - s_tt0
+    return D >= 0, D - 2 * D12 >= 0
+
+
+@_jit
+def wrinkle_closure_k(s_rr0, s_tt0, gamma, sigma_c, b, closure, regime_wrinkled, regime_zigzag):
+    """Relaxed stresses, X = A~^2, Y = S~^2, friction factor q and phase (see `wrinkle_closure`).
+
+    Parameters
+    ----------
+    s_rr0, s_tt0 : float
+        Flat-film pre-stresses / G_b (compression negative).
+    gamma : float
+        Vertical stretch (for the script closure's q = 1 + X/(2 gamma^2)).
+    sigma_c : float
+        Critical stress / G_b (inf: never wrinkle; relaxed = pre-stress, q = 1).
+    b : float
+        Shape constant of the SI-derived closure.
+    closure : int
+        `CLOSURE_SCRIPT` or `CLOSURE_SI`.
+    regime_wrinkled, regime_zigzag : bool
+        Script closure: the previous step's flags (`wrinkle_regime_k`); True, True is the
+        current-state closure (``regime=None``), since each flag is and-ed with the
+        current-state test. Ignored by the SI-derived closure.
+
+    Returns
+    -------
+    s_rr, s_tt, X, Y, q, phase
+        X = A~^2 and Y = S~^2 of the returned ``amplitude`` and ``shape`` (Y clipped to
+        [0, 1] as ``shape``; the script's relaxed stresses do not depend on Y). The
+        SI-derived closure swaps the roles when the radial compression is the larger
+        one, as the array law; the script closure takes hoop compression as primary.
+    """
+    if np.isinf(sigma_c):
+        return s_rr0, s_tt0, 0.0, 0.0, 1.0, PHASE_FLAT
+    if closure == CLOSURE_SI:
+        c_rr = -s_rr0
+        c_tt = -s_tt0
+        swap = c_rr > c_tt
+        if swap:
+            c1, c2 = c_rr, c_tt
+        else:
+            c1, c2 = c_tt, c_rr
+        a = c1 - sigma_c
+        d = c2 - sigma_c
+        if a <= 0:
+            return s_rr0, s_tt0, 0.0, 0.0, 1.0, PHASE_FLAT
+        if 2 * d > a:
+            e1 = (2 * a - d) / 6.0
+            e2 = (2 * d - a) / 6.0
+            X = 4 * e1 - 4 * b * e2
+            S2 = min(max(4 * e2 / (3 * X), 0.0), 1.0)
+            r1 = -sigma_c
+            r2 = -sigma_c
+            phase = PHASE_ZIGZAG
+        else:
+            X = a
+            S2 = 0.0
+            r1 = -sigma_c
+            r2 = -c2 + 0.5 * a
+            phase = PHASE_STRIPES
+        A = np.sqrt(max(X, 0.0))
+        S = np.sqrt(S2)
+        q = 1.0 + 0.25 * A * A * (1.0 + 3.0 * (b + 1.0) * S * S)
+        if swap:
+            return r1, r2, A * A, S * S, q, phase
+        return r2, r1, A * A, S * S, q, phase
+    D = -s_tt0 - sigma_c
+    D12 = s_rr0 - s_tt0
+    num = D - 2 * D12
+    den = D + D12
+    zig = num > 0 and den > 0 and regime_wrinkled and regime_zigzag
+    stripes = D > 0 and regime_wrinkled and not zig
+    if zig:
+        X = (2.0 / 3.0) * (2 * D - D12)
+        Y = num / den
+        A = np.sqrt(X)
+        S = np.sqrt(min(Y, 1.0))
+        return -sigma_c, -sigma_c, A * A, S * S, 1.0 + 0.5 * X / (gamma * gamma), PHASE_ZIGZAG
+    if stripes:
+        A = np.sqrt(D)
+        return s_rr0 + 0.5 * D, -sigma_c, A * A, 0.0, 1.0 + 0.5 * D / (gamma * gamma), PHASE_STRIPES
+    return s_rr0, s_tt0, 0.0, 0.0, 1.0, PHASE_FLAT
+
+
+@_jit
+def film_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, sigma_c, b, closure,
+                  regime_wrinkled, regime_zigzag):
+    """gamma, T_rr, T_tt (T = gamma sigma, relaxed), X, Y, q and phase of the film at (a_rr, a_tt).
+
+    The Lagrangian model's sequence (lagrangian/model.py): the flat pre-stress s0 of the
+    elastic law (`plane_stress_k`), then the closure (`wrinkle_closure_k`) relaxes it and
+    gives A~^2, S~^2 and the friction factor q multiplying xi. Flat cells return
+    gamma s0 itself. Arguments as `plane_stress_k` and `wrinkle_closure_k`
+    (`law_arguments(params)` gives those between the stretches and the flags).
+    """
+    g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
+    rr, tt, X, Y, q, phase = wrinkle_closure_k(srr, stt, g, sigma_c, b, closure, regime_wrinkled, regime_zigzag)
+    return g, g * rr, g * tt, X, Y, q, phase
+
+
+@_jit
+def principal_stretches_2d_k(F11, F12, F21, F22, lam):
+    """Principal elastic stretches a1 >= a2 of F_e = F/lambda_g and the direction (cos, sin) of a1.
+
+    B = F_e F_e^T (2x2, symmetric): with m = (B11 + B22)/2 and r = sqrt(((B11 - B22)/2)^2
+    + B12^2) the eigenvalues are m + r and det B/(m + r) (no cancellation), the major
+    eigenvector is at phi = atan2(2 B12, B11 - B22)/2 (phi = 0 at isotropy, where any frame
+    is principal). a2 = det F_e/a1 keeps a1 a2 = det F_e. If B12 = 0 the frame is principal
+    and the diagonal of B is used as it is (no rounding of T_xy away from 0).
+    """
+    l2 = lam * lam
+    b11 = (F11 * F11 + F12 * F12) / l2
+    b12 = (F11 * F21 + F12 * F22) / l2
+    b22 = (F21 * F21 + F22 * F22) / l2
+    det = (F11 * F22 - F12 * F21) / l2
+    if b12 == 0.0:
+        if b11 >= b22:
+            return np.sqrt(b11), np.sqrt(b22), 1.0, 0.0
+        return np.sqrt(b22), np.sqrt(b11), 0.0, 1.0
+    h = 0.5 * (b11 - b22)
+    big = 0.5 * (b11 + b22) + np.hypot(h, b12)
+    a1 = np.sqrt(big)
+    phi = 0.5 * np.arctan2(2.0 * b12, b11 - b22)
+    return a1, det / a1, np.cos(phi), np.sin(phi)
+
+
+@_jit
+def rotate_2d_k(T1, T2, c, s):
+    """(xx, xy, yy) of R diag(T1, T2) R^T, R = [[c, -s], [s, c]] (T1 along (c, s))."""
+    return c * c * T1 + s * s * T2, c * s * (T1 - T2), s * s * T1 + c * c * T2
+
+
+@_jit
+def film_stress_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, sigma_c, b, closure,
+                     regime_wrinkled, regime_zigzag):
+    """gamma, T = gamma sigma (xx, xy, yy, relaxed), X, Y, q and phase for a general in-plane F.
+
+    The laws are isotropic, so they are evaluated in the principal frame of
+    B = F_e F_e^T (`principal_stretches_2d_k`) and rotated back. Roles: the major
+    stretch a1 plays 'rr', the minor a2 plays 'tt'. Every law here gives the more
+    compressive principal stress on the smaller stretch, so 'tt' is the primary
+    compression, which is what the script closure assumes of the hoop direction (and
+    what holds in the paper's scenes). With this rule the kernel is frame-indifferent
+    and continuous (at a1 = a2 the relaxed stress is isotropic), and in an axisymmetric
+    field with a_tt <= a_rr it is the polar kernel `film_stress_k` exactly (to rounding
+    in a rotated frame). Where a_rr < a_tt (radial compression the larger) it equals
+    the polar kernel with rr and tt swapped: the same for the SI-derived closure, which
+    swaps internally, but not for the script closure, which the polar kernel then
+    applies with the hoop direction as primary, outside the script's scope. The regime
+    flags are those of `wrinkle_regime_k` on the principal pre-stresses of the same
+    roles (`film_regime_2d_k`).
+    """
+    a1, a2, c, s = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+    g, T1, T2, X, Y, q, phase = film_stress_k(a1, a2, law, lame, yield_stress, exponent, sigma_c, b, closure,
+                                              regime_wrinkled, regime_zigzag)
+    Txx, Txy, Tyy = rotate_2d_k(T1, T2, c, s)
+    return g, Txx, Txy, Tyy, X, Y, q, phase
+
+
+@_jit
+def film_regime_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, sigma_c):
+    """The script closure's regime flags of a general in-plane F (roles as `film_stress_2d_k`)."""
+    a1, a2, c, s = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+    g, s1, s2 = plane_stress_k(a1, a2, law, lame, yield_stress, exponent)
+    return wrinkle_regime_k(s1, s2, sigma_c)

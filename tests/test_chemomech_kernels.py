@@ -4,8 +4,16 @@ import numba
 import numpy as np
 import pytest
 
-from chemomech import GrowthLaw, incompressible_stress, monod
-from chemomech.kernels import growth_law_coefficients, growth_rate_k, incompressible_membrane_k, monod_k
+from chemomech import GrowthLaw, ModelParameters, incompressible_stress, monod
+from chemomech.errors import ParameterError
+from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
+                               closure_code, compressible_vertical_stretch_k, film_regime_2d_k, film_stress_2d_k,
+                               film_stress_k, growth_law_coefficients, growth_rate_k, incompressible_membrane_k,
+                               law_arguments, law_code, membrane_k, monod_k, plane_stress_k, wrinkle_closure_k,
+                               wrinkle_regime_k)
+from chemomech.mechanics import compressible_vertical_stretch, lame_ratio, plane_stress
+from chemomech.plasticity import deformation_stress
+from chemomech.wrinkling import WrinkleRegime, wrinkle_closure, wrinkle_regime
 
 C = np.linspace(-0.2, 3.0, 41)
 
@@ -64,3 +72,224 @@ def test_membrane_2d_kernel_reduces_to_axisymmetric_and_is_frame_invariant():
     g3, sxx, sxy, syy = numba.njit(incompressible_membrane_2d_k)(F[0, 0], F[0, 1], F[1, 0], F[1, 1], lam)
     T = R @ np.diag([nrr, ntt]) @ R.T
     np.testing.assert_allclose([g3, sxx, sxy, syy], [g, T[0, 0], T[0, 1], T[1, 1]], rtol=1e-12, atol=1e-14)
+
+
+# --------------------------------------------------------------------------------------------
+# compiled kernels of the full film law (elastic laws, deformation theory, closures)
+# Tolerances: each kernel transcribes its array law operation by operation, so they agree to
+# rounding; the Newton loops (compressible gamma, deformation theory) may stop one step apart
+# from the array loop (which iterates until all elements converge), a change below 1e-14
+# relative; 1e-12 leaves a margin of a few ulp times the condition of the later arithmetic.
+
+INF = float("inf")
+RTOL = 1e-12
+
+
+def _close(got, want, tol=RTOL):
+    """|got - want| <= tol (1 + |want|) elementwise: relative, absolute near zero."""
+    got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+    np.testing.assert_array_less(np.abs(got - want), tol * (1 + np.abs(want)) + 1e-300)
+
+
+def _stretches(n=200, seed=1):
+    rng = np.random.default_rng(seed)
+    return rng.uniform(0.4, 1.8, n), rng.uniform(0.4, 1.8, n)
+
+
+def _apply(kernel, *columns, args=()):
+    """Kernel outputs over the zipped columns, as arrays (one per output)."""
+    return [np.array(o) for o in zip(*(kernel(*x, *args) for x in zip(*columns)))]
+
+
+LAWS = [("incompressible", LAW_INCOMPRESSIBLE, INF, INF, 2.0, lambda a, b: plane_stress(a, b)),
+        ("nu=0.37", LAW_COMPRESSIBLE, lame_ratio(0.37), INF, 2.0, lambda a, b: plane_stress(a, b, 0.37)),
+        ("nu=0.46", LAW_COMPRESSIBLE, lame_ratio(0.46), INF, 2.0, lambda a, b: plane_stress(a, b, 0.46)),
+        ("nu=0.2", LAW_COMPRESSIBLE, lame_ratio(0.2), INF, 2.0, lambda a, b: plane_stress(a, b, 0.2)),
+        ("deformation Y=0.2 n=2", LAW_DEFORMATION, INF, 0.2, 2.0, lambda a, b: deformation_stress(a, b, 0.2, 2.0)),
+        ("deformation Y=1.5 n=3.5", LAW_DEFORMATION, INF, 1.5, 3.5,
+         lambda a, b: deformation_stress(a, b, 1.5, 3.5)),
+        ("deformation elastic", LAW_DEFORMATION, INF, INF, 2.0, lambda a, b: deformation_stress(a, b, INF, 2.0))]
+
+
+@pytest.mark.parametrize("name, law, lame, ys, n, ref", LAWS, ids=[x[0] for x in LAWS])
+def test_plane_stress_kernel_matches_array_law(name, law, lame, ys, n, ref):
+    a, b = _stretches()
+    g, srr, stt = ref(a, b)
+    gk, rk, tk = _apply(plane_stress_k, a, b, args=(law, lame, ys, n))
+    scale = 1 + np.abs(srr) + np.abs(stt)   # absolute error relative to the stress scale near sigma = 0
+    np.testing.assert_allclose(gk, g, rtol=RTOL)
+    np.testing.assert_allclose(rk / scale, srr / scale, rtol=0, atol=RTOL)
+    np.testing.assert_allclose(tk / scale, stt / scale, rtol=0, atol=RTOL)
+    gm, Trr, Ttt = _apply(membrane_k, a, b, args=(law, lame, ys, n))
+    np.testing.assert_allclose(Trr / scale, g * srr / scale, rtol=0, atol=RTOL)
+    np.testing.assert_allclose(Ttt / scale, g * stt / scale, rtol=0, atol=RTOL)
+
+
+def test_compressible_vertical_stretch_kernel():
+    Je = np.geomspace(0.05, 20.0, 60)
+    for nu in (0.1, 0.37, 0.46, 0.499):
+        lame = lame_ratio(nu)
+        g = np.array([compressible_vertical_stretch_k(j, lame) for j in Je])
+        np.testing.assert_allclose(g, compressible_vertical_stretch(Je, lame), rtol=RTOL)
+        # and it solves sigma_zz = 0: (gamma^2 - 1) + Lambda ln(gamma J_e) = 0 (residual to rounding)
+        np.testing.assert_allclose(g**2 - 1 + lame * np.log(g * Je), 0.0, atol=1e-12 * (1 + lame))
+
+
+def _prestress_cloud(seed=2):
+    """Pre-stresses across every regime: flat, stripes, zigzag, isotropic, mirrored, tensile."""
+    rng = np.random.default_rng(seed)
+    srr = rng.uniform(-12.0, 3.0, 400)
+    stt = rng.uniform(-12.0, 3.0, 400)
+    iso = rng.uniform(-12.0, 0.0, 20)
+    srr = np.concatenate([srr, iso, [-1.0, -3.0, 0.0]])
+    stt = np.concatenate([stt, iso, [-3.0, -1.0, 0.0]])
+    gamma = rng.uniform(0.5, 2.5, srr.size)
+    return srr, stt, gamma
+
+
+@pytest.mark.parametrize("closure", ["script", "si"])
+@pytest.mark.parametrize("sigma_c", [0.7, 2.08, 9.0, INF])
+def test_wrinkle_closure_kernel_matches_array_law(closure, sigma_c):
+    srr, stt, gamma = _prestress_cloud()
+    w = wrinkle_closure(srr, stt, sigma_c, 2.0 / 3.0, closure=closure, vertical_stretch=gamma)
+    out = _apply(wrinkle_closure_k, srr, stt, gamma, args=(sigma_c, 2.0 / 3.0, closure_code(closure), True, True))
+    rr, tt, X, Y, q, phase = out
+    np.testing.assert_array_equal(phase, w.phase)
+    for got, want in ((rr, w.sigma_rr), (tt, w.sigma_tt), (X, w.amplitude**2), (Y, w.shape**2),
+                      (q, w.friction_factor)):
+        _close(got, want)
+    if np.isfinite(sigma_c) and sigma_c < 5:
+        # the cloud reaches every regime, including radial compression above hoop (mirrored)
+        assert {0, 1, 2} <= set(phase.tolist())
+        assert np.any((phase > 0) & (srr < stt))
+
+
+def test_wrinkle_closure_kernel_with_lagged_regime_flags():
+    """Script closure with the previous step's flags: every combination of flags and states."""
+    srr, stt, gamma = _prestress_cloud(3)
+    rng = np.random.default_rng(4)
+    wflag = rng.random(srr.size) < 0.5
+    zflag = rng.random(srr.size) < 0.5
+    for sigma_c in (0.7, 2.08):
+        w = wrinkle_closure(srr, stt, sigma_c, closure="script", vertical_stretch=gamma,
+                            regime=WrinkleRegime(wflag, zflag))
+        rr, tt, X, Y, q, phase = [np.array(o) for o in zip(*(
+            wrinkle_closure_k(a, b, g, sigma_c, 2.0 / 3.0, CLOSURE_SCRIPT, f1, f2)
+            for a, b, g, f1, f2 in zip(srr, stt, gamma, wflag, zflag)))]
+        np.testing.assert_array_equal(phase, w.phase)
+        for got, want in ((rr, w.sigma_rr), (tt, w.sigma_tt), (X, w.amplitude**2), (Y, w.shape**2),
+                          (q, w.friction_factor)):
+            _close(got, want)
+        # the flags change the answer somewhere (the test can fail)
+        assert np.any(phase != wrinkle_closure(srr, stt, sigma_c, vertical_stretch=gamma).phase)
+        flags = _apply(wrinkle_regime_k, srr, stt, args=(sigma_c,))
+        ref = wrinkle_regime(srr, stt, sigma_c)
+        np.testing.assert_array_equal(flags[0], ref.wrinkled)
+        np.testing.assert_array_equal(flags[1], ref.zigzag)
+
+
+def _lagrangian_sequence(a, b, poisson_ratio, sigma_c, closure):
+    """The Lagrangian model's order: flat pre-stress, closure, T = gamma sigma (lagrangian/model.py)."""
+    g, srr, stt = plane_stress(a, b, poisson_ratio)
+    w = wrinkle_closure(srr, stt, sigma_c, closure=closure, vertical_stretch=g)
+    return g, g * w.sigma_rr, g * w.sigma_tt, w.amplitude**2, w.shape**2, w.friction_factor, w.phase
+
+
+@pytest.mark.parametrize("closure", ["script", "si"])
+@pytest.mark.parametrize("poisson_ratio", [None, 0.37])
+def test_film_stress_kernel_is_the_lagrangian_sequence(closure, poisson_ratio):
+    a, b = _stretches(300, 5)
+    b = b * 0.6   # hoop-compressed states, as in the scenes, besides the random ones
+    p = ModelParameters(critical_stress=2.08, closure=closure, poisson_ratio=poisson_ratio)
+    args = law_arguments(p)
+    ref = _lagrangian_sequence(a, b, poisson_ratio, 2.08, closure)
+    out = _apply(film_stress_k, a, b, args=args + (True, True))
+    np.testing.assert_array_equal(out[6], ref[6])
+    assert {0, 1, 2} <= set(out[6].tolist())
+    for got, want in zip(out[:6], ref[:6]):
+        _close(got, want)
+
+
+def test_law_codes_and_arguments():
+    assert law_code() == LAW_INCOMPRESSIBLE and law_code(0.46) == LAW_COMPRESSIBLE
+    assert law_code(plasticity="deformation") == LAW_DEFORMATION
+    assert closure_code("si") == CLOSURE_SI and closure_code("script") == CLOSURE_SCRIPT
+    with pytest.raises(ParameterError, match="plasticity"):
+        law_code(plasticity="von-mises")
+    with pytest.raises(ParameterError, match="closure"):
+        closure_code("fenics")
+    p = ModelParameters(plasticity="deformation", yield_stress=0.3, hardening_exponent=2.5)
+    assert law_arguments(p)[:4] == (LAW_DEFORMATION, INF, 0.3, 2.5)
+
+
+# ------------------------------------------------------------------- 2D (Cartesian) kernels
+def _rot(th):
+    return np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+
+
+CASES_2D = [(None, None, "script"), (None, None, "si"), (0.37, None, "script"), (0.46, None, "si"),
+            (None, "deformation", None)]
+
+
+@pytest.mark.parametrize("poisson_ratio, plasticity, closure", CASES_2D)
+def test_film_stress_2d_is_the_polar_kernel_in_rotated_axisymmetric_states(poisson_ratio, plasticity, closure):
+    """F = R diag(F_rr, F_tt) Q: the 2D kernel gives R diag(T_rr, T_tt) R^T of the polar kernel.
+
+    R is the polar frame at a point (rotation of the current frame), Q any rotation of the
+    reference frame (B = F_e F_e^T does not see it). Hoop compression primary (a_tt <= a_rr):
+    the polar kernel itself; radial primary: the same for symmetric laws and the SI closure,
+    the polar kernel with rr and tt swapped for the script closure (the roles of film_stress_2d_k).
+    """
+    if plasticity:
+        p = ModelParameters(plasticity=plasticity, yield_stress=0.3)
+    else:
+        p = ModelParameters(critical_stress=2.08, closure=closure, poisson_ratio=poisson_ratio)
+    args = law_arguments(p)
+    rng = np.random.default_rng(6)
+    n = 120
+    Frr, Ftt, lam = rng.uniform(0.5, 2.5, n), rng.uniform(0.5, 2.5, n), rng.uniform(0.8, 2.0, n)
+    th, ph = rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)
+    phases = set()
+    for i in range(n):
+        F = _rot(th[i]) @ np.diag([Frr[i], Ftt[i]]) @ _rot(ph[i])
+        g, Txx, Txy, Tyy, X, Y, q, phase = film_stress_2d_k(F[0, 0], F[0, 1], F[1, 0], F[1, 1], lam[i], *args,
+                                                            True, True)
+        a_rr, a_tt = Frr[i] / lam[i], Ftt[i] / lam[i]
+        swapped = a_tt > a_rr and closure == "script"
+        if swapped:
+            g0, T_tt, T_rr, X0, Y0, q0, phase0 = film_stress_k(a_tt, a_rr, *args, True, True)
+        else:
+            g0, T_rr, T_tt, X0, Y0, q0, phase0 = film_stress_k(a_rr, a_tt, *args, True, True)
+        T = _rot(th[i]) @ np.diag([T_rr, T_tt]) @ _rot(th[i]).T
+        scale = 1 + abs(T_rr) + abs(T_tt)
+        # rounding of B and its eigen decomposition: a few ulp of the stretches, times the stress's
+        # sensitivity (at most ~ 10 here); 1e-12 of the stress scale
+        np.testing.assert_allclose(np.array([Txx, Txy, Tyy]) / scale, [T[0, 0] / scale, T[0, 1] / scale,
+                                   T[1, 1] / scale], rtol=0, atol=RTOL)
+        _close([g, X, Y, q], [g0, X0, Y0, q0])
+        assert phase == phase0
+        phases.add(phase)
+        if not swapped:
+            # unrotated (B12 = 0): the polar kernel, T_xy = 0 exactly
+            out = film_stress_2d_k(Frr[i], 0.0, 0.0, Ftt[i], lam[i], *args, True, True)
+            ref = film_stress_k(a_rr, a_tt, *args, True, True)
+            assert out[2] == 0.0 and out[7] == ref[6]
+            _close(np.array(out)[[0, 1, 3, 4, 5, 6]], np.array(ref[:6]), 1e-13)
+        if closure == "script":
+            f2 = film_regime_2d_k(F[0, 0], F[0, 1], F[1, 0], F[1, 1], lam[i], *args[:5])
+            _, s1, s2 = plane_stress_k(max(a_rr, a_tt), min(a_rr, a_tt), *args[:4])
+            assert f2 == wrinkle_regime_k(s1, s2, args[4])
+    if plasticity is None:
+        assert phases == {0, 1, 2}
+
+
+def test_film_stress_2d_isotropic_state():
+    """At B = a^2 I (any rotation) the relaxed stress is isotropic: T = T_rr I, for both closures."""
+    for closure in ("script", "si"):
+        args = law_arguments(ModelParameters(critical_stress=0.5, closure=closure))
+        for a in (0.6, 1.0, 1.3):
+            F = a * _rot(0.7)
+            g, Txx, Txy, Tyy, X, Y, q, phase = film_stress_2d_k(F[0, 0], F[0, 1], F[1, 0], F[1, 1], 1.0, *args,
+                                                                True, True)
+            g0, T_rr, T_tt, *_ = film_stress_k(a, a, *args, True, True)
+            np.testing.assert_allclose([Txx, Txy, Tyy], [T_rr, 0.0, T_tt], rtol=1e-13, atol=1e-13 * abs(T_rr))
