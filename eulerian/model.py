@@ -79,7 +79,8 @@ import numpy as np
 
 from chemomech import ModelParameters, ParameterError
 
-__all__ = ["PACK", "pack_parameters", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY"]
+__all__ = ["PACK", "pack_parameters", "check_supported", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY",
+           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "REGIMES"]
 
 #: phase-field value below which the velocity is continued by the ghost flow
 PHI_CUT = 1e-5
@@ -87,32 +88,74 @@ PHI_CUT = 1e-5
 #: on the rim phi = 1/2 (see `effective_rim_offset`; beta* solves offset(beta) = 0)
 NUTRIENT_PENALTY = 1.7532756881
 
-#: index of each constant in the packed parameter vector used by the kernels
+#: index of each constant in the packed parameter vector used by the kernels. The physics flags
+#: (all floats): ``lame`` is Lambda = 2 nu/(1 - 2 nu) with ``compressible`` = 1 (0 and 0 for the
+#: incompressible law); ``wrinkling`` = 1 with ``sigma_c`` the critical stress (0 and inf without
+#: wrinkling), ``closure`` 0 = 'script', 1 = 'si' (`CLOSURE_CODES`), ``wrinkle_b`` the shape constant b,
+#: ``regime`` 0 = 'current', 1 = 'previous' (the script closure's regime test, `REGIME_CODES`);
+#: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
+#: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
-     "phi_ref", "uniform", "kappa", "kinematic"])}
+     "phi_ref", "uniform", "kappa", "kinematic",
+     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
+     "plastic", "yield_stress", "hardening_exponent"])}
+
+#: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
+CLOSURE_CODES = {"script": 0.0, "si": 1.0}
+REGIME_CODES = {"current": 0.0, "previous": 1.0}
+PLASTIC_CODES = {None: 0.0, "deformation": 1.0}
+#: where the script closure takes its regime tests (as the Lagrangian solver's ``wrinkle_regime``)
+REGIMES = tuple(REGIME_CODES)
 
 
-def check_supported(params: ModelParameters) -> None:
-    """The Eulerian solver implements the incompressible flat model without wrinkling."""
-    if params.poisson_ratio is not None:
-        raise ParameterError("poisson_ratio", params.poisson_ratio,
-                             "None (the Eulerian solver implements the incompressible law only)")
-    if params.wrinkling:
-        raise ParameterError("critical_stress", params.critical_stress,
-                             "inf (the Eulerian solver has no wrinkling closure)")
+def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current") -> None:
+    """Refuse, with a `ParameterError` naming the parameter, the physics the Eulerian solver lacks.
+
+    Implemented: the incompressible and the compressible (``poisson_ratio``) neo-Hookean laws,
+    normalised Monod or uniform growth, wrinkling with both closures (``params.closure``; the
+    script closure's regime on the current state, or on the previous accepted step with
+    ``wrinkle_regime='previous'``), deformation-theory plasticity. Refused: von Mises plasticity
+    (a history per material point), and a finite ``growth_until``.
+    """
+    if wrinkle_regime not in REGIME_CODES:
+        raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIME_CODES)))
+    if wrinkle_regime == "previous" and params.wrinkling and params.closure != "script":
+        raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
+                             hint="the previous-step regime test belongs to the script closure")
+    if params.plasticity not in PLASTIC_CODES:
+        raise ParameterError("plasticity", params.plasticity, "None or 'deformation' in the Eulerian solver",
+                             hint="von Mises plasticity needs a per-material-point history; use the "
+                                  "Lagrangian solver")
+    if math.isfinite(params.growth_until):
+        raise ParameterError("growth_until", params.growth_until, "inf in the Eulerian solver")
+    if params.friction == 0.0 and (params.compressible or params.wrinkling or params.plasticity is not None):
+        name, value = (("poisson_ratio", params.poisson_ratio) if params.compressible
+                       else ("plasticity", params.plasticity) if params.plasticity is not None
+                       else ("critical_stress", params.critical_stress))
+        raise ParameterError(name, value, "its default (None / inf) with friction = 0 (kinematic mode)",
+                             hint="the kinematic mode is stress-free: it would be ignored")
 
 
 def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
-                    penalty: float = NUTRIENT_PENALTY) -> np.ndarray:
+                    penalty: float = NUTRIENT_PENALTY, wrinkle_regime: str = "current") -> np.ndarray:
     """Constants of the right-hand side as one float vector (see `PACK`)."""
-    check_supported(params)
+    check_supported(params, wrinkle_regime=wrinkle_regime)
     law = params.growth_law()
     D = params.diffusivity
+    plastic = params.plasticity is not None
     vals = dict(friction=params.friction, eps=eps, phi_cut=phi_cut, diffusivity=D,
                 uptake=params.uptake_rate, half_rate=law.half_rate, residual=law.residual,
                 gain=law.gain, phi_ref=law._phi_ref, uniform=float(law.is_uniform),
-                kappa=penalty * D / eps**2, kinematic=float(params.friction == 0.0))
+                kappa=penalty * D / eps**2, kinematic=float(params.friction == 0.0),
+                compressible=float(params.compressible),
+                lame=params.lame_ratio if params.compressible else 0.0,
+                wrinkling=float(params.wrinkling), sigma_c=params.critical_stress,
+                closure=CLOSURE_CODES[params.closure], wrinkle_b=params.wrinkle_shape,
+                regime=REGIME_CODES[wrinkle_regime] if params.wrinkling else 0.0,
+                plastic=PLASTIC_CODES[params.plasticity],
+                yield_stress=params.yield_stress if plastic else math.inf,
+                hardening_exponent=params.hardening_exponent)
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]

@@ -129,6 +129,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     """
     params = params or ModelParameters()
     check_supported(params)
+    _check_implemented(params, grid)
     if grid == "cartesian" and params.friction == 0:
         raise ParameterError("friction", params.friction, "> 0 on the Cartesian grid (kinematic mode is polar-only)")
     check_positive("tau_end", tau_end)
@@ -248,6 +249,28 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     res = results.build_result(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
                                method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
     return res.to_dataset() if dataset else res
+
+
+#: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
+#: declare its own with a ``PHYSICS`` tuple of these names)
+_PHYSICS = {"polar": ()}
+
+
+def _check_implemented(params, grid):
+    """Refuse the physics that `eulerian.model.PACK` can carry but this grid's kernel does not implement."""
+    if grid == "cartesian":
+        from . import cartesian
+
+        have = getattr(cartesian, "PHYSICS", ())
+    else:
+        have = _PHYSICS.get(grid, ())
+    checks = (("compressible", "poisson_ratio", params.poisson_ratio, "None"),
+              ("wrinkling", "critical_stress", params.critical_stress, "inf"),
+              ("deformation", "plasticity", params.plasticity, "None"))
+    for name, pname, value, allowed in checks:
+        on = value is not None and (pname != "critical_stress" or math.isfinite(value))
+        if on and name not in have:
+            raise ParameterError(pname, value, f"{allowed} on the {grid} grid (not implemented there yet)")
 
 
 #: bytes per cell besides the saved states: fields, stencils, integrator work (measured upper bounds)
