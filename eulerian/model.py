@@ -80,7 +80,7 @@ import numpy as np
 from chemomech import ModelParameters, ParameterError
 
 __all__ = ["PACK", "pack_parameters", "check_supported", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY",
-           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "REGIMES"]
+           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "TRANSPORT_CODES", "REGIMES"]
 
 #: phase-field value below which the velocity is continued by the ghost flow
 PHI_CUT = 1e-5
@@ -95,16 +95,19 @@ NUTRIENT_PENALTY = 1.7532756881
 #: ``regime`` 0 = 'current', 1 = 'previous' (the script closure's regime test, `REGIME_CODES`);
 #: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
 #: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
+#: ``transport`` is the scheme of the advected fields (`TRANSPORT_CODES`): 0 = first-order upwind
+#: (the earlier scheme), 1 = 'muscl' (limited second-order flux form, van Albada limiter).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",
      "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
-     "plastic", "yield_stress", "hardening_exponent"])}
+     "plastic", "yield_stress", "hardening_exponent", "transport"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
 CLOSURE_CODES = {"script": 0.0, "si": 1.0}
 REGIME_CODES = {"current": 0.0, "previous": 1.0}
 PLASTIC_CODES = {None: 0.0, "deformation": 1.0}
+TRANSPORT_CODES = {"upwind": 0.0, "muscl": 1.0}
 #: where the script closure takes its regime tests (as the Lagrangian solver's ``wrinkle_regime``)
 REGIMES = tuple(REGIME_CODES)
 
@@ -138,9 +141,12 @@ def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current")
 
 
 def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
-                    penalty: float = NUTRIENT_PENALTY, wrinkle_regime: str = "current") -> np.ndarray:
+                    penalty: float = NUTRIENT_PENALTY, wrinkle_regime: str = "current",
+                    transport: str = "upwind") -> np.ndarray:
     """Constants of the right-hand side as one float vector (see `PACK`)."""
     check_supported(params, wrinkle_regime=wrinkle_regime)
+    if transport not in TRANSPORT_CODES:
+        raise ParameterError("transport", transport, " or ".join(map(repr, TRANSPORT_CODES)))
     law = params.growth_law()
     D = params.diffusivity
     plastic = params.plasticity is not None
@@ -155,7 +161,7 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
                 regime=REGIME_CODES[wrinkle_regime] if params.wrinkling else 0.0,
                 plastic=PLASTIC_CODES[params.plasticity],
                 yield_stress=params.yield_stress if plastic else math.inf,
-                hardening_exponent=params.hardening_exponent)
+                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport])
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]
