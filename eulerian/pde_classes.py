@@ -51,7 +51,8 @@ class _EulerianBase(PDEBase):
     complex_valued = False
 
     def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise",
-                 python_caller: bool = False, kernel: str | None = None):
+                 python_caller: bool = False, kernel: str | None = None, transport: str = "upwind",
+                 wrinkle_regime: str = "current"):
         super().__init__()
         self.on_nonfinite = on_nonfinite
         #: the rhs implementation: 'numba' (compiled kernels) or 'numpy' (the slow reference);
@@ -63,7 +64,11 @@ class _EulerianBase(PDEBase):
         self.python_caller = python_caller
         self.params = params
         self.interface_width = float(interface_width)
-        self.constants = pack_parameters(params, self.interface_width)
+        #: transport scheme of the advected fields ('upwind' or 'muscl', `eulerian.model.TRANSPORT_CODES`)
+        self.transport = transport
+        self.wrinkle_regime = wrinkle_regime
+        self.constants = pack_parameters(params, self.interface_width, transport=transport,
+                                         wrinkle_regime=wrinkle_regime)
 
     def evolution_rate(self, state, t: float = 0):
         out = state.copy()

@@ -42,7 +42,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from chemomech import incompressible_stress
+from chemomech import compressible_stress, incompressible_stress
 from chemomech.growth import GrowthLaw, monod
 from chemomech.kernels import growth_rate_k, incompressible_membrane_k, monod_k
 
@@ -53,6 +53,9 @@ __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics"]
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
     "phi_ref", "uniform", "kappa", "kinematic"))
+_TR, _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
+    "transport", "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic",
+    "yield_stress", "hardening_exponent"))
 
 
 def _law(p) -> GrowthLaw:
@@ -61,8 +64,80 @@ def _law(p) -> GrowthLaw:
     return GrowthLaw(half_rate=p[_K], residual=p[_KR], gain=p[_G], normalise=p[_PREF] != 1.0)
 
 
+def membrane_numpy(Fe_rr, Fe_tt, p):
+    """The membrane law of the packed parameters through the `chemomech` array laws.
+
+    Returns dict with gamma (of the flat film), the flat pre-stresses s0_rr, s0_tt, the
+    (relaxed, if wrinkled) stresses sigma_rr, sigma_tt, the membrane stresses
+    T = gamma sigma, the friction factor q (1 unless wrinkled), and the closure's
+    amplitude, shape and phase (zeros without wrinkling).
+    """
+    Fe_rr = np.asarray(Fe_rr, dtype=float)
+    Fe_tt = np.asarray(Fe_tt, dtype=float)
+    if p[_PL]:
+        from chemomech.plasticity import deformation_stress
+
+        gamma, s0rr, s0tt = deformation_stress(Fe_rr, Fe_tt, p[_SY], p[_HN])
+    elif p[_CMP]:
+        gamma, s0rr, s0tt = compressible_stress(Fe_rr, Fe_tt, p[_LAME])
+    else:
+        gamma, s0rr, s0tt = incompressible_stress(Fe_rr, Fe_tt)
+    zero = np.zeros_like(gamma)
+    out = dict(gamma=gamma, s0_rr=s0rr, s0_tt=s0tt, sigma_rr=s0rr, sigma_tt=s0tt, q=np.ones_like(gamma),
+               amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
+    if p[_WR]:
+        from chemomech import wrinkle_closure
+
+        closure = "si" if p[_CL] else "script"
+        wr = wrinkle_closure(s0rr, s0tt, p[_SC], p[_B], closure=closure, vertical_stretch=gamma)
+        out.update(sigma_rr=wr.sigma_rr, sigma_tt=wr.sigma_tt, q=np.asarray(wr.friction_factor, dtype=float),
+                   amplitude=wr.amplitude, shape=wr.shape, wrinkle_phase=wr.phase)
+    out["T_rr"] = gamma * out["sigma_rr"]
+    out["T_tt"] = gamma * out["sigma_tt"]
+    return out
+
+
+def _ghosts(u, k, odd):
+    """u with k ghost cells either side: odd (R0) or even (q) at the axis; outside linear (R0) or constant (q)."""
+    lo = -u[k - 1::-1] if odd else u[k - 1::-1]
+    j = np.arange(1, k + 1)
+    hi = u[-1] + j * (u[-1] - u[-2]) if odd else np.full(k, u[-1])
+    return np.concatenate([lo, u, hi])
+
+
+def van_albada(a, b):
+    """Limited slope (a^2 b + a b^2)/(a^2 + b^2) where ab > 0, else 0 (van Albada's limiter)."""
+    ab = a * b
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ab > 0, ab * (a + b) / np.where(ab > 0, a * a + b * b, 1.0), 0.0)
+
+
+def muscl_advection(u, v, dr, odd):
+    """v du/dr on the cells in flux form, (1/r)[d(r v u)/dr - u d(r v)/dr], MUSCL faces (plain numpy).
+
+    Face velocities are the means of the cell velocities (extrapolated on the outer face, zero
+    flux on the axis); the face value comes from the upwind side, u_i + s_i/2 with the
+    van Albada slope s_i of the neighbouring differences.
+    """
+    n = u.size
+    ug = _ghosts(u, 2, odd)            # ug[k + 2] = u_k
+    du = np.diff(ug)                   # du[k + 1] = u_{k+1} - u_k, k = -2 .. n
+    slope = van_albada(du[:-1], du[1:])  # slope[k + 1] of cell k, k = -1 .. n
+    vf = np.concatenate([0.5 * (v[:-1] + v[1:]), [1.5 * v[-1] - 0.5 * v[-2]]])  # faces i + 1/2
+    i = np.arange(n)
+    left = ug[i + 2] + 0.5 * slope[i + 1]       # from cell i
+    right = ug[i + 3] - 0.5 * slope[i + 2]      # from cell i + 1
+    uf = np.where(vf >= 0, left, right)
+    rf = (i + 1) * dr
+    G = np.concatenate([[0.0], rf * vf * uf])
+    G1 = np.concatenate([[0.0], rf * vf])
+    r = (i + 0.5) * dr
+    return (np.diff(G) - u * np.diff(G1)) / (r * dr)
+
+
 def polar_diagnostics(data, dr, p):
-    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam.
+    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam,
+    the friction factor q, the pre-stresses s0_rr, s0_tt and the closure's amplitude, shape, wrinkle_phase.
 
     Plain numpy, using the `chemomech` laws (the reference for the compiled kernel).
     """
@@ -80,22 +155,23 @@ def polar_diagnostics(data, dr, p):
     law = _law(p)
     kg = law.rate(c)
     if p[_KIN]:
-        gamma = np.ones(n)
-        srr = stt = np.zeros(n)
+        zero = np.zeros(n)
+        m = dict(gamma=np.ones(n), sigma_rr=zero, sigma_tt=zero, s0_rr=zero, s0_tt=zero, q=np.ones(n),
+                 amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
         rho = np.ones(n)
         rv_face = np.concatenate([[0.0], np.cumsum(2 * kg * r * dr)])
         v = 0.5 * (rv_face[:-1] + rv_face[1:]) / r
     else:
-        gamma, srr, stt = incompressible_stress(F_rr / lam, F_tt / lam)
-        rho = gamma
+        m = membrane_numpy(F_rr / lam, F_tt / lam, p)
+        rho = lam**2 / (F_rr * F_tt)
         R0f = 0.5 * (R0g[1:] + R0g[:-1])[1:]
         Gf = ((R0g[1:] - R0g[:-1]) / dr)[1:]
         lamf = np.exp(0.5 * (qg[1:] + qg[:-1]))[1:]
-        gf, srr_f, _ = incompressible_stress(1.0 / Gf / lamf, rf[1:] / R0f / lamf)
+        mf = membrane_numpy(1.0 / Gf / lamf, rf[1:] / R0f / lamf, p)
         phif = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
-        flux = np.concatenate([[0.0], rf[1:] * phif * gf * srr_f])
-        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * gamma * stt / r
-        vf = div / (xi * (phi + pc))
+        flux = np.concatenate([[0.0], rf[1:] * phif * mf["T_rr"]])
+        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * m["T_tt"] / r
+        vf = div / (xi * m["q"] * (phi + pc))
         w = pc / (phi + pc)
         v = np.empty(n)
         prev = 0.0
@@ -103,8 +179,10 @@ def polar_diagnostics(data, dr, p):
             ext = prev * r[i - 1] / r[i] if i > 0 else 0.0
             v[i] = vf[i] + w[i] * ext
             prev = v[i]
-    return dict(phi=phi, v=v, rho=rho, gamma=gamma, sigma_rr=srr, sigma_tt=stt, k_g=kg,
-                F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
+    out = dict(phi=phi, v=v, rho=rho, k_g=kg, F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
+    out.update({k: m[k] for k in ("gamma", "sigma_rr", "sigma_tt", "s0_rr", "s0_tt", "q", "amplitude", "shape",
+                                  "wrinkle_phase")})
+    return out
 
 
 def polar_rate_numpy(data, dr, p):
@@ -123,8 +201,12 @@ def polar_rate_numpy(data, dr, p):
 
     lap = (rf[1:] * (cg[2:] - cg[1:-1]) - rf[:-1] * (cg[1:-1] - cg[:-2])) / (r * dr * dr)
     out = np.empty_like(data)
-    out[0] = -upwind(R0g)
-    out[1] = -upwind(qg) + kg
+    if p[_TR]:
+        out[0] = -muscl_advection(R0, v, dr, True)
+        out[1] = -muscl_advection(q, v, dr, False) + kg
+    else:
+        out[0] = -upwind(R0g)
+        out[1] = -upwind(qg) + kg
     out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_K]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[3] = 2.0 * kg * phi * rho
     return out
@@ -137,18 +219,62 @@ def _growth_rate(c, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _rr_tension(F_rr, F_tt, lam):
-    """gamma sigma_rr and gamma of chemomech's incompressible law (`chemomech.kernels`)."""
-    g, Trr, _ = incompressible_membrane_k(F_rr / lam, F_tt / lam)
-    return Trr, g
+def _membrane(Fe_rr, Fe_tt, p):
+    """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt and the friction factor q at F_e.
+
+    The `chemomech.kernels` laws chosen by the packed flags (see `eulerian.model.PACK`).
+    """
+    g, Trr, Ttt = incompressible_membrane_k(Fe_rr, Fe_tt)
+    return g, Trr, Ttt, 1.0
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _limited_slope(a, b):
+    """van Albada limited slope of the one-sided differences a, b: (a^2 b + a b^2)/(a^2 + b^2), 0 if ab <= 0."""
+    ab = a * b
+    if ab <= 0.0:
+        return 0.0
+    return ab * (a + b) / (a * a + b * b)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _ghost(u, i, n, odd):
+    """u_i with the ghost cells: odd (R0) or even (q) at the axis; outside, linear (R0) or constant (q)."""
+    if i < 0:
+        return -u[-i - 1] if odd else u[-i - 1]
+    if i >= n:
+        k = i - n + 1
+        if odd:
+            return u[n - 1] + k * (u[n - 1] - u[n - 2])
+        return u[n - 1]
+    return u[i]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _face_value(u, i, n, odd, vf):
+    """MUSCL value of u on the face i + 1/2 from the upwind side of the face velocity vf."""
+    if vf >= 0.0:
+        um, u0, up = _ghost(u, i - 1, n, odd), _ghost(u, i, n, odd), _ghost(u, i + 1, n, odd)
+        return u0 + 0.5 * _limited_slope(u0 - um, up - u0)
+    u0, up, upp = _ghost(u, i, n, odd), _ghost(u, i + 1, n, odd), _ghost(u, i + 2, n, odd)
+    return up - 0.5 * _limited_slope(up - u0, upp - up)
 
 
 @nb.njit(cache=True, error_model="numpy")
 def polar_rate_numba(data, dr, p, out):
     """Compiled right-hand side; same discretisation as `polar_rate_numpy` (writes `out`)."""
+    return _polar_rate(data, dr, p, out, np.empty(data.shape[1]), False)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _polar_rate(data, dr, p, out, vbase, frozen):
+    """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
+    continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
+    rate, for the banded Jacobian)."""
     n = data.shape[1]
     R0, q, c = data[0], data[1], data[2]
     eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
+    muscl = p[_TR] != 0.0
     v = np.empty(n)
     phi = np.empty(n)
     rho = np.empty(n)
@@ -169,36 +295,151 @@ def polar_rate_numba(data, dr, p, out):
             v[i] = 0.5 * (rv_lo + rv_hi) / r
             rv_lo = rv_hi
             continue
-        g, _, Ttt = incompressible_membrane_k(1.0 / G / lam, r / R0[i] / lam)
-        rho[i] = g
+        Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
+        rho[i] = 1.0 / (Fe_rr * Fe_tt)
+        _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p)
         # upper face
         rf = (i + 1) * dr
         R0f = 0.5 * (R0[i] + Rp)
         Gf = (Rp - R0[i]) / dr
         qhi = q[i + 1] if i < n - 1 else q[n - 1]
         lamf = np.exp(0.5 * (q[i] + qhi))
-        Trr_f, _ = _rr_tension(1.0 / Gf, rf / R0f, lamf)
+        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p)
         phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
         flux_hi = rf * phf * Trr_f
         div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
         flux_lo = flux_hi
-        ext = prev * (r - dr) / r if i > 0 else 0.0
-        v[i] = div / (xi * (ph + pc)) + pc / (ph + pc) * ext
+        up = vbase[i - 1] if frozen else prev
+        ext = up * (r - dr) / r if i > 0 else 0.0
+        v[i] = div / (xi * qf * (ph + pc)) + pc / (ph + pc) * ext
         prev = v[i]
+    if not frozen:
+        for i in range(n):
+            vbase[i] = v[i]
+    if muscl:
+        # flux form of v du/dr = (1/r) d(r v u)/dr - u (1/r) d(r v)/dr on the faces (r v = 0 on the axis)
+        F_R = 0.0
+        F_q = 0.0
+        F_1 = 0.0
+        for i in range(n):
+            rf = (i + 1) * dr
+            vf = 0.5 * (v[i] + v[i + 1]) if i < n - 1 else 1.5 * v[n - 1] - 0.5 * v[n - 2]
+            G_R = rf * vf * _face_value(R0, i, n, True, vf)
+            G_q = rf * vf * _face_value(q, i, n, False, vf)
+            G_1 = rf * vf
+            w = 1.0 / ((i + 0.5) * dr * dr)
+            out[0, i] = -w * ((G_R - F_R) - R0[i] * (G_1 - F_1))
+            out[1, i] = -w * ((G_q - F_q) - q[i] * (G_1 - F_1))
+            F_R, F_q, F_1 = G_R, G_q, G_1
     for i in range(n):
         r = (i + 0.5) * dr
-        vp, vm = max(v[i], 0.0), min(v[i], 0.0)
-        Rm = R0[i - 1] if i > 0 else -R0[0]
-        Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
-        qm = q[i - 1] if i > 0 else q[0]
-        qp = q[i + 1] if i < n - 1 else q[n - 1]
         cm = c[i - 1] if i > 0 else c[0]
         cp = c[i + 1] if i < n - 1 else 2.0 - c[n - 1]
         kg = _growth_rate(c[i], p)
-        out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
-        out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
+        if muscl:
+            out[1, i] += kg
+        else:
+            vp, vm = max(v[i], 0.0), min(v[i], 0.0)
+            Rm = R0[i - 1] if i > 0 else -R0[0]
+            Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
+            qm = q[i - 1] if i > 0 else q[0]
+            qp = q[i + 1] if i < n - 1 else q[n - 1]
+            out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
+            out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
         lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
         out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_K])
                      - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
         out[3, i] = 2.0 * kg * phi[i] * rho[i]
     return out
+
+
+# ------------------------------------------------------------------ interleaved form for the stiff driver
+@nb.njit(cache=True, error_model="numpy")
+def interleaved_rate(y, dr, p, data, work, out):
+    """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
+
+    `data` and `work` are (4, n) scratch arrays; writes and returns `out` (shape of y).
+    """
+    return _interleaved_rate(y, dr, p, data, work, out, np.empty(data.shape[1]), False)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen):
+    n = data.shape[1]
+    for i in range(n):
+        data[0, i] = y[3 * i]
+        data[1, i] = y[3 * i + 1]
+        data[2, i] = y[3 * i + 2]
+        data[3, i] = y[3 * n + i]
+    _polar_rate(data, dr, p, work, vbase, frozen)
+    for i in range(n):
+        out[3 * i] = work[0, i]
+        out[3 * i + 1] = work[1, i]
+        out[3 * i + 2] = work[2, i]
+        out[3 * n + i] = work[3, i]
+    for k in range(out.size):
+        if not np.isfinite(out[k]):
+            out[k] = 1e20  # outside the admissible states: the step fails the error test (see pde_classes)
+    return out
+
+
+@nb.njit(cache=True, error_model="numpy")
+def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
+    """Banded finite-difference Jacobian of `interleaved_rate` in LAPACK band storage, one compiled call.
+
+    ``jac[band + i - j, j] = d rate_i / d y_j`` for |i - j| <= band (shape (2 band + 1, y.size)),
+    by Curtis-Powell-Reid grouping: the columns j = k mod (2 band + 1) are perturbed together
+    (2 band + 1 rate evaluations). Two couplings reach beyond the band and are dropped, each
+    without polluting the band (the grouping would add them to the in-band entries otherwise):
+    the ghost-flow continuation of v outside the biofilm, a recursion v_i += w_i v_{i-1} r_{i-1}/r_i
+    (w = phi_cut/(phi + phi_cut), negligible inside), whose upstream velocity is frozen at the
+    unperturbed state during the differencing; and the rows of the cumulative source s (stored
+    after the 3n transported unknowns, which nothing depends on), set to zero. The Newton
+    iteration of the implicit integrator converges with that approximate Jacobian.
+    """
+    N = y.size
+    n = data.shape[1]
+    m = 2 * band + 1
+    vbase = np.empty(n)
+    _interleaved_rate(y, dr, p, data, work, f0, vbase, False)
+    for k in range(N):
+        yp[k] = y[k]
+    for j in range(jac.shape[1]):
+        for b in range(jac.shape[0]):
+            jac[b, j] = 0.0
+    for color in range(m):
+        for j in range(color, N, m):
+            h = 1.5e-8 * max(abs(y[j]), 1e-3)
+            yp[j] = y[j] + h
+        _interleaved_rate(yp, dr, p, data, work, f1, vbase, True)
+        for j in range(color, N, m):
+            h = yp[j] - y[j]
+            lo = max(0, j - band)
+            hi = min(3 * n, j + band + 1)
+            for i in range(lo, hi):
+                jac[band + i - j, j] = (f1[i] - f0[i]) / h
+            yp[j] = y[j]
+    return jac
+
+
+def interleave(data):
+    """(4, n) field-major state -> the interleaved vector of `interleaved_rate`."""
+    n = data.shape[1]
+    y = np.empty(4 * n)
+    y[: 3 * n] = data[:3].T.ravel()
+    y[3 * n:] = data[3]
+    return y
+
+
+def deinterleave(y, n):
+    """Inverse of `interleave`: the (4, n) field-major state."""
+    data = np.empty((4, n))
+    data[:3] = y[: 3 * n].reshape(n, 3).T
+    data[3] = y[3 * n:]
+    return data
+
+
+#: half-width of the Jacobian band of the interleaved state per transport scheme (R0, q rows reach
+#: the R0 and q of 1 (upwind) or 2 (MUSCL, face velocities and the upwind-biased reconstruction)
+#: cells either side)
+JACOBIAN_BAND = {"upwind": 4, "muscl": 7}

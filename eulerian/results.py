@@ -17,6 +17,10 @@ from chemomech import anisotropy
 
 from .model import PACK
 
+#: description of each transport scheme, stored in the result's attributes
+TRANSPORT_NAMES = {"upwind": "first-order upwind (flux splitting)",
+                   "muscl": "MUSCL flux form, van Albada limiter (second order away from extrema)"}
+
 __all__ = ["make_measure", "build_dataset", "crossing", "cartesian_pattern"]
 
 
@@ -63,7 +67,8 @@ def make_measure(g, p, grid):
     return cartesian_measure(g, p)
 
 
-def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, atol, wall, cells):
+def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, atol, wall, cells,
+                 transport="upwind", integrator="py-pde", stats=None, wrinkle_regime="current"):
     """`chemomech.results.Result` in the shared schema from the recorded states."""
     from chemomech.results import make_result
 
@@ -114,12 +119,13 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
     variables["interface_width"] = ("tau", series("width"),
                                     {"long_name": "lab-frame distance phi = 0.9 -> 0.1", "units": "R_b0"})
     settings = dict(grid=grid, cells=int(cells), interface_width=float(eps), domain=float(domain),
-                    method=method, dt=dt, rtol=rtol, atol=atol)
+                    method=method, dt=dt, rtol=rtol, atol=atol, transport=transport, integrator=integrator,
+                    wrinkle_regime=wrinkle_regime)
     extra = dict(time_integrator=method if method != "explicit" else "explicit Euler (py-pde)",
-                 transport="first-order upwind (flux splitting)",
+                 transport_scheme=TRANSPORT_NAMES[transport],
                  force_balance="v = div(phi gamma sigma)/(xi phi) (algebraic in the state)")
     return make_result(solver="eulerian", coords=coords, variables=variables, params=params, settings=settings,
-                       stats={"saved_states": len(health.times)}, wall_time_s=wall, extra=extra)
+                       stats={"saved_states": len(health.times), **(stats or {})}, wall_time_s=wall, extra=extra)
 
 
 def cartesian_pattern(nfields, cells):

@@ -44,7 +44,7 @@ from chemomech import ConvergenceError, Interrupted, ModelParameters, ParameterE
 from chemomech.errors import check_positive, check_range
 from chemomech.progress import progress_bar
 
-from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, METHODS
+from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, INTEGRATORS, LEGACY, METHODS, TRANSPORTS
 from .model import check_supported, nominal_width
 
 __all__ = ["solve", "DEFAULTS"]
@@ -67,7 +67,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           domain: float | None = None, method: str | None = None, dt: float | None = None,
           rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
-          check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True):
+          check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
+          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str = "current"):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
@@ -128,16 +129,22 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         The run blew up or lost accuracy (message names the cause and tau).
     """
     params = params or ModelParameters()
-    check_supported(params)
+    check_supported(params, wrinkle_regime=wrinkle_regime)
     _check_implemented(params, grid)
+    if grid not in DEFAULTS:
+        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
+    d = _defaults(grid, transport)
+    transport = d["transport"]
+    if integrator is None:
+        integrator = d["integrator"]
+    if integrator not in INTEGRATORS:
+        raise ParameterError("integrator", integrator, " or ".join(map(repr, INTEGRATORS)))
     if grid == "cartesian" and params.friction == 0:
         raise ParameterError("friction", params.friction, "> 0 on the Cartesian grid (kinematic mode is polar-only)")
     check_positive("tau_end", tau_end)
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
-    if grid not in DEFAULTS:
-        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     if method is None:
-        method = DEFAULTS[grid]["method"]
+        method = d["method"]
     check_range("rtol", rtol, 1e-12, 0.1)
     check_range("atol", atol, 0, 1, lo_open=True)
     if method not in METHODS:
@@ -146,7 +153,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
     if backend not in ("numba", "numpy"):
         raise ParameterError("backend", backend, "'numba' or 'numpy'")
-    d = DEFAULTS[grid]
+    if integrator == "banded" and not (grid == "polar" and method == "LSODA"):
+        raise ParameterError("integrator", integrator, "'py-pde' unless grid='polar' and method='LSODA'")
     if interface_width is not None:
         check_positive("interface_width", interface_width)
     if domain is not None:
@@ -184,13 +192,13 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if grid == "polar":
         g = PolarSymGrid(domain, cells)
         eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
-                              kernel=backend)
+                              kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
         eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
-                              kernel=backend)
+                                  kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
@@ -210,7 +218,19 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     trackers = [health, ConsistencyTracker(interrupts=save_every)]
 
     t0 = time.perf_counter()
-    if method == "explicit":
+    stats = {}
+    if integrator == "banded":
+        from .polar import JACOBIAN_BAND
+
+        try:
+            stats = _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
+                                      band=JACOBIAN_BAND[transport], backend=backend)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        finally:
+            bar.close()
+        solver_kw = None
+    elif method == "explicit":
         solver_kw = dict(solver="euler", adaptive=False, dt=dt)
     elif method == "runge-kutta":
         solver_kw = dict(solver="runge-kutta", adaptive=True, tolerance=rtol, dt=dt or 1e-4)
@@ -226,29 +246,106 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             band = 2 if grid == "polar" else cells + 1  # 3-point (polar) / 9-point (cartesian) stencil
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
-    try:
-        eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
-    except ConvergenceError:
-        raise
-    except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)
-        raise Interrupted(health.times[-1] if health.times else None) from None
-    except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
-        t_fail = health.times[-1] if health.times else 0.0
-        raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
-    finally:
-        bar.close()
-    info = getattr(eq, "diagnostics", {}).get("controller", {})
-    if "interrupt" in str(info.get("stop_reason", "")).lower():
-        # py-pde catches Ctrl-C and returns normally: pass the interrupt on, with the time reached
-        raise Interrupted(health.times[-1] if health.times else None)
+    if solver_kw is not None:
+        try:
+            eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
+        except ConvergenceError:
+            raise
+        except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
+            t_fail = health.times[-1] if health.times else 0.0
+            raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
+        finally:
+            bar.close()
+        info = getattr(eq, "diagnostics", {}).get("controller", {})
+        if "interrupt" in str(info.get("stop_reason", "")).lower():
+            # py-pde catches Ctrl-C and returns normally: pass the interrupt on, with the time reached
+            raise Interrupted(health.times[-1] if health.times else None)
     wall = time.perf_counter() - t0
     slack = max(1e-6 * max(1.0, tau_end), 1.01 * (dt or 0.0))  # a fixed step may stop short by < dt
     if not health.times or health.times[-1] < tau_end - slack:
         raise ConvergenceError("run stopped before tau_end (non-finite data caught by the consistency tracker)",
                                tau=health.times[-1] if health.times else 0.0)
     res = results.build_result(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
-                               method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
+                               method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells,
+                               transport=transport, integrator=integrator, stats=stats,
+                               wrinkle_regime=wrinkle_regime)
     return res.to_dataset() if dataset else res
+
+
+def _defaults(grid, transport):
+    """The default settings of `grid` for the transport scheme (`DEFAULTS`, or `LEGACY` for 'upwind')."""
+    if transport is not None and transport not in TRANSPORTS:
+        raise ParameterError("transport", transport, " or ".join(map(repr, TRANSPORTS)))
+    d = dict(DEFAULTS[grid])
+    if grid == "cartesian":
+        from . import cartesian
+
+        have = getattr(cartesian, "TRANSPORTS", ("upwind",))
+        if transport is None:
+            transport = "muscl" if "muscl" in have else "upwind"
+        if transport not in have:
+            raise ParameterError("transport", transport, " or ".join(map(repr, have)) + " on the cartesian grid")
+        d["transport"] = transport
+        return d
+    if transport == "upwind":
+        return dict(LEGACY[grid])
+    return d
+
+
+def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, band, backend):
+    """Integrate the polar model by scipy's LSODA over the whole run, saving at `save_times`.
+
+    The state is handed to LSODA interleaved cell by cell (R0_i, q_i, c_i), with the cumulative
+    source s after them (`eulerian.polar.interleave`), so that the Jacobian of the transported
+    unknowns is banded with half-width `band`; it is supplied by one compiled call
+    (`eulerian.polar.interleaved_jacobian`, grouped finite differences). One LSODA instance runs
+    from 0 to tau_end and is asked for the state at each saved time (interpolated within a step,
+    no restart), where `health` records and checks it.
+    """
+    from scipy.integrate import ode
+
+    from chemomech.results import save_times
+
+    from .polar import deinterleave, interleave, interleaved_jacobian, interleaved_rate, polar_rate_numpy
+
+    dr = float(state.grid.discretization[0])
+    p = eq.constants.copy()
+    n = state.data.shape[1]
+    y0 = interleave(state.data)
+    data, work = np.empty((4, n)), np.empty((4, n))
+    f0, f1, yp = np.empty_like(y0), np.empty_like(y0), np.empty_like(y0)
+    jac = np.empty((2 * band + 1, y0.size))
+    counts = {"rhs": 0, "jacobians": 0}
+    if backend == "numba":
+        def rate(t, y):
+            counts["rhs"] += 1
+            return interleaved_rate(y, dr, p, data, work, np.empty_like(y))
+
+        def jacobian(t, y):
+            counts["jacobians"] += 1
+            return interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac)
+    else:  # the numpy reference: slow, for checks only
+        def rate(t, y):
+            counts["rhs"] += 1
+            out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p))
+            return np.where(np.isfinite(out), out, 1e20)
+
+        jacobian = None
+    solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
+                                                nsteps=100000)
+    solver.set_initial_value(y0, 0.0)
+    health.handle(state, 0.0)
+    for t in save_times(tau_end, save_every)[1:]:
+        y = solver.integrate(float(t))
+        if not solver.successful():
+            t_fail = health.times[-1] if health.times else 0.0
+            raise ConvergenceError(f"LSODA failed after the last saved state (istate {solver.get_return_code()})",
+                                   tau=t_fail)
+        state.data[...] = deinterleave(y, n)
+        health.handle(state, float(t))
+    return counts
 
 
 #: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
