@@ -44,7 +44,8 @@ import numpy as np
 
 from chemomech import compressible_stress, incompressible_stress
 from chemomech.growth import GrowthLaw, monod
-from chemomech.kernels import growth_rate_k, incompressible_membrane_k, monod_k
+from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
+                               film_stress_k, growth_rate_k, monod_k)
 
 from .model import PACK
 
@@ -171,7 +172,7 @@ def polar_diagnostics(data, dr, p):
         phif = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
         flux = np.concatenate([[0.0], rf[1:] * phif * mf["T_rr"]])
         div = (flux[1:] - flux[:-1]) / (r * dr) - phi * m["T_tt"] / r
-        vf = div / (xi * m["q"] * (phi + pc))
+        vf = div / (xi * (1.0 + phi * (m["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
         w = pc / (phi + pc)
         v = np.empty(n)
         prev = 0.0
@@ -220,12 +221,16 @@ def _growth_rate(c, p):
 
 @nb.njit(cache=True, error_model="numpy")
 def _membrane(Fe_rr, Fe_tt, p):
-    """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt and the friction factor q at F_e.
+    """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt (relaxed if wrinkled) and the friction factor q.
 
-    The `chemomech.kernels` laws chosen by the packed flags (see `eulerian.model.PACK`).
+    `chemomech.kernels.film_stress_k` with the law and closure of the packed flags (see
+    `eulerian.model.PACK`); the script closure's regime on the current state.
     """
-    g, Trr, Ttt = incompressible_membrane_k(Fe_rr, Fe_tt)
-    return g, Trr, Ttt, 1.0
+    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
+    closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
+    g, Trr, Ttt, _, _, qf, _ = film_stress_k(Fe_rr, Fe_tt, law, p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
+                                             True, True)
+    return g, Trr, Ttt, qf
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -311,7 +316,8 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
         flux_lo = flux_hi
         up = vbase[i - 1] if frozen else prev
         ext = up * (r - dr) / r if i > 0 else 0.0
-        v[i] = div / (xi * qf * (ph + pc)) + pc / (ph + pc) * ext
+        # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
+        v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
         prev = v[i]
     if not frozen:
         for i in range(n):

@@ -21,7 +21,7 @@ from .model import PACK
 TRANSPORT_NAMES = {"upwind": "first-order upwind (flux splitting)",
                    "muscl": "MUSCL flux form, van Albada limiter (second order away from extrema)"}
 
-__all__ = ["make_measure", "build_dataset", "crossing", "cartesian_pattern"]
+__all__ = ["make_measure", "build_dataset", "crossing", "cartesian_pattern", "material_frame"]
 
 
 def crossing(x, f, level):
@@ -76,7 +76,9 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
     p = eq.constants
     if grid == "polar":
         r = g.axes_coords[0]
-        keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt")
+        extra_keys = (("amplitude", "shape") if params.wrinkling else ()) + (
+            ("plastic_strain",) if params.plasticity is not None else ())
+        keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt") + extra_keys
         arr = {k: np.empty((tau.size, r.size)) for k in keys}
         for j, data in enumerate(health.states):
             dg = _polar_profile(data, g, p)
@@ -89,6 +91,8 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
             arr["vertical_stretch"][j] = dg["gamma"] * mask
             arr["sigma_rr"][j] = dg["sigma_rr"] * mask
             arr["sigma_tt"][j] = dg["sigma_tt"] * mask
+            for k in extra_keys:
+                arr[k][j] = _extra_field(k, dg, params) * mask
         dims = ("tau", "r")
         coords = {"tau": tau, "r": r}
     else:
@@ -98,7 +102,8 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
         dims = ("tau", "x", "y")
         coords = {"tau": tau, **coords}
     outside = {"note": "NaN outside the biofilm (phase < 1/2)"}
-    masked = ("v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt")
+    masked = ("v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "amplitude", "shape",
+              "plastic_strain")
     variables = {k: (dims, v, outside if k in masked else {}) for k, v in arr.items()}
     with np.errstate(invalid="ignore", divide="ignore"):
         alpha = anisotropy(arr["sigma_rr"], arr["sigma_tt"])
@@ -126,6 +131,48 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
                  force_balance="v = div(phi gamma sigma)/(xi phi) (algebraic in the state)")
     return make_result(solver="eulerian", coords=coords, variables=variables, params=params, settings=settings,
                        stats={"saved_states": len(health.times), **(stats or {})}, wall_time_s=wall, extra=extra)
+
+
+def _extra_field(key, dg, params):
+    """amplitude / shape of the wrinkle closure, or the plastic strain e - sigma_e, from polar diagnostics."""
+    if key in ("amplitude", "shape"):
+        return dg[key]
+    law = params.plastic_law()
+    return law.plastic_strain(dg["F_rr"] / dg["lam"], dg["F_tt"] / dg["lam"])
+
+
+def material_frame(ds, nodes: int = 201):
+    """An Eulerian polar result seen in material coordinates: dims (tau, R0), R0 in [0, 1], r(tau, R0).
+
+    The Lagrangian solver's layout (r a variable on (tau, R0), the rim R0 = 1 the last node),
+    so that analyses written for it (e.g. the pattern boundaries of ``comparisons.wrinkles``,
+    which recover the pre-stress from r, lambda_g and gamma) read an Eulerian run the same way.
+    At each save, r(R0) inverts the monotone reference map R0(r) (linear interpolation; R0 = 1 at
+    r_b), and each field is interpolated there from its cells inside the biofilm (held at its
+    last inside value between the last cell with phase >= 1/2 and r_b).
+    """
+    import xarray as xr
+
+    R0 = np.linspace(0.0, 1.0, nodes)
+    rc = ds["r"].values
+    taus = ds["tau"].values
+    names = [k for k in ("v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy",
+                         "amplitude", "shape", "plastic_strain") if k in ds]
+    r = np.empty((taus.size, nodes))
+    out = {k: np.empty((taus.size, nodes)) for k in names}
+    for j in range(taus.size):
+        R = ds["R0"].values[j]
+        rb = float(ds["r_b"].values[j])
+        inside = rc < rb
+        rr = np.interp(R0, np.concatenate([[0.0], R[inside], [1.0]]), np.concatenate([[0.0], rc[inside], [rb]]))
+        r[j] = rr
+        for k in names:
+            f = ds[k].values[j]
+            ok = np.isfinite(f)
+            out[k][j] = np.interp(rr, rc[ok], f[ok])
+    variables = {"r": (("tau", "R0"), r), **{k: (("tau", "R0"), v, ds[k].attrs) for k, v in out.items()},
+                 "r_b": ("tau", ds["r_b"].values)}
+    return xr.Dataset(variables, coords={"tau": taus, "R0": R0}, attrs=dict(ds.attrs, frame="material (from eulerian)"))
 
 
 def cartesian_pattern(nfields, cells):

@@ -350,7 +350,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
 
 #: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
 #: declare its own with a ``PHYSICS`` tuple of these names)
-_PHYSICS = {"polar": ()}
+_PHYSICS = {"polar": ("compressible", "wrinkling", "deformation")}
 
 
 def _check_implemented(params, grid):
