@@ -130,13 +130,13 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     """
     params = params or ModelParameters()
     check_supported(params, wrinkle_regime=wrinkle_regime)
-    _check_implemented(params, grid)
+    _check_implemented(params, grid, wrinkle_regime)
     if grid not in DEFAULTS:
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     d = _defaults(grid, transport)
     transport = d["transport"]
     if integrator is None:
-        integrator = d["integrator"]
+        integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
     if integrator not in INTEGRATORS:
         raise ParameterError("integrator", integrator, " or ".join(map(repr, INTEGRATORS)))
     if grid == "cartesian" and params.friction == 0:
@@ -353,7 +353,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
 _PHYSICS = {"polar": ("compressible", "wrinkling", "deformation")}
 
 
-def _check_implemented(params, grid):
+def _check_implemented(params, grid, wrinkle_regime="current"):
     """Refuse the physics that `eulerian.model.PACK` can carry but this grid's kernel does not implement."""
     if grid == "cartesian":
         from . import cartesian
@@ -364,6 +364,10 @@ def _check_implemented(params, grid):
     checks = (("compressible", "poisson_ratio", params.poisson_ratio, "None"),
               ("wrinkling", "critical_stress", params.critical_stress, "inf"),
               ("deformation", "plasticity", params.plasticity, "None"))
+    if wrinkle_regime == "previous" and params.wrinkling and "previous-regime" not in have:
+        raise ParameterError("wrinkle_regime", wrinkle_regime, f"'current' on the {grid} grid",
+                             hint="the previous-step regime flags would have to be carried as advected fields "
+                                  "updated at accepted steps, which is not implemented; the Lagrangian solver has it")
     for name, pname, value, allowed in checks:
         on = value is not None and (pname != "critical_stress" or math.isfinite(value))
         if on and name not in have:

@@ -34,22 +34,83 @@ def _state(grid_radius=3.0, n=120, *, seed=0):
     return FieldCollection([ScalarField(g, a) for a in (R0, q, c, s)])
 
 
-@pytest.mark.parametrize("friction", [20.0, 0.0])
-def test_numpy_and_numba_rhs_agree(friction):
+#: the physics of the polar kernel: each through the chemomech laws (sigma_c = 0.3 wrinkles most of the
+#: test state, both stripes and zigzag; yield stress 0.2 is exceeded there)
+PHYSICS = {"flat": ModelParameters(friction=20.0), "kinematic": ModelParameters(friction=0.0),
+           "compressible": ModelParameters(poisson_ratio=0.3), "uniform": ModelParameters(uniform_growth=True),
+           "script": ModelParameters(critical_stress=0.3), "si": ModelParameters(critical_stress=0.3, closure="si"),
+           "compressible-si": ModelParameters(poisson_ratio=0.4, critical_stress=0.3, closure="si"),
+           "deformation": ModelParameters(plasticity="deformation", yield_stress=0.2)}
+
+
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_numpy_and_numba_rhs_agree(transport):
+    for physics in PHYSICS:
+        _check_rhs_agree(physics, transport, pde_check=physics == "flat")
+
+
+def _check_rhs_agree(physics, transport, pde_check):
     from eulerian.pde_classes import EulerianPolarPDE
+    from eulerian.polar import deinterleave, interleave, interleaved_rate, polar_diagnostics
 
     state = _state()
-    eq = EulerianPolarPDE(ModelParameters(friction=friction), interface_width=0.06)
+    eq = EulerianPolarPDE(PHYSICS[physics], interface_width=0.06, transport=transport, python_caller=True)
     ref = eq.evolution_rate(state.copy()).data
     fast = eq.make_evolution_rate(state, "numba")(state.data.copy(), 0.0)
     assert np.all(np.isfinite(ref))
     scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    # 1e-10: the rates are equal up to rounding; the velocity divides by xi (phi + phi_cut), which
+    # amplifies the rounding of the stresses ~1e5-fold in the exterior cells
     assert np.max(np.abs(fast - ref) / scale) < 1e-10
-    # py-pde's own check of the compiled rhs against evolution_rate
-    from pde.backends import get_backend
+    # the interleaved form handed to LSODA is the same rate
+    n = state.data.shape[1]
+    y = interleave(state.data)
+    w = np.empty((4, n))
+    np.testing.assert_array_equal(deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w,
+                                                                w.copy(), np.empty_like(y)), n), fast)
+    if PHYSICS[physics].wrinkling:  # the closure is active: wrinkled and zigzag cells in the test state
+        dg = polar_diagnostics(state.data, state.grid.discretization[0], eq.constants)
+        assert (dg["amplitude"] > 0).sum() > 10 and (dg["shape"] > 0).sum() > 10
+    if pde_check:  # py-pde's own check of the rhs it is handed against evolution_rate
+        from pde.backends import get_backend
 
-    rhs = get_backend("numba").make_pde_rhs(eq, state)
-    eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
+        rhs = get_backend("numba").make_pde_rhs(eq, state)
+        eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
+
+
+def test_banded_jacobian_matches_finite_differences_inside_the_biofilm():
+    """The compiled grouped-FD band equals a dense FD Jacobian where the band is the whole coupling."""
+    from eulerian.model import pack_parameters
+    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate
+
+    state = _state(n=40)
+    dr, n = state.grid.discretization[0], 40
+    p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport="muscl")
+    y = interleave(state.data)
+    w = np.empty((4, n))
+    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z))  # noqa: E731
+    band = JACOBIAN_BAND["muscl"]
+    J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
+                             np.empty((2 * band + 1, y.size)))
+    f0 = rate(y)
+    r = state.grid.axes_coords[0]
+    inside = np.nonzero(r < 1.2)[0]   # phi ~ 1 there: the ghost-flow recursion (dropped) is ~1e-5 of v
+    worst = 0.0
+    for cell in inside[2:-3]:
+        for f in range(3):
+            j = 3 * cell + f
+            z = y.copy()
+            h = 1.5e-8 * max(abs(y[j]), 1e-3)
+            z[j] += h
+            col = (rate(z) - f0) / h
+            rows = np.arange(max(0, j - band), min(3 * n, j + band + 1))
+            scale = np.max(np.abs(col)) + 1e-30
+            worst = max(worst, np.max(np.abs(J[band + rows - j, j] - col[rows])) / scale)
+            outside = np.setdiff1d(np.arange(3 * n), rows)
+            assert np.max(np.abs(col[outside])) < 1e-3 * scale  # the band holds the coupling
+    # same differences and step; the grouped columns add the dropped ghost-flow coupling of the other
+    # columns of the group, ~phi_cut = 1e-5 of v inside the biofilm (measured 1e-5)
+    assert worst < 1e-4
 
 
 @pytest.mark.slow  # stiff stepping / compiling the Cartesian kernel (40 s each cold)
@@ -132,7 +193,8 @@ def test_agrees_with_lagrangian_coarse():
 
 
 def test_too_large_explicit_step_is_caught():
-    kw = dict(tau_end=0.5, save_every=0.05, cells=60, domain=2.4, method="explicit")
+    # the earlier scheme (upwind transport, eps = 2 dx), whose stability boundary was measured
+    kw = dict(tau_end=0.5, save_every=0.05, cells=60, domain=2.4, method="explicit", transport="upwind")
     ok = solve(XI20, dt=4e-4, **kw)  # inside the measured stability boundary at dx = 0.04
     assert ok["r_b"].values[-1] == pytest.approx(1.2196, rel=2e-3)
     with pytest.raises(ConvergenceError, match="non-finite") as info:
@@ -160,8 +222,20 @@ def test_bad_input_raises_parameter_error():
         solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
     with pytest.raises(ParameterError, match="grid"):
         solve(XI20, grid="spherical")
+    with pytest.raises(ParameterError, match="plasticity"):
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2))
+    with pytest.raises(ParameterError, match="growth_until"):
+        solve(ModelParameters(growth_until=1.0))
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=3.0), wrinkle_regime="previous")
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=3.0, closure="si"), wrinkle_regime="previous")
+    with pytest.raises(ParameterError, match="transport"):
+        solve(XI20, transport="weno")
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(XI20, method="explicit", dt=1e-3, integrator="banded")
     with pytest.raises(ParameterError, match="poisson_ratio"):
-        solve(ModelParameters(poisson_ratio=0.3))
+        solve(ModelParameters(friction=0.0, poisson_ratio=0.3))  # the kinematic mode is stress-free
     with pytest.raises(ParameterError, match="dt"):
         solve(XI20, method="explicit")
     with pytest.raises(ParameterError, match="cells"):
