@@ -270,3 +270,90 @@ def test_cli_runs(tmp_path):
     rc = main(["run", "eulerian", "--tau-end", "3", "--domain", "2.0", "--no-progress",
                "--out", str(tmp_path / "bad.nc")])
     assert rc == 2 and not (tmp_path / "bad.nc").exists()
+
+
+def _coarsen(u, k):
+    """Cell averages over groups of k cells (restriction to the k-times coarser grid)."""
+    m = u.size // k
+    return u[: m * k].reshape(m, k).mean(axis=1)
+
+
+@pytest.fixture(scope="module")
+def muscl_ladder():
+    """MUSCL runs at fixed eps = 0.08, dx = 0.08, 0.04, 0.02 (xi = 20, tau 0 -> 1)."""
+    return [solve(XI20, tau_end=1.0, save_every=0.5, cells=cells, domain=2.56, interface_width=0.08,
+                  transport="muscl") for cells in (32, 64, 128)]
+
+
+def test_muscl_interior_profiles_are_second_order(muscl_ladder):
+    """Self-convergence in dx at fixed eps on 0.2 <= r <= r_b - 0.4 (tau = 1): observed order ~2.
+
+    Measured 2.05 (R0), 2.10 (sigma_tt), 2.20 (c); the upwind scheme gives 0.83, 1.14, 1.37 on the
+    same ladder (tests/test_eulerian_slow.py checks that it stays below). 1.8 leaves room for
+    the pre-asymptotic spread while excluding first order.
+    """
+    r = muscl_ladder[0]["r"].values
+    rb = float(muscl_ladder[0]["r_b"][-1])
+    sel = (r >= 0.2) & (r < rb - 0.4)
+    for name in ("R0", "sigma_tt", "c"):
+        d = []
+        for (a, ka), (b, kb) in zip(((muscl_ladder[0], 1), (muscl_ladder[1], 2)),
+                                    ((muscl_ladder[1], 2), (muscl_ladder[2], 4))):
+            ua, ub = _coarsen(a[name].values[-1], ka), _coarsen(b[name].values[-1], kb)
+            d.append(np.max(np.abs(ua - ub)[sel]) / np.nanmax(np.abs(ub)))
+        assert math.log2(d[0] / d[1]) > 1.8, (name, d)
+
+
+def _tv_excess(ds, name, half_width=0.5):
+    """Max over saves of TV(f) - |f(left) - f(right)| on r_b +- half_width: 0 for a monotone profile."""
+    r, worst = ds["r"].values, 0.0
+    for j in range(ds.sizes["tau"]):
+        rb = float(ds["r_b"].values[j])
+        f = ds[name].values[j][(r > rb - half_width) & (r < rb + half_width)]
+        worst = max(worst, float(np.sum(np.abs(np.diff(f))) - abs(f[-1] - f[0])))
+    return worst
+
+
+def test_no_new_oscillation_at_the_interface(muscl_ladder):
+    """The limited scheme keeps the phase field, the reference map and the nutrient monotone across
+    the interface (total variation = its monotone value, to rounding), at eps = 4 dx and at the
+    default eps = dx."""
+    sharp = solve(XI20, tau_end=1.0, save_every=0.25, cells=100, domain=2.5)  # eps = dx = 0.025
+    for ds in (muscl_ladder[-1], sharp):
+        for name in ("phase", "R0", "c"):
+            assert _tv_excess(ds, name) < 1e-12, name
+
+
+@pytest.mark.parametrize("case", ["compressible", "script", "si", "deformation"])
+def test_physics_agrees_with_lagrangian_coarse(case):
+    """Each physics of the chemomech laws against the Lagrangian solver (tau 0 -> 1.5, default numerics).
+
+    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 8.7e-4
+    (compressible), 8.3e-4 (script), 1.8e-3 (si), 1.2e-3 (deformation); 4e-3 covers the coarser
+    Lagrangian default mesh here. With wrinkling, the amplitude profile inside (r < r_b - 0.3).
+    """
+    lagrangian = pytest.importorskip("lagrangian")
+    params = {"compressible": ModelParameters(poisson_ratio=0.3),
+              "script": ModelParameters(critical_stress=3.0),
+              "si": ModelParameters(critical_stress=3.0, closure="si"),
+              "deformation": ModelParameters(plasticity="deformation", yield_stress=0.5)}[case]
+    lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
+    eul = solve(params, tau_end=1.5, save_every=0.5)
+    assert np.max(np.abs(eul["r_b"].values / lag["r_b"].values - 1)) < 4e-3
+    if params.wrinkling:
+        last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
+        r = eul["r"].values
+        inside = r < float(last_l["r_b"]) - 0.3
+        ref = np.interp(r[inside], last_l["r"].values, last_l["amplitude"].values)
+        assert ref.max() > 0.5  # wrinkled by then
+        assert np.max(np.abs(last_e["amplitude"].values[inside] - ref)) < 0.02 * ref.max()
+
+
+def test_earlier_scheme_stays_selectable():
+    """transport='upwind' is the earlier default (dr = 0.02, eps = 2 dr, py-pde's LSODA)."""
+    ds = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0, transport="upwind")
+    assert ds.attrs["transport"] == "upwind" and ds.attrs["integrator"] == "py-pde"
+    assert ds.attrs["interface_width"] == pytest.approx(2 * ds.attrs["domain"] / ds.attrs["cells"])
+    new = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0)
+    assert new.attrs["transport"] == "muscl" and new.attrs["integrator"] == "banded"
+    assert new["r_b"].values[-1] == pytest.approx(ds["r_b"].values[-1], rel=2e-3)
