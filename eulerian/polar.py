@@ -114,26 +114,23 @@ def van_albada(a, b):
 
 
 def muscl_advection(u, v, dr, odd):
-    """v du/dr on the cells in flux form, (1/r)[d(r v u)/dr - u d(r v)/dr], MUSCL faces (plain numpy).
+    """v du/dr on the cells by limited second-order upwinding with the cell velocity (plain numpy).
 
-    Face velocities are the means of the cell velocities (extrapolated on the outer face, zero
-    flux on the axis); the face value comes from the upwind side, u_i + s_i/2 with the
-    van Albada slope s_i of the neighbouring differences.
+    v_i (u_{i+1/2} - u_{i-1/2})/dr with the face values reconstructed from the upwind side of
+    v_i: u_{i+1/2} = u_i + s_i/2 and u_{i-1/2} = u_{i-1} + s_{i-1}/2 for v_i >= 0 (mirrored for
+    v_i < 0), s the van Albada slope of the neighbouring differences. Zero slopes give the
+    first-order flux splitting of the upwind scheme.
     """
     n = u.size
     ug = _ghosts(u, 2, odd)            # ug[k + 2] = u_k
-    du = np.diff(ug)                   # du[k + 1] = u_{k+1} - u_k, k = -2 .. n
+    du = np.diff(ug)                   # du[k + 2] = u_k - u_{k-1}
     slope = van_albada(du[:-1], du[1:])  # slope[k + 1] of cell k, k = -1 .. n
-    vf = np.concatenate([0.5 * (v[:-1] + v[1:]), [1.5 * v[-1] - 0.5 * v[-2]]])  # faces i + 1/2
+    k = np.arange(-1, n)               # faces k + 1/2
+    left = ug[k + 2] + 0.5 * slope[k + 1]       # from cell k
+    right = ug[k + 3] - 0.5 * slope[k + 2]      # from cell k + 1
     i = np.arange(n)
-    left = ug[i + 2] + 0.5 * slope[i + 1]       # from cell i
-    right = ug[i + 3] - 0.5 * slope[i + 2]      # from cell i + 1
-    uf = np.where(vf >= 0, left, right)
-    rf = (i + 1) * dr
-    G = np.concatenate([[0.0], rf * vf * uf])
-    G1 = np.concatenate([[0.0], rf * vf])
-    r = (i + 0.5) * dr
-    return (np.diff(G) - u * np.diff(G1)) / (r * dr)
+    up = np.where(v >= 0, left[i + 1] - left[i], right[i + 1] - right[i])
+    return v * up / dr
 
 
 def polar_diagnostics(data, dr, p):
@@ -323,20 +320,11 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
         for i in range(n):
             vbase[i] = v[i]
     if muscl:
-        # flux form of v du/dr = (1/r) d(r v u)/dr - u (1/r) d(r v)/dr on the faces (r v = 0 on the axis)
-        F_R = 0.0
-        F_q = 0.0
-        F_1 = 0.0
+        # limited second-order upwinding with the cell velocity (see `muscl_advection`)
         for i in range(n):
-            rf = (i + 1) * dr
-            vf = 0.5 * (v[i] + v[i + 1]) if i < n - 1 else 1.5 * v[n - 1] - 0.5 * v[n - 2]
-            G_R = rf * vf * _face_value(R0, i, n, True, vf)
-            G_q = rf * vf * _face_value(q, i, n, False, vf)
-            G_1 = rf * vf
-            w = 1.0 / ((i + 0.5) * dr * dr)
-            out[0, i] = -w * ((G_R - F_R) - R0[i] * (G_1 - F_1))
-            out[1, i] = -w * ((G_q - F_q) - q[i] * (G_1 - F_1))
-            F_R, F_q, F_1 = G_R, G_q, G_1
+            vi = v[i]
+            out[0, i] = -vi * (_face_value(R0, i, n, True, vi) - _face_value(R0, i - 1, n, True, vi)) / dr
+            out[1, i] = -vi * (_face_value(q, i, n, False, vi) - _face_value(q, i - 1, n, False, vi)) / dr
     for i in range(n):
         r = (i + 0.5) * dr
         cm = c[i - 1] if i > 0 else c[0]
