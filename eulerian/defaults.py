@@ -9,7 +9,7 @@ selectable as ``transport='upwind'`` for side-by-side benchmarks.
 
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {
-    "polar": dict(dr=0.03, eps_cells=1.0, method="LSODA", transport="muscl", integrator="banded"),
+    "polar": dict(dr=0.025, eps_cells=1.0, method="LSODA", transport="muscl", integrator="banded"),
     "cartesian": dict(dr=0.08, eps_cells=1.6, method="runge-kutta", transport="upwind", integrator="py-pde"),
 }
 #: the earlier polar scheme, selected by ``transport='upwind'`` (settings of the 2026 default run)

@@ -11,30 +11,57 @@ the cumulative mass source density s. Equations (see `eulerian.model`):
     \\partial_\\tau s = 2 k_g(c)\\,\\phi\\,\\rho,\\\\
     \\partial_\\tau c = D\\frac{1}{r}\\partial_r(r\\partial_r c) - Q_0\\phi\\rho\\,\\frac{c}{K + c}
     - \\kappa(1 - \\phi)(c - 1),\\\\
-    \\xi\\phi v = \\frac{1}{r}\\partial_r(r\\,\\phi\\,T_{rr}) - \\frac{\\phi\\,T_{\\theta\\theta}}{r},
-    \\qquad T = \\gamma\\sigma,
+    \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi v = \\frac{1}{r}\\partial_r(r\\,\\phi\\,T_{rr})
+    - \\frac{\\phi\\,T_{\\theta\\theta}}{r}, \\qquad T = \\gamma\\sigma,
 
-with F_rr = 1/R0', F_tt = r/R0, F_e = F/lambda_g, rho = gamma = 1/J_e,
+with F_rr = 1/R0', F_tt = r/R0, F_e = F/lambda_g, rho = 1/J_e (the areal density),
 d = (R0 - 1)/R0' and phi = (1 - tanh(d/eps))/2.
+
+Film law (`chemomech.kernels.film_stress_k`, the laws of `chemomech` and none re-derived):
+gamma and the flat pre-stress s0 of the incompressible, compressible (``poisson_ratio``) or
+deformation-theory (``plasticity='deformation'``) law; with a finite ``critical_stress`` the
+closure ``params.closure`` ('script' or 'si') relaxes s0 to sigma and gives A~, S~ and the
+friction factor q_w >= 1, on the current state (the script's previous-step regime is not
+implemented here). T = gamma sigma (gamma of the pre-stressed flat film), as in the Lagrangian
+model. The wrinkles' excess friction q_w - 1 is weighted by phi: in the sharp limit
+(phi -> indicator) this is xi q_w v, but inside the diffuse layer the stretches are neither
+the biofilm's nor the free edge's and the closure's amplitude there is spurious (A~ reached 5
+in the layer against 2.5 at the Lagrangian rim with the SI closure, xi = 20, sigma_c = 3,
+tau = 3; the unweighted layer friction stalled the rim: r_b 15 % short; weighted, the
+difference to the Lagrangian r_b is 1.8e-3).
 
 Discretisation (finite volumes, uniform cells): T_rr and phi on the faces
 from the compact difference R0' = (R0_{i+1} - R0_i)/dr, T_tt and phi in the
 cells from the central difference; v in the cells is the finite-volume
-divergence of the face fluxes r phi T_rr (zero flux on the axis); transport of
-R0 and q is first-order upwind by the sign of v (flux splitting
-v+ D- + v- D+, monotone); R0 is odd and q, c even at the axis; at the outer
-edge R0 is extrapolated linearly, q has zero gradient and c = 1. The velocity
-is continued outside the biofilm by v_i += w_i v_{i-1} r_{i-1}/r_i with
-w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
+divergence of the face fluxes r phi T_rr (zero flux on the axis); R0 is odd and
+q, c even at the axis; at the outer edge R0 is extrapolated linearly, q has zero
+gradient and c = 1. The velocity is continued outside the biofilm by
+v_i += w_i v_{i-1} r_{i-1}/r_i with w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
+The nutrient is not advected (it diffuses in the lab frame); its terms are central, second order.
+
+Transport of R0 and q (``PACK['transport']``):
+
+* ``'upwind'`` (the earlier scheme): first order, flux splitting v+ D- + v- D+ (monotone);
+* ``'muscl'`` (default): limited second-order upwinding with the cell velocity,
+  v_i (u_{i+1/2} - u_{i-1/2})/dr, the face values reconstructed from the upwind side of v_i
+  with the van Albada slope (a smooth limiter, so the Newton iteration of the implicit
+  integrator sees a Lipschitz rate; zero slopes recover the upwind scheme exactly). The flux
+  form (1/r)[d(r v u)/dr - u d(r v)/dr] with face velocities averaged from the cells was tried
+  first: it does not see the cell velocity's odd-even mode, so the odd-even mode of R0 that
+  the compact face stress drives was left undamped and v near the axis became a sawtooth
+  (v(dr/2) = -0.016 against 0.0048, dx = 0.04, tau = 1); the advective form damps it as the
+  upwind scheme does. Observed order in dx at fixed eps (0.2 <= r <= r_b - 0.4, xi = 20,
+  benchmarks/eulerian_bench.py part ``order``): see `eulerian.solver`.
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
 outside grows too (c = 1 there), so that v is smooth across the interface and
 the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr.
 
-`polar_rate_numpy` is the readable reference that calls the `chemomech`
-laws; `polar_rate_numba` is the compiled loop that the solver uses. A test
-checks that they agree.
+`polar_rate_numpy` is the readable reference that calls the `chemomech` array laws;
+`polar_rate_numba` is the compiled loop that the solver uses, `interleaved_rate` and
+`interleaved_jacobian` its forms for the stiff driver of `eulerian.solver`. Tests check
+that they agree (every physics, both transports) and the band against dense differences.
 """
 
 from __future__ import annotations
@@ -433,7 +460,7 @@ def deinterleave(y, n):
     return data
 
 
-#: half-width of the Jacobian band of the interleaved state per transport scheme (R0, q rows reach
-#: the R0 and q of 1 (upwind) or 2 (MUSCL, face velocities and the upwind-biased reconstruction)
-#: cells either side)
-JACOBIAN_BAND = {"upwind": 4, "muscl": 7}
+#: half-width of the Jacobian band of the interleaved state per transport scheme: the R0 and q rows
+#: reach the R0 and q of 1 (upwind) or 2 (MUSCL: the reconstruction's upwind-side slope) cells either
+#: side, v_i and the c row (phi, rho) the R0 of one cell either side (offset -5 from c_i to R0_{i-1})
+JACOBIAN_BAND = {"upwind": 5, "muscl": 7}

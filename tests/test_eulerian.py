@@ -78,18 +78,19 @@ def _check_rhs_agree(physics, transport, pde_check):
         eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
 
 
-def test_banded_jacobian_matches_finite_differences_inside_the_biofilm():
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_banded_jacobian_matches_finite_differences_inside_the_biofilm(transport):
     """The compiled grouped-FD band equals a dense FD Jacobian where the band is the whole coupling."""
     from eulerian.model import pack_parameters
     from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate
 
     state = _state(n=40)
     dr, n = state.grid.discretization[0], 40
-    p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport="muscl")
+    p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport=transport)
     y = interleave(state.data)
     w = np.empty((4, n))
     rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z))  # noqa: E731
-    band = JACOBIAN_BAND["muscl"]
+    band = JACOBIAN_BAND[transport]
     J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
                              np.empty((2 * band + 1, y.size)))
     f0 = rate(y)
