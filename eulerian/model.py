@@ -12,10 +12,12 @@ biofilm Omega(tau) = {|chi| < 1}:
     \\partial_\\tau c = D\\nabla^2 c - Q_0 J_e^{-1}\\phi(c) \\ \\text{in}\\ \\Omega,\\quad
     c = 1 \\ \\text{on}\\ \\partial\\Omega,
 
-with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, gamma = 1/J_e
-(incompressible neo-Hookean plane stress) and the areal density
-rho = rho_0/J_e (= gamma here). The growth stretch carried with the
-material is equivalent to the areal density obeying
+with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, the vertical stretch gamma
+(1/J_e for the incompressible law) and the areal density rho = rho_0/J_e; sigma is the
+plane stress of the chosen law (incompressible, compressible, deformation theory), relaxed
+by the wrinkling closure when ``critical_stress`` is finite, which also multiplies the
+friction by q_w >= 1: xi q_w v = div(gamma sigma) (docs/model.md sections 9, 10).
+The growth stretch carried with the material is equivalent to the areal density obeying
 d rho/dtau + div(rho v) = 2 k_g rho (SI Eq. MassConservation).
 
 Diffuse-domain form solved on the whole fixed grid (Li, Lowengrub, Raetz and
@@ -24,7 +26,7 @@ the biofilm and 0 outside,
 
 .. math::
 
-    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,\\phi\\,v, \\qquad
+    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi\\,v, \\qquad
     \\partial_\\tau c = D\\nabla^2 c - Q_0\\,\\phi\\,\\rho\\,\\phi_M(c)
     - \\kappa\\,(1 - \\phi)(c - 1), \\quad \\kappa = \\beta D/\\epsilon^2 .
 
@@ -52,6 +54,9 @@ Why this form has the paper's sharp limit (eps -> 0):
   d = (|chi| - 1)/|grad |chi||, phi = (1 - tanh(d/eps))/2. A phase field
   tanh((|chi| - 1)/eps) would be eps F_rr wide in the lab frame, about 20 eps
   at the fast-growing rim by tau = 3;
+* the wrinkles' excess friction q_w - 1 is weighted by phi once more, so that the
+  closure's state inside the diffuse layer (stretches that are neither the biofilm's nor the
+  free edge's) does not load the rim; the sharp limit is xi q_w v (see `eulerian.polar`);
 * the velocity is algebraic in the state (quasi-static force balance with
   friction): v = div(phi gamma sigma)/(xi phi). Where phi is below
   phi_cut (~1e-5, outside the biofilm) v is continued as the divergence-free

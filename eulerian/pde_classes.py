@@ -93,9 +93,11 @@ class EulerianPolarPDE(_EulerianBase):
     Parameters
     ----------
     params : ModelParameters
-        Physical parameters (incompressible, no wrinkling).
+        Physical parameters (the laws listed in `eulerian.model.check_supported`).
     interface_width : float
         eps, lab-frame width of the diffuse interface (units of R_b0).
+    transport : {'upwind', 'muscl'}
+        Transport scheme of R0 and q (`eulerian.polar`).
     """
 
     def _numpy_rate(self, data, grid):
@@ -124,7 +126,7 @@ class EulerianCartesianPDE(_EulerianBase):
     Parameters
     ----------
     params : ModelParameters
-        Physical parameters (incompressible, no wrinkling).
+        Physical parameters (what `eulerian.cartesian` implements).
     interface_width : float
         eps, lab-frame width of the diffuse interface (units of R_b0).
     """

@@ -1,35 +1,49 @@
 """Running the Eulerian phase-field model: `solve` -> shared-schema xarray Dataset.
 
-Time integration: the right-hand side is numba-compiled (`make_evolution_rate`)
-and integrated by scipy's LSODA (stiff BDF branch after automatic switching)
-through py-pde's `ScipySolver`. LSODA is given a banded finite-difference
-Jacobian of half-width 2 in the flattened state (fields stacked), which holds
-the coupling within each field but not across fields: a quasi-Newton
-iteration that converges because the step-size control checks the error.
-``method='BDF'`` uses the exact block-banded sparsity pattern instead and
-gives the same r_b to 1e-6, but its finite-difference Jacobian wastes time on
-the columns of s that nothing depends on (about 17x slower at the defaults,
-measured). The stiffness comes from the quasi-static force balance: v is
-a second-order differential expression of the reference map, so R0 obeys a
-nonlinear diffusion equation with diffusivity ~ (stiffness)/xi that grows
-with the stresses. py-pde's own implicit solvers iterate by fixed point and
-fail here (docs/model.md section 13). ``method='explicit'`` runs py-pde's explicit Euler
-with a fixed step, for the stability study.
+Time integration on the polar grid (default, ``integrator='banded'``): one scipy LSODA run
+(`scipy.integrate.ode`) from 0 to tau_end, asked for the state at each saved time (no
+restart), on the state interleaved cell by cell, (R0_i, q_i, c_i) and then the cumulative
+source s, so that the true Jacobian of the transported unknowns is banded (half-width 7 with
+MUSCL transport, 5 with upwind). The band is computed by one compiled call
+(`eulerian.polar.interleaved_jacobian`: grouped finite differences, 2 x band + 1 rate
+evaluations inside numba), with the two couplings beyond the band dropped without polluting
+it (the ghost-flow recursion outside the biofilm, frozen while differencing; the rows of s).
+The stiffness comes from the quasi-static force balance: v is a second-order differential
+expression of the reference map, so R0 obeys a nonlinear diffusion equation with
+diffusivity ~ (stiffness)/xi. The earlier integration (``integrator='py-pde'``, the default
+of ``transport='upwind'``) went through py-pde's `ScipySolver`, which restarts solve_ivp at
+every saved time, with LSODA given a band of half-width 2 on the field-major state: that
+band missed the coupling across fields, and grouped differences add what lies outside a band
+to the entries inside it, so the quasi-Newton iteration kept failing. (The same pollution by
+the ghost-flow recursion, before it was frozen, cost the interleaved driver 12006 Jacobians for
+32079 rhs calls at 70 cells; frozen, 100 for 1206.) ``method='BDF'``/``'Radau'``
+use py-pde's ScipySolver with the block-banded sparsity pattern; ``method='explicit'`` runs
+py-pde's explicit Euler with a fixed step, for the stability study.
 
-Measured here (xi = 20, tau 0 -> 3, against the Lagrangian solver with 801
-nodes; see benchmarks/eulerian_bench.py): with eps = 2 dx, the max relative
-r_b error over tau is 1.8%, 0.54%, 0.20%, 0.084% for dx = 0.08, 0.04, 0.02,
-0.01 (observed order 1.7, 1.4, 1.3); interior v, c, sigma_tt errors converge
-at order ~1 (first-order upwind transport); the mass drift at order ~1.8.
-The wall time of the default (dr = 0.02, eps = 0.04, 250 cells) is what
-`benchmarks/eulerian_bench.py` prints, beside its error against the Lagrangian solver.
-The largest stable explicit Euler step (to tau = 1) scales as dx^2 and
-grows sublinearly with xi: dt*/dx^2 ~ 0.09 (xi = 4), 0.19 (20), 0.4 (100).
+Transport (`eulerian.polar`): ``transport='muscl'`` (default) is limited second-order
+upwinding (van Albada); ``transport='upwind'`` selects the earlier scheme as a whole
+(first-order upwind, dr = 0.02, eps = 2 dr, py-pde's LSODA: `eulerian.defaults.LEGACY`), so
+old and new run side by side by name.
 
-The ghost-flow continuation of v outside the biofilm is a recursion
-(non-local); the Jacobian pattern omits it, so BDF's Newton iteration uses an
-approximate Jacobian there (exterior rows are slaved to the interface and
-converge one iteration behind).
+Measured here (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the Lagrangian
+solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
+
+* default scene, side by side in one process (part ``compare``): the earlier default
+  (upwind, 250 cells, dx = 0.02, eps = 0.04) took 235.6 s, r_b error 2.02e-3; the new
+  default (MUSCL, dx = eps = 0.025, 200 cells) about 2 s, r_b error 6.3e-4 (interior
+  profiles v, c, sigma_tt within 2.1e-3, 4.4e-3, 1.3e-3 of their maxima on
+  0.2 <= r <= r_b - 0.4); the earlier transport and grid with the new integrator 5.6 s.
+  The r_b error is set by eps (7.7e-4 ... 9.2e-4 at eps = 0.03, 4.6e-4 at eps = 0.02,
+  nearly independent of dx: 1.33e-3 at dx = eps = 0.04 and 1.59e-3 at dx = 0.01, eps = 0.04);
+* observed order in dx at fixed eps = 0.04 (dx = 0.04, 0.02, 0.01, self-convergence of the
+  interior profiles, part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt),
+  1.4 (v), 1.5 (c), pre-asymptotic differences 4e-4 ... 1e-5 of the profile maxima;
+  upwind 0.97, 0.82, 0.81, 0.90, 1.07. On the coarser ladder dx = 0.08, 0.04, 0.02 to tau = 1
+  (tests/test_eulerian.py) MUSCL gives 2.05 (R0), 2.10 (sigma_tt), 2.20 (c);
+* the phase field, R0 and c stay monotone across the interface (total variation equal to the
+  monotone value, to rounding) with both transports, also at eps = dx;
+* the largest stable explicit Euler step (upwind, to tau = 1) scales as dx^2 and grows
+  sublinearly with xi: dt*/dx^2 ~ 0.09 (xi = 4), 0.19 (20), 0.4 (100).
 """
 
 from __future__ import annotations
@@ -74,7 +88,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     Parameters
     ----------
     params : ModelParameters, optional
-        Physical parameters (default `ModelParameters()`, xi = 20). Incompressible, no wrinkling.
+        Physical parameters (default `ModelParameters()`, xi = 20): the incompressible or
+        compressible (``poisson_ratio``) law, deformation-theory plasticity, normalised or
+        uniform growth, wrinkling with either closure (``critical_stress``, ``closure``) on the
+        polar grid; the Cartesian grid implements what `eulerian.cartesian` declares. Von Mises
+        plasticity and a finite ``growth_until`` raise `ParameterError`.
     tau_end : float
         Final time (> 0; units tau_0 = 10 h).
     save_every : float
@@ -84,9 +102,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         [-domain, domain]^2 (no symmetry assumed).
     cells : int, optional
         Cells across the domain radius (polar) or per side (cartesian); default from
-        `DEFAULTS` (dr = 0.02 polar, 0.08 cartesian).
+        `DEFAULTS` (dr = 0.025 polar with MUSCL, 0.02 with ``transport='upwind'``; 0.08 cartesian).
     interface_width : float, optional
-        eps, lab-frame interface width (default 2 dr polar, 1.6 dx cartesian).
+        eps, lab-frame interface width (default dr polar with MUSCL, 2 dr with upwind,
+        1.6 dx cartesian).
     domain : float, optional
         Domain radius (half side); default the expected r_b(tau_end) plus room for the
         layer. A domain too small for the expected radius raises `ParameterError`.
@@ -115,6 +134,17 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
 
     dataset : bool
         False: return the light `chemomech.results.Result` instead of the Dataset.
+    transport : {'muscl', 'upwind'}, optional
+        Transport of R0 and q: limited second order (default) or the earlier first-order
+        upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
+    integrator : {'banded', 'py-pde'}, optional
+        'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
+        method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
+        otherwise).
+    wrinkle_regime : {'current', 'previous'}
+        Where the script closure takes its regime test (as the Lagrangian solver's
+        option); only 'current' is implemented on the polar grid ('previous' would need the
+        flags carried as advected fields updated at accepted steps) and raises `ParameterError`.
 
     Returns
     -------

@@ -1,9 +1,9 @@
 """Long checks of the Eulerian solver (``pytest -m slow``): full agreement, convergence, Cartesian.
 
-Tolerances of the profile comparisons come from the measured first-order
-error in (dx, eps) together: the interior errors at the default eps = 0.04
-are about 0.3 eps (v), 0.3 eps (c) and 0.3 eps (sigma_tt) relative to the
-profile maximum, so the bound eps (relative) leaves a factor 3.
+Tolerances: the r_b bar 1e-3 is the acceptance bar of the default (measured 6.3e-4 at
+dx = eps = 0.025); the interior profile bound 0.01 (relative to the profile maximum, on
+0.2 <= r <= r_b - 0.4) is about twice the largest measured error (c: 4.4e-3). The upwind
+ladder's tolerances come from its measured first-order error in (dx, eps) together.
 """
 
 from __future__ import annotations
@@ -20,14 +20,14 @@ pytestmark = pytest.mark.slow
 XI20 = ModelParameters(friction=20.0)
 
 
-def _profile_errors(eul, lag, cut):
+def _profile_errors(eul, lag, cut, r0=0.0):
     out = {}
     for name in ("v", "c", "sigma_tt"):
         worst = 0.0
         for tau in (1.0, 2.0, float(eul["tau"][-1])):
             e, ll = eul.sel(tau=tau, method="nearest"), lag.sel(tau=tau, method="nearest")
             r = eul["r"].values
-            inside = r < float(ll["r_b"]) - cut
+            inside = (r >= r0) & (r < float(ll["r_b"]) - cut)
             ref = np.interp(r[inside], ll["r"].values, ll[name].values)
             worst = max(worst, float(np.max(np.abs(e[name].values[inside] - ref)) / np.max(np.abs(ref))))
         out[name] = worst
@@ -45,24 +45,26 @@ def test_default_run_agrees_with_lagrangian(reference):
 
     from comparisons.predict import expected_radius
 
-    eul = solve(XI20, expected_radius=expected_radius(XI20, 3.0))  # defaults: tau 0 -> 3, dr = 0.02, eps = 0.04
-    eps = eul.attrs["interface_width"]
+    eul = solve(XI20, expected_radius=expected_radius(XI20, 3.0))  # defaults: tau 0 -> 3, dr = eps = 0.025
+    assert eul.attrs["transport"] == "muscl"
     rb_l = reference["r_b"].interp(tau=eul["tau"]).values
-    assert np.max(np.abs(eul["r_b"].values / rb_l - 1)) < 0.01
-    errs = _profile_errors(eul, reference, 4 * eps)
+    assert np.max(np.abs(eul["r_b"].values / rb_l - 1)) < 1e-3
+    errs = _profile_errors(eul, reference, 0.4, r0=0.2)
     for name, err in errs.items():
-        assert err < eps, (name, err)
+        assert err < 0.01, (name, err)
+    # the axis cells too (the sawtooth of the flux form there was 2.8e-2)
+    assert _profile_errors(eul, reference, 0.4)["v"] < 0.01
 
 
-def test_convergence_in_dx_and_eps_together(reference):
-    """Four rungs dx = 0.08 ... 0.01, eps = 2 dx: errors shrink, observed order ~1 (first-order upwind)."""
+def test_upwind_convergence_in_dx_and_eps_together(reference):
+    """The earlier scheme, four rungs dx = 0.08 ... 0.01, eps = 2 dx: errors shrink, observed order ~1."""
     from eulerian import solve
 
     dxs = (0.08, 0.04, 0.02, 0.01)
     rb_err, prof = [], []
     for dx in dxs:
         eul = solve(XI20, tau_end=3.0, save_every=0.1, cells=int(round(5.6 / dx)), domain=5.6,
-                    interface_width=2 * dx)
+                    interface_width=2 * dx, transport="upwind", integrator="banded")
         rb_l = reference["r_b"].interp(tau=eul["tau"]).values
         rb_err.append(np.max(np.abs(eul["r_b"].values / rb_l - 1)))
         prof.append(_profile_errors(eul, reference, 0.4))  # fixed interior region r < r_b - 0.4
@@ -72,6 +74,36 @@ def test_convergence_in_dx_and_eps_together(reference):
     for name in ("v", "c", "sigma_tt"):
         e = [p[name] for p in prof]
         assert e[-1] < e[0] / 3, (name, e)
+
+
+def _coarsen(u, k):
+    m = u.size // k
+    return u[: m * k].reshape(m, k).mean(axis=1)
+
+
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
+def test_observed_order_at_fixed_eps(transport):
+    """Self-convergence of the interior profiles in dx at eps = 0.04 (dx = 0.04, 0.02, 0.01, tau 0 -> 3).
+
+    Measured (benchmarks/eulerian_bench.py part ``order``): MUSCL 2.6 (R0), 2.05 (sigma_tt);
+    upwind 0.97, 0.81. Bounds: > 1.8 for MUSCL, < 1.3 for upwind (first order).
+    """
+    from eulerian import solve
+
+    runs = [solve(XI20, tau_end=3.0, save_every=1.0, cells=int(round(5.4 / dx)), domain=5.4, interface_width=0.04,
+                  transport=transport, integrator="banded", expected_radius=4.0) for dx in (0.04, 0.02, 0.01)]
+    r = runs[0]["r"].values
+    for name in ("R0", "sigma_tt"):
+        d = []
+        for (a, ka), (b, kb) in (((runs[0], 1), (runs[1], 2)), ((runs[1], 2), (runs[2], 4))):
+            worst = 0.0
+            for j in (1, 2, 3):
+                ua, ub = _coarsen(a[name].values[j], ka), _coarsen(b[name].values[j], kb)
+                sel = (r >= 0.2) & (r < float(a["r_b"][j]) - 0.4)
+                worst = max(worst, np.max(np.abs(ua - ub)[sel]) / np.nanmax(np.abs(ub)))
+            d.append(worst)
+        p = math.log2(d[0] / d[1])
+        assert (p > 1.8) if transport == "muscl" else (p < 1.3), (name, d, p)
 
 
 def test_cartesian_agrees_with_polar_and_stays_axisymmetric():
@@ -88,7 +120,7 @@ def test_cartesian_agrees_with_polar_and_stays_axisymmetric():
     cart = solve(XI20, tau_end=3.0, save_every=0.25, grid="cartesian", cells=int(round(2 * domain / dx)),
                  domain=domain, interface_width=eps)
     pol = solve(XI20, tau_end=3.0, save_every=0.25, cells=int(round(domain / dx)), domain=domain,
-                interface_width=eps)
+                interface_width=eps, transport=cart.attrs["transport"])
     assert np.max(np.abs(cart["r_b"].values / pol["r_b"].values - 1)) < 0.01
     assert np.max(cart["r_b_spread"].values / cart["r_b"].values) < 0.015
     assert np.max(cart["r_b_spread"].values[:5] / cart["r_b"].values[:5]) < 0.002  # tau <= 1
