@@ -214,7 +214,7 @@ def ladder(quick=False):
     tau_end = 1.5 if quick else 3.0
     lag = _reference(params, tau_end)
     rows = []
-    domain = 3.0 if quick else 5.4
+    domain = 3.1 if quick else 5.6
     plans = {"upwind": (LEGACY["polar"]["eps_cells"], (0.08, 0.04) if quick else (0.08, 0.04, 0.02, 0.01)),
              "muscl": (DEFAULTS["polar"]["eps_cells"], (0.06, 0.03) if quick else (0.06, 0.045, 0.03, 0.02, 0.015))}
     for transport, (k, dxs) in plans.items():

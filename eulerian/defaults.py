@@ -5,6 +5,12 @@ the interface width in cells, ``eps = eps_cells * dr``; the default integrator, 
 transport scheme and its tolerances. ``LEGACY`` holds the settings of the earlier
 scheme (first-order upwind transport, py-pde's restarted LSODA), which stays
 selectable as ``transport='upwind'`` for side-by-side benchmarks.
+
+Polar default (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the Lagrangian
+solver with 801 nodes): the r_b error of the MUSCL scheme is set by eps, nearly
+independent of dx (eps = dx: 9.2e-4 at 0.03, 7.3e-4 at 0.027, 6.3e-4 at 0.025, 4.1e-4 at
+0.02), so the interface is as narrow as the grid resolves, eps = dx; dr = 0.025 keeps a
+third below the 1e-3 bar (0.03 is within 8 % of it) for about 2 s (machine loaded).
 """
 
 #: default numerical settings per grid (cells across the domain radius, eps in cells)

@@ -29,17 +29,25 @@ Measured here (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the La
 solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
 
 * default scene, side by side in one process (part ``compare``): the earlier default
-  (upwind, 250 cells, dx = 0.02, eps = 0.04) took 235.6 s, r_b error 2.02e-3; the new
-  default (MUSCL, dx = eps = 0.025, 200 cells) about 2 s, r_b error 6.3e-4 (interior
-  profiles v, c, sigma_tt within 2.1e-3, 4.4e-3, 1.3e-3 of their maxima on
-  0.2 <= r <= r_b - 0.4); the earlier transport and grid with the new integrator 5.6 s.
-  The r_b error is set by eps (7.7e-4 ... 9.2e-4 at eps = 0.03, 4.6e-4 at eps = 0.02,
-  nearly independent of dx: 1.33e-3 at dx = eps = 0.04 and 1.59e-3 at dx = 0.01, eps = 0.04);
+  (upwind, 250 cells, dx = 0.02, eps = 0.04, py-pde's restarted LSODA) took 154 s, r_b
+  error 2.02e-3; the new default (MUSCL, dx = eps = 0.025, 200 cells, banded LSODA: 4008 rhs
+  calls, 270 Jacobians) 2.3 s, r_b error 6.3e-4: 66x faster (a second run, with tests
+  running beside it: 165 s against 5.2 s, 32x). Interior profiles of the new default (0.2 <= r <= r_b - 0.4, relative to the
+  profile maximum): v 2.1e-3, c 4.4e-3, sigma_tt 1.1e-3 (1.3e-3 with the axis cells), against
+  1.1e-2, 1.3e-2, 5.5e-3 for the old. The earlier transport and grid with the new integrator
+  took 2.8 s with the old errors: the integrator gives the speed, the transport and the
+  narrower interface the accuracy. The r_b error is set by eps (9.2e-4 at eps = dx = 0.03,
+  4.1e-4 at 0.02), nearly independent of dx (1.33e-3 at dx = eps = 0.04, 1.59e-3 at
+  dx = 0.01, eps = 0.04). The whole command ``biofilm run eulerian --tau-end 3`` (with its
+  coarse Lagrangian run sizing the domain, imports and numba's cache loading) took 12 s wall
+  for 4.3 s CPU at load average 6.7;
 * observed order in dx at fixed eps = 0.04 (dx = 0.04, 0.02, 0.01, self-convergence of the
-  interior profiles, part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt),
-  1.4 (v), 1.5 (c), pre-asymptotic differences 4e-4 ... 1e-5 of the profile maxima;
-  upwind 0.97, 0.82, 0.81, 0.90, 1.07. On the coarser ladder dx = 0.08, 0.04, 0.02 to tau = 1
-  (tests/test_eulerian.py) MUSCL gives 2.05 (R0), 2.10 (sigma_tt), 2.20 (c);
+  interior profiles 0.2 <= r <= r_b - 0.4 at tau = 1, 2, 3, finer runs cell-averaged onto the
+  coarse cells; part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt), 1.4 (v),
+  1.5 (c), from differences of 1.2e-5 (R0) ... 2.3e-4 (sigma_tt) of the profile maxima at the
+  finest pair (v and c are still pre-asymptotic: eps/dx = 1 on the coarsest rung);
+  upwind 0.97, 0.82, 0.81, 0.90, 1.07. On the coarser ladder dx = 0.08, 0.04, 0.02 at
+  eps = 0.08 to tau = 1 (tests/test_eulerian.py) MUSCL gives 2.05 (R0), 2.10 (sigma_tt), 2.20 (c);
 * the phase field, R0 and c stay monotone across the interface (total variation equal to the
   monotone value, to rounding) with both transports, also at eps = dx;
 * the largest stable explicit Euler step (upwind, to tau = 1) scales as dx^2 and grows

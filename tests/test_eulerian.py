@@ -359,3 +359,24 @@ def test_earlier_scheme_stays_selectable():
     assert new.attrs["transport"] == "muscl" and new.attrs["integrator"] == "banded"
     # the same model: r_b(0.2) differs by the interface error of the coarse eps = 0.08 (measured 0.36 %)
     assert new["r_b"].values[-1] == pytest.approx(ds["r_b"].values[-1], rel=6e-3)
+
+
+def test_wrinkle_pattern_bounds_read_through_the_material_frame():
+    """comparisons.wrinkles reads an Eulerian run as a Lagrangian one through `material_frame`.
+
+    Script closure, xi = 20, sigma_c = 3, tau 0 -> 1.5: the stripe and zigzag outer boundaries
+    agree with the Lagrangian run's (measured within 0.02 to tau = 3 at 801 nodes; 0.03 here
+    with the default 101 nodes).
+    """
+    lagrangian = pytest.importorskip("lagrangian")
+    from comparisons.wrinkles import pattern_bounds
+    from eulerian.results import material_frame
+
+    params = ModelParameters(critical_stress=3.0)
+    lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
+    m = material_frame(solve(params, tau_end=1.5, save_every=0.5))
+    assert m["r"].dims == ("tau", "R0") and float(m["R0"][-1]) == 1.0
+    np.testing.assert_allclose(m["r"].values[:, -1], m["r_b"].values)
+    bl, be = pattern_bounds(lag), pattern_bounds(m)
+    for key in ("wrinkled_outer", "zigzag_outer"):
+        np.testing.assert_allclose(be[key][1:], bl[key][1:], atol=0.03)
