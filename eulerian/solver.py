@@ -39,8 +39,8 @@ solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
   narrower interface the accuracy. The r_b error is set by eps (9.2e-4 at eps = dx = 0.03,
   4.1e-4 at 0.02), nearly independent of dx (1.33e-3 at dx = eps = 0.04, 1.59e-3 at
   dx = 0.01, eps = 0.04). The whole command ``biofilm run eulerian --tau-end 3`` (with its
-  coarse Lagrangian run sizing the domain, imports and numba's cache loading) took 12 s wall
-  for 4.3 s CPU at load average 6.7;
+  coarse Lagrangian run sizing the domain, imports and numba's cache loading) took 8.9 s wall
+  for 4.2 s CPU at load average 4.9;
 * observed order in dx at fixed eps = 0.04 (dx = 0.04, 0.02, 0.01, self-convergence of the
   interior profiles 0.2 <= r <= r_b - 0.4 at tau = 1, 2, 3, finer runs cell-averaged onto the
   coarse cells; part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt), 1.4 (v),
@@ -48,6 +48,11 @@ solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
   finest pair (v and c are still pre-asymptotic: eps/dx = 1 on the coarsest rung);
   upwind 0.97, 0.82, 0.81, 0.90, 1.07. On the coarser ladder dx = 0.08, 0.04, 0.02 at
   eps = 0.08 to tau = 1 (tests/test_eulerian.py) MUSCL gives 2.05 (R0), 2.10 (sigma_tt), 2.20 (c);
+* against the Lagrangian solver with dx and eps refined together (part ``ladder``, domain 5.6):
+  MUSCL at eps = dx = 0.06, 0.045, 0.03, 0.02, 0.015: r_b error 3.3e-3, 1.9e-3, 9.2e-4,
+  4.1e-4, 2.3e-4 (order 1.9-2.1), sigma_tt 6.1e-3 ... 3.9e-4 (1.8-2.1), v 8.0e-3 ... 9.4e-4
+  (1.4-1.6), c 1.7e-2 ... 2.0e-3 (1.3-1.6); upwind at eps = 2 dx = 0.16 ... 0.02: r_b
+  1.8e-2, 5.4e-3, 2.0e-3, 8.5e-4 (1.7, 1.4, 1.3), sigma_tt order 0.7-1.3, v and c ~1;
 * the phase field, R0 and c stay monotone across the interface (total variation equal to the
   monotone value, to rounding) with both transports, also at eps = dx;
 * the largest stable explicit Euler step (upwind, to tau = 1) scales as dx^2 and grows
