@@ -101,12 +101,15 @@ NUTRIENT_PENALTY = 1.7532756881
 #: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
 #: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
 #: ``transport`` is the scheme of the advected fields (`TRANSPORT_CODES`): 0 = first-order upwind
-#: (the earlier scheme), 1 = 'muscl' (limited second-order flux form, van Albada limiter).
+#: (the earlier scheme), 1 = 'muscl' (limited second-order upwinding, van Albada limiter).
+#: ``uptake_half_rate`` is K of the uptake Q_0 c/(K + c) (``params.half_rate``); ``half_rate`` is
+#: the growth law's, a placeholder 1 for uniform growth (using it for the uptake was a bug: the
+#: nutrient of uniform-growth runs came out too high, c(0, tau = 1) = 0.16 against 0.04).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",
      "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
-     "plastic", "yield_stress", "hardening_exponent", "transport"])}
+     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
 CLOSURE_CODES = {"script": 0.0, "si": 1.0}
@@ -166,7 +169,8 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
                 regime=REGIME_CODES[wrinkle_regime] if params.wrinkling else 0.0,
                 plastic=PLASTIC_CODES[params.plasticity],
                 yield_stress=params.yield_stress if plastic else math.inf,
-                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport])
+                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport],
+                uptake_half_rate=params.half_rate)
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]

@@ -84,6 +84,7 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k i
 _TR, _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "transport", "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic",
     "yield_stress", "hardening_exponent"))
+_KU = PACK["uptake_half_rate"]
 
 
 def _law(p) -> GrowthLaw:
@@ -232,7 +233,7 @@ def polar_rate_numpy(data, dr, p):
     else:
         out[0] = -upwind(R0g)
         out[1] = -upwind(qg) + kg
-    out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_K]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
+    out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_KU]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[3] = 2.0 * kg * phi * rho
     return out
 
@@ -368,7 +369,7 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
             out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
             out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
         lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
-        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_K])
+        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_KU])
                      - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
         out[3, i] = 2.0 * kg * phi[i] * rho[i]
     return out

@@ -325,26 +325,31 @@ def test_no_new_oscillation_at_the_interface(muscl_ladder):
             assert _tv_excess(ds, name) < 1e-12, name
 
 
-@pytest.mark.parametrize("case", ["compressible", "script", "si", "deformation"])
+@pytest.mark.parametrize("case", ["compressible", "uniform", "script", "si", "deformation"])
 def test_physics_agrees_with_lagrangian_coarse(case):
     """Each physics of the chemomech laws against the Lagrangian solver (tau 0 -> 1.5, default numerics).
 
-    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 8.7e-4
-    (compressible), 8.3e-4 (script), 1.8e-3 (si), 1.2e-3 (deformation); 4e-3 covers the coarser
-    Lagrangian default mesh here. With wrinkling, the amplitude profile inside (r < r_b - 0.3).
+    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 1.1e-3
+    (compressible), 9.4e-4 (uniform growth), 9.0e-4 (script), 1.5e-3 (si), 1.2e-3 (deformation);
+    4e-3 covers the coarser Lagrangian default mesh here. The nutrient inside (r < r_b - 0.3)
+    within 0.02 (measured <= 1e-2; uniform growth had 0.12 at tau = 1 before the uptake's Monod constant
+    was separated from the growth law's placeholder). With wrinkling, the amplitude profile too.
     """
     lagrangian = pytest.importorskip("lagrangian")
     params = {"compressible": ModelParameters(poisson_ratio=0.3),
               "script": ModelParameters(critical_stress=3.0),
               "si": ModelParameters(critical_stress=3.0, closure="si"),
+              "uniform": ModelParameters(uniform_growth=True),
               "deformation": ModelParameters(plasticity="deformation", yield_stress=0.5)}[case]
     lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
     eul = solve(params, tau_end=1.5, save_every=0.5)
     assert np.max(np.abs(eul["r_b"].values / lag["r_b"].values - 1)) < 4e-3
+    last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
+    r = eul["r"].values
+    inside = r < float(last_l["r_b"]) - 0.3
+    c_ref = np.interp(r[inside], last_l["r"].values, last_l["c"].values)
+    assert np.max(np.abs(last_e["c"].values[inside] - c_ref)) < 0.02
     if params.wrinkling:
-        last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
-        r = eul["r"].values
-        inside = r < float(last_l["r_b"]) - 0.3
         ref = np.interp(r[inside], last_l["r"].values, last_l["amplitude"].values)
         assert ref.max() > 0.5  # wrinkled by then
         assert np.max(np.abs(last_e["amplitude"].values[inside] - ref)) < 0.02 * ref.max()
