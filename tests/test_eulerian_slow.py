@@ -64,7 +64,8 @@ def test_upwind_convergence_in_dx_and_eps_together(reference):
     rb_err, prof = [], []
     for dx in dxs:
         eul = solve(XI20, tau_end=3.0, save_every=0.1, cells=int(round(5.6 / dx)), domain=5.6,
-                    interface_width=2 * dx, transport="upwind", integrator="banded")
+                    interface_width=2 * dx, transport="upwind", integrator="banded",
+                    expected_radius=float(reference["r_b"][-1]))
         rb_l = reference["r_b"].interp(tau=eul["tau"]).values
         rb_err.append(np.max(np.abs(eul["r_b"].values / rb_l - 1)))
         prof.append(_profile_errors(eul, reference, 0.4))  # fixed interior region r < r_b - 0.4
