@@ -270,6 +270,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                                       band=JACOBIAN_BAND[transport], backend=backend)
         except KeyboardInterrupt:
             raise Interrupted(health.times[-1] if health.times else None) from None
+        except (SystemError, ValueError) as exc:
+            # an interrupt that lands inside a compiled call comes out of numba as SystemError,
+            # which scipy's ode re-raises as ValueError: pass it on as the interrupt it is
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
         finally:
             bar.close()
         solver_kw = None
@@ -335,6 +341,17 @@ def _defaults(grid, transport):
     if transport == "upwind":
         return dict(LEGACY[grid])
     return d
+
+
+def _caused_by_interrupt(exc) -> bool:
+    """True if a KeyboardInterrupt is in the cause/context chain of `exc`."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, band, backend):
