@@ -1,0 +1,205 @@
+"""The Eulerian (polar phase-field) solver against the Lagrangian solver on the same scene.
+
+Cross-model checks of the physics beyond the flat incompressible law (docs/model.md
+sections 3, 9): the compressible law at the SI's agar values nu = 0.37 and 0.46, wrinkling
+with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
+(xi = 4, sigma_c = 2.08), and uniform growth. Both solvers discretise the same equations in
+different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
+agreement is a test of both. The measured quantities are the radius r_b(tau) and, with
+wrinkling, the boundaries of the stripe (wrinkled) and zigzag regions, both computed by
+`comparisons.wrinkles.pattern_bounds` (the Eulerian run read in the material frame by
+`eulerian.results.material_frame`).
+
+Tolerances are the issue's: r_b within 0.5% (compressible, uniform growth) and 1%
+(wrinkling), pattern boundaries within 2% of r_b. The default suite runs at dr = 0.04 (the
+Eulerian error then is a fraction of the tolerance, measured in each test's comment); the
+slow tests refine dr = 0.08 -> 0.04 -> 0.02 and check that the difference to a fine
+Lagrangian reference shrinks at the Eulerian solver's order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from chemomech import ModelParameters, ParameterError
+
+lagrangian = pytest.importorskip("lagrangian")
+eulerian = pytest.importorskip("eulerian")
+
+from comparisons.wrinkles import pattern_bounds  # noqa: E402
+from eulerian.domain import required_domain  # noqa: E402
+from eulerian.results import material_frame  # noqa: E402
+
+#: the physics parameters the Eulerian solver refuses (ParameterError) while it lacks them
+PHYSICS = ("poisson_ratio", "critical_stress", "plasticity", "closure")
+SAVE = 0.25
+#: the Lagrangian reference of the default suite: its default scheme on 401 nodes; its r_b differs
+#: from the slow tests' reference (1601 nodes, rtol 1e-7) by 1.2e-4 (compressible, tau = 3),
+#: 1.4e-4 (xi = 36, tau = 6) and 6.8e-4 (uniform growth, tau = 3), a seventh of the tightest tolerance
+LAG_NODES = 401
+
+
+def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None):
+    kw = {} if rtol is None else dict(rtol=rtol)
+    return lagrangian.solve(params, tau_end=tau_end, save_every=SAVE, nodes=nodes, **kw)
+
+
+def eulerian_run(params, tau_end, dr, radius):
+    """Polar Eulerian run at spacing dr (eps = the default cells per eps) on the smallest admitted domain.
+
+    Skips the test if the Eulerian solver still refuses this physics (ParameterError naming it).
+    """
+    cells = int(math.ceil(required_domain(params, tau_end, dr, radius) / dr)) + 1
+    try:
+        return eulerian.solve(params, tau_end=tau_end, save_every=SAVE, cells=cells, domain=cells * dr,
+                              expected_radius=radius)
+    except ParameterError as err:
+        if err.name in PHYSICS:
+            pytest.skip(f"the Eulerian solver does not implement this physics yet: {err}")
+        raise
+
+
+def radius_difference(eul, lag):
+    """max over the saves of |r_b^E/r_b^L - 1| (same save times)."""
+    np.testing.assert_allclose(eul.tau.values, lag.tau.values, atol=1e-9)
+    return float(np.max(np.abs(eul.r_b.values / lag.r_b.values - 1.0)))
+
+
+#: material nodes of the Eulerian run read in the material frame: uniform in R0, so fine enough that
+#: the last interval (where r(R0) is steepest: at tau = 6 the outer 4% of the material spans half
+#: the radius) is shorter in r than the Eulerian cells; 201 nodes made the zigzag boundary wrong by
+#: up to 12% of r_b at xi = 4 (the margin interpolated over one long interval)
+FRAME_NODES = 8001
+
+
+def _material(ds):
+    """A result in the Lagrangian (material) layout: Lagrangian as it is, Eulerian via `material_frame`."""
+    return ds if "R0" in ds.dims else material_frame(ds, nodes=FRAME_NODES)
+
+
+def bounds_difference(eul, lag, sigma_c):
+    """max over saves and boundaries of |b^E - b^L|/r_b^L (stripe and zigzag inner/outer edges).
+
+    A boundary present in one run and absent in the other at the same save counts as the
+    whole radius (a failure), except within one save of its appearance (the two solvers may
+    cross the onset on either side of a save).
+    """
+    be = pattern_bounds(_material(eul), sigma_c)
+    bl = pattern_bounds(lag, sigma_c)
+    rb = lag.r_b.values
+    worst = 0.0
+    for key in ("wrinkled_inner", "wrinkled_outer", "zigzag_inner", "zigzag_outer"):
+        e, l = be[key], bl[key]
+        both = np.isfinite(e) & np.isfinite(l)
+        one = np.isfinite(e) ^ np.isfinite(l)
+        first = np.flatnonzero(np.isfinite(e) | np.isfinite(l))
+        if first.size:
+            one[first[0]:first[0] + 2] = False   # onset within one save
+        if one.any():
+            return 1.0
+        if both.any():
+            worst = max(worst, float(np.max(np.abs(e[both] - l[both]) / rb[both])))
+    return worst
+
+
+def observed_order(errors, spacings):
+    """Least-squares slope of log(error) against log(spacing)."""
+    return float(np.polyfit(np.log(spacings), np.log(errors), 1)[0])
+
+
+# ------------------------------------------------------------------ default suite (coarse)
+DR = 0.04
+COMPRESSIBLE = [0.37, 0.46]   # the SI's nu for 0.6% and 1.5% agar
+#: (xi, sigma_c, closure, tau_end of the default test). At xi = 4 the default test stops at tau = 4:
+#: the last two units of time cost four times the first four (2.4 s vs 10-13 s CPU at dr = 0.04,
+#: measured); the slow tests run every scene to tau = 6.
+WRINKLING = [(36.0, 9.0, "script", 6.0), (36.0, 9.0, "si", 6.0), (4.0, 2.08, "script", 4.0),
+             (4.0, 2.08, "si", 4.0)]
+
+
+@pytest.mark.parametrize("nu", COMPRESSIBLE)
+def test_compressible_radius_agrees(nu):
+    p = ModelParameters(poisson_ratio=nu)
+    lag = lagrangian_run(p, 3.0)
+    eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
+    # issue: r_b within 0.5% to tau = 3 (measured 0.15% at nu = 0.37, 0.14% at 0.46, dr = 0.04)
+    assert radius_difference(eul, lag) < 0.005
+
+
+def test_uniform_growth_radius_agrees():
+    p = ModelParameters(uniform_growth=True)
+    lag = lagrangian_run(p, 3.0)
+    eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
+    # issue: r_b within 0.5% (measured 0.13% to tau = 3 at dr = 0.04)
+    assert radius_difference(eul, lag) < 0.005
+
+
+@pytest.mark.parametrize("xi, sigma_c, closure, tau_end", WRINKLING)
+def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
+    p = ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure)
+    lag = lagrangian_run(p, tau_end)
+    eul = eulerian_run(p, tau_end, DR, float(lag.r_b[-1]))
+    assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()   # the scene does wrinkle, in both regimes
+    # issue: r_b within 1% to tau = 6, stripe and zigzag boundaries within 2% of r_b. Measured at
+    # dr = 0.04: r_b 0.24% / 0.90% (xi = 36, script / si, tau = 6), 0.08% / 0.29% (xi = 4, tau = 4);
+    # boundaries 1.4% / 1.3% (xi = 36), 0.4% / 0.4% (xi = 4)
+    assert radius_difference(eul, lag) < 0.01
+    assert bounds_difference(eul, lag, sigma_c) < 0.02
+
+
+# ------------------------------------------------------------------ slow: convergence
+LADDER = (0.08, 0.04, 0.02)
+
+
+def _ladder(p, tau_end):
+    """The fine Lagrangian reference (1601 nodes, rtol 1e-7) and the Eulerian runs at each dr of LADDER."""
+    ref = lagrangian_run(p, tau_end, nodes=1601, rtol=1e-7)
+    R = float(ref.r_b[-1])
+    return ref, [eulerian_run(p, tau_end, h, R) for h in LADDER]
+
+
+def _shrinks(err, order):
+    """Each refinement reduces the difference, and the fitted order is at least `order`."""
+    assert all(b < a for a, b in zip(err, err[1:])), err
+    assert observed_order(err, LADDER) > order, err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("nu", COMPRESSIBLE)
+def test_compressible_difference_shrinks_at_the_solver_order(nu):
+    ref, runs = _ladder(ModelParameters(poisson_ratio=nu), 3.0)
+    err = [radius_difference(e, ref) for e in runs]
+    assert err[-1] < 0.005
+    # second order (MUSCL transport, central stresses): measured 5.7e-3, 1.5e-3, 3.8e-4 (order 1.95)
+    # at nu = 0.37 and 4.9e-3, 1.4e-3, 3.5e-4 (1.9) at 0.46
+    _shrinks(err, 1.5)
+
+
+@pytest.mark.slow
+def test_uniform_growth_difference_shrinks_at_the_solver_order():
+    ref, runs = _ladder(ModelParameters(uniform_growth=True), 3.0)
+    err = [radius_difference(e, ref) for e in runs]
+    assert err[-1] < 0.005
+    # second order: measured 4.7e-3, 1.3e-3, 3.5e-4 (order 1.87)
+    _shrinks(err, 1.5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("xi, sigma_c, closure", [w[:3] for w in WRINKLING])
+def test_wrinkling_difference_shrinks_at_the_solver_order(xi, sigma_c, closure):
+    ref, runs = _ladder(ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure), 6.0)
+    err = [radius_difference(e, ref) for e in runs]
+    bnd = [bounds_difference(e, ref, sigma_c) for e in runs]
+    assert err[-1] < 0.01 and bnd[-1] < 0.02
+    # The closure's stress is continuous but kinked at the regime boundaries, which limits the
+    # order below the flat runs' 2; measured (dr = 0.08, 0.04, 0.02), r_b and boundaries:
+    #   xi = 36 script: 6.8e-3, 2.4e-3, 7.4e-4 (1.6);  4.3e-2, 1.3e-2, 3.1e-3 (1.9)
+    #   xi = 36 si:     2.0e-2, 8.8e-3, 3.8e-3 (1.2);  4.3e-2, 1.3e-2, 5.0e-3 (1.6)
+    #   xi = 4 script:  2.5e-3, 1.1e-3, 4.6e-4 (1.2);  1.7e-2, 4.8e-3, 2.0e-3 (1.5)
+    #   xi = 4 si:      1.4e-2, 6.9e-3, 3.3e-3 (1.05); 1.7e-2, 6.9e-3, 3.7e-3 (1.1)
+    # so at least first order is required of both
+    _shrinks(err, 0.9)
+    _shrinks(bnd, 0.9)
