@@ -1,9 +1,9 @@
 """The Eulerian (polar phase-field) solver against the Lagrangian solver on the same scene.
 
 Cross-model checks of the physics beyond the flat incompressible law (docs/model.md
-sections 3, 9): the compressible law at the SI's agar values nu = 0.37 and 0.46, wrinkling
+sections 3, 9, 10): the compressible law at the SI's agar values nu = 0.37 and 0.46, wrinkling
 with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
-(xi = 4, sigma_c = 2.08), and uniform growth. Both solvers discretise the same equations in
+(xi = 4, sigma_c = 2.08), uniform growth, and deformation-theory plasticity. Both solvers discretise the same equations in
 different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
 agreement is a test of both. The measured quantities are the radius r_b(tau) and, with
 wrinkling, the boundaries of the stripe (wrinkled) and zigzag regions, both computed by
@@ -137,6 +137,15 @@ def test_uniform_growth_radius_agrees():
     assert radius_difference(eul, lag) < 0.005
 
 
+def test_deformation_plasticity_radius_agrees():
+    """Beyond the issue: deformation theory at the SI's sigma_Y0 = 0.2, n = 2, held to the flat laws' 0.5%."""
+    p = ModelParameters(plasticity="deformation", yield_stress=0.2)
+    lag = lagrangian_run(p, 3.0)
+    eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
+    # measured 0.34% to tau = 3 at dr = 0.04
+    assert radius_difference(eul, lag) < 0.005
+
+
 @pytest.mark.parametrize("xi, sigma_c, closure, tau_end", WRINKLING)
 def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
     p = ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure)
@@ -184,6 +193,15 @@ def test_uniform_growth_difference_shrinks_at_the_solver_order():
     err = [radius_difference(e, ref) for e in runs]
     assert err[-1] < 0.005
     # second order: measured 4.7e-3, 1.3e-3, 3.5e-4 (order 1.87)
+    _shrinks(err, 1.5)
+
+
+@pytest.mark.slow
+def test_deformation_plasticity_difference_shrinks_at_the_solver_order():
+    ref, runs = _ladder(ModelParameters(plasticity="deformation", yield_stress=0.2), 3.0)
+    err = [radius_difference(e, ref) for e in runs]
+    assert err[-1] < 0.005
+    # second order: measured 1.1e-2, 3.4e-3, 7.4e-4 (order 1.96)
     _shrinks(err, 1.5)
 
 
