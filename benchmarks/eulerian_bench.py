@@ -249,11 +249,11 @@ def cartesian(quick=False):
         cells = int(round(2 * domain / dx))
         t0 = time.perf_counter()
         c = solve(params, tau_end=tau_end, save_every=0.5, grid="cartesian", cells=cells, domain=domain,
-                  interface_width=eps, method="runge-kutta")
+                  interface_width=eps, method="runge-kutta", check_domain=False)
         wall_c = time.perf_counter() - t0
         t0 = time.perf_counter()
         p = solve(params, tau_end=tau_end, save_every=0.5, cells=int(round(domain / dx)), domain=domain,
-                  interface_width=eps, transport=c.attrs["transport"])
+                  interface_width=eps, transport=c.attrs["transport"], check_domain=False)
         wall_p = time.perf_counter() - t0
         row = dict(grid="cartesian", dx=dx, eps=eps, cells=cells, wall_s=round(wall_c, 1),
                    wall_polar_s=round(wall_p, 2), r_b_cartesian=float(c["r_b"][-1]),
@@ -270,7 +270,7 @@ def _stable(params, dx, dt, tau_end, domain):
 
     try:
         ds = solve(params, tau_end=tau_end, save_every=0.05, cells=int(round(domain / dx)), domain=domain,
-                   method="explicit", dt=dt, transport="upwind")
+                   method="explicit", dt=dt, transport="upwind", check_domain=False)
         return True, ds
     except ConvergenceError as exc:
         return False, str(exc)
@@ -308,7 +308,7 @@ def small_eps(quick=False):
             try:
                 ds = solve(params, tau_end=1.0, save_every=0.1, cells=100, domain=2.6,
                            interface_width=ratio * 0.026, width_tolerance=1e9, mass_tolerance=1e9,
-                           transport=transport, integrator="banded")
+                           transport=transport, integrator="banded", check_domain=False)
                 drift = _mass_drift(ds)
                 wr = float(np.max(ds["interface_width"]) / (2 * math.atanh(0.8) * ratio * 0.026))
                 rows.append(dict(eps_over_dx=ratio, transport=transport, r_b=float(ds["r_b"][-1]), mass_drift=drift,
