@@ -393,16 +393,29 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             return np.where(np.isfinite(out), out, 1e20)
 
         jacobian = None
-    solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
-                                                nsteps=100000)
-    solver.set_initial_value(y0, 0.0)
+    def start(y, t):
+        solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
+                                                    nsteps=100000)
+        solver.set_initial_value(y, t)
+        return solver
+
+    solver = start(y0, 0.0)
     health.handle(state, 0.0)
+    y_last, t_last = y0, 0.0
+    counts["restarts"] = 0
     for t in save_times(tau_end, save_every)[1:]:
         y = solver.integrate(float(t))
         if not solver.successful():
-            t_fail = health.times[-1] if health.times else 0.0
-            raise ConvergenceError(f"LSODA failed after the last saved state (istate {solver.get_return_code()})",
-                                   tau=t_fail)
+            # repeated Newton or error-test failures (the closure's kinks): restart once from the
+            # last saved state with a fresh history and Jacobian before giving up
+            code = solver.get_return_code()
+            counts["restarts"] += 1
+            solver = start(y_last, t_last)
+            y = solver.integrate(float(t))
+            if not solver.successful():
+                raise ConvergenceError(f"LSODA failed after the last saved state (istate {code}, and "
+                                       f"{solver.get_return_code()} after a restart there)", tau=t_last)
+        y_last, t_last = y.copy(), float(t)
         state.data[...] = deinterleave(y, n)
         health.handle(state, float(t))
     return counts
