@@ -6,7 +6,7 @@ Parts (all printed and saved as csv in --out, default ``benchmarks/results``):
   sized as by ``biofilm run eulerian``) with the earlier default scheme
   (``transport='upwind'``: first-order upwind, dr = 0.02, eps = 2 dr, py-pde's ScipySolver
   restarting LSODA at each saved time) and the new default (``transport='muscl'``: MUSCL
-  flux form, dr = 0.03, eps = dr, one LSODA run on the interleaved state with its banded
+  upwinding, dr = 0.025, eps = dr, one LSODA run on the interleaved state with its banded
   Jacobian), side by side in one process, plus the new integrator with the old transport
   (attribution). For each: wall time, r_b error against the Lagrangian solver (801 nodes),
   interior profile errors, rhs and Jacobian counts; then the ratio and the bars

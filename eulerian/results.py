@@ -19,7 +19,7 @@ from .model import PACK
 
 #: description of each transport scheme, stored in the result's attributes
 TRANSPORT_NAMES = {"upwind": "first-order upwind (flux splitting)",
-                   "muscl": "MUSCL flux form, van Albada limiter (second order away from extrema)"}
+                   "muscl": "MUSCL (limited second-order upwinding with the cell velocity, van Albada limiter)"}
 
 __all__ = ["make_measure", "build_dataset", "crossing", "cartesian_pattern", "material_frame"]
 
