@@ -12,10 +12,12 @@ biofilm Omega(tau) = {|chi| < 1}:
     \\partial_\\tau c = D\\nabla^2 c - Q_0 J_e^{-1}\\phi(c) \\ \\text{in}\\ \\Omega,\\quad
     c = 1 \\ \\text{on}\\ \\partial\\Omega,
 
-with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, gamma = 1/J_e
-(incompressible neo-Hookean plane stress) and the areal density
-rho = rho_0/J_e (= gamma here). The growth stretch carried with the
-material is equivalent to the areal density obeying
+with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, the vertical stretch gamma
+(1/J_e for the incompressible law) and the areal density rho = rho_0/J_e; sigma is the
+plane stress of the chosen law (incompressible, compressible, deformation theory), relaxed
+by the wrinkling closure when ``critical_stress`` is finite, which also multiplies the
+friction by q_w >= 1: xi q_w v = div(gamma sigma) (docs/model.md sections 9, 10).
+The growth stretch carried with the material is equivalent to the areal density obeying
 d rho/dtau + div(rho v) = 2 k_g rho (SI Eq. MassConservation).
 
 Diffuse-domain form solved on the whole fixed grid (Li, Lowengrub, Raetz and
@@ -24,7 +26,7 @@ the biofilm and 0 outside,
 
 .. math::
 
-    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,\\phi\\,v, \\qquad
+    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi\\,v, \\qquad
     \\partial_\\tau c = D\\nabla^2 c - Q_0\\,\\phi\\,\\rho\\,\\phi_M(c)
     - \\kappa\\,(1 - \\phi)(c - 1), \\quad \\kappa = \\beta D/\\epsilon^2 .
 
@@ -52,6 +54,9 @@ Why this form has the paper's sharp limit (eps -> 0):
   d = (|chi| - 1)/|grad |chi||, phi = (1 - tanh(d/eps))/2. A phase field
   tanh((|chi| - 1)/eps) would be eps F_rr wide in the lab frame, about 20 eps
   at the fast-growing rim by tau = 3;
+* the wrinkles' excess friction q_w - 1 is weighted by phi once more, so that the
+  closure's state inside the diffuse layer (stretches that are neither the biofilm's nor the
+  free edge's) does not load the rim; the sharp limit is xi q_w v (see `eulerian.polar`);
 * the velocity is algebraic in the state (quasi-static force balance with
   friction): v = div(phi gamma sigma)/(xi phi). Where phi is below
   phi_cut (~1e-5, outside the biofilm) v is continued as the divergence-free
@@ -79,7 +84,8 @@ import numpy as np
 
 from chemomech import ModelParameters, ParameterError
 
-__all__ = ["PACK", "pack_parameters", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY"]
+__all__ = ["PACK", "pack_parameters", "check_supported", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY",
+           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "TRANSPORT_CODES", "REGIMES"]
 
 #: phase-field value below which the velocity is continued by the ghost flow
 PHI_CUT = 1e-5
@@ -87,32 +93,84 @@ PHI_CUT = 1e-5
 #: on the rim phi = 1/2 (see `effective_rim_offset`; beta* solves offset(beta) = 0)
 NUTRIENT_PENALTY = 1.7532756881
 
-#: index of each constant in the packed parameter vector used by the kernels
+#: index of each constant in the packed parameter vector used by the kernels. The physics flags
+#: (all floats): ``lame`` is Lambda = 2 nu/(1 - 2 nu) with ``compressible`` = 1 (0 and 0 for the
+#: incompressible law); ``wrinkling`` = 1 with ``sigma_c`` the critical stress (0 and inf without
+#: wrinkling), ``closure`` 0 = 'script', 1 = 'si' (`CLOSURE_CODES`), ``wrinkle_b`` the shape constant b,
+#: ``regime`` 0 = 'current', 1 = 'previous' (the script closure's regime test, `REGIME_CODES`);
+#: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
+#: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
+#: ``transport`` is the scheme of the advected fields (`TRANSPORT_CODES`): 0 = first-order upwind
+#: (the earlier scheme), 1 = 'muscl' (limited second-order upwinding, van Albada limiter).
+#: ``uptake_half_rate`` is K of the uptake Q_0 c/(K + c) (``params.half_rate``); ``half_rate`` is
+#: the growth law's, a placeholder 1 for uniform growth (using it for the uptake was a bug: the
+#: nutrient of uniform-growth runs came out too high, c(0, tau = 1) = 0.16 against 0.04).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
-     "phi_ref", "uniform", "kappa", "kinematic"])}
+     "phi_ref", "uniform", "kappa", "kinematic",
+     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
+     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate"])}
+
+#: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
+CLOSURE_CODES = {"script": 0.0, "si": 1.0}
+REGIME_CODES = {"current": 0.0, "previous": 1.0}
+PLASTIC_CODES = {None: 0.0, "deformation": 1.0}
+TRANSPORT_CODES = {"upwind": 0.0, "muscl": 1.0}
+#: where the script closure takes its regime tests (as the Lagrangian solver's ``wrinkle_regime``)
+REGIMES = tuple(REGIME_CODES)
 
 
-def check_supported(params: ModelParameters) -> None:
-    """The Eulerian solver implements the incompressible flat model without wrinkling."""
-    if params.poisson_ratio is not None:
-        raise ParameterError("poisson_ratio", params.poisson_ratio,
-                             "None (the Eulerian solver implements the incompressible law only)")
-    if params.wrinkling:
-        raise ParameterError("critical_stress", params.critical_stress,
-                             "inf (the Eulerian solver has no wrinkling closure)")
+def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current") -> None:
+    """Refuse, with a `ParameterError` naming the parameter, the physics the Eulerian solver lacks.
+
+    Implemented: the incompressible and the compressible (``poisson_ratio``) neo-Hookean laws,
+    normalised Monod or uniform growth, wrinkling with both closures (``params.closure``; the
+    script closure's regime on the current state, or on the previous accepted step with
+    ``wrinkle_regime='previous'``), deformation-theory plasticity. Refused: von Mises plasticity
+    (a history per material point), and a finite ``growth_until``.
+    """
+    if wrinkle_regime not in REGIME_CODES:
+        raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIME_CODES)))
+    if wrinkle_regime == "previous" and params.wrinkling and params.closure != "script":
+        raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
+                             hint="the previous-step regime test belongs to the script closure")
+    if params.plasticity not in PLASTIC_CODES:
+        raise ParameterError("plasticity", params.plasticity, "None or 'deformation' in the Eulerian solver",
+                             hint="von Mises plasticity needs a per-material-point history; use the "
+                                  "Lagrangian solver")
+    if math.isfinite(params.growth_until):
+        raise ParameterError("growth_until", params.growth_until, "inf in the Eulerian solver")
+    if params.friction == 0.0 and (params.compressible or params.wrinkling or params.plasticity is not None):
+        name, value = (("poisson_ratio", params.poisson_ratio) if params.compressible
+                       else ("plasticity", params.plasticity) if params.plasticity is not None
+                       else ("critical_stress", params.critical_stress))
+        raise ParameterError(name, value, "its default (None / inf) with friction = 0 (kinematic mode)",
+                             hint="the kinematic mode is stress-free: it would be ignored")
 
 
 def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
-                    penalty: float = NUTRIENT_PENALTY) -> np.ndarray:
+                    penalty: float = NUTRIENT_PENALTY, wrinkle_regime: str = "current",
+                    transport: str = "upwind") -> np.ndarray:
     """Constants of the right-hand side as one float vector (see `PACK`)."""
-    check_supported(params)
+    check_supported(params, wrinkle_regime=wrinkle_regime)
+    if transport not in TRANSPORT_CODES:
+        raise ParameterError("transport", transport, " or ".join(map(repr, TRANSPORT_CODES)))
     law = params.growth_law()
     D = params.diffusivity
+    plastic = params.plasticity is not None
     vals = dict(friction=params.friction, eps=eps, phi_cut=phi_cut, diffusivity=D,
                 uptake=params.uptake_rate, half_rate=law.half_rate, residual=law.residual,
                 gain=law.gain, phi_ref=law._phi_ref, uniform=float(law.is_uniform),
-                kappa=penalty * D / eps**2, kinematic=float(params.friction == 0.0))
+                kappa=penalty * D / eps**2, kinematic=float(params.friction == 0.0),
+                compressible=float(params.compressible),
+                lame=params.lame_ratio if params.compressible else 0.0,
+                wrinkling=float(params.wrinkling), sigma_c=params.critical_stress,
+                closure=CLOSURE_CODES[params.closure], wrinkle_b=params.wrinkle_shape,
+                regime=REGIME_CODES[wrinkle_regime] if params.wrinkling else 0.0,
+                plastic=PLASTIC_CODES[params.plasticity],
+                yield_stress=params.yield_stress if plastic else math.inf,
+                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport],
+                uptake_half_rate=params.half_rate)
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]

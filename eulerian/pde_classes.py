@@ -51,7 +51,8 @@ class _EulerianBase(PDEBase):
     complex_valued = False
 
     def __init__(self, params: ModelParameters, *, interface_width: float, on_nonfinite: str = "raise",
-                 python_caller: bool = False, kernel: str | None = None):
+                 python_caller: bool = False, kernel: str | None = None, transport: str = "upwind",
+                 wrinkle_regime: str = "current"):
         super().__init__()
         self.on_nonfinite = on_nonfinite
         #: the rhs implementation: 'numba' (compiled kernels) or 'numpy' (the slow reference);
@@ -63,7 +64,11 @@ class _EulerianBase(PDEBase):
         self.python_caller = python_caller
         self.params = params
         self.interface_width = float(interface_width)
-        self.constants = pack_parameters(params, self.interface_width)
+        #: transport scheme of the advected fields ('upwind' or 'muscl', `eulerian.model.TRANSPORT_CODES`)
+        self.transport = transport
+        self.wrinkle_regime = wrinkle_regime
+        self.constants = pack_parameters(params, self.interface_width, transport=transport,
+                                         wrinkle_regime=wrinkle_regime)
 
     def evolution_rate(self, state, t: float = 0):
         out = state.copy()
@@ -88,9 +93,11 @@ class EulerianPolarPDE(_EulerianBase):
     Parameters
     ----------
     params : ModelParameters
-        Physical parameters (incompressible, no wrinkling).
+        Physical parameters (the laws listed in `eulerian.model.check_supported`).
     interface_width : float
         eps, lab-frame width of the diffuse interface (units of R_b0).
+    transport : {'upwind', 'muscl'}
+        Transport scheme of R0 and q (`eulerian.polar`).
     """
 
     def _numpy_rate(self, data, grid):
@@ -119,7 +126,7 @@ class EulerianCartesianPDE(_EulerianBase):
     Parameters
     ----------
     params : ModelParameters
-        Physical parameters (incompressible, no wrinkling).
+        Physical parameters (what `eulerian.cartesian` implements).
     interface_width : float
         eps, lab-frame width of the diffuse interface (units of R_b0).
     """

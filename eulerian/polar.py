@@ -11,30 +11,57 @@ the cumulative mass source density s. Equations (see `eulerian.model`):
     \\partial_\\tau s = 2 k_g(c)\\,\\phi\\,\\rho,\\\\
     \\partial_\\tau c = D\\frac{1}{r}\\partial_r(r\\partial_r c) - Q_0\\phi\\rho\\,\\frac{c}{K + c}
     - \\kappa(1 - \\phi)(c - 1),\\\\
-    \\xi\\phi v = \\frac{1}{r}\\partial_r(r\\,\\phi\\,T_{rr}) - \\frac{\\phi\\,T_{\\theta\\theta}}{r},
-    \\qquad T = \\gamma\\sigma,
+    \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi v = \\frac{1}{r}\\partial_r(r\\,\\phi\\,T_{rr})
+    - \\frac{\\phi\\,T_{\\theta\\theta}}{r}, \\qquad T = \\gamma\\sigma,
 
-with F_rr = 1/R0', F_tt = r/R0, F_e = F/lambda_g, rho = gamma = 1/J_e,
+with F_rr = 1/R0', F_tt = r/R0, F_e = F/lambda_g, rho = 1/J_e (the areal density),
 d = (R0 - 1)/R0' and phi = (1 - tanh(d/eps))/2.
+
+Film law (`chemomech.kernels.film_stress_k`, the laws of `chemomech` and none re-derived):
+gamma and the flat pre-stress s0 of the incompressible, compressible (``poisson_ratio``) or
+deformation-theory (``plasticity='deformation'``) law; with a finite ``critical_stress`` the
+closure ``params.closure`` ('script' or 'si') relaxes s0 to sigma and gives A~, S~ and the
+friction factor q_w >= 1, on the current state (the script's previous-step regime is not
+implemented here). T = gamma sigma (gamma of the pre-stressed flat film), as in the Lagrangian
+model. The wrinkles' excess friction q_w - 1 is weighted by phi: in the sharp limit
+(phi -> indicator) this is xi q_w v, but inside the diffuse layer the stretches are neither
+the biofilm's nor the free edge's and the closure's amplitude there is spurious (A~ reached 5
+in the layer against 2.5 at the Lagrangian rim with the SI closure, xi = 20, sigma_c = 3,
+tau = 3; the unweighted layer friction stalled the rim: r_b 15 % short; weighted, the
+difference to the Lagrangian r_b is 1.8e-3).
 
 Discretisation (finite volumes, uniform cells): T_rr and phi on the faces
 from the compact difference R0' = (R0_{i+1} - R0_i)/dr, T_tt and phi in the
 cells from the central difference; v in the cells is the finite-volume
-divergence of the face fluxes r phi T_rr (zero flux on the axis); transport of
-R0 and q is first-order upwind by the sign of v (flux splitting
-v+ D- + v- D+, monotone); R0 is odd and q, c even at the axis; at the outer
-edge R0 is extrapolated linearly, q has zero gradient and c = 1. The velocity
-is continued outside the biofilm by v_i += w_i v_{i-1} r_{i-1}/r_i with
-w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
+divergence of the face fluxes r phi T_rr (zero flux on the axis); R0 is odd and
+q, c even at the axis; at the outer edge R0 is extrapolated linearly, q has zero
+gradient and c = 1. The velocity is continued outside the biofilm by
+v_i += w_i v_{i-1} r_{i-1}/r_i with w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
+The nutrient is not advected (it diffuses in the lab frame); its terms are central, second order.
+
+Transport of R0 and q (``PACK['transport']``):
+
+* ``'upwind'`` (the earlier scheme): first order, flux splitting v+ D- + v- D+ (monotone);
+* ``'muscl'`` (default): limited second-order upwinding with the cell velocity,
+  v_i (u_{i+1/2} - u_{i-1/2})/dr, the face values reconstructed from the upwind side of v_i
+  with the van Albada slope (a smooth limiter, so the Newton iteration of the implicit
+  integrator sees a Lipschitz rate; zero slopes recover the upwind scheme exactly). The flux
+  form (1/r)[d(r v u)/dr - u d(r v)/dr] with face velocities averaged from the cells was tried
+  first: it does not see the cell velocity's odd-even mode, so the odd-even mode of R0 that
+  the compact face stress drives was left undamped and v near the axis became a sawtooth
+  (v(dr/2) = -0.016 against 0.0048, dx = 0.04, tau = 1); the advective form damps it as the
+  upwind scheme does. Observed order in dx at fixed eps (0.2 <= r <= r_b - 0.4, xi = 20,
+  benchmarks/eulerian_bench.py part ``order``): see `eulerian.solver`.
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
 outside grows too (c = 1 there), so that v is smooth across the interface and
 the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr.
 
-`polar_rate_numpy` is the readable reference that calls the `chemomech`
-laws; `polar_rate_numba` is the compiled loop that the solver uses. A test
-checks that they agree.
+`polar_rate_numpy` is the readable reference that calls the `chemomech` array laws;
+`polar_rate_numba` is the compiled loop that the solver uses, `interleaved_rate` and
+`interleaved_jacobian` its forms for the stiff driver of `eulerian.solver`. Tests check
+that they agree (every physics, both transports) and the band against dense differences.
 """
 
 from __future__ import annotations
@@ -42,9 +69,10 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from chemomech import incompressible_stress
+from chemomech import compressible_stress, incompressible_stress
 from chemomech.growth import GrowthLaw, monod
-from chemomech.kernels import growth_rate_k, incompressible_membrane_k, monod_k
+from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
+                               film_stress_k, growth_rate_k, monod_k)
 
 from .model import PACK
 
@@ -53,6 +81,10 @@ __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics"]
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
     "phi_ref", "uniform", "kappa", "kinematic"))
+_TR, _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
+    "transport", "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic",
+    "yield_stress", "hardening_exponent"))
+_KU = PACK["uptake_half_rate"]
 
 
 def _law(p) -> GrowthLaw:
@@ -61,8 +93,77 @@ def _law(p) -> GrowthLaw:
     return GrowthLaw(half_rate=p[_K], residual=p[_KR], gain=p[_G], normalise=p[_PREF] != 1.0)
 
 
+def membrane_numpy(Fe_rr, Fe_tt, p):
+    """The membrane law of the packed parameters through the `chemomech` array laws.
+
+    Returns dict with gamma (of the flat film), the flat pre-stresses s0_rr, s0_tt, the
+    (relaxed, if wrinkled) stresses sigma_rr, sigma_tt, the membrane stresses
+    T = gamma sigma, the friction factor q (1 unless wrinkled), and the closure's
+    amplitude, shape and phase (zeros without wrinkling).
+    """
+    Fe_rr = np.asarray(Fe_rr, dtype=float)
+    Fe_tt = np.asarray(Fe_tt, dtype=float)
+    if p[_PL]:
+        from chemomech.plasticity import deformation_stress
+
+        gamma, s0rr, s0tt = deformation_stress(Fe_rr, Fe_tt, p[_SY], p[_HN])
+    elif p[_CMP]:
+        gamma, s0rr, s0tt = compressible_stress(Fe_rr, Fe_tt, p[_LAME])
+    else:
+        gamma, s0rr, s0tt = incompressible_stress(Fe_rr, Fe_tt)
+    zero = np.zeros_like(gamma)
+    out = dict(gamma=gamma, s0_rr=s0rr, s0_tt=s0tt, sigma_rr=s0rr, sigma_tt=s0tt, q=np.ones_like(gamma),
+               amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
+    if p[_WR]:
+        from chemomech import wrinkle_closure
+
+        closure = "si" if p[_CL] else "script"
+        wr = wrinkle_closure(s0rr, s0tt, p[_SC], p[_B], closure=closure, vertical_stretch=gamma)
+        out.update(sigma_rr=wr.sigma_rr, sigma_tt=wr.sigma_tt, q=np.asarray(wr.friction_factor, dtype=float),
+                   amplitude=wr.amplitude, shape=wr.shape, wrinkle_phase=wr.phase)
+    out["T_rr"] = gamma * out["sigma_rr"]
+    out["T_tt"] = gamma * out["sigma_tt"]
+    return out
+
+
+def _ghosts(u, k, odd):
+    """u with k ghost cells either side: odd (R0) or even (q) at the axis; outside linear (R0) or constant (q)."""
+    lo = -u[k - 1::-1] if odd else u[k - 1::-1]
+    j = np.arange(1, k + 1)
+    hi = u[-1] + j * (u[-1] - u[-2]) if odd else np.full(k, u[-1])
+    return np.concatenate([lo, u, hi])
+
+
+def van_albada(a, b):
+    """Limited slope (a^2 b + a b^2)/(a^2 + b^2) where ab > 0, else 0 (van Albada's limiter)."""
+    ab = a * b
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ab > 0, ab * (a + b) / np.where(ab > 0, a * a + b * b, 1.0), 0.0)
+
+
+def muscl_advection(u, v, dr, odd):
+    """v du/dr on the cells by limited second-order upwinding with the cell velocity (plain numpy).
+
+    v_i (u_{i+1/2} - u_{i-1/2})/dr with the face values reconstructed from the upwind side of
+    v_i: u_{i+1/2} = u_i + s_i/2 and u_{i-1/2} = u_{i-1} + s_{i-1}/2 for v_i >= 0 (mirrored for
+    v_i < 0), s the van Albada slope of the neighbouring differences. Zero slopes give the
+    first-order flux splitting of the upwind scheme.
+    """
+    n = u.size
+    ug = _ghosts(u, 2, odd)            # ug[k + 2] = u_k
+    du = np.diff(ug)                   # du[k + 2] = u_k - u_{k-1}
+    slope = van_albada(du[:-1], du[1:])  # slope[k + 1] of cell k, k = -1 .. n
+    k = np.arange(-1, n)               # faces k + 1/2
+    left = ug[k + 2] + 0.5 * slope[k + 1]       # from cell k
+    right = ug[k + 3] - 0.5 * slope[k + 2]      # from cell k + 1
+    i = np.arange(n)
+    up = np.where(v >= 0, left[i + 1] - left[i], right[i + 1] - right[i])
+    return v * up / dr
+
+
 def polar_diagnostics(data, dr, p):
-    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam.
+    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam,
+    the friction factor q, the pre-stresses s0_rr, s0_tt and the closure's amplitude, shape, wrinkle_phase.
 
     Plain numpy, using the `chemomech` laws (the reference for the compiled kernel).
     """
@@ -80,22 +181,23 @@ def polar_diagnostics(data, dr, p):
     law = _law(p)
     kg = law.rate(c)
     if p[_KIN]:
-        gamma = np.ones(n)
-        srr = stt = np.zeros(n)
+        zero = np.zeros(n)
+        m = dict(gamma=np.ones(n), sigma_rr=zero, sigma_tt=zero, s0_rr=zero, s0_tt=zero, q=np.ones(n),
+                 amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
         rho = np.ones(n)
         rv_face = np.concatenate([[0.0], np.cumsum(2 * kg * r * dr)])
         v = 0.5 * (rv_face[:-1] + rv_face[1:]) / r
     else:
-        gamma, srr, stt = incompressible_stress(F_rr / lam, F_tt / lam)
-        rho = gamma
+        m = membrane_numpy(F_rr / lam, F_tt / lam, p)
+        rho = lam**2 / (F_rr * F_tt)
         R0f = 0.5 * (R0g[1:] + R0g[:-1])[1:]
         Gf = ((R0g[1:] - R0g[:-1]) / dr)[1:]
         lamf = np.exp(0.5 * (qg[1:] + qg[:-1]))[1:]
-        gf, srr_f, _ = incompressible_stress(1.0 / Gf / lamf, rf[1:] / R0f / lamf)
+        mf = membrane_numpy(1.0 / Gf / lamf, rf[1:] / R0f / lamf, p)
         phif = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
-        flux = np.concatenate([[0.0], rf[1:] * phif * gf * srr_f])
-        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * gamma * stt / r
-        vf = div / (xi * (phi + pc))
+        flux = np.concatenate([[0.0], rf[1:] * phif * mf["T_rr"]])
+        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * m["T_tt"] / r
+        vf = div / (xi * (1.0 + phi * (m["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
         w = pc / (phi + pc)
         v = np.empty(n)
         prev = 0.0
@@ -103,8 +205,10 @@ def polar_diagnostics(data, dr, p):
             ext = prev * r[i - 1] / r[i] if i > 0 else 0.0
             v[i] = vf[i] + w[i] * ext
             prev = v[i]
-    return dict(phi=phi, v=v, rho=rho, gamma=gamma, sigma_rr=srr, sigma_tt=stt, k_g=kg,
-                F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
+    out = dict(phi=phi, v=v, rho=rho, k_g=kg, F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
+    out.update({k: m[k] for k in ("gamma", "sigma_rr", "sigma_tt", "s0_rr", "s0_tt", "q", "amplitude", "shape",
+                                  "wrinkle_phase")})
+    return out
 
 
 def polar_rate_numpy(data, dr, p):
@@ -123,9 +227,13 @@ def polar_rate_numpy(data, dr, p):
 
     lap = (rf[1:] * (cg[2:] - cg[1:-1]) - rf[:-1] * (cg[1:-1] - cg[:-2])) / (r * dr * dr)
     out = np.empty_like(data)
-    out[0] = -upwind(R0g)
-    out[1] = -upwind(qg) + kg
-    out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_K]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
+    if p[_TR]:
+        out[0] = -muscl_advection(R0, v, dr, True)
+        out[1] = -muscl_advection(q, v, dr, False) + kg
+    else:
+        out[0] = -upwind(R0g)
+        out[1] = -upwind(qg) + kg
+    out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_KU]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[3] = 2.0 * kg * phi * rho
     return out
 
@@ -137,18 +245,66 @@ def _growth_rate(c, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _rr_tension(F_rr, F_tt, lam):
-    """gamma sigma_rr and gamma of chemomech's incompressible law (`chemomech.kernels`)."""
-    g, Trr, _ = incompressible_membrane_k(F_rr / lam, F_tt / lam)
-    return Trr, g
+def _membrane(Fe_rr, Fe_tt, p):
+    """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt (relaxed if wrinkled) and the friction factor q.
+
+    `chemomech.kernels.film_stress_k` with the law and closure of the packed flags (see
+    `eulerian.model.PACK`); the script closure's regime on the current state.
+    """
+    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
+    closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
+    g, Trr, Ttt, _, _, qf, _ = film_stress_k(Fe_rr, Fe_tt, law, p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
+                                             True, True)
+    return g, Trr, Ttt, qf
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _limited_slope(a, b):
+    """van Albada limited slope of the one-sided differences a, b: (a^2 b + a b^2)/(a^2 + b^2), 0 if ab <= 0."""
+    ab = a * b
+    if ab <= 0.0:
+        return 0.0
+    return ab * (a + b) / (a * a + b * b)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _ghost(u, i, n, odd):
+    """u_i with the ghost cells: odd (R0) or even (q) at the axis; outside, linear (R0) or constant (q)."""
+    if i < 0:
+        return -u[-i - 1] if odd else u[-i - 1]
+    if i >= n:
+        k = i - n + 1
+        if odd:
+            return u[n - 1] + k * (u[n - 1] - u[n - 2])
+        return u[n - 1]
+    return u[i]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _face_value(u, i, n, odd, vf):
+    """MUSCL value of u on the face i + 1/2 from the upwind side of the face velocity vf."""
+    if vf >= 0.0:
+        um, u0, up = _ghost(u, i - 1, n, odd), _ghost(u, i, n, odd), _ghost(u, i + 1, n, odd)
+        return u0 + 0.5 * _limited_slope(u0 - um, up - u0)
+    u0, up, upp = _ghost(u, i, n, odd), _ghost(u, i + 1, n, odd), _ghost(u, i + 2, n, odd)
+    return up - 0.5 * _limited_slope(up - u0, upp - up)
 
 
 @nb.njit(cache=True, error_model="numpy")
 def polar_rate_numba(data, dr, p, out):
     """Compiled right-hand side; same discretisation as `polar_rate_numpy` (writes `out`)."""
+    return _polar_rate(data, dr, p, out, np.empty(data.shape[1]), False)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _polar_rate(data, dr, p, out, vbase, frozen):
+    """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
+    continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
+    rate, for the banded Jacobian)."""
     n = data.shape[1]
     R0, q, c = data[0], data[1], data[2]
     eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
+    muscl = p[_TR] != 0.0
     v = np.empty(n)
     phi = np.empty(n)
     rho = np.empty(n)
@@ -169,36 +325,143 @@ def polar_rate_numba(data, dr, p, out):
             v[i] = 0.5 * (rv_lo + rv_hi) / r
             rv_lo = rv_hi
             continue
-        g, _, Ttt = incompressible_membrane_k(1.0 / G / lam, r / R0[i] / lam)
-        rho[i] = g
+        Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
+        rho[i] = 1.0 / (Fe_rr * Fe_tt)
+        _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p)
         # upper face
         rf = (i + 1) * dr
         R0f = 0.5 * (R0[i] + Rp)
         Gf = (Rp - R0[i]) / dr
         qhi = q[i + 1] if i < n - 1 else q[n - 1]
         lamf = np.exp(0.5 * (q[i] + qhi))
-        Trr_f, _ = _rr_tension(1.0 / Gf, rf / R0f, lamf)
+        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p)
         phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
         flux_hi = rf * phf * Trr_f
         div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
         flux_lo = flux_hi
-        ext = prev * (r - dr) / r if i > 0 else 0.0
-        v[i] = div / (xi * (ph + pc)) + pc / (ph + pc) * ext
+        up = vbase[i - 1] if frozen else prev
+        ext = up * (r - dr) / r if i > 0 else 0.0
+        # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
+        v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
         prev = v[i]
+    if not frozen:
+        for i in range(n):
+            vbase[i] = v[i]
+    if muscl:
+        # limited second-order upwinding with the cell velocity (see `muscl_advection`)
+        for i in range(n):
+            vi = v[i]
+            out[0, i] = -vi * (_face_value(R0, i, n, True, vi) - _face_value(R0, i - 1, n, True, vi)) / dr
+            out[1, i] = -vi * (_face_value(q, i, n, False, vi) - _face_value(q, i - 1, n, False, vi)) / dr
     for i in range(n):
         r = (i + 0.5) * dr
-        vp, vm = max(v[i], 0.0), min(v[i], 0.0)
-        Rm = R0[i - 1] if i > 0 else -R0[0]
-        Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
-        qm = q[i - 1] if i > 0 else q[0]
-        qp = q[i + 1] if i < n - 1 else q[n - 1]
         cm = c[i - 1] if i > 0 else c[0]
         cp = c[i + 1] if i < n - 1 else 2.0 - c[n - 1]
         kg = _growth_rate(c[i], p)
-        out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
-        out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
+        if muscl:
+            out[1, i] += kg
+        else:
+            vp, vm = max(v[i], 0.0), min(v[i], 0.0)
+            Rm = R0[i - 1] if i > 0 else -R0[0]
+            Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
+            qm = q[i - 1] if i > 0 else q[0]
+            qp = q[i + 1] if i < n - 1 else q[n - 1]
+            out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
+            out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
         lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
-        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_K])
+        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_KU])
                      - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
         out[3, i] = 2.0 * kg * phi[i] * rho[i]
     return out
+
+
+# ------------------------------------------------------------------ interleaved form for the stiff driver
+@nb.njit(cache=True, error_model="numpy")
+def interleaved_rate(y, dr, p, data, work, out):
+    """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
+
+    `data` and `work` are (4, n) scratch arrays; writes and returns `out` (shape of y).
+    """
+    return _interleaved_rate(y, dr, p, data, work, out, np.empty(data.shape[1]), False)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen):
+    n = data.shape[1]
+    for i in range(n):
+        data[0, i] = y[3 * i]
+        data[1, i] = y[3 * i + 1]
+        data[2, i] = y[3 * i + 2]
+        data[3, i] = y[3 * n + i]
+    _polar_rate(data, dr, p, work, vbase, frozen)
+    for i in range(n):
+        out[3 * i] = work[0, i]
+        out[3 * i + 1] = work[1, i]
+        out[3 * i + 2] = work[2, i]
+        out[3 * n + i] = work[3, i]
+    for k in range(out.size):
+        if not np.isfinite(out[k]):
+            out[k] = 1e20  # outside the admissible states: the step fails the error test (see pde_classes)
+    return out
+
+
+@nb.njit(cache=True, error_model="numpy")
+def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
+    """Banded finite-difference Jacobian of `interleaved_rate` in LAPACK band storage, one compiled call.
+
+    ``jac[band + i - j, j] = d rate_i / d y_j`` for |i - j| <= band (shape (2 band + 1, y.size)),
+    by Curtis-Powell-Reid grouping: the columns j = k mod (2 band + 1) are perturbed together
+    (2 band + 1 rate evaluations). Two couplings reach beyond the band and are dropped, each
+    without polluting the band (the grouping would add them to the in-band entries otherwise):
+    the ghost-flow continuation of v outside the biofilm, a recursion v_i += w_i v_{i-1} r_{i-1}/r_i
+    (w = phi_cut/(phi + phi_cut), negligible inside), whose upstream velocity is frozen at the
+    unperturbed state during the differencing; and the rows of the cumulative source s (stored
+    after the 3n transported unknowns, which nothing depends on), set to zero. The Newton
+    iteration of the implicit integrator converges with that approximate Jacobian.
+    """
+    N = y.size
+    n = data.shape[1]
+    m = 2 * band + 1
+    vbase = np.empty(n)
+    _interleaved_rate(y, dr, p, data, work, f0, vbase, False)
+    for k in range(N):
+        yp[k] = y[k]
+    for j in range(jac.shape[1]):
+        for b in range(jac.shape[0]):
+            jac[b, j] = 0.0
+    for color in range(m):
+        for j in range(color, N, m):
+            h = 1.5e-8 * max(abs(y[j]), 1e-3)
+            yp[j] = y[j] + h
+        _interleaved_rate(yp, dr, p, data, work, f1, vbase, True)
+        for j in range(color, N, m):
+            h = yp[j] - y[j]
+            lo = max(0, j - band)
+            hi = min(3 * n, j + band + 1)
+            for i in range(lo, hi):
+                jac[band + i - j, j] = (f1[i] - f0[i]) / h
+            yp[j] = y[j]
+    return jac
+
+
+def interleave(data):
+    """(4, n) field-major state -> the interleaved vector of `interleaved_rate`."""
+    n = data.shape[1]
+    y = np.empty(4 * n)
+    y[: 3 * n] = data[:3].T.ravel()
+    y[3 * n:] = data[3]
+    return y
+
+
+def deinterleave(y, n):
+    """Inverse of `interleave`: the (4, n) field-major state."""
+    data = np.empty((4, n))
+    data[:3] = y[: 3 * n].reshape(n, 3).T
+    data[3] = y[3 * n:]
+    return data
+
+
+#: half-width of the Jacobian band of the interleaved state per transport scheme: the R0 and q rows
+#: reach the R0 and q of 1 (upwind) or 2 (MUSCL: the reconstruction's upwind-side slope) cells either
+#: side, v_i and the c row (phi, rho) the R0 of one cell either side (offset -5 from c_i to R0_{i-1})
+JACOBIAN_BAND = {"upwind": 5, "muscl": 7}

@@ -1,35 +1,62 @@
 """Running the Eulerian phase-field model: `solve` -> shared-schema xarray Dataset.
 
-Time integration: the right-hand side is numba-compiled (`make_evolution_rate`)
-and integrated by scipy's LSODA (stiff BDF branch after automatic switching)
-through py-pde's `ScipySolver`. LSODA is given a banded finite-difference
-Jacobian of half-width 2 in the flattened state (fields stacked), which holds
-the coupling within each field but not across fields: a quasi-Newton
-iteration that converges because the step-size control checks the error.
-``method='BDF'`` uses the exact block-banded sparsity pattern instead and
-gives the same r_b to 1e-6, but its finite-difference Jacobian wastes time on
-the columns of s that nothing depends on (about 17x slower at the defaults,
-measured). The stiffness comes from the quasi-static force balance: v is
-a second-order differential expression of the reference map, so R0 obeys a
-nonlinear diffusion equation with diffusivity ~ (stiffness)/xi that grows
-with the stresses. py-pde's own implicit solvers iterate by fixed point and
-fail here (docs/model.md section 13). ``method='explicit'`` runs py-pde's explicit Euler
-with a fixed step, for the stability study.
+Time integration on the polar grid (default, ``integrator='banded'``): one scipy LSODA run
+(`scipy.integrate.ode`) from 0 to tau_end, asked for the state at each saved time (no
+restart), on the state interleaved cell by cell, (R0_i, q_i, c_i) and then the cumulative
+source s, so that the true Jacobian of the transported unknowns is banded (half-width 7 with
+MUSCL transport, 5 with upwind). The band is computed by one compiled call
+(`eulerian.polar.interleaved_jacobian`: grouped finite differences, 2 x band + 1 rate
+evaluations inside numba), with the two couplings beyond the band dropped without polluting
+it (the ghost-flow recursion outside the biofilm, frozen while differencing; the rows of s).
+The stiffness comes from the quasi-static force balance: v is a second-order differential
+expression of the reference map, so R0 obeys a nonlinear diffusion equation with
+diffusivity ~ (stiffness)/xi. The earlier integration (``integrator='py-pde'``, the default
+of ``transport='upwind'``) went through py-pde's `ScipySolver`, which restarts solve_ivp at
+every saved time, with LSODA given a band of half-width 2 on the field-major state: that
+band missed the coupling across fields, and grouped differences add what lies outside a band
+to the entries inside it, so the quasi-Newton iteration kept failing. (The same pollution by
+the ghost-flow recursion, before it was frozen, cost the interleaved driver 12006 Jacobians for
+32079 rhs calls at 70 cells; frozen, 100 for 1206.) ``method='BDF'``/``'Radau'``
+use py-pde's ScipySolver with the block-banded sparsity pattern; ``method='explicit'`` runs
+py-pde's explicit Euler with a fixed step, for the stability study.
 
-Measured here (xi = 20, tau 0 -> 3, against the Lagrangian solver with 801
-nodes; see benchmarks/eulerian_bench.py): with eps = 2 dx, the max relative
-r_b error over tau is 1.8%, 0.54%, 0.20%, 0.084% for dx = 0.08, 0.04, 0.02,
-0.01 (observed order 1.7, 1.4, 1.3); interior v, c, sigma_tt errors converge
-at order ~1 (first-order upwind transport); the mass drift at order ~1.8.
-The wall time of the default (dr = 0.02, eps = 0.04, 250 cells) is what
-`benchmarks/eulerian_bench.py` prints, beside its error against the Lagrangian solver.
-The largest stable explicit Euler step (to tau = 1) scales as dx^2 and
-grows sublinearly with xi: dt*/dx^2 ~ 0.09 (xi = 4), 0.19 (20), 0.4 (100).
+Transport (`eulerian.polar`): ``transport='muscl'`` (default) is limited second-order
+upwinding (van Albada); ``transport='upwind'`` selects the earlier scheme as a whole
+(first-order upwind, dr = 0.02, eps = 2 dr, py-pde's LSODA: `eulerian.defaults.LEGACY`), so
+old and new run side by side by name.
 
-The ghost-flow continuation of v outside the biofilm is a recursion
-(non-local); the Jacobian pattern omits it, so BDF's Newton iteration uses an
-approximate Jacobian there (exterior rows are slaved to the interface and
-converge one iteration behind).
+Measured here (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the Lagrangian
+solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
+
+* default scene, side by side in one process (part ``compare``): the earlier default
+  (upwind, 250 cells, dx = 0.02, eps = 0.04, py-pde's restarted LSODA) took 154 s, r_b
+  error 2.02e-3; the new default (MUSCL, dx = eps = 0.025, 200 cells, banded LSODA: 4008 rhs
+  calls, 270 Jacobians) 2.3 s, r_b error 6.3e-4: 66x faster (a second run, with tests
+  running beside it: 165 s against 5.2 s, 32x). Interior profiles of the new default (0.2 <= r <= r_b - 0.4, relative to the
+  profile maximum): v 2.1e-3, c 4.4e-3, sigma_tt 1.1e-3 (1.3e-3 with the axis cells), against
+  1.1e-2, 1.3e-2, 5.5e-3 for the old. The earlier transport and grid with the new integrator
+  took 2.8 s with the old errors: the integrator gives the speed, the transport and the
+  narrower interface the accuracy. The r_b error is set by eps (9.2e-4 at eps = dx = 0.03,
+  4.1e-4 at 0.02), nearly independent of dx (1.33e-3 at dx = eps = 0.04, 1.59e-3 at
+  dx = 0.01, eps = 0.04). The whole command ``biofilm run eulerian --tau-end 3`` (with its
+  coarse Lagrangian run sizing the domain, imports and numba's cache loading) took 8.9 s wall
+  for 4.2 s CPU at load average 4.9;
+* observed order in dx at fixed eps = 0.04 (dx = 0.04, 0.02, 0.01, self-convergence of the
+  interior profiles 0.2 <= r <= r_b - 0.4 at tau = 1, 2, 3, finer runs cell-averaged onto the
+  coarse cells; part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt), 1.4 (v),
+  1.5 (c), from differences of 1.2e-5 (R0) ... 2.3e-4 (sigma_tt) of the profile maxima at the
+  finest pair (v and c are still pre-asymptotic: eps/dx = 1 on the coarsest rung);
+  upwind 0.97, 0.82, 0.81, 0.90, 1.07. On the coarser ladder dx = 0.08, 0.04, 0.02 at
+  eps = 0.08 to tau = 1 (tests/test_eulerian.py) MUSCL gives 2.05 (R0), 2.10 (sigma_tt), 2.20 (c);
+* against the Lagrangian solver with dx and eps refined together (part ``ladder``, domain 5.6):
+  MUSCL at eps = dx = 0.06, 0.045, 0.03, 0.02, 0.015: r_b error 3.3e-3, 1.9e-3, 9.2e-4,
+  4.1e-4, 2.3e-4 (order 1.9-2.1), sigma_tt 6.1e-3 ... 3.9e-4 (1.8-2.1), v 8.0e-3 ... 9.4e-4
+  (1.4-1.6), c 1.7e-2 ... 2.0e-3 (1.3-1.6); upwind at eps = 2 dx = 0.16 ... 0.02: r_b
+  1.8e-2, 5.4e-3, 2.0e-3, 8.5e-4 (1.7, 1.4, 1.3), sigma_tt order 0.7-1.3, v and c ~1;
+* the phase field, R0 and c stay monotone across the interface (total variation equal to the
+  monotone value, to rounding) with both transports, also at eps = dx;
+* the largest stable explicit Euler step (upwind, to tau = 1) scales as dx^2 and grows
+  sublinearly with xi: dt*/dx^2 ~ 0.09 (xi = 4), 0.19 (20), 0.4 (100).
 """
 
 from __future__ import annotations
@@ -44,7 +71,7 @@ from chemomech import ConvergenceError, Interrupted, ModelParameters, ParameterE
 from chemomech.errors import check_positive, check_range
 from chemomech.progress import progress_bar
 
-from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, METHODS
+from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, INTEGRATORS, LEGACY, METHODS, TRANSPORTS
 from .model import check_supported, nominal_width
 
 __all__ = ["solve", "DEFAULTS"]
@@ -67,13 +94,18 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           domain: float | None = None, method: str | None = None, dt: float | None = None,
           rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
-          check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True):
+          check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
+          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str = "current"):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
     ----------
     params : ModelParameters, optional
-        Physical parameters (default `ModelParameters()`, xi = 20). Incompressible, no wrinkling.
+        Physical parameters (default `ModelParameters()`, xi = 20): the incompressible or
+        compressible (``poisson_ratio``) law, deformation-theory plasticity, normalised or
+        uniform growth, wrinkling with either closure (``critical_stress``, ``closure``) on the
+        polar grid; the Cartesian grid implements what `eulerian.cartesian` declares. Von Mises
+        plasticity and a finite ``growth_until`` raise `ParameterError`.
     tau_end : float
         Final time (> 0; units tau_0 = 10 h).
     save_every : float
@@ -83,9 +115,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         [-domain, domain]^2 (no symmetry assumed).
     cells : int, optional
         Cells across the domain radius (polar) or per side (cartesian); default from
-        `DEFAULTS` (dr = 0.02 polar, 0.08 cartesian).
+        `DEFAULTS` (dr = 0.025 polar with MUSCL, 0.02 with ``transport='upwind'``; 0.08 cartesian).
     interface_width : float, optional
-        eps, lab-frame interface width (default 2 dr polar, 1.6 dx cartesian).
+        eps, lab-frame interface width (default dr polar with MUSCL, 2 dr with upwind,
+        1.6 dx cartesian).
     domain : float, optional
         Domain radius (half side); default the expected r_b(tau_end) plus room for the
         layer. A domain too small for the expected radius raises `ParameterError`.
@@ -114,6 +147,17 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
 
     dataset : bool
         False: return the light `chemomech.results.Result` instead of the Dataset.
+    transport : {'muscl', 'upwind'}, optional
+        Transport of R0 and q: limited second order (default) or the earlier first-order
+        upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
+    integrator : {'banded', 'py-pde'}, optional
+        'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
+        method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
+        otherwise).
+    wrinkle_regime : {'current', 'previous'}
+        Where the script closure takes its regime test (as the Lagrangian solver's
+        option); only 'current' is implemented on the polar grid ('previous' would need the
+        flags carried as advected fields updated at accepted steps) and raises `ParameterError`.
 
     Returns
     -------
@@ -128,15 +172,22 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         The run blew up or lost accuracy (message names the cause and tau).
     """
     params = params or ModelParameters()
-    check_supported(params)
+    check_supported(params, wrinkle_regime=wrinkle_regime)
+    _check_implemented(params, grid, wrinkle_regime)
+    if grid not in DEFAULTS:
+        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
+    d = _defaults(grid, transport)
+    transport = d["transport"]
+    if integrator is None:
+        integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
+    if integrator not in INTEGRATORS:
+        raise ParameterError("integrator", integrator, " or ".join(map(repr, INTEGRATORS)))
     if grid == "cartesian" and params.friction == 0:
         raise ParameterError("friction", params.friction, "> 0 on the Cartesian grid (kinematic mode is polar-only)")
     check_positive("tau_end", tau_end)
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
-    if grid not in DEFAULTS:
-        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     if method is None:
-        method = DEFAULTS[grid]["method"]
+        method = d["method"]
     check_range("rtol", rtol, 1e-12, 0.1)
     check_range("atol", atol, 0, 1, lo_open=True)
     if method not in METHODS:
@@ -145,7 +196,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
     if backend not in ("numba", "numpy"):
         raise ParameterError("backend", backend, "'numba' or 'numpy'")
-    d = DEFAULTS[grid]
+    if integrator == "banded" and not (grid == "polar" and method == "LSODA"):
+        raise ParameterError("integrator", integrator, "'py-pde' unless grid='polar' and method='LSODA'")
     if interface_width is not None:
         check_positive("interface_width", interface_width)
     if domain is not None:
@@ -183,13 +235,13 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if grid == "polar":
         g = PolarSymGrid(domain, cells)
         eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
-                              kernel=backend)
+                              kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
         eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
-                              kernel=backend)
+                                  kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
@@ -209,7 +261,25 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     trackers = [health, ConsistencyTracker(interrupts=save_every)]
 
     t0 = time.perf_counter()
-    if method == "explicit":
+    stats = {}
+    if integrator == "banded":
+        from .polar import JACOBIAN_BAND
+
+        try:
+            stats = _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
+                                      band=JACOBIAN_BAND[transport], backend=backend)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except (SystemError, ValueError) as exc:
+            # an interrupt that lands inside a compiled call comes out of numba as SystemError,
+            # which scipy's ode re-raises as ValueError: pass it on as the interrupt it is
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
+        finally:
+            bar.close()
+        solver_kw = None
+    elif method == "explicit":
         solver_kw = dict(solver="euler", adaptive=False, dt=dt)
     elif method == "runge-kutta":
         solver_kw = dict(solver="runge-kutta", adaptive=True, tolerance=rtol, dt=dt or 1e-4)
@@ -225,29 +295,156 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             band = 2 if grid == "polar" else cells + 1  # 3-point (polar) / 9-point (cartesian) stencil
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
-    try:
-        eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
-    except ConvergenceError:
-        raise
-    except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)
-        raise Interrupted(health.times[-1] if health.times else None) from None
-    except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
-        t_fail = health.times[-1] if health.times else 0.0
-        raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
-    finally:
-        bar.close()
-    info = getattr(eq, "diagnostics", {}).get("controller", {})
-    if "interrupt" in str(info.get("stop_reason", "")).lower():
-        # py-pde catches Ctrl-C and returns normally: pass the interrupt on, with the time reached
-        raise Interrupted(health.times[-1] if health.times else None)
+    if solver_kw is not None:
+        try:
+            eq.solve(state, t_range=tau_end, tracker=trackers, backend=pde_backend, **solver_kw)
+        except ConvergenceError:
+            raise
+        except KeyboardInterrupt:  # raised outside py-pde's loop (compilation, a tracker)
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except (RuntimeError, FloatingPointError, ZeroDivisionError) as exc:
+            t_fail = health.times[-1] if health.times else 0.0
+            raise ConvergenceError(f"integrator failed after the last saved state: {exc}", tau=t_fail) from exc
+        finally:
+            bar.close()
+        info = getattr(eq, "diagnostics", {}).get("controller", {})
+        if "interrupt" in str(info.get("stop_reason", "")).lower():
+            # py-pde catches Ctrl-C and returns normally: pass the interrupt on, with the time reached
+            raise Interrupted(health.times[-1] if health.times else None)
     wall = time.perf_counter() - t0
     slack = max(1e-6 * max(1.0, tau_end), 1.01 * (dt or 0.0))  # a fixed step may stop short by < dt
     if not health.times or health.times[-1] < tau_end - slack:
         raise ConvergenceError("run stopped before tau_end (non-finite data caught by the consistency tracker)",
                                tau=health.times[-1] if health.times else 0.0)
     res = results.build_result(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
-                               method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells)
+                               method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells,
+                               transport=transport, integrator=integrator, stats=stats,
+                               wrinkle_regime=wrinkle_regime)
     return res.to_dataset() if dataset else res
+
+
+def _defaults(grid, transport):
+    """The default settings of `grid` for the transport scheme (`DEFAULTS`, or `LEGACY` for 'upwind')."""
+    if transport is not None and transport not in TRANSPORTS:
+        raise ParameterError("transport", transport, " or ".join(map(repr, TRANSPORTS)))
+    d = dict(DEFAULTS[grid])
+    if grid == "cartesian":
+        from . import cartesian
+
+        have = getattr(cartesian, "TRANSPORTS", ("upwind",))
+        if transport is None:
+            transport = "muscl" if "muscl" in have else "upwind"
+        if transport not in have:
+            raise ParameterError("transport", transport, " or ".join(map(repr, have)) + " on the cartesian grid")
+        d["transport"] = transport
+        return d
+    if transport == "upwind":
+        return dict(LEGACY[grid])
+    return d
+
+
+def _caused_by_interrupt(exc) -> bool:
+    """True if a KeyboardInterrupt is in the cause/context chain of `exc`."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, band, backend):
+    """Integrate the polar model by scipy's LSODA over the whole run, saving at `save_times`.
+
+    The state is handed to LSODA interleaved cell by cell (R0_i, q_i, c_i), with the cumulative
+    source s after them (`eulerian.polar.interleave`), so that the Jacobian of the transported
+    unknowns is banded with half-width `band`; it is supplied by one compiled call
+    (`eulerian.polar.interleaved_jacobian`, grouped finite differences). One LSODA instance runs
+    from 0 to tau_end and is asked for the state at each saved time (interpolated within a step,
+    no restart), where `health` records and checks it.
+    """
+    from scipy.integrate import ode
+
+    from chemomech.results import save_times
+
+    from .polar import deinterleave, interleave, interleaved_jacobian, interleaved_rate, polar_rate_numpy
+
+    dr = float(state.grid.discretization[0])
+    p = eq.constants.copy()
+    n = state.data.shape[1]
+    y0 = interleave(state.data)
+    data, work = np.empty((4, n)), np.empty((4, n))
+    f0, f1, yp = np.empty_like(y0), np.empty_like(y0), np.empty_like(y0)
+    jac = np.empty((2 * band + 1, y0.size))
+    counts = {"rhs": 0, "jacobians": 0}
+    if backend == "numba":
+        def rate(t, y):
+            counts["rhs"] += 1
+            return interleaved_rate(y, dr, p, data, work, np.empty_like(y))
+
+        def jacobian(t, y):
+            counts["jacobians"] += 1
+            return interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac)
+    else:  # the numpy reference: slow, for checks only
+        def rate(t, y):
+            counts["rhs"] += 1
+            out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p))
+            return np.where(np.isfinite(out), out, 1e20)
+
+        jacobian = None
+    def start(y, t):
+        solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
+                                                    nsteps=100000)
+        solver.set_initial_value(y, t)
+        return solver
+
+    solver = start(y0, 0.0)
+    health.handle(state, 0.0)
+    y_last, t_last = y0, 0.0
+    counts["restarts"] = 0
+    for t in save_times(tau_end, save_every)[1:]:
+        y = solver.integrate(float(t))
+        if not solver.successful():
+            # repeated Newton or error-test failures (the closure's kinks): restart once from the
+            # last saved state with a fresh history and Jacobian before giving up
+            code = solver.get_return_code()
+            counts["restarts"] += 1
+            solver = start(y_last, t_last)
+            y = solver.integrate(float(t))
+            if not solver.successful():
+                raise ConvergenceError(f"LSODA failed after the last saved state (istate {code}, and "
+                                       f"{solver.get_return_code()} after a restart there)", tau=t_last)
+        y_last, t_last = y.copy(), float(t)
+        state.data[...] = deinterleave(y, n)
+        health.handle(state, float(t))
+    return counts
+
+
+#: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
+#: declare its own with a ``PHYSICS`` tuple of these names)
+_PHYSICS = {"polar": ("compressible", "wrinkling", "deformation")}
+
+
+def _check_implemented(params, grid, wrinkle_regime="current"):
+    """Refuse the physics that `eulerian.model.PACK` can carry but this grid's kernel does not implement."""
+    if grid == "cartesian":
+        from . import cartesian
+
+        have = getattr(cartesian, "PHYSICS", ())
+    else:
+        have = _PHYSICS.get(grid, ())
+    checks = (("compressible", "poisson_ratio", params.poisson_ratio, "None"),
+              ("wrinkling", "critical_stress", params.critical_stress, "inf"),
+              ("deformation", "plasticity", params.plasticity, "None"))
+    if wrinkle_regime == "previous" and params.wrinkling and "previous-regime" not in have:
+        raise ParameterError("wrinkle_regime", wrinkle_regime, f"'current' on the {grid} grid",
+                             hint="the previous-step regime flags would have to be carried as advected fields "
+                                  "updated at accepted steps, which is not implemented; the Lagrangian solver has it")
+    for name, pname, value, allowed in checks:
+        on = value is not None and (pname != "critical_stress" or math.isfinite(value))
+        if on and name not in have:
+            raise ParameterError(pname, value, f"{allowed} on the {grid} grid (not implemented there yet)")
 
 
 #: bytes per cell besides the saved states: fields, stencils, integrator work (measured upper bounds)

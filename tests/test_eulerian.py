@@ -34,22 +34,84 @@ def _state(grid_radius=3.0, n=120, *, seed=0):
     return FieldCollection([ScalarField(g, a) for a in (R0, q, c, s)])
 
 
-@pytest.mark.parametrize("friction", [20.0, 0.0])
-def test_numpy_and_numba_rhs_agree(friction):
+#: the physics of the polar kernel: each through the chemomech laws (sigma_c = 0.3 wrinkles most of the
+#: test state, both stripes and zigzag; yield stress 0.2 is exceeded there)
+PHYSICS = {"flat": ModelParameters(friction=20.0), "kinematic": ModelParameters(friction=0.0),
+           "compressible": ModelParameters(poisson_ratio=0.3), "uniform": ModelParameters(uniform_growth=True),
+           "script": ModelParameters(critical_stress=0.3), "si": ModelParameters(critical_stress=0.3, closure="si"),
+           "compressible-si": ModelParameters(poisson_ratio=0.4, critical_stress=0.3, closure="si"),
+           "deformation": ModelParameters(plasticity="deformation", yield_stress=0.2)}
+
+
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_numpy_and_numba_rhs_agree(transport):
+    for physics in PHYSICS:
+        _check_rhs_agree(physics, transport, pde_check=physics == "flat")
+
+
+def _check_rhs_agree(physics, transport, pde_check):
     from eulerian.pde_classes import EulerianPolarPDE
+    from eulerian.polar import deinterleave, interleave, interleaved_rate, polar_diagnostics
 
     state = _state()
-    eq = EulerianPolarPDE(ModelParameters(friction=friction), interface_width=0.06)
+    eq = EulerianPolarPDE(PHYSICS[physics], interface_width=0.06, transport=transport, python_caller=True)
     ref = eq.evolution_rate(state.copy()).data
     fast = eq.make_evolution_rate(state, "numba")(state.data.copy(), 0.0)
     assert np.all(np.isfinite(ref))
     scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    # 1e-10: the rates are equal up to rounding; the velocity divides by xi (phi + phi_cut), which
+    # amplifies the rounding of the stresses ~1e5-fold in the exterior cells
     assert np.max(np.abs(fast - ref) / scale) < 1e-10
-    # py-pde's own check of the compiled rhs against evolution_rate
-    from pde.backends import get_backend
+    # the interleaved form handed to LSODA is the same rate
+    n = state.data.shape[1]
+    y = interleave(state.data)
+    w = np.empty((4, n))
+    np.testing.assert_array_equal(deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w,
+                                                                w.copy(), np.empty_like(y)), n), fast)
+    if PHYSICS[physics].wrinkling:  # the closure is active: wrinkled and zigzag cells in the test state
+        dg = polar_diagnostics(state.data, state.grid.discretization[0], eq.constants)
+        assert (dg["amplitude"] > 0).sum() > 10 and (dg["shape"] > 0).sum() > 10
+    if pde_check:  # py-pde's own check of the rhs it is handed against evolution_rate
+        from pde.backends import get_backend
 
-    rhs = get_backend("numba").make_pde_rhs(eq, state)
-    eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
+        rhs = get_backend("numba").make_pde_rhs(eq, state)
+        eq.check_rhs_consistency(rhs, state, tol=1e-8 * float(np.max(scale)))
+
+
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_banded_jacobian_matches_finite_differences_inside_the_biofilm(transport):
+    """The compiled grouped-FD band equals a dense FD Jacobian where the band is the whole coupling."""
+    from eulerian.model import pack_parameters
+    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate
+
+    state = _state(n=40)
+    dr, n = state.grid.discretization[0], 40
+    p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport=transport)
+    y = interleave(state.data)
+    w = np.empty((4, n))
+    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z))  # noqa: E731
+    band = JACOBIAN_BAND[transport]
+    J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
+                             np.empty((2 * band + 1, y.size)))
+    f0 = rate(y)
+    r = state.grid.axes_coords[0]
+    inside = np.nonzero(r < 1.2)[0]   # phi ~ 1 there: the ghost-flow recursion (dropped) is ~1e-5 of v
+    worst = 0.0
+    for cell in inside[2:-3]:
+        for f in range(3):
+            j = 3 * cell + f
+            z = y.copy()
+            h = 1.5e-8 * max(abs(y[j]), 1e-3)
+            z[j] += h
+            col = (rate(z) - f0) / h
+            rows = np.arange(max(0, j - band), min(3 * n, j + band + 1))
+            scale = np.max(np.abs(col)) + 1e-30
+            worst = max(worst, np.max(np.abs(J[band + rows - j, j] - col[rows])) / scale)
+            outside = np.setdiff1d(np.arange(3 * n), rows)
+            assert np.max(np.abs(col[outside])) < 1e-3 * scale  # the band holds the coupling
+    # same differences and step; the grouped columns add the dropped ghost-flow coupling of the other
+    # columns of the group, ~phi_cut = 1e-5 of v inside the biofilm (measured 1e-5)
+    assert worst < 1e-4
 
 
 @pytest.mark.slow  # stiff stepping / compiling the Cartesian kernel (40 s each cold)
@@ -132,7 +194,8 @@ def test_agrees_with_lagrangian_coarse():
 
 
 def test_too_large_explicit_step_is_caught():
-    kw = dict(tau_end=0.5, save_every=0.05, cells=60, domain=2.4, method="explicit")
+    # the earlier scheme (upwind transport, eps = 2 dx), whose stability boundary was measured
+    kw = dict(tau_end=0.5, save_every=0.05, cells=60, domain=2.4, method="explicit", transport="upwind")
     ok = solve(XI20, dt=4e-4, **kw)  # inside the measured stability boundary at dx = 0.04
     assert ok["r_b"].values[-1] == pytest.approx(1.2196, rel=2e-3)
     with pytest.raises(ConvergenceError, match="non-finite") as info:
@@ -160,8 +223,20 @@ def test_bad_input_raises_parameter_error():
         solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
     with pytest.raises(ParameterError, match="grid"):
         solve(XI20, grid="spherical")
+    with pytest.raises(ParameterError, match="plasticity"):
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2))
+    with pytest.raises(ParameterError, match="growth_until"):
+        solve(ModelParameters(growth_until=1.0))
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=3.0), wrinkle_regime="previous")
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        solve(ModelParameters(critical_stress=3.0, closure="si"), wrinkle_regime="previous")
+    with pytest.raises(ParameterError, match="transport"):
+        solve(XI20, transport="weno")
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(XI20, method="explicit", dt=1e-3, integrator="banded")
     with pytest.raises(ParameterError, match="poisson_ratio"):
-        solve(ModelParameters(poisson_ratio=0.3))
+        solve(ModelParameters(friction=0.0, poisson_ratio=0.3))  # the kinematic mode is stress-free
     with pytest.raises(ParameterError, match="dt"):
         solve(XI20, method="explicit")
     with pytest.raises(ParameterError, match="cells"):
@@ -196,3 +271,117 @@ def test_cli_runs(tmp_path):
     rc = main(["run", "eulerian", "--tau-end", "3", "--domain", "2.0", "--no-progress",
                "--out", str(tmp_path / "bad.nc")])
     assert rc == 2 and not (tmp_path / "bad.nc").exists()
+
+
+def _coarsen(u, k):
+    """Cell averages over groups of k cells (restriction to the k-times coarser grid)."""
+    m = u.size // k
+    return u[: m * k].reshape(m, k).mean(axis=1)
+
+
+@pytest.fixture(scope="module")
+def muscl_ladder():
+    """MUSCL runs at fixed eps = 0.08, dx = 0.08, 0.04, 0.02 (xi = 20, tau 0 -> 1)."""
+    return [solve(XI20, tau_end=1.0, save_every=0.5, cells=cells, domain=2.56, interface_width=0.08,
+                  transport="muscl") for cells in (32, 64, 128)]
+
+
+def test_muscl_interior_profiles_are_second_order(muscl_ladder):
+    """Self-convergence in dx at fixed eps on 0.2 <= r <= r_b - 0.4 (tau = 1): observed order ~2.
+
+    Measured 2.05 (R0), 2.10 (sigma_tt), 2.20 (c); the upwind scheme gives 0.83, 1.14, 1.37 on the
+    same ladder (tests/test_eulerian_slow.py checks that it stays below). 1.8 leaves room for
+    the pre-asymptotic spread while excluding first order.
+    """
+    r = muscl_ladder[0]["r"].values
+    rb = float(muscl_ladder[0]["r_b"][-1])
+    sel = (r >= 0.2) & (r < rb - 0.4)
+    for name in ("R0", "sigma_tt", "c"):
+        d = []
+        for (a, ka), (b, kb) in zip(((muscl_ladder[0], 1), (muscl_ladder[1], 2)),
+                                    ((muscl_ladder[1], 2), (muscl_ladder[2], 4))):
+            ua, ub = _coarsen(a[name].values[-1], ka), _coarsen(b[name].values[-1], kb)
+            d.append(np.max(np.abs(ua - ub)[sel]) / np.nanmax(np.abs(ub)))
+        assert math.log2(d[0] / d[1]) > 1.8, (name, d)
+
+
+def _tv_excess(ds, name, half_width=0.5):
+    """Max over saves of TV(f) - |f(left) - f(right)| on r_b +- half_width: 0 for a monotone profile."""
+    r, worst = ds["r"].values, 0.0
+    for j in range(ds.sizes["tau"]):
+        rb = float(ds["r_b"].values[j])
+        f = ds[name].values[j][(r > rb - half_width) & (r < rb + half_width)]
+        worst = max(worst, float(np.sum(np.abs(np.diff(f))) - abs(f[-1] - f[0])))
+    return worst
+
+
+def test_no_new_oscillation_at_the_interface(muscl_ladder):
+    """The limited scheme keeps the phase field, the reference map and the nutrient monotone across
+    the interface (total variation = its monotone value, to rounding), at eps = 4 dx and at the
+    default eps = dx."""
+    sharp = solve(XI20, tau_end=1.0, save_every=0.25, cells=100, domain=2.5)  # eps = dx = 0.025
+    for ds in (muscl_ladder[-1], sharp):
+        for name in ("phase", "R0", "c"):
+            assert _tv_excess(ds, name) < 1e-12, name
+
+
+@pytest.mark.parametrize("case", ["compressible", "uniform", "script", "si", "deformation"])
+def test_physics_agrees_with_lagrangian_coarse(case):
+    """Each physics of the chemomech laws against the Lagrangian solver (tau 0 -> 1.5, default numerics).
+
+    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 1.1e-3
+    (compressible), 9.4e-4 (uniform growth), 9.0e-4 (script), 1.5e-3 (si), 1.2e-3 (deformation);
+    4e-3 covers the coarser Lagrangian default mesh here. The nutrient inside (r < r_b - 0.3)
+    within 0.02 (measured <= 1e-2; uniform growth had 0.12 at tau = 1 before the uptake's Monod constant
+    was separated from the growth law's placeholder). With wrinkling, the amplitude profile too.
+    """
+    lagrangian = pytest.importorskip("lagrangian")
+    params = {"compressible": ModelParameters(poisson_ratio=0.3),
+              "script": ModelParameters(critical_stress=3.0),
+              "si": ModelParameters(critical_stress=3.0, closure="si"),
+              "uniform": ModelParameters(uniform_growth=True),
+              "deformation": ModelParameters(plasticity="deformation", yield_stress=0.5)}[case]
+    lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
+    eul = solve(params, tau_end=1.5, save_every=0.5)
+    assert np.max(np.abs(eul["r_b"].values / lag["r_b"].values - 1)) < 4e-3
+    last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
+    r = eul["r"].values
+    inside = r < float(last_l["r_b"]) - 0.3
+    c_ref = np.interp(r[inside], last_l["r"].values, last_l["c"].values)
+    assert np.max(np.abs(last_e["c"].values[inside] - c_ref)) < 0.02
+    if params.wrinkling:
+        ref = np.interp(r[inside], last_l["r"].values, last_l["amplitude"].values)
+        assert ref.max() > 0.5  # wrinkled by then
+        assert np.max(np.abs(last_e["amplitude"].values[inside] - ref)) < 0.02 * ref.max()
+
+
+def test_earlier_scheme_stays_selectable():
+    """transport='upwind' is the earlier default (dr = 0.02, eps = 2 dr, py-pde's LSODA)."""
+    ds = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0, transport="upwind")
+    assert ds.attrs["transport"] == "upwind" and ds.attrs["integrator"] == "py-pde"
+    assert ds.attrs["interface_width"] == pytest.approx(2 * ds.attrs["domain"] / ds.attrs["cells"])
+    new = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0)
+    assert new.attrs["transport"] == "muscl" and new.attrs["integrator"] == "banded"
+    # the same model: r_b(0.2) differs by the interface error of the coarse eps = 0.08 (measured 0.36 %)
+    assert new["r_b"].values[-1] == pytest.approx(ds["r_b"].values[-1], rel=6e-3)
+
+
+def test_wrinkle_pattern_bounds_read_through_the_material_frame():
+    """comparisons.wrinkles reads an Eulerian run as a Lagrangian one through `material_frame`.
+
+    Script closure, xi = 20, sigma_c = 3, tau 0 -> 1.5: the stripe and zigzag outer boundaries
+    agree with the Lagrangian run's (measured within 0.02 to tau = 3 at 801 nodes; 0.03 here
+    with the default 101 nodes).
+    """
+    lagrangian = pytest.importorskip("lagrangian")
+    from comparisons.wrinkles import pattern_bounds
+    from eulerian.results import material_frame
+
+    params = ModelParameters(critical_stress=3.0)
+    lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
+    m = material_frame(solve(params, tau_end=1.5, save_every=0.5))
+    assert m["r"].dims == ("tau", "R0") and float(m["R0"][-1]) == 1.0
+    np.testing.assert_allclose(m["r"].values[:, -1], m["r_b"].values)
+    bl, be = pattern_bounds(lag), pattern_bounds(m)
+    for key in ("wrinkled_outer", "zigzag_outer"):
+        np.testing.assert_allclose(be[key][1:], bl[key][1:], atol=0.03)
