@@ -58,8 +58,12 @@ def test_nutrient3d_interrupt(tmp_path):
 
 
 def test_eulerian_interrupt(tmp_path):
-    """py-pde catches Ctrl-C itself and returns normally; the solver must still report the interrupt."""
-    code, err, files = _interrupt(tmp_path, ["eulerian", "--tau-end", "3"], "eulerian polar", signal.SIGINT,
+    """py-pde catches Ctrl-C itself and returns normally; the solver must still report the interrupt.
+
+    A fine grid (800 cells, about 8x the default's work) to tau = 6, so that the signal lands
+    mid-run: the default run lasts only about 2 s."""
+    code, err, files = _interrupt(tmp_path, ["eulerian", "--cells", "800", "--tau-end", "6"], "eulerian polar",
+                                  signal.SIGINT,
                                   timeout=300)
     assert code == 130, err[-300:]
     assert "interrupted at tau = " in err and "Traceback" not in err
