@@ -14,17 +14,23 @@ FRICTION = 20.0
 TAU_END, SAVE_EVERY, TAU_LIMIT = 3.0, 0.1, 10.0
 FLAGS = {"friction": "--friction", "cells": "--cells", "interface_width": "--interface-width",
          "domain": "--domain", "method": "--method", "dt": "--dt", "rtol": "--rtol", "atol": "--atol",
-         "tau_end": "--tau-end", "save_every": "--save-every", "grid": "--grid"}
+         "tau_end": "--tau-end", "save_every": "--save-every", "grid": "--grid", "transport": "--transport",
+         "poisson_ratio": "--compressible", "critical_stress": "--critical-stress", "closure": "--closure",
+         "plasticity": "--plasticity", "yield_stress": "--yield-stress",
+         "hardening_exponent": "--hardening-exponent"}
 
 
 def add_arguments(parser) -> None:
-    from eulerian.defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, METHODS
+    from eulerian.defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, METHODS, TRANSPORTS
+
+    from .lagrangian import add_film_arguments
 
     pol, car = DEFAULTS["polar"], DEFAULTS["cartesian"]
     g = parser.add_argument_group("physics")
     g.add_argument("--friction", type=float, default=None, metavar="XI",
                    help=f"dimensionless friction xi, >= 0 (0: polar grid only; default {fmt(FRICTION)})")
     g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
+    add_film_arguments(g, plasticity_laws=("deformation",))
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--grid", choices=("polar", "cartesian"), default="polar",
@@ -38,6 +44,10 @@ def add_arguments(parser) -> None:
     n.add_argument("--domain", type=float, default=None, metavar="L",
                    help="domain radius (half side for cartesian), > 0 (default: the expected r_b(T) "
                         "plus room for the interface)")
+    n.add_argument("--transport", choices=TRANSPORTS, default=None,
+                   help=f"transport scheme of the reference map, growth stretch and nutrient: 'muscl' "
+                        f"(second order, limited) or 'upwind' (the earlier first-order scheme with its own "
+                        f"settings) (default {pol['transport']} polar, {car['transport']} cartesian)")
     n.add_argument("--method", choices=METHODS, default=None,
                    help=f"time integrator (default {pol['method']} polar, {car['method']} cartesian)")
     n.add_argument("--dt", type=float, default=None, help="fixed step, > 0 (with --method explicit only)")
@@ -58,6 +68,10 @@ def settings(args) -> dict:
     out["friction"] = FRICTION if args.friction is None else in_range("--friction", args.friction, 0, 1e6,
                                                                       lo_open=lo_open)
     out["uniform_growth"] = bool(args.uniform_growth)
+    from .lagrangian import film_settings
+
+    out.update(film_settings(args))
+    out["transport"] = args.transport
     method = out["method"] = args.method or DEFAULTS[grid]["method"]
     out["cells"] = None if args.cells is None else positive_int("--cells", args.cells, 16)
     out["interface_width"] = (None if args.interface_width is None
@@ -86,8 +100,12 @@ def run(s: dict, progress: bool):
 
     from ..predict import eulerian_solve
 
-    params = ModelParameters(friction=s["friction"], uniform_growth=s["uniform_growth"])
+    params = ModelParameters(friction=s["friction"], uniform_growth=s["uniform_growth"],
+                             poisson_ratio=s["poisson_ratio"], critical_stress=s["critical_stress"],
+                             closure=s["closure"], plasticity=s["plasticity"], yield_stress=s["yield_stress"],
+                             hardening_exponent=s["hardening_exponent"], plastic_modulus=s["plastic_modulus"])
     return eulerian_solve(params, tau_end=s["tau_end"], save_every=s["save_every"], grid=s["grid"],
+                          transport=s["transport"],
                           cells=s["cells"], interface_width=s["interface_width"], domain=s["domain"],
                           method=s["method"], dt=s["dt"], rtol=s["rtol"], atol=s["atol"], progress=progress,
                           dataset=False)

@@ -32,17 +32,13 @@ def _plastic_defaults():
             if f.name in ("yield_stress", "hardening_exponent", "plastic_modulus")}
 
 
-def add_arguments(parser):
-    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
-
+def add_film_arguments(g, *, plasticity_laws=None):
+    """The film's constitutive flags (compressible law, wrinkling closure, plasticity), shared by the
+    solvers that implement them (`film_settings` validates them)."""
     from chemomech.closures import CLOSURES, DEFAULT_CLOSURE
+    from chemomech.parameters import PLASTICITY_LAWS
 
-    g = parser.add_argument_group("physics")
-    g.add_argument("--friction", type=float, default=None, metavar="XI",
-                   help=f"dimensionless friction xi, > 0 (default {fmt(FRICTION)}; not with --kinematic)")
-    g.add_argument("--kinematic", action="store_true",
-                   help="friction-free kinematic mode (J_e = 1, area law, no force balance)")
-    g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
+    laws = PLASTICITY_LAWS if plasticity_laws is None else plasticity_laws
     g.add_argument("--compressible", type=float, default=None, metavar="NU",
                    help="compressible neo-Hookean law with Poisson ratio NU in (0, 0.5) (default: incompressible)")
     g.add_argument("--critical-stress", type=float, default=None, metavar="SIGMA_C",
@@ -51,13 +47,12 @@ def add_arguments(parser):
                    help=f"wrinkling closure (with --critical-stress): 'script', the authors' published FEniCS "
                         f"script, which made the paper's panels; 'si', derived from the SI (docs/model.md "
                         f"section 9) (default {DEFAULT_CLOSURE})")
-    from chemomech.parameters import PLASTICITY_LAWS
-
     d = _plastic_defaults()
-    g.add_argument("--plasticity", choices=PLASTICITY_LAWS, default=None,
+    g.add_argument("--plasticity", choices=laws, default=None,
                    help="elasto-plastic law (docs/model.md section 10): 'deformation' (power-law deformation "
-                        "theory) or 'von-mises' (linear isotropic hardening); incompressible and flat only "
-                        "(default: elastic)")
+                        "theory)" + (" or 'von-mises' (linear isotropic hardening)" if "von-mises" in laws
+                                     else "; von Mises hardening needs the Lagrangian solver")
+                        + "; incompressible and flat only (default: elastic)")
     g.add_argument("--yield-stress", type=float, default=None, metavar="SIGMA_Y0",
                    help=f"initial yield stress / G_b, in (0, inf] (with --plasticity; default "
                         f"{fmt(d['yield_stress'])}: the elastic limit; the SI uses 0.2)")
@@ -67,6 +62,18 @@ def add_arguments(parser):
     g.add_argument("--plastic-modulus", type=float, default=None, metavar="G",
                    help=f"plastic modulus G'/G_b of von Mises hardening, in (0, 1) (with --plasticity "
                         f"von-mises; default {fmt(d['plastic_modulus'])})")
+
+
+def add_arguments(parser):
+    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+
+    g = parser.add_argument_group("physics")
+    g.add_argument("--friction", type=float, default=None, metavar="XI",
+                   help=f"dimensionless friction xi, > 0 (default {fmt(FRICTION)}; not with --kinematic)")
+    g.add_argument("--kinematic", action="store_true",
+                   help="friction-free kinematic mode (J_e = 1, area law, no force balance)")
+    g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
+    add_film_arguments(g)
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--nodes", type=int, default=None, metavar="N",
@@ -94,6 +101,18 @@ def settings(args) -> dict:
         out["friction"] = FRICTION if args.friction is None else in_range("--friction", args.friction, 0, 1e6,
                                                                           lo_open=True)
     out["uniform_growth"] = bool(args.uniform_growth)
+    out.update(film_settings(args))
+    out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
+    out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
+    out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
+    out["fixed_step"] = (None if args.fixed_step is None
+                         else in_range("--fixed-step", args.fixed_step, 0, out["tau_end"], lo_open=True))
+    return out  # memory and step-count limits: checked by the solver before it starts (`FLAGS` names them)
+
+
+def film_settings(args) -> dict:
+    """Validated values of the `add_film_arguments` flags (raises `ParameterError` naming the flag)."""
+    out = {}
     out["poisson_ratio"] = (None if args.compressible is None
                             else in_range("--compressible", args.compressible, 0, 0.5, lo_open=True, hi_open=True))
     out["critical_stress"] = (math.inf if args.critical_stress is None
@@ -105,12 +124,7 @@ def settings(args) -> dict:
 
     out["closure"] = args.closure or DEFAULT_CLOSURE
     out.update(_plastic_settings(args, out))
-    out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
-    out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
-    out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
-    out["fixed_step"] = (None if args.fixed_step is None
-                         else in_range("--fixed-step", args.fixed_step, 0, out["tau_end"], lo_open=True))
-    return out  # memory and step-count limits: checked by the solver before it starts (`FLAGS` names them)
+    return out
 
 
 def _plastic_settings(args, out) -> dict:
