@@ -68,7 +68,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
-          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str = "current"):
+          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str = "current",
+          inocula=None):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
@@ -113,6 +114,9 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         Predicted r_b(tau_end), used only to size and check the domain; default the
         friction-free upper bound `eulerian.domain.kinematic_radius`.
 
+    inocula : sequence of (x, y), optional
+        Cartesian grid only: centres of the initial discs of radius 1 (at least 2 apart); the
+        initial biofilm is their union (`eulerian.cartesian`). Default one disc at the origin.
     dataset : bool
         False: return the light `chemomech.results.Result` instead of the Dataset.
 
@@ -161,16 +165,17 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         check_positive("domain", domain)
     if cells is not None and (int(cells) != cells or cells < 16):
         raise ParameterError("cells", cells, "an integer >= 16")
+    offset = _inocula_offset(inocula, grid)
     # resolution first (needs a domain guess), then the domain check
     if domain is None:
         h = d["dr"] if cells is None else None
         eps0 = interface_width or (d["eps_cells"] * h if h else 0.05)
-        domain = _default_domain(params, tau_end, eps0, expected_radius)
+        domain = _default_domain(params, tau_end, eps0, expected_radius) + offset
     if cells is None:
         cells = int(math.ceil(domain / d["dr"])) * (2 if grid == "cartesian" else 1)
     h = domain / cells if grid == "polar" else 2 * domain / cells
     eps = interface_width if interface_width is not None else d["eps_cells"] * h
-    need = _expected_extent(params, tau_end, eps, expected_radius) if check_domain else 0.0
+    need = _expected_extent(params, tau_end, eps, expected_radius) + offset if check_domain else 0.0
     if domain < need:
         raise ParameterError("domain", domain, f">= {need:.4g} for tau_end = {tau_end:g}",
                              hint="the expected biofilm radius plus 8 eps would not fit")
@@ -199,6 +204,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         g = CartesianGrid([[-domain, domain], [-domain, domain]], [cells, cells])
         eq = EulerianCartesianPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
                                   kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
+        if inocula is not None:
+            from .cartesian import pack_inocula
+
+            eq.constants = pack_inocula(eq.constants, inocula)
         X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
         fields = [X.copy(), Y.copy(), np.zeros_like(X), np.ones_like(X), np.zeros_like(X)]
     names = (["R0"] if grid == "polar" else ["chi_x", "chi_y"]) + ["q", "c", "s"]
@@ -271,7 +280,20 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                                method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells,
                                transport=transport, integrator=integrator, stats=stats,
                                wrinkle_regime=wrinkle_regime)
+    if inocula is not None:
+        res.attrs["inocula"] = np.asarray(inocula, dtype=float).ravel()
     return res.to_dataset() if dataset else res
+
+
+def _inocula_offset(inocula, grid) -> float:
+    """How far the inocula centres reach from the origin (max-norm; 0 for the default disc)."""
+    if inocula is None:
+        return 0.0
+    if grid != "cartesian":
+        raise ParameterError("inocula", inocula, "None on the polar grid (several inocula need grid='cartesian')")
+    from .cartesian import check_inocula
+
+    return float(np.max(np.abs(check_inocula(inocula))))
 
 
 def _defaults(grid, transport):
