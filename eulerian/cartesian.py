@@ -13,19 +13,44 @@ incompressible law sigma = F_e F_e^T - gamma^2 I, T = gamma sigma:
     \\xi\\phi v = \\nabla\\cdot(\\phi T),\\quad
     \\partial_\\tau c = D\\nabla^2 c - Q_0\\phi\\rho\\frac{c}{K + c} - \\kappa(1 - \\phi)(c - 1),
 
-phi = (1 - tanh(d/eps))/2 with the local signed distance
-d = (|chi| - 1)/|grad |chi||, grad |chi| = A^T chi/|chi|.
+phi = (1 - tanh(d/eps))/2 with the local signed distance to the rim of the
+initial biofilm. The initial biofilm is a union of K inocula, discs of radius 1
+centred at c_k (default one disc at the origin), and
+
+.. math::
+
+    d = \\min_k d_k, \qquad d_k = \\frac{|\\chi - c_k| - 1}{|\\nabla|\\chi - c_k||},
+    \\quad \\nabla|\\chi - c_k| = A^T(\\chi - c_k)/|\\chi - c_k| .
+
+The hard minimum is the exact signed distance to the union's rim for the
+identity map (tau = 0) outside the discs, and on each colony's side of the
+bisector it is that colony's own d_k, so two colonies are phase-field-wise
+independent until their layers overlap (a smooth minimum such as
+-eps ln sum exp(-d_k/eps) would add an eps ln 2 bridge between them before they
+touch). Its kink lies on the bisector. Where the colonies meet, the material
+of both carries its own reference position: d = min(d_1, d_2) < 0 on either
+side of the contact line, so phi stays 1 across it except in the strip of
+squeezed ghost material between them (|chi - c_k| > 1 for both), whose
+distance estimate is pressed towards 0 by its compression: a seam where phi
+dips towards 1/2 while that strip is thinner than the layer.
 
 Discretisation: the rows of phi T are evaluated on the cell faces, with the
 normal derivative of chi compact across the face and the tangential one the
 average of the two cells' central differences (no odd-even decoupling); the
 velocity is the finite-volume divergence of these face fluxes; transport is
 first-order upwind per direction (flux splitting). Outside the biofilm
-(phi below phi_cut) v is continued by the potential flow of a point source at
-the origin (the biofilm's initial centre), v = Q x/(2 pi |x|^2), whose rate
-Q = -int v . grad phi dA is the flux through the diffuse interface; this
-ghost flow only carries the reference map outside the biofilm. Boundaries:
+(phi below phi_cut) v is continued by the potential flow of point sources at
+the inocula centres, v = sum_k Q_k (x - c_k)/(2 pi |x - c_k|^2), whose rates
+Q_k = -int_{V_k} v . grad phi dA are the fluxes through the diffuse interface
+in the cells V_k nearest to c_k (one inoculum: one source at the origin with the
+whole interface flux); this ghost flow only carries the reference map outside
+the biofilm. Until two colonies touch, each source carries its own colony's
+flux, so each colony's ghost flow is its single-colony one plus the distant
+source of the other, which only the exterior (phi < phi_cut) sees. Boundaries:
 chi extrapolated linearly, zero gradient of q, c = 1.
+
+The centres are packed after the `PACK` constants (`pack_inocula`); a vector
+without them means one disc at the origin.
 
 `cartesian_rate_numpy` is the vectorised numpy reference and
 `cartesian_rate_numba` the same discretisation written as compiled loops; a
@@ -37,17 +62,79 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from numba.extending import register_jitable
 
 from chemomech.kernels import incompressible_membrane_2d_k
 
 from .model import PACK
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
-           "jacobian_pattern"]
+           "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
+           "reference_radius"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
     "phi_ref", "uniform", "kappa"))
+#: index of the inoculum count in a packed vector; the centres (x, y) follow it
+_NINO = len(PACK)
+
+
+def check_inocula(inocula):
+    """The inocula centres as a (K, 2) float array, checked: finite, K >= 1, discs of radius 1 not overlapping.
+
+    Raises `ParameterError` naming ``inocula`` otherwise.
+    """
+    from chemomech import ParameterError
+
+    c = np.asarray(inocula, dtype=float)
+    if c.ndim != 2 or c.shape[1] != 2 or c.shape[0] < 1 or not np.all(np.isfinite(c)):
+        raise ParameterError("inocula", inocula, "a non-empty sequence of finite (x, y) centres")
+    for i in range(len(c)):
+        for j in range(i):
+            if np.hypot(*(c[i] - c[j])) < 2.0:
+                raise ParameterError("inocula", inocula, "centres at least 2 apart (discs of radius 1 that "
+                                     "do not overlap at tau = 0)")
+    return c
+
+
+def pack_inocula(p, inocula):
+    """The constants vector `p` (`PACK`) followed by the inoculum count and centres."""
+    c = check_inocula(inocula)
+    return np.concatenate([np.asarray(p, dtype=float)[:_NINO], [float(len(c))], c.ravel()])
+
+
+def inocula_centres(p):
+    """The (K, 2) centres packed in `p` by `pack_inocula`; none packed: one disc at the origin."""
+    if p.shape[0] <= _NINO:
+        return np.zeros((1, 2))
+    k = int(p[_NINO])
+    out = np.empty((k, 2))
+    for i in range(k):
+        out[i, 0] = p[_NINO + 1 + 2 * i]
+        out[i, 1] = p[_NINO + 2 + 2 * i]
+    return out
+
+
+_centres_nb = nb.njit(cache=True)(inocula_centres)
+
+
+@register_jitable
+def _disc_distance(a11, a12, a21, a22, ux, uy):
+    """d_k = (|u| - 1)/|A^T u/|u||, u = chi - c_k: the local signed distance to disc k's rim."""
+    nrm = np.sqrt(ux * ux + uy * uy)
+    inv = 1.0 / np.maximum(nrm, 1e-12)
+    gx = (a11 * ux + a21 * uy) * inv  # A^T u/|u|
+    gy = (a12 * ux + a22 * uy) * inv
+    return (nrm - 1.0) / np.sqrt(gx * gx + gy * gy)
+
+
+@register_jitable
+def _distance(a11, a12, a21, a22, chx, chy, centres):
+    """d = min_k d_k over the inocula (module docstring)."""
+    d = _disc_distance(a11, a12, a21, a22, chx - centres[0, 0], chy - centres[0, 1])
+    for k in range(1, centres.shape[0]):
+        d = np.minimum(d, _disc_distance(a11, a12, a21, a22, chx - centres[k, 0], chy - centres[k, 1]))
+    return d
 
 
 def _pad(a, mode):
@@ -73,16 +160,12 @@ def _pad(a, mode):
     return g
 
 
-def _tension(a11, a12, a21, a22, chx, chy, lam, eps):
+def _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres):
     """phi, rho and T = gamma sigma (components xx, xy, yy) from grad chi, chi and lambda_g."""
     det = a11 * a22 - a12 * a21
     # F = A^-1; the law is chemomech's (`chemomech.kernels.incompressible_membrane_2d_k`)
     gamma, Txx, Txy, Tyy = incompressible_membrane_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
-    nrm = np.sqrt(chx * chx + chy * chy)
-    inv = 1.0 / np.maximum(nrm, 1e-12)
-    gx = (a11 * chx + a21 * chy) * inv  # A^T chi/|chi|
-    gy = (a12 * chx + a22 * chy) * inv
-    d = (nrm - 1.0) / np.sqrt(gx * gx + gy * gy)
+    d = _distance(a11, a12, a21, a22, chx, chy, centres)
     phi = 0.5 * (1.0 - np.tanh(d / eps))
     return phi, gamma, Txx, Txy, Tyy
 
@@ -91,6 +174,7 @@ def _rate(data, dx, dy, x0, y0, p):
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
+    centres = inocula_centres(p)
     Xg, Yg, qg, cg = _pad(X, 0), _pad(Y, 0), _pad(q, 1), _pad(c, 2)
     lam = np.exp(q)
     # cell gradients (central)
@@ -98,7 +182,7 @@ def _rate(data, dx, dy, x0, y0, p):
     a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
     a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
     a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
-    phi, rho, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps)
+    phi, rho, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps, centres)
     # x-faces (n+1, m): compact d/dx, averaged d/dy
     a12g, a22g = _pad(a12, 1), _pad(a22, 1)
     fx11 = (Xg[1:, 1:-1] - Xg[:-1, 1:-1]) / dx
@@ -108,7 +192,7 @@ def _rate(data, dx, dy, x0, y0, p):
     fxX = 0.5 * (Xg[1:, 1:-1] + Xg[:-1, 1:-1])
     fxY = 0.5 * (Yg[1:, 1:-1] + Yg[:-1, 1:-1])
     fxl = np.exp(0.5 * (qg[1:, 1:-1] + qg[:-1, 1:-1]))
-    ph_x, _, Sxx, Sxy, _ = _tension(fx11, fx12, fx21, fx22, fxX, fxY, fxl, eps)
+    ph_x, _, Sxx, Sxy, _ = _tension(fx11, fx12, fx21, fx22, fxX, fxY, fxl, eps, centres)
     # y-faces (n, m+1)
     a11g, a21g = _pad(a11, 1), _pad(a21, 1)
     fy12 = (Xg[1:-1, 1:] - Xg[1:-1, :-1]) / dy
@@ -118,18 +202,18 @@ def _rate(data, dx, dy, x0, y0, p):
     fyX = 0.5 * (Xg[1:-1, 1:] + Xg[1:-1, :-1])
     fyY = 0.5 * (Yg[1:-1, 1:] + Yg[1:-1, :-1])
     fyl = np.exp(0.5 * (qg[1:-1, 1:] + qg[1:-1, :-1]))
-    ph_y, _, _, Ryx, Ryy = _tension(fy11, fy12, fy21, fy22, fyX, fyY, fyl, eps)
+    ph_y, _, _, Ryx, Ryy = _tension(fy11, fy12, fy21, fy22, fyX, fyY, fyl, eps, centres)
     Fxx, Fxy = ph_x * Sxx, ph_x * Sxy  # x-face fluxes of rows x and y of phi T
     Gxy, Gyy = ph_y * Ryx, ph_y * Ryy  # y-face fluxes
     divx = (Fxx[1:] - Fxx[:-1]) / dx + (Gxy[:, 1:] - Gxy[:, :-1]) / dy
     divy = (Fxy[1:] - Fxy[:-1]) / dx + (Gyy[:, 1:] - Gyy[:, :-1]) / dy
     den = xi * (phi + pc)
     vx, vy = divx / den, divy / den
-    # ghost flow: point source at the origin with the interface flux Q = -int v.grad phi
+    # ghost flow: point sources at the centres, each with the interface flux Q_k = -int v.grad phi
+    # over the cells nearest to its centre
     phig = _pad(phi, 1)
     gpx = (phig[2:, 1:-1] - phig[:-2, 1:-1]) / (2 * dx)
     gpy = (phig[1:-1, 2:] - phig[1:-1, :-2]) / (2 * dy)
-    Q = -np.sum(vx * gpx + vy * gpy) * dx * dy
     xc = x0 + (np.arange(n) + 0.5) * dx
     yc = y0 + (np.arange(m) + 0.5) * dy
     xx = np.empty((n, m))
@@ -138,10 +222,17 @@ def _rate(data, dx, dy, x0, y0, p):
         xx[:, j] = xc
     for i in range(n):
         yy[i, :] = yc
-    r2 = np.maximum(xx * xx + yy * yy, 0.25 * (dx * dx + dy * dy))  # finite in a cell at the origin
+    near = _nearest(xx, yy, centres)
+    flux = vx * gpx + vy * gpy
     w = pc / (phi + pc)
-    vx = vx + w * Q / (2 * np.pi) * xx / r2
-    vy = vy + w * Q / (2 * np.pi) * yy / r2
+    ux, uy = vx, vy
+    for k in range(centres.shape[0]):
+        Q = -np.sum(np.where(near == k, flux, 0.0)) * dx * dy
+        rx, ry = xx - centres[k, 0], yy - centres[k, 1]
+        r2 = np.maximum(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))  # finite in a cell at a centre
+        ux = ux + w * Q / (2 * np.pi) * rx / r2
+        uy = uy + w * Q / (2 * np.pi) * ry / r2
+    vx, vy = ux, uy
     # upwind transport
     vxp, vxm, vyp, vym = np.maximum(vx, 0.0), np.minimum(vx, 0.0), np.maximum(vy, 0.0), np.minimum(vy, 0.0)
     out = np.empty_like(data)
@@ -164,6 +255,17 @@ def _rate(data, dx, dy, x0, y0, p):
     return out, vx, vy
 
 
+def _nearest(xx, yy, centres):
+    """Index of the centre nearest to each lab point (ties: the first)."""
+    best = np.full(np.shape(xx), np.inf)
+    near = np.zeros(np.shape(xx), dtype=np.int64)
+    for k in range(centres.shape[0]):
+        r2 = (xx - centres[k, 0]) ** 2 + (yy - centres[k, 1]) ** 2
+        near = np.where(r2 < best, k, near)
+        best = np.minimum(best, r2)
+    return near
+
+
 def cartesian_rate_numpy(data, grid, p):
     """Right-hand side, shape (5, n, n), plain vectorised numpy (reference)."""
     dx, dy = grid.discretization
@@ -184,6 +286,8 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
+    centres = _centres_nb(p)
+    nk = centres.shape[0]
     Xg, Yg, qg, cg = _pad_nb(X, 0), _pad_nb(Y, 0), _pad_nb(q, 1), _pad_nb(c, 2)
     A = np.empty((4, n, m))
     phi = np.empty((n, m))
@@ -195,7 +299,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
             A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
             ph, g, _, _, _ = _tension_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                         np.exp(q[i, j]), eps)
+                                         np.exp(q[i, j]), eps, centres)
             phi[i, j] = ph
             rho[i, j] = g
     Ag = np.empty((4, n + 2, m + 2))
@@ -209,7 +313,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (Ag[1, i + 1, j + 1] + Ag[1, i, j + 1]),
                 (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (Ag[3, i + 1, j + 1] + Ag[3, i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres)
             Fxx[i, j] = ph * Sxx
             Fxy[i, j] = ph * Sxy
     Gxy = np.empty((n, m + 1))
@@ -220,28 +324,41 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 0.5 * (Ag[0, i + 1, j + 1] + Ag[0, i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
                 0.5 * (Ag[2, i + 1, j + 1] + Ag[2, i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
     phig = _pad_nb(phi, 1)
     vx = np.empty((n, m))
     vy = np.empty((n, m))
-    Q = 0.0
+    Q = np.zeros(nk)
+    near = np.empty((n, m), dtype=np.int64)
     for i in range(n):
+        x = x0 + (i + 0.5) * dx
         for j in range(m):
+            y = y0 + (j + 0.5) * dy
             den = xi * (phi[i, j] + pc)
             vx[i, j] = ((Fxx[i + 1, j] - Fxx[i, j]) / dx + (Gxy[i, j + 1] - Gxy[i, j]) / dy) / den
             vy[i, j] = ((Fxy[i + 1, j] - Fxy[i, j]) / dx + (Gyy[i, j + 1] - Gyy[i, j]) / dy) / den
             gpx = (phig[i + 2, j + 1] - phig[i, j + 1]) / (2 * dx)
             gpy = (phig[i + 1, j + 2] - phig[i + 1, j]) / (2 * dy)
-            Q -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
+            kn, best = 0, np.inf
+            for k in range(nk):
+                r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
+                if r2 < best:
+                    kn, best = k, r2
+            near[i, j] = kn
+            Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
     for i in range(n):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
             y = y0 + (j + 0.5) * dy
-            w = pc / (phi[i, j] + pc) * Q / (2 * np.pi) / max(x * x + y * y, 0.25 * (dx * dx + dy * dy))
-            ux = vx[i, j] + w * x
-            uy = vy[i, j] + w * y
+            ux = vx[i, j]
+            uy = vy[i, j]
+            for k in range(nk):
+                rx, ry = x - centres[k, 0], y - centres[k, 1]
+                w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
+                ux += w * rx
+                uy += w * ry
             uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
             for k in range(3):
                 g = Xg if k == 0 else (Yg if k == 1 else qg)
@@ -270,14 +387,46 @@ def _points(grid, data, pts):
     return [RegularGridInterpolator(ax, f, bounds_error=False, fill_value=None)(pts) for f in data]
 
 
+def _rays(centres, L):
+    """(centre index, angle) of the measuring rays: 8 per centre, those not pointing at another centre.
+
+    A ray from c_k along e is kept when e . (c_j - c_k) <= 0 for every other centre j, so that
+    it crosses only colony k's own rim (for two colonies: the half-plane away from the other).
+    """
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    out = []
+    for k, ck in enumerate(centres):
+        for a in angles:
+            e = np.array([np.cos(a), np.sin(a)])
+            if all(e @ (cj - ck) <= 1e-12 for j, cj in enumerate(centres) if j != k):
+                out.append((k, a))
+    return out
+
+
+def _cell_gradients(X, Y, dx, dy):
+    Xg, Yg = _pad(X, 0), _pad(Y, 0)
+    return ((Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx), (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy),
+            (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx), (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy))
+
+
+def reference_radius(X, Y, centres):
+    """min_k |chi - c_k|: distance of the reference position to the nearest inoculum centre (< 1 inside)."""
+    return np.min([np.hypot(X - cx, Y - cy) for cx, cy in centres], axis=0)
+
+
 def cartesian_measure(grid, p):
-    """Health-check diagnostics of a Cartesian state (see `eulerian.results.make_measure`)."""
+    """Health-check diagnostics of a Cartesian state (see `eulerian.results.make_measure`).
+
+    r_b is the mean over the measuring rays (`_rays`: 8 from each inoculum centre, without those
+    pointing at another centre) of the crossing |chi - c_k| = 1; r_edge, for the domain check,
+    the largest max(|c_k,x|, |c_k,y|) + crossing; r_b_area = sqrt(int phi dA/(pi K)) for K inocula.
+    One inoculum at the origin: 8 rays from the origin.
+    """
     eps = p[_EPS]
     dx, dy = grid.discretization
-    x0, y0 = (a[0] for a in grid.axes_bounds)
     L = grid.axes_bounds[0][1]
-    s = np.linspace(0.0, 0.999 * L, 2000)
-    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    centres = inocula_centres(p)
+    rays = _rays(centres, L)
 
     def measure(data):
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -287,57 +436,69 @@ def cartesian_measure(grid, p):
         from .results import crossing
 
         X, Y = data[0], data[1]
-        n, m = X.shape
-        Xg, Yg = _pad(X, 0), _pad(Y, 0)
-        a11 = (Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx)
-        a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
-        a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
-        a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
-        phi, rho, *_ = _tension(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps)
+        a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
+        phi, rho, *_ = _tension(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps, centres)
         det = a11 * a22 - a12 * a21
-        radii, widths = [], []
-        nrm = np.sqrt(X * X + Y * Y)
-        for a in angles:
-            pts = np.stack([s * np.cos(a), s * np.sin(a)], axis=-1)
-            R, ph = _points(grid, [nrm, phi], pts)
+        radii, widths, edges = [], [], []
+        for k, a in rays:
+            ck = centres[k]
+            off = float(np.max(np.abs(ck)))
+            s = np.linspace(0.0, 0.999 * (L - off), 2000)
+            pts = np.stack([ck[0] + s * np.cos(a), ck[1] + s * np.sin(a)], axis=-1)
+            R, ph = _points(grid, [np.hypot(X - ck[0], Y - ck[1]), phi], pts)
             radii.append(crossing(s, -R, -1.0))
             widths.append(crossing(s, ph, 0.1) - crossing(s, ph, 0.9))
+            edges.append(off + radii[-1])
         radii = np.array(radii)
         inside = phi > 0.01
         area = float(np.sum(phi) * dx * dy)
         return dict(mass=float(np.sum(phi * rho) * dx * dy), produced=float(np.sum(data[4]) * dx * dy),
-                    width=float(np.max(widths)), r_b=float(np.mean(radii)), r_b_area=float(np.sqrt(area / np.pi)),
-                    r_edge=float(np.max(radii)), r_b_rays=radii, r_b_spread=float(np.ptp(radii)),
+                    width=float(np.max(widths)), r_b=float(np.mean(radii)),
+                    r_b_area=float(np.sqrt(area / (np.pi * len(centres)))),
+                    r_edge=float(np.max(edges)), r_b_rays=radii, r_b_spread=float(np.ptp(radii)),
                     min_slope=float(np.min(det[inside])) if inside.any() else -1.0)
 
     return measure
 
 
+def principal_stresses(sxx, sxy, syy):
+    """sigma_1 >= sigma_2, the eigenvalues of the symmetric in-plane stress."""
+    mean = 0.5 * (sxx + syy)
+    rad = np.sqrt(0.25 * (sxx - syy) ** 2 + sxy**2)
+    return mean + rad, mean - rad
+
+
 def cartesian_fields(health, grid, p):
-    """Arrays for the result Dataset: |chi| as R0, phase, c, radial/hoop components on (tau, x, y)."""
+    """Arrays for the result Dataset on (tau, x, y).
+
+    R0 = min_k |chi - c_k| (|chi| for one inoculum at the origin), phase, c; v, sigma_rr and
+    sigma_tt are radial/hoop components about the nearest inoculum centre; sigma_1 >= sigma_2
+    are the principal stresses (frame-free, for several inocula).
+    """
     eps = p[_EPS]
     dx, dy = grid.discretization
     x, y = grid.axes_coords
     xx, yy = np.meshgrid(x, y, indexing="ij")
-    rr = np.sqrt(xx**2 + yy**2)
-    er = (xx / rr, yy / rr)
-    keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt")
+    centres = inocula_centres(p)
+    near = _nearest(xx, yy, centres)
+    rx, ry = xx - centres[near, 0], yy - centres[near, 1]
+    rr = np.sqrt(rx**2 + ry**2)
+    er = (rx / rr, ry / rr)
+    keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt",
+            "sigma_1", "sigma_2")
     nt = len(health.states)
     arr = {k: np.empty((nt,) + xx.shape) for k in keys}
     for j, data in enumerate(health.states):
         X, Y, q = data[0], data[1], data[2]
-        Xg, Yg = _pad(X, 0), _pad(Y, 0)
-        a11 = (Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx)
-        a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
-        a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
-        a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
+        a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
         lam = np.exp(q)
-        phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps)
+        phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps, centres)
         srr = (er[0] ** 2 * Txx + 2 * er[0] * er[1] * Txy + er[1] ** 2 * Tyy) / gamma
         stt = (er[1] ** 2 * Txx - 2 * er[0] * er[1] * Txy + er[0] ** 2 * Tyy) / gamma
+        s1, s2 = principal_stresses(Txx / gamma, Txy / gamma, Tyy / gamma)
         v = _radial_velocity(data, grid, p, er)
         mask = np.where(phi >= 0.5, 1.0, np.nan)
-        arr["R0"][j] = np.sqrt(X**2 + Y**2)
+        arr["R0"][j] = reference_radius(X, Y, centres)
         arr["phase"][j] = phi
         arr["c"][j] = data[3]
         arr["v"][j] = v * mask
@@ -345,6 +506,8 @@ def cartesian_fields(health, grid, p):
         arr["vertical_stretch"][j] = gamma * mask
         arr["sigma_rr"][j] = srr * mask
         arr["sigma_tt"][j] = stt * mask
+        arr["sigma_1"][j] = s1 * mask
+        arr["sigma_2"][j] = s2 * mask
     return arr, {"x": x, "y": y}
 
 
