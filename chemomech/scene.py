@@ -7,7 +7,9 @@ from the scene alone (and, for wrinkling, from a flat run's stresses), the
 reductions that are valid:
 
 * axisymmetric geometry -> a 1D radial model (material coordinates, or a
-  PolarSymGrid / CylindricalGrid2D) instead of a 2D or 3D grid;
+  PolarSymGrid / CylindricalGrid2D) instead of a 2D or 3D grid; several inocula
+  (discs of radius 1 at given centres) have no axis of symmetry, and only the
+  Eulerian Cartesian phase-field grid can run them;
 * zero friction -> the kinematic biofilm (J_e = 1, area growth, no force balance);
 * compressive stresses that stay below sigma_c -> the flat model, no wrinkling closure;
 * no agar block given -> the reduced surface nutrient model (c = 1 at the rim).
@@ -39,8 +41,12 @@ class Scene:
         Biofilm model parameters (friction, nutrient, growth, constitutive law, sigma_c).
     agar : AgarParameters or None
         The agar block for the 3D nutrient scenes; None for the reduced surface model.
-    axisymmetric : bool
-        True when the initial biofilm is a disc with radially symmetric data.
+    axisymmetric : bool, optional
+        True when the initial biofilm is a disc with radially symmetric data; default (None):
+        True for one inoculum, False for several (True is refused with several).
+    inocula : tuple of (x, y)
+        Centres of the initial discs of radius 1 (R_b0), at least 2 apart: the initial biofilm
+        is their union. Default one disc at the origin.
     tau_end : float
         Final dimensionless time (> 0; tau_0 = 10 h).
     save_every : float
@@ -55,14 +61,30 @@ class Scene:
     name: str = "default"
     params: ModelParameters = field(default_factory=ModelParameters)
     agar: AgarParameters | None = None
-    axisymmetric: bool = True
+    axisymmetric: bool | None = None
     tau_end: float = 5.0
     save_every: float = 0.1
     tolerance: float = 2e-3
     growth: str = "auto"
     description: str = ""
+    inocula: tuple = ((0.0, 0.0),)
 
     def __post_init__(self):
+        from .errors import ParameterError
+
+        object.__setattr__(self, "inocula", _check_inocula(self.inocula))
+        several = len(self.inocula) > 1
+        if self.axisymmetric is None:
+            object.__setattr__(self, "axisymmetric", not several)
+        elif several and self.axisymmetric:
+            raise ParameterError("axisymmetric", self.axisymmetric, "False or None with several inocula",
+                                 hint="two or more discs have no common axis of symmetry")
+        if several and self.agar is not None:
+            raise ParameterError("agar", "AgarParameters(...)", "None with several inocula",
+                                 hint="the agar solver (nutrient3d) grows one axisymmetric biofilm")
+        if several and self.params.friction == 0.0:
+            raise ParameterError("friction", self.params.friction, "> 0 with several inocula",
+                                 hint="the kinematic mode is polar-only; the Cartesian grid needs friction")
         check_positive("tau_end", self.tau_end)
         check_positive("save_every", self.save_every)
         check_positive("tolerance", self.tolerance)
@@ -70,6 +92,24 @@ class Scene:
             from .errors import ParameterError
 
             raise ParameterError("growth", self.growth, "'auto' or 'areal'")
+
+
+def _check_inocula(inocula) -> tuple:
+    """Inocula centres as a tuple of float pairs: finite, at least one, discs of radius 1 not overlapping."""
+    from .errors import ParameterError
+
+    try:
+        out = tuple((float(x), float(y)) for x, y in inocula)
+    except (TypeError, ValueError):
+        raise ParameterError("inocula", inocula, "a sequence of (x, y) centres") from None
+    if not out or not all(math.isfinite(v) for c in out for v in c):
+        raise ParameterError("inocula", inocula, "a non-empty sequence of finite (x, y) centres")
+    for i, a in enumerate(out):
+        for b in out[:i]:
+            if math.hypot(a[0] - b[0], a[1] - b[1]) < 2.0:
+                raise ParameterError("inocula", inocula, "centres at least 2 apart (discs of radius 1 "
+                                     "that do not overlap at tau = 0)")
+    return out
 
 
 class ModelChoice(NamedTuple):
@@ -101,8 +141,13 @@ def least_model(scene: Scene, *, max_compression: float | None = None) -> ModelC
     p = scene.params
     reasons = []
     geometry = "axisymmetric" if scene.axisymmetric else "cartesian"
-    reasons.append("axisymmetric scene: 1D radial model" if scene.axisymmetric
-                   else "no symmetry: 2D grid")
+    k = len(scene.inocula)
+    if k > 1:
+        reasons.append(f"{'two' if k == 2 else k} inocula: no axisymmetry; only the Cartesian phase-field grid "
+                       "can run it")
+    else:
+        reasons.append("axisymmetric scene: 1D radial model" if scene.axisymmetric
+                       else "no symmetry: 2D grid")
     if p.friction == 0.0:
         mechanics = "kinematic"
         reasons.append("friction is zero: kinematic biofilm (J_e = 1, area growth), no force balance")

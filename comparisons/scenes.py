@@ -16,6 +16,9 @@ Reductions and their checks:
   axisymmetric (r, z) model at the same coarse spacing;
 * axisymmetric biofilm scene (``check_symmetry=True``, minutes): the Eulerian 2D Cartesian
   run against the Eulerian polar run of the same scene.
+
+A scene of several inocula has no reduction: `least_model` sends it to the Eulerian
+Cartesian grid (the only solver that can run it), which receives the discs' centres.
 """
 
 from __future__ import annotations
@@ -69,6 +72,8 @@ def _run_eulerian(scene: Scene, choice: ModelChoice, grid=None, **numerics):
     from .predict import eulerian_solve as solve
 
     grid = grid or ("polar" if choice.geometry == "axisymmetric" else "cartesian")
+    if grid == "cartesian" and scene.inocula != ((0.0, 0.0),):
+        numerics = dict(numerics, inocula=scene.inocula)  # the discs' centres (one at the origin: the default)
     return solve(scene.params, tau_end=scene.tau_end, save_every=scene.save_every, grid=grid, **numerics)
 
 
