@@ -19,7 +19,7 @@ centred at c_k (default one disc at the origin), and
 
 .. math::
 
-    d = \\min_k d_k, \qquad d_k = \\frac{|\\chi - c_k| - 1}{|\\nabla|\\chi - c_k||},
+    d = \\min_k d_k, \\qquad d_k = \\frac{|\\chi - c_k| - 1}{|\\nabla|\\chi - c_k||},
     \\quad \\nabla|\\chi - c_k| = A^T(\\chi - c_k)/|\\chi - c_k| .
 
 The hard minimum is the exact signed distance to the union's rim for the
@@ -473,7 +473,8 @@ def cartesian_fields(health, grid, p):
 
     R0 = min_k |chi - c_k| (|chi| for one inoculum at the origin), phase, c; v, sigma_rr and
     sigma_tt are radial/hoop components about the nearest inoculum centre; sigma_1 >= sigma_2
-    are the principal stresses (frame-free, for several inocula).
+    are the principal stresses and sigma_xx, sigma_xy, sigma_yy the lab components (frame-free, for
+    several inocula).
     """
     eps = p[_EPS]
     dx, dy = grid.discretization
@@ -483,9 +484,10 @@ def cartesian_fields(health, grid, p):
     near = _nearest(xx, yy, centres)
     rx, ry = xx - centres[near, 0], yy - centres[near, 1]
     rr = np.sqrt(rx**2 + ry**2)
-    er = (rx / rr, ry / rr)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a cell at a centre: e_r undefined (nan)
+        er = (rx / rr, ry / rr)
     keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt",
-            "sigma_1", "sigma_2")
+            "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy")
     nt = len(health.states)
     arr = {k: np.empty((nt,) + xx.shape) for k in keys}
     for j, data in enumerate(health.states):
@@ -508,6 +510,9 @@ def cartesian_fields(health, grid, p):
         arr["sigma_tt"][j] = stt * mask
         arr["sigma_1"][j] = s1 * mask
         arr["sigma_2"][j] = s2 * mask
+        arr["sigma_xx"][j] = Txx / gamma * mask
+        arr["sigma_xy"][j] = Txy / gamma * mask
+        arr["sigma_yy"][j] = Tyy / gamma * mask
     return arr, {"x": x, "y": y}
 
 

@@ -61,8 +61,8 @@ def _figure_job(name, out_dir, quick, options, fresh):
 
 #: made first: euler-vs-lagrange compiles the Eulerian kernels (numba's disk cache then serves the
 #: other worker), and those whose cached runs others reuse (s1: the fit that fig2e and kinematics read;
-#: fig4: s11, s12; s2: s3); then the two longest
-_FIRST = ("euler-vs-lagrange", "s1", "fig4", "s2", "accuracy-cost", "stability")
+#: fig4: s11, s12; s2: s3); then the longest (accuracy-cost, stability, merge: explicit Cartesian runs)
+_FIRST = ("euler-vs-lagrange", "s1", "fig4", "s2", "accuracy-cost", "stability", "merge")
 
 
 def _make_all(out_dir, *, quick, progress, workers=None, **options):
