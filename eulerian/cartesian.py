@@ -27,12 +27,14 @@ identity map (tau = 0) outside the discs, and on each colony's side of the
 bisector it is that colony's own d_k, so two colonies are phase-field-wise
 independent until their layers overlap (a smooth minimum such as
 -eps ln sum exp(-d_k/eps) would add an eps ln 2 bridge between them before they
-touch). Its kink lies on the bisector. Where the colonies meet, the material
-of both carries its own reference position: d = min(d_1, d_2) < 0 on either
-side of the contact line, so phi stays 1 across it except in the strip of
-squeezed ghost material between them (|chi - c_k| > 1 for both), whose
-distance estimate is pressed towards 0 by its compression: a seam where phi
-dips towards 1/2 while that strip is thinner than the layer.
+touch). Its kink lies on the bisector. When the colonies approach, the ghost
+material between them (|chi - c_k| > 1 for both) is trapped at the stagnation
+point of the two sources and pressed into a strip inside both diffuse layers;
+weighted by phi it carries the contact force. Measured (two discs 3 apart,
+xi = 20, dx = 0.15, eps = 0.24, tau <= 1.2): the facing rims stop about
+2 eps apart (phase 0.23 at the midpoint) and the colonies press on each other
+across that strip; they do not merge into one phase-field region. The gap is a
+property of the diffuse interface (it should close as eps -> 0; not measured).
 
 Discretisation: the rows of phi T are evaluated on the cell faces, with the
 normal derivative of chi compact across the face and the tangential one the
@@ -50,7 +52,9 @@ source of the other, which only the exterior (phi < phi_cut) sees. Boundaries:
 chi extrapolated linearly, zero gradient of q, c = 1.
 
 The centres are packed after the `PACK` constants (`pack_inocula`); a vector
-without them means one disc at the origin.
+without them means one disc at the origin. A cell equidistant from two centres
+gives its flux to the first: mirror-symmetric runs need a grid with no cell
+centre on the bisector (e.g. an even cell count about a symmetric pair).
 
 `cartesian_rate_numpy` is the vectorised numpy reference and
 `cartesian_rate_numba` the same discretisation written as compiled loops; a

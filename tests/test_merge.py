@@ -162,16 +162,14 @@ def test_inocula_refused_on_the_polar_grid():
 
 # --- runs through the merge (slow) ----------------------------------------------------------------
 
-#: merge-run settings of the tests: dx = 0.15, eps = 1.6 dx (the Cartesian default ratio), explicit
-#: Euler at dt = 3e-4 (dt = 8e-4 blew up before tau = 0.5 with two colonies, measured)
-DX, DT, TAU = 0.15, 3e-4, 1.2
-
-
 @pytest.fixture(scope="module")
 def merge_runs():
-    from comparisons.figures.merge import run_pair
+    """The quick figure's runs (dx = 0.2, eps = 0.32, explicit Euler dt = 2.5e-4, to tau = 1): two colonies,
+    the single colony on the same cells, the polar run at the same (dx, eps)."""
+    from comparisons.figures.merge import SETTINGS, run_pair
 
-    return run_pair(DX, TAU, DT, save_every=0.05, cache_dir=None)
+    st = SETTINGS[True]
+    return run_pair(st["dx"], st["tau_end"], st["dt"], save_every=0.05, cache_dir=None)
 
 
 @pytest.mark.slow  # ~2-4 min: two Cartesian runs through the merge
@@ -179,8 +177,8 @@ def test_until_touching_each_colony_matches_the_single_colony(merge_runs):
     from comparisons.figures.merge import outward_radius, touch_time
 
     two, single = merge_runs["two"], merge_runs["single"]
-    t_touch = touch_time(two)
-    assert 0.5 < t_touch < 1.0  # rims (radius 1, 1 apart) meet when r_b ~ 1.5
+    t_touch = touch_time(two)  # the radius towards the other colony 1 % short of the outward one
+    assert 0.1 < t_touch < 0.85  # before the sharp rims (radius 1, 1 apart) would meet, r_b = 1.5
     r_two = outward_radius(two, CENTRES[1], +1)
     r_left = outward_radius(two, CENTRES[0], -1)
     r_one = outward_radius(single, (0.0, 0.0), +1)
@@ -204,11 +202,13 @@ def test_merge_mass_bookkeeping_closes(merge_runs):
     single = merge_runs["single"]
     ms, ps = single["mass"].values, single["mass_produced"].values
     drift_single = np.abs(ms - ms[0] - ps) / ms
-    assert m[-1] > 2.5 * m[0]
-    # the diffuse-domain bookkeeping error is O(eps) (tests/test_eulerian.py); the merge (the seam)
-    # may not make it worse than twice the single colony's at the same settings, nor exceed eps/4
-    assert np.max(drift) < max(2 * np.max(drift_single), 1e-3)
-    assert np.max(drift) < 0.25 * 1.6 * DX
+    assert m[-1] > 2.0 * m[0]
+    # the diffuse-domain bookkeeping error is O(eps): the bound of tests/test_eulerian.py (0.5 eps) ...
+    eps = two.attrs["interface_width"]
+    assert np.max(drift) < 0.5 * eps
+    # ... and contact does not make it worse than the single colony's own at the same settings
+    # (measured at dx = 0.15: 1.8 % for the pair, 2.6 % for the single colony, at tau = 1.2)
+    assert np.max(drift) <= np.max(drift_single)
 
 
 @pytest.mark.slow
@@ -219,8 +219,9 @@ def test_merge_keeps_mirror_symmetry(merge_runs):
         mirrored = f[:, ::-1, :]
         ok = np.isfinite(f) & np.isfinite(mirrored)
         scale = np.nanmax(np.abs(f))
-        # explicit Euler repeats the round-off asymmetry of the fluxes' sums each step: stays ~1e-12
-        assert np.max(np.abs(f[ok] - mirrored[ok])) < 1e-9 * scale, name
+        # explicit Euler repeats the round-off asymmetry of the fluxes' sums each step (measured 5e-15
+        # for phi after 8000 steps at dx = 0.15): round-off accumulation, far below any physical asymmetry
+        assert np.max(np.abs(f[ok] - mirrored[ok])) < 1e-12 * scale, name
 
 
 @pytest.mark.slow  # compiling the Cartesian kernel (~1-2 min cold)

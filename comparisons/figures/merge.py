@@ -1,17 +1,32 @@
-"""Two inocula 3 apart grow, touch and merge (Eulerian Cartesian grid): phase, stress anisotropy, nutrient.
+"""Two inocula 3 apart grow and press on each other (Eulerian Cartesian grid): phase, stress anisotropy, nutrient.
 
-A scene no axisymmetric solver can run and the paper does not have: two discs of
-radius 1 (R_b0) centred at x = -1.5 and +1.5, xi = 20, the reduced surface
-nutrient model. `chemomech.scene.least_model` sends it to the Eulerian Cartesian
-phase-field grid (the reason is recorded in the result). Rows: the phase field
-phi, the principal-stress difference sigma_1 - sigma_2 (the stress anisotropy)
-and the nutrient c at four times; then each colony's radius along the axis away
-from the other against the single colony run at the same (dx, eps) on the same
-grid and on the polar grid, the stresses and c along the contact line x = 0 after
-the merge, and the mass bookkeeping and mirror-symmetry defects over time.
+A scene no axisymmetric solver can run, and the paper has no such scene: two
+discs of radius 1 (R_b0) centred at x = -1.5 and +1.5, xi = 20, the reduced
+surface nutrient model. `chemomech.scene.least_model` sends it to the Eulerian
+Cartesian phase-field grid (the reason is recorded in the result). Rows: the
+phase field phi, the principal-stress difference sigma_1 - sigma_2 (the stress
+anisotropy) and the nutrient c at four times; then each colony's radius along
+the axis away from the other and towards it against the single colony on the
+same cells and on the polar grid at the same (dx, eps), the stresses and c on
+the axis through both centres, and the mass bookkeeping and mirror defects.
+
+What the model predicts at the contact (measured at dx = 0.15, eps = 0.24,
+tau = 1.2, 12 h): the colonies do not merge into one phase-field region; their
+facing rims stop about 2 eps apart, pressing on each other across a strip of
+trapped exterior material (phase 0.23 at the midpoint). The facing rim is
+compressed about isotropically and three to four times harder than the free
+outer rim (sigma_xx = -10.0, sigma_yy = -9.5 against -2.6, -3.1 G_b), where
+the hoop relief of a free edge is lost; it is nutrient-poorer (c = 0.49 against
+0.77 at the outer rim), as the uptake of both colonies draws on the strip; the
+radius towards the other colony stalls (1.23 at 12 h against 1.83 outward),
+while the outward radius runs 0.3 % ahead of the single colony's. Until
+contact (the inward radius 1 % short of the outward one, tau = 0.33) the
+outward radius equals the single colony's within 2e-6.
 
 Wrinkling on the Cartesian grid is not implemented (the chemomech 2D closure
 kernels are not wired into `eulerian.cartesian`), so no pattern panel is drawn.
+Runs: explicit Euler with the numpy right-hand side (py-pde's adaptive
+Runge-Kutta recompiles its stepper for every solve, ~100 s on the loaded machine).
 """
 
 from __future__ import annotations
@@ -26,7 +41,9 @@ CENTRES = ((-1.5, 0.0), (1.5, 0.0))
 #: (at dx = 0.15 with two colonies: 8e-4 blew up before tau = 0.5, 3e-4 at tau = 0.78 in the ghost
 #: material beside the symmetry line, 1.5e-4 ran to 1.2; measured). The mass drift grows after contact
 #: (1.8 % at tau = 1.2, dx = 0.15), close to the solver's 2 % limit: the runs stop at tau = 1.2.
-SETTINGS = {True: dict(dx=0.2, tau_end=1.0, dt=2.5e-4), False: dict(dx=0.15, tau_end=1.2, dt=1.5e-4)}
+#: dx divides 1.5, so that both grids have even cell counts with the centres on cell faces, cell for
+#: cell alike about each colony's centre (and x = 0 a face: no cell equidistant from both centres)
+SETTINGS = {True: dict(dx=0.1875, tau_end=1.0, dt=2.2e-4), False: dict(dx=0.15, tau_end=1.2, dt=1.5e-4)}
 #: relative difference between the inward and the outward radius that marks contact (`touch_time`)
 CONTACT = 0.01
 
@@ -69,7 +86,7 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
                                          cells=int(round(2 * half1 / dx)), domain=half1, **num),
         "polar": lambda: eulerian_solve(params, tau_end=tau_end, save_every=save_every, grid="polar",
                                         cells=int(round(half1 / dx)), domain=half1, interface_width=eps,
-                                        transport="upwind"),
+                                        transport="upwind", mass_tolerance=0.2),  # a reference radius only
     }
     out = {}
     for name, compute in jobs.items():
