@@ -21,7 +21,7 @@ the hoop relief of a free edge is lost; it is nutrient-poorer (c = 0.49 against
 radius towards the other colony stalls (1.23 at 12 h against 1.83 outward),
 while the outward radius runs 0.3 % ahead of the single colony's. Until
 contact (the inward radius 1 % short of the outward one, tau = 0.33) the
-outward radius equals the single colony's within 2e-6.
+outward radius equals the single colony's within 3e-6.
 
 Wrinkling on the Cartesian grid is not implemented (the chemomech 2D closure
 kernels are not wired into `eulerian.cartesian`), so no pattern panel is drawn.
@@ -187,6 +187,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     x_mm, y_mm = sc.to_mm(two["x"].values), sc.to_mm(two["y"].values)
     ext = [x_mm[0], x_mm[-1], y_mm[0], y_mm[-1]]
 
+    r_out = outward_radius(two, CENTRES[1], +1)
+    box = float(sc.to_mm(CENTRES[1][0] + np.nanmax(r_out) + 0.6))  # the biofilm and its layer, in mm
     fig, axes = plt.subplots(4, 4, figsize=(18, 17))
     for col, t in enumerate(times):
         e = two.sel(tau=t, method="nearest")
@@ -199,12 +201,13 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                            vmin=None if lim is None else lim[0], vmax=None if lim is None else lim[1])
             ax.contour(x_mm, y_mm, e["phase"].values.T, levels=[0.5], colors="w", linewidths=0.8)
             ax.set_title(f"{label}, t = {sc.to_h(t):.1f} h")
+            ax.set_xlim(-box, box)
+            ax.set_ylim(-box, box)
             ax.set_xlabel("x (mm)")
             ax.set_ylabel("y (mm)")
             fig.colorbar(im, ax=ax, shrink=0.8)
     # radii
     ax = axes[3, 0]
-    r_out = outward_radius(two, CENTRES[1], +1)
     r_in = outward_radius(two, CENTRES[1], -1)
     r_one = outward_radius(single, (0.0, 0.0), +1)
     t_h = sc.to_h(tau)
