@@ -12,10 +12,12 @@ biofilm Omega(tau) = {|chi| < 1}:
     \\partial_\\tau c = D\\nabla^2 c - Q_0 J_e^{-1}\\phi(c) \\ \\text{in}\\ \\Omega,\\quad
     c = 1 \\ \\text{on}\\ \\partial\\Omega,
 
-with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, gamma = 1/J_e
-(incompressible neo-Hookean plane stress) and the areal density
-rho = rho_0/J_e (= gamma here). The growth stretch carried with the
-material is equivalent to the areal density obeying
+with F = (grad chi)^-1, F_e = F/lambda_g, J_e = det F_e, the vertical stretch gamma
+(1/J_e for the incompressible law) and the areal density rho = rho_0/J_e; sigma is the
+plane stress of the chosen law (incompressible, compressible, deformation theory), relaxed
+by the wrinkling closure when ``critical_stress`` is finite, which also multiplies the
+friction by q_w >= 1: xi q_w v = div(gamma sigma) (docs/model.md sections 9, 10).
+The growth stretch carried with the material is equivalent to the areal density obeying
 d rho/dtau + div(rho v) = 2 k_g rho (SI Eq. MassConservation).
 
 Diffuse-domain form solved on the whole fixed grid (Li, Lowengrub, Raetz and
@@ -24,7 +26,7 @@ the biofilm and 0 outside,
 
 .. math::
 
-    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,\\phi\\,v, \\qquad
+    \\nabla\\cdot(\\phi\\,\\gamma\\sigma) = \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi\\,v, \\qquad
     \\partial_\\tau c = D\\nabla^2 c - Q_0\\,\\phi\\,\\rho\\,\\phi_M(c)
     - \\kappa\\,(1 - \\phi)(c - 1), \\quad \\kappa = \\beta D/\\epsilon^2 .
 
@@ -52,6 +54,9 @@ Why this form has the paper's sharp limit (eps -> 0):
   d = (|chi| - 1)/|grad |chi||, phi = (1 - tanh(d/eps))/2. A phase field
   tanh((|chi| - 1)/eps) would be eps F_rr wide in the lab frame, about 20 eps
   at the fast-growing rim by tau = 3;
+* the wrinkles' excess friction q_w - 1 is weighted by phi once more, so that the
+  closure's state inside the diffuse layer (stretches that are neither the biofilm's nor the
+  free edge's) does not load the rim; the sharp limit is xi q_w v (see `eulerian.polar`);
 * the velocity is algebraic in the state (quasi-static force balance with
   friction): v = div(phi gamma sigma)/(xi phi). Where phi is below
   phi_cut (~1e-5, outside the biofilm) v is continued as the divergence-free
@@ -96,12 +101,15 @@ NUTRIENT_PENALTY = 1.7532756881
 #: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
 #: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
 #: ``transport`` is the scheme of the advected fields (`TRANSPORT_CODES`): 0 = first-order upwind
-#: (the earlier scheme), 1 = 'muscl' (limited second-order flux form, van Albada limiter).
+#: (the earlier scheme), 1 = 'muscl' (limited second-order upwinding, van Albada limiter).
+#: ``uptake_half_rate`` is K of the uptake Q_0 c/(K + c) (``params.half_rate``); ``half_rate`` is
+#: the growth law's, a placeholder 1 for uniform growth (using it for the uptake was a bug: the
+#: nutrient of uniform-growth runs came out too high, c(0, tau = 1) = 0.16 against 0.04).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",
      "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
-     "plastic", "yield_stress", "hardening_exponent", "transport"])}
+     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
 CLOSURE_CODES = {"script": 0.0, "si": 1.0}
@@ -161,7 +169,8 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
                 regime=REGIME_CODES[wrinkle_regime] if params.wrinkling else 0.0,
                 plastic=PLASTIC_CODES[params.plasticity],
                 yield_stress=params.yield_stress if plastic else math.inf,
-                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport])
+                hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport],
+                uptake_half_rate=params.half_rate)
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]

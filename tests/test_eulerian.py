@@ -325,26 +325,31 @@ def test_no_new_oscillation_at_the_interface(muscl_ladder):
             assert _tv_excess(ds, name) < 1e-12, name
 
 
-@pytest.mark.parametrize("case", ["compressible", "script", "si", "deformation"])
+@pytest.mark.parametrize("case", ["compressible", "uniform", "script", "si", "deformation"])
 def test_physics_agrees_with_lagrangian_coarse(case):
     """Each physics of the chemomech laws against the Lagrangian solver (tau 0 -> 1.5, default numerics).
 
-    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 8.7e-4
-    (compressible), 8.3e-4 (script), 1.8e-3 (si), 1.2e-3 (deformation); 4e-3 covers the coarser
-    Lagrangian default mesh here. With wrinkling, the amplitude profile inside (r < r_b - 0.3).
+    Measured at tau = 3 against 801 Lagrangian nodes: max relative r_b difference 1.1e-3
+    (compressible), 9.4e-4 (uniform growth), 9.0e-4 (script), 1.5e-3 (si), 1.2e-3 (deformation);
+    4e-3 covers the coarser Lagrangian default mesh here. The nutrient inside (r < r_b - 0.3)
+    within 0.02 (measured <= 1e-2; uniform growth had 0.12 at tau = 1 before the uptake's Monod constant
+    was separated from the growth law's placeholder). With wrinkling, the amplitude profile too.
     """
     lagrangian = pytest.importorskip("lagrangian")
     params = {"compressible": ModelParameters(poisson_ratio=0.3),
               "script": ModelParameters(critical_stress=3.0),
               "si": ModelParameters(critical_stress=3.0, closure="si"),
+              "uniform": ModelParameters(uniform_growth=True),
               "deformation": ModelParameters(plasticity="deformation", yield_stress=0.5)}[case]
     lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
     eul = solve(params, tau_end=1.5, save_every=0.5)
     assert np.max(np.abs(eul["r_b"].values / lag["r_b"].values - 1)) < 4e-3
+    last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
+    r = eul["r"].values
+    inside = r < float(last_l["r_b"]) - 0.3
+    c_ref = np.interp(r[inside], last_l["r"].values, last_l["c"].values)
+    assert np.max(np.abs(last_e["c"].values[inside] - c_ref)) < 0.02
     if params.wrinkling:
-        last_l, last_e = lag.isel(tau=-1), eul.isel(tau=-1)
-        r = eul["r"].values
-        inside = r < float(last_l["r_b"]) - 0.3
         ref = np.interp(r[inside], last_l["r"].values, last_l["amplitude"].values)
         assert ref.max() > 0.5  # wrinkled by then
         assert np.max(np.abs(last_e["amplitude"].values[inside] - ref)) < 0.02 * ref.max()
@@ -357,4 +362,26 @@ def test_earlier_scheme_stays_selectable():
     assert ds.attrs["interface_width"] == pytest.approx(2 * ds.attrs["domain"] / ds.attrs["cells"])
     new = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0)
     assert new.attrs["transport"] == "muscl" and new.attrs["integrator"] == "banded"
-    assert new["r_b"].values[-1] == pytest.approx(ds["r_b"].values[-1], rel=2e-3)
+    # the same model: r_b(0.2) differs by the interface error of the coarse eps = 0.08 (measured 0.36 %)
+    assert new["r_b"].values[-1] == pytest.approx(ds["r_b"].values[-1], rel=6e-3)
+
+
+def test_wrinkle_pattern_bounds_read_through_the_material_frame():
+    """comparisons.wrinkles reads an Eulerian run as a Lagrangian one through `material_frame`.
+
+    Script closure, xi = 20, sigma_c = 3, tau 0 -> 1.5: the stripe and zigzag outer boundaries
+    agree with the Lagrangian run's (measured within 0.02 to tau = 3 at 801 nodes; 0.03 here
+    with the default 101 nodes).
+    """
+    lagrangian = pytest.importorskip("lagrangian")
+    from comparisons.wrinkles import pattern_bounds
+    from eulerian.results import material_frame
+
+    params = ModelParameters(critical_stress=3.0)
+    lag = lagrangian.solve(params, tau_end=1.5, save_every=0.5)
+    m = material_frame(solve(params, tau_end=1.5, save_every=0.5))
+    assert m["r"].dims == ("tau", "R0") and float(m["R0"][-1]) == 1.0
+    np.testing.assert_allclose(m["r"].values[:, -1], m["r_b"].values)
+    bl, be = pattern_bounds(lag), pattern_bounds(m)
+    for key in ("wrinkled_outer", "zigzag_outer"):
+        np.testing.assert_allclose(be[key][1:], bl[key][1:], atol=0.03)
