@@ -125,7 +125,7 @@ def test_compressible_radius_agrees(nu):
     p = ModelParameters(poisson_ratio=nu)
     lag = lagrangian_run(p, 3.0)
     eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
-    # issue: r_b within 0.5% to tau = 3 (measured 0.15% at nu = 0.37, 0.14% at 0.46, dr = 0.04)
+    # issue: r_b within 0.5% to tau = 3 (measured 0.17% at nu = 0.37 and at 0.46, dr = 0.04)
     assert radius_difference(eul, lag) < 0.005
 
 
@@ -133,7 +133,7 @@ def test_uniform_growth_radius_agrees():
     p = ModelParameters(uniform_growth=True)
     lag = lagrangian_run(p, 3.0)
     eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
-    # issue: r_b within 0.5% (measured 0.13% to tau = 3 at dr = 0.04)
+    # issue: r_b within 0.5% (measured 0.16% to tau = 3 at dr = 0.04)
     assert radius_difference(eul, lag) < 0.005
 
 
@@ -142,7 +142,7 @@ def test_deformation_plasticity_radius_agrees():
     p = ModelParameters(plasticity="deformation", yield_stress=0.2)
     lag = lagrangian_run(p, 3.0)
     eul = eulerian_run(p, 3.0, DR, float(lag.r_b[-1]))
-    # measured 0.34% to tau = 3 at dr = 0.04
+    # measured 0.31% to tau = 3 at dr = 0.04
     assert radius_difference(eul, lag) < 0.005
 
 
@@ -153,8 +153,8 @@ def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
     eul = eulerian_run(p, tau_end, DR, float(lag.r_b[-1]))
     assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()   # the scene does wrinkle, in both regimes
     # issue: r_b within 1% to tau = 6, stripe and zigzag boundaries within 2% of r_b. Measured at
-    # dr = 0.04: r_b 0.24% / 0.90% (xi = 36, script / si, tau = 6), 0.08% / 0.29% (xi = 4, tau = 4);
-    # boundaries 1.4% / 1.3% (xi = 36), 0.4% / 0.4% (xi = 4)
+    # dr = 0.04: r_b 0.22% / 0.87% (xi = 36, script / si, tau = 6), 0.07% / 0.27% (xi = 4, tau = 4);
+    # boundaries 1.5% / 1.5% (xi = 36), 0.4% / 0.4% (xi = 4)
     assert radius_difference(eul, lag) < 0.01
     assert bounds_difference(eul, lag, sigma_c) < 0.02
 
