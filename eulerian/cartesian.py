@@ -79,6 +79,9 @@ __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
     "phi_ref", "uniform", "kappa"))
+#: K of the uptake Q_0 c/(K + c) (params.half_rate; the growth law's half_rate is a placeholder for
+#: uniform growth, see `eulerian.model.PACK`)
+_KU = PACK["uptake_half_rate"]
 #: index of the inoculum count in a packed vector; the centres (x, y) follow it
 _NINO = len(PACK)
 
@@ -254,7 +257,7 @@ def _rate(data, dx, dy, x0, y0, p):
     out[2] += kg
     lap = ((cg[2:, 1:-1] - 2 * c + cg[:-2, 1:-1]) / (dx * dx)
            + (cg[1:-1, 2:] - 2 * c + cg[1:-1, :-2]) / (dy * dy))
-    out[3] = p[_D] * lap - p[_Q0] * phi * rho * cc / (p[_K] + cc) - p[_KAP] * (1.0 - phi) * (c - 1.0)
+    out[3] = p[_D] * lap - p[_Q0] * phi * rho * cc / (p[_KU] + cc) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[4] = 2.0 * kg * phi * rho
     return out, vx, vy
 
@@ -378,7 +381,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             out[2, i, j] += kg
             lap = ((cg[i + 2, j + 1] - 2 * c[i, j] + cg[i, j + 1]) / (dx * dx)
                    + (cg[i + 1, j + 2] - 2 * c[i, j] + cg[i + 1, j]) / (dy * dy))
-            out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * cc / (p[_K] + cc)
+            out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * cc / (p[_KU] + cc)
                             - p[_KAP] * (1.0 - phi[i, j]) * (c[i, j] - 1.0))
             out[4, i, j] = 2.0 * kg * phi[i, j] * rho[i, j]
     return out
