@@ -33,8 +33,10 @@ point of the two sources and pressed into a strip inside both diffuse layers;
 weighted by phi it carries the contact force. Measured (two discs 3 apart,
 xi = 20, dx = 0.15, eps = 0.24, tau <= 1.2): the facing rims stop about
 2 eps apart (phase 0.23 at the midpoint) and the colonies press on each other
-across that strip; they do not merge into one phase-field region. The gap is a
-property of the diffuse interface (it should close as eps -> 0; not measured).
+across that strip; they do not merge into one phase-field region. The gap
+narrows with the interface width but more slowly than eps: at tau = 1 it is
+0.60, 0.55, 0.50 for eps = 0.30, 0.24, 0.20 (dx = eps/1.6; a linear fit leaves
+0.3 at eps = 0), so whether the sharp limit merges the colonies is not settled here.
 
 Discretisation: the rows of phi T are evaluated on the cell faces, with the
 normal derivative of chi compact across the face and the tangential one the

@@ -19,7 +19,10 @@ outer rim (sigma_xx = -10.0, sigma_yy = -9.5 against -2.6, -3.1 G_b), where
 the hoop relief of a free edge is lost; it is nutrient-poorer (c = 0.49 against
 0.77 at the outer rim), as the uptake of both colonies draws on the strip; the
 radius towards the other colony stalls (1.23 at 12 h against 1.83 outward),
-while the outward radius runs 0.3 % ahead of the single colony's. Until
+while the outward radius runs 0.3 % ahead of the single colony's. The gap
+narrows with the interface width, more slowly than eps (0.60, 0.55, 0.50 at
+tau = 1 for eps = 0.30, 0.24, 0.20; dx = eps/1.6), so these grids do not show
+the colonies merging, and the sharp limit is not settled here. Until
 contact (the inward radius 1 % short of the outward one, tau = 0.33) the
 outward radius equals the single colony's within 3e-6.
 
