@@ -36,7 +36,9 @@ def crossing(x, f, level):
 def _polar_profile(data, g, p):
     from .polar import polar_diagnostics
 
-    return polar_diagnostics(data, g.discretization[0], p)
+    # a diverging run's state overflows here: the health checks report it, numpy need not warn
+    with np.errstate(all="ignore"):
+        return polar_diagnostics(data, g.discretization[0], p)
 
 
 def make_measure(g, p, grid):
