@@ -1,17 +1,17 @@
 """The Eulerian (polar phase-field) solver against the Lagrangian solver on the same scene.
 
 Cross-model checks of the physics beyond the flat incompressible law (docs/model.md
-sections 3, 9, 10): the compressible law at the SI's agar values nu = 0.37 and 0.46, wrinkling
-with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
-(xi = 4, sigma_c = 2.08), uniform growth, and deformation-theory plasticity. Both solvers discretise the same equations in
-different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
+sections 3, 9, 10): the compressible law at the SI's agar values nu = 0.37 and 0.46,
+wrinkling with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
+(xi = 4, sigma_c = 2.08), uniform growth, and deformation-theory plasticity. Both solvers
+discretise the same equations in different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
 agreement is a test of both. The measured quantities are the radius r_b(tau) and, with
 wrinkling, the boundaries of the stripe (wrinkled) and zigzag regions, both computed by
 `comparisons.wrinkles.pattern_bounds` (the Eulerian run read in the material frame by
 `eulerian.results.material_frame`).
 
-Tolerances are the issue's: r_b within 0.5% (compressible, uniform growth) and 1%
-(wrinkling), pattern boundaries within 2% of r_b. The default suite runs at dr = 0.04 (the
+Tolerances are the issue's: r_b within 0.5% (compressible, uniform growth; plasticity is
+held to the same) and 1% (wrinkling), pattern boundaries within 2% of r_b. The default suite runs at dr = 0.04 (the
 Eulerian error then is a fraction of the tolerance, measured in each test's comment); the
 slow tests refine dr = 0.08 -> 0.04 -> 0.02 and check that the difference to a fine
 Lagrangian reference shrinks at the Eulerian solver's order.
@@ -24,7 +24,7 @@ import math
 import numpy as np
 import pytest
 
-from chemomech import ModelParameters, ParameterError
+from chemomech import ModelParameters
 
 lagrangian = pytest.importorskip("lagrangian")
 eulerian = pytest.importorskip("eulerian")
@@ -33,8 +33,6 @@ from comparisons.wrinkles import pattern_bounds  # noqa: E402
 from eulerian.domain import required_domain  # noqa: E402
 from eulerian.results import material_frame  # noqa: E402
 
-#: the physics parameters the Eulerian solver refuses (ParameterError) while it lacks them
-PHYSICS = ("poisson_ratio", "critical_stress", "plasticity", "closure")
 SAVE = 0.25
 #: the Lagrangian reference of the default suite: its default scheme on 401 nodes; its r_b differs
 #: from the slow tests' reference (1601 nodes, rtol 1e-7) by 1.2e-4 (compressible, tau = 3),
@@ -48,18 +46,10 @@ def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None):
 
 
 def eulerian_run(params, tau_end, dr, radius):
-    """Polar Eulerian run at spacing dr (eps = the default cells per eps) on the smallest admitted domain.
-
-    Skips the test if the Eulerian solver still refuses this physics (ParameterError naming it).
-    """
+    """Polar Eulerian run at spacing dr (eps: the solver's default cells per eps) on the smallest admitted domain."""
     cells = int(math.ceil(required_domain(params, tau_end, dr, radius) / dr)) + 1
-    try:
-        return eulerian.solve(params, tau_end=tau_end, save_every=SAVE, cells=cells, domain=cells * dr,
-                              expected_radius=radius)
-    except ParameterError as err:
-        if err.name in PHYSICS:
-            pytest.skip(f"the Eulerian solver does not implement this physics yet: {err}")
-        raise
+    return eulerian.solve(params, tau_end=tau_end, save_every=SAVE, cells=cells, domain=cells * dr,
+                          expected_radius=radius)
 
 
 def radius_difference(eul, lag):
