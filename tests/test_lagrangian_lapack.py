@@ -21,9 +21,9 @@ b = rng.normal(size=n)
 lu, piv, info = dgbtrf(ab.copy(), kl, ku)
 x, info2 = dgbtrs(lu, kl, ku, b, piv)
 from lagrangian import solve
-ds = solve(tau_end=0.5, save_every=0.25, nodes=41)
+ds = solve(tau_end=0.5, save_every=0.25, nodes=41, dataset=False)
 print(json.dumps({"scipy_linalg_imported": not plain, "info": [int(info), int(info2)],
-                  "x": x.tolist(), "r_b": ds["r_b"].values.tolist()}))
+                  "x": x.tolist(), "r_b": [float(x) for x in ds["r_b"]]}))
 """
 
 
