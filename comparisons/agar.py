@@ -2,7 +2,9 @@
 
 `scene_run(out_dir, "C", quick=...)` returns model C's dataset (B, C: axisymmetric; "1d": the
 column with C's parameters), computed once per parameter set and resolution and stored in
-``out_dir/cache``. ``quick`` uses a coarse grid and a looser time tolerance (for tests).
+``out_dir/cache``. The full runs use each model's row of the defaults table
+(`nutrient3d.defaults.TABLE`), chosen to meet the scene's accuracy target (`SCENE_TARGETS`);
+``quick`` uses a coarse grid and a looser time tolerance (for tests).
 """
 
 from __future__ import annotations
@@ -13,31 +15,36 @@ from chemomech import AGAR_MODELS
 
 from chemomech.results import cached_run
 
-from nutrient3d.models import DEFAULTS, solve_axisymmetric, solve_column
+from nutrient3d.defaults import model_defaults
+from nutrient3d.models import solve_axisymmetric, solve_column
 
-__all__ = ["NUMERICS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
+__all__ = ["QUICK", "SCENE_TARGETS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
 
-#: numerical settings of the figure runs: full (the converged defaults) and quick
-NUMERICS = {
-    False: dict(DEFAULTS),
-    True: {"dr": 0.1, "dz": 0.05, "ratio": 1.2, "rtol": 3e-3},
-}
+#: numerical settings of the quick figure runs (tests); the full runs take each model's row of
+#: the defaults table (`nutrient3d.defaults.TABLE`)
+QUICK = {"dr": 0.1, "dz": 0.05, "ratio": 1.2, "rtol": 3e-3}
+
+#: the accuracy target of each figure scene, the key of `comparisons.studies.TARGETS` (stated
+#: there with its measure): 1e-3 relative in r_b(tau) and in c(0, 0, tau) where c > 1e-2, 1e-5
+#: absolute below, against the converged reference. Model B's centre concentration is
+#: exponentially small (c ~ exp(-r_b/l), l = sqrt(D H_s/J_0) = 0.36; c(0, 0, 5) ~ 7e-5): a
+#: relative bar there would ask for a grid far finer than r_b needs, hence the absolute floor.
+SCENE_TARGETS = {"B": "nutrient3d-B", "C": "nutrient3d-C", "1d": "nutrient3d-1d"}
 
 
 def scene_numerics(name, quick=False, params=None):
-    """Numerical settings of the figure run of model ``name``.
+    """Numerical settings of the figure run of model ``name`` ("B", "C" or "1d").
 
-    Model B's centre concentration is exponentially small (c ~ exp(-r_b/l), l = sqrt(D H_s/J_0)
-    = 0.36) and falls from 1 to 0.01 by tau = 0.6: its relative accuracy needs dr = 0.0125
-    everywhere (inner_factor 1), dz = H_s/8 and rtol = 5e-5 (measured in
-    tests/test_nutrient3d_convergence.py; B stays cheap, ~1700 cells).
+    Full: the model's row of the defaults table, the cheapest setting of its accuracy-cost front
+    that meets its target (`SCENE_TARGETS`; ``benchmarks/choose_defaults.py``). Quick: `QUICK`
+    (for B with dz at most H_s/8).
     """
-    num = dict(NUMERICS[bool(quick)])
+    if not quick:
+        return model_defaults(name)
+    num = dict(QUICK)
     if name == "B":
         p = params if params is not None else AGAR_MODELS["B"]
         num["dz"] = min(num["dz"], p.depth / 8)
-        if not quick:
-            num.update(dr=0.0125, inner_factor=1.0, rtol=5e-5)
     return num
 
 
@@ -53,8 +60,8 @@ def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_e
     num = scene_numerics(name, quick, p)
     key = {"model": name, "params": repr(p), "tau_end": tau_end, "save_every": save_every, **num}
     if name == "1d":
-        compute = lambda: solve_column(p, tau_end=tau_end, save_every=save_every, dz=num["dz"],
-                                       ratio=num["ratio"], rtol=num["rtol"], progress=progress)
+        compute = lambda: solve_column(p, tau_end=tau_end, save_every=save_every, progress=progress,
+                                       **{k: num[k] for k in ("dz", "ratio", "rtol") if k in num})
     else:
         compute = lambda: solve_axisymmetric(p, tau_end=tau_end, save_every=save_every, progress=progress,
                                              **num)

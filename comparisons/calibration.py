@@ -43,19 +43,26 @@ def model_a_available() -> bool:
 
 
 def model_a_run(out_dir, *, tau_end=5.0, save_every=0.1, quick=False):
-    """Model A: `lagrangian.solve(reduced_model_parameters(), kinematic=True, growth_law=areal(0.5))`, cached."""
+    """Model A: `lagrangian.solve(reduced_model_parameters(), kinematic=True, growth_law=areal(0.5))`, cached.
+
+    Numerics: the ``kinematic`` row of `lagrangian.defaults.TABLE` (quick: 41 nodes).
+    """
     from chemomech import GrowthLaw, reduced_model_parameters
 
+    from lagrangian.defaults import TABLE
+
     mp = reduced_model_parameters()
-    nodes = 41 if quick else 101
+    num = dict(TABLE["kinematic"])  # model A's row, chosen to meet its target (comparisons.studies.TARGETS)
+    if quick:
+        num["nodes"] = 41
 
     def compute():
         from lagrangian import solve
 
         return solve(mp, kinematic=True, growth_law=GrowthLaw.areal(mp.half_rate), tau_end=tau_end,
-                     save_every=save_every, nodes=nodes)
+                     save_every=save_every, **num)
 
-    key = {"model": "A", "params": repr(mp), "tau_end": tau_end, "save_every": save_every, "nodes": nodes}
+    key = {"model": "A", "params": repr(mp), "tau_end": tau_end, "save_every": save_every, **num}
     return cached_run(Path(out_dir) / "cache", "A", key, compute)
 
 

@@ -13,10 +13,87 @@ their parameters and run them in worker processes or on a Dask cluster.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["lagrangian_point", "pareto_front", "relative_error"]
+__all__ = ["lagrangian_point", "pareto_front", "relative_error", "Target", "TARGETS", "target_error"]
+
+
+@dataclass(frozen=True)
+class Target:
+    r"""The accuracy a scene states for its default numerics, and its measure.
+
+    A run meets the target when its error against the converged reference,
+
+    .. math::
+
+        e = \max_{q,\,k} \frac{|q_k - q_k^{ref}|}{\max(|q_k^{ref}|,\ \text{floor}_q)},
+
+    is at most ``bar``: relative ``bar`` where the reference exceeds the floor, absolute
+    ``bar * floor`` below it (`target_error`). ``floors`` names the compared quantities
+    (keys of the run's result) with their floor (0: purely relative).
+    """
+
+    bar: float
+    floors: tuple
+    statement: str
+
+    def describe(self) -> str:
+        return f"{self.bar:g}: {self.statement}"
+
+
+#: quantity floors of the nutrient scenes: r_b relative; c relative above 1e-2, absolute below
+_NUTRIENT = (("r_b", 0.0), ("c_center", 1e-2))
+_NUTRIENT_TEXT = ("rel. 1e-3 in r_b(tau) and in c(0,0,tau) where c > 1e-2, abs. 1e-5 below "
+                  "(saved tau = 0.5, 1, ..., 5)")
+
+#: accuracy target of every scene whose default numerics are chosen by
+#: ``benchmarks/choose_defaults.py`` (the scene itself: the task of its family below and in
+#: `comparisons.figures.accuracy_cost`). Nutrient scenes: models B, C (`chemomech.AGAR_MODELS`),
+#: the 1D column (C's parameters), the plane model (B's), model A (`model_a_point`), tau 0-5;
+#: Lagrangian flat: xi = 20, tau 0-5 (`lagrangian_point`); wrinkled: the Fig. 4C scene
+#: (`wrinkled_point`: xi = 36, sigma_c = 9, tau 0-6); Eulerian: xi = 20, tau 0-3 against the
+#: Lagrangian solver (`eulerian_point`).
+TARGETS = {
+    "nutrient3d-A": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "nutrient3d-B": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "nutrient3d-C": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "nutrient3d-1d": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "nutrient3d-plane": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "lagrangian-flat": Target(1e-3, (("r_b", 0.0), ("sigma_tt0", 0.0)), "rel. 1e-3 in r_b(5) and sigma_tt(0, 5)"),
+    # the pattern boundaries are read off the kymographs and morphology maps, drawn to ~1 % of r_b
+    "lagrangian-wrinkled": Target(1e-2, (("r_b", 0.0), ("stripe_outer_mid", "r_b"), ("zigzag_outer", "r_b")),
+                                  "rel. 1e-2 in r_b(6), and in the stripe (tau 3) and zigzag (tau 6) "
+                                  "boundaries relative to r_b"),
+    # provisional (the Eulerian second-order scheme chooses its own): r_b(tau) against the Lagrangian solver
+    "eulerian-polar": Target(1e-2, (("r_b", 0.0),), "rel. 1e-2 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
+    "eulerian-cartesian": Target(1e-2, (("r_b", 0.0),),
+                                 "rel. 1e-2 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
+}
+
+
+def target_error(target: Target, run: dict, ref: dict, *, skip_first: bool = True) -> float:
+    """The error of `Target` of ``run`` against ``ref`` (dicts of the study tasks); inf if the run failed.
+
+    Series are compared from the second saved time when ``skip_first`` (at tau = 0 the runs
+    agree by construction, and the nutrient surface value of the discontinuous start depends
+    on dz). A floor given as a quantity name (``"r_b"``) divides by the reference's value of
+    that quantity (a position measured relative to the radius).
+    """
+    if run.get("status") != "ok":
+        return float("inf")
+    errs = []
+    for name, floor in target.floors:
+        v, r = np.atleast_1d(np.asarray(run[name], float)), np.atleast_1d(np.asarray(ref[name], float))
+        if v.size > 1 and skip_first:
+            v, r = v[1:], r[1:]
+        if isinstance(floor, str):
+            scale = np.abs(np.atleast_1d(np.asarray(ref[floor], float)))[-r.size:]
+        else:
+            scale = np.maximum(np.abs(r), floor)
+        errs.append(float(np.max(np.abs(v - r) / scale)))
+    return max(errs)
 
 #: material grid on which Lagrangian c profiles are compared
 PROFILE_R0 = np.linspace(0.0, 1.0, 201)
@@ -41,15 +118,16 @@ def pareto_front(cost, error):
     return front
 
 
-def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None, kinematic=False):
+def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None, kinematic=False, grading=None):
     """One Lagrangian run of the default scene: r_b(tau_end), sigma_tt(0, tau_end), c(R0, tau_end)."""
     from chemomech import ConvergenceError, ModelParameters
     from lagrangian import solve
 
     t0 = time.perf_counter()
+    extra = {} if grading is None else {"grading": grading}
     try:
         ds = solve(ModelParameters(friction=friction), tau_end=tau_end, save_every=tau_end, nodes=nodes,
-                   rtol=rtol, fixed_step=fixed_step, kinematic=kinematic)
+                   rtol=rtol, fixed_step=fixed_step, kinematic=kinematic, **extra)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     end = ds.isel(tau=-1)
@@ -64,21 +142,26 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
     }
 
 
-def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, rtol, ratio=None, tau_end=5.0,
-                     surface_uptake=None):
-    """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end."""
+def nutrient3d_point(*, model="C", geometry="axisymmetric", dr=None, dz=None, rtol, ratio=None, tau_end=5.0,
+                     surface_uptake=None, inner_factor=None, dr_max=None, dz_max=None):
+    """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end.
+
+    ``geometry`` 'column' (the 1D column, no ``dr``) and 'plane' (no ``dz``) run the named
+    model's parameters in that geometry (the 1D column of Fig. S2C: model C; plane: B).
+    """
     from chemomech import AGAR_MODELS, ConvergenceError
-    from nutrient3d import solve
+    import nutrient3d as n3
 
     p = AGAR_MODELS[model]
     if surface_uptake is not None:
         p = p.replace(surface_uptake=surface_uptake)
     t0 = time.perf_counter()
     try:
-        spacing = dict(dr=dr) if geometry == "plane" else dict(dr=dr, dz=dz)
-        if ratio is not None:
-            spacing["ratio"] = ratio
-        ds = solve(p, geometry=geometry, tau_end=tau_end, save_every=0.5, rtol=rtol, **spacing)
+        spacing = {k: v for k, v in (("dr", dr), ("dz", dz), ("ratio", ratio), ("inner_factor", inner_factor),
+                                     ("dr_max", dr_max), ("dz_max", dz_max)) if v is not None}
+        funcs = {"axisymmetric": n3.solve_axisymmetric, "plane": n3.solve_plane, "column": n3.solve_column,
+                 "box": n3.solve_box}
+        ds = funcs[geometry](p, tau_end=tau_end, save_every=0.5, rtol=rtol, **spacing)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),
@@ -86,13 +169,15 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr, dz=None, rtol, r
             "c_center": ds["c_center"].values.tolist(), "cells": int(ds.attrs.get("cells", 0))}
 
 
-def model_a_point(*, nodes=None, rtol=None, tau_end=5.0):
+def model_a_point(*, nodes=None, rtol=None, tau_end=5.0, grading=None):
     """The reduced 2D model A (Lagrangian kinematic mode, docs/model.md section 5): r_b(tau) at tau = 0, 0.5, ..."""
     from chemomech import GrowthLaw, reduced_model_parameters
-    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL, solve
+    from lagrangian import solve
+    from lagrangian.defaults import TABLE
 
+    row = TABLE["kinematic"]
     ds = solve(reduced_model_parameters(), kinematic=True, growth_law=GrowthLaw.areal(0.5), tau_end=tau_end,
-               save_every=0.5, nodes=nodes or DEFAULT_NODES, rtol=rtol or DEFAULT_RTOL)
+               save_every=0.5, nodes=nodes or row["nodes"], rtol=rtol or row["rtol"], grading=grading or row["grading"])
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "tau": ds["tau"].values.tolist(),
             "r_b": ds["r_b"].values.tolist(), "c_center": ds["c"].isel(R0=0).values.tolist()}
 
@@ -255,7 +340,7 @@ def onset_series(ds):
 
 
 def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stress=9.0, closure="script",
-                   tau_end=6.0):
+                   tau_end=6.0, grading=None):
     """One wrinkled Lagrangian run of the Fig. 4C scene: r_b and the pattern boundaries at tau_end.
 
     The accuracy-cost figure's wrinkled family and the stability figure's wrinkled map
@@ -269,7 +354,8 @@ def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stre
     p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
     t0 = time.perf_counter()
     try:
-        ds = solve(p, tau_end=tau_end, save_every=tau_end / 2, nodes=nodes, rtol=rtol, fixed_step=fixed_step)
+        extra = {} if grading is None else {"grading": grading}
+        ds = solve(p, tau_end=tau_end, save_every=tau_end / 2, nodes=nodes, rtol=rtol, fixed_step=fixed_step, **extra)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     pe = pattern_extent(ds)

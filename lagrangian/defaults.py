@@ -1,10 +1,26 @@
 """Default numerical settings of the Lagrangian solver (light module: no heavy imports).
 
-Chosen with `benchmarks/lagrangian_convergence.py`: the default scene (xi = 20,
-tau 0 -> 5) meets a relative error below 2e-3 in r_b(5) and sigma_tt(0, 5)
-against the finest run of the ladder.
+``TABLE`` is written by ``benchmarks/choose_defaults.py`` (between the markers below; do not
+edit it by hand): per scene, the cheapest point of its accuracy-cost Pareto front (nodes x
+time tolerance) that meets the accuracy target of the scene (`comparisons.studies.TARGETS`):
+
+* ``flat``: the default scene (xi = 20, tau 0 -> 5), the solver's defaults
+  (`DEFAULT_NODES`, `DEFAULT_GRADING`, `DEFAULT_RTOL`);
+* ``wrinkled``: the Fig. 4C wrinkling scene (xi = 36, sigma_c = 9, script closure, tau 0 -> 6),
+  used by the wrinkle-morphology figures;
+* ``kinematic``: the reduced 2D nutrient model A (kinematic mode, docs/model.md section 5).
+
+A setting passed explicitly to `lagrangian.solve` always overrides the table.
 """
 
-DEFAULT_NODES = 101
-DEFAULT_GRADING = 300.0
-DEFAULT_RTOL = 3e-5
+# BEGIN TABLE (written by benchmarks/choose_defaults.py)
+TABLE = {
+    "flat": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+    "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+    "kinematic": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+}
+# END TABLE
+
+DEFAULT_NODES = TABLE["flat"]["nodes"]
+DEFAULT_GRADING = TABLE["flat"]["grading"]
+DEFAULT_RTOL = TABLE["flat"]["rtol"]

@@ -44,7 +44,8 @@ from .stepper import NutrientStepper, RimOutsideBand
 
 __all__ = ["solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane", "DEFAULTS"]
 
-from .defaults import ATOL_FACTOR, BOX_DEFAULTS, BYTES_PER_CELL, DEFAULTS, DR_LIMIT, DZ_LIMIT
+from .defaults import (ATOL_FACTOR, BOX_DEFAULTS, BYTES_PER_CELL, DEFAULTS, DR_LIMIT, DR_MAX, DZ_LIMIT, DZ_MAX,
+                       GEOMETRY_ROW, INNER_FACTOR, TABLE)
 
 
 def _spacing(name, value, default, limit, what):
@@ -75,10 +76,24 @@ def _numerics(params, *, dr=None, dz=None, ratio=None, rtol=None, atol=None, tau
                              f"below {DZ_LIMIT:g} and H_s/2 = {params.depth / 2:g}: the agar depth needs at "
                              "least two cells")
     out["ratio"] = check_range("ratio", defaults["ratio"] if ratio is None else ratio, 1.0, 2.0)
-    out["rtol"] = check_range("rtol", DEFAULTS["rtol"] if rtol is None else rtol, 0.0, 0.1, lo_open=True)
+    out["rtol"] = check_range("rtol", defaults["rtol"] if rtol is None else rtol, 0.0, 0.1, lo_open=True)
     out["atol"] = (ATOL_FACTOR * out["rtol"] if atol is None
                    else check_range("atol", atol, 0.0, 1.0, lo_open=True))
     return out
+
+
+def _inner(inner_factor, row):
+    """The inner radial refinement: the given value (checked), else the table row's, else `INNER_FACTOR`."""
+    if inner_factor is None:
+        return float(row.get("inner_factor", INNER_FACTOR))
+    return check_range("inner_factor", inner_factor, 1.0, 16.0)
+
+
+def _cap(name, value, row, default):
+    """Largest cell size away from the fine regions: the given value (checked), else the row's, else ``default``."""
+    if value is None:
+        return float(row.get(name, default))
+    return check_positive(name, value)
 
 
 def _check_memory(kind, cells, n_saved):
@@ -182,8 +197,10 @@ _COMMON_DOC = """
         Interval of saved times (0 < save_every <= tau_end); `chemomech.results.save_times`.
     rtol, atol : float
         Relative and absolute local time-error tolerances of the BDF2 controller (a step
-        is accepted when |err| <= rtol max(|y|, atol/rtol)); default ``DEFAULTS['rtol']``
+        is accepted when |err| <= rtol max(|y|, atol/rtol)); default the table's ``rtol``
         and ``ATOL_FACTOR * rtol``.
+        Settings left None take the geometry's row of the defaults table
+        (`nutrient3d.defaults.TABLE`, `GEOMETRY_ROW`); explicit values override it.
     progress : bool
         Show a progress bar over tau.
     dataset : bool
@@ -197,8 +214,8 @@ _COMMON_DOC = """
 
 
 def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, rtol=None,
-                       atol=None, dr_max=1.0, dz_max=0.25, r_band=None, smear=None, assembly="matrix",
-                       solver_tolerance=1e-12, inner_factor=2.0, progress=False, dataset=True):
+                       atol=None, dr_max=None, dz_max=None, r_band=None, smear=None, assembly="matrix",
+                       solver_tolerance=1e-12, inner_factor=None, progress=False, dataset=True):
     """The production model on the graded (r, z) `CylindricalGrid2D` (see module docstring).
 
     Parameters
@@ -207,18 +224,28 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
         R_s, H_s, K, J_0, D (dimensionless, units R_b0, tau_0, c_0).
     dr, dz : float
         Fine radial spacing on the rim band (0 < dr <= min(0.25, R_s/4)) and vertical
-        spacing at z = 0 (0 < dz <= min(0.5, H_s/2)); defaults `DEFAULTS`.
+        spacing at z = 0 (0 < dz <= min(0.5, H_s/2)); defaults model C's row of the table
+        (`nutrient3d.defaults.DEFAULTS`; the thin agar B has its own row, ``TABLE['B']``).
     ratio : float
         Growth ratio of neighbouring cells away from the fine regions, in [1, 2].
     r_band : (float, float), optional
         Fine radial band; default from a coarse pre-run.
+    inner_factor : float, optional
+        Radial spacing inside r_lo as a multiple of dr (default the table row's, else
+        `INNER_FACTOR`).
+    dr_max, dz_max : float, optional
+        Largest radial / vertical cell away from the fine regions (default the table row's,
+        else `DR_MAX`, `DZ_MAX`).
     assembly : {'matrix', 'fipy'}
         'matrix': FiPy assembles the diffusion matrix once and scipy solves each sweep;
         'fipy': FiPy's own ``eq.solve`` every sweep (the reference).
     """ + _COMMON_DOC
+    row = TABLE[GEOMETRY_ROW["axisymmetric"]]
     num = _numerics(params, dr=dr, dz=dz, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end,
-                    save_every=save_every)
+                    save_every=save_every, defaults=row)
     dr, dz, ratio = num["dr"], num["dz"], num["ratio"]
+    inner_factor = _inner(inner_factor, row)
+    dr_max, dz_max = _cap("dr_max", dr_max, row, DR_MAX), _cap("dz_max", dz_max, row, DZ_MAX)
     settings = dict(num, dr_max=dr_max, dz_max=dz_max, assembly=assembly, inner_factor=inner_factor)
     kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, smear=smear, inner_factor=inner_factor)
     build = lambda band: axisymmetric_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
@@ -235,8 +262,8 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
                    dataset=dataset)
 
 
-def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rtol=None, atol=None, dr_max=1.0,
-                r_band=None, inner_factor=2.0, progress=False, dataset=True):
+def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rtol=None, atol=None, dr_max=None,
+                r_band=None, inner_factor=None, progress=False, dataset=True):
     """Depth-averaged plane model: uptake (J_0/H_s) phi(c) per unit volume under the biofilm.
 
     Parameters
@@ -245,9 +272,12 @@ def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rto
     dr, ratio : float
         As for `solve_axisymmetric`.
     """ + _COMMON_DOC
+    row = TABLE[GEOMETRY_ROW["plane"]]
     num = _numerics(params, dr=dr, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end, save_every=save_every,
-                    uses=("dr",))
+                    defaults=row, uses=("dr",))
     dr, ratio = num["dr"], num["ratio"]
+    inner_factor = _inner(inner_factor, row)
+    dr_max = _cap("dr_max", dr_max, row, DR_MAX)
     J = params.surface_uptake / params.depth
     build = lambda band: plane_geometry(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
                                         dr_max=dr_max, inner_factor=inner_factor)
@@ -262,7 +292,7 @@ def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rto
                    dataset=dataset)
 
 
-def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rtol=None, atol=None, dz_max=0.25,
+def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rtol=None, atol=None, dz_max=None,
                  assembly="matrix", solver_tolerance=1e-12, progress=False, dataset=True):
     """The 1D vertical column z in [-H_s, 0] under a uniformly covered surface (Fig. S2C).
 
@@ -275,8 +305,10 @@ def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rt
     dz, ratio : float
         As for `solve_axisymmetric`.
     """ + _COMMON_DOC
+    row = TABLE[GEOMETRY_ROW["column"]]
     num = _numerics(params, dz=dz, ratio=ratio, rtol=rtol, atol=atol, tau_end=tau_end, save_every=save_every,
-                    uses=("dz",))
+                    defaults=row, uses=("dz",))
+    dz_max = _cap("dz_max", dz_max, row, DZ_MAX)
     t0 = time.perf_counter()
     times = save_times(tau_end, save_every)
     g = column_geometry(params.depth, dz=num["dz"], ratio=num["ratio"], dz_max=dz_max)
@@ -290,7 +322,7 @@ def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rt
 
 
 def solve_box(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=None, rtol=None, atol=None,
-              dr_max=3.0, dz_max=0.5, r_band=None, inner_factor=2.0, progress=False, dataset=True):
+              dr_max=3.0, dz_max=0.5, r_band=None, inner_factor=INNER_FACTOR, progress=False, dataset=True):
     """Genuinely 3D quarter cylinder on a Cartesian `Grid3D` (coarse check of the axisymmetric reduction).
 
     The linear systems are solved by Jacobi-preconditioned conjugate gradients to 1e-12.

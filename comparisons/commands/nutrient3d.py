@@ -36,7 +36,8 @@ FLAGS = {"radius": "--radius", "depth": "--depth", "surface_uptake": "--uptake",
 
 
 def add_arguments(parser):
-    from nutrient3d.defaults import BOX_DEFAULTS, DEFAULTS
+    from lagrangian.defaults import TABLE as LAGRANGIAN_TABLE
+    from nutrient3d.defaults import BOX_DEFAULTS, TABLE
 
     from chemomech.parameters import AGAR_MODELS, reduced_model_parameters
 
@@ -63,19 +64,23 @@ def add_arguments(parser):
                    help=f"nutrient diffusivity D, > 0 (default {fmt(C.diffusivity)} in every model)")
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
+    def per_model(key):
+        rows = [f"{m} {fmt(TABLE[m][key])}" for m in ("B", "C", "1d", "plane") if key in TABLE[m]]
+        return "default per model: " + ", ".join(rows)
+
     n.add_argument("--dr", type=float, default=None,
-                   help=f"fine radial spacing on the rim band (B, C, plane; default {fmt(DEFAULTS['dr'])}, "
+                   help=f"fine radial spacing on the rim band (B, C, plane; {per_model('dr')}, "
                         f"box {fmt(BOX_DEFAULTS['dr'])})")
     n.add_argument("--dz", type=float, default=None,
-                   help=f"vertical spacing at z = 0 (B, C, 1d; default {fmt(DEFAULTS['dz'])}, "
-                        f"box {fmt(BOX_DEFAULTS['dz'])})")
+                   help=f"vertical spacing at z = 0 (B, C, 1d; {per_model('dz')}, box {fmt(BOX_DEFAULTS['dz'])})")
     n.add_argument("--ratio", type=float, default=None,
                    help=f"growth ratio of neighbouring cells away from the fine regions, in [1, 2] "
-                        f"(default {fmt(DEFAULTS['ratio'])}, box {fmt(BOX_DEFAULTS['ratio'])})")
+                        f"({per_model('ratio')}, box {fmt(BOX_DEFAULTS['ratio'])})")
     n.add_argument("--rtol", type=float, default=None,
-                   help=f"local time-error tolerance, in (0, 0.1] (default {fmt(DEFAULTS['rtol'])}; for A the "
-                        "Lagrangian solver's)")
-    n.add_argument("--nodes", type=int, default=None, help="A only: Lagrangian mesh nodes, >= 3")
+                   help=f"local time-error tolerance, in (0, 0.1] ({per_model('rtol')}, A "
+                        f"{fmt(LAGRANGIAN_TABLE['kinematic']['rtol'])})")
+    n.add_argument("--nodes", type=int, default=None,
+                   help=f"A only: Lagrangian mesh nodes, >= 3 (default {LAGRANGIAN_TABLE['kinematic']['nodes']})")
 
 
 def settings(args) -> dict:
@@ -127,11 +132,23 @@ def run(s: dict, progress: bool):
         from chemomech import GrowthLaw
         from lagrangian import solve as lagrangian_solve
 
+        from lagrangian.defaults import TABLE
+
         mp = model_a_parameters(s)
-        kw = {k: s[k] for k in ("nodes", "rtol") if s[k] is not None}
+        kw = dict(TABLE["kinematic"])  # model A's row of the defaults table; flags override it
+        kw.update({k: s[k] for k in ("nodes", "rtol") if s[k] is not None})
         return lagrangian_solve(mp, kinematic=True, growth_law=GrowthLaw.areal(mp.half_rate), **kw, **common)
     import nutrient3d
+    from nutrient3d.defaults import TABLE
 
     geometry = {"1d": "column", "plane": "plane"}.get(s["model"], s["mesh"])
-    return nutrient3d.solve(agar_parameters(s), geometry=geometry, dr=s["dr"], dz=s["dz"], ratio=s["ratio"],
-                            rtol=s["rtol"], **common)
+    num = {k: s[k] for k in ("dr", "dz", "ratio", "rtol")}
+    extra = {}
+    if geometry == "axisymmetric":
+        # the model's row of the defaults table (the solver's own fallback is C's); flags override it
+        row = TABLE[s["model"]]
+        num = {k: row.get(k) if v is None else v for k, v in num.items()}
+        if "inner_factor" in row:
+            extra["inner_factor"] = row["inner_factor"]
+        return nutrient3d.solve_axisymmetric(agar_parameters(s), **num, **extra, **common)
+    return nutrient3d.solve(agar_parameters(s), geometry=geometry, **num, **common)

@@ -2,18 +2,27 @@
 
 Each panel is one solver family: error against a named reference versus the solver's
 wall time (log-log), every point a real run (cached by its parameters in
-``OUT/cache/accuracy-cost``), the non-dominated points joined as the Pareto front and
-the solver's default setting drawn as a star. The data beside the picture
+``OUT/cache/accuracy-cost``), the non-dominated points joined as the Pareto front, the
+scene's accuracy target as a dotted line, the solver's default setting (its row of the
+defaults table) drawn as a star and the cheapest run meeting the target ringed: the point
+``benchmarks/choose_defaults.py`` chooses as the default, so after the script has written
+the tables the star sits in the ring, on the front. The data beside the picture
 (``accuracy-cost.csv``) holds every point with its settings and the machine it ran on.
 
-Families (a family whose solver is not installed is skipped and said so):
+Families (a family whose solver is not installed is skipped and said so). The families of
+`FAMILY_SPECS` (the default-choosing ones) measure the error with their scene's target
+measure (`comparisons.studies.TARGETS`, `comparisons.studies.target_error`) against their
+finest run:
 
-* Lagrangian: nodes x time tolerance, default scene (xi = 20, tau 0 -> 5); reference:
-  the finest run; error = max relative error of r_b(5) and sigma_tt(0, 5).
+* Lagrangian flat: nodes x time tolerance, default scene (xi = 20, tau 0 -> 5): relative
+  error of r_b(5) and sigma_tt(0, 5).
+* Lagrangian wrinkled: the Fig. 4C scene: r_b(6) and the pattern boundaries relative to r_b.
+* nutrient3d models C, B (axisymmetric FiPy, (dr, dz, grading, time tolerance)), the 1D
+  column, the plane model and model A (Lagrangian kinematic mode, nodes x tolerance):
+  relative error of r_b(tau) and of c(0, 0, tau) where c > 1e-2, absolute error / 1e-2 below
+  (so the bar 1e-3 is 1e-5 absolute there), tau = 0.5, 1, ..., 5.
 * Eulerian: polar grid, (dx, eps = 2 dx or dx) with LSODA and explicit Euler at fixed steps;
   reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
-* nutrient3d: (dr, dz, time tolerance) of the axisymmetric FiPy model C; reference: the
-  finest run; error = max relative error of r_b(tau) and c(0, 0, tau) over tau 0.5-5.
 * nutrient3d mesh: the genuinely 3D FiPy mesh (Grid3D quarter cylinder) against the axisymmetric
   (r, z) model at the same spacings; reference: a fine axisymmetric run; model C, tau 0-1.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
@@ -27,6 +36,7 @@ from __future__ import annotations
 import csv
 import json
 import platform
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -37,64 +47,173 @@ from comparisons.sweep import run_sweep
 NAME = "accuracy-cost"
 
 
-def _lagrangian_family(cache, quick, progress, scheduler=None):
-    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
+@dataclass(frozen=True)
+class Family:
+    """A family whose default numerics are chosen on its accuracy-cost front (``benchmarks/choose_defaults.py``).
 
-    if quick:
-        nodes, rtols, ref = [21, 101], [1e-3], dict(nodes=201, rtol=1e-6)
+    ``key`` names the scene's target (`comparisons.studies.TARGETS`) and the row of
+    ``table`` (the solver package whose defaults table holds it); ``row_keys`` are the
+    settings that make the row. Every setting is a ladder point; the error is
+    `comparisons.studies.target_error` against the reference run.
+    """
+
+    key: str
+    name: str
+    table: str
+    task: str
+    base: dict
+    ladder: tuple
+    reference: dict
+    quick_ladder: tuple
+    quick_reference: dict
+    quick_base: dict = field(default_factory=dict)
+    row_keys: tuple = ()
+
+    @property
+    def row(self) -> str:
+        """The row of the defaults table: lagrangian 'flat', 'wrinkled', 'kinematic' (model A); nutrient3d the model."""
+        return {"lagrangian-flat": "flat", "lagrangian-wrinkled": "wrinkled",
+                "nutrient3d-A": "kinematic"}.get(self.key, self.key.split("-", 1)[1])
+
+    def settings(self, quick):
+        base = {**self.base, **(self.quick_base if quick else {})}
+        ladder = self.quick_ladder if quick else self.ladder
+        return [dict(base, **s) for s in ladder], dict(base, **(self.quick_reference if quick else self.reference))
+
+
+def table_row(family: Family) -> dict:
+    """The family's row of its solver's defaults table as the code reads it now ({} if it has none)."""
+    if family.table == "nutrient3d":
+        from nutrient3d.defaults import TABLE
+    elif family.table == "lagrangian":
+        from lagrangian.defaults import TABLE
     else:
-        nodes, rtols, ref = [21, 41, 61, 101, 161, 241], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-7)
-    settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
-    if not any(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL for s in settings):
-        settings.append(dict(nodes=DEFAULT_NODES, rtol=DEFAULT_RTOL))
-    res = run_sweep(lagrangian_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
-                    desc="lagrangian")
+        import eulerian.defaults as mod
+
+        TABLE = getattr(mod, "TABLE", {})
+    return dict(TABLE.get(family.row, {}))
+
+
+def _spacings(pairs, rtols, ratio=1.15, **extra):
+    return tuple(dict(dr=a, dz=b, ratio=ratio, rtol=t, **extra) for a, b in pairs for t in rtols)
+
+
+_LAG_GRADING = 300.0
+FAMILY_SPECS = {
+    "lagrangian-flat": Family(
+        key="lagrangian-flat", name="Lagrangian (xi = 20, tau 0-5)", table="lagrangian", task="lagrangian_point",
+        base={}, ladder=tuple(dict(nodes=n, rtol=t) for n in (21, 41, 61, 101, 161, 241)
+                              for t in (1e-3, 1e-4, 3e-5, 1e-5)),
+        reference=dict(nodes=801, rtol=1e-7), quick_ladder=(dict(nodes=21, rtol=1e-3), dict(nodes=101, rtol=1e-3)),
+        quick_reference=dict(nodes=201, rtol=1e-6), row_keys=("nodes", "rtol")),
+    "lagrangian-wrinkled": Family(
+        key="lagrangian-wrinkled", name="Lagrangian, wrinkled (Fig. 4C: xi = 36, sigma_c = 9, script closure, tau 0-6)",
+        table="lagrangian", task="wrinkled_point", base={},
+        ladder=tuple(dict(nodes=n, rtol=t) for n in (51, 101, 201, 401) for t in (1e-3, 1e-4, 3e-5, 1e-5)),
+        reference=dict(nodes=801, rtol=1e-8), quick_ladder=(dict(nodes=51, rtol=1e-3), dict(nodes=101, rtol=1e-3)),
+        quick_reference=dict(nodes=201, rtol=1e-6), row_keys=("nodes", "rtol")),
+    "nutrient3d-A": Family(
+        key="nutrient3d-A", name="model A: reduced 2D (Lagrangian kinematic), tau 0-5", table="lagrangian",
+        task="model_a_point", base={},
+        ladder=tuple(dict(nodes=n, rtol=t) for n in (21, 41, 61, 101, 161) for t in (1e-3, 1e-4, 3e-5, 1e-5)),
+        reference=dict(nodes=801, rtol=1e-8), quick_ladder=(dict(nodes=21, rtol=1e-3), dict(nodes=41, rtol=1e-3)),
+        quick_reference=dict(nodes=101, rtol=1e-6), quick_base=dict(tau_end=2.0), row_keys=("nodes", "rtol")),
+    "nutrient3d-C": Family(
+        key="nutrient3d-C", name="nutrient3d, model C (r, z) FiPy, tau 0-5", table="nutrient3d",
+        task="nutrient3d_point", base=dict(model="C", geometry="axisymmetric"),
+        ladder=_spacings([(0.2, 0.16), (0.1, 0.08), (0.07, 0.05), (0.05, 0.04), (0.035, 0.025)],
+                         (3e-3, 1e-3, 3e-4))
+        + _spacings([(0.2, 0.16), (0.1, 0.08), (0.07, 0.05), (0.05, 0.04), (0.035, 0.025)],
+                    (3e-3, 1e-3, 3e-4), dz_max=0.1),
+        reference=dict(dr=0.0125, dz=0.0075, ratio=1.04, rtol=3e-5, dz_max=0.05, dr_max=0.5),
+        quick_ladder=_spacings([(0.2, 0.16)], (1e-2, 3e-3)), quick_reference=dict(dr=0.1, dz=0.08, ratio=1.15, rtol=1e-3),
+        quick_base=dict(tau_end=2.0), row_keys=("dr", "dz", "ratio", "rtol", "dz_max")),
+    "nutrient3d-B": Family(
+        key="nutrient3d-B", name="nutrient3d, model B (thin agar, (r, z) FiPy), tau 0-5", table="nutrient3d",
+        task="nutrient3d_point", base=dict(model="B", geometry="axisymmetric"),
+        ladder=_spacings([(0.1, 0.025), (0.05, 0.0125), (0.025, 0.0125)], (1e-3, 3e-4, 1e-4), inner_factor=2.0)
+        + _spacings([(0.05, 0.0125), (0.025, 0.00625), (0.0125, 0.00625)], (1e-3, 3e-4, 1e-4), inner_factor=1.0),
+        reference=dict(dr=0.00625, dz=0.003125, ratio=1.04, rtol=1e-5, inner_factor=1.0),
+        quick_ladder=_spacings([(0.1, 0.025)], (1e-2, 3e-3), inner_factor=2.0),
+        quick_reference=dict(dr=0.05, dz=0.0125, ratio=1.15, rtol=1e-3, inner_factor=2.0),
+        quick_base=dict(tau_end=1.0), row_keys=("dr", "dz", "ratio", "rtol", "inner_factor")),
+    "nutrient3d-1d": Family(
+        key="nutrient3d-1d", name="nutrient3d, 1D column (Fig. S2C, model C's parameters), tau 0-5",
+        table="nutrient3d", task="nutrient3d_point", base=dict(model="C", geometry="column"),
+        ladder=tuple(dict(dz=z, ratio=1.15, rtol=t, dz_max=m) for z in (0.1, 0.05, 0.025, 0.015)
+                     for m in (0.25, 0.1, 0.05) for t in (1e-3, 3e-4, 1e-4) if z <= m),
+        reference=dict(dz=0.001, ratio=1.02, rtol=1e-7, dz_max=0.02),
+        quick_ladder=(dict(dz=0.1, ratio=1.15, rtol=3e-3), dict(dz=0.05, ratio=1.15, rtol=1e-3)),
+        quick_reference=dict(dz=0.01, ratio=1.15, rtol=1e-4), row_keys=("dz", "ratio", "rtol", "dz_max")),
+    "nutrient3d-plane": Family(
+        key="nutrient3d-plane", name="nutrient3d, depth-averaged plane model (B's parameters), tau 0-5",
+        table="nutrient3d", task="nutrient3d_point", base=dict(model="B", geometry="plane"),
+        ladder=tuple(dict(dr=a, ratio=1.15, rtol=t, inner_factor=f) for a, f in ((0.1, 2.0), (0.05, 2.0),
+                                                                                 (0.025, 2.0), (0.025, 1.0),
+                                                                                 (0.0125, 1.0))
+                     for t in (1e-3, 3e-4, 1e-4)),
+        reference=dict(dr=0.003, ratio=1.04, rtol=1e-6, inner_factor=1.0),
+        quick_ladder=(dict(dr=0.1, ratio=1.15, rtol=3e-3, inner_factor=2.0),
+                      dict(dr=0.05, ratio=1.15, rtol=1e-3, inner_factor=2.0)),
+        quick_reference=dict(dr=0.025, ratio=1.15, rtol=1e-4, inner_factor=2.0), quick_base=dict(tau_end=1.0),
+        row_keys=("dr", "ratio", "rtol", "inner_factor")),
+}
+
+
+def _row_settings(family, settings):
+    """The table-row part of a run's settings (the keys the defaults table holds)."""
+    return {k: settings[k] for k in family.row_keys if k in settings}
+
+
+def _is_row(family, settings, row):
+    """True if ``settings`` are the row ``row`` (every row key equal; lagrangian rows carry the grading too)."""
+    return bool(row) and all(k in settings and float(settings[k]) == float(row[k]) for k in family.row_keys
+                             if k in row)
+
+
+def run_family(key, cache, quick, progress, scheduler=None, extra=()):
+    """Run family ``key`` of `FAMILY_SPECS` (and the table's current default if not on the ladder).
+
+    Returns the family dict of the figure: name, reference, metric, target, points (each with
+    its settings, error `target_error`, wall, status, ``default`` = it is the table's row).
+    """
+    from comparisons import studies
+
+    fam = FAMILY_SPECS[key]
+    target = studies.TARGETS[key]
+    task = getattr(studies, fam.task)
+    settings, ref = fam.settings(quick)
+    row = table_row(fam)
+    base = {**fam.base, **(fam.quick_base if quick else {})}
+    row_in = {k: v for k, v in row.items() if k in fam.row_keys}
+    if row_in and not any(_is_row(fam, s, row_in) for s in settings):
+        settings.append(dict(base, **row_in))
+    for s in extra:  # e.g. the previous defaults, run beside the ladder
+        s = dict(base, **s)
+        if s not in settings:
+            settings.append(s)
+    res = run_sweep(task, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
+                    desc=key)
     r_ref = res[0]
-    points = []
-    for s, r in zip(settings, res[1:]):
-        if r["status"] != "ok":
-            err = np.inf
-        else:
-            err = max(relative_error(r["r_b"], r_ref["r_b"]), relative_error(r["sigma_tt0"], r_ref["sigma_tt0"]))
-        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
-                           default=(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL)))
-    return dict(name="Lagrangian (xi = 20, tau 0-5)",
-                reference=f"finest run: {ref['nodes']} nodes, rtol {ref['rtol']:g}",
-                metric="max rel. error of r_b(5), sigma_tt(0,5)", points=points)
+    points = [dict(settings=s, error=studies.target_error(target, r, r_ref), wall=r["wall"], status=r["status"],
+                   default=_is_row(fam, s, row_in)) for s, r in zip(settings, res[1:])]
+    ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
+                        if k not in base)
+    return dict(name=fam.name + (" [quick]" if quick else ""), key=key, reference=f"finest run: {ref_txt}",
+                metric="target measure (comparisons.studies.target_error)", target=target.bar,
+                target_text=target.describe(), points=points)
 
 
-def _wrinkled_family(cache, quick, progress, scheduler=None):
-    """The wrinkled Lagrangian solver (Fig. 4C scene, script closure) over nodes and rtol."""
-    from lagrangian import DEFAULT_NODES, DEFAULT_RTOL
+def _spec_family(key):
+    def run(cache, quick, progress, scheduler=None):
+        return run_family(key, cache, quick, progress, scheduler)
 
-    from comparisons.studies import wrinkled_point
-
-    if quick:
-        nodes, rtols, ref = [51, 101], [1e-3], dict(nodes=201, rtol=1e-6)
-    else:
-        nodes, rtols, ref = [51, 101, 201, 401], [1e-3, 1e-4, 3e-5, 1e-5], dict(nodes=801, rtol=1e-8)
-    settings = [dict(nodes=n, rtol=t) for n in nodes for t in rtols]
-    res = run_sweep(wrinkled_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
-                    progress=progress, desc="lagrangian wrinkled")
-    r_ref = res[0]
-    points = []
-    for s, r in zip(settings, res[1:]):
-        if r["status"] != "ok":
-            err = np.inf
-        else:  # r_b relative; the pattern boundaries relative to r_b
-            err = max(abs(r["r_b"] / r_ref["r_b"] - 1),
-                      abs(r["stripe_outer_mid"] - r_ref["stripe_outer_mid"]) / r_ref["r_b"],
-                      abs(r["zigzag_outer"] - r_ref["zigzag_outer"]) / r_ref["r_b"])
-        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
-                           default=(s["nodes"] == DEFAULT_NODES and s["rtol"] == DEFAULT_RTOL)))
-    return dict(name="Lagrangian, wrinkled (Fig. 4C: xi = 36, sigma_c = 9, script closure, tau 0-6)",
-                reference=f"finest run: {ref['nodes']} nodes, rtol {ref['rtol']:g}",
-                metric="max of rel. error r_b(6), stripe (tau 3) and zigzag (tau 6) boundaries / r_b",
-                points=points)
+    run.__name__ = f"_{key}_family"
+    return run
 
 
 def _nutrient_error(r, r_ref):
-    """max relative error of r_b(tau) and c(0, 0, tau > 0); inf for a failed run.
+    """max relative error of r_b(tau) and c(0, 0, tau > 0) (relative to max |c|); inf for a failed run.
 
     c(0, 0, tau = 0) is the surface value of the discontinuous start (c = 1 with a flux at the
     face), which depends on dz by construction: it is compared from the first saved tau > 0.
@@ -102,34 +221,6 @@ def _nutrient_error(r, r_ref):
     if r["status"] != "ok":
         return np.inf
     return max(relative_error(r["r_b"], r_ref["r_b"]), relative_error(r["c_center"][1:], r_ref["c_center"][1:]))
-
-
-def _nutrient3d_family(cache, quick, progress, scheduler=None):
-    from nutrient3d import DEFAULTS
-
-    from comparisons.studies import nutrient3d_point
-
-    base = dict(model="C", geometry="axisymmetric")
-    if quick:
-        ladder, ref = [(0.2, 0.16, 1e-2), (0.2, 0.16, 3e-3)], (0.1, 0.08, 1e-3)
-        base["tau_end"] = 2.0
-    else:
-        ladder = [(0.2, 0.16, 1e-2), (0.1, 0.08, 3e-3), (0.1, 0.08, 1e-3), (0.05, 0.04, 1e-3),
-                  (0.05, 0.04, 3e-4), (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])]
-        ref = (0.0125, 0.01, 3e-4)
-    settings = [dict(base, dr=a, dz=b, rtol=t) for a, b, t in ladder]
-    refs = dict(base, dr=ref[0], dz=ref[1], rtol=ref[2])
-    res = run_sweep(nutrient3d_point, [refs] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
-                    progress=progress, desc="nutrient3d")
-    r_ref = res[0]
-    points = []
-    for s, r in zip(settings, res[1:]):
-        err = _nutrient_error(r, r_ref)
-        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
-                           default=(s["dr"], s["dz"], s["rtol"]) == (DEFAULTS["dr"], DEFAULTS["dz"], DEFAULTS["rtol"])))
-    return dict(name=f"nutrient3d, model C (r, z) FiPy, tau 0-{base.get('tau_end', 5.0):g}",
-                reference=f"finest run: dr {ref[0]:g}, dz {ref[1]:g}, tol {ref[2]:g}",
-                metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
 
 def _mesh_family(cache, quick, progress, scheduler=None):
@@ -204,7 +295,10 @@ def _eulerian_family(cache, quick, progress, scheduler=None):
                 metric="max rel. difference of r_b(tau)", points=points)
 
 
-FAMILIES = [("lagrangian", _lagrangian_family), ("lagrangian-wrinkled", _wrinkled_family), ("eulerian", _eulerian_family), ("nutrient3d", _nutrient3d_family),
+FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkled", _spec_family("lagrangian-wrinkled")),
+            ("eulerian", _eulerian_family), ("nutrient3d", _spec_family("nutrient3d-C")),
+            ("nutrient3d-B", _spec_family("nutrient3d-B")), ("nutrient3d-1d", _spec_family("nutrient3d-1d")),
+            ("nutrient3d-plane", _spec_family("nutrient3d-plane")), ("nutrient3d-A", _spec_family("nutrient3d-A")),
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
 
 
@@ -222,10 +316,20 @@ def _draw(families, path):
             ax.loglog(wall[sel], err[sel], mk, color="0.55", ms=5, label="runs" if mk == "o" else "runs (3D mesh)")
         front = pareto_front(wall, err)
         ax.loglog(wall[front], err[front], "-", color="C3", lw=1.5, label="Pareto front")
+        bar = fam.get("target")
         for p in pts:
             if p["default"]:
-                ax.loglog(p["wall"], p["error"], "*", color="C0", ms=16, mec="k", label="default setting")
-        ax.axhline(1e-3, color="0.3", ls=":", lw=1, label="1e-3")
+                on = " (on the front)" if any(pts[i] is p for i in front) else " (OFF the front)"
+                ax.loglog(p["wall"], p["error"], "*", color="C0", ms=16, mec="k", label="default setting" + on)
+        if bar is not None:
+            ok = [p for p in pts if p["error"] <= bar]
+            if ok:  # the cheapest run meeting the target: what benchmarks/choose_defaults.py chooses
+                c = min(ok, key=lambda p: p["wall"])
+                ax.loglog(c["wall"], c["error"], "o", mfc="none", mec="C2", ms=14, mew=2,
+                          label="cheapest meeting the target")
+            ax.axhline(bar, color="0.3", ls=":", lw=1, label=f"target {bar:g}")
+        else:
+            ax.axhline(1e-3, color="0.3", ls=":", lw=1, label="1e-3")
         ax.set_xlabel("solver wall time (s)")
         ax.set_ylabel(f"error: {fam['metric']}")
         ax.set_title(f"{fam['name']}\nreference: {fam['reference']}", fontsize=9)
@@ -253,15 +357,17 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
                             p["status"], int(p["default"]), machine])
     summary = {}
     for fam in families:
-        ok = [p for p in fam["points"] if p["error"] <= 1e-3]
+        bar = fam.get("target", 1e-3)
+        ok = [p for p in fam["points"] if p["error"] <= bar]
         best = min(ok, key=lambda p: p["wall"]) if ok else None
         dflt = next((p for p in fam["points"] if p["default"]), None)
         summary[fam["name"]] = dict(
-            cheapest_1e3=best and dict(settings=best["settings"], wall=best["wall"], error=best["error"]),
+            target=bar, cheapest_meeting_target=best and dict(settings=best["settings"], wall=best["wall"],
+                                                              error=best["error"]),
             default=dflt and dict(settings=dflt["settings"], wall=dflt["wall"], error=dflt["error"]))
         line = f"{fam['name']}: "
-        line += (f"cheapest setting reaching 1e-3: {best['settings']} in {best['wall']:.3g} s "
-                 f"(error {best['error']:.2g})") if best else "no setting reached 1e-3"
+        line += (f"cheapest setting meeting {bar:g}: {best['settings']} in {best['wall']:.3g} s "
+                 f"(error {best['error']:.2g})") if best else f"no setting reached {bar:g}"
         if dflt:
             line += f"; default {dflt['settings']}: error {dflt['error']:.2g} in {dflt['wall']:.3g} s"
         print(line)
