@@ -3,7 +3,8 @@
 For each model family of `comparisons.figures.accuracy_cost.FAMILY_SPECS` (nutrient3d A, B, C,
 1d, plane; Lagrangian flat and wrinkled; Eulerian polar and Cartesian once ``eulerian.defaults``
 has a ``TABLE``), the script runs the family's ladder of settings and its converged reference
-through the sweep cache (``OUT/cache/<family>``; the accuracy-cost figure's runs), measures
+through the sweep cache (``OUT/cache/accuracy-cost/<part>``: the accuracy-cost figure's own
+cache, so ``biofilm figure accuracy-cost --out OUT`` draws the same runs), measures
 each run's error with the scene's target measure (`comparisons.studies.TARGETS`,
 `comparisons.studies.target_error`), prints the Pareto front (error against solver wall
 time) and the chosen point -- the cheapest run whose error meets the target, which is on
@@ -15,10 +16,17 @@ writes the chosen rows into the tables the code reads:
 * the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one.
 
 Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
-machine (the load average is printed); the choice compares runs of one invocation.
+machine (the load average is printed): the candidate points (meeting the target, within 3x of
+the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
+``walls.json`` beside the cache, which the figure reads).
+
+``--compare`` times the previous defaults (`OLD`, the single setting every model used before
+the per-model tables) against the tables now, side by side in one invocation, each in a fresh
+process from an empty cache: ``biofilm figure s2`` + ``s3``, and ``biofilm run nutrient3d
+--model C``.
 
 Run: ``python benchmarks/choose_defaults.py [--models nutrient3d-C,lagrangian-flat] [--out DIR]
-[--write] [--quick]`` (``--models all``: every family, ``--list``: their names).
+[--write] [--quick] [--compare]`` (``--models all``: every family, ``--list``: their names).
 """
 
 from __future__ import annotations
@@ -36,19 +44,75 @@ ORDER = ("nutrient3d-C", "nutrient3d-B", "nutrient3d-1d", "nutrient3d-plane", "n
          "lagrangian-flat", "lagrangian-wrinkled", "eulerian-polar", "eulerian-cartesian")
 
 
+#: the defaults before the per-model tables (one nutrient3d setting for every model, B's figure
+#: setting in comparisons.agar; the Lagrangian 101 nodes everywhere)
+OLD = {
+    "nutrient3d": {"B": {"dr": 0.0125, "dz": 0.00625, "ratio": 1.08, "rtol": 5e-05, "inner_factor": 1.0},
+                   "C": {"dr": 0.025, "dz": 0.015, "ratio": 1.08, "rtol": 0.00025},
+                   "1d": {"dz": 0.015, "ratio": 1.08, "rtol": 0.00025},
+                   "plane": {"dr": 0.025, "ratio": 1.08, "rtol": 0.00025}},
+    "lagrangian": {"flat": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+                   "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+                   "kinematic": {"nodes": 101, "grading": 300.0, "rtol": 3e-05}},
+}
+
+_PATCH = """
+import json, sys
+import nutrient3d.defaults as nd, lagrangian.defaults as ld
+old = json.loads(sys.argv[1])
+nd.TABLE.clear(); nd.TABLE.update(old["nutrient3d"]); nd.DEFAULTS.clear(); nd.DEFAULTS.update(old["nutrient3d"]["C"])
+ld.TABLE.clear(); ld.TABLE.update(old["lagrangian"])
+from comparisons.cli import main
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def _timed_process(args, old):
+    """Wall time of one ``biofilm`` invocation in a fresh process, with the old tables patched in or not."""
+    import subprocess
+    import sys
+    import time
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cmd = ([sys.executable, "-c", _PATCH, json.dumps(OLD)] if old else
+           [sys.executable, "-m", "comparisons"]) + args
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, cwd=ROOT)
+    return time.perf_counter() - t0
+
+
+def compare(out, rounds=1):
+    """Old against new defaults, side by side: S2 + S3 from an empty cache, and the CLI model C run."""
+    import shutil
+
+    print(f"\ncompare (each a fresh process, empty cache; load average {os.getloadavg()[0]:.2f})")
+    rows = {}
+    labels = [(f"{kind} {k + 1}", kind == "old") for k in range(rounds) for kind in ("old", "new")]
+    for label, old in labels:
+        d = out / f"compare-{label.replace(' ', '-')}"
+        shutil.rmtree(d, ignore_errors=True)
+        t2 = _timed_process(["figure", "s2", "--out", str(d), "--no-progress"], old)
+        t3 = _timed_process(["figure", "s3", "--out", str(d), "--no-progress"], old)
+        tc = _timed_process(["run", "nutrient3d", "--model", "C", "--no-progress", "--out", str(d / "c.nc")], old)
+        rows[label] = (t2, t3, tc)
+        print(f"   {label:<8} s2 {t2:6.1f} s + s3 {t3:6.1f} s = {t2 + t3:6.1f} s;  run nutrient3d --model C "
+              f"{tc:6.1f} s  (load {os.getloadavg()[0]:.2f})")
+    o = [sum(v[i] for k, v in rows.items() if k.startswith("old")) for i in range(3)]
+    n = [sum(v[i] for k, v in rows.items() if k.startswith("new")) for i in range(3)]
+    print(f"   speed-up (old / new, summed over the rounds): s2 + s3 {(o[0] + o[1]) / (n[0] + n[1]):.2f}x, "
+          f"run --model C {o[2] / n[2]:.2f}x")
+    return rows
+
+
 def available(specs):
-    """The families that can choose a default now (an Eulerian family needs ``eulerian.defaults.TABLE``)."""
+    """The families that can choose a default now (an Eulerian family needs the generated ``TABLE``
+    block in ``eulerian/defaults.py``, which the Eulerian second-order scheme adds)."""
     out = []
     for key in ORDER:
         if key not in specs:
             continue
-        if specs[key].table == "eulerian":
-            try:
-                import eulerian.defaults as ed
-            except ImportError:
-                continue
-            if not hasattr(ed, "TABLE"):
-                continue
+        if specs[key].table == "eulerian" and "# BEGIN TABLE" not in (ROOT / "eulerian" / "defaults.py").read_text():
+            continue
         out.append(key)
     return out
 
@@ -103,13 +167,14 @@ def report(fam_spec, fam, front, chosen):
 
 
 def new_row(fam_spec, current, settings):
-    """The table row of the chosen settings (row keys from the run; other keys, e.g. the grading, kept)."""
-    row = dict(current)
+    """The table row of the chosen settings, under the table's names (row keys from the run; a row key
+    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept)."""
+    names = dict(fam_spec.row_names)
+    row = {names.get(k, k): v for k, v in current.items()}
     for k in fam_spec.row_keys:
-        if k in settings:
-            row[k] = settings[k]
-        elif k == "inner_factor":
-            row.pop(k, None)
+        if k not in settings:
+            row.pop(names.get(k, k), None)
+    row.update(fam_spec.to_table(settings))
     return row
 
 
@@ -156,14 +221,22 @@ def write_tables(rows_by_table):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", default=None,
-                    help="comma-separated families (default: every available one; 'all' the same)")
-    ap.add_argument("--out", type=Path, default=Path("results/choose-defaults"), help="folder of the run cache")
+                    help="comma-separated families (default: every available one; 'all' the same; 'none': no family, "
+                         "e.g. with --compare)")
+    ap.add_argument("--out", type=Path, default=Path("results/figures"),
+                    help="the figures' output folder, whose cache/accuracy-cost holds the runs (default results/figures)")
     ap.add_argument("--write", action="store_true", help="write the chosen rows into the defaults tables")
     ap.add_argument("--quick", action="store_true", help="the figure's quick ladders (a smoke run; never written)")
     ap.add_argument("--list", action="store_true", help="list the families and exit")
+    ap.add_argument("--compare", action="store_true",
+                    help="after the families: time the old defaults against the tables, side by side")
+    ap.add_argument("--rounds", type=int, default=1, help="--compare: alternating old/new rounds (default 1)")
+    ap.add_argument("--repeat", type=int, default=2,
+                    help="time the candidate points (meeting the target, within 3x of the cheapest) this many "
+                         "more times and keep the least wall (default 2; 0: the cached walls only)")
     args = ap.parse_args(argv)
 
-    from comparisons.figures.accuracy_cost import FAMILY_SPECS, run_family, table_row
+    from comparisons.figures.accuracy_cost import FAMILY_SPECS, PART, run_family, table_row
 
     avail = available(FAMILY_SPECS)
     if args.list:
@@ -171,18 +244,23 @@ def main(argv=None):
             print(key, "" if key in avail else "(not available: no defaults table yet)")
         return {}
     keys = avail if args.models in (None, "all") else [k.strip() for k in args.models.split(",") if k.strip()]
+    if args.models == "none":
+        keys = []
     for k in keys:
         if k not in FAMILY_SPECS:
             raise SystemExit(f"--models: unknown family {k!r}; one of {', '.join(FAMILY_SPECS)}")
         if k not in avail:
             raise SystemExit(f"--models: family {k!r} has no defaults table yet")
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
-    rows, summary = {}, {}
+    rows, summary, families = {}, {}, []
     for key in keys:
         spec = FAMILY_SPECS[key]
-        fam = run_family(key, args.out / "cache" / (key + ("-quick" if args.quick else "")), args.quick, True)
+        # the accuracy-cost figure's cache folder: `biofilm figure accuracy-cost --out OUT` draws these runs
+        cache = args.out / "cache" / ("accuracy-cost" + ("-quick" if args.quick else "")) / PART[key]
+        fam = run_family(key, cache, args.quick, True, repeat=args.repeat)
         front, chosen = choose(fam["points"], fam["target"])
         report(spec, fam, front, chosen)
+        families.append((fam, chosen))
         d = next((p for p in fam["points"] if p["default"]), None)
         summary[key] = dict(target=fam["target_text"], front=[fam["points"][i] for i in front],
                             chosen=None if chosen is None else fam["points"][chosen], current=d)
@@ -194,7 +272,20 @@ def main(argv=None):
         if args.quick:
             raise SystemExit("--write: not from the quick ladders")
         write_tables(rows)
+    if families:
+        # the accuracy-cost panels of these families, the chosen defaults (the tables after --write) starred
+        from comparisons.figures.accuracy_cost import _draw
+
+        drawn = []
+        for fam, chosen in families:
+            pts = [dict(p, previous=p["default"], default=(i == chosen)) for i, p in enumerate(fam["points"])]
+            drawn.append(dict(fam, points=pts, name=fam["name"] + "\n(star: chosen default, X: previous)"))
+        args.out.mkdir(parents=True, exist_ok=True)
+        _draw(drawn, args.out / "choose-defaults.png")
+        print(f"wrote {args.out / 'choose-defaults.png'}")
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.compare:
+        summary["compare"] = compare(args.out, args.rounds)
     with open(args.out / "choose-defaults.json", "w") as fh:
         json.dump(summary, fh, indent=1, default=lambda v: None if isinstance(v, float) and math.isinf(v) else str(v))
     return summary

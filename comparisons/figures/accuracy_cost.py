@@ -68,12 +68,21 @@ class Family:
     quick_reference: dict
     quick_base: dict = field(default_factory=dict)
     row_keys: tuple = ()
+    #: (setting, table key) pairs where the table names a setting otherwise (Eulerian: dx is 'dr')
+    row_names: tuple = ()
+    #: task of the reference run when it is another solver's (Eulerian: the Lagrangian solver)
+    reference_task: str = ""
 
     @property
     def row(self) -> str:
         """The row of the defaults table: lagrangian 'flat', 'wrinkled', 'kinematic' (model A); nutrient3d the model."""
         return {"lagrangian-flat": "flat", "lagrangian-wrinkled": "wrinkled",
                 "nutrient3d-A": "kinematic"}.get(self.key, self.key.split("-", 1)[1])
+
+    def to_table(self, settings) -> dict:
+        """The row-key part of ``settings`` under the table's names."""
+        names = dict(self.row_names)
+        return {names.get(k, k): settings[k] for k in self.row_keys if k in settings}
 
     def settings(self, quick):
         base = {**self.base, **(self.quick_base if quick else {})}
@@ -82,7 +91,8 @@ class Family:
 
 
 def table_row(family: Family) -> dict:
-    """The family's row of its solver's defaults table as the code reads it now ({} if it has none)."""
+    """The family's row of its solver's defaults table as the code reads it now, under the settings'
+    names ({} if it has none)."""
     if family.table == "nutrient3d":
         from nutrient3d.defaults import TABLE
     elif family.table == "lagrangian":
@@ -90,8 +100,9 @@ def table_row(family: Family) -> dict:
     else:
         import eulerian.defaults as mod
 
-        TABLE = getattr(mod, "TABLE", {})
-    return dict(TABLE.get(family.row, {}))
+        TABLE = getattr(mod, "TABLE", getattr(mod, "DEFAULTS", {}))
+    back = {t: k for k, t in family.row_names}
+    return {back.get(k, k): v for k, v in TABLE.get(family.row, {}).items()}
 
 
 def _spacings(pairs, rtols, ratio=1.15, **extra):
@@ -115,9 +126,13 @@ FAMILY_SPECS = {
     "nutrient3d-A": Family(
         key="nutrient3d-A", name="model A: reduced 2D (Lagrangian kinematic), tau 0-5", table="lagrangian",
         task="model_a_point", base={},
-        ladder=tuple(dict(nodes=n, rtol=t) for n in (21, 41, 61, 101, 161) for t in (1e-3, 1e-4, 3e-5, 1e-5)),
-        reference=dict(nodes=801, rtol=1e-8), quick_ladder=(dict(nodes=21, rtol=1e-3), dict(nodes=41, rtol=1e-3)),
-        quick_reference=dict(nodes=101, rtol=1e-6), quick_base=dict(tau_end=2.0), row_keys=("nodes", "rtol")),
+        # c(0, tau) is compared: the centre cells of the default grading (h_centre/h_rim = 300) are coarse
+        ladder=tuple(dict(nodes=n, rtol=t, grading=g) for g in (30.0, 100.0, 300.0) for n in (61, 101, 161, 241)
+                     for t in (1e-4, 3e-5, 1e-5, 3e-6)),
+        reference=dict(nodes=801, rtol=1e-8, grading=100.0),
+        quick_ladder=(dict(nodes=21, rtol=1e-3), dict(nodes=41, rtol=1e-3)),
+        quick_reference=dict(nodes=101, rtol=1e-6), quick_base=dict(tau_end=2.0),
+        row_keys=("nodes", "rtol", "grading")),
     "nutrient3d-C": Family(
         key="nutrient3d-C", name="nutrient3d, model C (r, z) FiPy, tau 0-5", table="nutrient3d",
         task="nutrient3d_point", base=dict(model="C", geometry="axisymmetric"),
@@ -157,6 +172,23 @@ FAMILY_SPECS = {
                       dict(dr=0.05, ratio=1.15, rtol=1e-3, inner_factor=2.0)),
         quick_reference=dict(dr=0.025, ratio=1.15, rtol=1e-4, inner_factor=2.0), quick_base=dict(tau_end=1.0),
         row_keys=("dr", "ratio", "rtol", "inner_factor")),
+    # ready for the Eulerian second-order scheme: chosen once eulerian.defaults has a generated TABLE block
+    "eulerian-polar": Family(
+        key="eulerian-polar", name="Eulerian phase field, polar grid (xi = 20, tau 0-3)", table="eulerian",
+        task="eulerian_point", base=dict(grid="polar", tau_end=3.0),
+        ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.1, 0.08, 0.04, 0.02, 0.01) for e in (2.0, 1.0)),
+        reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
+        quick_ladder=(dict(dx=0.1, eps_factor=2.0),), quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
+        quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
+        row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
+    "eulerian-cartesian": Family(
+        key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
+        task="eulerian_point", base=dict(grid="cartesian", tau_end=3.0),
+        ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.16, 0.12, 0.08, 0.04) for e in (2.0, 1.6)),
+        reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
+        quick_ladder=(dict(dx=0.16, eps_factor=2.0),), quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
+        quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
+        row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
 }
 
 
@@ -171,11 +203,25 @@ def _is_row(family, settings, row):
                              if k in row)
 
 
-def run_family(key, cache, quick, progress, scheduler=None, extra=()):
+#: the wall time of every point as the choice of the defaults measured it (``benchmarks/choose_defaults.py``
+#: ``--repeat``: the least of the cached run and the repeats), kept beside the family's cache so the figure
+#: draws the fronts the choice saw, also after a defaults table changed the solver's code digest
+WALLS_FILE = "walls.json"
+
+
+def _wall_key(settings):
+    return json.dumps(settings, sort_keys=True)
+
+
+def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
     """Run family ``key`` of `FAMILY_SPECS` (and the table's current default if not on the ladder).
 
     Returns the family dict of the figure: name, reference, metric, target, points (each with
     its settings, error `target_error`, wall, status, ``default`` = it is the table's row).
+    Walls come from ``cache/walls.json`` where it has the point (`WALLS_FILE`). ``repeat`` > 0
+    runs each point that meets the target and costs at most 3x the cheapest such point (and under
+    30 s) that many more times, uncached, and keeps the least wall: on a shared machine one timing
+    of a sub-second run is mostly load; the walls of all points are then written to `WALLS_FILE`.
     """
     from comparisons import studies
 
@@ -183,6 +229,8 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=()):
     target = studies.TARGETS[key]
     task = getattr(studies, fam.task)
     settings, ref = fam.settings(quick)
+    if fam.reference_task:  # another solver's run: only the reference's own settings
+        ref = dict(fam.quick_reference if quick else fam.reference)
     row = table_row(fam)
     base = {**fam.base, **(fam.quick_base if quick else {})}
     row_in = {k: v for k, v in row.items() if k in fam.row_keys}
@@ -192,16 +240,40 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=()):
         s = dict(base, **s)
         if s not in settings:
             settings.append(s)
-    res = run_sweep(task, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
-                    desc=key)
+    if fam.reference_task:
+        r_ref = run_sweep(getattr(studies, fam.reference_task), [ref], cache_dir=cache, workers=1, progress=False)[0]
+        res = [r_ref] + run_sweep(task, settings, cache_dir=cache, workers=1, scheduler=scheduler,
+                                  progress=progress, desc=key)
+    else:
+        res = run_sweep(task, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
+                        progress=progress, desc=key)
     r_ref = res[0]
-    points = [dict(settings=s, error=studies.target_error(target, r, r_ref), wall=r["wall"], status=r["status"],
+    walls_path = Path(cache) / WALLS_FILE
+    walls = json.loads(walls_path.read_text()) if walls_path.exists() else {}
+    points = [dict(settings=s, error=studies.target_error(target, r, r_ref),
+                   wall=float(walls.get(_wall_key(s), r["wall"])), status=r["status"],
                    default=_is_row(fam, s, row_in)) for s, r in zip(settings, res[1:])]
+    if repeat > 0:
+        ok = [p for p in points if p["error"] <= target.bar]
+        if ok:
+            cheapest = min(p["wall"] for p in ok)
+            for p in ok:
+                if p["wall"] <= 3 * cheapest and p["wall"] < 30:
+                    for _ in range(repeat):
+                        p["wall"] = min(p["wall"], float(task(**p["settings"])["wall"]))
+        walls.update({_wall_key(p["settings"]): p["wall"] for p in points})
+        walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
                         if k not in base)
     return dict(name=fam.name + (" [quick]" if quick else ""), key=key, reference=f"finest run: {ref_txt}",
                 metric="target measure (comparisons.studies.target_error)", target=target.bar,
                 target_text=target.describe(), points=points)
+
+
+#: the part of the figure (`FAMILIES` key, its cache folder) of each default-choosing family
+PART = {"lagrangian-flat": "lagrangian", "lagrangian-wrinkled": "lagrangian-wrinkled", "nutrient3d-C": "nutrient3d",
+        "nutrient3d-B": "nutrient3d-B", "nutrient3d-1d": "nutrient3d-1d", "nutrient3d-plane": "nutrient3d-plane",
+        "nutrient3d-A": "nutrient3d-A", "eulerian-polar": "eulerian-polar", "eulerian-cartesian": "eulerian-cartesian"}
 
 
 def _spec_family(key):
@@ -317,6 +389,9 @@ def _draw(families, path):
         front = pareto_front(wall, err)
         ax.loglog(wall[front], err[front], "-", color="C3", lw=1.5, label="Pareto front")
         bar = fam.get("target")
+        for p in pts:
+            if p.get("previous"):
+                ax.loglog(p["wall"], p["error"], "X", color="0.2", ms=9, label="previous default")
         for p in pts:
             if p["default"]:
                 on = " (on the front)" if any(pts[i] is p for i in front) else " (OFF the front)"

@@ -1,0 +1,217 @@
+"""Every default is the cheapest setting that meets its scene's accuracy target (issue 15).
+
+Three kinds of check:
+
+* the code's defaults equal the tables ``benchmarks/choose_defaults.py`` writes
+  (`nutrient3d.defaults.TABLE`, `lagrangian.defaults.TABLE`), every row is a point of its
+  family's ladder (so the accuracy-cost figure marks it on the front), and the solvers, the
+  figure scenes and the CLI read them (explicit settings still override);
+* the target measure and the choice on synthetic data (analytic answers);
+* per model, the default meets its target against the family's converged reference (slow:
+  the reference runs take minutes), and a coarse default-suite version: against a reference
+  with every cell halved and the tolerance / 8 over a shorter time, the default meets the
+  target while the next coarser ladder point scores a larger error -- the same ordering the
+  full check measures, so a later change that makes a default too coarse fails here too.
+"""
+
+import inspect
+import math
+
+import numpy as np
+import pytest
+
+from comparisons.figures.accuracy_cost import FAMILY_SPECS, table_row
+from comparisons.studies import TARGETS, Target, target_error
+
+import nutrient3d.defaults as nd
+import lagrangian.defaults as ld
+
+
+# ---- the tables and who reads them ----------------------------------------------------------------
+
+def test_code_defaults_equal_the_tables():
+    assert nd.DEFAULTS == nd.TABLE["C"]
+    assert (ld.DEFAULT_NODES, ld.DEFAULT_GRADING, ld.DEFAULT_RTOL) == tuple(ld.TABLE["flat"][k] for k in
+                                                                           ("nodes", "grading", "rtol"))
+    import lagrangian
+
+    sig = inspect.signature(lagrangian.solve).parameters
+    assert (sig["nodes"].default, sig["grading"].default, sig["rtol"].default) == (
+        ld.TABLE["flat"]["nodes"], ld.TABLE["flat"]["grading"], ld.TABLE["flat"]["rtol"])
+    from comparisons.agar import scene_numerics
+
+    for name in ("B", "C", "1d"):
+        assert scene_numerics(name) == nd.TABLE[name]
+
+
+@pytest.mark.parametrize("key", sorted(FAMILY_SPECS))
+def test_every_table_row_is_a_point_of_its_family(key):
+    """The default is one of the runs of its accuracy-cost family (chosen there; marked on the front)."""
+    fam = FAMILY_SPECS[key]
+    row = {k: v for k, v in table_row(fam).items() if k in fam.row_keys}
+    assert row, f"{key}: no row '{fam.row}' in the {fam.table} table"
+    ladder, _ = fam.settings(False)
+    assert any(all(k in s and float(s[k]) == float(v) for k, v in row.items()) for s in ladder), (key, row)
+    assert key in TARGETS
+
+
+def test_targets_are_stated_for_every_family():
+    assert set(FAMILY_SPECS) <= set(TARGETS)
+    for t in TARGETS.values():
+        assert 0 < t.bar < 0.1 and t.floors and t.statement
+
+
+def test_solvers_fall_back_on_their_rows():
+    """A setting left None takes the geometry's row; an explicit one overrides it."""
+    from chemomech import AGAR_MODELS
+    import nutrient3d as n3
+
+    col = n3.solve_column(AGAR_MODELS["C"], tau_end=0.05, save_every=0.05)
+    for k, v in nd.TABLE["1d"].items():
+        assert col.attrs[k] == pytest.approx(v), k
+    pl = n3.solve_plane(AGAR_MODELS["B"], tau_end=0.05, save_every=0.05)
+    for k, v in nd.TABLE["plane"].items():
+        assert pl.attrs[k] == pytest.approx(v), k
+    over = n3.solve_column(AGAR_MODELS["C"], tau_end=0.05, save_every=0.05, dz=0.1, rtol=1e-3)
+    assert (over.attrs["dz"], over.attrs["rtol"]) == (0.1, 1e-3)
+
+
+def test_cli_uses_the_model_row_and_flags_override(tmp_path):
+    from comparisons.cli import main
+    from chemomech.results import read_result
+
+    out = tmp_path / "b.nc"
+    assert main(["run", "nutrient3d", "--model", "B", "--tau-end", "0.05", "--save-every", "0.05",
+                 "--no-progress", "--out", str(out)]) == 0
+    ds = read_result(out)
+    for k, v in nd.TABLE["B"].items():
+        assert ds.attrs[k] == pytest.approx(v), k
+    out2 = tmp_path / "b2.nc"
+    assert main(["run", "nutrient3d", "--model", "B", "--tau-end", "0.05", "--save-every", "0.05", "--dr", "0.1",
+                 "--no-progress", "--out", str(out2)]) == 0
+    assert read_result(out2).attrs["dr"] == 0.1
+
+
+# ---- the measure and the choice --------------------------------------------------------------------
+
+def test_target_error_is_relative_above_the_floor_and_absolute_below():
+    t = Target(1e-3, (("r_b", 0.0), ("c_center", 1e-2)), "test")
+    ref = {"status": "ok", "r_b": [1.0, 2.0, 3.0], "c_center": [1.0, 0.5, 5e-5]}
+    run = {"status": "ok", "r_b": [1.0, 2.002, 3.0], "c_center": [0.0, 0.5004, 5.5e-5]}
+    # r_b: 1e-3; c: 8e-4 relative at 0.5, 5e-6 / 1e-2 = 5e-4 below the floor; tau = 0 skipped
+    assert target_error(t, run, ref) == pytest.approx(1e-3)
+    assert target_error(t, dict(run, status="unstable"), ref) == math.inf
+    w = TARGETS["lagrangian-wrinkled"]
+    ref = {"r_b": 10.0, "stripe_outer_mid": 5.0, "zigzag_outer": 8.0}
+    run = {"status": "ok", "r_b": 10.0, "stripe_outer_mid": 5.05, "zigzag_outer": 8.0}
+    assert target_error(w, run, ref) == pytest.approx(0.05 / 10.0)  # a boundary relative to r_b
+
+
+def test_choice_is_the_cheapest_point_meeting_the_target_and_on_the_front():
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "choose_defaults", Path(__file__).resolve().parent.parent / "benchmarks" / "choose_defaults.py")
+    cd = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cd)
+    pts = [dict(wall=w, error=e) for w, e in ((1, 1e-2), (2, 2e-3), (3, 9e-4), (4, 5e-3), (5, 1e-4), (6, 5e-4))]
+    front, chosen = cd.choose(pts, 1e-3)
+    assert front == [0, 1, 2, 4] and chosen == 2
+    assert cd.choose(pts, 1e-5)[1] is None
+
+
+def test_table_block_is_rewritten_in_place(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "choose_defaults", Path(__file__).resolve().parent.parent / "benchmarks" / "choose_defaults.py")
+    cd = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cd)
+    f = tmp_path / "defaults.py"
+    f.write_text('"""doc"""\n# BEGIN TABLE (x)\nTABLE = {}\n# END TABLE\nA = TABLE["flat"]["nodes"]\n')
+    assert cd.write_python_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})
+    ns = {}
+    exec(f.read_text(), ns)
+    assert ns["A"] == 61 and ns["TABLE"]["flat"]["rtol"] == 1e-4
+    assert not cd.write_python_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})  # unchanged
+
+
+# ---- each default meets its target -----------------------------------------------------------------
+
+def _task(key):
+    from comparisons import studies
+
+    return getattr(studies, FAMILY_SPECS[key].task)
+
+
+def _default_settings(key, **changes):
+    fam = FAMILY_SPECS[key]
+    row = table_row(fam)
+    return dict(fam.base, **{k: row[k] for k in fam.row_keys if k in row}, **changes)
+
+
+def _scaled(settings, factor):
+    """Every cell scaled by ``factor`` (spacings, largest cells, grading ratio - 1, node spacing) and the
+    time tolerance by factor^3 (the BDF2 / TR-BDF2 local error ~ h^3: factor 1/2 halves the steps)."""
+    out = dict(settings)
+    for k in ("dr", "dz", "dr_max", "dz_max"):
+        if k in out:
+            out[k] = out[k] * factor
+    if "ratio" in out:
+        out["ratio"] = 1 + (out["ratio"] - 1) * factor
+    if "nodes" in out:
+        out["nodes"] = int(round((out["nodes"] - 1) / factor)) + 1
+    out["rtol"] = out["rtol"] * factor**3
+    return out
+
+
+#: the coarse default-suite check of each model: the scene's end time, shortened for the agar models
+COARSE = {
+    "nutrient3d-C": dict(tau_end=1.0),
+    "nutrient3d-B": dict(tau_end=1.0),
+    "nutrient3d-1d": dict(tau_end=1.0),
+    "nutrient3d-plane": dict(tau_end=1.0),
+    "nutrient3d-A": dict(tau_end=2.0),
+    "lagrangian-flat": dict(tau_end=5.0),
+    "lagrangian-wrinkled": dict(tau_end=6.0),
+}
+#: measured CPU of the coarse checks above 3 s (the rest run in the default suite)
+COARSE_SLOW = set()
+
+
+@pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.slow) if k in COARSE_SLOW else k
+                                 for k in COARSE])
+def test_default_meets_its_target_coarse(key):
+    """Against every cell halved and tol / 8 (the same scene, a shorter time for the agar models), the
+    default meets the target and every cell doubled scores a larger error.
+
+    For a second-order method the error against the halved run is 3/4 of the error against the converged
+    run, so this misses a default too coarse by less than 4/3 (the slow test below catches it) but any
+    coarsening by 2 (error x 4) fails it.
+    """
+    target = TARGETS[key]
+    base = _default_settings(key, **COARSE[key])
+    task = _task(key)
+    ref = task(**_scaled(base, 0.5))
+    e_default = target_error(target, task(**base), ref)
+    e_coarse = target_error(target, task(**_scaled(base, 2.0)), ref)
+    print(f"{key}: default error {e_default:.2e} (target {target.bar:g}), cells doubled {e_coarse:.2e}")
+    assert e_default <= target.bar
+    assert e_coarse > e_default
+
+
+@pytest.mark.slow  # the converged references take minutes (model C: ~30k cells, rtol 3e-5)
+@pytest.mark.parametrize("key", sorted(FAMILY_SPECS))
+def test_default_meets_its_target_against_the_converged_reference(key):
+    """The table's row meets the scene's target against the family's finest run (what choose_defaults measured)."""
+    fam = FAMILY_SPECS[key]
+    if fam.table == "eulerian":
+        pytest.skip("the Eulerian rows are chosen once the second-order scheme lands (no TABLE block yet)")
+    target = TARGETS[key]
+    _, ref = fam.settings(False)
+    task = _task(key)
+    err = target_error(target, task(**_default_settings(key)), task(**ref))
+    print(f"{key}: default error {err:.2e} against the converged reference (target {target.bar:g})")
+    assert err <= target.bar
