@@ -15,9 +15,9 @@ A setting passed explicitly to `lagrangian.solve` always overrides the table.
 
 # BEGIN TABLE (written by benchmarks/choose_defaults.py)
 TABLE = {
-    "flat": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
-    "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
-    "kinematic": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+    "flat": {"nodes": 101, "grading": 300.0, "rtol": 0.0001},
+    "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 0.001},
+    "kinematic": {"nodes": 161, "grading": 30.0, "rtol": 3e-06},
 }
 # END TABLE
 

@@ -139,8 +139,12 @@ FAMILY_SPECS = {
         ladder=_spacings([(0.2, 0.16), (0.1, 0.08), (0.07, 0.05), (0.05, 0.04), (0.035, 0.025)],
                          (3e-3, 1e-3, 3e-4))
         + _spacings([(0.2, 0.16), (0.1, 0.08), (0.07, 0.05), (0.05, 0.04), (0.035, 0.025)],
-                    (3e-3, 1e-3, 3e-4), dz_max=0.1),
-        reference=dict(dr=0.0125, dz=0.0075, ratio=1.04, rtol=3e-5, dz_max=0.05, dr_max=0.5),
+                    (3e-3, 1e-3, 3e-4), dz_max=0.1)
+        + _spacings([(0.1, 0.08), (0.07, 0.05)], (1e-4,), dz_max=0.1),
+        # the reference is finer than every ladder point in every spacing (dr 0.025 < 0.035, dz 0.015 <
+        # 0.025, dz_max 0.05, dr_max 0.5) and 3x tighter in time than the tightest; a finer one (dr
+        # 0.0125, dz 0.0075, ratio 1.04) did not finish within an hour on the shared 2-core machine
+        reference=dict(dr=0.025, dz=0.015, ratio=1.08, rtol=3e-5, dz_max=0.05, dr_max=0.5),
         quick_ladder=_spacings([(0.2, 0.16)], (1e-2, 3e-3)), quick_reference=dict(dr=0.1, dz=0.08, ratio=1.15, rtol=1e-3),
         quick_base=dict(tau_end=2.0), row_keys=("dr", "dz", "ratio", "rtol", "dz_max")),
     "nutrient3d-B": Family(
