@@ -61,7 +61,7 @@ def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_e
     key = {"model": name, "params": repr(p), "tau_end": tau_end, "save_every": save_every, **num}
     if name == "1d":
         compute = lambda: solve_column(p, tau_end=tau_end, save_every=save_every, progress=progress,
-                                       **{k: num[k] for k in ("dz", "ratio", "rtol") if k in num})
+                                       **{k: num[k] for k in ("dz", "ratio", "rtol", "dz_max") if k in num})
     else:
         compute = lambda: solve_axisymmetric(p, tau_end=tau_end, save_every=save_every, progress=progress,
                                              **num)
