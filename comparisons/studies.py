@@ -293,39 +293,26 @@ def grid_axes(n, *, ncol, width, height):
     return fig, list(axes.flat[:n])
 
 
-def _wrinkled_numerics(nodes, rtol, grading):
-    """The given numerics, else the ``wrinkled`` row of `lagrangian.defaults.TABLE` (the Fig. 4C scene's)."""
-    from lagrangian.defaults import TABLE
-
-    row = TABLE["wrinkled"]
-    return {"nodes": row["nodes"] if nodes is None else nodes, "rtol": row["rtol"] if rtol is None else rtol,
-            "grading": row["grading"] if grading is None else grading}
-
-
-def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=None,
-                 rtol=None, grading=None):
+def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=101):
     """One Lagrangian run with wrinkling (``critical_stress = inf``: the flat run), as a Dataset.
 
     The wrinkle-morphology figures (fig4, s11, s12, kymograph-vs-experiment; docs/model.md
-    section 9) share these runs through the sweep cache. Numerics left None: the ``wrinkled``
-    row of the defaults table (chosen on the Fig. 4C scene, `TARGETS['lagrangian-wrinkled']`).
+    section 9) share these runs through the sweep cache.
     """
     from chemomech import ModelParameters
     from lagrangian import solve
 
     p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
-    return solve(p, tau_end=tau_end, save_every=save_every, **_wrinkled_numerics(nodes, rtol, grading))
+    return solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes)
 
 
-def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=None, rtol=None, grading=None):
+def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):
     """One flat Lagrangian run at friction xi, reduced by `onset_series` to what decides the first
-    wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9); numerics as
-    `wrinkled_run` (a run with wrinkling equals this flat run until its first onset)."""
+    wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9)."""
     from chemomech import ModelParameters
     from lagrangian import solve
 
-    ds = solve(ModelParameters(friction=float(friction)), tau_end=tau_end, save_every=save_every,
-               **_wrinkled_numerics(nodes, rtol, grading))
+    ds = solve(ModelParameters(friction=float(friction)), tau_end=tau_end, save_every=save_every, nodes=nodes)
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), **onset_series(ds)}
 
 

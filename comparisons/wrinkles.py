@@ -41,9 +41,8 @@ __all__ = ["SCENES", "REFERENCE", "RIM_FROM", "NUMERICS", "scaled_critical_stres
 REFERENCE = (36.0, 9.0)
 #: r/r_b from which an onset counts as at the rim
 RIM_FROM = 0.5
-#: numerical settings of the figure runs: full (nodes, rtol, grading: the ``wrinkled`` row of
-#: `lagrangian.defaults.TABLE`, chosen on the Fig. 4C scene) and quick (tau 0-6 in both)
-NUMERICS = {False: dict(save_every=0.01), True: dict(nodes=41, save_every=0.1)}
+#: numerical settings of the figure runs: full and quick (tau 0-6 in both)
+NUMERICS = {False: dict(nodes=101, save_every=0.01), True: dict(nodes=41, save_every=0.1)}
 
 
 def scaled_critical_stress(friction, reference=REFERENCE):

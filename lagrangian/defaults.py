@@ -6,8 +6,10 @@ time tolerance) that meets the accuracy target of the scene (`comparisons.studie
 
 * ``flat``: the default scene (xi = 20, tau 0 -> 5), the solver's defaults
   (`DEFAULT_NODES`, `DEFAULT_GRADING`, `DEFAULT_RTOL`);
-* ``wrinkled``: the Fig. 4C wrinkling scene (xi = 36, sigma_c = 9, script closure, tau 0 -> 6),
-  used by the wrinkle-morphology figures;
+* ``wrinkled``: the Fig. 4C wrinkling scene (xi = 36, sigma_c = 9, script closure, tau 0 -> 6).
+  Not read yet: the wrinkle figures run 101 nodes at the solver's defaults (the ``flat`` row;
+  error 4.8e-3 on this scene, within its 1e-2 target), because a wrinkling run must be the
+  same through ``biofilm run lagrangian``, `lagrangian.solve` and the sweep tasks;
 * ``kinematic``: the reduced 2D nutrient model A (kinematic mode, docs/model.md section 5).
 
 A setting passed explicitly to `lagrangian.solve` always overrides the table.

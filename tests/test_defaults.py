@@ -177,8 +177,8 @@ COARSE = {
     "lagrangian-flat": dict(tau_end=5.0),
     "lagrangian-wrinkled": dict(tau_end=6.0),
 }
-#: measured CPU of the coarse checks above 3 s (the rest run in the default suite)
-COARSE_SLOW = set()
+#: the coarse checks measured above 3 s CPU (slow; the rest run in the default suite, 0.4-3 s each)
+COARSE_SLOW = {"nutrient3d-B", "nutrient3d-C"}  # 13 s and 5 s CPU: the halved reference (B: 3600 radial cells)
 
 
 @pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.slow) if k in COARSE_SLOW else k
