@@ -104,6 +104,13 @@ def compare(out, rounds=1):
     return rows
 
 
+#: families whose chosen row is not written (the table keeps its row), and why
+PINNED = {
+    "lagrangian-flat": "at the chosen rtol 1e-4 the wrinkle-onset map of tests/test_morphology.py (41 nodes) "
+                       "changes, which the flat scene's target does not measure: kept at rtol 3e-5",
+}
+
+
 def available(specs):
     """The families that can choose a default now (an Eulerian family needs the generated ``TABLE``
     block in ``eulerian/defaults.py``, which the Eulerian second-order scheme adds)."""
@@ -264,7 +271,9 @@ def main(argv=None):
         d = next((p for p in fam["points"] if p["default"]), None)
         summary[key] = dict(target=fam["target_text"], front=[fam["points"][i] for i in front],
                             chosen=None if chosen is None else fam["points"][chosen], current=d)
-        if chosen is not None:
+        if chosen is not None and key in PINNED:
+            print(f"   not written (pinned): {PINNED[key]}")
+        elif chosen is not None:
             rows.setdefault(spec.table, {})[spec.row] = new_row(spec, table_row(spec),
                                                                 fam["points"][chosen]["settings"])
     print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
@@ -278,7 +287,9 @@ def main(argv=None):
 
         drawn = []
         for fam, chosen in families:
-            pts = [dict(p, previous=p["default"], default=(i == chosen)) for i, p in enumerate(fam["points"])]
+            pinned = fam["key"] in PINNED  # the table keeps its row: that is the default drawn
+            pts = [dict(p, previous=p["default"] and not pinned, default=p["default"] if pinned else (i == chosen))
+                   for i, p in enumerate(fam["points"])]
             drawn.append(dict(fam, points=pts, name=fam["name"] + "\n(star: chosen default, X: previous)"))
         args.out.mkdir(parents=True, exist_ok=True)
         _draw(drawn, args.out / "choose-defaults.png")

@@ -5,7 +5,10 @@ edit it by hand): per scene, the cheapest point of its accuracy-cost Pareto fron
 time tolerance) that meets the accuracy target of the scene (`comparisons.studies.TARGETS`):
 
 * ``flat``: the default scene (xi = 20, tau 0 -> 5), the solver's defaults
-  (`DEFAULT_NODES`, `DEFAULT_GRADING`, `DEFAULT_RTOL`);
+  (`DEFAULT_NODES`, `DEFAULT_GRADING`, `DEFAULT_RTOL`). Kept at rtol 3e-5 by hand: the script
+  chooses rtol 1e-4 (error 9.9e-4 against the 1e-3 target, 1.3x cheaper), but at that
+  tolerance the wrinkle-onset classification of tests/test_morphology.py (41 nodes) changes,
+  which the flat scene's target does not measure;
 * ``wrinkled``: the Fig. 4C wrinkling scene (xi = 36, sigma_c = 9, script closure, tau 0 -> 6).
   Not read yet: the wrinkle figures run 101 nodes at the solver's defaults (the ``flat`` row;
   error 4.8e-3 on this scene, within its 1e-2 target), because a wrinkling run must be the
@@ -17,7 +20,7 @@ A setting passed explicitly to `lagrangian.solve` always overrides the table.
 
 # BEGIN TABLE (written by benchmarks/choose_defaults.py)
 TABLE = {
-    "flat": {"nodes": 101, "grading": 300.0, "rtol": 0.0001},
+    "flat": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
     "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 0.001},
     "kinematic": {"nodes": 161, "grading": 30.0, "rtol": 3e-06},
 }

@@ -94,8 +94,8 @@ def test_thin_limit_plane_model():
     diffs = []
     for H in (0.05, 0.025, 0.0125):
         p = B.replace(depth=H, surface_uptake=Q0 * H)
-        # the same radial grid in both (their default rows differ in inner_factor)
-        kw = dict(tau_end=1.0, save_every=0.05, dr=0.05, ratio=1.08, inner_factor=2.0, r_band=(0.9, 1.6))
+        # the same radial grid and tolerance in both (their default rows differ)
+        kw = dict(tau_end=1.0, save_every=0.05, dr=0.05, ratio=1.08, inner_factor=2.0, rtol=2.5e-4, r_band=(0.9, 1.6))
         a = n3.solve_axisymmetric(p, dz=H / 8, **kw)
         b = n3.solve_plane(p, **kw)
         assert np.allclose(a.r.values, b.r.values)
