@@ -1,0 +1,306 @@
+"""Choose every solver's default numerics: the cheapest point of its accuracy-cost Pareto front that meets its scene's target.
+
+For each model family of `comparisons.figures.accuracy_cost.FAMILY_SPECS` (nutrient3d A, B, C,
+1d, plane; Lagrangian flat and wrinkled; Eulerian polar and Cartesian once ``eulerian.defaults``
+has a ``TABLE``), the script runs the family's ladder of settings and its converged reference
+through the sweep cache (``OUT/cache/accuracy-cost/<part>``: the accuracy-cost figure's own
+cache, so ``biofilm figure accuracy-cost --out OUT`` draws the same runs), measures
+each run's error with the scene's target measure (`comparisons.studies.TARGETS`,
+`comparisons.studies.target_error`), prints the Pareto front (error against solver wall
+time) and the chosen point -- the cheapest run whose error meets the target, which is on
+the front by construction -- beside the table's current default, and with ``--write``
+writes the chosen rows into the tables the code reads:
+
+* ``nutrient3d/defaults.json`` (rows B, C, 1d, plane);
+* the generated block of ``lagrangian/defaults.py`` (rows flat, wrinkled, kinematic = model A);
+* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one.
+
+Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
+machine (the load average is printed): the candidate points (meeting the target, within 3x of
+the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
+``walls.json`` beside the cache, which the figure reads).
+
+``--compare`` times the previous defaults (`OLD`, the single setting every model used before
+the per-model tables) against the tables now, side by side in one invocation, each in a fresh
+process from an empty cache: ``biofilm figure s2`` + ``s3``, and ``biofilm run nutrient3d
+--model C``.
+
+Run: ``python benchmarks/choose_defaults.py [--models nutrient3d-C,lagrangian-flat] [--out DIR]
+[--write] [--quick] [--compare]`` (``--models all``: every family, ``--list``: their names).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: the order the families run in by default (Eulerian ones only when their table exists)
+ORDER = ("nutrient3d-C", "nutrient3d-B", "nutrient3d-1d", "nutrient3d-plane", "nutrient3d-A",
+         "lagrangian-flat", "lagrangian-wrinkled", "eulerian-polar", "eulerian-cartesian")
+
+
+#: the defaults before the per-model tables (one nutrient3d setting for every model, B's figure
+#: setting in comparisons.agar; the Lagrangian 101 nodes everywhere)
+OLD = {
+    "nutrient3d": {"B": {"dr": 0.0125, "dz": 0.00625, "ratio": 1.08, "rtol": 5e-05, "inner_factor": 1.0},
+                   "C": {"dr": 0.025, "dz": 0.015, "ratio": 1.08, "rtol": 0.00025},
+                   "1d": {"dz": 0.015, "ratio": 1.08, "rtol": 0.00025},
+                   "plane": {"dr": 0.025, "ratio": 1.08, "rtol": 0.00025}},
+    "lagrangian": {"flat": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+                   "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 3e-05},
+                   "kinematic": {"nodes": 101, "grading": 300.0, "rtol": 3e-05}},
+}
+
+_PATCH = """
+import json, sys
+import nutrient3d.defaults as nd, lagrangian.defaults as ld
+old = json.loads(sys.argv[1])
+nd.TABLE.clear(); nd.TABLE.update(old["nutrient3d"]); nd.DEFAULTS.clear(); nd.DEFAULTS.update(old["nutrient3d"]["C"])
+ld.TABLE.clear(); ld.TABLE.update(old["lagrangian"])
+from comparisons.cli import main
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def _timed_process(args, old):
+    """Wall time of one ``biofilm`` invocation in a fresh process, with the old tables patched in or not."""
+    import subprocess
+    import sys
+    import time
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    cmd = ([sys.executable, "-c", _PATCH, json.dumps(OLD)] if old else
+           [sys.executable, "-m", "comparisons"]) + args
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, cwd=ROOT)
+    return time.perf_counter() - t0
+
+
+def compare(out, rounds=1):
+    """Old against new defaults, side by side: S2 + S3 from an empty cache, and the CLI model C run."""
+    import shutil
+
+    print(f"\ncompare (each a fresh process, empty cache; load average {os.getloadavg()[0]:.2f})")
+    rows = {}
+    labels = [(f"{kind} {k + 1}", kind == "old") for k in range(rounds) for kind in ("old", "new")]
+    for label, old in labels:
+        d = out / f"compare-{label.replace(' ', '-')}"
+        shutil.rmtree(d, ignore_errors=True)
+        t2 = _timed_process(["figure", "s2", "--out", str(d), "--no-progress"], old)
+        t3 = _timed_process(["figure", "s3", "--out", str(d), "--no-progress"], old)
+        tc = _timed_process(["run", "nutrient3d", "--model", "C", "--no-progress", "--out", str(d / "c.nc")], old)
+        rows[label] = (t2, t3, tc)
+        print(f"   {label:<8} s2 {t2:6.1f} s + s3 {t3:6.1f} s = {t2 + t3:6.1f} s;  run nutrient3d --model C "
+              f"{tc:6.1f} s  (load {os.getloadavg()[0]:.2f})")
+    o = [sum(v[i] for k, v in rows.items() if k.startswith("old")) for i in range(3)]
+    n = [sum(v[i] for k, v in rows.items() if k.startswith("new")) for i in range(3)]
+    print(f"   speed-up (old / new, summed over the rounds): s2 + s3 {(o[0] + o[1]) / (n[0] + n[1]):.2f}x, "
+          f"run --model C {o[2] / n[2]:.2f}x")
+    return rows
+
+
+#: families whose chosen row is not written (the table keeps its row), and why
+PINNED = {
+    "lagrangian-flat": "at the chosen rtol 1e-4 the wrinkle-onset map of tests/test_morphology.py (41 nodes) "
+                       "changes, which the flat scene's target does not measure: kept at rtol 3e-5",
+}
+
+
+def available(specs):
+    """The families that can choose a default now (an Eulerian family needs the generated ``TABLE``
+    block in ``eulerian/defaults.py``, which the Eulerian second-order scheme adds)."""
+    out = []
+    for key in ORDER:
+        if key not in specs:
+            continue
+        if specs[key].table == "eulerian" and "# BEGIN TABLE" not in (ROOT / "eulerian" / "defaults.py").read_text():
+            continue
+        out.append(key)
+    return out
+
+
+def choose(points, bar):
+    """(front indices by cost, index of the chosen point or None): the cheapest point with error <= bar."""
+    import numpy as np
+
+    from comparisons.studies import pareto_front
+
+    wall = np.array([p["wall"] for p in points], float)
+    err = np.array([p["error"] for p in points], float)
+    front = pareto_front(wall, err)
+    ok = [i for i in range(len(points)) if np.isfinite(err[i]) and err[i] <= bar]
+    chosen = min(ok, key=lambda i: wall[i]) if ok else None
+    return front, chosen
+
+
+def _fmt_settings(s, keys):
+    return ", ".join(f"{k} {s[k]:g}" if isinstance(s[k], float) else f"{k} {s[k]}" for k in keys if k in s)
+
+
+def report(fam_spec, fam, front, chosen):
+    """Print one family's points (front marked), the chosen point and the current default."""
+    keys = fam_spec.row_keys
+    pts = fam["points"]
+    print(f"\n== {fam['key']}: {fam['name']}")
+    print(f"   target {fam['target_text']}; reference {fam['reference']}")
+    print(f"   {'settings':<52}{'error':>10}{'wall s':>9}  ")
+    for i in sorted(range(len(pts)), key=lambda i: pts[i]["wall"]):
+        p = pts[i]
+        tags = []
+        if i in front:
+            tags.append("front")
+        if p["default"]:
+            tags.append("current default")
+        if i == chosen:
+            tags.append("CHOSEN")
+        ok = "meets" if p["error"] <= fam["target"] else ""
+        print(f"   {_fmt_settings(p['settings'], keys):<52}{p['error']:>10.2e}{p['wall']:>9.2f}  {ok:<6}"
+              + " ".join(tags))
+    if chosen is None:
+        print("   no point meets the target: the table keeps its row")
+    else:
+        c = pts[chosen]
+        d = next((p for p in pts if p["default"]), None)
+        line = f"   chosen: {_fmt_settings(c['settings'], keys)}: error {c['error']:.2e}, {c['wall']:.2f} s"
+        if d is not None:
+            line += (f"; current default {_fmt_settings(d['settings'], keys)}: error {d['error']:.2e}, "
+                     f"{d['wall']:.2f} s ({d['wall'] / c['wall']:.1f}x the chosen wall time)")
+        print(line)
+
+
+def new_row(fam_spec, current, settings):
+    """The table row of the chosen settings, under the table's names (row keys from the run; a row key
+    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept)."""
+    names = dict(fam_spec.row_names)
+    row = {names.get(k, k): v for k, v in current.items()}
+    for k in fam_spec.row_keys:
+        if k not in settings:
+            row.pop(names.get(k, k), None)
+    row.update(fam_spec.to_table(settings))
+    return row
+
+
+def _py_literal(table):
+    lines = ["TABLE = {"]
+    for name, row in table.items():
+        items = ", ".join(f"{json.dumps(k)}: {v!r}" for k, v in row.items())
+        lines.append(f"    {json.dumps(name)}: {{{items}}},")
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def write_python_table(path, table):
+    """Rewrite the generated ``TABLE = {...}`` block between the markers of a defaults module."""
+    text = path.read_text()
+    pat = re.compile(r"(# BEGIN TABLE[^\n]*\n)(.*?)(\n# END TABLE)", re.S)
+    if not pat.search(text):
+        raise SystemExit(f"{path}: no '# BEGIN TABLE' ... '# END TABLE' block to write")
+    new = pat.sub(lambda m: m.group(1) + _py_literal(table) + m.group(3), text)
+    if new != text:
+        path.write_text(new)
+    return new != text
+
+
+def write_tables(rows_by_table):
+    """Write the chosen rows: {'nutrient3d' | 'lagrangian' | 'eulerian': {row: settings}}."""
+    for table, rows in rows_by_table.items():
+        if not rows:
+            continue
+        if table == "nutrient3d":
+            path = ROOT / "nutrient3d" / "defaults.json"
+            data = json.loads(path.read_text())
+            data["models"].update(rows)
+            path.write_text(json.dumps(data, indent=2) + "\n")
+            print(f"wrote {path.relative_to(ROOT)}: rows {', '.join(rows)}")
+            continue
+        mod = __import__(f"{table}.defaults", fromlist=["TABLE"])
+        full = {**mod.TABLE, **rows}
+        path = ROOT / table / "defaults.py"
+        changed = write_python_table(path, full)
+        print(f"{'wrote' if changed else 'unchanged'} {path.relative_to(ROOT)}: rows {', '.join(rows)}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--models", default=None,
+                    help="comma-separated families (default: every available one; 'all' the same; 'none': no family, "
+                         "e.g. with --compare)")
+    ap.add_argument("--out", type=Path, default=Path("results/figures"),
+                    help="the figures' output folder, whose cache/accuracy-cost holds the runs (default results/figures)")
+    ap.add_argument("--write", action="store_true", help="write the chosen rows into the defaults tables")
+    ap.add_argument("--quick", action="store_true", help="the figure's quick ladders (a smoke run; never written)")
+    ap.add_argument("--list", action="store_true", help="list the families and exit")
+    ap.add_argument("--compare", action="store_true",
+                    help="after the families: time the old defaults against the tables, side by side")
+    ap.add_argument("--rounds", type=int, default=1, help="--compare: alternating old/new rounds (default 1)")
+    ap.add_argument("--repeat", type=int, default=2,
+                    help="time the candidate points (meeting the target, within 3x of the cheapest) this many "
+                         "more times and keep the least wall (default 2; 0: the cached walls only)")
+    args = ap.parse_args(argv)
+
+    from comparisons.figures.accuracy_cost import FAMILY_SPECS, PART, run_family, table_row
+
+    avail = available(FAMILY_SPECS)
+    if args.list:
+        for key in FAMILY_SPECS:
+            print(key, "" if key in avail else "(not available: no defaults table yet)")
+        return {}
+    keys = avail if args.models in (None, "all") else [k.strip() for k in args.models.split(",") if k.strip()]
+    if args.models == "none":
+        keys = []
+    for k in keys:
+        if k not in FAMILY_SPECS:
+            raise SystemExit(f"--models: unknown family {k!r}; one of {', '.join(FAMILY_SPECS)}")
+        if k not in avail:
+            raise SystemExit(f"--models: family {k!r} has no defaults table yet")
+    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at start")
+    rows, summary, families = {}, {}, []
+    for key in keys:
+        spec = FAMILY_SPECS[key]
+        # the accuracy-cost figure's cache folder: `biofilm figure accuracy-cost --out OUT` draws these runs
+        cache = args.out / "cache" / ("accuracy-cost" + ("-quick" if args.quick else "")) / PART[key]
+        fam = run_family(key, cache, args.quick, True, repeat=args.repeat)
+        front, chosen = choose(fam["points"], fam["target"])
+        report(spec, fam, front, chosen)
+        families.append((fam, chosen))
+        d = next((p for p in fam["points"] if p["default"]), None)
+        summary[key] = dict(target=fam["target_text"], front=[fam["points"][i] for i in front],
+                            chosen=None if chosen is None else fam["points"][chosen], current=d)
+        if chosen is not None and key in PINNED:
+            print(f"   not written (pinned): {PINNED[key]}")
+        elif chosen is not None:
+            rows.setdefault(spec.table, {})[spec.row] = new_row(spec, table_row(spec),
+                                                                fam["points"][chosen]["settings"])
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
+    if args.write:
+        if args.quick:
+            raise SystemExit("--write: not from the quick ladders")
+        write_tables(rows)
+    if families:
+        # the accuracy-cost panels of these families, the chosen defaults (the tables after --write) starred
+        from comparisons.figures.accuracy_cost import _draw
+
+        drawn = []
+        for fam, chosen in families:
+            pinned = fam["key"] in PINNED  # the table keeps its row: that is the default drawn
+            pts = [dict(p, previous=p["default"] and not pinned, default=p["default"] if pinned else (i == chosen))
+                   for i, p in enumerate(fam["points"])]
+            drawn.append(dict(fam, points=pts, name=fam["name"] + "\n(star: chosen default, X: previous)"))
+        args.out.mkdir(parents=True, exist_ok=True)
+        _draw(drawn, args.out / "choose-defaults.png")
+        print(f"wrote {args.out / 'choose-defaults.png'}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    if args.compare:
+        summary["compare"] = compare(args.out, args.rounds)
+    with open(args.out / "choose-defaults.json", "w") as fh:
+        json.dump(summary, fh, indent=1, default=lambda v: None if isinstance(v, float) and math.isinf(v) else str(v))
+    return summary
+
+
+if __name__ == "__main__":
+    main()
