@@ -139,6 +139,7 @@ def choose(points, bar):
 
 
 def _fmt_settings(s, keys):
+    keys = tuple(keys) + tuple(k for k in ("transport",) if k in s and k not in keys)  # a variant's scheme too
     return ", ".join(f"{k} {s[k]:g}" if isinstance(s[k], float) else f"{k} {s[k]}" for k in keys if k in s)
 
 

@@ -66,8 +66,8 @@ TARGETS = {
     "lagrangian-wrinkled": Target(1e-2, (("r_b", 0.0), ("stripe_outer_mid", "r_b"), ("zigzag_outer", "r_b")),
                                   "rel. 1e-2 in r_b(6), and in the stripe (tau 3) and zigzag (tau 6) "
                                   "boundaries relative to r_b"),
-    # provisional (the Eulerian second-order scheme chooses its own): r_b(tau) against the Lagrangian solver
-    "eulerian-polar": Target(1e-2, (("r_b", 0.0),), "rel. 1e-2 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
+    # the cross-check's bar (the Eulerian parity issue): r_b(tau) within 1e-3 of the Lagrangian solver's
+    "eulerian-polar": Target(1e-3, (("r_b", 0.0),), "rel. 1e-3 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
     "eulerian-cartesian": Target(1e-2, (("r_b", 0.0),),
                                  "rel. 1e-2 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
 }
@@ -234,7 +234,7 @@ def lagrangian_series(*, friction=20.0, tau_end=3.0, save_every=0.5, nodes=801, 
 
 
 def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every=0.5, method=None, dt=None,
-                   grid="polar"):
+                   grid="polar", transport=None):
     """One Eulerian run on a domain sized for tau_end with spacing dx and eps = eps_factor dx."""
     from chemomech import ConvergenceError, ModelParameters
     from eulerian import solve
@@ -250,7 +250,7 @@ def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every
     t0 = time.perf_counter()
     try:
         ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx, interface_width=eps,
-                   method=method, dt=dt, grid=grid, expected_radius=rb)
+                   method=method, dt=dt, grid=grid, expected_radius=rb, transport=transport)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),

@@ -6,16 +6,31 @@ transport scheme and its tolerances. ``LEGACY`` holds the settings of the earlie
 scheme (first-order upwind transport, py-pde's restarted LSODA), which stays
 selectable as ``transport='upwind'`` for side-by-side benchmarks.
 
-Polar default (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the Lagrangian
-solver with 801 nodes): the r_b error of the MUSCL scheme is set by eps, nearly
-independent of dx (eps = dx: 9.2e-4 at 0.03, 7.3e-4 at 0.027, 6.3e-4 at 0.025, 4.1e-4 at
-0.02), so the interface is as narrow as the grid resolves, eps = dx; dr = 0.025 keeps a
-third below the 1e-3 bar (0.03 is within 8 % of it) for about 2 s (machine loaded).
+Polar default: the row of `TABLE`, chosen by ``benchmarks/choose_defaults.py --models
+eulerian-polar`` as the cheapest point of the accuracy-cost front that meets the scene's target
+(1e-3 relative in r_b(tau), tau = 0.5..3, against the Lagrangian solver with 801 nodes;
+`comparisons.studies.TARGETS`). Its front, measured on the 2-core machine (load average 1.4-2):
+MUSCL with eps = dx scores 3.0e-3 (dx 0.06, 0.25 s), 1.4e-3 (0.04, 0.44 s), 7.7e-4 (0.03,
+0.73 s: chosen), 5.3e-4 (0.025, 1.1 s), 3.4e-4 (0.02, 2.0 s); eps = 2 dx is off the front
+(the r_b error is set by eps, nearly independent of dx), and so is the earlier upwind scheme
+(1.9e-3 at dx 0.02, eps 0.04, 247 s). ``benchmarks/eulerian_bench.py --part compare``, every
+save tau = 0.1..3: r_b error 9.2e-4 at the chosen row, in 1.19 s against 106 s for the earlier
+default (load average 2.8).
 """
+
+#: the grid spacing and interface width per grid, chosen by ``benchmarks/choose_defaults.py``
+#: (polar: the cheapest point of the accuracy-cost front that meets the scene's target,
+#: `comparisons.studies.TARGETS['eulerian-polar']`; cartesian: not chosen yet, the earlier setting)
+# BEGIN TABLE (written by benchmarks/choose_defaults.py)
+TABLE = {
+    "polar": {"dr": 0.03, "eps_cells": 1.0},
+    "cartesian": {"dr": 0.08, "eps_cells": 1.6},
+}
+# END TABLE
 
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {
-    "polar": dict(dr=0.025, eps_cells=1.0, method="LSODA", transport="muscl", integrator="banded"),
+    "polar": dict(TABLE["polar"], method="LSODA", transport="muscl", integrator="banded"),
     "cartesian": dict(dr=0.08, eps_cells=1.6, method="runge-kutta", transport="upwind", integrator="py-pde"),
 }
 #: the earlier polar scheme, selected by ``transport='upwind'`` (settings of the 2026 default run)

@@ -28,19 +28,16 @@ old and new run side by side by name.
 Measured here (benchmarks/eulerian_bench.py, xi = 20, tau 0 -> 3, against the Lagrangian
 solver with 801 nodes; machine loaded, 2 shared cores, load average ~5.5):
 
-* default scene, side by side in one process (part ``compare``): the earlier default
-  (upwind, 250 cells, dx = 0.02, eps = 0.04, py-pde's restarted LSODA) took 154 s, r_b
-  error 2.02e-3; the new default (MUSCL, dx = eps = 0.025, 200 cells, banded LSODA: 4008 rhs
-  calls, 270 Jacobians) 2.3 s, r_b error 6.3e-4: 66x faster (a second run, with tests
-  running beside it: 165 s against 5.2 s, 32x). Interior profiles of the new default (0.2 <= r <= r_b - 0.4, relative to the
-  profile maximum): v 2.1e-3, c 4.4e-3, sigma_tt 1.1e-3 (1.3e-3 with the axis cells), against
-  1.1e-2, 1.3e-2, 5.5e-3 for the old. The earlier transport and grid with the new integrator
-  took 2.8 s with the old errors: the integrator gives the speed, the transport and the
-  narrower interface the accuracy. The r_b error is set by eps (9.2e-4 at eps = dx = 0.03,
-  4.1e-4 at 0.02), nearly independent of dx (1.33e-3 at dx = eps = 0.04, 1.59e-3 at
-  dx = 0.01, eps = 0.04). The whole command ``biofilm run eulerian --tau-end 3`` (with its
-  coarse Lagrangian run sizing the domain, imports and numba's cache loading) took 8.9 s wall
-  for 4.2 s CPU at load average 4.9;
+* default scene, side by side in one process (part ``compare``, load average 2.8): the earlier
+  default (upwind, 250 cells, dx = 0.02, eps = 0.04, py-pde's restarted LSODA) took 106 s, r_b
+  error 2.02e-3; the default (MUSCL, dx = eps = 0.03 as `eulerian.defaults.TABLE` has it, 167
+  cells, banded LSODA: 3397 rhs calls, 224 Jacobians) 1.19 s, r_b error 9.2e-4: 89x faster.
+  Interior profiles (0.2 <= r <= r_b - 0.4, relative to the profile maximum): v 2.8e-3,
+  c 5.9e-3, sigma_tt 1.7e-3, against 1.1e-2, 1.3e-2, 5.5e-3 for the earlier default. The earlier
+  transport and grid with the new integrator took 2.1 s with the old errors: the integrator
+  gives the speed, the transport and the narrower interface the accuracy. The r_b error is set
+  by eps (9.2e-4 at eps = dx = 0.03, 6.3e-4 at 0.025, 4.1e-4 at 0.02), nearly independent of dx
+  (1.33e-3 at dx = eps = 0.04, 1.59e-3 at dx = 0.01, eps = 0.04);
 * observed order in dx at fixed eps = 0.04 (dx = 0.04, 0.02, 0.01, self-convergence of the
   interior profiles 0.2 <= r <= r_b - 0.4 at tau = 1, 2, 3, finer runs cell-averaged onto the
   coarse cells; part ``order``): MUSCL 2.6 (R0), 3.7 (lambda_g), 2.05 (sigma_tt), 1.4 (v),
@@ -116,7 +113,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         [-domain, domain]^2 (no symmetry assumed).
     cells : int, optional
         Cells across the domain radius (polar) or per side (cartesian); default from
-        `DEFAULTS` (dr = 0.025 polar with MUSCL, 0.02 with ``transport='upwind'``; 0.08 cartesian).
+        `DEFAULTS` (dr = 0.03 polar with MUSCL, 0.02 with ``transport='upwind'``; 0.08 cartesian).
     interface_width : float, optional
         eps, lab-frame interface width (default dr polar with MUSCL, 2 dr with upwind,
         1.6 dx cartesian).

@@ -207,11 +207,49 @@ def test_default_meets_its_target_coarse(key):
 def test_default_meets_its_target_against_the_converged_reference(key):
     """The table's row meets the scene's target against the family's finest run (what choose_defaults measured)."""
     fam = FAMILY_SPECS[key]
-    if fam.table == "eulerian":
-        pytest.skip("the Eulerian rows are chosen once the second-order scheme lands (no TABLE block yet)")
+    if key == "eulerian-cartesian":
+        pytest.skip("the Cartesian row is not chosen yet (its family takes hours on this machine)")
     target = TARGETS[key]
+    if fam.table == "eulerian":
+        from comparisons import studies
+
+        row = _eulerian_row(key)
+        err = target_error(target, studies.eulerian_point(**fam.base, **row),
+                           studies.lagrangian_series(**fam.reference))
+        print(f"{key}: default error {err:.2e} against the Lagrangian solver (target {target.bar:g})")
+        assert err <= target.bar
+        return
     _, ref = fam.settings(False)
     task = _task(key)
     err = target_error(target, task(**_default_settings(key)), task(**ref))
     print(f"{key}: default error {err:.2e} against the converged reference (target {target.bar:g})")
     assert err <= target.bar
+
+
+def _eulerian_row(key):
+    """The Eulerian table row as `comparisons.studies.eulerian_point` settings (dx, eps = eps_factor dx)."""
+    import eulerian.defaults as ed
+
+    row = ed.TABLE[key.split("-", 1)[1]]
+    return dict(dx=row["dr"], eps_factor=row["eps_cells"])
+
+
+def test_eulerian_polar_default_meets_its_target_coarse():
+    """The coarse version of the Eulerian polar check (tau 0-1, Lagrangian 401 nodes, rtol 1e-7): the
+    table's row meets the target and the spacing doubled (eps with it) scores a larger error (measured
+    7.7e-4 and 3.0e-3: the largest difference comes before tau = 1, so the row scores 7.7e-4 to tau = 3 too)."""
+    from comparisons import studies
+
+    import eulerian.defaults as ed
+
+    assert ed.DEFAULTS["polar"]["dr"] == ed.TABLE["polar"]["dr"]
+    assert ed.DEFAULTS["polar"]["eps_cells"] == ed.TABLE["polar"]["eps_cells"]
+    target = TARGETS["eulerian-polar"]
+    row = _eulerian_row("eulerian-polar")
+    ref = studies.lagrangian_series(tau_end=1.0, nodes=401, rtol=1e-7)
+    e_default = target_error(target, studies.eulerian_point(tau_end=1.0, **row), ref)
+    e_coarse = target_error(target, studies.eulerian_point(tau_end=1.0, dx=2 * row["dx"],
+                                                           eps_factor=row["eps_factor"]), ref)
+    print(f"eulerian-polar: default error {e_default:.2e}, doubled {e_coarse:.2e}")
+    assert e_default <= target.bar
+    assert e_coarse > e_default

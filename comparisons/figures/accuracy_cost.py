@@ -180,9 +180,12 @@ FAMILY_SPECS = {
     "eulerian-polar": Family(
         key="eulerian-polar", name="Eulerian phase field, polar grid (xi = 20, tau 0-3)", table="eulerian",
         task="eulerian_point", base=dict(grid="polar", tau_end=3.0),
-        ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.1, 0.08, 0.04, 0.02, 0.01) for e in (2.0, 1.0)),
+        # MUSCL (the default transport) at eps = dx and 2 dx, and the earlier upwind scheme beside it
+        ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.06, 0.04, 0.03, 0.025, 0.02) for e in (2.0, 1.0))
+        + tuple(dict(dx=d, eps_factor=2.0, transport="upwind") for d in (0.04, 0.02)),
         reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
-        quick_ladder=(dict(dx=0.1, eps_factor=2.0),), quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
+        quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0, transport="upwind")),
+        quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
         quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
     "eulerian-cartesian": Family(
@@ -203,8 +206,8 @@ def _row_settings(family, settings):
 
 def _is_row(family, settings, row):
     """True if ``settings`` are the row ``row`` (every row key equal; lagrangian rows carry the grading too)."""
-    return bool(row) and all(k in settings and float(settings[k]) == float(row[k]) for k in family.row_keys
-                             if k in row)
+    return bool(row) and not settings.get("transport") and all(
+        k in settings and float(settings[k]) == float(row[k]) for k in family.row_keys if k in row)
 
 
 #: the wall time of every point as the choice of the defaults measured it (``benchmarks/choose_defaults.py``
@@ -344,35 +347,8 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
                 metric="max rel. error of r_b(tau), tau 0-5", points=points)
 
 
-def _eulerian_family(cache, quick, progress, scheduler=None):
-    """Eulerian polar grid: (dx, eps = 2 dx) with LSODA, and explicit Euler; reference: the Lagrangian solver."""
-    from comparisons.studies import eulerian_point, lagrangian_series
-
-    tau_end = 0.5 if quick else 3.0
-    ref = run_sweep(lagrangian_series, [dict(tau_end=tau_end, nodes=401 if quick else 801)], cache_dir=cache,
-                    workers=1, progress=False)[0]
-    if quick:
-        settings = [dict(dx=0.1), dict(dx=0.1, method="explicit", dt=1e-3)]
-    else:
-        settings = [dict(dx=0.1), dict(dx=0.08), dict(dx=0.04), dict(dx=0.02), dict(dx=0.01),
-                    dict(dx=0.04, eps_factor=1.0), dict(dx=0.02, eps_factor=1.0),
-                    dict(dx=0.08, method="explicit", dt=5e-4), dict(dx=0.04, method="explicit", dt=1.2e-4)]
-    settings = [dict(s, tau_end=tau_end) for s in settings]
-    res = run_sweep(eulerian_point, settings, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
-                    desc="eulerian")
-    points = []
-    for s, r in zip(settings, res):
-        err = np.inf if r["status"] != "ok" else relative_error(r["r_b"], np.interp(r["tau"], ref["tau"], ref["r_b"]))
-        points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"],
-                           default=(s["dx"] == 0.02 and "method" not in s and "eps_factor" not in s)))
-    return dict(name=f"Eulerian phase field, polar grid (xi = 20, tau 0-{tau_end:g})",
-                reference="the Lagrangian solver (801 nodes, rtol 1e-7)" if not quick else
-                "the Lagrangian solver (401 nodes, rtol 1e-7)",
-                metric="max rel. difference of r_b(tau)", points=points)
-
-
 FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkled", _spec_family("lagrangian-wrinkled")),
-            ("eulerian", _eulerian_family), ("nutrient3d", _spec_family("nutrient3d-C")),
+            ("eulerian", _spec_family("eulerian-polar")), ("nutrient3d", _spec_family("nutrient3d-C")),
             ("nutrient3d-B", _spec_family("nutrient3d-B")), ("nutrient3d-1d", _spec_family("nutrient3d-1d")),
             ("nutrient3d-plane", _spec_family("nutrient3d-plane")), ("nutrient3d-A", _spec_family("nutrient3d-A")),
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
