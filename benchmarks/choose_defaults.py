@@ -108,6 +108,10 @@ def compare(out, rounds=1):
 PINNED = {
     "lagrangian-flat": "at the chosen rtol 1e-4 the wrinkle-onset map of tests/test_morphology.py (41 nodes) "
                        "changes, which the flat scene's target does not measure: kept at rtol 3e-5",
+    "lagrangian-wrinkled": "the wrinkle runs of the figures, `biofilm run lagrangian --critical-stress` and "
+                           "`lagrangian.solve` must be the same run (tests/test_morphology.py), and the solver "
+                           "has one default rtol; the chosen rtol 1e-3 (6.5e-3 against the 1e-2 target) waits "
+                           "for a physics-dependent default there: kept at the flat row, which scores 4.5e-3",
 }
 
 
