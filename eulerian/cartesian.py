@@ -76,7 +76,7 @@ from .model import PACK
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
-           "reference_radius"]
+           "reference_radius", "cartesian_euler_steps"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -541,3 +541,22 @@ def jacobian_pattern(nfields, cells):
     one = sparse.diags([np.ones(n - abs(k)) for k in (-1, 0, 1)], (-1, 0, 1))
     block = sparse.kron(one, one, format="csr")
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
+
+
+@nb.njit(cache=True, error_model="numpy")
+def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work):
+    """`steps` explicit Euler steps in place, data <- data + dt f(data) (f = `cartesian_rate_numba`).
+
+    The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`), compiled with the loop.
+    Stops before applying a non-finite rate; returns (steps done, time reached), time reached
+    t + i dt as py-pde counts it.
+    """
+    for i in range(steps):
+        cartesian_rate_numba(data, dx, dy, x0, y0, p, work)
+        if not np.all(np.isfinite(work)):
+            return i, t + i * dt
+        for k in range(data.shape[0]):
+            for a in range(data.shape[1]):
+                for b in range(data.shape[2]):
+                    data[k, a, b] = data[k, a, b] + dt * work[k, a, b]
+    return steps, t + steps * dt

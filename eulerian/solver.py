@@ -288,6 +288,19 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         finally:
             bar.close()
         solver_kw = None
+    elif method == "explicit" and grid == "cartesian" and backend == "numba":
+        integrator = "compiled"
+        try:
+            stats = _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except SystemError as exc:
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
+        finally:
+            bar.close()
+        solver_kw = None
     elif method == "explicit":
         solver_kw = dict(solver="euler", adaptive=False, dt=dt)
     elif method == "runge-kutta":
@@ -441,6 +454,69 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
         state.data[...] = deinterleave(y, n)
         health.handle(state, float(t))
     return counts
+
+
+#: explicit Euler steps per compiled call between the saved times: an interrupt (Ctrl-C) is seen
+#: between chunks, within ~0.1-0.5 s at 60 x 60 cells
+EULER_CHUNK = 64
+
+
+def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
+    """Explicit Euler on the Cartesian grid, the numba rhs and the update compiled together.
+
+    The time line is py-pde's fixed-step Euler's (``solver='euler', adaptive=False``) step for
+    step: from each saved time to the next, round(interval/dt) steps (at least one), the state
+    saved when the time reached exceeds the saved time minus dt/2 (at the end: minus 1e-6 dt),
+    the saved times accumulated as py-pde's `ConstantInterrupts` does. So the two paths give the
+    same saved states up to the rounding of numba's rhs against numpy's (tests/test_eulerian_cartesian.py).
+    A non-finite rate stops the run with `ConvergenceError` at the step where it appeared.
+    """
+    from .cartesian import cartesian_euler_steps
+
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    p = eq.constants.copy()
+    data = np.ascontiguousarray(state.data)
+    work = np.empty_like(data)
+    atol_loop, atol_end = 0.5 * dt, 1e-6 * dt
+    t, steps_done = 0.0, 0
+    _handle(health, state, data, t, 0.0, atol_loop)
+    t_save = _next_interrupt(0.0, save_every, t)
+    while t < tau_end - atol_end:
+        t_next = min(t_save, tau_end)
+        steps = max(1, round((t_next - t) / dt))
+        for first in range(0, steps, EULER_CHUNK):
+            chunk = min(steps - first, EULER_CHUNK)
+            done, t_bad = cartesian_euler_steps(data, t + first * dt, chunk, dt, dx, dy, x0, y0, p, work)
+            steps_done += done
+            if done < chunk:
+                raise ConvergenceError("non-finite right-hand side (the explicit step blew up; a smaller dt "
+                                       "is needed)", tau=t_bad)
+        t = t + (steps - 1) * dt + dt  # py-pde's count of the time reached
+        atol = atol_loop if t < tau_end - atol_end else atol_end
+        if _handle(health, state, data, t, t_save, atol):
+            t_save = _next_interrupt(t_save, save_every, t)
+    return {"rhs": steps_done, "steps": steps_done}
+
+
+def _handle(health, state, data, t, t_save, atol):
+    """Pass the state to `health` if `t` is past the saved time `t_save` within `atol` (py-pde's rule)."""
+    if t > t_save - atol:
+        state.data[...] = data
+        health.handle(state, t)
+        return True
+    return False
+
+
+def _next_interrupt(t_next, every, t):
+    """py-pde's `ConstantInterrupts.next`: the next saved time after `t`."""
+    t_next += every
+    if t_next <= t:
+        t_next += every * math.ceil((t - t_next) / every)
+        if t_next < t:
+            t_next += every
+    return t_next
 
 
 #: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
