@@ -70,17 +70,24 @@ import numba as nb
 import numpy as np
 from numba.extending import register_jitable
 
-from chemomech.kernels import incompressible_membrane_2d_k
+from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
+                               film_stress_2d_k, incompressible_membrane_2d_k)
 
 from .model import PACK
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
-           "reference_radius", "cartesian_euler_steps"]
+           "reference_radius", "cartesian_euler_steps", "film_law_numpy", "principal_stretches_2d", "PHYSICS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
     "phi_ref", "uniform", "kappa"))
+_CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
+    "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic", "yield_stress",
+    "hardening_exponent"))
+#: physics implemented beyond the flat incompressible film (read by `eulerian.solver`); uniform growth
+#: is part of the growth law (``PACK['uniform']``)
+PHYSICS = ("compressible", "wrinkling", "deformation")
 #: K of the uptake Q_0 c/(K + c) (params.half_rate; the growth law's half_rate is a placeholder for
 #: uniform growth, see `eulerian.model.PACK`)
 _KU = PACK["uptake_half_rate"]
@@ -179,6 +186,55 @@ def _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres):
     return phi, gamma, Txx, Txy, Tyy
 
 
+def _plain(p):
+    """True for the flat incompressible film (the earlier kernel, kept bit for bit)."""
+    return p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0
+
+
+def principal_stretches_2d(F11, F12, F21, F22, lam):
+    """Array form of `chemomech.kernels.principal_stretches_2d_k`: a1 >= a2 and (cos, sin) of a1."""
+    l2 = lam * lam
+    b11 = (F11 * F11 + F12 * F12) / l2
+    b12 = (F11 * F21 + F12 * F22) / l2
+    b22 = (F21 * F21 + F22 * F22) / l2
+    det = (F11 * F22 - F12 * F21) / l2
+    a1 = np.sqrt(0.5 * (b11 + b22) + np.hypot(0.5 * (b11 - b22), b12))
+    ang = 0.5 * np.arctan2(2.0 * b12, b11 - b22)
+    a2 = det / a1
+    c, s = np.cos(ang), np.sin(ang)
+    diag = b12 == 0.0  # principal frame already: the diagonal as it is (as the kernel)
+    swap = diag & (b11 < b22)
+    a1 = np.where(diag, np.sqrt(np.where(swap, b22, b11)), a1)
+    a2 = np.where(diag, np.sqrt(np.where(swap, b11, b22)), a2)
+    c = np.where(diag, np.where(swap, 0.0, 1.0), c)
+    s = np.where(diag, np.where(swap, 1.0, 0.0), s)
+    return a1, a2, c, s
+
+
+def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
+    """phi, rho, gamma, T = gamma sigma (xx, xy, yy) and the friction factor q_w of the packed law.
+
+    The readable reference: the film law of `chemomech` (`eulerian.polar.membrane_numpy`: the
+    incompressible, compressible or deformation-theory stress, relaxed by the wrinkling closure)
+    evaluated at the principal elastic stretches a1 >= a2 of F_e = A^-1/lambda_g ('rr' = a1,
+    'tt' = a2, the roles of `chemomech.kernels.film_stress_2d_k`) and rotated back to the lab
+    frame; rho = 1/J_e = lambda_g^2 det A. The flat incompressible film is `_tension` itself.
+    """
+    if _plain(p):
+        phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres)
+        return phi, gamma, gamma, Txx, Txy, Tyy, np.ones_like(gamma)
+    from .polar import membrane_numpy
+
+    det = a11 * a22 - a12 * a21
+    a1, a2, c, s = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
+    m = membrane_numpy(a1, a2, p)
+    T1, T2 = m["T_rr"], m["T_tt"]
+    Txx, Txy, Tyy = c * c * T1 + s * s * T2, c * s * (T1 - T2), s * s * T1 + c * c * T2
+    d = _distance(a11, a12, a21, a22, chx, chy, centres)
+    phi = 0.5 * (1.0 - np.tanh(d / eps))
+    return phi, lam * lam * det, m["gamma"], Txx, Txy, Tyy, m["q"]
+
+
 def _rate(data, dx, dy, x0, y0, p):
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
@@ -191,7 +247,7 @@ def _rate(data, dx, dy, x0, y0, p):
     a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
     a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
     a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
-    phi, rho, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps, centres)
+    phi, rho, _, Txx, Txy, Tyy, qw = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p)
     # x-faces (n+1, m): compact d/dx, averaged d/dy
     a12g, a22g = _pad(a12, 1), _pad(a22, 1)
     fx11 = (Xg[1:, 1:-1] - Xg[:-1, 1:-1]) / dx
@@ -201,7 +257,7 @@ def _rate(data, dx, dy, x0, y0, p):
     fxX = 0.5 * (Xg[1:, 1:-1] + Xg[:-1, 1:-1])
     fxY = 0.5 * (Yg[1:, 1:-1] + Yg[:-1, 1:-1])
     fxl = np.exp(0.5 * (qg[1:, 1:-1] + qg[:-1, 1:-1]))
-    ph_x, _, Sxx, Sxy, _ = _tension(fx11, fx12, fx21, fx22, fxX, fxY, fxl, eps, centres)
+    ph_x, _, _, Sxx, Sxy, _, _ = film_law_numpy(fx11, fx12, fx21, fx22, fxX, fxY, fxl, eps, centres, p)
     # y-faces (n, m+1)
     a11g, a21g = _pad(a11, 1), _pad(a21, 1)
     fy12 = (Xg[1:-1, 1:] - Xg[1:-1, :-1]) / dy
@@ -211,12 +267,12 @@ def _rate(data, dx, dy, x0, y0, p):
     fyX = 0.5 * (Xg[1:-1, 1:] + Xg[1:-1, :-1])
     fyY = 0.5 * (Yg[1:-1, 1:] + Yg[1:-1, :-1])
     fyl = np.exp(0.5 * (qg[1:-1, 1:] + qg[1:-1, :-1]))
-    ph_y, _, _, Ryx, Ryy = _tension(fy11, fy12, fy21, fy22, fyX, fyY, fyl, eps, centres)
+    ph_y, _, _, _, Ryx, Ryy, _ = film_law_numpy(fy11, fy12, fy21, fy22, fyX, fyY, fyl, eps, centres, p)
     Fxx, Fxy = ph_x * Sxx, ph_x * Sxy  # x-face fluxes of rows x and y of phi T
     Gxy, Gyy = ph_y * Ryx, ph_y * Ryy  # y-face fluxes
     divx = (Fxx[1:] - Fxx[:-1]) / dx + (Gxy[:, 1:] - Gxy[:, :-1]) / dy
     divy = (Fxy[1:] - Fxy[:-1]) / dx + (Gyy[:, 1:] - Gyy[:, :-1]) / dy
-    den = xi * (phi + pc)
+    den = xi * (1.0 + phi * (qw - 1.0)) * (phi + pc)  # the wrinkles' excess friction phi-weighted (polar's)
     vx, vy = divx / den, divy / den
     # ghost flow: point sources at the centres, each with the interface flux Q_k = -int v.grad phi
     # over the cells nearest to its centre
@@ -290,6 +346,21 @@ _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
+    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime)."""
+    if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
+        ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
+        return ph, g, g, Txx, Txy, Tyy, 1.0
+    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
+    closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
+    det = a11 * a22 - a12 * a21
+    g, Txx, Txy, Tyy, _, _, qf, _ = film_stress_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law,
+                                                     p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure, True, True)
+    d = _distance(a11, a12, a21, a22, chx, chy, centres)
+    return 0.5 * (1.0 - np.tanh(d / eps)), lam * lam * det, g, Txx, Txy, Tyy, qf
+
+
+@nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops."""
     X, Y, q, c = data[0], data[1], data[2], data[3]
@@ -301,16 +372,18 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     A = np.empty((4, n, m))
     phi = np.empty((n, m))
     rho = np.empty((n, m))
+    qw = np.empty((n, m))
     for i in range(n):
         for j in range(m):
             A[0, i, j] = (Xg[i + 2, j + 1] - Xg[i, j + 1]) / (2 * dx)
             A[1, i, j] = (Xg[i + 1, j + 2] - Xg[i + 1, j]) / (2 * dy)
             A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
             A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
-            ph, g, _, _, _ = _tension_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                         np.exp(q[i, j]), eps, centres)
+            ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
+                                             np.exp(q[i, j]), eps, centres, p)
             phi[i, j] = ph
-            rho[i, j] = g
+            rho[i, j] = rh
+            qw[i, j] = qf
     Ag = np.empty((4, n + 2, m + 2))
     for k in range(4):
         Ag[k] = _pad_nb(A[k], 1)
@@ -318,22 +391,22 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     Fxy = np.empty((n + 1, m))
     for i in range(n + 1):
         for j in range(m):
-            ph, _, Sxx, Sxy, _ = _tension_pt(
+            ph, _, _, Sxx, Sxy, _, _ = _law_pt(
                 (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (Ag[1, i + 1, j + 1] + Ag[1, i, j + 1]),
                 (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (Ag[3, i + 1, j + 1] + Ag[3, i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p)
             Fxx[i, j] = ph * Sxx
             Fxy[i, j] = ph * Sxy
     Gxy = np.empty((n, m + 1))
     Gyy = np.empty((n, m + 1))
     for i in range(n):
         for j in range(m + 1):
-            ph, _, _, Ryx, Ryy = _tension_pt(
+            ph, _, _, _, Ryx, Ryy, _ = _law_pt(
                 0.5 * (Ag[0, i + 1, j + 1] + Ag[0, i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
                 0.5 * (Ag[2, i + 1, j + 1] + Ag[2, i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
     phig = _pad_nb(phi, 1)
@@ -345,7 +418,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
             y = y0 + (j + 0.5) * dy
-            den = xi * (phi[i, j] + pc)
+            den = xi * (1.0 + phi[i, j] * (qw[i, j] - 1.0)) * (phi[i, j] + pc)
             vx[i, j] = ((Fxx[i + 1, j] - Fxx[i, j]) / dx + (Gxy[i, j + 1] - Gxy[i, j]) / dy) / den
             vy[i, j] = ((Fxy[i + 1, j] - Fxy[i, j]) / dx + (Gyy[i, j + 1] - Gyy[i, j]) / dy) / den
             gpx = (phig[i + 2, j + 1] - phig[i, j + 1]) / (2 * dx)
@@ -446,7 +519,7 @@ def cartesian_measure(grid, p):
 
         X, Y = data[0], data[1]
         a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
-        phi, rho, *_ = _tension(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps, centres)
+        phi, rho, *_ = film_law_numpy(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps, centres, p)
         det = a11 * a22 - a12 * a21
         radii, widths, edges = [], [], []
         for k, a in rays:
@@ -503,7 +576,7 @@ def cartesian_fields(health, grid, p):
         X, Y, q = data[0], data[1], data[2]
         a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
         lam = np.exp(q)
-        phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, X, Y, lam, eps, centres)
+        phi, _, gamma, Txx, Txy, Tyy, _ = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p)
         srr = (er[0] ** 2 * Txx + 2 * er[0] * er[1] * Txy + er[1] ** 2 * Tyy) / gamma
         stt = (er[1] ** 2 * Txx - 2 * er[0] * er[1] * Txy + er[0] ** 2 * Tyy) / gamma
         s1, s2 = principal_stresses(Txx / gamma, Txy / gamma, Tyy / gamma)

@@ -164,12 +164,12 @@ def test_inocula_refused_on_the_polar_grid():
 
 @pytest.fixture(scope="module")
 def merge_runs():
-    """The quick figure's runs (dx = 0.2, eps = 0.32, explicit Euler dt = 2.5e-4, to tau = 1): two colonies,
+    """The quick figure's runs (`SETTINGS[True]`: dx = 0.25, eps = 0.3, explicit Euler, to tau = 1): two colonies,
     the single colony on the same cells, the polar run at the same (dx, eps)."""
     from comparisons.figures.merge import SETTINGS, run_pair
 
     st = SETTINGS[True]
-    return run_pair(st["dx"], st["tau_end"], st["dt"], save_every=0.05, cache_dir=None)
+    return run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], save_every=0.05, cache_dir=None)
 
 
 @pytest.mark.slow  # ~2-4 min: two Cartesian runs through the merge

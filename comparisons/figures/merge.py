@@ -28,8 +28,10 @@ outward radius equals the single colony's within 3e-6.
 
 Wrinkling on the Cartesian grid is not implemented (the chemomech 2D closure
 kernels are not wired into `eulerian.cartesian`), so no pattern panel is drawn.
-Runs: explicit Euler with the numpy right-hand side (py-pde's adaptive
+Runs: explicit Euler at a fixed step, compiled with the numba right-hand side
+(`eulerian.solver`, the same states as py-pde's Euler stepper; py-pde's adaptive
 Runge-Kutta recompiles its stepper for every solve, ~100 s on the loaded machine).
+The step is set by stability (dt ~ dx^2), not accuracy.
 """
 
 from __future__ import annotations
@@ -40,13 +42,20 @@ import numpy as np
 
 NAME = "merge"
 CENTRES = ((-1.5, 0.0), (1.5, 0.0))
-#: numerics: grid spacing dx, eps = 1.6 dx (the Cartesian default ratio), final time, explicit Euler step
-#: (at dx = 0.15 with two colonies: 8e-4 blew up before tau = 0.5, 3e-4 at tau = 0.78 in the ghost
-#: material beside the symmetry line, 1.5e-4 ran to 1.2; measured). The mass drift grows after contact
-#: (1.8 % at tau = 1.2, dx = 0.15), close to the solver's 2 % limit: the runs stop at tau = 1.2.
+#: numerics: grid spacing dx, interface width eps, final time, explicit Euler step.
+#: Full: eps = 1.6 dx (the Cartesian default ratio); at dx = 0.15 with two colonies: dt = 8e-4 blew up
+#: before tau = 0.5, 3e-4 at tau = 0.78 in the ghost material beside the symmetry line, 1.5e-4 ran to
+#: 1.2 (measured). The mass drift grows after contact (1.8 % at tau = 1.2, dx = 0.15), close to the
+#: solver's 2 % limit: the runs stop at tau = 1.2.
+#: Quick: the quick figure's earlier eps = 0.3 on a coarser grid, dx = 0.25 (eps = 1.2 dx): measured
+#: side by side against dx = 0.1875 at the same eps, contact at tau = 0.325 against 0.326, outward
+#: radius at tau = 1 1.599 against 1.600, towards the other 1.184 against 1.200, mass drift 2.6 %
+#: against 2.8 %; the runs take ~1/2.5 of the time. dt = 7e-4 blew up at tau = 0.88 (9e-4 at 0.74),
+#: 5e-4 ran; 4.5e-4 is used.
 #: dx divides 1.5, so that both grids have even cell counts with the centres on cell faces, cell for
 #: cell alike about each colony's centre (and x = 0 a face: no cell equidistant from both centres)
-SETTINGS = {True: dict(dx=0.1875, tau_end=1.0, dt=2.2e-4), False: dict(dx=0.15, tau_end=1.2, dt=1.5e-4)}
+SETTINGS = {True: dict(dx=0.25, eps=0.3, tau_end=1.0, dt=4.5e-4),
+            False: dict(dx=0.15, eps=0.24, tau_end=1.2, dt=1.5e-4)}
 #: relative difference between the inward and the outward radius that marks contact (`touch_time`)
 CONTACT = 0.01
 
@@ -64,7 +73,8 @@ def _domain(dx, tau_end, eps):
     return float(half), float(half + 1.5)
 
 
-def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False):
+def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False, mass_tolerance=0.05,
+             eps=None):
     """The two-colony run, the single colony on the same cells and the polar run at the same (dx, eps).
 
     Returns dict(two=, single=, polar=) of Datasets (cached in ``cache_dir`` when given).
@@ -77,11 +87,12 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
     from ..scenes import run_scene
 
     params = ModelParameters(friction=20.0)
-    eps = 1.6 * dx
+    eps = 1.6 * dx if eps is None else float(eps)
     half1, half2 = _domain(dx, tau_end, eps)
     # the diffuse-domain mass drift grows after contact (1.8 % at tau = 1.2, dx = 0.15): the run guard is
     # raised from 2 % to 5 %; the drift itself is drawn, printed and tested (tests/test_merge.py)
-    num = dict(interface_width=eps, method="explicit", dt=dt, progress=progress, mass_tolerance=0.05)
+    num = dict(interface_width=eps, method="explicit", dt=dt, progress=progress,
+               mass_tolerance=mass_tolerance)
     scene = Scene(name="merge", params=params, inocula=CENTRES, tau_end=tau_end, save_every=save_every)
     jobs = {
         "two": lambda: run_scene(scene, cells=int(round(2 * half2 / dx)), domain=half2, **num),
@@ -181,7 +192,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
     st = SETTINGS[bool(quick)]
-    runs = run_pair(st["dx"], st["tau_end"], st["dt"], cache_dir=out_dir / "cache", progress=progress)
+    runs = run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], cache_dir=out_dir / "cache", progress=progress)
     two, single, polar = runs["two"], runs["single"], runs["polar"]
     tau = two["tau"].values
     t_touch = touch_time(two)
