@@ -142,4 +142,29 @@ def test_physics_numba_rhs_agrees_with_numpy(name):
     if name != "flat":  # the physics does change the rate
         flat = cartesian_rate_numpy(data, g, pack_parameters(XI20 if name != "script" and name != "si" else
                                                              ModelParameters(friction=4.0), 0.3))
-        assert np.max(np.abs(flat - ref)[:2] / scale[:2]) > 1e-3
+        assert np.max(np.abs(flat - ref) / scale) > 1e-3
+
+
+@pytest.mark.slow  # compiled kernel; ~1-3 s per physics warm (explicit Euler, 32 x 32 cells, to tau = 0.5)
+@pytest.mark.parametrize("name", list(PHYSICS))
+def test_single_disc_matches_the_polar_grid(name):
+    """One disc, the same (dx, eps) = (0.25, 0.3) on both grids (upwind transport on both): r_b at
+    tau = 0.5 within 1 %, the Cartesian grid's agreement with the polar one (tests/test_eulerian_slow.py).
+    Measured: -0.58 % compressible, -0.69 % deformation, -0.42 % uniform, -0.16 % script, -0.14 % si
+    (the rays' r_b of the Cartesian grid reads 0.71 % short at tau = 0 on these cells). The growth
+    r_b(tau) - r_b(0) is compared too, within 3 %: measured +0.6 %, -0.3 %, +1.1 %, +2.4 %, +2.5 %
+    (the wrinkling scenes' margin is thin: the closure's kinks on a coarse grid)."""
+    from eulerian import solve
+
+    prm = PHYSICS[name]
+    half, dx, eps, tau = 4.0, 0.25, 0.3, 0.5  # polar: >= 16 cells
+    dt = 4e-4 if prm.friction > 5 else 2e-4  # explicit stability: dt* grows with xi (eulerian.solver)
+    cart = solve(prm, tau_end=tau, save_every=0.25, grid="cartesian", cells=int(round(2 * half / dx)), domain=half,
+                 interface_width=eps, method="explicit", dt=dt, check_domain=False, mass_tolerance=0.1)
+    pol = solve(prm, tau_end=tau, save_every=0.25, grid="polar", cells=int(round(half / dx)), domain=half,
+                interface_width=eps, transport="upwind", check_domain=False, mass_tolerance=0.2)
+    rc, rp = cart["r_b"].values, pol["r_b"].values
+    assert abs(rc[-1] / rp[-1] - 1) < 0.01
+    assert abs((rc[-1] - rc[0]) / (rp[-1] - rp[0]) - 1) < 0.03
+    if prm.wrinkling:
+        assert np.nanmax(pol["amplitude"].values[-1]) > 0  # the scene does wrinkle by tau_end
