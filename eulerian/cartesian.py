@@ -2,16 +2,28 @@
 
 State: the reference map chi = (chi_x, chi_y), q = ln lambda_g, c and s on
 N x N cells of [-L, L]^2. With A = grad chi (A_ij = d chi_i/d x_j),
-F = A^-1, F_e = F/lambda_g, gamma = rho = 1/J_e = lambda_g^2 det A and the
-incompressible law sigma = F_e F_e^T - gamma^2 I, T = gamma sigma:
+F = A^-1, F_e = F/lambda_g, rho = 1/J_e = lambda_g^2 det A and, for the
+incompressible law, gamma = rho and sigma = F_e F_e^T - gamma^2 I, T = gamma sigma
+(the other laws below):
 
 .. math::
 
     \\partial_\\tau\\chi + (v\\cdot\\nabla)\\chi = 0,\\quad
     \\partial_\\tau q + v\\cdot\\nabla q = k_g(c),\\quad
     \\partial_\\tau s = 2k_g\\phi\\rho,\\\\
-    \\xi\\phi v = \\nabla\\cdot(\\phi T),\\quad
+    \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi v = \\nabla\\cdot(\\phi T),\\quad
     \\partial_\\tau c = D\\nabla^2 c - Q_0\\phi\\rho\\frac{c}{K + c} - \\kappa(1 - \\phi)(c - 1),
+
+Film law (`PHYSICS`): besides the incompressible law, the compressible law
+(``poisson_ratio``), deformation-theory plasticity and wrinkling with either
+closure, through `chemomech.kernels.film_stress_2d_k`: the isotropic laws at the
+principal elastic stretches a1 >= a2 of F_e (a1 in the polar kernel's 'rr' role,
+a2 in 'tt'), rotated back to the lab frame; gamma is then the law's vertical
+stretch, T = gamma sigma, and q_w >= 1 the closure's friction factor, its excess
+weighted by phi as on the polar grid (`eulerian.polar`). `film_law_numpy` is the
+readable reference (chemomech's array laws, `eulerian.polar.membrane_numpy`); the
+script closure takes its regime on the current state. Uniform growth is part of
+the growth law k_g. The flat incompressible film keeps the earlier kernel bit for bit.
 
 phi = (1 - tanh(d/eps))/2 with the local signed distance to the rim of the
 initial biofilm. The initial biofilm is a union of K inocula, discs of radius 1

@@ -18,7 +18,10 @@ to the entries inside it, so the quasi-Newton iteration kept failing. (The same 
 the ghost-flow recursion, before it was frozen, cost the interleaved driver 12006 Jacobians for
 32079 rhs calls at 70 cells; frozen, 100 for 1206.) ``method='BDF'``/``'Radau'``
 use py-pde's ScipySolver with the block-banded sparsity pattern; ``method='explicit'`` runs
-py-pde's explicit Euler with a fixed step, for the stability study.
+py-pde's explicit Euler with a fixed step, for the stability study; on the Cartesian grid with
+``backend='numba'`` it is a compiled loop instead (`_integrate_explicit_cartesian`: the numba rhs
+and the update in one call per chunk of steps, on py-pde's time line, the same saved states as
+py-pde's Euler with the numpy rhs, ``backend='numpy'``, to rounding).
 
 Transport (`eulerian.polar`): ``transport='muscl'`` (default) is limited second-order
 upwinding (van Albada); ``transport='upwind'`` selects the earlier scheme as a whole
@@ -130,7 +133,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         it was faster than banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured
         side by side under load).
     dt : float, optional
-        Fixed step for ``method='explicit'`` (required there).
+        Fixed step for ``method='explicit'`` (required there). On the Cartesian grid the numba
+        backend steps in a compiled loop, the numpy backend through py-pde (same states).
     rtol, atol : float
         Tolerances of the scipy integrator.
     mass_tolerance, width_tolerance : float
@@ -182,6 +186,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     d = _defaults(grid, transport)
     transport = d["transport"]
+    integrator_asked = integrator  # None: the Cartesian grid's compiled explicit paths may be used
     if integrator is None:
         integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
     if integrator not in INTEGRATORS:
@@ -288,7 +293,20 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         finally:
             bar.close()
         solver_kw = None
-    elif method == "explicit" and grid == "cartesian" and backend == "numba":
+    elif method == "runge-kutta" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
+        integrator = "scipy-rk23"
+        try:
+            stats = _integrate_rk_cartesian(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except SystemError as exc:
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
+        finally:
+            bar.close()
+        solver_kw = None
+    elif method == "explicit" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
         integrator = "compiled"
         try:
             stats = _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health)
@@ -498,6 +516,48 @@ def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
         if _handle(health, state, data, t, t_save, atol):
             t_save = _next_interrupt(t_save, save_every, t)
     return {"rhs": steps_done, "steps": steps_done}
+
+
+def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, atol):
+    """Adaptive explicit Runge-Kutta (scipy's RK23, Bogacki-Shampine) with the numba rhs, Cartesian grid.
+
+    One `scipy.integrate.RK23` run from 0 to tau_end stepped from Python; the state at each saved
+    time is its dense output (no restart), passed to `health`. A non-finite rate is replaced by
+    1e20 so that the step fails the error test and is retried smaller (`pde_classes` 'reject').
+    """
+    from scipy.integrate import RK23
+
+    from chemomech.results import save_times
+
+    from .cartesian import cartesian_rate_numba
+    from .pde_classes import _guard_nonfinite
+
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    p = eq.constants.copy()
+    shape = state.data.shape
+    work = np.empty(shape)
+    counts = {"rhs": 0, "steps": 0, "rejected": 0}
+
+    def rate(t, y):
+        counts["rhs"] += 1
+        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work)
+        return _guard_nonfinite(out, True).ravel().copy()
+
+    health.handle(state, 0.0)
+    solver = RK23(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol)
+    for t in save_times(tau_end, save_every)[1:]:
+        while solver.t < t and solver.status == "running":
+            solver.step()
+            counts["steps"] += 1
+        if solver.status == "failed":
+            raise ConvergenceError("RK23 failed after the last saved state (step size too small)",
+                                   tau=health.times[-1] if health.times else 0.0)
+        y = solver.y if solver.t == t else solver.dense_output()(float(t))
+        state.data[...] = y.reshape(shape)
+        health.handle(state, float(t))
+    return counts
 
 
 def _handle(health, state, data, t, t_save, atol):

@@ -168,3 +168,19 @@ def test_single_disc_matches_the_polar_grid(name):
     assert abs((rc[-1] - rc[0]) / (rp[-1] - rp[0]) - 1) < 0.03
     if prm.wrinkling:
         assert np.nanmax(pol["amplitude"].values[-1]) > 0  # the scene does wrinkle by tau_end
+
+
+@pytest.mark.slow  # compiled kernel (cold compile)
+def test_scipy_rk23_agrees_with_compiled_euler():
+    """The Cartesian default method ('runge-kutta', scipy's RK23 with the numba rhs) against explicit Euler
+    at a step 25 x below RK23's mean step: both first/third order in time, so they agree to the Euler
+    error, O(dt) ~ 1e-4 relative in r_b (measured 2.2e-5 on this grid: RK23 took 11 steps, 35 rhs calls)."""
+    from eulerian import solve
+
+    kw = dict(TINY, tau_end=0.2, save_every=0.1)
+    rk = solve(XI20, **dict(kw, method="runge-kutta"))
+    eu = solve(XI20, dt=2.5e-4, **kw)
+    assert rk.attrs["integrator"] == "scipy-rk23"
+    rb_rk, rb_eu = rk.variables["r_b"][1], eu.variables["r_b"][1]
+    assert np.max(np.abs(rb_rk / rb_eu - 1)) < 1e-4
+    assert rb_rk[-1] > rb_rk[0] + 0.02  # it grew
