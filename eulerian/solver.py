@@ -128,10 +128,13 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         layer. A domain too small for the expected radius raises `ParameterError`.
     method : {'LSODA', 'BDF', 'Radau', 'explicit', 'runge-kutta'}, optional
         Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`;
-        default LSODA on the polar grid), py-pde's explicit Euler with fixed step `dt`,
-        or py-pde's adaptive explicit Runge-Kutta (default on the Cartesian grid, where
-        it was faster than banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured
-        side by side under load).
+        default LSODA on the polar grid), explicit Euler with fixed step `dt`, or adaptive
+        explicit Runge-Kutta (default on the Cartesian grid, where py-pde's was faster than
+        banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured side by side under load).
+        On the Cartesian grid with the numba backend and no `integrator` given, 'explicit'
+        is a compiled Euler loop and 'runge-kutta' scipy's RK23 called with the numba rhs
+        (py-pde's adaptive stepper compiles itself anew for every solve: 108 s for 40 x 40
+        to tau = 0.2); ``integrator='py-pde'`` selects py-pde's steppers.
     dt : float, optional
         Fixed step for ``method='explicit'`` (required there). On the Cartesian grid the numba
         backend steps in a compiled loop, the numpy backend through py-pde (same states).
@@ -161,7 +164,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     integrator : {'banded', 'py-pde'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
         method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
-        otherwise).
+        otherwise, but for the Cartesian grid's compiled explicit paths, see `method`; the
+        result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
     wrinkle_regime : {'current', 'previous'}
         Where the script closure takes its regime test (as the Lagrangian solver's
         option); only 'current' is implemented on the polar grid ('previous' would need the
