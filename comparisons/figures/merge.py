@@ -26,8 +26,8 @@ the colonies merging, and the sharp limit is not settled here. Until
 contact (the inward radius 1 % short of the outward one, tau = 0.33) the
 outward radius equals the single colony's within 3e-6.
 
-Wrinkling on the Cartesian grid is not implemented (the chemomech 2D closure
-kernels are not wired into `eulerian.cartesian`), so no pattern panel is drawn.
+The scene is a flat film (no critical stress). The Cartesian grid now has the
+wrinkling closures (`eulerian.cartesian.PHYSICS`), but no wrinkling panel is drawn yet.
 Runs: explicit Euler at a fixed step, compiled with the numba right-hand side
 (`eulerian.solver`, the same states as py-pde's Euler stepper; py-pde's adaptive
 Runge-Kutta recompiles its stepper for every solve, ~100 s on the loaded machine).
