@@ -357,7 +357,7 @@ _pad_nb = nb.njit(cache=True, error_model="numpy")(_pad)
 _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
     """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime)."""
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
