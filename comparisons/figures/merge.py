@@ -275,7 +275,10 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     eps = float(two.attrs["interface_width"])
     fig.suptitle(f"Two inocula 3 R_b0 apart (xi = 20), Eulerian Cartesian grid dx = {st['dx']:g}, eps = {eps:.3g}"
                  + (" [quick]" if quick else "") + "; the paper has no such scene")
-    fig.tight_layout()
+    if quick:  # tight_layout of the 16 panels took ~4 s of the quick figure's ~20 s (measured)
+        fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.35, wspace=0.35)
+    else:
+        fig.tight_layout()
     png = out_dir / f"{NAME}.png"
     fig.savefig(png, dpi=80 if quick else 110)
     plt.close(fig)
