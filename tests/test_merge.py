@@ -4,7 +4,8 @@ merge run (issue item 5).
 Default suite (right-hand side only, numpy reference, < 1 s each): one inoculum at the origin is
 bitwise the earlier single-disc rhs; one inoculum elsewhere is the same rhs translated; two colonies
 apart have, inside each, the rhs of the single colony; a mirror-symmetric state has a
-mirror-symmetric rate. Slow (runs through the merge, a few minutes): until the colonies touch, each
+mirror-symmetric rate. Slow (runs through the merge: ~10 s warm with the compiled Euler loop, ~1 min
+more to compile the Cartesian kernel cold): until the colonies touch, each
 colony's radius along the axis away from the other equals the single-colony run at the same
 (dx, eps); mass bookkeeping closes; the mirror symmetry x -> -x holds over the run.
 """
@@ -172,7 +173,7 @@ def merge_runs():
     return run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], save_every=0.05, cache_dir=None)
 
 
-@pytest.mark.slow  # ~2-4 min: two Cartesian runs through the merge
+@pytest.mark.slow  # the merge runs (~9 s warm; the kernel's cold compile ~1 min)
 def test_until_touching_each_colony_matches_the_single_colony(merge_runs):
     from comparisons.figures.merge import outward_radius, touch_time
 
