@@ -18,7 +18,10 @@ to the entries inside it, so the quasi-Newton iteration kept failing. (The same 
 the ghost-flow recursion, before it was frozen, cost the interleaved driver 12006 Jacobians for
 32079 rhs calls at 70 cells; frozen, 100 for 1206.) ``method='BDF'``/``'Radau'``
 use py-pde's ScipySolver with the block-banded sparsity pattern; ``method='explicit'`` runs
-py-pde's explicit Euler with a fixed step, for the stability study.
+py-pde's explicit Euler with a fixed step, for the stability study; on the Cartesian grid with
+``backend='numba'`` it is a compiled loop instead (`_integrate_explicit_cartesian`: the numba rhs
+and the update in one call per chunk of steps, on py-pde's time line, the same saved states as
+py-pde's Euler with the numpy rhs, ``backend='numpy'``, to rounding).
 
 Transport (`eulerian.polar`): ``transport='muscl'`` (default) is limited second-order
 upwinding (van Albada); ``transport='upwind'`` selects the earlier scheme as a whole
@@ -122,12 +125,16 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         layer. A domain too small for the expected radius raises `ParameterError`.
     method : {'LSODA', 'BDF', 'Radau', 'explicit', 'runge-kutta'}, optional
         Time integrator: scipy's stiff integrators (through py-pde's `ScipySolver`;
-        default LSODA on the polar grid), py-pde's explicit Euler with fixed step `dt`,
-        or py-pde's adaptive explicit Runge-Kutta (default on the Cartesian grid, where
-        it was faster than banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured
-        side by side under load).
+        default LSODA on the polar grid), explicit Euler with fixed step `dt`, or adaptive
+        explicit Runge-Kutta (default on the Cartesian grid, where py-pde's was faster than
+        banded LSODA: 116 s vs 220 s to tau = 1 at 62 x 62, measured side by side under load).
+        On the Cartesian grid with the numba backend and no `integrator` given, 'explicit'
+        is a compiled Euler loop and 'runge-kutta' scipy's RK23 called with the numba rhs
+        (py-pde's adaptive stepper compiles itself anew for every solve: 108 s for 40 x 40
+        to tau = 0.2); ``integrator='py-pde'`` selects py-pde's steppers.
     dt : float, optional
-        Fixed step for ``method='explicit'`` (required there).
+        Fixed step for ``method='explicit'`` (required there). On the Cartesian grid the numba
+        backend steps in a compiled loop, the numpy backend through py-pde (same states).
     rtol, atol : float
         Tolerances of the scipy integrator.
     mass_tolerance, width_tolerance : float
@@ -154,7 +161,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     integrator : {'banded', 'py-pde'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
         method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
-        otherwise).
+        otherwise, but for the Cartesian grid's compiled explicit paths, see `method`; the
+        result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
     wrinkle_regime : {'current', 'previous'}
         Where the script closure takes its regime test (as the Lagrangian solver's
         option); only 'current' is implemented on the polar grid ('previous' would need the
@@ -179,6 +187,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     d = _defaults(grid, transport)
     transport = d["transport"]
+    integrator_asked = integrator  # None: the Cartesian grid's compiled explicit paths may be used
     if integrator is None:
         integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
     if integrator not in INTEGRATORS:
@@ -279,6 +288,32 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         except (SystemError, ValueError) as exc:
             # an interrupt that lands inside a compiled call comes out of numba as SystemError,
             # which scipy's ode re-raises as ValueError: pass it on as the interrupt it is
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
+        finally:
+            bar.close()
+        solver_kw = None
+    elif method == "runge-kutta" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
+        integrator = "scipy-rk23"
+        try:
+            stats = _integrate_rk_cartesian(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except SystemError as exc:
+            if _caused_by_interrupt(exc):
+                raise Interrupted(health.times[-1] if health.times else None) from None
+            raise
+        finally:
+            bar.close()
+        solver_kw = None
+    elif method == "explicit" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
+        integrator = "compiled"
+        try:
+            stats = _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health)
+        except KeyboardInterrupt:
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        except SystemError as exc:
             if _caused_by_interrupt(exc):
                 raise Interrupted(health.times[-1] if health.times else None) from None
             raise
@@ -438,6 +473,111 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
         state.data[...] = deinterleave(y, n)
         health.handle(state, float(t))
     return counts
+
+
+#: explicit Euler steps per compiled call between the saved times: an interrupt (Ctrl-C) is seen
+#: between chunks, within ~0.1-0.5 s at 60 x 60 cells
+EULER_CHUNK = 64
+
+
+def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
+    """Explicit Euler on the Cartesian grid, the numba rhs and the update compiled together.
+
+    The time line is py-pde's fixed-step Euler's (``solver='euler', adaptive=False``) step for
+    step: from each saved time to the next, round(interval/dt) steps (at least one), the state
+    saved when the time reached exceeds the saved time minus dt/2 (at the end: minus 1e-6 dt),
+    the saved times accumulated as py-pde's `ConstantInterrupts` does. So the two paths give the
+    same saved states up to the rounding of numba's rhs against numpy's (tests/test_eulerian_cartesian.py).
+    A non-finite rate stops the run with `ConvergenceError` at the step where it appeared.
+    """
+    from .cartesian import cartesian_euler_steps
+
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    p = eq.constants.copy()
+    data = np.ascontiguousarray(state.data)
+    work = np.empty_like(data)
+    atol_loop, atol_end = 0.5 * dt, 1e-6 * dt
+    t, steps_done = 0.0, 0
+    _handle(health, state, data, t, 0.0, atol_loop)
+    t_save = _next_interrupt(0.0, save_every, t)
+    while t < tau_end - atol_end:
+        t_next = min(t_save, tau_end)
+        steps = max(1, round((t_next - t) / dt))
+        for first in range(0, steps, EULER_CHUNK):
+            chunk = min(steps - first, EULER_CHUNK)
+            done, t_bad = cartesian_euler_steps(data, t + first * dt, chunk, dt, dx, dy, x0, y0, p, work)
+            steps_done += done
+            if done < chunk:
+                raise ConvergenceError("non-finite right-hand side (the explicit step blew up; a smaller dt "
+                                       "is needed)", tau=t_bad)
+        t = t + (steps - 1) * dt + dt  # py-pde's count of the time reached
+        atol = atol_loop if t < tau_end - atol_end else atol_end
+        if _handle(health, state, data, t, t_save, atol):
+            t_save = _next_interrupt(t_save, save_every, t)
+    return {"rhs": steps_done, "steps": steps_done}
+
+
+def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, atol):
+    """Adaptive explicit Runge-Kutta (scipy's RK23, Bogacki-Shampine) with the numba rhs, Cartesian grid.
+
+    One `scipy.integrate.RK23` run from 0 to tau_end stepped from Python; the state at each saved
+    time is its dense output (no restart), passed to `health`. A non-finite rate is replaced by
+    1e20 so that the step fails the error test and is retried smaller (`pde_classes` 'reject').
+    """
+    from scipy.integrate import RK23
+
+    from chemomech.results import save_times
+
+    from .cartesian import cartesian_rate_numba
+    from .pde_classes import _guard_nonfinite
+
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    p = eq.constants.copy()
+    shape = state.data.shape
+    work = np.empty(shape)
+    counts = {"rhs": 0, "steps": 0, "rejected": 0}
+
+    def rate(t, y):
+        counts["rhs"] += 1
+        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work)
+        return _guard_nonfinite(out, True).ravel().copy()
+
+    health.handle(state, 0.0)
+    solver = RK23(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol)
+    for t in save_times(tau_end, save_every)[1:]:
+        while solver.t < t and solver.status == "running":
+            solver.step()
+            counts["steps"] += 1
+        if solver.status == "failed":
+            raise ConvergenceError("RK23 failed after the last saved state (step size too small)",
+                                   tau=health.times[-1] if health.times else 0.0)
+        y = solver.y if solver.t == t else solver.dense_output()(float(t))
+        state.data[...] = y.reshape(shape)
+        health.handle(state, float(t))
+    return counts
+
+
+def _handle(health, state, data, t, t_save, atol):
+    """Pass the state to `health` if `t` is past the saved time `t_save` within `atol` (py-pde's rule)."""
+    if t > t_save - atol:
+        state.data[...] = data
+        health.handle(state, t)
+        return True
+    return False
+
+
+def _next_interrupt(t_next, every, t):
+    """py-pde's `ConstantInterrupts.next`: the next saved time after `t`."""
+    t_next += every
+    if t_next <= t:
+        t_next += every * math.ceil((t - t_next) / every)
+        if t_next < t:
+            t_next += every
+    return t_next
 
 
 #: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
