@@ -114,14 +114,16 @@ def test_cartesian_agrees_with_polar_and_stays_axisymmetric():
     (first-order upwinding is anisotropic on the square grid; at dx = 0.07 both shrink, see the
     benchmark), interior profiles along +x within 3.6% (c) and 1.2% (sigma_tt).
     """
+    from comparisons.predict import expected_radius
     from eulerian import solve
 
     dx, domain = 0.1, 5.5
     eps = 1.6 * dx
+    rb = expected_radius(XI20, 3.0)  # the domain check needs the radius (else the kinematic bound, 12)
     cart = solve(XI20, tau_end=3.0, save_every=0.25, grid="cartesian", cells=int(round(2 * domain / dx)),
-                 domain=domain, interface_width=eps)
+                 domain=domain, interface_width=eps, expected_radius=rb)
     pol = solve(XI20, tau_end=3.0, save_every=0.25, cells=int(round(domain / dx)), domain=domain,
-                interface_width=eps, transport=cart.attrs["transport"])
+                interface_width=eps, transport=cart.attrs["transport"], expected_radius=rb)
     assert np.max(np.abs(cart["r_b"].values / pol["r_b"].values - 1)) < 0.01
     assert np.max(cart["r_b_spread"].values / cart["r_b"].values) < 0.015
     assert np.max(cart["r_b_spread"].values[:5] / cart["r_b"].values[:5]) < 0.002  # tau <= 1
