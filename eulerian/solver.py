@@ -280,45 +280,18 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if integrator == "banded":
         from .polar import JACOBIAN_BAND
 
-        try:
-            stats = _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
-                                      band=JACOBIAN_BAND[transport], backend=backend)
-        except KeyboardInterrupt:
-            raise Interrupted(health.times[-1] if health.times else None) from None
-        except (SystemError, ValueError) as exc:
-            # an interrupt that lands inside a compiled call comes out of numba as SystemError,
-            # which scipy's ode re-raises as ValueError: pass it on as the interrupt it is
-            if _caused_by_interrupt(exc):
-                raise Interrupted(health.times[-1] if health.times else None) from None
-            raise
-        finally:
-            bar.close()
+        stats = _guarded(lambda: _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
+                                                   band=JACOBIAN_BAND[transport], backend=backend), health, bar)
         solver_kw = None
     elif method == "runge-kutta" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
         integrator = "scipy-rk23"
-        try:
-            stats = _integrate_rk_cartesian(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol)
-        except KeyboardInterrupt:
-            raise Interrupted(health.times[-1] if health.times else None) from None
-        except SystemError as exc:
-            if _caused_by_interrupt(exc):
-                raise Interrupted(health.times[-1] if health.times else None) from None
-            raise
-        finally:
-            bar.close()
+        stats = _guarded(lambda: _integrate_rk_cartesian(eq, state, tau_end, save_every, health, rtol=rtol,
+                                                         atol=atol), health, bar)
         solver_kw = None
     elif method == "explicit" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
         integrator = "compiled"
-        try:
-            stats = _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health)
-        except KeyboardInterrupt:
-            raise Interrupted(health.times[-1] if health.times else None) from None
-        except SystemError as exc:
-            if _caused_by_interrupt(exc):
-                raise Interrupted(health.times[-1] if health.times else None) from None
-            raise
-        finally:
-            bar.close()
+        stats = _guarded(lambda: _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health),
+                         health, bar)
         solver_kw = None
     elif method == "explicit":
         solver_kw = dict(solver="euler", adaptive=False, dt=dt)
@@ -396,6 +369,24 @@ def _defaults(grid, transport):
         return dict(LEGACY[grid])
     return d
 
+
+
+def _guarded(run, health, bar):
+    """``run()`` with Ctrl-C reported as `Interrupted` at the last saved time, and the bar closed.
+
+    An interrupt that lands inside a compiled call comes out of numba as SystemError, which
+    scipy's ode re-raises as ValueError: it is passed on as the interrupt it is.
+    """
+    try:
+        return run()
+    except KeyboardInterrupt:
+        raise Interrupted(health.times[-1] if health.times else None) from None
+    except (SystemError, ValueError) as exc:
+        if _caused_by_interrupt(exc):
+            raise Interrupted(health.times[-1] if health.times else None) from None
+        raise
+    finally:
+        bar.close()
 
 def _caused_by_interrupt(exc) -> bool:
     """True if a KeyboardInterrupt is in the cause/context chain of `exc`."""
