@@ -31,7 +31,7 @@ TABLE = {
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {
     "polar": dict(TABLE["polar"], method="LSODA", transport="muscl", integrator="banded"),
-    "cartesian": dict(dr=0.08, eps_cells=1.6, method="runge-kutta", transport="upwind", integrator="py-pde"),
+    "cartesian": dict(TABLE["cartesian"], method="runge-kutta", transport="upwind", integrator="py-pde"),
 }
 #: the earlier polar scheme, selected by ``transport='upwind'`` (settings of the 2026 default run)
 LEGACY = {"polar": dict(dr=0.02, eps_cells=2.0, method="LSODA", transport="upwind", integrator="py-pde")}
