@@ -293,14 +293,19 @@ def _face_value(u, i, n, odd, vf):
 @nb.njit(cache=True, error_model="numpy")
 def polar_rate_numba(data, dr, p, out):
     """Compiled right-hand side; same discretisation as `polar_rate_numpy` (writes `out`)."""
-    return _polar_rate(data, dr, p, out, np.empty(data.shape[1]), False)
+    return _polar_rate(data, dr, p, out, np.empty(data.shape[1]), data.shape[1] < 0)
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _polar_rate(data, dr, p, out, vbase, frozen):
     """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
     continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
-    rate, for the banded Jacobian)."""
+    rate, for the banded Jacobian).
+
+    The callers pass their flags (``frozen`` here, ``odd`` to `_face_value`) as run-time booleans
+    such as ``n < 0``, never as the constants True/False: numba types a constant argument as a
+    literal and compiles one specialisation per value, which doubled the cold compile time
+    (about 8 s of the 15 s first polar solve on the 2-core machine)."""
     n = data.shape[1]
     R0, q, c = data[0], data[1], data[2]
     eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
@@ -349,10 +354,11 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
             vbase[i] = v[i]
     if muscl:
         # limited second-order upwinding with the cell velocity (see `muscl_advection`)
+        odd = n > 0  # True: R0 is odd about the axis, q even (run-time booleans, see the docstring)
         for i in range(n):
             vi = v[i]
-            out[0, i] = -vi * (_face_value(R0, i, n, True, vi) - _face_value(R0, i - 1, n, True, vi)) / dr
-            out[1, i] = -vi * (_face_value(q, i, n, False, vi) - _face_value(q, i - 1, n, False, vi)) / dr
+            out[0, i] = -vi * (_face_value(R0, i, n, odd, vi) - _face_value(R0, i - 1, n, odd, vi)) / dr
+            out[1, i] = -vi * (_face_value(q, i, n, not odd, vi) - _face_value(q, i - 1, n, not odd, vi)) / dr
     for i in range(n):
         r = (i + 0.5) * dr
         cm = c[i - 1] if i > 0 else c[0]
@@ -382,7 +388,7 @@ def interleaved_rate(y, dr, p, data, work, out):
 
     `data` and `work` are (4, n) scratch arrays; writes and returns `out` (shape of y).
     """
-    return _interleaved_rate(y, dr, p, data, work, out, np.empty(data.shape[1]), False)
+    return _interleaved_rate(y, dr, p, data, work, out, np.empty(data.shape[1]), data.shape[1] < 0)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -423,7 +429,8 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
     n = data.shape[1]
     m = 2 * band + 1
     vbase = np.empty(n)
-    _interleaved_rate(y, dr, p, data, work, f0, vbase, False)
+    frozen = n >= 0  # True, as a run-time boolean: see `_interleaved_rate`
+    _interleaved_rate(y, dr, p, data, work, f0, vbase, not frozen)
     for k in range(N):
         yp[k] = y[k]
     for j in range(jac.shape[1]):
@@ -433,7 +440,7 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
         for j in range(color, N, m):
             h = 1.5e-8 * max(abs(y[j]), 1e-3)
             yp[j] = y[j] + h
-        _interleaved_rate(yp, dr, p, data, work, f1, vbase, True)
+        _interleaved_rate(yp, dr, p, data, work, f1, vbase, frozen)
         for j in range(color, N, m):
             h = yp[j] - y[j]
             lo = max(0, j - band)
