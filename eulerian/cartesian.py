@@ -350,7 +350,35 @@ def cartesian_rate_numpy(data, grid, p):
     return _rate(data, dx, dy, x0, y0, p)[0]
 
 
-_pad_nb = nb.njit(cache=True, error_model="numpy")(_pad)
+@nb.njit(cache=True, error_model="numpy")
+def _pad_nb(a, mode):
+    """`_pad` as loops: the same ghost layer (0 linear, 1 zero gradient, 2 Dirichlet 1).
+
+    Compiling `_pad` itself (whole-array slices) cost about 20 s cold on the loaded 2-core machine;
+    these loops cost under a second. `cartesian_rate_numba` agrees with the numpy rate (a test).
+    """
+    n, m = a.shape
+    g = np.empty((n + 2, m + 2))
+    for i in range(n):
+        for j in range(m):
+            g[i + 1, j + 1] = a[i, j]
+    for j in range(1, m + 1):
+        lo, hi = g[1, j], g[n, j]
+        if mode == 0:
+            g[0, j], g[n + 1, j] = 2.0 * lo - g[2, j], 2.0 * hi - g[n - 1, j]
+        elif mode == 1:
+            g[0, j], g[n + 1, j] = lo, hi
+        else:
+            g[0, j], g[n + 1, j] = 2.0 - lo, 2.0 - hi
+    for i in range(n + 2):
+        lo, hi = g[i, 1], g[i, m]
+        if mode == 0:
+            g[i, 0], g[i, m + 1] = 2.0 * lo - g[i, 2], 2.0 * hi - g[i, m - 1]
+        elif mode == 1:
+            g[i, 0], g[i, m + 1] = lo, hi
+        else:
+            g[i, 0], g[i, m + 1] = 2.0 - lo, 2.0 - hi
+    return g
 
 
 #: the scalar (compiled) form of `_tension`: one definition for numpy and numba
@@ -380,7 +408,10 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
     centres = _centres_nb(p)
     nk = centres.shape[0]
-    Xg, Yg, qg, cg = _pad_nb(X, 0), _pad_nb(Y, 0), _pad_nb(q, 1), _pad_nb(c, 2)
+    # the pad modes as run-time integers, not constants: numba would compile `_pad` once per literal
+    # value (three times, the largest part of the cold compile)
+    lin = n - n
+    Xg, Yg, qg, cg = _pad_nb(X, lin), _pad_nb(Y, lin), _pad_nb(q, lin + 1), _pad_nb(c, lin + 2)
     A = np.empty((4, n, m))
     phi = np.empty((n, m))
     rho = np.empty((n, m))
@@ -398,7 +429,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             qw[i, j] = qf
     Ag = np.empty((4, n + 2, m + 2))
     for k in range(4):
-        Ag[k] = _pad_nb(A[k], 1)
+        Ag[k] = _pad_nb(A[k], lin + 1)
     Fxx = np.empty((n + 1, m))
     Fxy = np.empty((n + 1, m))
     for i in range(n + 1):
@@ -421,7 +452,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
-    phig = _pad_nb(phi, 1)
+    phig = _pad_nb(phi, lin + 1)
     vx = np.empty((n, m))
     vy = np.empty((n, m))
     Q = np.zeros(nk)
