@@ -184,7 +184,8 @@ FAMILY_SPECS = {
         ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.06, 0.04, 0.03, 0.025, 0.02) for e in (2.0, 1.0))
         + tuple(dict(dx=d, eps_factor=2.0, transport="upwind") for d in (0.04, 0.02)),
         reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
-        quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0, transport="upwind")),
+        # quick: MUSCL only; the upwind scheme's py-pde LSODA took 5-10 s even at dx = 0.1 (2-core VM)
+        quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0)),
         quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
         quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
