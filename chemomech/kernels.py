@@ -19,7 +19,10 @@ it names (the readable reference):
   `CLOSURE_SI`) with the script's regime flags `wrinkle_regime_k`;
 * `film_stress_k`: both in the Lagrangian model's order, T = gamma sigma (relaxed),
   A~^2, S~^2, q; `film_stress_2d_k` the same for a general in-plane F (principal frame
-  of B = F_e F_e^T, roles stated there).
+  of B = F_e F_e^T, roles stated there);
+* `von_mises_stress_k` (`chemomech.plasticity.von_mises_stress`): the von Mises law's
+  stress from a frozen history and the history after the radial return, the two halves of
+  the Lagrangian solver's step (stress during the step, `PlasticLaw.update` after it).
 
 `tests/test_chemomech_kernels.py` checks each kernel, plain and compiled, against the
 array law it mirrors.
@@ -40,7 +43,7 @@ __all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "incompressi
            "CLOSURE_SCRIPT", "CLOSURE_SI", "PHASE_FLAT", "PHASE_STRIPES", "PHASE_ZIGZAG", "law_code",
            "closure_code", "law_arguments", "compressible_vertical_stretch_k", "deformation_factor_k",
            "plane_stress_k", "membrane_k", "wrinkle_regime_k", "wrinkle_closure_k", "film_stress_k",
-           "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k"]
+           "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k", "von_mises_stress_k"]
 
 
 @register_jitable
@@ -127,7 +130,7 @@ def law_code(poisson_ratio=None, plasticity=None):
     if plasticity is not None:
         if plasticity != "deformation":
             raise ParameterError("plasticity", plasticity, "None or 'deformation'",
-                                 hint="the von Mises law carries a history and has no scalar kernel")
+                                 hint="the von Mises law carries a history: its kernel is von_mises_stress_k")
         if poisson_ratio is not None:
             raise ParameterError("poisson_ratio", poisson_ratio, "None with plasticity")
         return LAW_DEFORMATION
@@ -419,3 +422,50 @@ def film_regime_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent,
     a1, a2, c, s = principal_stretches_2d_k(F11, F12, F21, F22, lam)
     g, s1, s2 = plane_stress_k(a1, a2, law, lame, yield_stress, exponent)
     return wrinkle_regime_k(s1, s2, sigma_c)
+
+
+@_jit
+def von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative, yield_stress, plastic_modulus):
+    """gamma, sigma_rr, sigma_tt of the von Mises law from a frozen history, and the history after the return.
+
+    Transcription of `chemomech.plasticity.von_mises_stress` (and `return_map`) at one point:
+    E = B - tr(B)/3 I with B = diag(a_rr^2, a_tt^2, gamma^2), gamma = 1/(a_rr a_tt); trial
+    s_tr = E - E^p (E^p_zz = -E^p_rr - E^p_tt), sigma_Y = sigma_Y0 + G' eps_bar_p; inside the
+    surface (sigma_e(s_tr) <= sigma_Y) sigma_ii = (B_ii - gamma^2) - (E^p_ii - E^p_zz), else
+    beta = (G' + sigma_Y/sigma_e(s_tr))/(1 + G') times that, and the history moves by
+    d alpha = 1 - beta: E^p += d alpha s_tr, eps_bar_p += d alpha sigma_e(s_tr).
+
+    Parameters
+    ----------
+    Fe_rr, Fe_tt : float
+        Principal elastic stretches a_rr, a_tt.
+    plastic_rr, plastic_tt, cumulative : float
+        The frozen history E^p_rr, E^p_tt, eps_bar_p (`chemomech.plasticity.PlasticHistory`).
+    yield_stress, plastic_modulus : float
+        sigma_Y0/G_b (inf: the elastic law) and G'/G_b.
+
+    Returns
+    -------
+    gamma, sigma_rr, sigma_tt, plastic_rr, plastic_tt, cumulative, yielding
+        The stress (Cauchy / G_b) and the history after the return (unchanged, yielding
+        False, inside the surface).
+    """
+    gamma = 1.0 / (Fe_rr * Fe_tt)
+    Br = Fe_rr * Fe_rr
+    Bt = Fe_tt * Fe_tt
+    Bz = gamma * gamma
+    m = (Br + Bt + Bz) / 3.0
+    pz = -(plastic_rr + plastic_tt)
+    sr = Br - m - plastic_rr
+    st = Bt - m - plastic_tt
+    sz = Bz - m - pz
+    trial = np.sqrt(1.5 * (sr * sr + st * st + sz * sz))
+    sy = yield_stress + plastic_modulus * cumulative
+    d_rr = (Br - Bz) - (plastic_rr - pz)
+    d_tt = (Bt - Bz) - (plastic_tt - pz)
+    if trial > sy:
+        beta = (plastic_modulus + sy / trial) / (1.0 + plastic_modulus)
+        da = 1.0 - beta
+        return (gamma, beta * d_rr, beta * d_tt, plastic_rr + da * sr, plastic_tt + da * st,
+                cumulative + da * trial, True)
+    return gamma, d_rr, d_tt, plastic_rr, plastic_tt, cumulative, False

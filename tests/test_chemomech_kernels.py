@@ -10,9 +10,9 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
                                closure_code, compressible_vertical_stretch_k, film_regime_2d_k, film_stress_2d_k,
                                film_stress_k, growth_law_coefficients, growth_rate_k, incompressible_membrane_k,
                                law_arguments, law_code, membrane_k, monod_k, plane_stress_k, wrinkle_closure_k,
-                               wrinkle_regime_k)
+                               von_mises_stress_k, wrinkle_regime_k)
 from chemomech.mechanics import compressible_vertical_stretch, lame_ratio, plane_stress
-from chemomech.plasticity import deformation_stress
+from chemomech.plasticity import PlasticHistory, deformation_stress, von_mises_stress
 from chemomech.wrinkling import WrinkleRegime, wrinkle_closure, wrinkle_regime
 
 C = np.linspace(-0.2, 3.0, 41)
@@ -293,3 +293,25 @@ def test_film_stress_2d_isotropic_state():
                                                                 True, True)
             g0, T_rr, T_tt, *_ = film_stress_k(a, a, *args, True, True)
             np.testing.assert_allclose([Txx, Txy, Tyy], [T_rr, 0.0, T_tt], rtol=1e-13, atol=1e-13 * abs(T_rr))
+
+
+@pytest.mark.parametrize("yield_stress, modulus", [(0.2, 0.1), (1.5, 0.3), (INF, 0.1)])
+def test_von_mises_kernel_matches_array_law(yield_stress, modulus):
+    """Stress from a frozen history and the history after the return: `von_mises_stress` at each point.
+
+    Histories drawn so that some points are inside the surface and some far outside (yielding),
+    with hardening already accumulated; the elastic limit sigma_Y0 = inf keeps the history.
+    """
+    a, b = _stretches()
+    rng = np.random.default_rng(7)
+    h = PlasticHistory(rng.uniform(-0.3, 0.3, a.size), rng.uniform(-0.3, 0.3, a.size),
+                       rng.uniform(0.0, 0.5, a.size), np.zeros(a.size, dtype=bool))
+    g, srr, stt, new = von_mises_stress(a, b, h, yield_stress, modulus)
+    out = _apply(von_mises_stress_k, a, b, h.plastic_rr, h.plastic_tt, h.cumulative, args=(yield_stress, modulus))
+    for got, want in zip(out, (g, srr, stt, new.plastic_rr, new.plastic_tt, new.cumulative)):
+        _close(got, want)
+    np.testing.assert_array_equal(out[6].astype(bool), new.yielding)
+    if np.isfinite(yield_stress):
+        assert 0 < new.yielding.sum() < a.size   # both branches are exercised
+    else:
+        assert not new.yielding.any()
