@@ -85,7 +85,7 @@ import numpy as np
 from chemomech import ModelParameters, ParameterError
 
 __all__ = ["PACK", "pack_parameters", "check_supported", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY",
-           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "TRANSPORT_CODES", "REGIMES"]
+           "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "TRANSPORT_CODES", "REGIMES", "has_memory"]
 
 #: phase-field value below which the velocity is continued by the ghost flow
 PHI_CUT = 1e-5
@@ -98,8 +98,9 @@ NUTRIENT_PENALTY = 1.7532756881
 #: incompressible law); ``wrinkling`` = 1 with ``sigma_c`` the critical stress (0 and inf without
 #: wrinkling), ``closure`` 0 = 'script', 1 = 'si' (`CLOSURE_CODES`), ``wrinkle_b`` the shape constant b,
 #: ``regime`` 0 = 'current', 1 = 'previous' (the script closure's regime test, `REGIME_CODES`);
-#: ``plastic`` 0 = elastic, 1 = deformation theory (`PLASTIC_CODES`; von Mises is refused) with
-#: ``yield_stress`` and ``hardening_exponent``. Uniform growth is ``uniform`` = 1 with rate ``gain``.
+#: ``plastic`` 0 = elastic, 1 = deformation theory, 2 = von Mises (`PLASTIC_CODES`) with
+#: ``yield_stress``, ``hardening_exponent`` (deformation theory) and ``plastic_modulus`` G' (von Mises).
+#: Uniform growth is ``uniform`` = 1 with rate ``gain``.
 #: ``transport`` is the scheme of the advected fields (`TRANSPORT_CODES`): 0 = first-order upwind
 #: (the earlier scheme), 1 = 'muscl' (limited second-order upwinding, van Albada limiter).
 #: ``uptake_half_rate`` is K of the uptake Q_0 c/(K + c) (``params.half_rate``); ``half_rate`` is
@@ -109,12 +110,12 @@ PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",
      "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
-     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate"])}
+     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate", "plastic_modulus"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
 CLOSURE_CODES = {"script": 0.0, "si": 1.0}
 REGIME_CODES = {"current": 0.0, "previous": 1.0}
-PLASTIC_CODES = {None: 0.0, "deformation": 1.0}
+PLASTIC_CODES = {None: 0.0, "deformation": 1.0, "von-mises": 2.0}
 TRANSPORT_CODES = {"upwind": 0.0, "muscl": 1.0}
 #: where the script closure takes its regime tests (as the Lagrangian solver's ``wrinkle_regime``)
 REGIMES = tuple(REGIME_CODES)
@@ -126,8 +127,8 @@ def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current")
     Implemented: the incompressible and the compressible (``poisson_ratio``) neo-Hookean laws,
     normalised Monod or uniform growth, wrinkling with both closures (``params.closure``; the
     script closure's regime on the current state, or on the previous accepted step with
-    ``wrinkle_regime='previous'``), deformation-theory plasticity. Refused: von Mises plasticity
-    (a history per material point), and a finite ``growth_until``.
+    ``wrinkle_regime='previous'``), deformation-theory and von Mises plasticity (the history
+    carried with the material, `eulerian.polar`; polar grid). Refused: a finite ``growth_until``.
     """
     if wrinkle_regime not in REGIME_CODES:
         raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIME_CODES)))
@@ -135,9 +136,8 @@ def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current")
         raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
                              hint="the previous-step regime test belongs to the script closure")
     if params.plasticity not in PLASTIC_CODES:
-        raise ParameterError("plasticity", params.plasticity, "None or 'deformation' in the Eulerian solver",
-                             hint="von Mises plasticity needs a per-material-point history; use the "
-                                  "Lagrangian solver")
+        raise ParameterError("plasticity", params.plasticity,
+                             " or ".join(map(repr, PLASTIC_CODES)) + " in the Eulerian solver")
     if math.isfinite(params.growth_until):
         raise ParameterError("growth_until", params.growth_until, "inf in the Eulerian solver")
     if params.friction == 0.0 and (params.compressible or params.wrinkling or params.plasticity is not None):
@@ -146,6 +146,13 @@ def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current")
                        else ("critical_stress", params.critical_stress))
         raise ParameterError(name, value, "its default (None / inf) with friction = 0 (kinematic mode)",
                              hint="the kinematic mode is stress-free: it would be ignored")
+
+
+def has_memory(p) -> bool:
+    """True if the packed parameters `p` need the history carried with the material (`eulerian.polar`):
+    von Mises plasticity, or the script closure's previous-step regime with wrinkling on."""
+    return bool(p[PACK["plastic"]] == PLASTIC_CODES["von-mises"]
+                or (p[PACK["wrinkling"]] != 0.0 and p[PACK["regime"]] == REGIME_CODES["previous"]))
 
 
 def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
@@ -170,7 +177,7 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
                 plastic=PLASTIC_CODES[params.plasticity],
                 yield_stress=params.yield_stress if plastic else math.inf,
                 hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport],
-                uptake_half_rate=params.half_rate)
+                uptake_half_rate=params.half_rate, plastic_modulus=params.plastic_modulus)
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]

@@ -106,15 +106,16 @@ class EulerianPolarPDE(_EulerianBase):
         return polar_rate_numpy(data, grid.discretization[0], self.constants)
 
     def _numba_rate(self, grid):
-        from .polar import polar_rate_numba
+        from .polar import no_memory, polar_rate_numba
 
         dr = float(grid.discretization[0])
         p = self.constants.copy()
+        mem = no_memory()   # py-pde's paths run the physics without a memory only (see `eulerian.solver`)
 
         reject = self.on_nonfinite == "reject"
 
         def rhs(data, t):
-            out = polar_rate_numba(data, dr, p, np.empty_like(data))
+            out = polar_rate_numba(data, dr, p, np.empty_like(data), mem)
             return _guard_nonfinite(out, reject)
 
         return rhs if self.python_caller else nb.njit(error_model="numpy")(rhs)

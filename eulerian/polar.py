@@ -72,11 +72,13 @@ import numpy as np
 from chemomech import compressible_stress, incompressible_stress
 from chemomech.growth import GrowthLaw, monod
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               film_stress_k, growth_rate_k, monod_k)
+                               film_stress_k, growth_rate_k, monod_k, plane_stress_k, von_mises_stress_k,
+                               wrinkle_regime_k)
 
 from .model import PACK
 
-__all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics"]
+__all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics", "no_memory", "initial_memory",
+           "update_memory", "update_memory_numpy", "MEMORY_ROWS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -84,7 +86,15 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k i
 _TR, _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "transport", "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic",
     "yield_stress", "hardening_exponent"))
-_KU = PACK["uptake_half_rate"]
+_KU, _RG, _GP = PACK["uptake_half_rate"], PACK["regime"], PACK["plastic_modulus"]
+
+#: rows of the memory carried with the material (see the module docstring, "History"): the material
+#: label R0 of each column at the last update, the von Mises history E^p_rr, E^p_tt, eps_bar_p there,
+#: and the script closure's previous-step regime flags (1.0 / 0.0) of the column's position
+MEM_LABEL, MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE, MEM_WRINKLED, MEM_ZIGZAG = range(6)
+MEMORY_ROWS = 6
+#: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
+_VON_MISES = 2.0
 
 
 def _law(p) -> GrowthLaw:
@@ -93,17 +103,27 @@ def _law(p) -> GrowthLaw:
     return GrowthLaw(half_rate=p[_K], residual=p[_KR], gain=p[_G], normalise=p[_PREF] != 1.0)
 
 
-def membrane_numpy(Fe_rr, Fe_tt, p):
+def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
     """The membrane law of the packed parameters through the `chemomech` array laws.
 
     Returns dict with gamma (of the flat film), the flat pre-stresses s0_rr, s0_tt, the
     (relaxed, if wrinkled) stresses sigma_rr, sigma_tt, the membrane stresses
     T = gamma sigma, the friction factor q (1 unless wrinkled), and the closure's
-    amplitude, shape and phase (zeros without wrinkling).
+    amplitude, shape and phase (zeros without wrinkling). Von Mises (``plastic`` = 2): the
+    stress returns from the frozen `history` (a `chemomech.plasticity.PlasticHistory`), and
+    ``plastic_strain`` is eps_bar_p after that return. `regime` (a
+    `chemomech.wrinkling.WrinkleRegime`, script closure): the previous step's flags; None is
+    the current state's regime.
     """
     Fe_rr = np.asarray(Fe_rr, dtype=float)
     Fe_tt = np.asarray(Fe_tt, dtype=float)
-    if p[_PL]:
+    eps_p = None
+    if p[_PL] == _VON_MISES:
+        from chemomech.plasticity import von_mises_stress
+
+        gamma, s0rr, s0tt, new = von_mises_stress(Fe_rr, Fe_tt, history, p[_SY], p[_GP])
+        eps_p = new.cumulative
+    elif p[_PL]:
         from chemomech.plasticity import deformation_stress
 
         gamma, s0rr, s0tt = deformation_stress(Fe_rr, Fe_tt, p[_SY], p[_HN])
@@ -114,11 +134,13 @@ def membrane_numpy(Fe_rr, Fe_tt, p):
     zero = np.zeros_like(gamma)
     out = dict(gamma=gamma, s0_rr=s0rr, s0_tt=s0tt, sigma_rr=s0rr, sigma_tt=s0tt, q=np.ones_like(gamma),
                amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
+    if eps_p is not None:
+        out["plastic_strain"] = eps_p
     if p[_WR]:
         from chemomech import wrinkle_closure
 
         closure = "si" if p[_CL] else "script"
-        wr = wrinkle_closure(s0rr, s0tt, p[_SC], p[_B], closure=closure, vertical_stretch=gamma)
+        wr = wrinkle_closure(s0rr, s0tt, p[_SC], p[_B], closure=closure, vertical_stretch=gamma, regime=regime)
         out.update(sigma_rr=wr.sigma_rr, sigma_tt=wr.sigma_tt, q=np.asarray(wr.friction_factor, dtype=float),
                    amplitude=wr.amplitude, shape=wr.shape, wrinkle_phase=wr.phase)
     out["T_rr"] = gamma * out["sigma_rr"]
@@ -161,11 +183,82 @@ def muscl_advection(u, v, dr, odd):
     return v * up / dr
 
 
-def polar_diagnostics(data, dr, p):
-    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam,
-    the friction factor q, the pre-stresses s0_rr, s0_tt and the closure's amplitude, shape, wrinkle_phase.
+def _memory_at(mem, labels, cols, p):
+    """The history (`PlasticHistory`, looked up at the material `labels`) and the regime flags
+    (`WrinkleRegime`, of the memory columns `cols`) that the rate uses; None where not needed."""
+    history = regime = None
+    if mem is None:
+        return history, regime
+    if p[_PL] == _VON_MISES:
+        from chemomech.plasticity import PlasticHistory
 
-    Plain numpy, using the `chemomech` laws (the reference for the compiled kernel).
+        look = [np.interp(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
+        history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
+    if p[_WR] and p[_RG]:
+        from chemomech.wrinkling import WrinkleRegime
+
+        regime = WrinkleRegime(mem[MEM_WRINKLED, cols] != 0.0, mem[MEM_ZIGZAG, cols] != 0.0)
+    return history, regime
+
+
+def _face_kinematics(R0, q, dr):
+    """Upper faces i + 1/2 of the cells: r, R0, R0' (compact), lambda_g (the rate's face values)."""
+    R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
+    qg = np.concatenate([[q[0]], q, [q[-1]]])
+    rf = np.arange(1, R0.size + 1) * dr
+    R0f = 0.5 * (R0g[1:] + R0g[:-1])[1:]
+    Gf = ((R0g[1:] - R0g[:-1]) / dr)[1:]
+    lamf = np.exp(0.5 * (qg[1:] + qg[:-1]))[1:]
+    return rf, R0f, Gf, lamf
+
+
+def update_memory_numpy(data, dr, p, mem):
+    """The memory after an accepted step at state `data` (plain numpy; the reference of `update_memory`).
+
+    Each column (cell i: 2i, its upper face i + 1/2: 2i + 1) gets the material label R0 it
+    holds now, the von Mises history after the radial return at its stretches from the
+    history its material carried (`mem` looked up at the label: `PlasticLaw.update`, as the
+    Lagrangian solver's `update_history`), and the script closure's regime flags of the
+    flat pre-stress there (`chemomech.wrinkle_regime`, as its `update_regime`).
+    """
+    R0, q = data[0], data[1]
+    n = R0.size
+    r = (np.arange(n) + 0.5) * dr
+    R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
+    G = (R0g[2:] - R0g[:-2]) / (2 * dr)
+    lam = np.exp(q)
+    rf, R0f, Gf, lamf = _face_kinematics(R0, q, dr)
+    a_rr = np.empty(2 * n)
+    a_tt = np.empty(2 * n)
+    labels = np.empty(2 * n)
+    a_rr[0::2], a_tt[0::2], labels[0::2] = 1.0 / G / lam, r / R0 / lam, R0
+    a_rr[1::2], a_tt[1::2], labels[1::2] = 1.0 / Gf / lamf, rf / R0f / lamf, R0f
+    new = np.zeros((MEMORY_ROWS, 2 * n))
+    new[MEM_LABEL] = labels
+    if p[_PL] == _VON_MISES:
+        from chemomech.plasticity import von_mises_stress
+
+        history, _ = _memory_at(mem, labels, None, p)
+        h = von_mises_stress(a_rr, a_tt, history, p[_SY], p[_GP])[3]
+        new[MEM_PLASTIC_RR], new[MEM_PLASTIC_TT], new[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
+    if p[_WR] and p[_RG]:
+        from chemomech import wrinkle_regime
+
+        m = membrane_numpy(a_rr, a_tt, p)   # its s0_rr, s0_tt: the flat pre-stress
+        flags = wrinkle_regime(m["s0_rr"], m["s0_tt"], p[_SC])
+        new[MEM_WRINKLED], new[MEM_ZIGZAG] = flags.wrinkled, flags.zigzag
+    return new
+
+
+def polar_diagnostics(data, dr, p, mem=None):
+    """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam,
+    the friction factor q, the pre-stresses s0_rr, s0_tt and the closure's amplitude, shape, wrinkle_phase
+    (and plastic_strain, eps_bar_p, with von Mises).
+
+    Plain numpy, using the `chemomech` laws (the reference for the compiled kernel). `mem`: the
+    memory carried with the material (von Mises, previous-step regime; `update_memory`). The
+    velocity is the rate's (with the memory's regime flags); the stresses, amplitude and shape
+    reported are those of the current state's regime, as the Lagrangian solver reports them.
     """
     R0, q, c = data[0], data[1], data[2]
     n = R0.size
@@ -188,16 +281,18 @@ def polar_diagnostics(data, dr, p):
         rv_face = np.concatenate([[0.0], np.cumsum(2 * kg * r * dr)])
         v = 0.5 * (rv_face[:-1] + rv_face[1:]) / r
     else:
-        m = membrane_numpy(F_rr / lam, F_tt / lam, p)
+        cells = np.arange(n)
+        hc, gc = _memory_at(mem, R0, 2 * cells, p)
+        mr = membrane_numpy(F_rr / lam, F_tt / lam, p, hc, gc)   # the rate's (previous step's flags)
+        m = mr if gc is None else membrane_numpy(F_rr / lam, F_tt / lam, p, hc)   # reported: current regime
         rho = lam**2 / (F_rr * F_tt)
-        R0f = 0.5 * (R0g[1:] + R0g[:-1])[1:]
-        Gf = ((R0g[1:] - R0g[:-1]) / dr)[1:]
-        lamf = np.exp(0.5 * (qg[1:] + qg[:-1]))[1:]
-        mf = membrane_numpy(1.0 / Gf / lamf, rf[1:] / R0f / lamf, p)
+        _, R0f, Gf, lamf = _face_kinematics(R0, q, dr)
+        hf, gf = _memory_at(mem, R0f, 2 * cells + 1, p)
+        mf = membrane_numpy(1.0 / Gf / lamf, rf[1:] / R0f / lamf, p, hf, gf)
         phif = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
         flux = np.concatenate([[0.0], rf[1:] * phif * mf["T_rr"]])
-        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * m["T_tt"] / r
-        vf = div / (xi * (1.0 + phi * (m["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
+        div = (flux[1:] - flux[:-1]) / (r * dr) - phi * mr["T_tt"] / r
+        vf = div / (xi * (1.0 + phi * (mr["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
         w = pc / (phi + pc)
         v = np.empty(n)
         prev = 0.0
@@ -207,14 +302,16 @@ def polar_diagnostics(data, dr, p):
             prev = v[i]
     out = dict(phi=phi, v=v, rho=rho, k_g=kg, F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
     out.update({k: m[k] for k in ("gamma", "sigma_rr", "sigma_tt", "s0_rr", "s0_tt", "q", "amplitude", "shape",
-                                  "wrinkle_phase")})
+                                  "wrinkle_phase", "plastic_strain") if k in m})
     return out
 
 
-def polar_rate_numpy(data, dr, p):
-    """Right-hand side d(state)/dtau, shape (4, n), plain numpy (reference implementation)."""
+def polar_rate_numpy(data, dr, p, mem=None):
+    """Right-hand side d(state)/dtau, shape (4, n), plain numpy (reference implementation).
+
+    `mem`: the memory carried with the material (`update_memory`), frozen during a step."""
     R0, q, c = data[0], data[1], data[2]
-    dg = polar_diagnostics(data, dr, p)
+    dg = polar_diagnostics(data, dr, p, mem)
     v, phi, rho, kg, r = dg["v"], dg["phi"], dg["rho"], dg["k_g"], dg["r"]
     rf = np.arange(R0.size + 1) * dr
     R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
@@ -245,16 +342,52 @@ def _growth_rate(c, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _membrane(Fe_rr, Fe_tt, p):
+def _history_at(mem, label, k):
+    """The von Mises history (E^p_rr, E^p_tt, eps_bar_p) that the material label R0 = `label` carries.
+
+    Linear interpolation in the labels of the last update (``mem[MEM_LABEL]``, increasing),
+    searched from column `k` (the asking position's own column, where the label was at the
+    update); constant beyond the first and the last label, as `numpy.interp`.
+    """
+    L = mem[MEM_LABEL]
+    m = L.size
+    if label <= L[0]:
+        return mem[MEM_PLASTIC_RR, 0], mem[MEM_PLASTIC_TT, 0], mem[MEM_CUMULATIVE, 0]
+    if label >= L[m - 1]:
+        return mem[MEM_PLASTIC_RR, m - 1], mem[MEM_PLASTIC_TT, m - 1], mem[MEM_CUMULATIVE, m - 1]
+    k = min(max(k, 0), m - 2)
+    while k > 0 and L[k] > label:
+        k -= 1
+    while k < m - 2 and L[k + 1] <= label:
+        k += 1
+    d = L[k + 1] - L[k]
+    w = (label - L[k]) / d if d > 0.0 else 0.0
+    return ((1.0 - w) * mem[MEM_PLASTIC_RR, k] + w * mem[MEM_PLASTIC_RR, k + 1],
+            (1.0 - w) * mem[MEM_PLASTIC_TT, k] + w * mem[MEM_PLASTIC_TT, k + 1],
+            (1.0 - w) * mem[MEM_CUMULATIVE, k] + w * mem[MEM_CUMULATIVE, k + 1])
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _membrane(Fe_rr, Fe_tt, p, mem, col, label):
     """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt (relaxed if wrinkled) and the friction factor q.
 
     `chemomech.kernels.film_stress_k` with the law and closure of the packed flags (see
-    `eulerian.model.PACK`); the script closure's regime on the current state.
+    `eulerian.model.PACK`); the script closure's regime on the current state, or with
+    ``regime`` = 1 the previous step's flags of memory column `col`. Von Mises:
+    `chemomech.kernels.von_mises_stress_k` from the history that the material `label` carries.
     """
+    if p[_PL] == _VON_MISES:
+        prr, ptt, cum = _history_at(mem, label, col)
+        g, srr, stt, _, _, _, _ = von_mises_stress_k(Fe_rr, Fe_tt, prr, ptt, cum, p[_SY], p[_GP])
+        return g, g * srr, g * stt, 1.0
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
+    wrinkled = zigzag = True   # the current-state closure
+    if p[_RG] != 0.0:
+        wrinkled = mem[MEM_WRINKLED, col] != 0.0
+        zigzag = mem[MEM_ZIGZAG, col] != 0.0
     g, Trr, Ttt, _, _, qf, _ = film_stress_k(Fe_rr, Fe_tt, law, p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
-                                             True, True)
+                                             wrinkled, zigzag)
     return g, Trr, Ttt, qf
 
 
@@ -291,16 +424,21 @@ def _face_value(u, i, n, odd, vf):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def polar_rate_numba(data, dr, p, out):
-    """Compiled right-hand side; same discretisation as `polar_rate_numpy` (writes `out`)."""
-    return _polar_rate(data, dr, p, out, np.empty(data.shape[1]), False)
+def polar_rate_numba(data, dr, p, out, mem):
+    """Compiled right-hand side; same discretisation as `polar_rate_numpy` (writes `out`).
+
+    `mem`: the memory carried with the material (`update_memory`; `no_memory()` when the
+    physics needs none)."""
+    vbase = np.empty(data.shape[1])
+    return _polar_rate(data, dr, p, out, vbase, vbase.size < 0, mem)
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _polar_rate(data, dr, p, out, vbase, frozen):
+def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
     continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
-    rate, for the banded Jacobian)."""
+    rate, for the banded Jacobian). Callers pass ``frozen`` as a run-time value (not a literal
+    True/False), so that numba compiles one specialisation for both uses."""
     n = data.shape[1]
     R0, q, c = data[0], data[1], data[2]
     eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
@@ -327,14 +465,14 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
             continue
         Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
         rho[i] = 1.0 / (Fe_rr * Fe_tt)
-        _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p)
+        _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p, mem, 2 * i, R0[i])
         # upper face
         rf = (i + 1) * dr
         R0f = 0.5 * (R0[i] + Rp)
         Gf = (Rp - R0[i]) / dr
         qhi = q[i + 1] if i < n - 1 else q[n - 1]
         lamf = np.exp(0.5 * (q[i] + qhi))
-        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p)
+        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p, mem, 2 * i + 1, R0f)
         phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
         flux_hi = rf * phf * Trr_f
         div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
@@ -348,11 +486,13 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
         for i in range(n):
             vbase[i] = v[i]
     if muscl:
-        # limited second-order upwinding with the cell velocity (see `muscl_advection`)
+        # limited second-order upwinding with the cell velocity (see `muscl_advection`); the parity
+        # flags are run-time values (one compiled `_face_value`, not one per literal)
+        odd, even = n > 0, n < 0
         for i in range(n):
             vi = v[i]
-            out[0, i] = -vi * (_face_value(R0, i, n, True, vi) - _face_value(R0, i - 1, n, True, vi)) / dr
-            out[1, i] = -vi * (_face_value(q, i, n, False, vi) - _face_value(q, i - 1, n, False, vi)) / dr
+            out[0, i] = -vi * (_face_value(R0, i, n, odd, vi) - _face_value(R0, i - 1, n, odd, vi)) / dr
+            out[1, i] = -vi * (_face_value(q, i, n, even, vi) - _face_value(q, i - 1, n, even, vi)) / dr
     for i in range(n):
         r = (i + 0.5) * dr
         cm = c[i - 1] if i > 0 else c[0]
@@ -375,25 +515,84 @@ def _polar_rate(data, dr, p, out, vbase, frozen):
     return out
 
 
+# ------------------------------------------------------------------ memory carried with the material
+def no_memory():
+    """The memory argument of the compiled rates when the physics needs none (never read)."""
+    return np.zeros((MEMORY_ROWS, 1))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def update_memory(data, dr, p, mem, new):
+    """Compiled `update_memory_numpy`: the memory after an accepted step at `data` (writes and returns `new`).
+
+    Columns 2i (cell i) and 2i + 1 (its upper face) with the stretches the rate uses there;
+    `new` has shape (MEMORY_ROWS, 2n) and must not be `mem` (the history is read from `mem`
+    at the new labels).
+    """
+    n = data.shape[1]
+    R0, q = data[0], data[1]
+    law = LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE
+    vm = p[_PL] == _VON_MISES
+    lagged = p[_WR] != 0.0 and p[_RG] != 0.0
+    for col in range(2 * n):
+        i = col // 2
+        Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
+        if col % 2 == 1:   # the face i + 1/2 (compact difference, mean lambda_g)
+            label = 0.5 * (R0[i] + Rp)
+            qhi = q[i + 1] if i < n - 1 else q[n - 1]
+            lam = np.exp(0.5 * (q[i] + qhi))
+            a_rr = 1.0 / ((Rp - R0[i]) / dr) / lam
+            a_tt = (i + 1) * dr / label / lam
+        else:              # the cell i (central difference)
+            label = R0[i]
+            Rm = R0[i - 1] if i > 0 else -R0[0]
+            lam = np.exp(q[i])
+            a_rr = 1.0 / ((Rp - Rm) / (2 * dr)) / lam
+            a_tt = (i + 0.5) * dr / label / lam
+        new[MEM_LABEL, col] = label
+        new[MEM_PLASTIC_RR, col] = new[MEM_PLASTIC_TT, col] = new[MEM_CUMULATIVE, col] = 0.0
+        new[MEM_WRINKLED, col] = new[MEM_ZIGZAG, col] = 0.0
+        if vm:
+            prr, ptt, cum = _history_at(mem, label, col)
+            _, _, _, prr, ptt, cum, _ = von_mises_stress_k(a_rr, a_tt, prr, ptt, cum, p[_SY], p[_GP])
+            new[MEM_PLASTIC_RR, col], new[MEM_PLASTIC_TT, col], new[MEM_CUMULATIVE, col] = prr, ptt, cum
+        if lagged:
+            _, s0rr, s0tt = plane_stress_k(a_rr, a_tt, law, p[_LAME], p[_SY], p[_HN])
+            wr, zz = wrinkle_regime_k(s0rr, s0tt, p[_SC])
+            new[MEM_WRINKLED, col] = 1.0 if wr else 0.0
+            new[MEM_ZIGZAG, col] = 1.0 if zz else 0.0
+    return new
+
+
+def initial_memory(data, dr, p):
+    """The memory at the initial state: zero history, and the regime flags of the initial state
+    (as the Lagrangian solver's `update_regime` at tau = 0)."""
+    n = data.shape[1]
+    return update_memory(np.ascontiguousarray(data), dr, p, np.zeros((MEMORY_ROWS, 2 * n)),
+                         np.zeros((MEMORY_ROWS, 2 * n)))
+
+
 # ------------------------------------------------------------------ interleaved form for the stiff driver
 @nb.njit(cache=True, error_model="numpy")
-def interleaved_rate(y, dr, p, data, work, out):
+def interleaved_rate(y, dr, p, data, work, out, mem):
     """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
 
-    `data` and `work` are (4, n) scratch arrays; writes and returns `out` (shape of y).
+    `data` and `work` are (4, n) scratch arrays, `mem` the memory carried with the material
+    (`update_memory`, or `no_memory()`); writes and returns `out` (shape of y).
     """
-    return _interleaved_rate(y, dr, p, data, work, out, np.empty(data.shape[1]), False)
+    vbase = np.empty(data.shape[1])
+    return _interleaved_rate(y, dr, p, data, work, out, vbase, vbase.size < 0, mem)
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen):
+def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen, mem):
     n = data.shape[1]
     for i in range(n):
         data[0, i] = y[3 * i]
         data[1, i] = y[3 * i + 1]
         data[2, i] = y[3 * i + 2]
         data[3, i] = y[3 * n + i]
-    _polar_rate(data, dr, p, work, vbase, frozen)
+    _polar_rate(data, dr, p, work, vbase, frozen, mem)
     for i in range(n):
         out[3 * i] = work[0, i]
         out[3 * i + 1] = work[1, i]
@@ -406,7 +605,7 @@ def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
+def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem):
     """Banded finite-difference Jacobian of `interleaved_rate` in LAPACK band storage, one compiled call.
 
     ``jac[band + i - j, j] = d rate_i / d y_j`` for |i - j| <= band (shape (2 band + 1, y.size)),
@@ -417,13 +616,14 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
     (w = phi_cut/(phi + phi_cut), negligible inside), whose upstream velocity is frozen at the
     unperturbed state during the differencing; and the rows of the cumulative source s (stored
     after the 3n transported unknowns, which nothing depends on), set to zero. The Newton
-    iteration of the implicit integrator converges with that approximate Jacobian.
+    iteration of the implicit integrator converges with that approximate Jacobian. `mem` (the
+    memory carried with the material) is frozen, as during a step.
     """
     N = y.size
     n = data.shape[1]
     m = 2 * band + 1
     vbase = np.empty(n)
-    _interleaved_rate(y, dr, p, data, work, f0, vbase, False)
+    _interleaved_rate(y, dr, p, data, work, f0, vbase, N < 0, mem)
     for k in range(N):
         yp[k] = y[k]
     for j in range(jac.shape[1]):
@@ -433,7 +633,7 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac):
         for j in range(color, N, m):
             h = 1.5e-8 * max(abs(y[j]), 1e-3)
             yp[j] = y[j] + h
-        _interleaved_rate(yp, dr, p, data, work, f1, vbase, True)
+        _interleaved_rate(yp, dr, p, data, work, f1, vbase, N >= 0, mem)
         for j in range(color, N, m):
             h = yp[j] - y[j]
             lo = max(0, j - band)

@@ -33,12 +33,12 @@ def crossing(x, f, level):
     return x[i] + (f[i] - level) / (f[i] - f[i + 1]) * (x[i + 1] - x[i])
 
 
-def _polar_profile(data, g, p):
+def _polar_profile(data, g, p, mem=None):
     from .polar import polar_diagnostics
 
     # a diverging run's state overflows here: the health checks report it, numpy need not warn
     with np.errstate(all="ignore"):
-        return polar_diagnostics(data, g.discretization[0], p)
+        return polar_diagnostics(data, g.discretization[0], p, mem)
 
 
 def make_measure(g, p, grid):
@@ -70,8 +70,11 @@ def make_measure(g, p, grid):
 
 
 def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, atol, wall, cells,
-                 transport="upwind", integrator="py-pde", stats=None, wrinkle_regime="current"):
-    """`chemomech.results.Result` in the shared schema from the recorded states."""
+                 transport="upwind", integrator="py-pde", stats=None, wrinkle_regime="current", memories=None):
+    """`chemomech.results.Result` in the shared schema from the recorded states.
+
+    `memories`: the memory carried with the material at each saved state (von Mises history,
+    previous-step regime flags), with which the fields are evaluated as the rate has them."""
     from chemomech.results import make_result
 
     tau = np.asarray(health.times)
@@ -83,7 +86,7 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
         keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt") + extra_keys
         arr = {k: np.empty((tau.size, r.size)) for k in keys}
         for j, data in enumerate(health.states):
-            dg = _polar_profile(data, g, p)
+            dg = _polar_profile(data, g, p, None if memories is None else memories[j])
             mask = np.where(dg["phi"] >= 0.5, 1.0, np.nan)
             arr["R0"][j] = data[0]
             arr["phase"][j] = dg["phi"]
@@ -136,8 +139,9 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
 
 
 def _extra_field(key, dg, params):
-    """amplitude / shape of the wrinkle closure, or the plastic strain e - sigma_e, from polar diagnostics."""
-    if key in ("amplitude", "shape"):
+    """amplitude / shape of the wrinkle closure, or the plastic strain (von Mises: eps_bar_p after the
+    return at the saved state; deformation theory: e - sigma_e), from polar diagnostics."""
+    if key in ("amplitude", "shape", "plastic_strain") and key in dg:
         return dg[key]
     law = params.plastic_law()
     return law.plastic_strain(dg["F_rr"] / dg["lam"], dg["F_tt"] / dg["lam"])

@@ -104,9 +104,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     params : ModelParameters, optional
         Physical parameters (default `ModelParameters()`, xi = 20): the incompressible or
         compressible (``poisson_ratio``) law, deformation-theory plasticity, normalised or
-        uniform growth, wrinkling with either closure (``critical_stress``, ``closure``) on the
-        polar grid; the Cartesian grid implements what `eulerian.cartesian` declares. Von Mises
-        plasticity and a finite ``growth_until`` raise `ParameterError`.
+        uniform growth, wrinkling with either closure (``critical_stress``, ``closure``) and von
+        Mises plasticity (its history carried with the material; banded integrator) on the
+        polar grid; the Cartesian grid implements what `eulerian.cartesian` declares. A finite
+        ``growth_until`` raises `ParameterError`.
     tau_end : float
         Final time (> 0; units tau_0 = 10 h).
     save_every : float
@@ -164,9 +165,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         otherwise, but for the Cartesian grid's compiled explicit paths, see `method`; the
         result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
     wrinkle_regime : {'current', 'previous'}
-        Where the script closure takes its regime test (as the Lagrangian solver's
-        option); only 'current' is implemented on the polar grid ('previous' would need the
-        flags carried as advected fields updated at accepted steps) and raises `ParameterError`.
+        Where the script closure takes its regime test (as the Lagrangian solver's option):
+        on the current state, or on the last accepted step (polar grid, banded integrator:
+        flags frozen during each LSODA step and refreshed at its accepted state, see
+        `eulerian.polar`, "History"); reported stresses, amplitude and shape are the current
+        state's, as the Lagrangian solver reports them.
 
     Returns
     -------
@@ -208,6 +211,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("backend", backend, "'numba' or 'numpy'")
     if integrator == "banded" and not (grid == "polar" and method == "LSODA"):
         raise ParameterError("integrator", integrator, "'py-pde' unless grid='polar' and method='LSODA'")
+    if grid == "polar" and integrator != "banded" and (params.plasticity == "von-mises" or (
+            params.wrinkling and wrinkle_regime == "previous")):
+        raise ParameterError("integrator", integrator, "'banded' (with method 'LSODA' and transport 'muscl') "
+                             "for von Mises plasticity and the previous-step regime",
+                             hint="their memory is carried with the material and refreshed at the accepted "
+                                  "steps of the banded LSODA driver only")
     if interface_width is not None:
         check_positive("interface_width", interface_width)
     if domain is not None:
@@ -333,7 +342,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     res = results.build_result(health, g, eq, grid=grid, params=params, eps=eps, domain=domain,
                                method=method, dt=dt, rtol=rtol, atol=atol, wall=wall, cells=cells,
                                transport=transport, integrator=integrator, stats=stats,
-                               wrinkle_regime=wrinkle_regime)
+                               wrinkle_regime=wrinkle_regime, memories=health.memories or None)
     if inocula is not None:
         res.attrs["inocula"] = np.asarray(inocula, dtype=float).ravel()
     return res.to_dataset() if dataset else res
@@ -408,12 +417,22 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     (`eulerian.polar.interleaved_jacobian`, grouped finite differences). One LSODA instance runs
     from 0 to tau_end and is asked for the state at each saved time (interpolated within a step,
     no restart), where `health` records and checks it.
+
+    Physics with a memory carried with the material (von Mises plasticity, the script closure's
+    previous-step regime: `eulerian.model.has_memory`) is stepped by LSODA one accepted step at
+    a time (``step=True``), as the Lagrangian solver steps: the memory is frozen during a step
+    (every rate and Jacobian evaluation of the step, and its retries, see the same memory) and
+    refreshed at the accepted state after it (`eulerian.polar.update_memory`: the radial return
+    of the history the material carries, the regime flags of the accepted state). A saved time
+    inside a step is LSODA's interpolant there, recorded with the step's frozen memory.
     """
     from scipy.integrate import ode
 
     from chemomech.results import save_times
 
-    from .polar import deinterleave, interleave, interleaved_jacobian, interleaved_rate, polar_rate_numpy
+    from .model import has_memory
+    from .polar import (deinterleave, initial_memory, interleave, interleaved_jacobian, interleaved_rate, no_memory,
+                        polar_rate_numpy, update_memory, update_memory_numpy)
 
     dr = float(state.grid.discretization[0])
     p = eq.constants.copy()
@@ -423,47 +442,92 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     f0, f1, yp = np.empty_like(y0), np.empty_like(y0), np.empty_like(y0)
     jac = np.empty((2 * band + 1, y0.size))
     counts = {"rhs": 0, "jacobians": 0}
+    memory = has_memory(p)
+    mem = initial_memory(state.data, dr, p) if memory else no_memory()
     if backend == "numba":
         def rate(t, y):
             counts["rhs"] += 1
-            return interleaved_rate(y, dr, p, data, work, np.empty_like(y))
+            return interleaved_rate(y, dr, p, data, work, np.empty_like(y), mem)
 
         def jacobian(t, y):
             counts["jacobians"] += 1
-            return interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac)
+            return interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem)
+
+        def refresh(y):
+            mem[...] = update_memory(deinterleave(y, n), dr, p, mem, np.empty_like(mem))
     else:  # the numpy reference: slow, for checks only
         def rate(t, y):
             counts["rhs"] += 1
-            out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p))
+            out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem if memory else None))
             return np.where(np.isfinite(out), out, 1e20)
+
+        def refresh(y):
+            mem[...] = update_memory_numpy(deinterleave(y, n), dr, p, mem)
 
         jacobian = None
     def start(y, t):
         solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
                                                     nsteps=100000)
+        # scipy's lsoda has the one-step call (itask 2) but does not declare it: without this,
+        # integrate(..., step=True) would run to its end time
+        solver._integrator.supports_step = 1
         solver.set_initial_value(y, t)
         return solver
 
+    def record(y, t):
+        state.data[...] = deinterleave(y, n)
+        health.handle(state, float(t), mem if memory else None)
+
     solver = start(y0, 0.0)
-    health.handle(state, 0.0)
-    y_last, t_last = y0, 0.0
+    record(y0, 0.0)
+    y_last, t_last, mem_last = y0, 0.0, mem.copy()
     counts["restarts"] = 0
+    if memory:
+        counts["steps"] = counts["memory_changes"] = 0
     for t in save_times(tau_end, save_every)[1:]:
-        y = solver.integrate(float(t))
-        if not solver.successful():
+        for attempt in range(2):
+            y = _advance(solver, float(t), tau_end, refresh, mem, counts) if memory else solver.integrate(float(t))
+            if solver.successful():
+                break
+            if attempt:
+                raise ConvergenceError(f"LSODA failed after the last saved state (istate {code}, and "
+                                       f"{solver.get_return_code()} after a restart there)", tau=t_last)
             # repeated Newton or error-test failures (the closure's kinks): restart once from the
             # last saved state with a fresh history and Jacobian before giving up
             code = solver.get_return_code()
             counts["restarts"] += 1
+            mem[...] = mem_last
             solver = start(y_last, t_last)
-            y = solver.integrate(float(t))
-            if not solver.successful():
-                raise ConvergenceError(f"LSODA failed after the last saved state (istate {code}, and "
-                                       f"{solver.get_return_code()} after a restart there)", tau=t_last)
-        y_last, t_last = y.copy(), float(t)
-        state.data[...] = deinterleave(y, n)
-        health.handle(state, float(t))
+        y_last, t_last, mem_last = y.copy(), float(t), mem.copy()
+        record(y, t)
     return counts
+
+
+def _advance(solver, t, tau_end, refresh, mem, counts):
+    """LSODA one accepted step at a time up to the saved time `t`; the state there (see `_integrate_banded`).
+
+    The memory is refreshed at an accepted step's state just before the next step is taken, so a
+    saved time inside the last step is interpolated with the memory that step had. The
+    integrator's own copy of the last accepted state is kept on ``solver.accepted``.
+    """
+    tiny = 1e-12 * max(1.0, tau_end)
+    acc = getattr(solver, "accepted", None)
+    if acc is None:
+        acc = solver.accepted = [solver.t, solver.y.copy(), False]   # t, y, refresh due
+    while acc[0] < t - tiny:
+        if acc[2]:
+            old = mem.copy()
+            refresh(acc[1])
+            counts["memory_changes"] += int(not np.array_equal(old[1:], mem[1:]))
+            acc[2] = False
+        solver.integrate(2.0 * tau_end, step=True)
+        if not solver.successful():
+            return None
+        counts["steps"] += 1
+        acc[0], acc[1], acc[2] = solver.t, solver.y.copy(), True
+    if abs(acc[0] - t) <= tiny:
+        return acc[1].copy()
+    return solver.integrate(t).copy()   # LSODA's interpolant inside its last step (no step taken)
 
 
 #: explicit Euler steps per compiled call between the saved times: an interrupt (Ctrl-C) is seen
@@ -573,7 +637,7 @@ def _next_interrupt(t_next, every, t):
 
 #: physics each grid's kernels implement beyond the flat incompressible model (a kernel module may
 #: declare its own with a ``PHYSICS`` tuple of these names)
-_PHYSICS = {"polar": ("compressible", "wrinkling", "deformation")}
+_PHYSICS = {"polar": ("compressible", "wrinkling", "deformation", "von-mises", "previous-regime")}
 
 
 def _check_implemented(params, grid, wrinkle_regime="current"):
@@ -586,11 +650,11 @@ def _check_implemented(params, grid, wrinkle_regime="current"):
         have = _PHYSICS.get(grid, ())
     checks = (("compressible", "poisson_ratio", params.poisson_ratio, "None"),
               ("wrinkling", "critical_stress", params.critical_stress, "inf"),
-              ("deformation", "plasticity", params.plasticity, "None"))
+              (params.plasticity or "deformation", "plasticity", params.plasticity, "None"))
     if wrinkle_regime == "previous" and params.wrinkling and "previous-regime" not in have:
         raise ParameterError("wrinkle_regime", wrinkle_regime, f"'current' on the {grid} grid",
-                             hint="the previous-step regime flags would have to be carried as advected fields "
-                                  "updated at accepted steps, which is not implemented; the Lagrangian solver has it")
+                             hint="the previous-step regime flags are carried with the material on the polar grid "
+                                  "only; the Lagrangian solver has them too")
     for name, pname, value, allowed in checks:
         on = value is not None and (pname != "critical_stress" or math.isfinite(value))
         if on and name not in have:

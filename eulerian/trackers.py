@@ -58,9 +58,12 @@ class HealthTracker(TrackerBase):
         self.times: list[float] = []
         self.states: list[np.ndarray] = []
         self.metrics: list[dict] = []
+        #: the memory carried with the material at each saved state (von Mises history, the
+        #: previous-step regime flags; `eulerian.polar.update_memory`), when the physics has one
+        self.memories: list[np.ndarray] = []
         self._mass0 = None
 
-    def handle(self, field, t: float) -> None:
+    def handle(self, field, t: float, memory=None) -> None:
         data = field.data
         if not np.all(np.isfinite(data)):
             raise ConvergenceError("non-finite data in the state (the step blew up)", tau=t)
@@ -88,6 +91,8 @@ class HealthTracker(TrackerBase):
         self.times.append(float(t))
         self.states.append(data.copy())
         self.metrics.append(m)
+        if memory is not None:
+            self.memories.append(memory.copy())
         if self.bar is not None:
             self.bar.update(float(t) - self.bar.n)
         _log.debug("tau=%.4g r_b=%.5g drift=%.2e width ratio=%.3g", t, m["r_b"], drift, ratio)

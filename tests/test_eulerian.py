@@ -51,7 +51,7 @@ def test_numpy_and_numba_rhs_agree(transport):
 
 def _check_rhs_agree(physics, transport, pde_check):
     from eulerian.pde_classes import EulerianPolarPDE
-    from eulerian.polar import deinterleave, interleave, interleaved_rate, polar_diagnostics
+    from eulerian.polar import deinterleave, interleave, interleaved_rate, no_memory, polar_diagnostics
 
     state = _state()
     eq = EulerianPolarPDE(PHYSICS[physics], interface_width=0.06, transport=transport, python_caller=True)
@@ -67,7 +67,7 @@ def _check_rhs_agree(physics, transport, pde_check):
     y = interleave(state.data)
     w = np.empty((4, n))
     np.testing.assert_array_equal(deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w,
-                                                                w.copy(), np.empty_like(y)), n), fast)
+                                                                w.copy(), np.empty_like(y), no_memory()), n), fast)
     if PHYSICS[physics].wrinkling:  # the closure is active: wrinkled and zigzag cells in the test state
         dg = polar_diagnostics(state.data, state.grid.discretization[0], eq.constants)
         assert (dg["amplitude"] > 0).sum() > 10 and (dg["shape"] > 0).sum() > 10
@@ -82,17 +82,18 @@ def _check_rhs_agree(physics, transport, pde_check):
 def test_banded_jacobian_matches_finite_differences_inside_the_biofilm(transport):
     """The compiled grouped-FD band equals a dense FD Jacobian where the band is the whole coupling."""
     from eulerian.model import pack_parameters
-    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate
+    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate, no_memory
 
     state = _state(n=40)
     dr, n = state.grid.discretization[0], 40
     p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport=transport)
     y = interleave(state.data)
     w = np.empty((4, n))
-    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z))  # noqa: E731
+    mem = no_memory()
+    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z), mem)  # noqa: E731
     band = JACOBIAN_BAND[transport]
     J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
-                             np.empty((2 * band + 1, y.size)))
+                             np.empty((2 * band + 1, y.size)), mem)
     f0 = rate(y)
     r = state.grid.axes_coords[0]
     inside = np.nonzero(r < 1.2)[0]   # phi ~ 1 there: the ghost-flow recursion (dropped) is ~1e-5 of v
