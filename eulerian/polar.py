@@ -21,8 +21,10 @@ Film law (`chemomech.kernels.film_stress_k`, the laws of `chemomech` and none re
 gamma and the flat pre-stress s0 of the incompressible, compressible (``poisson_ratio``) or
 deformation-theory (``plasticity='deformation'``) law; with a finite ``critical_stress`` the
 closure ``params.closure`` ('script' or 'si') relaxes s0 to sigma and gives A~, S~ and the
-friction factor q_w >= 1, on the current state (the script's previous-step regime is not
-implemented here). T = gamma sigma (gamma of the pre-stressed flat film), as in the Lagrangian
+friction factor q_w >= 1, on the current state or, with ``wrinkle_regime='previous'``, with the
+script's regime flags of the previous accepted step (see "History" below). Von Mises plasticity
+(``plasticity='von-mises'``): `chemomech.kernels.von_mises_stress_k` from the history the
+material carries. T = gamma sigma (gamma of the pre-stressed flat film), as in the Lagrangian
 model. The wrinkles' excess friction q_w - 1 is weighted by phi: in the sharp limit
 (phi -> indicator) this is xi q_w v, but inside the diffuse layer the stretches are neither
 the biofilm's nor the free edge's and the closure's amplitude there is spurious (A~ reached 5
@@ -52,6 +54,45 @@ Transport of R0 and q (``PACK['transport']``):
   (v(dr/2) = -0.016 against 0.0048, dx = 0.04, tau = 1); the advective form damps it as the
   upwind scheme does. Observed order in dx at fixed eps (0.2 <= r <= r_b - 0.4, xi = 20,
   benchmarks/eulerian_bench.py part ``order``): see `eulerian.solver`.
+
+History (von Mises plasticity; the script closure's previous-step regime). The Lagrangian
+solver keeps, per element, a memory that is frozen during each time step and refreshed at the
+accepted state after it: the von Mises history (E^p_rr, E^p_tt, eps_bar_p) by the radial return
+there (backward Euler for the flow rule with the integrator's step), and the regime flags by the
+regime test there (entering a regime waits one step). Its limit dtau -> 0 is the flow rule, and
+for the flags the current-state closure. Here the same memory is stored in columns for every cell
+(2i) and upper face (2i + 1), the points where the rate evaluates the film law, and the banded
+driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagrangian solver does:
+
+* frozen during a step, the history is carried with the material through the reference map. Each
+  column stores the material label R0 it held at the last refresh; the rate looks the history up
+  at the label R0 a cell or face holds now (linear interpolation in the labels), so
+  D h/D tau = 0 during a step holds exactly for the discrete map R0, whose own transport is the
+  second-order MUSCL scheme. No advected history field is added to the LSODA state: its
+  transport error would smear the kinks that the yield and unloading fronts leave in the
+  history, the Jacobian band would widen, and a rate form of the flow rule (D h/D tau = flow)
+  would need grad v and would jump at the onset of yield. The rate is continuous in R0 (the
+  lookup is linear), so the step's Jacobian sees the lookup;
+* at the accepted state, `update_memory` returns each column from the history its material
+  carries (`chemomech.kernels.von_mises_stress_k`, the Lagrangian `PlasticLaw.update`): the
+  return ends on the surface, so the rate at the accepted state is unchanged by the refresh;
+* the regime flags (`chemomech.kernels.wrinkle_regime_k` of the flat pre-stress) are refreshed
+  at the accepted state too, and frozen during the step at the cell or face, not looked up by
+  label: a label lookup of a 0/1 flag would make the rate jump inside the step. Within a step
+  the material moves by v dtau, so the lag differs from the Lagrangian's (same material point)
+  by dtau v . grad of the regime test, the same order as the lag itself: both go to the
+  current-state closure as dtau -> 0, the Lagrangian solver's limit. In the scene of Fig. 4C
+  (xi = 36, sigma_c = 9, dr = 0.04) the two regimes differ in r_b by 1.4e-7 here (LSODA's steps
+  are short: 4431 to tau = 6) and by 1.8e-4 in the Lagrangian solver (401 nodes).
+
+Measured against the Lagrangian solver (tests/test_eulerian_parity.py): the previous-step
+regime converges as the current one (r_b at order ~1.7). Von Mises converges at order ~1.3
+in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3 at dr = 0.08, 0.04, 0.02; deformation theory: order 2),
+the error set by eps, not dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) and
+not by the steps (rtol 1e-4 to 1e-7 move r_b by 1e-4). Its source is not identified: weighting
+the plastic increment by phi or phi^4, or returning no history outside the rim (R0 > 1), changed
+r_b by less than 2e-4. The Lagrangian solver's own von Mises centre stress converges at ~1
+(docs/model.md section 10.1: kinks of the history where the yield and unloading fronts passed).
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material

@@ -224,12 +224,14 @@ def test_bad_input_raises_parameter_error():
         solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
     with pytest.raises(ParameterError, match="grid"):
         solve(XI20, grid="spherical")
-    with pytest.raises(ParameterError, match="plasticity"):
-        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2))
+    with pytest.raises(ParameterError, match="plasticity"):   # the history is carried on the polar grid only
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), grid="cartesian", tau_end=0.5)
+    with pytest.raises(ParameterError, match="integrator"):   # ... by the banded driver's accepted steps
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), tau_end=0.5, integrator="py-pde")
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(ModelParameters(critical_stress=3.0), tau_end=0.5, wrinkle_regime="previous", method="BDF")
     with pytest.raises(ParameterError, match="growth_until"):
         solve(ModelParameters(growth_until=1.0))
-    with pytest.raises(ParameterError, match="wrinkle_regime"):
-        solve(ModelParameters(critical_stress=3.0), wrinkle_regime="previous")
     with pytest.raises(ParameterError, match="wrinkle_regime"):
         solve(ModelParameters(critical_stress=3.0, closure="si"), wrinkle_regime="previous")
     with pytest.raises(ParameterError, match="transport"):

@@ -3,7 +3,8 @@
 Cross-model checks of the physics beyond the flat incompressible law (docs/model.md
 sections 3, 9, 10): the compressible law at the SI's agar values nu = 0.37 and 0.46,
 wrinkling with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
-(xi = 4, sigma_c = 2.08), uniform growth, and deformation-theory plasticity. Both solvers
+(xi = 4, sigma_c = 2.08), the script closure's previous-step regime test, uniform growth, and
+deformation-theory and von Mises plasticity (the two with a memory carried with the material). Both solvers
 discretise the same equations in different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
 agreement is a test of both. The measured quantities are the radius r_b(tau) and, with
 wrinkling, the boundaries of the stripe (wrinkled) and zigzag regions, both computed by
@@ -40,16 +41,17 @@ SAVE = 0.25
 LAG_NODES = 401
 
 
-def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None):
-    kw = {} if rtol is None else dict(rtol=rtol)
+def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None, **kw):
+    if rtol is not None:
+        kw["rtol"] = rtol
     return lagrangian.solve(params, tau_end=tau_end, save_every=SAVE, nodes=nodes, **kw)
 
 
-def eulerian_run(params, tau_end, dr, radius):
+def eulerian_run(params, tau_end, dr, radius, **kw):
     """Polar Eulerian run at spacing dr (eps: the solver's default cells per eps) on the smallest admitted domain."""
     cells = int(math.ceil(required_domain(params, tau_end, dr, radius) / dr)) + 1
     return eulerian.solve(params, tau_end=tau_end, save_every=SAVE, cells=cells, domain=cells * dr,
-                          expected_radius=radius)
+                          expected_radius=radius, **kw)
 
 
 def radius_difference(eul, lag):

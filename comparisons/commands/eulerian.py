@@ -17,7 +17,7 @@ FLAGS = {"friction": "--friction", "cells": "--cells", "interface_width": "--int
          "tau_end": "--tau-end", "save_every": "--save-every", "grid": "--grid", "transport": "--transport",
          "poisson_ratio": "--compressible", "critical_stress": "--critical-stress", "closure": "--closure",
          "plasticity": "--plasticity", "yield_stress": "--yield-stress",
-         "hardening_exponent": "--hardening-exponent"}
+         "hardening_exponent": "--hardening-exponent", "plastic_modulus": "--plastic-modulus"}
 
 
 def add_arguments(parser) -> None:
@@ -30,7 +30,7 @@ def add_arguments(parser) -> None:
     g.add_argument("--friction", type=float, default=None, metavar="XI",
                    help=f"dimensionless friction xi, >= 0 (0: polar grid only; default {fmt(FRICTION)})")
     g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
-    add_film_arguments(g, plasticity_laws=("deformation",))
+    add_film_arguments(g)   # both plastic laws (von Mises: its history carried with the material, polar grid)
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--grid", choices=("polar", "cartesian"), default="polar",
