@@ -388,3 +388,46 @@ def test_wrinkle_pattern_bounds_read_through_the_material_frame():
     bl, be = pattern_bounds(lag), pattern_bounds(m)
     for key in ("wrinkled_outer", "zigzag_outer"):
         np.testing.assert_allclose(be[key][1:], bl[key][1:], atol=0.03)
+
+
+MEMORY_PHYSICS = {"von-mises": (ModelParameters(plasticity="von-mises", yield_stress=0.2), "current"),
+                  "previous": (ModelParameters(critical_stress=0.3), "previous")}
+
+
+@pytest.mark.parametrize("physics", list(MEMORY_PHYSICS))
+def test_memory_numpy_and_numba_agree(physics):
+    """The memory carried with the material (von Mises history, previous-step regime flags): the compiled
+    refresh and the rate that reads it against their numpy references, on a state whose material has
+    moved since the memory was taken; and what a refresh does to the rate at its own state."""
+    from eulerian.polar import (MEMORY_ROWS, polar_rate_numba, polar_rate_numpy, update_memory,
+                                update_memory_numpy)
+
+    params, regime = MEMORY_PHYSICS[physics]
+    p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
+    s0 = _state(seed=0).data
+    s1 = s0.copy()
+    n = s0.shape[1]
+    s1[0] = s0[0] * (1.0 + 0.03 * np.sin(np.linspace(0.0, 3.0, n)))   # the material moved (monotone map)
+    s1[1] = s0[1] + 0.05
+    dr = 3.0 / n
+    zero = np.zeros((MEMORY_ROWS, 2 * n))
+    m0 = update_memory_numpy(s0, dr, p, zero)
+    np.testing.assert_allclose(update_memory(s0, dr, p, zero, np.empty_like(zero)), m0, rtol=1e-12, atol=1e-12)
+    m1 = update_memory_numpy(s1, dr, p, m0)
+    np.testing.assert_allclose(update_memory(s1, dr, p, m0, np.empty_like(m0)), m1, rtol=1e-12, atol=1e-12)
+    ref = polar_rate_numpy(s1, dr, p, m0)
+    fast = polar_rate_numba(s1, dr, p, np.empty_like(s1), m0)
+    scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10   # as the memory-free physics (see _check_rhs_agree)
+    after = polar_rate_numba(s1, dr, p, np.empty_like(s1), m1)
+    if physics == "von-mises":
+        assert (m0[3] > 0).sum() > 20 and (m1[3] > m0[3] + 1e-9).sum() > 20   # yielded, and yields on
+        # the return ends on the surface: the refresh at a state leaves its rate unchanged (to rounding)
+        assert np.max(np.abs(after - fast) / scale) < 1e-9
+    else:
+        assert m0[4].sum() > 20 and m0[5].sum() > 20 and np.any(m1[4] != m0[4])   # stripes, zigzag; flags move
+        # flags of the state itself give the current-state closure (each flag is and-ed with the current test)
+        current = polar_rate_numba(s1, dr, pack_parameters(params, 0.06, transport="muscl"), np.empty_like(s1),
+                                   m1)
+        np.testing.assert_array_equal(after, current)
+        assert np.max(np.abs(fast - current) / scale) > 1e-6   # ... and the lagged flags matter

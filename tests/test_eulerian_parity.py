@@ -138,6 +138,36 @@ def test_deformation_plasticity_radius_agrees():
     assert radius_difference(eul, lag) < 0.005
 
 
+#: von Mises plasticity converges at order ~1.3 in eps = dr (see the slow test), not 2: its default
+#: test runs at the solver's default spacing dr = eps = 0.03 (at dr = 0.04 the difference is 0.58%)
+VM_DR = 0.03
+VON_MISES = ModelParameters(plasticity="von-mises", yield_stress=0.2)   # the SI's sigma_Y0 = 0.2, G' = 0.1
+#: the paper's scene with the published script's regime test on the previous step
+PREVIOUS = (ModelParameters(friction=36.0, critical_stress=9.0, closure="script"), 9.0)
+
+
+def test_von_mises_plasticity_radius_agrees():
+    """Von Mises (history carried with the material) at the SI's sigma_Y0 = 0.2, G' = 0.1, held to 0.5%."""
+    lag = lagrangian_run(VON_MISES, 3.0)
+    eul = eulerian_run(VON_MISES, 3.0, VM_DR, float(lag.r_b[-1]))
+    assert float(eul.plastic_strain.max()) > 1.0 and float(lag.plastic_strain.max()) > 1.0   # both yield
+    # issue: r_b within 0.5% to tau = 3 (measured MEASURED_VM at dr = 0.03)
+    assert radius_difference(eul, lag) < 0.005
+
+
+def test_previous_regime_radius_and_pattern_agree():
+    """The script closure's regime test on the previous accepted step, in both solvers (xi = 36, sigma_c = 9)."""
+    p, sigma_c = PREVIOUS
+    lag = lagrangian_run(p, 6.0, wrinkle_regime="previous")
+    eul = eulerian_run(p, 6.0, DR, float(lag.r_b[-1]), wrinkle_regime="previous")
+    assert eul.attrs["wrinkle_regime"] == "previous"
+    assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()
+    # issue: r_b within 1% to tau = 6, boundaries within 2% of r_b; measured at dr = 0.04: r_b 0.21%,
+    # boundaries 1.4% (as the current-regime row: the two regimes differ by 1.8e-4 in the Lagrangian r_b)
+    assert radius_difference(eul, lag) < 0.01
+    assert bounds_difference(eul, lag, sigma_c) < 0.02
+
+
 @pytest.mark.parametrize("xi, sigma_c, closure, tau_end", WRINKLING)
 def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
     p = ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure)
@@ -155,11 +185,11 @@ def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
 LADDER = (0.08, 0.04, 0.02)
 
 
-def _ladder(p, tau_end):
+def _ladder(p, tau_end, **kw):
     """The fine Lagrangian reference (1601 nodes, rtol 1e-7) and the Eulerian runs at each dr of LADDER."""
-    ref = lagrangian_run(p, tau_end, nodes=1601, rtol=1e-7)
+    ref = lagrangian_run(p, tau_end, nodes=1601, rtol=1e-7, **kw)
     R = float(ref.r_b[-1])
-    return ref, [eulerian_run(p, tau_end, h, R) for h in LADDER]
+    return ref, [eulerian_run(p, tau_end, h, R, **kw) for h in LADDER]
 
 
 def _shrinks(err, order):
@@ -213,5 +243,31 @@ def test_wrinkling_difference_shrinks_at_the_solver_order(xi, sigma_c, closure):
     #   xi = 4 script:  2.6e-3, 9.0e-4, 4.2e-4 (1.31);  1.2e-2, 4.6e-3, 1.9e-3 (1.36)
     #   xi = 4 si:      1.3e-2, 6.7e-3, 3.3e-3 (1.00);  1.3e-2, 6.7e-3, 3.9e-3 (0.87)
     # First order is required, less 20% for a three-run ladder that is not yet asymptotic.
+    _shrinks(err, 0.8)
+    _shrinks(bnd, 0.8)
+
+
+@pytest.mark.slow
+def test_von_mises_difference_shrinks():
+    ref, runs = _ladder(VON_MISES, 3.0)
+    err = [radius_difference(e, ref) for e in runs]
+    assert err[-1] < 0.005
+    # measured 1.38e-2, 5.8e-3, 2.28e-3 (order 1.3; deformation theory: 2.0). The difference is set by
+    # eps (= dr here): at eps = 0.04 it is 5.8e-3, 5.5e-3, 5.3e-3 for dr = 0.04, 0.02, 0.01, and it
+    # does not move with the integrator's tolerance (see `eulerian.polar`, "History"). First order
+    # is required (the history's kinks where the yield front passed: the Lagrangian solver's own
+    # centre stress converges at ~1).
+    _shrinks(err, 1.0)
+
+
+@pytest.mark.slow
+def test_previous_regime_difference_shrinks():
+    p, sigma_c = PREVIOUS
+    ref, runs = _ladder(p, 6.0, wrinkle_regime="previous")
+    err = [radius_difference(e, ref) for e in runs]
+    bnd = [bounds_difference(e, ref, sigma_c) for e in runs]
+    assert err[-1] < 0.01 and bnd[-1] < 0.02
+    # measured (dr = 0.08, 0.04, 0.02): r_b 7.1e-3, 2.2e-3, 7.0e-4 (order 1.67), boundaries 4.9e-2,
+    # 1.5e-2, 3.8e-3 (1.85), as the current-regime row; required as there
     _shrinks(err, 0.8)
     _shrinks(bnd, 0.8)
