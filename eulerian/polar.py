@@ -110,7 +110,6 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from chemomech import compressible_stress, incompressible_stress
 from chemomech.growth import GrowthLaw, monod
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
                                film_stress_k, growth_rate_k, monod_k, plane_stress_k, von_mises_stress_k,
@@ -145,7 +144,8 @@ def _law(p) -> GrowthLaw:
 
 
 def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
-    """The membrane law of the packed parameters through the `chemomech` array laws.
+    """The membrane law of the packed parameters: `chemomech.mechanics.film_stress` (the readable
+    reference of `chemomech.kernels.film_stress_k` and `von_mises_stress_k`).
 
     Returns dict with gamma (of the flat film), the flat pre-stresses s0_rr, s0_tt, the
     (relaxed, if wrinkled) stresses sigma_rr, sigma_tt, the membrane stresses
@@ -156,37 +156,26 @@ def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
     `chemomech.wrinkling.WrinkleRegime`, script closure): the previous step's flags; None is
     the current state's regime.
     """
-    Fe_rr = np.asarray(Fe_rr, dtype=float)
-    Fe_tt = np.asarray(Fe_tt, dtype=float)
-    eps_p = None
-    if p[_PL] == _VON_MISES:
-        from chemomech.plasticity import von_mises_stress
+    from chemomech.mechanics import film_stress
 
-        gamma, s0rr, s0tt, new = von_mises_stress(Fe_rr, Fe_tt, history, p[_SY], p[_GP])
-        eps_p = new.cumulative
-    elif p[_PL]:
-        from chemomech.plasticity import deformation_stress
-
-        gamma, s0rr, s0tt = deformation_stress(Fe_rr, Fe_tt, p[_SY], p[_HN])
-    elif p[_CMP]:
-        gamma, s0rr, s0tt = compressible_stress(Fe_rr, Fe_tt, p[_LAME])
-    else:
-        gamma, s0rr, s0tt = incompressible_stress(Fe_rr, Fe_tt)
-    zero = np.zeros_like(gamma)
-    out = dict(gamma=gamma, s0_rr=s0rr, s0_tt=s0tt, sigma_rr=s0rr, sigma_tt=s0tt, q=np.ones_like(gamma),
-               amplitude=zero, shape=zero, wrinkle_phase=zero.astype(int))
-    if eps_p is not None:
-        out["plastic_strain"] = eps_p
-    if p[_WR]:
-        from chemomech import wrinkle_closure
-
-        closure = "si" if p[_CL] else "script"
-        wr = wrinkle_closure(s0rr, s0tt, p[_SC], p[_B], closure=closure, vertical_stretch=gamma, regime=regime)
-        out.update(sigma_rr=wr.sigma_rr, sigma_tt=wr.sigma_tt, q=np.asarray(wr.friction_factor, dtype=float),
-                   amplitude=wr.amplitude, shape=wr.shape, wrinkle_phase=wr.phase)
-    out["T_rr"] = gamma * out["sigma_rr"]
-    out["T_tt"] = gamma * out["sigma_tt"]
+    plasticity = {0.0: None, 1.0: "deformation", _VON_MISES: "von-mises"}[float(p[_PL])]
+    lame = p[_LAME] if p[_CMP] else None
+    f = film_stress(Fe_rr, Fe_tt, poisson_ratio=None if lame is None else _poisson_ratio(lame),
+                    plasticity=plasticity, yield_stress=p[_SY], hardening_exponent=p[_HN],
+                    plastic_modulus=p[_GP], history=history,
+                    critical_stress=p[_SC] if p[_WR] else np.inf, wrinkle_shape=p[_B],
+                    closure="si" if p[_CL] else "script", regime=regime)
+    out = dict(gamma=f.gamma, s0_rr=f.s0_rr, s0_tt=f.s0_tt, sigma_rr=f.sigma_rr, sigma_tt=f.sigma_tt,
+               T_rr=f.T_rr, T_tt=f.T_tt, q=f.friction_factor, amplitude=f.amplitude, shape=f.shape,
+               wrinkle_phase=f.phase)
+    if f.history is not None:
+        out["plastic_strain"] = f.history.cumulative
     return out
+
+
+def _poisson_ratio(lame):
+    """nu of Lambda = 2 nu/(1 - 2 nu) (the packed parameters carry Lambda)."""
+    return lame / (2.0 * (1.0 + lame))
 
 
 def _ghosts(u, k, odd):
@@ -614,15 +603,15 @@ def initial_memory(data, dr, p):
 
 
 # ------------------------------------------------------------------ interleaved form for the stiff driver
-@nb.njit(cache=True, error_model="numpy")
 def interleaved_rate(y, dr, p, data, work, out, mem):
     """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
 
     `data` and `work` are (4, n) scratch arrays, `mem` the memory carried with the material
-    (`update_memory`, or `no_memory()`); writes and returns `out` (shape of y).
+    (`update_memory`, or `no_memory()`); writes and returns `out` (shape of y). A Python call of
+    the compiled `_interleaved_rate` (the specialisation `interleaved_jacobian` uses too), not a
+    compiled wrapper of its own: one compilation fewer on a cold start.
     """
-    vbase = np.empty(data.shape[1])
-    return _interleaved_rate(y, dr, p, data, work, out, vbase, vbase.size < 0, mem)
+    return _interleaved_rate(y, float(dr), p, data, work, out, np.empty(data.shape[1]), False, mem)
 
 
 @nb.njit(cache=True, error_model="numpy")

@@ -315,3 +315,54 @@ def test_von_mises_kernel_matches_array_law(yield_stress, modulus):
         assert 0 < new.yielding.sum() < a.size   # both branches are exercised
     else:
         assert not new.yielding.any()
+
+
+FILM_CASES = [dict(), dict(poisson_ratio=0.37), dict(plasticity="deformation", yield_stress=0.2),
+              dict(critical_stress=2.08), dict(critical_stress=2.08, closure="si"),
+              dict(critical_stress=2.08, poisson_ratio=0.46, closure="si")]
+
+
+@pytest.mark.parametrize("case", FILM_CASES, ids=lambda c: ",".join(f"{k}={v}" for k, v in c.items()) or "elastic")
+@pytest.mark.parametrize("lagged", [False, True])
+def test_film_stress_array_law_is_what_the_kernel_mirrors(case, lagged):
+    """`chemomech.mechanics.film_stress` (the one array dispatch over the flat laws and the closure) against
+    `film_stress_k` with the law arguments of the same parameters; with the script's lagged regime flags
+    of another state where `lagged`."""
+    from chemomech.mechanics import film_stress
+
+    p = ModelParameters(**case)
+    a, b = _stretches(300, 11)
+    b = b * 0.6
+    kw = {k: getattr(p, k) for k in ("poisson_ratio", "plasticity", "yield_stress", "hardening_exponent",
+                                     "critical_stress", "closure")}
+    kw["wrinkle_shape"] = p.wrinkle_shape
+    if lagged and (not p.wrinkling or p.closure != "script"):
+        pytest.skip("the lagged regime belongs to the script closure")
+    regime, flags = None, (np.ones(a.size, bool), np.ones(a.size, bool))
+    if lagged:
+        g0, s0rr, s0tt = plane_stress(a * 1.03, b * 1.05, p.poisson_ratio)   # the previous state
+        regime = wrinkle_regime(s0rr, s0tt, p.critical_stress)
+        flags = regime
+    f = film_stress(a, b, regime=regime, **kw)
+    out = [np.array(o) for o in zip(*(film_stress_k(x, y, *law_arguments(p), bool(w), bool(z))
+                                      for x, y, w, z in zip(a, b, *flags)))]
+    for got, want in zip(out[:3], (f.gamma, f.T_rr, f.T_tt)):
+        _close(got, want)
+    _close(out[3], f.amplitude**2)
+    _close(out[4], f.shape**2)
+    _close(out[5], f.friction_factor)
+    np.testing.assert_array_equal(out[6], f.phase)
+    if p.wrinkling:
+        assert {0, 1, 2} <= set(out[6].tolist())
+
+
+def test_film_stress_von_mises_is_the_history_law():
+    from chemomech.mechanics import film_stress
+
+    a, b = _stretches(100, 3)
+    h = PlasticHistory(np.full(a.size, 0.05), np.full(a.size, -0.02), np.full(a.size, 0.1), np.zeros(a.size, bool))
+    f = film_stress(a, b, plasticity="von-mises", yield_stress=0.2, plastic_modulus=0.1, history=h)
+    g, srr, stt, new = von_mises_stress(a, b, h, 0.2, 0.1)
+    np.testing.assert_array_equal(f.sigma_rr, srr)
+    np.testing.assert_array_equal(f.history.cumulative, new.cumulative)
+    np.testing.assert_array_equal(f.friction_factor, np.ones(a.size))

@@ -151,7 +151,7 @@ def test_von_mises_plasticity_radius_agrees():
     lag = lagrangian_run(VON_MISES, 3.0)
     eul = eulerian_run(VON_MISES, 3.0, VM_DR, float(lag.r_b[-1]))
     assert float(eul.plastic_strain.max()) > 1.0 and float(lag.plastic_strain.max()) > 1.0   # both yield
-    # issue: r_b within 0.5% to tau = 3 (measured MEASURED_VM at dr = 0.03)
+    # issue: r_b within 0.5% to tau = 3 (measured 0.39% at dr = 0.03; CPU 0.75 s Eulerian, 0.3 s Lagrangian)
     assert radius_difference(eul, lag) < 0.005
 
 
@@ -163,7 +163,9 @@ def test_previous_regime_radius_and_pattern_agree():
     assert eul.attrs["wrinkle_regime"] == "previous"
     assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()
     # issue: r_b within 1% to tau = 6, boundaries within 2% of r_b; measured at dr = 0.04: r_b 0.21%,
-    # boundaries 1.4% (as the current-regime row: the two regimes differ by 1.8e-4 in the Lagrangian r_b)
+    # boundaries 1.4% (as the current-regime row: the two regimes differ by 1.8e-4 in the Lagrangian r_b).
+    # CPU ~4 s Eulerian (3.3-4.1 s measured under load; the current-regime row 2.6 s): a coarser dr
+    # would leave the boundaries at ~2%, so this row stays at the current rows' dr
     assert radius_difference(eul, lag) < 0.01
     assert bounds_difference(eul, lag, sigma_c) < 0.02
 
