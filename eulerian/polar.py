@@ -91,7 +91,8 @@ in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3 at dr = 0.08, 0.04, 0.02; deformation th
 the error set by eps, not dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) and
 not by the steps (rtol 1e-4 to 1e-7 move r_b by 1e-4). Its source is not identified: weighting
 the plastic increment by phi or phi^4, or returning no history outside the rim (R0 > 1), changed
-the r_b difference by at most 2e-4. The Lagrangian solver's own von Mises centre stress converges at ~1
+the r_b difference by at most 2e-4, and extending the rim's history into the ghost material
+outside made it larger (6.7e-3 and 2.9e-3 at dr = 0.04 and 0.02). The Lagrangian solver's own von Mises centre stress converges at ~1
 (docs/model.md section 10.1: kinks of the history where the yield and unloading fronts passed).
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
