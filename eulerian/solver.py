@@ -453,8 +453,12 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             counts["jacobians"] += 1
             return interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem)
 
+        buf, new = np.empty((4, n)), np.empty_like(mem)
+
         def refresh(y):
-            mem[...] = update_memory(deinterleave(y, n), dr, p, mem, np.empty_like(mem))
+            buf[:3] = y[: 3 * n].reshape(n, 3).T   # `deinterleave` into a kept buffer
+            buf[3] = y[3 * n:]
+            mem[...] = update_memory(buf, dr, p, mem, new)
     else:  # the numpy reference: slow, for checks only
         def rate(t, y):
             counts["rhs"] += 1
@@ -483,10 +487,10 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     y_last, t_last, mem_last = y0, 0.0, mem.copy()
     counts["restarts"] = 0
     if memory:
-        counts["steps"] = counts["memory_changes"] = 0
+        counts["steps"] = 0
     for t in save_times(tau_end, save_every)[1:]:
         for attempt in range(2):
-            y = _advance(solver, float(t), tau_end, refresh, mem, counts) if memory else solver.integrate(float(t))
+            y = _advance(solver, float(t), tau_end, refresh, counts) if memory else solver.integrate(float(t))
             if solver.successful():
                 break
             if attempt:
@@ -503,7 +507,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     return counts
 
 
-def _advance(solver, t, tau_end, refresh, mem, counts):
+def _advance(solver, t, tau_end, refresh, counts):
     """LSODA one accepted step at a time up to the saved time `t`; the state there (see `_integrate_banded`).
 
     The memory is refreshed at an accepted step's state just before the next step is taken, so a
@@ -516,9 +520,7 @@ def _advance(solver, t, tau_end, refresh, mem, counts):
         acc = solver.accepted = [solver.t, solver.y.copy(), False]   # t, y, refresh due
     while acc[0] < t - tiny:
         if acc[2]:
-            old = mem.copy()
             refresh(acc[1])
-            counts["memory_changes"] += int(not np.array_equal(old[1:], mem[1:]))
             acc[2] = False
         solver.integrate(2.0 * tau_end, step=True)
         if not solver.successful():
