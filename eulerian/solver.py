@@ -213,8 +213,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         raise ParameterError("integrator", integrator, "'py-pde' unless grid='polar' and method='LSODA'")
     if grid == "polar" and integrator != "banded" and (params.plasticity == "von-mises" or (
             params.wrinkling and wrinkle_regime == "previous")):
-        raise ParameterError("integrator", integrator, "'banded' (with method 'LSODA' and transport 'muscl') "
-                             "for von Mises plasticity and the previous-step regime",
+        raise ParameterError("integrator", integrator, "'banded' (method 'LSODA'; the default with MUSCL "
+                             "transport) for von Mises plasticity and the previous-step regime",
                              hint="their memory is carried with the material and refreshed at the accepted "
                                   "steps of the banded LSODA driver only")
     if interface_width is not None:
