@@ -86,8 +86,11 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
   are short: 4431 to tau = 6) and by 1.8e-4 in the Lagrangian solver (401 nodes).
 
 Measured against the Lagrangian solver (tests/test_eulerian_parity.py): the previous-step
-regime converges as the current one (r_b at order ~1.7). Von Mises converges at order ~1.3
-in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3 at dr = 0.08, 0.04, 0.02; deformation theory: order 2),
+regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2
+converges at order ~1.25 in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3, 9.9e-4 at dr = 0.08, 0.04,
+0.02, 0.01, against a 3201-node Lagrangian run; deformation theory: order 2), at sigma_Y0 = 1 and
+3 at order 1.75 and 1.9 (1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4 at dr = 0.04, 0.02, as deformation
+theory there: the history itself converges at the flat laws' order where yielding is milder),
 the error set by eps, not dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) and
 not by the steps (rtol 1e-4 to 1e-7 move r_b by 1e-4). Its source is not identified: weighting
 the plastic increment by phi or phi^4, or returning no history outside the rim (R0 > 1), changed

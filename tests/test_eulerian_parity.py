@@ -254,7 +254,8 @@ def test_von_mises_difference_shrinks():
     ref, runs = _ladder(VON_MISES, 3.0)
     err = [radius_difference(e, ref) for e in runs]
     assert err[-1] < 0.005
-    # measured 1.38e-2, 5.8e-3, 2.28e-3 (order 1.3; deformation theory: 2.0). The difference is set by
+    # measured 1.38e-2, 5.8e-3, 2.28e-3 (order 1.3; 9.9e-4 at dr = 0.01, order 1.25 over four runs;
+    # deformation theory: 2.0; von Mises at sigma_Y0 = 1 and 3: 1.75 and 1.9). The difference is set by
     # eps (= dr here): at eps = 0.04 it is 5.8e-3, 5.5e-3, 5.3e-3 for dr = 0.04, 0.02, 0.01, and it
     # does not move with the integrator's tolerance (see `eulerian.polar`, "History"). First order
     # is required (the history's kinks where the yield front passed: the Lagrangian solver's own
