@@ -90,13 +90,15 @@ regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's s
 converges at order ~1.25 in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3, 9.9e-4 at dr = 0.08, 0.04,
 0.02, 0.01, against a 3201-node Lagrangian run; deformation theory: order 2), at sigma_Y0 = 1 and
 3 at order 1.75 and 1.9 (1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4 at dr = 0.04, 0.02, as deformation
-theory there: the history itself converges at the flat laws' order where yielding is milder),
-the error set by eps, not dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) and
-not by the steps (rtol 1e-4 to 1e-7 move r_b by 1e-4). Its source is not identified: weighting
-the plastic increment by phi or phi^4, or returning no history outside the rim (R0 > 1), changed
-the r_b difference by at most 2e-4, and extending the rim's history into the ghost material
-outside made it larger (6.7e-3 and 2.9e-3 at dr = 0.04 and 0.02). The Lagrangian solver's own von Mises centre stress converges at ~1
-(docs/model.md section 10.1: kinks of the history where the yield and unloading fronts passed).
+theory at those yield stresses, although the film yields from the centre to the rim there too:
+the memory scheme is not first order in itself). At sigma_Y0 = 0.2 the error is set by eps, not
+dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) nor the steps (rtol 1e-4 to
+1e-7 move r_b by 1e-4). Its source is not identified: weighting the plastic increment by phi or
+phi^4, or returning no history outside the rim (R0 > 1), changed the r_b difference by at most
+2e-4, and extending the rim's history into the ghost material outside made it larger (6.7e-3
+and 2.9e-3 at dr = 0.04 and 0.02). The Lagrangian solver's own von Mises centre stress
+converges at ~1 (docs/model.md section 10.1: kinks of the history where the yield and
+unloading fronts passed).
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
