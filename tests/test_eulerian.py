@@ -399,8 +399,14 @@ def test_memory_numpy_and_numba_agree(physics):
     """The memory carried with the material (von Mises history, previous-step regime flags): the compiled
     refresh and the rate that reads it against their numpy references, on a state whose material has
     moved since the memory was taken; and what a refresh does to the rate at its own state."""
-    from eulerian.polar import (MEMORY_ROWS, polar_rate_numba, polar_rate_numpy, update_memory,
-                                update_memory_numpy)
+    from eulerian.polar import (MEMORY_ROWS, deinterleave, interleave, interleaved_rate, polar_rate_numpy,
+                                update_memory, update_memory_numpy)
+
+    def polar_rate_numba(data, dr, p, out, mem):   # the compiled rate the solver's driver calls
+        n = data.shape[1]
+        w = np.empty((4, n))
+        y = interleave(data)
+        return deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n)
 
     params, regime = MEMORY_PHYSICS[physics]
     p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
