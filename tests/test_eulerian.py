@@ -51,7 +51,7 @@ def test_numpy_and_numba_rhs_agree(transport):
 
 def _check_rhs_agree(physics, transport, pde_check):
     from eulerian.pde_classes import EulerianPolarPDE
-    from eulerian.polar import deinterleave, interleave, interleaved_rate, polar_diagnostics
+    from eulerian.polar import deinterleave, interleave, interleaved_rate, no_memory, polar_diagnostics
 
     state = _state()
     eq = EulerianPolarPDE(PHYSICS[physics], interface_width=0.06, transport=transport, python_caller=True)
@@ -67,7 +67,7 @@ def _check_rhs_agree(physics, transport, pde_check):
     y = interleave(state.data)
     w = np.empty((4, n))
     np.testing.assert_array_equal(deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w,
-                                                                w.copy(), np.empty_like(y)), n), fast)
+                                                                w.copy(), np.empty_like(y), no_memory()), n), fast)
     if PHYSICS[physics].wrinkling:  # the closure is active: wrinkled and zigzag cells in the test state
         dg = polar_diagnostics(state.data, state.grid.discretization[0], eq.constants)
         assert (dg["amplitude"] > 0).sum() > 10 and (dg["shape"] > 0).sum() > 10
@@ -82,17 +82,18 @@ def _check_rhs_agree(physics, transport, pde_check):
 def test_banded_jacobian_matches_finite_differences_inside_the_biofilm(transport):
     """The compiled grouped-FD band equals a dense FD Jacobian where the band is the whole coupling."""
     from eulerian.model import pack_parameters
-    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate
+    from eulerian.polar import JACOBIAN_BAND, interleave, interleaved_jacobian, interleaved_rate, no_memory
 
     state = _state(n=40)
     dr, n = state.grid.discretization[0], 40
     p = pack_parameters(ModelParameters(critical_stress=0.3), 0.15, transport=transport)
     y = interleave(state.data)
     w = np.empty((4, n))
-    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z))  # noqa: E731
+    mem = no_memory()
+    rate = lambda z: interleaved_rate(z, dr, p, w, w.copy(), np.empty_like(z), mem)  # noqa: E731
     band = JACOBIAN_BAND[transport]
     J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
-                             np.empty((2 * band + 1, y.size)))
+                             np.empty((2 * band + 1, y.size)), mem)
     f0 = rate(y)
     r = state.grid.axes_coords[0]
     inside = np.nonzero(r < 1.2)[0]   # phi ~ 1 there: the ghost-flow recursion (dropped) is ~1e-5 of v
@@ -223,12 +224,14 @@ def test_bad_input_raises_parameter_error():
         solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
     with pytest.raises(ParameterError, match="grid"):
         solve(XI20, grid="spherical")
-    with pytest.raises(ParameterError, match="plasticity"):
-        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2))
+    with pytest.raises(ParameterError, match="plasticity"):   # the history is carried on the polar grid only
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), grid="cartesian", tau_end=0.5)
+    with pytest.raises(ParameterError, match="integrator"):   # ... by the banded driver's accepted steps
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), tau_end=0.5, integrator="py-pde")
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(ModelParameters(critical_stress=3.0), tau_end=0.5, wrinkle_regime="previous", method="BDF")
     with pytest.raises(ParameterError, match="growth_until"):
         solve(ModelParameters(growth_until=1.0))
-    with pytest.raises(ParameterError, match="wrinkle_regime"):
-        solve(ModelParameters(critical_stress=3.0), wrinkle_regime="previous")
     with pytest.raises(ParameterError, match="wrinkle_regime"):
         solve(ModelParameters(critical_stress=3.0, closure="si"), wrinkle_regime="previous")
     with pytest.raises(ParameterError, match="transport"):
@@ -385,3 +388,52 @@ def test_wrinkle_pattern_bounds_read_through_the_material_frame():
     bl, be = pattern_bounds(lag), pattern_bounds(m)
     for key in ("wrinkled_outer", "zigzag_outer"):
         np.testing.assert_allclose(be[key][1:], bl[key][1:], atol=0.03)
+
+
+MEMORY_PHYSICS = {"von-mises": (ModelParameters(plasticity="von-mises", yield_stress=0.2), "current"),
+                  "previous": (ModelParameters(critical_stress=0.3), "previous")}
+
+
+@pytest.mark.parametrize("physics", list(MEMORY_PHYSICS))
+def test_memory_numpy_and_numba_agree(physics):
+    """The memory carried with the material (von Mises history, previous-step regime flags): the compiled
+    refresh and the rate that reads it against their numpy references, on a state whose material has
+    moved since the memory was taken; and what a refresh does to the rate at its own state."""
+    from eulerian.polar import (MEMORY_ROWS, deinterleave, interleave, interleaved_rate, polar_rate_numpy,
+                                update_memory, update_memory_numpy)
+
+    def polar_rate_numba(data, dr, p, out, mem):   # the compiled rate the solver's driver calls
+        n = data.shape[1]
+        w = np.empty((4, n))
+        y = interleave(data)
+        return deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n)
+
+    params, regime = MEMORY_PHYSICS[physics]
+    p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
+    s0 = _state(seed=0).data
+    s1 = s0.copy()
+    n = s0.shape[1]
+    s1[0] = s0[0] * (1.0 + 0.03 * np.sin(np.linspace(0.0, 3.0, n)))   # the material moved (monotone map)
+    s1[1] = s0[1] + 0.05
+    dr = 3.0 / n
+    zero = np.zeros((MEMORY_ROWS, 2 * n))
+    m0 = update_memory_numpy(s0, dr, p, zero)
+    np.testing.assert_allclose(update_memory(s0, dr, p, zero, np.empty_like(zero)), m0, rtol=1e-12, atol=1e-12)
+    m1 = update_memory_numpy(s1, dr, p, m0)
+    np.testing.assert_allclose(update_memory(s1, dr, p, m0, np.empty_like(m0)), m1, rtol=1e-12, atol=1e-12)
+    ref = polar_rate_numpy(s1, dr, p, m0)
+    fast = polar_rate_numba(s1, dr, p, np.empty_like(s1), m0)
+    scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10   # as the memory-free physics (see _check_rhs_agree)
+    after = polar_rate_numba(s1, dr, p, np.empty_like(s1), m1)
+    if physics == "von-mises":
+        assert (m0[3] > 0).sum() > 20 and (m1[3] > m0[3] + 1e-9).sum() > 20   # yielded, and yields on
+        # the return ends on the surface: the refresh at a state leaves its rate unchanged (to rounding)
+        assert np.max(np.abs(after - fast) / scale) < 1e-9
+    else:
+        assert m0[4].sum() > 20 and m0[5].sum() > 20 and np.any(m1[4] != m0[4])   # stripes, zigzag; flags move
+        # flags of the state itself give the current-state closure (each flag is and-ed with the current test)
+        current = polar_rate_numba(s1, dr, pack_parameters(params, 0.06, transport="muscl"), np.empty_like(s1),
+                                   m1)
+        np.testing.assert_array_equal(after, current)
+        assert np.max(np.abs(fast - current) / scale) > 1e-6   # ... and the lagged flags matter

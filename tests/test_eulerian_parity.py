@@ -3,7 +3,8 @@
 Cross-model checks of the physics beyond the flat incompressible law (docs/model.md
 sections 3, 9, 10): the compressible law at the SI's agar values nu = 0.37 and 0.46,
 wrinkling with each closure in the paper's scene (xi = 36, sigma_c = 9) and at low friction
-(xi = 4, sigma_c = 2.08), uniform growth, and deformation-theory plasticity. Both solvers
+(xi = 4, sigma_c = 2.08), the script closure's previous-step regime test, uniform growth, and
+deformation-theory and von Mises plasticity (the two with a memory carried with the material). Both solvers
 discretise the same equations in different frames (material nodes versus a fixed lab grid with a diffuse rim), so their
 agreement is a test of both. The measured quantities are the radius r_b(tau) and, with
 wrinkling, the boundaries of the stripe (wrinkled) and zigzag regions, both computed by
@@ -40,16 +41,17 @@ SAVE = 0.25
 LAG_NODES = 401
 
 
-def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None):
-    kw = {} if rtol is None else dict(rtol=rtol)
+def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None, **kw):
+    if rtol is not None:
+        kw["rtol"] = rtol
     return lagrangian.solve(params, tau_end=tau_end, save_every=SAVE, nodes=nodes, **kw)
 
 
-def eulerian_run(params, tau_end, dr, radius):
+def eulerian_run(params, tau_end, dr, radius, **kw):
     """Polar Eulerian run at spacing dr (eps: the solver's default cells per eps) on the smallest admitted domain."""
     cells = int(math.ceil(required_domain(params, tau_end, dr, radius) / dr)) + 1
     return eulerian.solve(params, tau_end=tau_end, save_every=SAVE, cells=cells, domain=cells * dr,
-                          expected_radius=radius)
+                          expected_radius=radius, **kw)
 
 
 def radius_difference(eul, lag):
@@ -136,6 +138,38 @@ def test_deformation_plasticity_radius_agrees():
     assert radius_difference(eul, lag) < 0.005
 
 
+#: von Mises plasticity converges at order ~1.3 in eps = dr (see the slow test), not 2: its default
+#: test runs at the solver's default spacing dr = eps = 0.03 (at dr = 0.04 the difference is 0.58%)
+VM_DR = 0.03
+VON_MISES = ModelParameters(plasticity="von-mises", yield_stress=0.2)   # the SI's sigma_Y0 = 0.2, G' = 0.1
+#: the paper's scene with the published script's regime test on the previous step
+PREVIOUS = (ModelParameters(friction=36.0, critical_stress=9.0, closure="script"), 9.0)
+
+
+def test_von_mises_plasticity_radius_agrees():
+    """Von Mises (history carried with the material) at the SI's sigma_Y0 = 0.2, G' = 0.1, held to 0.5%."""
+    lag = lagrangian_run(VON_MISES, 3.0)
+    eul = eulerian_run(VON_MISES, 3.0, VM_DR, float(lag.r_b[-1]))
+    assert float(eul.plastic_strain.max()) > 1.0 and float(lag.plastic_strain.max()) > 1.0   # both yield
+    # issue: r_b within 0.5% to tau = 3 (measured 0.39% at dr = 0.03; CPU 0.75 s Eulerian, 0.3 s Lagrangian)
+    assert radius_difference(eul, lag) < 0.005
+
+
+def test_previous_regime_radius_and_pattern_agree():
+    """The script closure's regime test on the previous accepted step, in both solvers (xi = 36, sigma_c = 9)."""
+    p, sigma_c = PREVIOUS
+    lag = lagrangian_run(p, 6.0, wrinkle_regime="previous")
+    eul = eulerian_run(p, 6.0, DR, float(lag.r_b[-1]), wrinkle_regime="previous")
+    assert eul.attrs["wrinkle_regime"] == "previous"
+    assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()
+    # issue: r_b within 1% to tau = 6, boundaries within 2% of r_b; measured at dr = 0.04: r_b 0.21%,
+    # boundaries 1.4% (as the current-regime row: the two regimes differ by 1.8e-4 in the Lagrangian r_b).
+    # CPU ~4 s Eulerian (3.3-4.1 s measured under load; the current-regime row 2.6 s): a coarser dr
+    # would leave the boundaries at ~2%, so this row stays at the current rows' dr
+    assert radius_difference(eul, lag) < 0.01
+    assert bounds_difference(eul, lag, sigma_c) < 0.02
+
+
 @pytest.mark.parametrize("xi, sigma_c, closure, tau_end", WRINKLING)
 def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
     p = ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure)
@@ -153,11 +187,11 @@ def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
 LADDER = (0.08, 0.04, 0.02)
 
 
-def _ladder(p, tau_end):
+def _ladder(p, tau_end, **kw):
     """The fine Lagrangian reference (1601 nodes, rtol 1e-7) and the Eulerian runs at each dr of LADDER."""
-    ref = lagrangian_run(p, tau_end, nodes=1601, rtol=1e-7)
+    ref = lagrangian_run(p, tau_end, nodes=1601, rtol=1e-7, **kw)
     R = float(ref.r_b[-1])
-    return ref, [eulerian_run(p, tau_end, h, R) for h in LADDER]
+    return ref, [eulerian_run(p, tau_end, h, R, **kw) for h in LADDER]
 
 
 def _shrinks(err, order):
@@ -211,5 +245,32 @@ def test_wrinkling_difference_shrinks_at_the_solver_order(xi, sigma_c, closure):
     #   xi = 4 script:  2.6e-3, 9.0e-4, 4.2e-4 (1.31);  1.2e-2, 4.6e-3, 1.9e-3 (1.36)
     #   xi = 4 si:      1.3e-2, 6.7e-3, 3.3e-3 (1.00);  1.3e-2, 6.7e-3, 3.9e-3 (0.87)
     # First order is required, less 20% for a three-run ladder that is not yet asymptotic.
+    _shrinks(err, 0.8)
+    _shrinks(bnd, 0.8)
+
+
+@pytest.mark.slow
+def test_von_mises_difference_shrinks():
+    ref, runs = _ladder(VON_MISES, 3.0)
+    err = [radius_difference(e, ref) for e in runs]
+    assert err[-1] < 0.005
+    # measured 1.38e-2, 5.8e-3, 2.28e-3 (order 1.3; 9.9e-4 at dr = 0.01, order 1.25 over four runs;
+    # deformation theory: 2.0; von Mises at sigma_Y0 = 1 and 3: 1.75 and 1.9). The difference is set by
+    # eps (= dr here): at eps = 0.04 it is 5.8e-3, 5.5e-3, 5.3e-3 for dr = 0.04, 0.02, 0.01, and it
+    # does not move with the integrator's tolerance (see `eulerian.polar`, "History"). First order
+    # is required (the history's kinks where the yield front passed: the Lagrangian solver's own
+    # centre stress converges at ~1).
+    _shrinks(err, 1.0)
+
+
+@pytest.mark.slow
+def test_previous_regime_difference_shrinks():
+    p, sigma_c = PREVIOUS
+    ref, runs = _ladder(p, 6.0, wrinkle_regime="previous")
+    err = [radius_difference(e, ref) for e in runs]
+    bnd = [bounds_difference(e, ref, sigma_c) for e in runs]
+    assert err[-1] < 0.01 and bnd[-1] < 0.02
+    # measured (dr = 0.08, 0.04, 0.02): r_b 7.1e-3, 2.2e-3, 7.0e-4 (order 1.67), boundaries 4.9e-2,
+    # 1.5e-2, 3.8e-3 (1.85), as the current-regime row; required as there
     _shrinks(err, 0.8)
     _shrinks(bnd, 0.8)
