@@ -38,6 +38,14 @@ def available() -> dict:
     return out
 
 
+def _cpu_seconds():
+    """User + system CPU seconds of this process and of its finished child processes (sweeps)."""
+    import resource
+
+    return sum(r.ru_utime + r.ru_stime for r in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
+
+
 def _figure_job(name, out_dir, quick, options, fresh):
     """One figure in a worker process: its printed summary captured, returned with its result."""
     import contextlib
@@ -47,7 +55,7 @@ def _figure_job(name, out_dir, quick, options, fresh):
     from chemomech.results import fresh_cache
 
     text = io.StringIO()
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), _cpu_seconds()
     try:
         with contextlib.redirect_stdout(text), fresh_cache(fresh):
             summary = make_figure(name, out_dir, quick=quick, progress=False, **options)
@@ -58,7 +66,8 @@ def _figure_job(name, out_dir, quick, options, fresh):
         raise
     except Exception as exc:  # noqa: BLE001 - reported by the parent, after the other figures
         return name, None, text.getvalue(), f"{type(exc).__name__}: {exc}"
-    print(f"  ({name} made in {time.perf_counter() - start:.1f} s of wall time)", file=text)
+    print(f"  ({name} made in {time.perf_counter() - start:.1f} s of wall time, "
+          f"{_cpu_seconds() - cpu:.1f} s of CPU time)", file=text)
     return name, summary, text.getvalue(), None
 
 
