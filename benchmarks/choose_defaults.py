@@ -104,15 +104,11 @@ def compare(out, rounds=1):
     return rows
 
 
-#: families whose chosen row is not written (the table keeps its row), and why
-PINNED = {
-    "lagrangian-flat": "at the chosen rtol 1e-4 the wrinkle-onset map of tests/test_morphology.py (41 nodes) "
-                       "changes, which the flat scene's target does not measure: kept at rtol 3e-5",
-    "lagrangian-wrinkled": "the wrinkle runs of the figures, `biofilm run lagrangian --critical-stress` and "
-                           "`lagrangian.solve` must be the same run (tests/test_morphology.py), and the solver "
-                           "has one default rtol; the chosen rtol 1e-3 (6.5e-3 against the 1e-2 target) waits "
-                           "for a physics-dependent default there: kept at the flat row, which scores 4.5e-3",
-}
+#: families whose chosen row is not written (the table keeps its row), and why. None now: the Lagrangian
+#: flat row was kept at rtol 3e-5 for a wrinkle-onset test that read a knife-edge cell (fixed in
+#: tests/test_morphology.py), and the wrinkled row at the flat row while the solver had one default rtol
+#: (it now takes the row of the run's physics, `lagrangian.defaults.resolve`)
+PINNED = {}
 
 
 def available(specs):

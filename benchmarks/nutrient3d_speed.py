@@ -42,7 +42,7 @@ def main(quick=False):
     B, C = AGAR_MODELS["B"], AGAR_MODELS["C"]
     from comparisons.agar import scene_numerics
 
-    nums = {n: scene_numerics(n, quick) for n in ("B", "C")}
+    nums = {n: scene_numerics(n, quick) for n in ("B", "C", "1d")}
     dflt = nums["C"]
     print("\n1. figure set at the figure resolution (scenes.scene_numerics):", nums)
     total = 0.0
@@ -54,7 +54,8 @@ def main(quick=False):
         print(f"   model {name}: {w:6.1f} s  cells {res[name].attrs['cells']}, steps {res[name].attrs['stats_steps']}, "
               f"sweeps {res[name].attrs['stats_sweeps']}; r_b(5) = {float(res[name].r_b[-1]):.5f}, "
               f"c(0,0,5) = {float(res[name].c_center[-1]):.5f}")
-    d1, w = _timed(n3.solve_column, C, dz=dflt["dz"], ratio=dflt["ratio"], rtol=dflt["rtol"])
+    col = {k: v for k, v in nums["1d"].items() if k in ("dz", "ratio", "rtol", "dz_max")}  # the column's row
+    d1, w = _timed(n3.solve_column, C, **col)
     total += w
     print(f"   1D column: {w:6.1f} s  c(0,0,5) = {float(d1.c_center[-1]):.5f}")
     if model_a_available():
@@ -62,6 +63,7 @@ def main(quick=False):
         from lagrangian import solve
 
         mp = reduced_model_parameters()
+        # numerics: the solver's kinematic row (lagrangian.defaults.TABLE, model A's scene)
         dA, w = _timed(solve, mp, kinematic=True, growth_law=GrowthLaw.areal(0.5), tau_end=5.0, save_every=0.1)
         total += w
         print(f"   model A (lagrangian kinematic): {w:6.1f} s  r_b(5) = {float(dA.r_b[-1]):.5f}")
@@ -99,7 +101,8 @@ def main(quick=False):
 
     g = axisymmetric_geometry(C.radius, C.depth, dr=0.1, dz=0.02, r_lo=0.9, r_hi=2.0, ratio=1.15)
     for tol_s, guard in (("default", True), ("default", False), (1e-12, True)):
-        st = NutrientStepper(g, C, tol=n3.DEFAULTS["tol"], backend="fipy", solver_tolerance=tol_s, guard=guard)
+        # time tolerance: model C's row (the stepper's tol is the solvers' rtol)
+        st = NutrientStepper(g, C, tol=dflt["rtol"], backend="fipy", solver_tolerance=tol_s, guard=guard)
         t0 = time.perf_counter()
         try:
             r = st.run(1.0, [0.0, 1.0])

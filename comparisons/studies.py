@@ -185,10 +185,10 @@ def model_a_point(*, nodes=None, rtol=None, tau_end=5.0, grading=None):
 def lagrangian_profile(*, friction, tau, nodes, rtol=None):
     """Lagrangian state at one time tau: r, sigma_tt, anisotropy on the nodes, and r_b (fig3's xi sweep)."""
     from chemomech import ModelParameters
-    from lagrangian import DEFAULT_RTOL, solve
+    from lagrangian import solve
 
     d = solve(ModelParameters(friction=float(friction)), tau_end=tau, save_every=tau, nodes=nodes,
-              rtol=rtol or DEFAULT_RTOL).isel(tau=-1)
+              rtol=rtol).isel(tau=-1)
     return {"r": d["r"].values.tolist(), "sigma_tt": d["sigma_tt"].values.tolist(),
             "anisotropy": d["anisotropy"].values.tolist(), "r_b": float(d["r_b"]),
             "wall": float(d.attrs["wall_time_s"])}
@@ -293,17 +293,22 @@ def grid_axes(n, *, ncol, width, height):
     return fig, list(axes.flat[:n])
 
 
-def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=101):
+def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=101, rtol=None):
     """One Lagrangian run with wrinkling (``critical_stress = inf``: the flat run), as a Dataset.
 
     The wrinkle-morphology figures (fig4, s11, s12, kymograph-vs-experiment; docs/model.md
-    section 9) share these runs through the sweep cache.
+    section 9) share these runs through the sweep cache. Time tolerance: the solver's
+    ``wrinkled`` row (`lagrangian.defaults.TABLE`, what `lagrangian.solve` takes for a
+    wrinkling run) for the flat baseline too, so that a wrinkled run and its flat baseline
+    are the same run up to the first onset (s12 checks it) and differ by physics only.
     """
     from chemomech import ModelParameters
     from lagrangian import solve
+    from lagrangian.defaults import TABLE
 
     p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
-    return solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes)
+    return solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes,
+                 rtol=TABLE["wrinkled"]["rtol"] if rtol is None else rtol)
 
 
 def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):

@@ -25,7 +25,7 @@ from chemomech.limits import check_memory, check_steps
 from chemomech.progress import progress_bar
 from chemomech.results import make_result, save_times
 
-from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL, resolve
 from .integrator import TRBDF2, hermite
 from .kinematic import KinematicModel
 from .mesh import graded_mesh
@@ -79,8 +79,8 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
     return tau_end, save_every, rtol
 
 
-def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=DEFAULT_NODES,
-          grading=DEFAULT_GRADING, rtol=DEFAULT_RTOL, kinematic=False, growth_law: GrowthLaw | None = None,
+def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
+          grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
           progress=False, fixed_step=None, atol=None, dataset=True, wrinkle_regime="current"):
     """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
 
@@ -101,13 +101,20 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         Final time (> 0; tau_0 = 10 h).
     save_every : float
         Interval of saved times (> 0); tau_end is always saved.
-    nodes : int
+    nodes : int, optional
         Number of mesh nodes (>= 3).
-    grading : float
+    grading : float, optional
         h_centre/h_rim of the geometric mesh (>= 1).
-    rtol, atol : float
+    rtol, atol : float, optional
         Relative and absolute local error tolerances of the time integrator (error
         weights atol + rtol |y|); ``atol`` defaults to ``rtol``.
+    nodes, grading, rtol : None
+        Default: the row of the run's physics in `lagrangian.defaults.TABLE`
+        (`lagrangian.defaults.resolve`): ``'kinematic'`` with ``kinematic=True``,
+        ``'wrinkled'`` when ``params.critical_stress`` is finite, else ``'flat'``; each
+        row is the cheapest setting that meets its scene's accuracy target
+        (``benchmarks/choose_defaults.py``). The result records the values that ran and
+        the row (attribute ``defaults_row``).
     kinematic : bool
         Friction-free mode (``params.friction`` is not used; the result records friction = 0) of docs/model.md section 4 (the reduced model A of docs/model.md section 5).
     growth_law : chemomech.GrowthLaw, optional
@@ -160,6 +167,11 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     >>> round(float(ds.r_b[-1]), 4)   # r_b = e^tau
     1.6487
     """
+    if not isinstance(params, ModelParameters):
+        raise ParameterError("params", params, "a chemomech.ModelParameters")
+    row, num = resolve(kinematic=bool(kinematic), critical_stress=params.critical_stress, nodes=nodes,
+                       grading=grading, rtol=rtol)
+    nodes, grading, rtol = num["nodes"], num["grading"], num["rtol"]
     tau_end, save_every, rtol = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
                                           growth_law, fixed_step)
     if wrinkle_regime not in REGIMES:
@@ -234,7 +246,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
             raise ConvergenceError(f"non-finite {name} in the result", tau=float(times[saved[0] - 1]))
     res = _result(times, mesh, data, params, law, wall, integ.stats,
                   dict(nodes=int(nodes), grading=float(grading), rtol=rtol, atol=atol, kinematic=bool(kinematic),
-                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime))
+                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row))
     return res.to_dataset() if dataset else res
 
 

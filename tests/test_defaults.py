@@ -35,13 +35,61 @@ def test_code_defaults_equal_the_tables():
                                                                            ("nodes", "grading", "rtol"))
     import lagrangian
 
+    # the solver's numerics default to None: the row of the run's physics (lagrangian.defaults.resolve)
     sig = inspect.signature(lagrangian.solve).parameters
-    assert (sig["nodes"].default, sig["grading"].default, sig["rtol"].default) == (
-        ld.TABLE["flat"]["nodes"], ld.TABLE["flat"]["grading"], ld.TABLE["flat"]["rtol"])
+    assert (sig["nodes"].default, sig["grading"].default, sig["rtol"].default) == (None, None, None)
+    for kw, row in ((dict(), "flat"), (dict(critical_stress=9.0), "wrinkled"), (dict(kinematic=True), "kinematic")):
+        assert ld.resolve(**kw) == (row, ld.TABLE[row]), kw
+    assert ld.resolve(critical_stress=9.0, rtol=1e-6)[1] == dict(ld.TABLE["wrinkled"], rtol=1e-6)
     from comparisons.agar import scene_numerics
 
     for name in ("B", "C", "1d"):
         assert scene_numerics(name) == nd.TABLE[name]
+
+
+@pytest.mark.parametrize("physics", ["flat", "wrinkled", "kinematic"])
+def test_lagrangian_runs_take_the_row_of_their_physics_and_record_it(tmp_path, physics):
+    """API, CLI and a sweep task run the same settings (the physics' row) and record them (~0.5 s each)."""
+    import xarray as xr
+
+    from chemomech import ModelParameters
+    from comparisons.cli import main
+    from comparisons.studies import wrinkled_run
+    from lagrangian import solve
+
+    flags = {"flat": [], "wrinkled": ["--critical-stress", "9", "--friction", "36"], "kinematic": ["--kinematic"]}
+    p = {"flat": ModelParameters(), "wrinkled": ModelParameters(friction=36.0, critical_stress=9.0),
+         "kinematic": ModelParameters()}[physics]
+    api = solve(p, kinematic=physics == "kinematic", tau_end=0.2, save_every=0.1)
+    out = tmp_path / "run.nc"
+    assert main(["run", "lagrangian", *flags[physics], "--tau-end", "0.2", "--save-every", "0.1", "--no-progress",
+                 "--out", str(out)]) == 0
+    with xr.open_dataset(out) as cli:
+        for ds in (api, cli):
+            assert ds.attrs["defaults_row"] == physics
+            for k, v in ld.TABLE[physics].items():
+                assert ds.attrs[k] == v, (k, ds.attrs[k], v)
+        np.testing.assert_array_equal(cli["r_b"].values, api["r_b"].values)
+    if physics == "wrinkled":
+        swept = wrinkled_run(friction=36.0, critical_stress=9.0, tau_end=0.2, save_every=0.1)
+        assert swept.attrs["rtol"] == ld.TABLE["wrinkled"]["rtol"]
+        np.testing.assert_array_equal(swept["r_b"].values, api["r_b"].values)
+    over = solve(p, kinematic=physics == "kinematic", tau_end=0.2, save_every=0.2, rtol=1e-6)
+    assert over.attrs["rtol"] == 1e-6 and over.attrs["nodes"] == ld.TABLE[physics]["nodes"]
+
+
+def test_sweep_cache_keys_cover_the_defaults_table():
+    """A cached run made under an earlier table is not served: the sweep key carries the source digest of the
+    solver packages (`chemomech.results.source_digest`), which covers lagrangian/defaults.py, the table's file."""
+    from pathlib import Path
+
+    from chemomech.results import SOLVER_PACKAGES
+    from comparisons.studies import wrinkled_run
+    from comparisons.sweep import _stored_key
+
+    assert "lagrangian" in SOLVER_PACKAGES
+    assert Path(ld.__file__).parent == Path(__import__("lagrangian").__file__).parent
+    assert "lagrangian" in _stored_key(wrinkled_run, dict(friction=36.0, critical_stress=9.0))["source_packages"]
 
 
 @pytest.mark.parametrize("key", sorted(FAMILY_SPECS))

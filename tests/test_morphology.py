@@ -98,7 +98,12 @@ def test_morphology_map_has_both_regions_and_its_boundary_is_where_centre_and_ri
     m = onset_map(series, scs)
     ok = np.isfinite(m["tau"])
     assert (m["rim"] & ok).any() and (~m["rim"] & ok).any()
-    assert m["rim"][0, -1] and not m["rim"][1, 30]             # soft: rim at large sigma_c; xi = 36 centre mid-map
+    # soft: rim at large sigma_c; xi = 36 centre mid-map. Not the top cell sigma_c = 30: at xi = 2 the flat
+    # max |s0_tt| reaches 29.997 by tau = 6 at 41 nodes converged in time (rtol 1e-7; 30.009 at rtol 3e-5,
+    # 29.9997 at 1e-4), so whether that cell wrinkles by tau = 6 is decided by the time error (~4e-4, within
+    # the flat target 1e-3). The next cell (7 % lower) wrinkles with a margin far above that error.
+    assert max(series[0]["hoop_max"]) > 1.05 * scs[-2]
+    assert m["rim"][0, -2] and not m["rim"][1, 30]
     jumps = jump_boundaries(series, xis, scs, m)
     rim_jumps = [b for b in jumps if b["xi"] == 36.0 and b["rim_after"]]
     assert len(rim_jumps) == 1 and 10 < rim_jumps[0]["sigma_c"] < 16

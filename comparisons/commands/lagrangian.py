@@ -64,8 +64,17 @@ def add_film_arguments(g, *, plasticity_laws=None):
                         f"von-mises; default {fmt(d['plastic_modulus'])})")
 
 
+def _row_help(key):
+    """'flat X, wrinkled Y, kinematic Z' (or one value when the rows agree) for a numerics flag's help."""
+    from lagrangian.defaults import TABLE
+
+    vals = {row: fmt(TABLE[row][key]) for row in ("flat", "wrinkled", "kinematic")}
+    if len(set(vals.values())) == 1:
+        return vals["flat"]
+    return ", ".join(f"{row} {v}" for row, v in vals.items()) + ": the row of the run's physics"
+
+
 def add_arguments(parser):
-    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
 
     g = parser.add_argument_group("physics")
     g.add_argument("--friction", type=float, default=None, metavar="XI",
@@ -77,18 +86,22 @@ def add_arguments(parser):
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     n = parser.add_argument_group("numerics")
     n.add_argument("--nodes", type=int, default=None, metavar="N",
-                   help=f"mesh nodes on R0 in [0, 1], >= 3 (default {DEFAULT_NODES})")
+                   help=f"mesh nodes on R0 in [0, 1], >= 3 (default {_row_help('nodes')})")
     n.add_argument("--grading", type=float, default=None, metavar="G",
-                   help=f"mesh grading h_centre/h_rim, in [1, 1e4] (default {fmt(DEFAULT_GRADING)})")
+                   help=f"mesh grading h_centre/h_rim, in [1, 1e4] (default {_row_help('grading')})")
     n.add_argument("--rtol", type=float, default=None,
-                   help=f"local error tolerance of TR-BDF2, in [1e-10, 0.1] (default {fmt(DEFAULT_RTOL)})")
+                   help=f"local error tolerance of TR-BDF2, in [1e-10, 0.1] (default {_row_help('rtol')})")
     n.add_argument("--fixed-step", type=float, default=None, metavar="DTAU",
                    help="constant time step without error control (default: adaptive)")
 
 
 def settings(args) -> dict:
-    """Validated settings of one run (raises `ParameterError` naming the flag)."""
-    from lagrangian.defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL
+    """Validated settings of one run (raises `ParameterError` naming the flag).
+
+    Numerics not given are those `lagrangian.solve` would take (`lagrangian.defaults.resolve`:
+    the row of the run's physics), so the run is the one the Python API makes.
+    """
+    from lagrangian.defaults import resolve
 
     out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     out["kinematic"] = bool(args.kinematic)
@@ -102,9 +115,11 @@ def settings(args) -> dict:
                                                                           lo_open=True)
     out["uniform_growth"] = bool(args.uniform_growth)
     out.update(film_settings(args))
-    out["nodes"] = DEFAULT_NODES if args.nodes is None else positive_int("--nodes", args.nodes, 3)
-    out["grading"] = DEFAULT_GRADING if args.grading is None else in_range("--grading", args.grading, 1, 1e4)
-    out["rtol"] = DEFAULT_RTOL if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1)
+    _, num = resolve(kinematic=out["kinematic"], critical_stress=out["critical_stress"],
+                     nodes=None if args.nodes is None else positive_int("--nodes", args.nodes, 3),
+                     grading=None if args.grading is None else in_range("--grading", args.grading, 1, 1e4),
+                     rtol=None if args.rtol is None else in_range("--rtol", args.rtol, 1e-10, 0.1))
+    out.update(num)
     out["fixed_step"] = (None if args.fixed_step is None
                          else in_range("--fixed-step", args.fixed_step, 0, out["tau_end"], lo_open=True))
     return out  # memory and step-count limits: checked by the solver before it starts (`FLAGS` names them)
