@@ -11,7 +11,9 @@ from lagrangian.mesh import graded_mesh
 from lagrangian.model import ForceBalanceModel
 
 XI, SC = 4.0, 2.08  # the Fig. 4D scene (softer agar): onset near tau = 1
-RUN = dict(tau_end=2.5, save_every=0.05, nodes=61)
+#: the flat and the wrinkled runs are compared bitwise before the onset, so they must share their numerics:
+#: pinned here (the solver's own defaults differ by physics: lagrangian.defaults.resolve)
+RUN = dict(tau_end=2.5, save_every=0.05, nodes=61, rtol=3e-5)
 
 
 @pytest.fixture(scope="module")
