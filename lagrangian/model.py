@@ -188,7 +188,13 @@ class ForceBalanceModel:
         Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
             return Srr, Stt, 1.0
-        gamma, _, _, wr = self._closure(Frr, Ftt, lm, None if current else self.regime)
+        closed = self._closure(Frr, Ftt, lm, None if current else self.regime)
+        return self._relaxed(Srr, Stt, Frr, Ftt, closed)
+
+    @staticmethod
+    def _relaxed(Srr, Stt, Frr, Ftt, closed):
+        """S_rr = gamma sigma_rr F_tt, S_tt = gamma sigma_tt F_rr where wrinkled (closure output ``closed``), and q."""
+        gamma, _, _, wr = closed
         on = wr.phase > 0
         if on.any():
             Srr = np.where(on, gamma * wr.sigma_rr * Ftt, Srr)
@@ -197,12 +203,21 @@ class ForceBalanceModel:
 
     def element_stress_derivatives(self, Frr, Ftt, lm):
         """d(S_rr, S_tt, q)/d(F_rr, F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure)."""
+        return self.stress_and_derivatives(Frr, Ftt, lm)[3]
+
+    def stress_and_derivatives(self, Frr, Ftt, lm):
+        """(S_rr, S_tt, q, derivatives): `element_stress` (frozen regime) and `element_stress_derivatives`
+        with the closure evaluated once (the Jacobian needs both)."""
         if self.plastic is not None:
-            return self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
+            Srr, Stt = self.plastic.piola_stress(Frr, Ftt, lm, self.history)
+            return Srr, Stt, 1.0, self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
+        Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
         d = piola_stress_derivatives(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
-            return d
-        gamma, srr, stt, wr = self._closure(Frr, Ftt, lm, self.regime)
+            return Srr, Stt, 1.0, d
+        closed = self._closure(Frr, Ftt, lm, self.regime)
+        gamma, srr, stt, wr = closed
+        Srr, Stt, q = self._relaxed(Srr, Stt, Frr, Ftt, closed)
         on = wr.phase > 0
         cd = wrinkle_closure_derivatives(srr, stt, self.sigma_c, self.b, closure=self.closure,
                                          vertical_stretch=gamma, regime=self.regime)
@@ -216,7 +231,7 @@ class ForceBalanceModel:
             d["rr_" + x] = np.where(on, dSrr, d["rr_" + x])
             d["tt_" + x] = np.where(on, dStt, d["tt_" + x])
             d["q_" + x] = cd["q_srr"] * pd["rr_" + x] + cd["q_stt"] * pd["tt_" + x] + cd["q_gamma"] * dg
-        return d
+        return Srr, Stt, q, d
 
     def update_history(self, y) -> bool:
         """Von Mises: radial return at the accepted state y, which becomes the frozen history.
@@ -259,10 +274,13 @@ class ForceBalanceModel:
         return old is None or any(not np.array_equal(a, b) for a, b in zip(old, new))
 
     # ---------------------------------------------------------- right-hand side
-    def velocity(self, r, lam, Frr, Ftt, lm):
-        """Nodal velocity from the lumped force balance (v_0 = 0), and the friction mass."""
+    def velocity(self, r, lam, Frr, Ftt, lm, stress=None):
+        """Nodal velocity from the lumped force balance (v_0 = 0), and the friction mass.
+
+        ``stress``: (S_rr, S_tt, q) at the midpoints if already evaluated (else `element_stress`).
+        """
         m = self.mesh
-        Srr, Stt, q = self.element_stress(Frr, Ftt, lm)
+        Srr, Stt, q = self.element_stress(Frr, Ftt, lm) if stress is None else stress
         A = Srr * m.mid
         B = m.h * Stt
         G = np.zeros(self.N)
@@ -307,8 +325,8 @@ class ForceBalanceModel:
         r, lam, c = self.split(y)
         m, N = self.mesh, self.N
         Frr, Ftt, lm = self.element_kinematics(r, lam)
-        v, mass = self.velocity(r, lam, Frr, Ftt, lm)
-        d = self.element_stress_derivatives(Frr, Ftt, lm)
+        Srr, Stt, q, d = self.stress_and_derivatives(Frr, Ftt, lm)   # the closure once per Jacobian
+        v, mass = self.velocity(r, lam, Frr, Ftt, lm, stress=(Srr, Stt, q))
         ab = BandBuilder(self.n, self.kl, self.ku)
         e = np.arange(N - 1)
         # dA_e, dB_e with respect to r_e, r_{e+1}, lam_e, lam_{e+1}
@@ -320,7 +338,6 @@ class ForceBalanceModel:
         dB = {"r0": m.h * (-d["tt_Frr"] * hinv + d["tt_Ftt"] * half_M),
               "r1": m.h * (d["tt_Frr"] * hinv + d["tt_Ftt"] * half_M),
               "l": 0.5 * m.h * d["tt_lam"]}
-        _, _, q = self.element_stress(Frr, Ftt, lm)
         q = np.broadcast_to(q, Frr.shape)
         dJ0 = self.xi * q * (-Ftt * hinv + Frr * half_M)   # d(xi q F_rr F_tt)/dr_e
         dJ1 = self.xi * q * (Ftt * hinv + Frr * half_M)    # ... /dr_{e+1}

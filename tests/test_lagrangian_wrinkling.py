@@ -96,6 +96,29 @@ def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime
         np.testing.assert_allclose(J[keep, j], col[keep], atol=1e-7 * np.abs(J).max(), err_msg=f"column {j}")
 
 
+@pytest.mark.parametrize("closure, regime", [("script", "current"), ("script", "previous"), ("si", "current")])
+def test_jacobian_evaluates_the_closure_once_and_its_stress_is_the_rhs_stress(closure, regime, monkeypatch):
+    """One closure call per Jacobian (it was three), with S_rr, S_tt, q bitwise those of the right-hand side."""
+    import lagrangian.model as lm_mod
+
+    p = ModelParameters(friction=XI, critical_stress=SC, closure=closure)
+    ds = solve(p, tau_end=1.4, save_every=1.4, nodes=15, grading=20.0)
+    model = ForceBalanceModel(graded_mesh(15, 20.0), p, p.growth_law(), wrinkle_regime=regime)
+    y = np.empty(model.n)
+    y[0::3], y[1::3], y[2::3] = (ds[k].values[-1] for k in ("r", "growth_stretch", "c"))
+    model.update_regime(y)
+    Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
+    calls = []
+    real = lm_mod.wrinkle_closure
+    monkeypatch.setattr(lm_mod, "wrinkle_closure", lambda *a, **k: calls.append(1) or real(*a, **k))
+    model.jac(y)
+    assert len(calls) == 1
+    Srr, Stt, q, _ = model.stress_and_derivatives(Frr, Ftt, lm)
+    for a, b in zip((Srr, Stt, q), model.element_stress(Frr, Ftt, lm)):
+        np.testing.assert_array_equal(a, b)
+    assert (model._closure(Frr, Ftt, lm)[3].phase > 0).any()    # a wrinkled state
+
+
 def test_previous_step_regime_lags_by_one_step():
     """The script's lagged regime converges to the current-state one as dtau -> 0 (fixed steps).
 
