@@ -125,7 +125,8 @@ from .closures import CLOSURES, DEFAULT_CLOSURE, check_closure
 from .errors import ParameterError, check_positive
 
 __all__ = ["WrinkleState", "WrinkleRegime", "CLOSURES", "DEFAULT_CLOSURE", "check_closure", "wrinkle_closure",
-           "wrinkle_closure_derivatives", "wrinkle_regime", "landau_energy", "friction_factor", "critical_stress"]
+           "wrinkle_closure_derivatives", "wrinkle_regime", "landau_energy", "friction_factor", "critical_stress",
+           "free_edge_stretch"]
 
 class WrinkleState(NamedTuple):
     """Result of the closure (arrays broadcast like the inputs; all dimensionless)."""
@@ -444,3 +445,49 @@ def _si_derivatives(srr, stt, sigma_c, b):
     return dict(rr_srr=np.where(swap, r1_s1, r2_s2), rr_stt=np.where(swap, zero, r2_s1),
                 tt_srr=np.where(swap, r2_s1, zero), tt_stt=np.where(swap, r2_s2, r1_s1),
                 q_srr=np.where(swap, q_s1, q_s2), q_stt=np.where(swap, q_s2, q_s1), q_gamma=zero)
+
+
+def free_edge_stretch(hoop_stretch, growth_stretch=1.0, sigma_c=np.inf):
+    r"""Radial stretch F_rr at a traction-free edge (relaxed sigma_rr = 0) of the incompressible film.
+
+    In the elastic stretches a = F/lambda_g (neo-Hookean plane stress, gamma^2 = 1/(a_rr^2 a_tt^2),
+    s0_ii = a_ii^2 - gamma^2), flat: s0_rr = 0 gives a_rr^2 = gamma^2, i.e.
+
+    .. math::
+
+        F_{rr} = \lambda_g^{3/2} F_{\theta\theta}^{-1/2}.
+
+    If at that root D = |s0_tt| - sigma_c = 1/a_tt - a_tt^2 - sigma_c > 0 the edge is in radial
+    stripes (zigzag needs a relaxed sigma_rr = -sigma_c, not 0), where both closures relax the
+    radial stress to sigma_rr = s0_rr + D/2 (docs/model.md section 9); sigma_rr = 0 is then the
+    quadratic in x = a_rr^2
+
+    .. math::
+
+        x^2 - x\,\frac{a_{\theta\theta}^2 + \sigma_c}{2} - \frac{1}{2 a_{\theta\theta}^2} = 0,
+        \qquad F_{rr} = \lambda_g \sqrt{x_+}.
+
+    Parameters
+    ----------
+    hoop_stretch : float or array_like
+        F_tt = r/R0 at the edge (> 0).
+    growth_stretch : float or array_like
+        lambda_g at the edge (> 0).
+    sigma_c : float
+        Critical wrinkling stress / G_b (inf: no wrinkling).
+
+    >>> round(float(free_edge_stretch(4.0)), 6)        # flat, lambda_g = 1: F_tt^(-1/2)
+    0.5
+    >>> float(free_edge_stretch(0.5, 1.0, 0.5)) > float(free_edge_stretch(0.5))   # stripes relax the edge
+    True
+    """
+    Ftt, lam = np.asarray(hoop_stretch, float), np.asarray(growth_stretch, float)
+    F = lam**1.5 / np.sqrt(Ftt)
+    if np.isinf(sigma_c):
+        return F
+    att = Ftt / lam
+    D = 1.0 / att - att**2 - sigma_c   # gamma^2 = 1/a_tt at the flat root
+    B = 0.5 * (att**2 + sigma_c)
+    x = 0.5 * (B + np.sqrt(B * B + 2.0 / att**2))
+    return np.where(D > 0, lam * np.sqrt(x), F)
+

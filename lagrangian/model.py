@@ -64,6 +64,7 @@ import numpy as np
 from chemomech import (ParameterError, anisotropy, monod, monod_derivative, piola_stress, piola_stress_derivatives,
                        plane_stress, plane_stress_derivatives, wrinkle_closure, wrinkle_closure_derivatives,
                        wrinkle_regime)
+from chemomech.wrinkling import free_edge_stretch
 
 __all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian", "REGIMES"]
 
@@ -428,12 +429,10 @@ class ForceBalanceModel:
         The weak form imposes S_rr(1) = 0 only in the limit h -> 0, and the rim
         layer is so stretched (F_rr ~ e^{9 tau/8}) that extrapolating F_rr there
         is poor; the exact solution satisfies the condition, so the rim stress is
-        recovered with it. Incompressible law, in elastic stretches a = F/lambda_g:
-        flat, a_rr^2 = gamma^2 gives F_rr = lambda^{3/2} F_tt^{-1/2}; if that root has
-        D = |s0_tt| - sigma_c > 0 the rim is in stripes (zigzag needs sigma_rr = -sigma_c)
-        and, for both closures, sigma_rr = s0_rr + D/2 = 0 is the quadratic
-        x^2 - x (a_tt^2 + sigma_c)/2 - 1/(2 a_tt^2) = 0 in x = a_rr^2. Compressible law:
-        Newton in ln F_rr from the extrapolated value.
+        recovered with it. Incompressible law: the closed form of
+        `chemomech.wrinkling.free_edge_stretch` (flat: F_rr = lambda^{3/2} F_tt^{-1/2}; in
+        stripes the root of the closures' relaxed sigma_rr = 0). Compressible law: Newton
+        in ln F_rr from the extrapolated value.
         """
         if self.plastic is not None:
             h = self.history if history is None else history
@@ -441,16 +440,8 @@ class ForceBalanceModel:
                 h = type(h)(*(float(a[-1]) for a in h))   # the rim element's history
             return self.plastic.rim_stretch(Ftt, lam, h)
         if self.nu is None:
-            # incompressible: F_rr - lambda^6/(F_rr^3 F_tt^2) = 0  =>  F_rr = lambda^{3/2} F_tt^{-1/2}
-            F = float(lam**1.5 / np.sqrt(Ftt))
-            if self.p.wrinkling:
-                att = Ftt / lam
-                D = 1.0 / att - att**2 - self.sigma_c   # gamma^2 = 1/a_tt at the flat root
-                if D > 0:
-                    B = 0.5 * (att**2 + self.sigma_c)
-                    x = 0.5 * (B + np.sqrt(B * B + 2.0 / att**2))
-                    F = float(lam * np.sqrt(x))
-            return F
+            # incompressible: closed form, flat or in stripes (chemomech.wrinkling.free_edge_stretch)
+            return float(free_edge_stretch(Ftt, lam, self.sigma_c if self.p.wrinkling else np.inf))
         x = np.log(Frr0)
         for _ in range(40):
             F = np.exp(x)
