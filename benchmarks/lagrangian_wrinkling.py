@@ -3,7 +3,7 @@
 For each scene (Fig. 4C: xi = 36, sigma_c = 9; Fig. 4D: xi = 4, sigma_c = 2.08; other
 parameters default; tau 0 -> 6) and each closure ('script', 'si'):
 
-* r_b at tau = 3, 4.5, 6 (30, 45, 60 h), at the default nodes / rtol;
+* r_b at tau = 3, 4.5, 6 (30, 45, 60 h), at the solver's defaults (its ``wrinkled`` row);
 * onset: the first time the flat run's |sigma_tt| reaches sigma_c (linear interpolation
   between saves every 0.01; the wrinkled run is bitwise the flat run until then), where
   (R0 and r/r_b of the first wrinkled nodes of the wrinkled run, saves every 0.01);
@@ -57,7 +57,10 @@ def _run(p, **kw):
 def _onset(p_flat, p):
     from comparisons.analysis import wrinkle_onset
 
-    flat = _run(p_flat, save_every=0.01)
+    from lagrangian.defaults import TABLE
+
+    # the flat run at the wrinkled run's numerics (its physics' row), so that both are the same run until the onset
+    flat = _run(p_flat, save_every=0.01, rtol=TABLE["wrinkled"]["rtol"])
     s = (-flat.sigma_tt.values).max(axis=1)
     k = int(np.argmax(s >= p.critical_stress))
     t_on = float(np.interp(p.critical_stress, s[k - 1:k + 1], flat.tau.values[k - 1:k + 1]))

@@ -137,10 +137,11 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         published script, on the last accepted step, with per-element flags frozen
         during a step and updated after it (the Jacobian is refreshed when a flag
         changes); entering a regime then lags by one step, a step-size dependent
-        effect (measured ~dtau^1.9 with fixed steps). On Fig. 4C/4D at the defaults it
-        changes r_b(6) by 4e-4/5e-4 and the zigzag boundary at tau = 6 by -0.004/-0.03,
-        within that boundary's own discretisation error (benchmarks/lagrangian_wrinkling.py),
-        and costs ~30 % more (a Jacobian refresh at every flag change). Outputs
+        effect (measured ~dtau^1.9 with fixed steps). On Fig. 4C/4D at the defaults (the
+        ``wrinkled`` row, rtol 1e-3; saves every 0.1) it changes r_b(6) by 4e-4/2.3e-3
+        relative and the zigzag boundary at tau = 6 by 2e-3/7e-3 of r_b, within the
+        wrinkled scene's target (1e-2 of r_b; benchmarks/lagrangian_wrinkling.py; at rtol
+        3e-5 it was ~5e-5 and 5e-4/4e-3), and refreshes the Jacobian at every flag change. Outputs
         (amplitude, shape, stresses) are always evaluated on the saved state's current regime.
 
     Returns
