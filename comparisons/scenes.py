@@ -125,6 +125,9 @@ def run_scene(scene: Scene, *, check: bool = False, check_symmetry: bool = False
         ds = _run_lagrangian(scene, choice, **numerics)
     ds.attrs.update(choice.as_attrs())
     if check:
+        # the fuller model at the numerics the reduced run used (the Lagrangian defaults differ by
+        # physics, lagrangian.defaults.resolve): the check then measures the reduction only
+        numerics = {**{k: ds.attrs[k] for k in ("nodes", "grading", "rtol")}, **numerics}
         if choice.mechanics == "flat" and math.isfinite(scene.params.critical_stress):
             fuller = _run_lagrangian(scene, choice._replace(mechanics="wrinkling"), **numerics)
             ds.attrs["check_model"] = "lagrangian with the wrinkling closure"
