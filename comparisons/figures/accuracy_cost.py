@@ -264,10 +264,10 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
         ok = [p for p in points if p["error"] <= target.bar]
         if ok:
             cheapest = min(p["wall"] for p in ok)
-            for p in ok:
-                if p["wall"] <= 3 * cheapest and p["wall"] < 30:
-                    for _ in range(repeat):
-                        p["wall"] = min(p["wall"], float(task(**p["settings"])["wall"]))
+            cands = [p for p in ok if p["wall"] <= 3 * cheapest and p["wall"] < 30]
+            for _ in range(repeat):   # interleaved rounds: a burst of load hits every candidate alike
+                for p in cands:
+                    p["wall"] = min(p["wall"], float(task(**p["settings"])["wall"]))
         walls.update({_wall_key(p["settings"]): p["wall"] for p in points})
         walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
