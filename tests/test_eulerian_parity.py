@@ -34,15 +34,17 @@ from eulerian.domain import required_domain  # noqa: E402
 from eulerian.results import material_frame  # noqa: E402
 
 SAVE = 0.25
-#: the Lagrangian reference of the default suite: its default scheme on 401 nodes; its r_b differs
-#: from the slow tests' reference (1601 nodes, rtol 1e-7) by 1.2e-4 (compressible, tau = 3),
-#: 1.4e-4 (xi = 36, tau = 6) and 6.8e-4 (uniform growth, tau = 3), a seventh of the tightest tolerance
+#: the Lagrangian reference of the default suite: 401 nodes at rtol 3e-5 (pinned: the solver's own
+#: default depends on the physics, and its wrinkled row, rtol 1e-3, is set for the wrinkled scene's 1e-2
+#: target, not for a reference); its r_b differs from the slow tests' reference (1601 nodes, rtol 1e-7) by
+#: 1.2e-4 (compressible, tau = 3), 1.4e-4 (xi = 36, tau = 6) and 6.8e-4 (uniform growth, tau = 3), a
+#: seventh of the tightest tolerance
 LAG_NODES = 401
+LAG_RTOL = 3e-5
 
 
-def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=None):
-    kw = {} if rtol is None else dict(rtol=rtol)
-    return lagrangian.solve(params, tau_end=tau_end, save_every=SAVE, nodes=nodes, **kw)
+def lagrangian_run(params, tau_end, nodes=LAG_NODES, rtol=LAG_RTOL):
+    return lagrangian.solve(params, tau_end=tau_end, save_every=SAVE, nodes=nodes, rtol=rtol)
 
 
 def eulerian_run(params, tau_end, dr, radius):
