@@ -86,6 +86,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
                                film_stress_2d_k, incompressible_membrane_2d_k)
 
 from .model import PACK
+from .polar import _limited_slope
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
@@ -97,6 +98,10 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
 _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic", "yield_stress",
     "hardening_exponent"))
+_TR = PACK["transport"]
+#: transport schemes of the advected fields chi and q on this grid (read by `eulerian.solver`; the
+#: first is the default): limited second order (MUSCL, van Albada) or first-order upwind
+TRANSPORTS = ("muscl", "upwind")
 #: physics implemented beyond the flat incompressible film (read by `eulerian.solver`); uniform growth
 #: is part of the growth law (``PACK['uniform']``)
 PHYSICS = ("compressible", "wrinkling", "deformation")
@@ -165,27 +170,58 @@ def _distance(a11, a12, a21, a22, chx, chy, centres):
     return d
 
 
-def _pad(a, mode):
-    """One ghost layer: 'lin' linear extrapolation, 'zero' zero gradient, 'one' Dirichlet 1."""
+def _pad(a, mode, k=1):
+    """k ghost layers: mode 0 linear extrapolation, 1 zero gradient, 2 Dirichlet 1 (on the boundary faces).
+
+    Layer l = 1..k beyond the first cell: (l + 1) u_0 - l u_1 (linear), u_0 (zero gradient) or
+    2 - u_{l-1} (odd about 1); the rows (x ghosts) first, then the columns over all rows. The
+    transport reads no corner; k = 1 is the mechanics' pad, k = 2 MUSCL's.
+    """
     n, m = a.shape
-    g = np.empty((n + 2, m + 2))
-    g[1:-1, 1:-1] = a
-    if mode == 0:  # linear
-        g[0, 1:-1] = 2 * a[0] - a[1]
-        g[-1, 1:-1] = 2 * a[-1] - a[-2]
-        g[:, 0] = 2 * g[:, 1] - g[:, 2]
-        g[:, -1] = 2 * g[:, -2] - g[:, -3]
-    elif mode == 1:  # zero gradient
-        g[0, 1:-1] = a[0]
-        g[-1, 1:-1] = a[-1]
-        g[:, 0] = g[:, 1]
-        g[:, -1] = g[:, -2]
-    else:  # Dirichlet 1 on the boundary faces
-        g[0, 1:-1] = 2.0 - a[0]
-        g[-1, 1:-1] = 2.0 - a[-1]
-        g[:, 0] = 2.0 - g[:, 1]
-        g[:, -1] = 2.0 - g[:, -2]
+    g = np.empty((n + 2 * k, m + 2 * k))
+    g[k:n + k, k:m + k] = a
+    for l in range(1, k + 1):
+        if mode == 0:
+            lo, hi = (l + 1) * a[0] - l * a[1], (l + 1) * a[-1] - l * a[-2]
+        elif mode == 1:
+            lo, hi = a[0], a[-1]
+        else:
+            lo, hi = 2.0 - a[l - 1], 2.0 - a[n - l]
+        g[k - l, k:m + k] = lo
+        g[n + k - 1 + l, k:m + k] = hi
+    for l in range(1, k + 1):
+        if mode == 0:
+            lo, hi = (l + 1) * g[:, k] - l * g[:, k + 1], (l + 1) * g[:, m + k - 1] - l * g[:, m + k - 2]
+        elif mode == 1:
+            lo, hi = g[:, k], g[:, m + k - 1]
+        else:
+            lo, hi = 2.0 - g[:, k + l - 1], 2.0 - g[:, m + k - l]
+        g[:, k - l] = lo
+        g[:, m + k - 1 + l] = hi
     return g
+
+
+def muscl_axis0(g, v, h):
+    """v du/dx on the cells along axis 0 by MUSCL with the cell velocity (plain numpy).
+
+    `g` is the field with two ghost layers (`_pad` with k = 2), `v` the cell velocity along the
+    axis. v_i (u_{i+1/2} - u_{i-1/2})/h with the face values reconstructed from the upwind side
+    of v_i: u_{i+1/2} = u_i + s_i/2, u_{i-1/2} = u_{i-1} + s_{i-1}/2 for v_i >= 0, mirrored
+    (u_{i+1/2} = u_{i+1} - s_{i+1}/2, u_{i-1/2} = u_i - s_i/2) for v_i < 0, s the van Albada slope
+    of the neighbouring differences (`eulerian.polar.van_albada`): the polar grid's scheme
+    (`eulerian.polar.muscl_advection`) along each axis. Zero slopes give the upwind scheme.
+    """
+    from .polar import van_albada
+
+    n, m = v.shape
+    G = g[:, 2:m + 2]
+    du = G[1:] - G[:-1]                 # du[r] = G[r + 1] - G[r]
+    s = van_albada(du[:-1], du[1:])     # s[r - 1]: slope of padded row r = 1 .. n + 2
+    sm, sc, sp = s[0:n], s[1:n + 1], s[2:n + 2]  # cells i - 1, i, i + 1 (row i + 2 is cell i)
+    um, u0, up = G[1:n + 1], G[2:n + 2], G[3:n + 3]
+    plus = (u0 + 0.5 * sc) - (um + 0.5 * sm)
+    minus = (up - 0.5 * sp) - (u0 - 0.5 * sc)
+    return v * np.where(v >= 0, plus, minus) / h
 
 
 def _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres):
@@ -310,15 +346,19 @@ def _rate(data, dx, dy, x0, y0, p):
         ux = ux + w * Q / (2 * np.pi) * rx / r2
         uy = uy + w * Q / (2 * np.pi) * ry / r2
     vx, vy = ux, uy
-    # upwind transport
-    vxp, vxm, vyp, vym = np.maximum(vx, 0.0), np.minimum(vx, 0.0), np.maximum(vy, 0.0), np.minimum(vy, 0.0)
     out = np.empty_like(data)
-    for k, g in ((0, Xg), (1, Yg), (2, qg)):
-        dmx = (g[1:-1, 1:-1] - g[:-2, 1:-1]) / dx
-        dpx = (g[2:, 1:-1] - g[1:-1, 1:-1]) / dx
-        dmy = (g[1:-1, 1:-1] - g[1:-1, :-2]) / dy
-        dpy = (g[1:-1, 2:] - g[1:-1, 1:-1]) / dy
-        out[k] = -(vxp * dmx + vxm * dpx + vyp * dmy + vym * dpy)
+    if p[_TR] != 0.0:  # MUSCL per axis (`muscl_axis0`)
+        for k, f, mode in ((0, X, 0), (1, Y, 0), (2, q, 1)):
+            g2 = _pad(f, mode, 2)
+            out[k] = -(muscl_axis0(g2, vx, dx) + muscl_axis0(g2.T, vy.T, dy).T)
+    else:  # upwind transport (flux splitting)
+        vxp, vxm, vyp, vym = np.maximum(vx, 0.0), np.minimum(vx, 0.0), np.maximum(vy, 0.0), np.minimum(vy, 0.0)
+        for k, g in ((0, Xg), (1, Yg), (2, qg)):
+            dmx = (g[1:-1, 1:-1] - g[:-2, 1:-1]) / dx
+            dpx = (g[2:, 1:-1] - g[1:-1, 1:-1]) / dx
+            dmy = (g[1:-1, 1:-1] - g[1:-1, :-2]) / dy
+            dpy = (g[1:-1, 2:] - g[1:-1, 1:-1]) / dy
+            out[k] = -(vxp * dmx + vxm * dpx + vyp * dmy + vym * dpy)
     cc = np.maximum(c, 0.0)
     if p[_UNI] != 0.0:
         kg = np.full((n, m), p[_G])
@@ -350,16 +390,49 @@ def cartesian_rate_numpy(data, grid, p):
     return _rate(data, dx, dy, x0, y0, p)[0]
 
 
-_pad_nb = nb.njit(cache=True, error_model="numpy")(_pad)
+@nb.njit(cache=True, error_model="numpy")
+def _pad_nb(a, mode, k):
+    """Loop form of `_pad` (same values, bit for bit): whole-array slice assignments cost numba
+    ~20 s to compile (their shape checks and error messages), these loops ~1 s."""
+    n, m = a.shape
+    g = np.empty((n + 2 * k, m + 2 * k))
+    for i in range(n):
+        for j in range(m):
+            g[i + k, j + k] = a[i, j]
+    for l in range(1, k + 1):
+        for j in range(m):
+            if mode == 0:
+                lo, hi = (l + 1) * a[0, j] - l * a[1, j], (l + 1) * a[n - 1, j] - l * a[n - 2, j]
+            elif mode == 1:
+                lo, hi = a[0, j], a[n - 1, j]
+            else:
+                lo, hi = 2.0 - a[l - 1, j], 2.0 - a[n - l, j]
+            g[k - l, j + k] = lo
+            g[n + k - 1 + l, j + k] = hi
+    for l in range(1, k + 1):
+        for i in range(n + 2 * k):
+            if mode == 0:
+                lo, hi = (l + 1) * g[i, k] - l * g[i, k + 1], (l + 1) * g[i, m + k - 1] - l * g[i, m + k - 2]
+            elif mode == 1:
+                lo, hi = g[i, k], g[i, m + k - 1]
+            else:
+                lo, hi = 2.0 - g[i, k + l - 1], 2.0 - g[i, m + k - l]
+            g[i, k - l] = lo
+            g[i, m + k - 1 + l] = hi
+    return g
 
 
 #: the scalar (compiled) form of `_tension`: one definition for numpy and numba
 _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@nb.njit(cache=True, error_model="numpy")
 def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
-    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime)."""
+    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime).
+
+    Not inlined into the kernel (it is called at the cells and at both face sets): one compiled
+    copy instead of three.
+    """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
         return ph, g, g, Txx, Txy, Tyy, 1.0
@@ -373,14 +446,30 @@ def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _muscl_step(umm, um, u0, up, upp, v):
+    """u_{i+1/2} - u_{i-1/2} of cell i from its upwind side (`muscl_axis0`; scalar, compiled).
+
+    umm .. upp are u_{i-2} .. u_{i+2} along the axis, v the cell velocity along it; the limiter is
+    the polar grid's (`eulerian.polar._limited_slope`, van Albada).
+    """
+    if v >= 0.0:
+        return (u0 + 0.5 * _limited_slope(u0 - um, up - u0)) - (um + 0.5 * _limited_slope(um - umm, u0 - um))
+    return (up - 0.5 * _limited_slope(up - u0, upp - up)) - (u0 - 0.5 * _limited_slope(u0 - um, up - u0))
+
+
+@nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
-    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops."""
+    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`)."""
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
+    muscl = p[_TR] != 0.0
     centres = _centres_nb(p)
     nk = centres.shape[0]
-    Xg, Yg, qg, cg = _pad_nb(X, 0), _pad_nb(Y, 0), _pad_nb(q, 1), _pad_nb(c, 2)
+    # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
+    X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
+    Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
+    cg = _pad_nb(c, 2, 1)
     A = np.empty((4, n, m))
     phi = np.empty((n, m))
     rho = np.empty((n, m))
@@ -396,16 +485,15 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
-    Ag = np.empty((4, n + 2, m + 2))
-    for k in range(4):
-        Ag[k] = _pad_nb(A[k], 1)
+    A1g, A3g = _pad_nb(A[1], 1, 1), _pad_nb(A[3], 1, 1)
+    A0g, A2g = _pad_nb(A[0], 1, 1), _pad_nb(A[2], 1, 1)
     Fxx = np.empty((n + 1, m))
     Fxy = np.empty((n + 1, m))
     for i in range(n + 1):
         for j in range(m):
             ph, _, _, Sxx, Sxy, _, _ = _law_pt(
-                (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (Ag[1, i + 1, j + 1] + Ag[1, i, j + 1]),
-                (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (Ag[3, i + 1, j + 1] + Ag[3, i, j + 1]),
+                (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
+                (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p)
             Fxx[i, j] = ph * Sxx
@@ -415,17 +503,16 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     for i in range(n):
         for j in range(m + 1):
             ph, _, _, _, Ryx, Ryy, _ = _law_pt(
-                0.5 * (Ag[0, i + 1, j + 1] + Ag[0, i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
-                0.5 * (Ag[2, i + 1, j + 1] + Ag[2, i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
+                0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
+                0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
-    phig = _pad_nb(phi, 1)
+    phig = _pad_nb(phi, 1, 1)
     vx = np.empty((n, m))
     vy = np.empty((n, m))
     Q = np.zeros(nk)
-    near = np.empty((n, m), dtype=np.int64)
     for i in range(n):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
@@ -440,7 +527,6 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
                 if r2 < best:
                     kn, best = k, r2
-            near[i, j] = kn
             Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
     for i in range(n):
         x = x0 + (i + 0.5) * dx
@@ -453,13 +539,21 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
                 ux += w * rx
                 uy += w * ry
-            uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
             for k in range(3):
-                g = Xg if k == 0 else (Yg if k == 1 else qg)
-                out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
-                                 + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
-                                 + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
-                                 + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
+                if muscl:  # MUSCL per axis (`muscl_axis0`); cell (i, j) is (i + 2, j + 2) of the 2-ghost pad
+                    g2 = X2 if k == 0 else (Y2 if k == 1 else q2)
+                    ddx = _muscl_step(g2[i, j + 2], g2[i + 1, j + 2], g2[i + 2, j + 2], g2[i + 3, j + 2],
+                                      g2[i + 4, j + 2], ux)
+                    ddy = _muscl_step(g2[i + 2, j], g2[i + 2, j + 1], g2[i + 2, j + 2], g2[i + 2, j + 3],
+                                      g2[i + 2, j + 4], uy)
+                    out[k, i, j] = -(ux * ddx / dx + uy * ddy / dy)
+                else:
+                    g = Xg if k == 0 else (Yg if k == 1 else qg)
+                    uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
+                    out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
+                                     + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
+                                     + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
+                                     + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
             cc = max(c[i, j], 0.0)
             if p[_UNI] != 0.0:
                 kg = p[_G]
