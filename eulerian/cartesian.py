@@ -390,10 +390,11 @@ def cartesian_rate_numpy(data, grid, p):
     return _rate(data, dx, dy, x0, y0, p)[0]
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit("float64[:, ::1](float64[:, ::1], int64, int64)", cache=True, error_model="numpy")
 def _pad_nb(a, mode, k):
     """Loop form of `_pad` (same values, bit for bit): whole-array slice assignments cost numba
-    ~20 s to compile (their shape checks and error messages), these loops ~1 s."""
+    ~20 s to compile (their shape checks and error messages), these loops ~1 s. The signature is
+    given so that the constant mode and k do not compile one copy per literal value (4 copies)."""
     n, m = a.shape
     g = np.empty((n + 2 * k, m + 2 * k))
     for i in range(n):
@@ -722,20 +723,20 @@ def jacobian_pattern(nfields, cells):
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
 
 
-@nb.njit(cache=True, error_model="numpy")
 def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work):
     """`steps` explicit Euler steps in place, data <- data + dt f(data) (f = `cartesian_rate_numba`).
 
-    The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`), compiled with the loop.
-    Stops before applying a non-finite rate; returns (steps done, time reached), time reached
-    t + i dt as py-pde counts it.
+    The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`). A Python loop around the
+    compiled rate: the loop compiled with the rate cost ~5 s more of cold compilation (numba
+    re-optimises the linked kernel in every entry point) and ran no faster (the rate is > 99 %
+    of a step; measured at 44 x 44 cells). Stops before applying a non-finite rate; returns
+    (steps done, time reached), time reached t + i dt as py-pde counts it.
     """
     for i in range(steps):
         cartesian_rate_numba(data, dx, dy, x0, y0, p, work)
-        if not np.all(np.isfinite(work)):
+        # a finite sum means every entry is finite (a nan or inf makes it non-finite); a sum that
+        # overflows is checked entry by entry
+        if not np.isfinite(work.sum()) and not np.isfinite(work).all():
             return i, t + i * dt
-        for k in range(data.shape[0]):
-            for a in range(data.shape[1]):
-                for b in range(data.shape[2]):
-                    data[k, a, b] = data[k, a, b] + dt * work[k, a, b]
+        data += dt * work
     return steps, t + steps * dt

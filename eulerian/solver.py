@@ -522,7 +522,6 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
     from chemomech.results import save_times
 
     from .cartesian import cartesian_rate_numba
-    from .pde_classes import _guard_nonfinite
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -534,8 +533,10 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
 
     def rate(t, y):
         counts["rhs"] += 1
-        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work)
-        return _guard_nonfinite(out, True).ravel().copy()
+        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work).ravel()
+        if np.isfinite(out.sum()):  # a finite sum: every entry finite (no compiled guard: ~2 s less to compile)
+            return out.copy()
+        return np.where(np.isfinite(out), out, 1e20)
 
     health.handle(state, 0.0)
     solver = RK23(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol)
