@@ -283,6 +283,24 @@ def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
     return phi, lam * lam * det, m["gamma"], Txx, Txy, Tyy, m["q"]
 
 
+def wrinkle_fields_numpy(a11, a12, a21, a22, lam, p):
+    """The wrinkling closure's state of the packed law: amplitude A~, shape S~ and pattern code.
+
+    The readable reference, as `film_law_numpy`: `eulerian.polar.membrane_numpy` (chemomech's
+    `wrinkle_closure` on the flat pre-stresses) at the principal elastic stretches a1 >= a2 of
+    F_e ('rr' = a1, 'tt' = a2: the primary compression is along the minor stretch, as the hoop
+    direction on the polar grid), so that an axisymmetric state gives the polar grid's values.
+    Returns (amplitude, shape, pattern) with pattern 0 flat, 1 stripes, 2 zigzag
+    (`chemomech.kernels.PHASE_FLAT`, ...); zeros without wrinkling.
+    """
+    from .polar import membrane_numpy
+
+    det = a11 * a22 - a12 * a21
+    a1, a2, _, _ = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
+    m = membrane_numpy(a1, a2, p)
+    return m["amplitude"], m["shape"], m["wrinkle_phase"]
+
+
 def _rate(data, dx, dy, x0, y0, p):
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
@@ -663,7 +681,8 @@ def cartesian_fields(health, grid, p):
     R0 = min_k |chi - c_k| (|chi| for one inoculum at the origin), phase, c; v, sigma_rr and
     sigma_tt are radial/hoop components about the nearest inoculum centre; sigma_1 >= sigma_2
     are the principal stresses and sigma_xx, sigma_xy, sigma_yy the lab components (frame-free, for
-    several inocula).
+    several inocula). With wrinkling also the closure's amplitude A~, shape S~ and pattern
+    ``wrinkle_phase`` (0 flat, 1 stripes, 2 zigzag; `wrinkle_fields_numpy`), as the polar grid's.
     """
     eps = p[_EPS]
     dx, dy = grid.discretization
@@ -675,8 +694,10 @@ def cartesian_fields(health, grid, p):
     rr = np.sqrt(rx**2 + ry**2)
     with np.errstate(divide="ignore", invalid="ignore"):  # a cell at a centre: e_r undefined (nan)
         er = (rx / rr, ry / rr)
+    wrinkles = p[_WR] != 0.0
     keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt",
-            "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy")
+            "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy") + (
+        ("amplitude", "shape", "wrinkle_phase") if wrinkles else ())
     nt = len(health.states)
     arr = {k: np.empty((nt,) + xx.shape) for k in keys}
     for j, data in enumerate(health.states):
@@ -702,6 +723,11 @@ def cartesian_fields(health, grid, p):
         arr["sigma_xx"][j] = Txx / gamma * mask
         arr["sigma_xy"][j] = Txy / gamma * mask
         arr["sigma_yy"][j] = Tyy / gamma * mask
+        if wrinkles:
+            amp, shape, pattern = wrinkle_fields_numpy(a11, a12, a21, a22, lam, p)
+            arr["amplitude"][j] = amp * mask
+            arr["shape"][j] = shape * mask
+            arr["wrinkle_phase"][j] = pattern * mask
     return arr, {"x": x, "y": y}
 
 

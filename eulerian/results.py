@@ -105,7 +105,7 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
         coords = {"tau": tau, **coords}
     outside = {"note": "NaN outside the biofilm (phase < 1/2)"}
     masked = ("v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "amplitude", "shape",
-              "plastic_strain")
+              "plastic_strain", "wrinkle_phase")
     variables = {k: (dims, v, outside if k in masked else {}) for k, v in arr.items()}
     with np.errstate(invalid="ignore", divide="ignore"):
         alpha = anisotropy(arr["sigma_rr"], arr["sigma_tt"])

@@ -160,6 +160,7 @@ def test_single_disc_matches_the_polar_grid(name):
     half, dx, eps, tau = 4.0, 0.25, 0.3, 0.5  # polar: >= 16 cells
     dt = 4e-4 if prm.friction > 5 else 2e-4  # explicit stability: dt* grows with xi (eulerian.solver)
     cart = solve(prm, tau_end=tau, save_every=0.25, grid="cartesian", cells=int(round(2 * half / dx)), domain=half,
+                 transport="upwind",
                  interface_width=eps, method="explicit", dt=dt, check_domain=False, mass_tolerance=0.1)
     pol = solve(prm, tau_end=tau, save_every=0.25, grid="polar", cells=int(round(half / dx)), domain=half,
                 interface_width=eps, transport="upwind", check_domain=False, mass_tolerance=0.2)

@@ -42,6 +42,20 @@ import numpy as np
 
 NAME = "merge"
 CENTRES = ((-1.5, 0.0), (1.5, 0.0))
+#: the film wrinkles: sigma_c = 3 G_b with the script closure at xi = 20 (the polar grid's wrinkling
+#: scene of tests/test_eulerian.py); the single colony's isotropic centre passes it at tau ~ 0.4
+CRITICAL_STRESS = 4.0
+#: transport of chi and q on both grids (the Cartesian and the polar default)
+TRANSPORT = "muscl"
+#: pattern codes of the closure (`chemomech.kernels.PHASE_FLAT`, ...) and their names
+PATTERNS = {0: "flat", 1: "stripes", 2: "zigzag"}
+
+
+def scene_params():
+    """The scene's parameters: xi = 20 and the wrinkling closure (`CRITICAL_STRESS`, script closure)."""
+    from chemomech import ModelParameters
+
+    return ModelParameters(friction=20.0, critical_stress=CRITICAL_STRESS, closure="script")
 #: numerics: grid spacing dx, interface width eps, final time, explicit Euler step.
 #: Full: eps = 1.6 dx (the Cartesian default ratio); at dx = 0.15 with two colonies: dt = 8e-4 blew up
 #: before tau = 0.5, 3e-4 at tau = 0.78 in the ghost material beside the symmetry line, 1.5e-4 ran to
@@ -79,20 +93,19 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
 
     Returns dict(two=, single=, polar=) of Datasets (cached in ``cache_dir`` when given).
     """
-    from chemomech import ModelParameters
     from chemomech.results import cached_run
     from chemomech.scene import Scene
 
     from ..predict import eulerian_solve
     from ..scenes import run_scene
 
-    params = ModelParameters(friction=20.0)
+    params = scene_params()
     eps = 1.6 * dx if eps is None else float(eps)
     half1, half2 = _domain(dx, tau_end, eps)
     # the diffuse-domain mass drift grows after contact (1.8 % at tau = 1.2, dx = 0.15): the run guard is
     # raised from 2 % to 5 %; the drift itself is drawn, printed and tested (tests/test_merge.py)
     num = dict(interface_width=eps, method="explicit", dt=dt, progress=progress,
-               mass_tolerance=mass_tolerance)
+               mass_tolerance=mass_tolerance, transport=TRANSPORT)
     scene = Scene(name="merge", params=params, inocula=CENTRES, tau_end=tau_end, save_every=save_every)
     jobs = {
         "two": lambda: run_scene(scene, cells=int(round(2 * half2 / dx)), domain=half2, **num),
@@ -100,12 +113,12 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
                                          cells=int(round(2 * half1 / dx)), domain=half1, **num),
         "polar": lambda: eulerian_solve(params, tau_end=tau_end, save_every=save_every, grid="polar",
                                         cells=int(round(half1 / dx)), domain=half1, interface_width=eps,
-                                        transport="upwind", mass_tolerance=0.2),  # a reference radius only
+                                        transport=TRANSPORT, mass_tolerance=0.2),  # a reference radius only
     }
     out = {}
     for name, compute in jobs.items():
         key = dict(run=name, dx=dx, eps=eps, dt=dt, tau_end=tau_end, save_every=save_every, params=repr(params),
-                   centres=CENTRES)
+                   centres=CENTRES, transport=TRANSPORT)
         out[name] = compute() if cache_dir is None else cached_run(Path(cache_dir), f"{NAME}-{name}", key, compute)
     return out
 
@@ -173,6 +186,45 @@ def facing_rims(ds, tau, centre=CENTRES[1]):
     return out
 
 
+def pattern_code(ds):
+    """The closure's pattern per cell, (tau, ...): 0 flat, 1 stripes, 2 zigzag, nan outside the biofilm.
+
+    The Cartesian results store it (``wrinkle_phase``); for the polar ones it follows from the
+    amplitude and shape: wrinkled where A~ > 0, zigzag where also S~ > 0 (both closures).
+    """
+    if "wrinkle_phase" in ds:
+        return ds["wrinkle_phase"].values
+    amp, shape = ds["amplitude"].values, ds["shape"].values
+    return np.where(np.isfinite(amp), np.where(amp > 0, np.where(shape > 0, 2.0, 1.0), 0.0), np.nan)
+
+
+def pattern_radius(ds, level, centre=(0.0, 0.0), direction=+1):
+    """r(tau): outer edge of the cells with pattern >= `level` (1: wrinkled, 2: zigzag) on a ray from `centre`.
+
+    Cartesian results: on the axis y = 0 from `centre` along +x (direction +1) or -x (-1), from the
+    first cell at the centre outwards while the pattern holds; polar: from the axis. The edge is the
+    face after the last such cell (a resolution of one cell); 0 if the first cell does not reach it.
+    """
+    code = pattern_code(ds)
+    if "r" in ds.dims:
+        s, rows = ds["r"].values, code
+        h = float(s[1] - s[0])
+    else:
+        x = ds["x"].values
+        rows = np.mean(code[:, :, np.argsort(np.abs(ds["y"].values))[:2]], axis=2)
+        s = direction * (x - centre[0])
+        keep = s > 0
+        order = np.argsort(s[keep])
+        s, rows = s[keep][order], rows[:, keep][:, order]
+        h = float(x[1] - x[0])
+    out = np.zeros(rows.shape[0])
+    for k, row in enumerate(rows):
+        on = np.nan_to_num(row, nan=-1.0) >= level
+        n = int(np.argmin(on)) if not on.all() else on.size  # cells from the centre while the pattern holds
+        out[k] = s[n - 1] + 0.5 * h if n > 0 else 0.0
+    return out
+
+
 def mirror_defect(ds, name):
     """max |f(x, y) - f(-x, y)| / max |f| per saved time."""
     f = ds[name].values
@@ -203,7 +255,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     r_out = outward_radius(two, CENTRES[1], +1)
     box = float(sc.to_mm(CENTRES[1][0] + np.nanmax(r_out) + 0.6))  # the biofilm and its layer, in mm
-    fig, axes = plt.subplots(4, 4, figsize=(18, 17))
+    fig, axes = plt.subplots(5, 4, figsize=(18, 21))
     for col, t in enumerate(times):
         e = two.sel(tau=t, method="nearest")
         panels = ((e["phase"].values, "phase phi", "viridis", (0, 1)),
@@ -220,11 +272,46 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             ax.set_xlabel("x (mm)")
             ax.set_ylabel("y (mm)")
             fig.colorbar(im, ax=ax, shrink=0.8)
+    # the wrinkle pattern of the closure at the last three times, and its radii over time
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
+    code = pattern_code(two)
+    cmap = ListedColormap(["0.88", "tab:blue", "tab:red"])
+    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5], cmap.N)
+    for col, t in enumerate(times[1:]):
+        ax = axes[3, col]
+        k = int(np.argmin(np.abs(tau - t)))
+        im = ax.imshow(code[k].T, origin="lower", extent=ext, cmap=cmap, norm=norm, interpolation="nearest")
+        ax.contour(x_mm, y_mm, two["phase"].values[k].T, levels=[0.5], colors="k", linewidths=0.8)
+        ax.set_title(f"wrinkle pattern (closure), t = {sc.to_h(t):.1f} h")
+        ax.set_xlim(-box, box)
+        ax.set_ylim(-box, box)
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        cb = fig.colorbar(im, ax=ax, shrink=0.8, ticks=list(PATTERNS))
+        cb.ax.set_yticklabels(list(PATTERNS.values()))
+    ax = axes[3, 3]
+    t_h = sc.to_h(tau)
+    t_pol = sc.to_h(polar["tau"].values)
+    zz = {"outward": pattern_radius(two, 2, CENTRES[1], +1), "towards the other": pattern_radius(two, 2, CENTRES[1], -1),
+          "single": pattern_radius(single, 2), "polar": pattern_radius(polar, 2)}
+    wr = {"outward": pattern_radius(two, 1, CENTRES[1], +1), "single": pattern_radius(single, 1),
+          "polar": pattern_radius(polar, 1)}
+    ax.plot(t_h, sc.to_mm(zz["outward"]), "r-", label="zigzag edge, two colonies: outward")
+    ax.plot(t_h, sc.to_mm(zz["towards the other"]), "r:", label="zigzag edge, towards the other")
+    ax.plot(t_h, sc.to_mm(zz["single"]), "k--", label="zigzag edge, single colony")
+    ax.plot(t_pol, sc.to_mm(zz["polar"]), "b-.", lw=0.8, label="zigzag edge, polar")
+    ax.plot(t_h, sc.to_mm(wr["outward"]), "m-", lw=0.8, label="wrinkled edge, two colonies: outward")
+    ax.plot(t_pol, sc.to_mm(wr["polar"]), "c-.", lw=0.8, label="wrinkled edge, polar")
+    ax.plot(t_h, sc.to_mm(r_out), "0.6", lw=0.8, label="colony radius, outward")
+    ax.set_xlabel("t (h)")
+    ax.set_ylabel("radius from its centre (mm)")
+    ax.set_title(f"pattern radii (sigma_c = {sc.to_kPa(CRITICAL_STRESS):g} kPa, cell resolution)")
+    ax.legend(fontsize=6)
     # radii
-    ax = axes[3, 0]
+    ax = axes[4, 0]
     r_in = outward_radius(two, CENTRES[1], -1)
     r_one = outward_radius(single, (0.0, 0.0), +1)
-    t_h = sc.to_h(tau)
     ax.plot(t_h, sc.to_mm(r_out), "r-", label="two colonies: outward axis")
     ax.plot(t_h, sc.to_mm(r_in), "r:", label="two colonies: towards the other")
     ax.plot(t_h, sc.to_mm(r_one), "k--", label="single colony, same grid")
@@ -234,7 +321,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.set_ylabel("radius from its centre (mm)")
     ax.legend(fontsize=8)
     # the axis through both centres at the end, against the single colony (shifted to the same centre)
-    ax = axes[3, 1]
+    ax = axes[4, 1]
     xa, sxx = axis_profile(two, t_end, "sigma_xx")
     _, syy = axis_profile(two, t_end, "sigma_yy")
     xs, sxx1 = axis_profile(single, t_end, "sigma_xx")
@@ -247,7 +334,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.set_ylabel("stress (kPa)")
     ax.set_title(f"axis through the centres, t = {sc.to_h(t_end):.1f} h")
     ax.legend(fontsize=7)
-    ax = axes[3, 2]
+    ax = axes[4, 2]
     _, ca = axis_profile(two, t_end, "c")
     _, c1 = axis_profile(single, t_end, "c")
     _, pa = axis_profile(two, t_end, "phase")
@@ -261,7 +348,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ins.plot(t_h, midpoint_phase(two), "k-")
     ins.set_title("phase at the midpoint vs t (h)", fontsize=7)
     ins.tick_params(labelsize=6)
-    ax = axes[3, 3]
+    ax = axes[4, 3]
     m, prod = two["mass"].values, two["mass_produced"].values
     drift = np.abs(m - m[0] - prod) / m
     ms, ps = single["mass"].values, single["mass_produced"].values
@@ -275,7 +362,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     eps = float(two.attrs["interface_width"])
     fig.suptitle(f"Two inocula 3 R_b0 apart (xi = 20), Eulerian Cartesian grid dx = {st['dx']:g}, eps = {eps:.3g}"
                  + (" [quick]" if quick else "") + "; the paper has no such scene")
-    if quick:  # tight_layout of the 16 panels took ~4 s of the quick figure's ~20 s (measured)
+    if quick:  # tight_layout of the 20 panels took ~4 s of the quick figure's ~20 s (measured with 16)
         fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.35, wspace=0.35)
     else:
         fig.tight_layout()
@@ -304,11 +391,29 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         outer_rim_sigma_yy=rims["outer"]["sigma_yy"], outer_rim_c=rims["outer"]["c"],
         centre_sigma_1=float(ctr["sigma_1"]), centre_sigma_2=float(ctr["sigma_2"]), centre_c=float(ctr["c"]),
         max_mass_drift=float(np.max(drift)), max_mirror_defect_phase=float(np.max(mirror)),
+        critical_stress=CRITICAL_STRESS, transport=TRANSPORT,
+        zigzag_radius_outward_end=float(zz["outward"][-1]), zigzag_radius_inward_end=float(zz["towards the other"][-1]),
+        zigzag_radius_single_end=float(zz["single"][-1]), zigzag_radius_polar_end=float(zz["polar"][-1]),
+        wrinkled_radius_outward_end=float(wr["outward"][-1]), wrinkled_radius_polar_end=float(wr["polar"][-1]),
+        pattern_mirror_mismatch_cells=int(np.sum(np.nan_to_num(code, nan=-1) != np.nan_to_num(code[:, ::-1, :], nan=-1))),
         model_reasons=two.attrs.get("model_reasons", ""), wall_time_s=float(two.attrs["wall_time_s"]),
     )
     data = xr.Dataset(
         {"phase": (("tau", "x", "y"), two["phase"].values), "c": (("tau", "x", "y"), two["c"].values),
          "sigma_1": (("tau", "x", "y"), two["sigma_1"].values), "sigma_2": (("tau", "x", "y"), two["sigma_2"].values),
+         "wrinkle_pattern": (("tau", "x", "y"), code,
+                             {"long_name": "wrinkle pattern of the closure", "units": "1",
+                              "flag_values": "0 1 2", "flag_meanings": "flat stripes zigzag",
+                              "note": "nan outside the biofilm (phase < 1/2)"}),
+         "wrinkle_amplitude": (("tau", "x", "y"), two["amplitude"].values,
+                               {"long_name": "closure amplitude A~ = k_w A", "units": "1"}),
+         "wrinkle_shape": (("tau", "x", "y"), two["shape"].values, {"long_name": "closure shape S~", "units": "1"}),
+         "zigzag_radius_outward": (("tau",), zz["outward"], {"units": "R_b0"}),
+         "zigzag_radius_inward": (("tau",), zz["towards the other"], {"units": "R_b0"}),
+         "zigzag_radius_single": (("tau",), zz["single"], {"units": "R_b0"}),
+         "zigzag_radius_polar": (("tau",), np.interp(tau, polar["tau"].values, zz["polar"]), {"units": "R_b0"}),
+         "wrinkled_radius_outward": (("tau",), wr["outward"], {"units": "R_b0"}),
+         "wrinkled_radius_polar": (("tau",), np.interp(tau, polar["tau"].values, wr["polar"]), {"units": "R_b0"}),
          "radius_outward": (("tau",), r_out), "radius_inward": (("tau",), r_in),
          "radius_single": (("tau",), r_one), "radius_polar": (("tau",), rb_pol), "mass_drift": (("tau",), drift),
          "mirror_defect_phase": (("tau",), mirror)},
@@ -332,6 +437,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
           f"{summary['outer_rim_sigma_xx']:.3g}, sigma_yy = {summary['outer_rim_sigma_yy']:.3g}, c = "
           f"{summary['outer_rim_c']:.3g}; centre sigma_1,2 = {summary['centre_sigma_1']:.3g}, "
           f"{summary['centre_sigma_2']:.3g}, c = {summary['centre_c']:.3g}")
+    print(f"  wrinkles (sigma_c = {CRITICAL_STRESS:g}, script closure): at tau = {t_end:g} the zigzag core reaches "
+          f"{summary['zigzag_radius_outward_end']:.3g} outward and {summary['zigzag_radius_inward_end']:.3g} towards the "
+          f"other colony (single colony {summary['zigzag_radius_single_end']:.3g}, polar "
+          f"{summary['zigzag_radius_polar_end']:.3g}; cells of {st['dx']:g}); wrinkled out to "
+          f"{summary['wrinkled_radius_outward_end']:.3g} (polar {summary['wrinkled_radius_polar_end']:.3g}); "
+          f"pattern cells not mirror-symmetric: {summary['pattern_mirror_mismatch_cells']}")
     print(f"  mass drift max {summary['max_mass_drift']:.2e}; mirror defect of phi max "
           f"{summary['max_mirror_defect_phase']:.1e}")
     print(f"  wrote {png}")
