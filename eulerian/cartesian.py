@@ -408,11 +408,11 @@ def cartesian_rate_numpy(data, grid, p):
     return _rate(data, dx, dy, x0, y0, p)[0]
 
 
-@nb.njit("float64[:, ::1](float64[:, ::1], int64, int64)", cache=True, error_model="numpy")
+@register_jitable
 def _pad_nb(a, mode, k):
-    """Loop form of `_pad` (same values, bit for bit): whole-array slice assignments cost numba
-    ~20 s to compile (their shape checks and error messages), these loops ~1 s. The signature is
-    given so that the constant mode and k do not compile one copy per literal value (4 copies)."""
+    """Loop form of `_pad` (same values, bit for bit), compiled inside the kernel: whole-array slice
+    assignments cost numba ~20 s to compile (their shape checks and error messages), these loops ~1 s.
+    Jitable rather than a dispatcher of its own, which compiled one copy per literal (mode, k) (4)."""
     n, m = a.shape
     g = np.empty((n + 2 * k, m + 2 * k))
     for i in range(n):

@@ -124,15 +124,16 @@ def test_principal_frame_law_is_frame_indifferent():
             assert np.max(qw) > 1.0, name  # the state wrinkles: the friction factor is on
 
 
-@pytest.mark.slow  # compiled kernel (cold compile ~1 min; < 0.1 s warm)
+@pytest.mark.slow  # compiled kernel (cold compile ~20-30 s; < 0.1 s warm)
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
 @pytest.mark.parametrize("name", ["flat"] + list(PHYSICS))
-def test_physics_numba_rhs_agrees_with_numpy(name):
+def test_physics_numba_rhs_agrees_with_numpy(name, transport):
     from eulerian.cartesian import cartesian_rate_numba, cartesian_rate_numpy
     from eulerian.model import pack_parameters
 
     g, data = _disc_state()
     prm = XI20 if name == "flat" else PHYSICS[name]
-    p = pack_parameters(prm, 0.3)
+    p = pack_parameters(prm, 0.3, transport=transport)
     ref = cartesian_rate_numpy(data, g, p)
     h = g.discretization[0]
     fast = cartesian_rate_numba(data, h, h, -2.5, -2.5, p, np.empty_like(data))
@@ -141,8 +142,12 @@ def test_physics_numba_rhs_agrees_with_numpy(name):
     assert np.max(np.abs(fast - ref) / scale) < 1e-10
     if name != "flat":  # the physics does change the rate
         flat = cartesian_rate_numpy(data, g, pack_parameters(XI20 if name != "script" and name != "si" else
-                                                             ModelParameters(friction=4.0), 0.3))
+                                                             ModelParameters(friction=4.0), 0.3,
+                                                             transport=transport))
         assert np.max(np.abs(flat - ref) / scale) > 1e-3
+    other = cartesian_rate_numpy(data, g, pack_parameters(prm, 0.3, transport="upwind" if transport == "muscl"
+                                                          else "muscl"))
+    assert np.max(np.abs(other[:3] - ref[:3]) / scale[:3]) > 1e-4  # the transport does change the rate
 
 
 @pytest.mark.slow  # compiled kernel; ~1-3 s per physics warm (explicit Euler, 32 x 32 cells, to tau = 0.5)
@@ -185,3 +190,114 @@ def test_scipy_rk23_agrees_with_compiled_euler():
     rb_rk, rb_eu = rk.variables["r_b"][1], eu.variables["r_b"][1]
     assert np.max(np.abs(rb_rk / rb_eu - 1)) < 1e-4
     assert rb_rk[-1] > rb_rk[0] + 0.02  # it grew
+
+
+# --- transport (MUSCL) ------------------------------------------------------------------------------
+
+def test_ghost_pad_loops_equal_numpy():
+    """The loop form of the ghost pad (compiled inside the kernel; called here as Python) is the numpy
+    pad bit for bit, per boundary rule and depth (the kernel's own agreement is the rate test's)."""
+    from eulerian.cartesian import _pad, _pad_nb
+
+    a = np.random.default_rng(1).random((7, 9))
+    for mode in (0, 1, 2):
+        for k in (1, 2):
+            g, h = _pad(a, mode, k), _pad_nb(a, mode, k)
+            inner = (slice(k, -k), slice(None)), (slice(None), slice(k, -k))  # the corners are never read
+            for s in inner:
+                assert np.array_equal(g[s], h[s]), (mode, k)
+
+
+def test_muscl_axis_is_second_order_and_upwind_at_zero_slope():
+    """`muscl_axis0` against the exact v du/dx for a smooth monotone u (no extremum, so the van Albada
+    limiter is smooth there): the error falls 4x per halving (second order; measured ratio 3.9-4.0);
+    the upwind difference at a kink where the limiter sets the slope to zero."""
+    from eulerian.cartesian import _pad, muscl_axis0
+
+    errs = []
+    for n in (16, 32, 64):
+        h = 2.0 / n
+        x = -1.0 + (np.arange(n) + 0.5) * h
+        X, Y = np.meshgrid(x, x, indexing="ij")
+        u = np.exp(0.7 * X) + 0.3 * X + 0.1 * Y
+        exact = 0.7 * np.exp(0.7 * X) + 0.3
+        v = np.where(Y > 0, 1.0, -1.0)  # both upwind sides
+        got = muscl_axis0(_pad(u, 0, 2), v, h)
+        inner = slice(2, -2)  # the linear ghosts are first order at the boundary
+        errs.append(np.max(np.abs(got - v * exact)[inner]))
+    assert errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5, errs
+    # |x| on cells: a kink, differences of opposite sign at the centre cells -> zero slope there
+    x = (np.arange(8) - 3.5)
+    u = np.abs(x)[:, None] * np.ones((8, 3))
+    got = muscl_axis0(_pad(u, 0, 2), np.ones((8, 3)), 1.0)
+    assert got[4, 0] == u[4, 0] - u[3, 0] == 0.0  # both slopes zero at cell 4: the upwind difference
+
+
+def _numpy_euler(transport, steps=100, dt=0.005, n=20, L=3.0, eps=0.3):
+    """Explicit Euler with the numpy reference rate from the initial disc: eps = dx = 0.3 (the sharpest
+    interface the grid carries), to tau = steps dt = 0.5 (dt = 0.3 x the stable step ~0.19 dx^2)."""
+    from pde import CartesianGrid
+
+    from eulerian.cartesian import cartesian_rate_numpy
+    from eulerian.model import pack_parameters
+
+    g = CartesianGrid([[-L, L], [-L, L]], [n, n])
+    X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
+    p = pack_parameters(XI20, eps, transport=transport)
+    d = np.array([X, Y, np.zeros_like(X), np.ones_like(X), np.zeros_like(X)])
+    for _ in range(steps):
+        d = d + dt * cartesian_rate_numpy(d, g, p)
+    return d
+
+
+def test_muscl_adds_no_oscillation_at_the_interface():
+    """MUSCL (limited) against upwind (monotone) across the diffuse rim, eps = dx, tau = 0.5 (~1 s each):
+    on the four half-axes from the centre |chi| stays monotone (total variation equal to its monotone
+    value, to rounding) and q = ln lambda_g has no local extremum, as with upwind; q stays below its
+    bound tau k_g(c = 1) (advection adds nothing, the source is at most k_g(1); measured 0.49998 of 0.5)
+    and |chi| below its initial maximum nowhere overshoots. The two schemes do differ (measured 5e-3 in chi)."""
+    runs = {tr: _numpy_euler(tr) for tr in ("muscl", "upwind")}
+    kmax = XI20.growth_law().rate(1.0)
+    for tr, d in runs.items():
+        R = np.hypot(d[0], d[1])
+        n = R.shape[0]
+        h = n // 2
+        for ray in (R[h:, h], R[h - 1::-1, h], R[h, h:], R[h, h - 1::-1]):
+            tv_excess = np.sum(np.abs(np.diff(ray))) - abs(ray[-1] - ray[0])
+            assert tv_excess < 1e-12, tr  # monotone: rounding only
+        for ray in (d[2][h:, h], d[2][h, h:]):
+            df = np.diff(ray)
+            assert np.sum(df[:-1] * df[1:] < 0) == 0, tr  # no new local extremum of q
+        assert d[2].max() <= 0.5 * kmax * (1 + 1e-12), tr
+    assert np.max(np.abs(runs["muscl"][0] - runs["upwind"][0])) > 1e-3
+
+
+def _coarsen2(u, k):
+    """Cell averages over k x k blocks (restriction to the k-times coarser grid)."""
+    n = u.shape[0] // k
+    return u.reshape(n, k, n, k).mean(axis=(1, 3))
+
+
+@pytest.mark.slow  # ~1.5 min: RK23 at 24, 48 and 96 cells per side to tau = 0.5
+def test_muscl_interior_profiles_are_second_order():
+    """Self-convergence in dx at fixed eps = 0.3 (dx = 0.3, 0.15, 0.075 on [-3.6, 3.6]^2, xi = 20, tau = 0.5;
+    the finer runs cell-averaged onto the coarse cells) on 0.2 <= r <= r_b - 0.4, as the polar test
+    (tests/test_eulerian.py). Measured orders 1.80 (R0), 2.00 (sigma_tt), 2.04 (c), from differences of
+    5.5e-3, 2.5e-3, 3.1e-3 of the profile maxima at the finer pair. 1.6 excludes first order and leaves
+    room for the pre-asymptotic spread of the coarsest rung (eps/dx = 1)."""
+    import math
+
+    from eulerian import solve
+
+    runs = [solve(XI20, tau_end=0.5, save_every=0.5, grid="cartesian", cells=cells, domain=3.6, interface_width=0.3,
+                  transport="muscl", check_domain=False, mass_tolerance=0.2)  # 2.7 % drift at eps = dx
+            for cells in (24, 48, 96)]
+    x = runs[0]["x"].values
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    r = np.hypot(X, Y)
+    sel = (r >= 0.2) & (r < float(runs[0]["r_b"][-1]) - 0.4)
+    for name in ("R0", "sigma_tt", "c"):
+        d = [np.nanmax(np.abs(_coarsen2(a[name].values[-1], ka) - _coarsen2(b[name].values[-1], kb))[sel])
+             / np.nanmax(np.abs(_coarsen2(b[name].values[-1], kb)[sel]))
+             for (a, ka), (b, kb) in (((runs[0], 1), (runs[1], 2)), ((runs[1], 2), (runs[2], 4)))]
+        assert math.log2(d[0] / d[1]) > 1.6, (name, d)
