@@ -100,8 +100,8 @@ _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "hardening_exponent"))
 _TR = PACK["transport"]
 #: transport schemes of the advected fields chi and q on this grid (read by `eulerian.solver`; the
-#: first is the default): limited second order (MUSCL, van Albada) or first-order upwind
-TRANSPORTS = ("muscl", "upwind")
+#: default is `eulerian.defaults.DEFAULTS['cartesian']`'s, upwind: see the module docstring)
+TRANSPORTS = ("upwind", "muscl")
 #: physics implemented beyond the flat incompressible film (read by `eulerian.solver`); uniform growth
 #: is part of the growth law (``PACK['uniform']``)
 PHYSICS = ("compressible", "wrinkling", "deformation")

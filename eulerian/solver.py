@@ -359,8 +359,8 @@ def _defaults(grid, transport):
         from . import cartesian
 
         have = getattr(cartesian, "TRANSPORTS", ("upwind",))
-        if transport is None:
-            transport = "muscl" if "muscl" in have else "upwind"
+        if transport is None:  # the table's (upwind: MUSCL measured no more accurate in r_b, `eulerian.cartesian`)
+            transport = d["transport"]
         if transport not in have:
             raise ParameterError("transport", transport, " or ".join(map(repr, have)) + " on the cartesian grid")
         d["transport"] = transport

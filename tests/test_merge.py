@@ -4,10 +4,11 @@ merge run (issue item 5).
 Default suite (right-hand side only, numpy reference, < 1 s each): one inoculum at the origin is
 bitwise the earlier single-disc rhs; one inoculum elsewhere is the same rhs translated; two colonies
 apart have, inside each, the rhs of the single colony; a mirror-symmetric state has a
-mirror-symmetric rate. Slow (runs through the merge: ~10 s warm with the compiled Euler loop, ~1 min
+mirror-symmetric rate. Slow (runs through the merge: ~10 s warm with the compiled Euler loop, ~20-30 s
 more to compile the Cartesian kernel cold): until the colonies touch, each
 colony's radius along the axis away from the other equals the single-colony run at the same
-(dx, eps); mass bookkeeping closes; the mirror symmetry x -> -x holds over the run.
+(dx, eps); mass bookkeeping closes; the mirror symmetry x -> -x holds over the run; the wrinkle
+pattern is mirror-symmetric and the single colony's matches the polar run's.
 """
 
 from __future__ import annotations
@@ -192,7 +193,9 @@ def test_until_touching_each_colony_matches_the_single_colony(merge_runs):
     # and against the axisymmetric (polar, same dx and eps, upwind) run: the grids' own difference
     pol = merge_runs["polar"]
     rb_pol = np.interp(two["tau"].values, pol["tau"].values, pol["r_b"].values)
-    assert np.max(np.abs(r_two[before] / rb_pol[before] - 1)) < 0.01  # the Cartesian grid's 1 % (test_eulerian_slow)
+    # the Cartesian grid's 1 % (test_eulerian_slow) was mostly the axis rows' offset h/2 from the centre,
+    # now corrected in `outward_radius` (measured 2e-4 at dx = 0.3, against 1.15e-2 uncorrected)
+    assert np.max(np.abs(r_two[before] / rb_pol[before] - 1)) < 2e-3
 
 
 @pytest.mark.slow
@@ -215,7 +218,8 @@ def test_merge_mass_bookkeeping_closes(merge_runs):
 @pytest.mark.slow
 def test_merge_keeps_mirror_symmetry(merge_runs):
     two = merge_runs["two"]
-    for name, odd in (("phase", False), ("c", False), ("R0", False), ("sigma_1", False), ("sigma_2", False)):
+    for name, odd in (("phase", False), ("c", False), ("R0", False), ("sigma_1", False), ("sigma_2", False),
+                      ("amplitude", False), ("shape", False)):
         f = two[name].values  # (tau, x, y)
         mirrored = f[:, ::-1, :]
         ok = np.isfinite(f) & np.isfinite(mirrored)
@@ -225,14 +229,42 @@ def test_merge_keeps_mirror_symmetry(merge_runs):
         assert np.max(np.abs(f[ok] - mirrored[ok])) < 1e-12 * scale, name
 
 
-@pytest.mark.slow  # compiling the Cartesian kernel (~1-2 min cold)
-def test_two_inocula_numba_rhs_agrees_with_numpy():
-    from eulerian.cartesian import cartesian_rate_numba
+@pytest.mark.slow
+def test_merge_wrinkle_pattern(merge_runs):
+    """The closure's pattern (sigma_c = 4, script closure): mirror-symmetric cell for cell; it appears (a
+    zigzag core at the centres, and at the facing rims after contact); the single colony's zigzag and
+    wrinkled radii on the Cartesian cells match the polar run at the same (dx, eps) within one cell at
+    every save (both are read at cell resolution; measured: equal but for one cell at 3 of 21 saves),
+    and the first zigzag save is the same."""
+    from comparisons.figures.merge import SETTINGS, pattern_code, pattern_radius
+
+    two, single, pol = merge_runs["two"], merge_runs["single"], merge_runs["polar"]
+    code = pattern_code(two)
+    assert np.array_equal(np.nan_to_num(code, nan=-1.0), np.nan_to_num(code[:, ::-1, :], nan=-1.0))
+    assert np.nanmax(code[-1]) == 2
+    x, y = two["x"].values, two["y"].values
+    j = np.argsort(np.abs(y))[:2]
+    facing = (np.abs(x) < 0.5)[:, None] & np.isin(np.arange(y.size), j)[None, :]
+    assert np.nanmax(np.where(facing, code[-1], np.nan)) == 2  # zigzag where the colonies press
+    dx = SETTINGS[True]["dx"]
+    t = single["tau"].values
+    for level in (1, 2):
+        zs = pattern_radius(single, level)
+        zp = np.interp(t, pol["tau"].values, pattern_radius(pol, level))
+        assert np.max(np.abs(zs - zp)) <= dx + 1e-9, level
+        assert zs[-1] > 0 and np.argmax(zs > 0) == np.argmax(zp > 0), level
+
+
+@pytest.mark.slow  # compiling the Cartesian kernel (~20-30 s cold)
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
+def test_two_inocula_numba_rhs_agrees_with_numpy(transport):
+    from eulerian.cartesian import cartesian_rate_numba, pack_inocula
+    from eulerian.model import pack_parameters
 
     g = _grid((-3.0, 3.0), (-3.0, 3.0), 60, 60)
     data = _colony_state(g, CENTRES)
     data[0] += 1e-3 * np.random.default_rng(4).random(data.shape[1:])  # no symmetry left
-    p = _constants(inocula=CENTRES)
+    p = pack_inocula(pack_parameters(XI20, 0.24, transport=transport), CENTRES)
     ref = _rate(data, g, p)
     fast = cartesian_rate_numba(data, 0.1, 0.1, -3.0, -3.0, p, np.empty_like(data))
     scale = np.abs(ref).reshape(5, -1).max(axis=1)[:, None, None]

@@ -68,7 +68,7 @@ def scene_params():
 #: 5e-4 ran; 4.5e-4 is used.
 #: dx divides 1.5, so that both grids have even cell counts with the centres on cell faces, cell for
 #: cell alike about each colony's centre (and x = 0 a face: no cell equidistant from both centres)
-SETTINGS = {True: dict(dx=0.25, eps=0.3, tau_end=1.0, dt=4.5e-4),
+SETTINGS = {True: dict(dx=0.3, eps=0.3, tau_end=1.0, dt=6.5e-4),
             False: dict(dx=0.15, eps=0.24, tau_end=1.2, dt=1.5e-4)}
 #: relative difference between the inward and the outward radius that marks contact (`touch_time`)
 CONTACT = 0.01
@@ -107,12 +107,13 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
     num = dict(interface_width=eps, method="explicit", dt=dt, progress=progress,
                mass_tolerance=mass_tolerance, transport=TRANSPORT)
     scene = Scene(name="merge", params=params, inocula=CENTRES, tau_end=tau_end, save_every=save_every)
+    n_polar = max(16, int(round(half1 / dx)))  # the polar grid's least cell count (a larger domain: ghost flow only)
     jobs = {
         "two": lambda: run_scene(scene, cells=int(round(2 * half2 / dx)), domain=half2, **num),
         "single": lambda: eulerian_solve(params, tau_end=tau_end, save_every=save_every, grid="cartesian",
                                          cells=int(round(2 * half1 / dx)), domain=half1, **num),
         "polar": lambda: eulerian_solve(params, tau_end=tau_end, save_every=save_every, grid="polar",
-                                        cells=int(round(half1 / dx)), domain=half1, interface_width=eps,
+                                        cells=n_polar, domain=n_polar * dx, interface_width=eps,
                                         transport=TRANSPORT, mass_tolerance=0.2),  # a reference radius only
     }
     out = {}
@@ -131,15 +132,23 @@ def _axis_row(ds, name):
 
 
 def outward_radius(ds, centre, direction):
-    """r(tau): where |chi - c| = 1 on the axis y = 0, from the centre along +x (direction +1) or -x (-1)."""
+    """r(tau): where |chi - c| = 1 on the axis y = 0, from the centre along +x (direction +1) or -x (-1).
+
+    The axis is read on the cell rows beside it, at y = +-h/2 (`_axis_row`), so the crossing x_c
+    there is the rim point (x_c, h/2): its distance from the centre, sqrt(x_c^2 + h^2/4), is the
+    radius (x_c alone read a round colony 0.8 % short at h = 0.25, 1.1 % at h = 0.3: the offset of
+    the row, not of the colony).
+    """
     from eulerian.results import crossing
 
     x = ds["x"].values
+    y0 = float(np.mean(np.sort(np.abs(ds["y"].values))[:2]))
     R0 = _axis_row(ds, "R0")
     s = direction * (x - centre[0])
     keep = s >= 0
     order = np.argsort(s[keep])
-    return np.array([crossing(s[keep][order], -row[keep][order], -1.0) for row in R0])
+    xc = np.array([crossing(s[keep][order], -row[keep][order], -1.0) for row in R0])
+    return np.hypot(xc, y0)
 
 
 def touch_time(ds, centre=CENTRES[1]):
