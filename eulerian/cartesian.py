@@ -53,8 +53,13 @@ narrows with the interface width but more slowly than eps: at tau = 1 it is
 Discretisation: the rows of phi T are evaluated on the cell faces, with the
 normal derivative of chi compact across the face and the tangential one the
 average of the two cells' central differences (no odd-even decoupling); the
-velocity is the finite-volume divergence of these face fluxes; transport is
-first-order upwind per direction (flux splitting). Outside the biofilm
+velocity is the finite-volume divergence of these face fluxes. Transport of chi and q
+(``PACK['transport']``; the nutrient is not advected, it diffuses in the lab frame with central,
+second-order terms): ``'upwind'`` (default), first-order upwind per direction (flux splitting), or
+``'muscl'``, the polar grid's limited second-order upwinding along each axis (`muscl_axis0`:
+v_x (u_{i+1/2} - u_{i-1/2})/dx + v_y (...)/dy, advective form with the cell velocity, face values
+from the upwind side of each velocity component, van Albada slopes; two ghost layers, chi linear,
+q constant). Outside the biofilm
 (phi below phi_cut) v is continued by the potential flow of point sources at
 the inocula centres, v = sum_k Q_k (x - c_k)/(2 pi |x - c_k|^2), whose rates
 Q_k = -int_{V_k} v . grad phi dA are the fluxes through the diffuse interface
@@ -70,9 +75,35 @@ without them means one disc at the origin. A cell equidistant from two centres
 gives its flux to the first: mirror-symmetric runs need a grid with no cell
 centre on the bisector (e.g. an even cell count about a symmetric pair).
 
+Transport measured (xi = 20; machine loaded, 2 shared cores, load average 4-6):
+
+* self-convergence in dx at fixed eps = 0.3 (dx = 0.3, 0.15, 0.075 on [-3.6, 3.6]^2, RK23 to
+  tau = 0.5, the finer runs cell-averaged onto the coarse cells, interior 0.2 <= r <= r_b - 0.4,
+  differences relative to the profile maximum): MUSCL 1.92e-2 -> 5.54e-3 (R0, order 1.80),
+  1.01e-2 -> 2.53e-3 (sigma_tt, 2.00), 1.28e-2 -> 3.09e-3 (c, 2.04), 8.0e-4 -> 2.05e-4
+  (lambda_g, 1.97), 2.1e-2 -> 6.0e-3 (v, 1.84); upwind on the same ladder 1.93e-2 -> 5.65e-3
+  (1.78), 1.27e-2 -> 3.98e-3 (1.67), 1.28e-2 -> 3.13e-3 (2.03), 4.4e-4 -> 6.0e-5 (2.88),
+  2.2e-2 -> 7.9e-3 (1.50). At this short time the interior error is the mechanics' (second
+  order in both); MUSCL's gain is in sigma and v (1.6x, 1.3x smaller at the finest pair), its
+  lambda_g is 3x worse;
+* r_b against the Lagrangian solver (801 nodes) at the default row of `eulerian.defaults.TABLE`
+  (dx = 0.08, eps = 1.6 dx, 100 x 100 cells, RK23, tau = 0.25 ... 1): MUSCL -1.22e-2, -1.29e-2,
+  -1.06e-2, -7.9e-3 (6545 rhs calls, 337 s); upwind -1.20e-2, -1.18e-2, -8.6e-3, -5.3e-3
+  (7127 rhs calls, 331 s, side by side). The r_b error is set by eps, and upwind's is the smaller
+  one: MUSCL is not the more accurate for the cost in the scene's measure, so upwind stays the
+  default (the table's row is unchanged; both miss the Cartesian target 1e-2 at tau = 0.5);
+* the interface: across the diffuse rim at eps = dx (tests/test_eulerian_cartesian.py) |chi|
+  stays monotone along the axes and q has no new extremum and stays below tau k_g(1), with both
+  schemes.
+
 `cartesian_rate_numpy` is the vectorised numpy reference and
 `cartesian_rate_numba` the same discretisation written as compiled loops; a
-test checks that they agree.
+test checks that they agree (every physics, both transports). Cold compilation of the kernel
+(measured with numba's compile events, load average ~4): ~70 s before, ~20 s now: the ghost pad
+as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape checks and error
+formatting, once per literal (mode, k)), the film law called rather than inlined at its three
+call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
+(`cartesian_euler_steps`; compiled, it re-optimised the whole kernel in a second entry point, ~5 s).
 Friction-free (kinematic) runs are polar-only.
 """
 

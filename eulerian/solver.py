@@ -158,6 +158,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
+        Cartesian grid: chi and q, both schemes on the same defaults, 'upwind' the default
+        (MUSCL measured no more accurate in r_b there for the cost, `eulerian.cartesian`).
     integrator : {'banded', 'py-pde'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
         method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
