@@ -1,37 +1,46 @@
-"""Two inocula 3 apart grow and press on each other (Eulerian Cartesian grid): phase, stress anisotropy, nutrient.
+"""Two inocula 3 apart grow and press on each other (Eulerian Cartesian grid): phase, stress anisotropy,
+nutrient and the wrinkle pattern.
 
 A scene no axisymmetric solver can run, and the paper has no such scene: two
-discs of radius 1 (R_b0) centred at x = -1.5 and +1.5, xi = 20, the reduced
-surface nutrient model. `chemomech.scene.least_model` sends it to the Eulerian
-Cartesian phase-field grid (the reason is recorded in the result). Rows: the
-phase field phi, the principal-stress difference sigma_1 - sigma_2 (the stress
-anisotropy) and the nutrient c at four times; then each colony's radius along
-the axis away from the other and towards it against the single colony on the
-same cells and on the polar grid at the same (dx, eps), the stresses and c on
-the axis through both centres, and the mass bookkeeping and mirror defects.
+discs of radius 1 (R_b0) centred at x = -1.5 and +1.5, xi = 20, the film wrinkling
+with sigma_c = 4 G_b (script closure), the reduced surface nutrient model.
+`chemomech.scene.least_model` sends it to the Eulerian Cartesian phase-field grid
+(the reason is recorded in the result). Rows: the phase field phi, the
+principal-stress difference sigma_1 - sigma_2 (the stress anisotropy) and the
+nutrient c at four times; the closure's pattern (flat, stripes, zigzag) at the last
+three and the zigzag and wrinkled radii over time, each colony's against the single
+colony on the same cells and on the polar grid at the same (dx, eps); then each
+colony's radius along the axis away from the other and towards it, the stresses and c
+on the axis through both centres, and the mass bookkeeping and mirror defects.
 
-What the model predicts at the contact (measured at dx = 0.15, eps = 0.24,
-tau = 1.2, 12 h): the colonies do not merge into one phase-field region; their
-facing rims stop about 2 eps apart, pressing on each other across a strip of
-trapped exterior material (phase 0.23 at the midpoint). The facing rim is
-compressed about isotropically and three to four times harder than the free
-outer rim (sigma_xx = -10.0, sigma_yy = -9.5 against -2.6, -3.1 G_b), where
-the hoop relief of a free edge is lost; it is nutrient-poorer (c = 0.49 against
-0.77 at the outer rim), as the uptake of both colonies draws on the strip; the
-radius towards the other colony stalls (1.23 at 12 h against 1.83 outward),
-while the outward radius runs 0.3 % ahead of the single colony's. The gap
-narrows with the interface width, more slowly than eps (0.60, 0.55, 0.50 at
-tau = 1 for eps = 0.30, 0.24, 0.20; dx = eps/1.6), so these grids do not show
-the colonies merging, and the sharp limit is not settled here. Until
-contact (the inward radius 1 % short of the outward one, tau = 0.33) the
-outward radius equals the single colony's within 3e-6.
+What the model predicts (measured at dx = 0.15, eps = 0.24, tau = 1.2, 12 h; the
+quick figure, dx = eps = 0.3 to tau = 1, agrees to a few per cent): the colonies do not
+merge into one phase-field region; their facing rims stop 1.6 eps apart (0.39), pressing
+on each other across a strip of trapped exterior material (phase 0.34 at the midpoint).
+Contact (the inward radius 1 % short of the outward one) comes at tau = 0.34; until then
+the outward radius equals the single colony's within 2e-6 and the polar run's within
+5e-5. The film wrinkles first in the isotropic centre of each colony (zigzag at tau =
+0.65, when |sigma| reaches sigma_c there, as for the single colony and the polar run),
+then at the facing rims (tau = 0.70), which the other colony compresses: there the free
+edge's hoop relief is lost, and the contact zone is zigzag, joining the central core by
+tau ~ 0.9, while the free outer rim stays flat (sigma_xx = -2.4, sigma_yy = -3.0 G_b by
+12 h). By 12 h the zigzag core reaches 1.05 from each centre outward and 1.35 towards the
+other colony (single colony and polar run: 1.05, at the 0.15 cells' resolution). The
+wrinkled film carries the closure's relaxed stress, -sigma_c in the zigzag regions
+(sigma_1 = sigma_2 = -4 at the centre and the facing rim), so the flat film's contact
+compression (-10 G_b at the facing rim, measured without wrinkling) is capped. The facing
+rim is nutrient-poorer (c = 0.47 against 0.79 outside), the radius towards the other colony
+stalls (1.30 at 12 h against 1.81 outward), and the outward radius runs 0.03 % ahead of
+the single colony's. The gap narrowed with the interface width more slowly than eps in the
+flat film (0.60, 0.55, 0.50 at tau = 1 for eps = 0.30, 0.24, 0.20; dx = eps/1.6), so these
+grids do not show the colonies merging, and the sharp limit is not settled here.
 
-The scene is a flat film (no critical stress). The Cartesian grid now has the
-wrinkling closures (`eulerian.cartesian.PHYSICS`), but no wrinkling panel is drawn yet.
-Runs: explicit Euler at a fixed step, compiled with the numba right-hand side
+Runs: explicit Euler at a fixed step with the compiled numba right-hand side
 (`eulerian.solver`, the same states as py-pde's Euler stepper; py-pde's adaptive
-Runge-Kutta recompiles its stepper for every solve, ~100 s on the loaded machine).
-The step is set by stability (dt ~ dx^2), not accuracy.
+Runge-Kutta recompiles its stepper for every solve, ~100 s on the loaded machine), MUSCL
+transport on both grids (the polar default). The step is set by stability (dt ~ dx^2), not
+accuracy. The radii on the axis are read on the cell rows at y = +-h/2 and corrected for that
+offset (`outward_radius`).
 """
 
 from __future__ import annotations
@@ -57,15 +66,16 @@ def scene_params():
 
     return ModelParameters(friction=20.0, critical_stress=CRITICAL_STRESS, closure="script")
 #: numerics: grid spacing dx, interface width eps, final time, explicit Euler step.
-#: Full: eps = 1.6 dx (the Cartesian default ratio); at dx = 0.15 with two colonies: dt = 8e-4 blew up
-#: before tau = 0.5, 3e-4 at tau = 0.78 in the ghost material beside the symmetry line, 1.5e-4 ran to
-#: 1.2 (measured). The mass drift grows after contact (1.8 % at tau = 1.2, dx = 0.15), close to the
-#: solver's 2 % limit: the runs stop at tau = 1.2.
-#: Quick: the quick figure's earlier eps = 0.3 on a coarser grid, dx = 0.25 (eps = 1.2 dx): measured
-#: side by side against dx = 0.1875 at the same eps, contact at tau = 0.325 against 0.326, outward
-#: radius at tau = 1 1.599 against 1.600, towards the other 1.184 against 1.200, mass drift 2.6 %
-#: against 2.8 %; the runs take ~1/2.5 of the time. dt = 7e-4 blew up at tau = 0.88 (9e-4 at 0.74),
-#: 5e-4 ran; 4.5e-4 is used.
+#: Full: eps = 1.6 dx (the Cartesian default ratio); at dx = 0.15 with two colonies (flat film): dt = 8e-4
+#: blew up before tau = 0.5, 3e-4 at tau = 0.78 in the ghost material beside the symmetry line, 1.5e-4 ran to
+#: 1.2 (measured; with wrinkling it runs too). The runs stop at tau = 1.2 (the flat film's mass drift grew
+#: after contact to 1.8 %, close to the solver's 2 % limit; with wrinkling 0.5 %).
+#: Quick: eps = dx = 0.3 (the coarsest grid tried that still shows the scene): measured side by side
+#: against dx = 0.25 at the same eps, contact at tau = 0.355 against 0.337, outward radius at tau = 1
+#: 1.588 against 1.584 (row-offset corrected), towards the other 1.267 against 1.252 (uncorrected: 1.258 and
+#: 1.252), the same zigzag core (0.9 against 1.0, one cell), single-vs-polar radius before contact 2e-4; the
+#: runs take ~0.6 of the time. dt scaled with dx^2 from dx = 0.25, where 7e-4 blew up at tau = 0.88 (flat
+#: film) and 4.5e-4 ran: 6.5e-4.
 #: dx divides 1.5, so that both grids have even cell counts with the centres on cell faces, cell for
 #: cell alike about each colony's centre (and x = 0 a face: no cell equidistant from both centres)
 SETTINGS = {True: dict(dx=0.3, eps=0.3, tau_end=1.0, dt=6.5e-4),
