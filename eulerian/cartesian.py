@@ -770,12 +770,17 @@ def _radial_velocity(data, grid, p, er):
     return vx * er[0] + vy * er[1]
 
 
-def jacobian_pattern(nfields, cells):
-    """Sparsity of the 9-point stencil in every field block (for BDF/Radau on the Cartesian grid)."""
+def jacobian_pattern(nfields, cells, reach=1):
+    """Sparsity of the (2 reach + 1)^2-cell stencil in every field block (for BDF/Radau on the Cartesian grid).
+
+    reach 1: the 9-point stencil of the mechanics and the upwind transport; 2 with MUSCL, whose
+    reconstruction reads two cells upwind along each axis.
+    """
     from scipy import sparse
 
     n = cells
-    one = sparse.diags([np.ones(n - abs(k)) for k in (-1, 0, 1)], (-1, 0, 1))
+    offs = tuple(range(-reach, reach + 1))
+    one = sparse.diags([np.ones(n - abs(k)) for k in offs], offs)
     block = sparse.kron(one, one, format="csr")
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
 

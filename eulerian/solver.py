@@ -306,9 +306,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             if grid == "polar":
                 kw["jac_sparsity"] = _band_pattern(nf, n, 2)
             else:
-                kw["jac_sparsity"] = results.cartesian_pattern(nf, cells)
+                from .cartesian import jacobian_pattern
+
+                kw["jac_sparsity"] = jacobian_pattern(nf, cells, 2 if transport == "muscl" else 1)
         else:
-            band = 2 if grid == "polar" else cells + 1  # 3-point (polar) / 9-point (cartesian) stencil
+            # 3-point (polar) / 9-point (cartesian) stencil; Cartesian MUSCL reads 2 cells along each axis
+            band = 2 if grid == "polar" else (2 * cells if transport == "muscl" else cells + 1)
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
     if solver_kw is not None:

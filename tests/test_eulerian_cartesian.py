@@ -29,12 +29,14 @@ def _fields(res):
     return {k: np.asarray(v[1]) for k, v in res.variables.items()}
 
 
-@pytest.mark.slow  # compiling the Cartesian kernel (~1 min cold; 3.7 s warm, 2 s of it loading the cache)
-def test_compiled_euler_equals_py_pde_euler():
+@pytest.mark.slow  # compiling the Cartesian kernel (~20-30 s cold; 3.7 s warm, 2 s of it loading the cache)
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_compiled_euler_equals_py_pde_euler(transport):
     from eulerian import solve
 
-    fast = solve(XI20, dt=5e-4, backend="numba", **TINY)
-    ref = solve(XI20, dt=5e-4, backend="numpy", **TINY)
+    fast = solve(XI20, dt=5e-4, backend="numba", transport=transport, **TINY)
+    ref = solve(XI20, dt=5e-4, backend="numpy", transport=transport, **TINY)
+    assert fast.attrs["transport"] == transport
     assert fast.attrs["integrator"] == "compiled" and ref.attrs["integrator"] == "py-pde"
     np.testing.assert_array_equal(fast.coords["tau"], ref.coords["tau"])  # the same time line
     a, b = _fields(fast), _fields(ref)
