@@ -98,8 +98,9 @@ Transport measured (xi = 20; machine loaded, 2 shared cores, load average 4-6):
 
 `cartesian_rate_numpy` is the vectorised numpy reference and
 `cartesian_rate_numba` the same discretisation written as compiled loops; a
-test checks that they agree (every physics, both transports). Cold compilation of the kernel
-(measured with numba's compile events, load average ~4): ~70 s before, ~20 s now: the ghost pad
+test checks that they agree (every physics, both transports). Cold compilation (numba's compile
+events, 24 x 24 cells to tau = 0.2, empty caches, side by side at load average ~5.5): the first
+solve took 71 s before (the kernel itself 52 s of it), 33 s now (19 s): the ghost pad
 as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape checks and error
 formatting, once per literal (mode, k)), the film law called rather than inlined at its three
 call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
