@@ -73,8 +73,10 @@ def scene_params():
 #: Quick: eps = dx = 0.3 (the coarsest grid tried that still shows the scene): measured side by side
 #: against dx = 0.25 at the same eps, contact at tau = 0.355 against 0.337, outward radius at tau = 1
 #: 1.588 against 1.584 (row-offset corrected), towards the other 1.267 against 1.252 (uncorrected: 1.258 and
-#: 1.252), the same zigzag core (0.9 against 1.0, one cell), single-vs-polar radius before contact 2e-4; the
-#: runs take ~0.6 of the time. dt scaled with dx^2 from dx = 0.25, where 7e-4 blew up at tau = 0.88 (flat
+#: 1.252), the same zigzag core (0.9 against 1.0, one cell), single-vs-polar radius before contact 2e-4; half the
+#: cell-steps (38^2 x 1538 against 44^2 x 2222 for the pair). With the wrinkled law (dearer per cell) the
+#: warm runs take as long as the flat film's at dx = 0.25 did (8.6 s against 8.5 s for the three, side by
+#: side, load average ~4). dt scaled with dx^2 from dx = 0.25, where 7e-4 blew up at tau = 0.88 (flat
 #: film) and 4.5e-4 ran: 6.5e-4.
 #: dx divides 1.5, so that both grids have even cell counts with the centres on cell faces, cell for
 #: cell alike about each colony's centre (and x = 0 a face: no cell equidistant from both centres)
