@@ -212,7 +212,7 @@ def test_ghost_pad_loops_equal_numpy():
 
 def test_muscl_axis_is_second_order_and_upwind_at_zero_slope():
     """`muscl_axis0` against the exact v du/dx for a smooth monotone u (no extremum, so the van Albada
-    limiter is smooth there): the error falls 4x per halving (second order; measured ratio 3.9-4.0);
+    limiter is smooth there): the error falls ~4x per halving (second order; measured ratios 3.77, 3.89);
     the upwind difference at a kink where the limiter sets the slope to zero."""
     from eulerian.cartesian import _pad, muscl_axis0
 
@@ -253,11 +253,12 @@ def _numpy_euler(transport, steps=100, dt=0.005, n=20, L=3.0, eps=0.3):
 
 
 def test_muscl_adds_no_oscillation_at_the_interface():
-    """MUSCL (limited) against upwind (monotone) across the diffuse rim, eps = dx, tau = 0.5 (~1 s each):
+    """MUSCL (limited) against upwind (monotone) across the diffuse rim, eps = dx, tau = 0.5 (~0.3 s each):
     on the four half-axes from the centre |chi| stays monotone (total variation equal to its monotone
-    value, to rounding) and q = ln lambda_g has no local extremum, as with upwind; q stays below its
-    bound tau k_g(c = 1) (advection adds nothing, the source is at most k_g(1); measured 0.49998 of 0.5)
-    and |chi| below its initial maximum nowhere overshoots. The two schemes do differ (measured 5e-3 in chi)."""
+    value, to rounding), so phi = phi(|chi|, grad chi) has no new extremum from chi's profile, and
+    q = ln lambda_g has no local extremum on the half-axes, as with upwind; q stays below its bound
+    tau k_g(c = 1) (advection adds nothing, the source is at most k_g(1); measured 0.49998 of 0.5). The
+    two schemes do differ (measured 5e-3 in chi)."""
     runs = {tr: _numpy_euler(tr) for tr in ("muscl", "upwind")}
     kmax = XI20.growth_law().rate(1.0)
     for tr, d in runs.items():
