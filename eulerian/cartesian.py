@@ -53,8 +53,13 @@ narrows with the interface width but more slowly than eps: at tau = 1 it is
 Discretisation: the rows of phi T are evaluated on the cell faces, with the
 normal derivative of chi compact across the face and the tangential one the
 average of the two cells' central differences (no odd-even decoupling); the
-velocity is the finite-volume divergence of these face fluxes; transport is
-first-order upwind per direction (flux splitting). Outside the biofilm
+velocity is the finite-volume divergence of these face fluxes. Transport of chi and q
+(``PACK['transport']``; the nutrient is not advected, it diffuses in the lab frame with central,
+second-order terms): ``'upwind'`` (default), first-order upwind per direction (flux splitting), or
+``'muscl'``, the polar grid's limited second-order upwinding along each axis (`muscl_axis0`:
+v_x (u_{i+1/2} - u_{i-1/2})/dx + v_y (...)/dy, advective form with the cell velocity, face values
+from the upwind side of each velocity component, van Albada slopes; two ghost layers, chi linear,
+q constant). Outside the biofilm
 (phi below phi_cut) v is continued by the potential flow of point sources at
 the inocula centres, v = sum_k Q_k (x - c_k)/(2 pi |x - c_k|^2), whose rates
 Q_k = -int_{V_k} v . grad phi dA are the fluxes through the diffuse interface
@@ -70,9 +75,36 @@ without them means one disc at the origin. A cell equidistant from two centres
 gives its flux to the first: mirror-symmetric runs need a grid with no cell
 centre on the bisector (e.g. an even cell count about a symmetric pair).
 
+Transport measured (xi = 20; machine loaded, 2 shared cores, load average 4-6):
+
+* self-convergence in dx at fixed eps = 0.3 (dx = 0.3, 0.15, 0.075 on [-3.6, 3.6]^2, RK23 to
+  tau = 0.5, the finer runs cell-averaged onto the coarse cells, interior 0.2 <= r <= r_b - 0.4,
+  differences relative to the profile maximum): MUSCL 1.92e-2 -> 5.54e-3 (R0, order 1.80),
+  1.01e-2 -> 2.53e-3 (sigma_tt, 2.00), 1.28e-2 -> 3.09e-3 (c, 2.04), 8.0e-4 -> 2.05e-4
+  (lambda_g, 1.97), 2.1e-2 -> 6.0e-3 (v, 1.84); upwind on the same ladder 1.93e-2 -> 5.65e-3
+  (1.78), 1.27e-2 -> 3.98e-3 (1.67), 1.28e-2 -> 3.13e-3 (2.03), 4.4e-4 -> 6.0e-5 (2.88),
+  2.2e-2 -> 7.9e-3 (1.50). At this short time the interior error is the mechanics' (second
+  order in both); MUSCL's gain is in sigma and v (1.6x, 1.3x smaller at the finest pair), its
+  lambda_g is 3x worse;
+* r_b against the Lagrangian solver (801 nodes) at the default row of `eulerian.defaults.TABLE`
+  (dx = 0.08, eps = 1.6 dx, 100 x 100 cells, RK23, tau = 0.25 ... 1): MUSCL -1.22e-2, -1.29e-2,
+  -1.06e-2, -7.9e-3 (6545 rhs calls, 337 s); upwind -1.20e-2, -1.18e-2, -8.6e-3, -5.3e-3
+  (7127 rhs calls, 331 s, side by side). The r_b error is set by eps, and upwind's is the smaller
+  one: MUSCL is not the more accurate for the cost in the scene's measure, so upwind stays the
+  default (the table's row is unchanged; both miss the Cartesian target 1e-2 at tau = 0.5);
+* the interface: across the diffuse rim at eps = dx (tests/test_eulerian_cartesian.py) |chi|
+  stays monotone along the axes and q has no new extremum and stays below tau k_g(1), with both
+  schemes.
+
 `cartesian_rate_numpy` is the vectorised numpy reference and
 `cartesian_rate_numba` the same discretisation written as compiled loops; a
-test checks that they agree.
+test checks that they agree (every physics, both transports). Cold compilation (numba's compile
+events, 24 x 24 cells to tau = 0.2, empty caches, side by side at load average ~5.5): the first
+solve took 71 s before (the kernel itself 52 s of it), 33 s now (19 s): the ghost pad
+as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape checks and error
+formatting, once per literal (mode, k)), the film law called rather than inlined at its three
+call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
+(`cartesian_euler_steps`; compiled, it re-optimised the whole kernel in a second entry point, ~5 s).
 Friction-free (kinematic) runs are polar-only.
 """
 
@@ -86,6 +118,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
                                film_stress_2d_k, incompressible_membrane_2d_k)
 
 from .model import PACK
+from .polar import _limited_slope
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
@@ -97,6 +130,10 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
 _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic", "yield_stress",
     "hardening_exponent"))
+_TR = PACK["transport"]
+#: transport schemes of the advected fields chi and q on this grid (read by `eulerian.solver`; the
+#: default is `eulerian.defaults.DEFAULTS['cartesian']`'s, upwind: see the module docstring)
+TRANSPORTS = ("upwind", "muscl")
 #: physics implemented beyond the flat incompressible film (read by `eulerian.solver`); uniform growth
 #: is part of the growth law (``PACK['uniform']``)
 PHYSICS = ("compressible", "wrinkling", "deformation")
@@ -165,27 +202,58 @@ def _distance(a11, a12, a21, a22, chx, chy, centres):
     return d
 
 
-def _pad(a, mode):
-    """One ghost layer: 'lin' linear extrapolation, 'zero' zero gradient, 'one' Dirichlet 1."""
+def _pad(a, mode, k=1):
+    """k ghost layers: mode 0 linear extrapolation, 1 zero gradient, 2 Dirichlet 1 (on the boundary faces).
+
+    Layer l = 1..k beyond the first cell: (l + 1) u_0 - l u_1 (linear), u_0 (zero gradient) or
+    2 - u_{l-1} (odd about 1); the rows (x ghosts) first, then the columns over all rows. The
+    transport reads no corner; k = 1 is the mechanics' pad, k = 2 MUSCL's.
+    """
     n, m = a.shape
-    g = np.empty((n + 2, m + 2))
-    g[1:-1, 1:-1] = a
-    if mode == 0:  # linear
-        g[0, 1:-1] = 2 * a[0] - a[1]
-        g[-1, 1:-1] = 2 * a[-1] - a[-2]
-        g[:, 0] = 2 * g[:, 1] - g[:, 2]
-        g[:, -1] = 2 * g[:, -2] - g[:, -3]
-    elif mode == 1:  # zero gradient
-        g[0, 1:-1] = a[0]
-        g[-1, 1:-1] = a[-1]
-        g[:, 0] = g[:, 1]
-        g[:, -1] = g[:, -2]
-    else:  # Dirichlet 1 on the boundary faces
-        g[0, 1:-1] = 2.0 - a[0]
-        g[-1, 1:-1] = 2.0 - a[-1]
-        g[:, 0] = 2.0 - g[:, 1]
-        g[:, -1] = 2.0 - g[:, -2]
+    g = np.empty((n + 2 * k, m + 2 * k))
+    g[k:n + k, k:m + k] = a
+    for l in range(1, k + 1):
+        if mode == 0:
+            lo, hi = (l + 1) * a[0] - l * a[1], (l + 1) * a[-1] - l * a[-2]
+        elif mode == 1:
+            lo, hi = a[0], a[-1]
+        else:
+            lo, hi = 2.0 - a[l - 1], 2.0 - a[n - l]
+        g[k - l, k:m + k] = lo
+        g[n + k - 1 + l, k:m + k] = hi
+    for l in range(1, k + 1):
+        if mode == 0:
+            lo, hi = (l + 1) * g[:, k] - l * g[:, k + 1], (l + 1) * g[:, m + k - 1] - l * g[:, m + k - 2]
+        elif mode == 1:
+            lo, hi = g[:, k], g[:, m + k - 1]
+        else:
+            lo, hi = 2.0 - g[:, k + l - 1], 2.0 - g[:, m + k - l]
+        g[:, k - l] = lo
+        g[:, m + k - 1 + l] = hi
     return g
+
+
+def muscl_axis0(g, v, h):
+    """v du/dx on the cells along axis 0 by MUSCL with the cell velocity (plain numpy).
+
+    `g` is the field with two ghost layers (`_pad` with k = 2), `v` the cell velocity along the
+    axis. v_i (u_{i+1/2} - u_{i-1/2})/h with the face values reconstructed from the upwind side
+    of v_i: u_{i+1/2} = u_i + s_i/2, u_{i-1/2} = u_{i-1} + s_{i-1}/2 for v_i >= 0, mirrored
+    (u_{i+1/2} = u_{i+1} - s_{i+1}/2, u_{i-1/2} = u_i - s_i/2) for v_i < 0, s the van Albada slope
+    of the neighbouring differences (`eulerian.polar.van_albada`): the polar grid's scheme
+    (`eulerian.polar.muscl_advection`) along each axis. Zero slopes give the upwind scheme.
+    """
+    from .polar import van_albada
+
+    n, m = v.shape
+    G = g[:, 2:m + 2]
+    du = G[1:] - G[:-1]                 # du[r] = G[r + 1] - G[r]
+    s = van_albada(du[:-1], du[1:])     # s[r - 1]: slope of padded row r = 1 .. n + 2
+    sm, sc, sp = s[0:n], s[1:n + 1], s[2:n + 2]  # cells i - 1, i, i + 1 (row i + 2 is cell i)
+    um, u0, up = G[1:n + 1], G[2:n + 2], G[3:n + 3]
+    plus = (u0 + 0.5 * sc) - (um + 0.5 * sm)
+    minus = (up - 0.5 * sp) - (u0 - 0.5 * sc)
+    return v * np.where(v >= 0, plus, minus) / h
 
 
 def _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres):
@@ -245,6 +313,24 @@ def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
     phi = 0.5 * (1.0 - np.tanh(d / eps))
     return phi, lam * lam * det, m["gamma"], Txx, Txy, Tyy, m["q"]
+
+
+def wrinkle_fields_numpy(a11, a12, a21, a22, lam, p):
+    """The wrinkling closure's state of the packed law: amplitude A~, shape S~ and pattern code.
+
+    The readable reference, as `film_law_numpy`: `eulerian.polar.membrane_numpy` (chemomech's
+    `wrinkle_closure` on the flat pre-stresses) at the principal elastic stretches a1 >= a2 of
+    F_e ('rr' = a1, 'tt' = a2: the primary compression is along the minor stretch, as the hoop
+    direction on the polar grid), so that an axisymmetric state gives the polar grid's values.
+    Returns (amplitude, shape, pattern) with pattern 0 flat, 1 stripes, 2 zigzag
+    (`chemomech.kernels.PHASE_FLAT`, ...); zeros without wrinkling.
+    """
+    from .polar import membrane_numpy
+
+    det = a11 * a22 - a12 * a21
+    a1, a2, _, _ = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
+    m = membrane_numpy(a1, a2, p)
+    return m["amplitude"], m["shape"], m["wrinkle_phase"]
 
 
 def _rate(data, dx, dy, x0, y0, p):
@@ -310,15 +396,19 @@ def _rate(data, dx, dy, x0, y0, p):
         ux = ux + w * Q / (2 * np.pi) * rx / r2
         uy = uy + w * Q / (2 * np.pi) * ry / r2
     vx, vy = ux, uy
-    # upwind transport
-    vxp, vxm, vyp, vym = np.maximum(vx, 0.0), np.minimum(vx, 0.0), np.maximum(vy, 0.0), np.minimum(vy, 0.0)
     out = np.empty_like(data)
-    for k, g in ((0, Xg), (1, Yg), (2, qg)):
-        dmx = (g[1:-1, 1:-1] - g[:-2, 1:-1]) / dx
-        dpx = (g[2:, 1:-1] - g[1:-1, 1:-1]) / dx
-        dmy = (g[1:-1, 1:-1] - g[1:-1, :-2]) / dy
-        dpy = (g[1:-1, 2:] - g[1:-1, 1:-1]) / dy
-        out[k] = -(vxp * dmx + vxm * dpx + vyp * dmy + vym * dpy)
+    if p[_TR] != 0.0:  # MUSCL per axis (`muscl_axis0`)
+        for k, f, mode in ((0, X, 0), (1, Y, 0), (2, q, 1)):
+            g2 = _pad(f, mode, 2)
+            out[k] = -(muscl_axis0(g2, vx, dx) + muscl_axis0(g2.T, vy.T, dy).T)
+    else:  # upwind transport (flux splitting)
+        vxp, vxm, vyp, vym = np.maximum(vx, 0.0), np.minimum(vx, 0.0), np.maximum(vy, 0.0), np.minimum(vy, 0.0)
+        for k, g in ((0, Xg), (1, Yg), (2, qg)):
+            dmx = (g[1:-1, 1:-1] - g[:-2, 1:-1]) / dx
+            dpx = (g[2:, 1:-1] - g[1:-1, 1:-1]) / dx
+            dmy = (g[1:-1, 1:-1] - g[1:-1, :-2]) / dy
+            dpy = (g[1:-1, 2:] - g[1:-1, 1:-1]) / dy
+            out[k] = -(vxp * dmx + vxm * dpx + vyp * dmy + vym * dpy)
     cc = np.maximum(c, 0.0)
     if p[_UNI] != 0.0:
         kg = np.full((n, m), p[_G])
@@ -350,34 +440,36 @@ def cartesian_rate_numpy(data, grid, p):
     return _rate(data, dx, dy, x0, y0, p)[0]
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _pad_nb(a, mode):
-    """`_pad` as loops: the same ghost layer (0 linear, 1 zero gradient, 2 Dirichlet 1).
-
-    Compiling `_pad` itself (whole-array slices) cost about 20 s cold on the loaded 2-core machine;
-    these loops cost under a second. `cartesian_rate_numba` agrees with the numpy rate (a test).
-    """
+@register_jitable
+def _pad_nb(a, mode, k):
+    """Loop form of `_pad` (same values, bit for bit), compiled inside the kernel: whole-array slice
+    assignments cost numba ~20 s to compile (their shape checks and error messages), these loops ~1 s.
+    Jitable rather than a dispatcher of its own, which compiled one copy per literal (mode, k) (4)."""
     n, m = a.shape
-    g = np.empty((n + 2, m + 2))
+    g = np.empty((n + 2 * k, m + 2 * k))
     for i in range(n):
         for j in range(m):
-            g[i + 1, j + 1] = a[i, j]
-    for j in range(1, m + 1):
-        lo, hi = g[1, j], g[n, j]
-        if mode == 0:
-            g[0, j], g[n + 1, j] = 2.0 * lo - g[2, j], 2.0 * hi - g[n - 1, j]
-        elif mode == 1:
-            g[0, j], g[n + 1, j] = lo, hi
-        else:
-            g[0, j], g[n + 1, j] = 2.0 - lo, 2.0 - hi
-    for i in range(n + 2):
-        lo, hi = g[i, 1], g[i, m]
-        if mode == 0:
-            g[i, 0], g[i, m + 1] = 2.0 * lo - g[i, 2], 2.0 * hi - g[i, m - 1]
-        elif mode == 1:
-            g[i, 0], g[i, m + 1] = lo, hi
-        else:
-            g[i, 0], g[i, m + 1] = 2.0 - lo, 2.0 - hi
+            g[i + k, j + k] = a[i, j]
+    for l in range(1, k + 1):
+        for j in range(m):
+            if mode == 0:
+                lo, hi = (l + 1) * a[0, j] - l * a[1, j], (l + 1) * a[n - 1, j] - l * a[n - 2, j]
+            elif mode == 1:
+                lo, hi = a[0, j], a[n - 1, j]
+            else:
+                lo, hi = 2.0 - a[l - 1, j], 2.0 - a[n - l, j]
+            g[k - l, j + k] = lo
+            g[n + k - 1 + l, j + k] = hi
+    for l in range(1, k + 1):
+        for i in range(n + 2 * k):
+            if mode == 0:
+                lo, hi = (l + 1) * g[i, k] - l * g[i, k + 1], (l + 1) * g[i, m + k - 1] - l * g[i, m + k - 2]
+            elif mode == 1:
+                lo, hi = g[i, k], g[i, m + k - 1]
+            else:
+                lo, hi = 2.0 - g[i, k + l - 1], 2.0 - g[i, m + k - l]
+            g[i, k - l] = lo
+            g[i, m + k - 1 + l] = hi
     return g
 
 
@@ -385,9 +477,13 @@ def _pad_nb(a, mode):
 _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@nb.njit(cache=True, error_model="numpy")
 def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
-    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime)."""
+    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime).
+
+    Not inlined into the kernel (it is called at the cells and at both face sets): one compiled
+    copy instead of three.
+    """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
         return ph, g, g, Txx, Txy, Tyy, 1.0
@@ -401,17 +497,30 @@ def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _muscl_step(umm, um, u0, up, upp, v):
+    """u_{i+1/2} - u_{i-1/2} of cell i from its upwind side (`muscl_axis0`; scalar, compiled).
+
+    umm .. upp are u_{i-2} .. u_{i+2} along the axis, v the cell velocity along it; the limiter is
+    the polar grid's (`eulerian.polar._limited_slope`, van Albada).
+    """
+    if v >= 0.0:
+        return (u0 + 0.5 * _limited_slope(u0 - um, up - u0)) - (um + 0.5 * _limited_slope(um - umm, u0 - um))
+    return (up - 0.5 * _limited_slope(up - u0, upp - up)) - (u0 - 0.5 * _limited_slope(u0 - um, up - u0))
+
+
+@nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
-    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops."""
+    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`)."""
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
+    muscl = p[_TR] != 0.0
     centres = _centres_nb(p)
     nk = centres.shape[0]
-    # the pad modes as run-time integers, not constants: numba would compile `_pad` once per literal
-    # value (three times, the largest part of the cold compile)
-    lin = n - n
-    Xg, Yg, qg, cg = _pad_nb(X, lin), _pad_nb(Y, lin), _pad_nb(q, lin + 1), _pad_nb(c, lin + 2)
+    # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
+    X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
+    Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
+    cg = _pad_nb(c, 2, 1)
     A = np.empty((4, n, m))
     phi = np.empty((n, m))
     rho = np.empty((n, m))
@@ -427,16 +536,15 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
-    Ag = np.empty((4, n + 2, m + 2))
-    for k in range(4):
-        Ag[k] = _pad_nb(A[k], lin + 1)
+    A1g, A3g = _pad_nb(A[1], 1, 1), _pad_nb(A[3], 1, 1)
+    A0g, A2g = _pad_nb(A[0], 1, 1), _pad_nb(A[2], 1, 1)
     Fxx = np.empty((n + 1, m))
     Fxy = np.empty((n + 1, m))
     for i in range(n + 1):
         for j in range(m):
             ph, _, _, Sxx, Sxy, _, _ = _law_pt(
-                (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (Ag[1, i + 1, j + 1] + Ag[1, i, j + 1]),
-                (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (Ag[3, i + 1, j + 1] + Ag[3, i, j + 1]),
+                (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
+                (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p)
             Fxx[i, j] = ph * Sxx
@@ -446,17 +554,16 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     for i in range(n):
         for j in range(m + 1):
             ph, _, _, _, Ryx, Ryy, _ = _law_pt(
-                0.5 * (Ag[0, i + 1, j + 1] + Ag[0, i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
-                0.5 * (Ag[2, i + 1, j + 1] + Ag[2, i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
+                0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
+                0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
-    phig = _pad_nb(phi, lin + 1)
+    phig = _pad_nb(phi, 1, 1)
     vx = np.empty((n, m))
     vy = np.empty((n, m))
     Q = np.zeros(nk)
-    near = np.empty((n, m), dtype=np.int64)
     for i in range(n):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
@@ -471,7 +578,6 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
                 if r2 < best:
                     kn, best = k, r2
-            near[i, j] = kn
             Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
     for i in range(n):
         x = x0 + (i + 0.5) * dx
@@ -484,13 +590,21 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
                 ux += w * rx
                 uy += w * ry
-            uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
             for k in range(3):
-                g = Xg if k == 0 else (Yg if k == 1 else qg)
-                out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
-                                 + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
-                                 + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
-                                 + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
+                if muscl:  # MUSCL per axis (`muscl_axis0`); cell (i, j) is (i + 2, j + 2) of the 2-ghost pad
+                    g2 = X2 if k == 0 else (Y2 if k == 1 else q2)
+                    ddx = _muscl_step(g2[i, j + 2], g2[i + 1, j + 2], g2[i + 2, j + 2], g2[i + 3, j + 2],
+                                      g2[i + 4, j + 2], ux)
+                    ddy = _muscl_step(g2[i + 2, j], g2[i + 2, j + 1], g2[i + 2, j + 2], g2[i + 2, j + 3],
+                                      g2[i + 2, j + 4], uy)
+                    out[k, i, j] = -(ux * ddx / dx + uy * ddy / dy)
+                else:
+                    g = Xg if k == 0 else (Yg if k == 1 else qg)
+                    uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
+                    out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
+                                     + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
+                                     + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
+                                     + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
             cc = max(c[i, j], 0.0)
             if p[_UNI] != 0.0:
                 kg = p[_G]
@@ -599,7 +713,8 @@ def cartesian_fields(health, grid, p):
     R0 = min_k |chi - c_k| (|chi| for one inoculum at the origin), phase, c; v, sigma_rr and
     sigma_tt are radial/hoop components about the nearest inoculum centre; sigma_1 >= sigma_2
     are the principal stresses and sigma_xx, sigma_xy, sigma_yy the lab components (frame-free, for
-    several inocula).
+    several inocula). With wrinkling also the closure's amplitude A~, shape S~ and pattern
+    ``wrinkle_phase`` (0 flat, 1 stripes, 2 zigzag; `wrinkle_fields_numpy`), as the polar grid's.
     """
     eps = p[_EPS]
     dx, dy = grid.discretization
@@ -611,8 +726,10 @@ def cartesian_fields(health, grid, p):
     rr = np.sqrt(rx**2 + ry**2)
     with np.errstate(divide="ignore", invalid="ignore"):  # a cell at a centre: e_r undefined (nan)
         er = (rx / rr, ry / rr)
+    wrinkles = p[_WR] != 0.0
     keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt",
-            "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy")
+            "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy") + (
+        ("amplitude", "shape", "wrinkle_phase") if wrinkles else ())
     nt = len(health.states)
     arr = {k: np.empty((nt,) + xx.shape) for k in keys}
     for j, data in enumerate(health.states):
@@ -638,6 +755,11 @@ def cartesian_fields(health, grid, p):
         arr["sigma_xx"][j] = Txx / gamma * mask
         arr["sigma_xy"][j] = Txy / gamma * mask
         arr["sigma_yy"][j] = Tyy / gamma * mask
+        if wrinkles:
+            amp, shape, pattern = wrinkle_fields_numpy(a11, a12, a21, a22, lam, p)
+            arr["amplitude"][j] = amp * mask
+            arr["shape"][j] = shape * mask
+            arr["wrinkle_phase"][j] = pattern * mask
     return arr, {"x": x, "y": y}
 
 
@@ -649,30 +771,35 @@ def _radial_velocity(data, grid, p, er):
     return vx * er[0] + vy * er[1]
 
 
-def jacobian_pattern(nfields, cells):
-    """Sparsity of the 9-point stencil in every field block (for BDF/Radau on the Cartesian grid)."""
+def jacobian_pattern(nfields, cells, reach=1):
+    """Sparsity of the (2 reach + 1)^2-cell stencil in every field block (for BDF/Radau on the Cartesian grid).
+
+    reach 1: the 9-point stencil of the mechanics and the upwind transport; 2 with MUSCL, whose
+    reconstruction reads two cells upwind along each axis.
+    """
     from scipy import sparse
 
     n = cells
-    one = sparse.diags([np.ones(n - abs(k)) for k in (-1, 0, 1)], (-1, 0, 1))
+    offs = tuple(range(-reach, reach + 1))
+    one = sparse.diags([np.ones(n - abs(k)) for k in offs], offs)
     block = sparse.kron(one, one, format="csr")
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
 
 
-@nb.njit(cache=True, error_model="numpy")
 def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work):
     """`steps` explicit Euler steps in place, data <- data + dt f(data) (f = `cartesian_rate_numba`).
 
-    The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`), compiled with the loop.
-    Stops before applying a non-finite rate; returns (steps done, time reached), time reached
-    t + i dt as py-pde counts it.
+    The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`). A Python loop around the
+    compiled rate: the loop compiled with the rate cost ~5 s more of cold compilation (numba
+    re-optimises the linked kernel in every entry point) and ran no faster (the rate is > 99 %
+    of a step; measured at 44 x 44 cells). Stops before applying a non-finite rate; returns
+    (steps done, time reached), time reached t + i dt as py-pde counts it.
     """
     for i in range(steps):
         cartesian_rate_numba(data, dx, dy, x0, y0, p, work)
-        if not np.all(np.isfinite(work)):
+        # a finite sum means every entry is finite (a nan or inf makes it non-finite); a sum that
+        # overflows is checked entry by entry
+        if not np.isfinite(work.sum()) and not np.isfinite(work).all():
             return i, t + i * dt
-        for k in range(data.shape[0]):
-            for a in range(data.shape[1]):
-                for b in range(data.shape[2]):
-                    data[k, a, b] = data[k, a, b] + dt * work[k, a, b]
+        data += dt * work
     return steps, t + steps * dt

@@ -159,6 +159,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
+        Cartesian grid: chi and q, both schemes on the same defaults, 'upwind' the default
+        (MUSCL measured no more accurate in r_b there for the cost, `eulerian.cartesian`).
     integrator : {'banded', 'py-pde'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
         method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
@@ -313,9 +315,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
             if grid == "polar":
                 kw["jac_sparsity"] = _band_pattern(nf, n, 2)
             else:
-                kw["jac_sparsity"] = results.cartesian_pattern(nf, cells)
+                from .cartesian import jacobian_pattern
+
+                kw["jac_sparsity"] = jacobian_pattern(nf, cells, 2 if transport == "muscl" else 1)
         else:
-            band = 2 if grid == "polar" else cells + 1  # 3-point (polar) / 9-point (cartesian) stencil
+            # 3-point (polar) / 9-point (cartesian) stencil; Cartesian MUSCL reads 2 cells along each axis
+            band = 2 if grid == "polar" else (2 * cells if transport == "muscl" else cells + 1)
             kw.update(lband=band, uband=band)
         solver_kw = dict(solver=ScipySolver, **kw)
     if solver_kw is not None:
@@ -368,8 +373,8 @@ def _defaults(grid, transport):
         from . import cartesian
 
         have = getattr(cartesian, "TRANSPORTS", ("upwind",))
-        if transport is None:
-            transport = "muscl" if "muscl" in have else "upwind"
+        if transport is None:  # the table's (upwind: MUSCL measured no more accurate in r_b, `eulerian.cartesian`)
+            transport = d["transport"]
         if transport not in have:
             raise ParameterError("transport", transport, " or ".join(map(repr, have)) + " on the cartesian grid")
         d["transport"] = transport
@@ -588,7 +593,6 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
     from chemomech.results import save_times
 
     from .cartesian import cartesian_rate_numba
-    from .pde_classes import _guard_nonfinite
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -600,8 +604,10 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
 
     def rate(t, y):
         counts["rhs"] += 1
-        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work)
-        return _guard_nonfinite(out, True).ravel().copy()
+        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work).ravel()
+        if np.isfinite(out.sum()):  # a finite sum: every entry finite (no compiled guard: ~2 s less to compile)
+            return out.copy()
+        return np.where(np.isfinite(out), out, 1e20)
 
     health.handle(state, 0.0)
     solver = RK23(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol)
