@@ -242,7 +242,9 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
     row = table_row(fam)
     base = {**fam.base, **(fam.quick_base if quick else {})}
     row_in = {k: v for k, v in row.items() if k in fam.row_keys}
-    if row_in and not any(_is_row(fam, s, row_in) for s in settings):
+    # the full figure runs and marks the table's row; the quick one (a smoke run of the machinery)
+    # runs its ladder only: the rows are fine settings (model B's cost 3.7 s of the quick figure)
+    if row_in and not quick and not any(_is_row(fam, s, row_in) for s in settings):
         settings.append(dict(base, **row_in))
     for s in extra:  # e.g. the previous defaults, run beside the ladder
         s = dict(base, **s)
@@ -330,20 +332,23 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
     """Reduced 2D model A versus the full 3D thin-agar model B (same expansion, docs/model.md section 5)."""
     from comparisons.studies import model_a_point, nutrient3d_point
 
-    ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, rtol=1e-3)
-    candidates = [dict(model="B", geometry="plane", dr=0.1, rtol=3e-3), dict(model="B", geometry="plane", dr=0.05, rtol=1e-3)]
+    span = dict(tau_end=2.0) if quick else {}  # quick: tau 0-2
+    ref = dict(model="B", geometry="axisymmetric", dr=0.05 if quick else 0.025, dz=0.005, rtol=1e-3, **span)
+    candidates = [dict(model="B", geometry="plane", dr=0.1, rtol=3e-3, **span),
+                  dict(model="B", geometry="plane", dr=0.05, rtol=1e-3, **span)]
     if not quick:
         candidates.insert(0, dict(model="B", geometry="axisymmetric", dr=0.1, dz=0.01, rtol=3e-3))
     res = run_sweep(nutrient3d_point, [ref] + candidates, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="model choice")
-    a = run_sweep(model_a_point, [dict()], cache_dir=cache, workers=1, progress=False)[0]
+    a = run_sweep(model_a_point, [dict(**span)], cache_dir=cache, workers=1, progress=False)[0]
     r_ref = res[0]
     points = [dict(settings=dict(model="A: reduced 2D (Lagrangian kinematic)"),
                    error=relative_error(a["r_b"], r_ref["r_b"]), wall=a["wall"], status="ok", default=False)]
     for s, r in zip(candidates, res[1:]):
         points.append(dict(settings=s, error=relative_error(r["r_b"], r_ref["r_b"]), wall=r["wall"],
                            status=r["status"], default=False))
-    return dict(name="model choice: reduced 2D (A; depth-averaged plane) vs full 3D thin agar (B)",
+    return dict(name="model choice: reduced 2D (A; depth-averaged plane) vs full 3D thin agar (B)"
+                + (", tau 0-2 [quick]" if quick else ""),
                 reference=f"model B, dr {ref['dr']:g}, dz {ref['dz']:g} (paper's J_0 = 0.26)",
                 metric="max rel. error of r_b(tau), tau 0-5", points=points)
 

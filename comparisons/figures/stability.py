@@ -62,7 +62,7 @@ def _cells(grid, res, ref_of, keys, tol, x, y):
 
 def _lagrangian_map(cache, quick, progress, scheduler=None):
     xi, tau_end, tol = 200.0, 3.0, 1e-3
-    nodes = [21, 41] if quick else [21, 41, 81, 161]
+    nodes = [21] if quick else [21, 41, 81, 161]
     steps = [1.0, 0.1] if quick else [3.0, 1.5, 1.0, 0.6, 0.3, 0.1, 0.03]
     refs = run_sweep(lagrangian_point, [dict(nodes=n, rtol=1e-7, friction=xi, tau_end=tau_end) for n in nodes],
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="lagrangian refs")
@@ -81,7 +81,7 @@ def _wrinkled_map(cache, quick, progress, scheduler=None):
     tol = 1e-3
     nodes = [51] if quick else [51, 101, 201]
     steps = [0.3, 0.1] if quick else [1.0, 0.3, 0.1, 0.03, 0.01]
-    ref_rtol = 1e-7 if quick else 1e-8
+    ref_rtol = 1e-6 if quick else 1e-8
     refs = run_sweep(wrinkled_point, [dict(nodes=n, rtol=ref_rtol) for n in nodes], cache_dir=cache, workers=1,
                      scheduler=scheduler, progress=progress, desc="wrinkled refs")
     grid = [dict(nodes=n, rtol=1e-6, fixed_step=dt) for n in nodes for dt in steps]
@@ -117,8 +117,8 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
     from comparisons.studies import column_fixed_step_point
 
     tol = 1e-3
-    dzs = [0.08, 0.04] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
-    steps = [1.0, 0.01] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
+    dzs = [0.08] if quick else [0.16, 0.08, 0.04, 0.02, 0.01]
+    steps = [1.0, 0.03] if quick else [1.0, 0.3, 0.1, 0.03, 0.01, 0.003]
     span = dict(tau_end=1.0) if quick else {}  # quick: the start-up layer only, where the cuts happen
     refs = run_sweep(column_fixed_step_point, [dict(dz=dz, tol=1e-6, **span) for dz in dzs], cache_dir=cache,
                      workers=1, scheduler=scheduler, progress=progress, desc="nutrient refs")
@@ -144,7 +144,7 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
 
     tau_end, tol = (0.5 if quick else 1.0), 1e-3
     dxs = [0.1] if quick else [0.1, 0.08, 0.04]
-    steps = [2e-3, 5e-4] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
+    steps = [2e-3, 1e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
     refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler)
     grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt) for dx in dxs for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
