@@ -124,7 +124,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
 from .model import PACK
 
 __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics", "no_memory", "initial_memory",
-           "update_memory", "update_memory_numpy", "MEMORY_ROWS"]
+           "update_memory", "update_memory_numpy", "history_lookup", "MEMORY_ROWS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -228,13 +228,43 @@ def _memory_at(mem, labels, cols, p):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import PlasticHistory
 
-        look = [np.interp(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
+        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
         history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
     if p[_WR] and p[_RG]:
         from chemomech.wrinkling import WrinkleRegime
 
         regime = WrinkleRegime(mem[MEM_WRINKLED, cols] != 0.0, mem[MEM_ZIGZAG, cols] != 0.0)
     return history, regime
+
+
+def history_lookup(labels, L, values):
+    """The history `values` (given at the increasing labels `L`) at `labels`, as the refresh reads it
+    (plain numpy; the reference of the compiled `_history_lookup`).
+
+    Four-point Lagrange cubic in the labels around each bracket L[k] <= label < L[k+1], clipped
+    to the range of the bracket's two values; linear (`numpy.interp`) in the first and last
+    interval, where the four labels are not increasing, and constant beyond the ends. Linear
+    interpolation at every refresh would be semi-Lagrangian transport with linear interpolation,
+    whose error accumulates to first order in the spacing (see the module docstring, "History").
+    """
+    labels = np.asarray(labels, dtype=float)
+    out = np.interp(labels, L, values)
+    m = L.size
+    k = np.searchsorted(L, labels, side="right") - 1
+    ok = (labels > L[0]) & (labels < L[-1]) & (k >= 1) & (k <= m - 3)
+    k = np.where(ok, k, 1)
+    x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
+    ok &= (x0 < x1) & (x1 < x2) & (x2 < x3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = labels
+        w0 = (x - x1) * (x - x2) * (x - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
+        w1 = (x - x0) * (x - x2) * (x - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
+        w2 = (x - x0) * (x - x1) * (x - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
+        w3 = (x - x0) * (x - x1) * (x - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
+        b, c = values[k], values[k + 1]
+        cubic = w0 * values[k - 1] + w1 * b + w2 * c + w3 * values[k + 2]
+    cubic = np.clip(cubic, np.minimum(b, c), np.maximum(b, c))
+    return np.where(ok, cubic, out)
 
 
 def _face_kinematics(R0, q, dr):
@@ -274,7 +304,10 @@ def update_memory_numpy(data, dr, p, mem):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import von_mises_stress
 
-        history, _ = _memory_at(mem, labels, None, p)
+        from chemomech.plasticity import PlasticHistory
+
+        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
+        history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
         h = von_mises_stress(a_rr, a_tt, history, p[_SY], p[_GP])[3]
         new[MEM_PLASTIC_RR], new[MEM_PLASTIC_TT], new[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
     if p[_WR] and p[_RG]:
@@ -404,6 +437,40 @@ def _history_at(mem, label, k):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _history_lookup(mem, label, k):
+    """The history at material `label` for the refresh: cubic in the labels, clipped (see "History").
+
+    The four-point Lagrange cubic through the labels L[k-1] .. L[k+2] around the bracket
+    L[k] <= label < L[k+1] (non-uniform), clipped to the range of the bracket's two values (no
+    new extremum: the kinks of the yield and unloading fronts are not overshot); the linear
+    `_history_at` next to the ends of the memory and where the four labels are not increasing.
+    """
+    L = mem[MEM_LABEL]
+    m = L.size
+    if label <= L[0] or label >= L[m - 1]:
+        return _history_at(mem, label, k)
+    k = min(max(k, 0), m - 2)
+    while k > 0 and L[k] > label:
+        k -= 1
+    while k < m - 2 and L[k + 1] <= label:
+        k += 1
+    if k < 1 or k > m - 3 or not (L[k - 1] < L[k] < L[k + 1] < L[k + 2]):
+        return _history_at(mem, label, k)
+    x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
+    w0 = (label - x1) * (label - x2) * (label - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
+    w1 = (label - x0) * (label - x2) * (label - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
+    w2 = (label - x0) * (label - x1) * (label - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
+    w3 = (label - x0) * (label - x1) * (label - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
+    h = np.empty(3)
+    for j in range(3):
+        row = MEM_PLASTIC_RR + j
+        b, c = mem[row, k], mem[row, k + 1]
+        val = w0 * mem[row, k - 1] + w1 * b + w2 * c + w3 * mem[row, k + 2]
+        h[j] = min(max(val, min(b, c)), max(b, c))
+    return h[0], h[1], h[2]
+
+
+@nb.njit(cache=True, error_model="numpy")
 def _membrane(Fe_rr, Fe_tt, p, mem, col, label):
     """gamma, T_rr = gamma sigma_rr, T_tt = gamma sigma_tt (relaxed if wrinkled) and the friction factor q.
 
@@ -413,7 +480,7 @@ def _membrane(Fe_rr, Fe_tt, p, mem, col, label):
     `chemomech.kernels.von_mises_stress_k` from the history that the material `label` carries.
     """
     if p[_PL] == _VON_MISES:
-        prr, ptt, cum = _history_at(mem, label, col)
+        prr, ptt, cum = _history_lookup(mem, label, col)
         g, srr, stt, _, _, _, _ = von_mises_stress_k(Fe_rr, Fe_tt, prr, ptt, cum, p[_SY], p[_GP])
         return g, g * srr, g * stt, 1.0
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
@@ -589,7 +656,7 @@ def update_memory(data, dr, p, mem, new):
         new[MEM_PLASTIC_RR, col] = new[MEM_PLASTIC_TT, col] = new[MEM_CUMULATIVE, col] = 0.0
         new[MEM_WRINKLED, col] = new[MEM_ZIGZAG, col] = 0.0
         if vm:
-            prr, ptt, cum = _history_at(mem, label, col)
+            prr, ptt, cum = _history_lookup(mem, label, col)
             _, _, _, prr, ptt, cum, _ = von_mises_stress_k(a_rr, a_tt, prr, ptt, cum, p[_SY], p[_GP])
             new[MEM_PLASTIC_RR, col], new[MEM_PLASTIC_TT, col], new[MEM_CUMULATIVE, col] = prr, ptt, cum
         if lagged:
