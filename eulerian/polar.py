@@ -66,13 +66,23 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
 
 * frozen during a step, the history is carried with the material through the reference map. Each
   column stores the material label R0 it held at the last refresh; the rate looks the history up
-  at the label R0 a cell or face holds now (linear interpolation in the labels), so
+  at the label R0 a cell or face holds now (`history_lookup`: a four-point cubic in the labels,
+  clipped to the two bracketing values; linear in the end intervals), so
   D h/D tau = 0 during a step holds exactly for the discrete map R0, whose own transport is the
   second-order MUSCL scheme. No advected history field is added to the LSODA state: its
   transport error would smear the kinks that the yield and unloading fronts leave in the
   history, the Jacobian band would widen, and a rate form of the flow rule (D h/D tau = flow)
   would need grad v and would jump at the onset of yield. The rate is continuous in R0 (the
-  lookup is linear), so the step's Jacobian sees the lookup;
+  clipped cubic interpolates), so the step's Jacobian sees the lookup. The lookup must be better
+  than linear: the refresh re-samples the history at the fixed columns at every accepted step,
+  i.e. semi-Lagrangian transport, and with linear interpolation its error accumulates to first
+  order in dr whatever the number of steps (numerical diffusion ~ v dr/4 for shifts per step much
+  shorter than the column spacing dr/2). It smeared the steep plastic-strain profile at the rim
+  (the rim material is the least strained: eps_bar_p = 6.2 at the rim, 14 at 0.6 inside, tau = 3,
+  sigma_Y0 = 0.2), whose Eulerian value came out 1.0, 0.51, 0.37 too high at dr = eps = 0.04,
+  0.02, 0.01 (0.48 at dr = 0.01, eps = 0.04): more hardening at the rim, r_b ahead by a difference
+  that converged at order ~1.25. The cubic's accumulated error is third order in smooth parts; the
+  clipping keeps the kinks left by the yield and unloading fronts from overshooting;
 * at the accepted state, `update_memory` returns each column from the history its material
   carries (`chemomech.kernels.von_mises_stress_k`, the Lagrangian `PlasticLaw.update`): the
   return ends on the surface, so the rate at the accepted state is unchanged by the refresh;
@@ -85,20 +95,17 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
   (xi = 36, sigma_c = 9, dr = 0.04) the two regimes differ in r_b by 1.4e-7 here (LSODA's steps
   are short: 4431 to tau = 6) and by 1.8e-4 in the Lagrangian solver (401 nodes).
 
-Measured against the Lagrangian solver (tests/test_eulerian_parity.py): the previous-step
-regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2
-converges at order ~1.25 in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3, 9.9e-4 at dr = 0.08, 0.04,
-0.02, 0.01, against a 3201-node Lagrangian run; deformation theory: order 2), at sigma_Y0 = 1 and
-3 at order 1.75 and 1.9 (1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4 at dr = 0.04, 0.02, as deformation
-theory at those yield stresses, although the film yields from the centre to the rim there too:
-the memory scheme is not first order in itself). At sigma_Y0 = 0.2 the error is set by eps, not
-dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) nor the steps (rtol 1e-4 to
-1e-7 move r_b by 1e-4). Its source is not identified: weighting the plastic increment by phi or
-phi^4, or returning no history outside the rim (R0 > 1), changed the r_b difference by at most
-2e-4, and extending the rim's history into the ghost material outside made it larger (6.7e-3
-and 2.9e-3 at dr = 0.04 and 0.02). The Lagrangian solver's own von Mises centre stress
-converges at ~1 (docs/model.md section 10.1: kinks of the history where the yield and
-unloading fronts passed).
+Measured against the Lagrangian solver (tests/test_eulerian_parity.py, 1601 nodes): the previous-step
+regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2:
+r_b 1.37e-2, 4.87e-3, 1.16e-3, 2.0e-4 at dr = eps = 0.08, 0.04, 0.02, 0.01 (order 1.5, 2.07, 2.5
+pairwise; deformation theory 1.2e-2, 3.1e-3, 7.6e-4), and at eps = 0.04 4.87e-3, 4.90e-3, 4.93e-3 for
+dr = 0.04, 0.02, 0.01: what is left is the interface's part, as for the flat laws. With the
+linear lookup it was 1.38e-2, 5.8e-3, 2.28e-3, 9.9e-4 (order ~1.25; see above). Tried before the
+cause was found, without effect on the order: weighting the plastic increment by phi or phi^4,
+no history outside the rim, extending the rim's history outward (worse). Returning the history in
+the layer (within ~2 eps of the rim) from the free edge's radial stretch (sigma_rr = 0) halved the
+remaining difference (2.2e-3, 5.8e-4 at dr = 0.04, 0.02, with the cubic lookup) but makes the
+refresh change the rate at its own state; it is not used.
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material

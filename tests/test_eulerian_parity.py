@@ -138,9 +138,6 @@ def test_deformation_plasticity_radius_agrees():
     assert radius_difference(eul, lag) < 0.005
 
 
-#: von Mises plasticity converges at order ~1.3 in eps = dr (see the slow test), not 2: its default
-#: test runs at the solver's default spacing dr = eps = 0.03 (at dr = 0.04 the difference is 0.58%)
-VM_DR = 0.03
 VON_MISES = ModelParameters(plasticity="von-mises", yield_stress=0.2)   # the SI's sigma_Y0 = 0.2, G' = 0.1
 #: the paper's scene with the published script's regime test on the previous step
 PREVIOUS = (ModelParameters(friction=36.0, critical_stress=9.0, closure="script"), 9.0)
@@ -149,9 +146,11 @@ PREVIOUS = (ModelParameters(friction=36.0, critical_stress=9.0, closure="script"
 def test_von_mises_plasticity_radius_agrees():
     """Von Mises (history carried with the material) at the SI's sigma_Y0 = 0.2, G' = 0.1, held to 0.5%."""
     lag = lagrangian_run(VON_MISES, 3.0)
-    eul = eulerian_run(VON_MISES, 3.0, VM_DR, float(lag.r_b[-1]))
+    eul = eulerian_run(VON_MISES, 3.0, DR, float(lag.r_b[-1]))
     assert float(eul.plastic_strain.max()) > 1.0 and float(lag.plastic_strain.max()) > 1.0   # both yield
-    # issue: r_b within 0.5% to tau = 3 (measured 0.39% at dr = 0.03; CPU 0.75 s Eulerian, 0.3 s Lagrangian)
+    # issue: r_b within 0.5% to tau = 3 (measured 0.486% at dr = 0.04, against
+    # the fine reference's 0.487%: a margin of 3%, the interface's part of the error, which converges at
+    # order 2, see the slow test; CPU ~0.45 s Eulerian warm, ~1.6 s with the Lagrangian, loaded machine)
     assert radius_difference(eul, lag) < 0.005
 
 
@@ -254,13 +253,12 @@ def test_von_mises_difference_shrinks():
     ref, runs = _ladder(VON_MISES, 3.0)
     err = [radius_difference(e, ref) for e in runs]
     assert err[-1] < 0.005
-    # measured 1.38e-2, 5.8e-3, 2.28e-3 (order 1.3; 9.9e-4 at dr = 0.01, order 1.25 over four runs;
-    # deformation theory: 2.0; von Mises at sigma_Y0 = 1 and 3: 1.75 and 1.9). The difference is set by
-    # eps (= dr here): at eps = 0.04 it is 5.8e-3, 5.5e-3, 5.3e-3 for dr = 0.04, 0.02, 0.01, and it
-    # does not move with the integrator's tolerance (see `eulerian.polar`, "History"). First order
-    # is required (the history's kinks where the yield front passed: the Lagrangian solver's own
-    # centre stress converges at ~1).
-    _shrinks(err, 1.0)
+    # second order: measured 1.37e-2, 4.87e-3, 1.16e-3 (order 1.78; 1.5 and 2.07 pairwise; 2.0e-4 at dr = 0.01);
+    # at eps = 0.04 the difference is 4.87e-3, 4.90e-3, 4.93e-3 for dr = 0.04, 0.02, 0.01 (the interface's
+    # part, as for the flat laws). With the history looked up linearly in the labels it was 1.38e-2,
+    # 5.8e-3, 2.28e-3 (order 1.3): the re-sampling at every refresh diffused the history at first order
+    # in dr (see `eulerian.polar`, "History"). Required as the flat-law rows
+    _shrinks(err, 1.5)
 
 
 @pytest.mark.slow
