@@ -67,7 +67,8 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
 * frozen during a step, the history is carried with the material through the reference map. Each
   column stores the material label R0 it held at the last refresh; the rate looks the history up
   at the label R0 a cell or face holds now (`history_lookup`: a four-point cubic in the labels,
-  clipped to the two bracketing values; linear in the end intervals), so
+  clipped to the two bracketing values widened by half the stencil's largest second difference;
+  linear in the end intervals), so
   D h/D tau = 0 during a step holds exactly for the discrete map R0, whose own transport is the
   second-order MUSCL scheme. No advected history field is added to the LSODA state: its
   transport error would smear the kinks that the yield and unloading fronts leave in the
@@ -81,8 +82,9 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
   (the rim material is the least strained: eps_bar_p = 6.2 at the rim, 14 at 0.6 inside, tau = 3,
   sigma_Y0 = 0.2), whose Eulerian value came out 1.0, 0.51, 0.37 too high at dr = eps = 0.04,
   0.02, 0.01 (0.48 at dr = 0.01, eps = 0.04): more hardening at the rim, r_b ahead by a difference
-  that converged at order ~1.25. The cubic's accumulated error is third order in smooth parts; the
-  clipping keeps the kinks left by the yield and unloading fronts from overshooting;
+  that converged at order ~1.25. The cubic's accumulated error is third order; the clipping bounds
+  its overshoot at the kinks left by the yield and unloading fronts (clipping to the bracketing
+  values alone flattens a smooth extremum at every refresh and is first order there again);
 * at the accepted state, `update_memory` returns each column from the history its material
   carries (`chemomech.kernels.von_mises_stress_k`, the Lagrangian `PlasticLaw.update`): the
   return ends on the surface, so the rate at the accepted state is unchanged by the refresh;
@@ -249,7 +251,9 @@ def history_lookup(labels, L, values):
     (plain numpy; the reference of the compiled `_history_lookup`).
 
     Four-point Lagrange cubic in the labels around each bracket L[k] <= label < L[k+1], clipped
-    to the range of the bracket's two values; linear (`numpy.interp`) in the first and last
+    to the range of the bracket's two values widened by half the stencil's largest second
+    difference (a smooth extremum between the two values keeps its third order; the overshoot at a
+    kink stays bounded); linear (`numpy.interp`) in the first and last
     interval, where the four labels are not increasing, and constant beyond the ends. Linear
     interpolation at every refresh would be semi-Lagrangian transport with linear interpolation,
     whose error accumulates to first order in the spacing (see the module docstring, "History").
@@ -268,9 +272,10 @@ def history_lookup(labels, L, values):
         w1 = (x - x0) * (x - x2) * (x - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
         w2 = (x - x0) * (x - x1) * (x - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
         w3 = (x - x0) * (x - x1) * (x - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
-        b, c = values[k], values[k + 1]
-        cubic = w0 * values[k - 1] + w1 * b + w2 * c + w3 * values[k + 2]
-    cubic = np.clip(cubic, np.minimum(b, c), np.maximum(b, c))
+        a, b, c, d = values[k - 1], values[k], values[k + 1], values[k + 2]
+        cubic = w0 * a + w1 * b + w2 * c + w3 * d
+    room = 0.5 * np.maximum(np.abs(a - 2.0 * b + c), np.abs(b - 2.0 * c + d))
+    cubic = np.clip(cubic, np.minimum(b, c) - room, np.maximum(b, c) + room)
     return np.where(ok, cubic, out)
 
 
@@ -448,8 +453,7 @@ def _history_lookup(mem, label, k):
     """The history at material `label` for the refresh: cubic in the labels, clipped (see "History").
 
     The four-point Lagrange cubic through the labels L[k-1] .. L[k+2] around the bracket
-    L[k] <= label < L[k+1] (non-uniform), clipped to the range of the bracket's two values (no
-    new extremum: the kinks of the yield and unloading fronts are not overshot); the linear
+    L[k] <= label < L[k+1] (non-uniform), clipped as `history_lookup`; the linear
     `_history_at` next to the ends of the memory and where the four labels are not increasing.
     """
     L = mem[MEM_LABEL]
@@ -471,9 +475,10 @@ def _history_lookup(mem, label, k):
     h = np.empty(3)
     for j in range(3):
         row = MEM_PLASTIC_RR + j
-        b, c = mem[row, k], mem[row, k + 1]
-        val = w0 * mem[row, k - 1] + w1 * b + w2 * c + w3 * mem[row, k + 2]
-        h[j] = min(max(val, min(b, c)), max(b, c))
+        a, b, c, d = mem[row, k - 1], mem[row, k], mem[row, k + 1], mem[row, k + 2]
+        val = w0 * a + w1 * b + w2 * c + w3 * d
+        room = 0.5 * max(abs(a - 2.0 * b + c), abs(b - 2.0 * c + d))
+        h[j] = min(max(val, min(b, c) - room), max(b, c) + room)
     return h[0], h[1], h[2]
 
 

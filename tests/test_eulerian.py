@@ -437,3 +437,31 @@ def test_memory_numpy_and_numba_agree(physics):
                                    m1)
         np.testing.assert_array_equal(after, current)
         assert np.max(np.abs(fast - current) / scale) > 1e-6   # ... and the lagged flags matter
+
+
+def _resampled(lookup, n):
+    """A smooth history carried by a uniform flow past fixed columns (spacing 1/n), re-sampled by
+    `lookup` at every one of 2n steps of shift 0.05/n (total 0.1): the max error on 0.2 < x < 0.8."""
+    x = (np.arange(n) + 0.5) / n
+    h = lambda L: np.exp(-((L - 0.5) / 0.15) ** 2)   # noqa: E731
+    L, vals = x.copy(), h(x)
+    for _ in range(2 * n):
+        new = L - 0.05 / n
+        vals, L = lookup(new, L, vals), new
+    inner = (x > 0.2) & (x < 0.8)
+    return float(np.max(np.abs(vals - h(L))[inner]))
+
+
+def test_history_lookup_resampling_is_not_first_order():
+    """The refresh re-samples the von Mises history at the fixed columns at every accepted step (semi-Lagrangian
+    transport, `eulerian.polar`, "History"): with linear interpolation the accumulated error is first order
+    in the spacing however short the steps; the clipped cubic of `history_lookup` is third order."""
+    from eulerian.polar import history_lookup
+
+    orders = {}
+    for name, f in (("linear", np.interp), ("cubic", history_lookup)):
+        e = [_resampled(f, n) for n in (40, 80, 160)]
+        orders[name] = float(np.polyfit(np.log([1 / 40, 1 / 80, 1 / 160]), np.log(e), 1)[0])
+    # measured (n = 40, 80, 160): linear 9.1e-2, 4.9e-2, 2.5e-2 (order 0.93), cubic 2.9e-3, 3.7e-4, 4.7e-5
+    # (2.97; clipped to the bracketing values alone: 1.6e-2, 6.1e-3, 2.4e-3, order 1.4, the flattened peak)
+    assert orders["linear"] < 1.3 and orders["cubic"] > 2.5, orders
