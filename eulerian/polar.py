@@ -423,63 +423,54 @@ def _growth_rate(c, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _history_at(mem, label, k):
+def _history_lookup(mem, label, k):
     """The von Mises history (E^p_rr, E^p_tt, eps_bar_p) that the material label R0 = `label` carries.
 
-    Linear interpolation in the labels of the last update (``mem[MEM_LABEL]``, increasing),
-    searched from column `k` (the asking position's own column, where the label was at the
-    update); constant beyond the first and the last label, as `numpy.interp`.
+    `history_lookup` compiled: the four-point Lagrange cubic in the labels of the last update
+    (``mem[MEM_LABEL]``, increasing) around the bracket L[k] <= label < L[k+1], clipped as there,
+    linear in the end intervals (or where the four labels do not increase), constant beyond the
+    first and the last label. The bracket is searched from column `k` (the asking position's own
+    column, where the label was at the update).
     """
     L = mem[MEM_LABEL]
     m = L.size
+    w0 = w1 = w2 = w3 = 0.0
     if label <= L[0]:
-        return mem[MEM_PLASTIC_RR, 0], mem[MEM_PLASTIC_TT, 0], mem[MEM_CUMULATIVE, 0]
-    if label >= L[m - 1]:
-        return mem[MEM_PLASTIC_RR, m - 1], mem[MEM_PLASTIC_TT, m - 1], mem[MEM_CUMULATIVE, m - 1]
-    k = min(max(k, 0), m - 2)
-    while k > 0 and L[k] > label:
-        k -= 1
-    while k < m - 2 and L[k + 1] <= label:
-        k += 1
-    d = L[k + 1] - L[k]
-    w = (label - L[k]) / d if d > 0.0 else 0.0
-    return ((1.0 - w) * mem[MEM_PLASTIC_RR, k] + w * mem[MEM_PLASTIC_RR, k + 1],
-            (1.0 - w) * mem[MEM_PLASTIC_TT, k] + w * mem[MEM_PLASTIC_TT, k + 1],
-            (1.0 - w) * mem[MEM_CUMULATIVE, k] + w * mem[MEM_CUMULATIVE, k + 1])
+        k, w1 = 0, 1.0
+    elif label >= L[m - 1]:
+        k, w2 = m - 2, 1.0
+    else:
+        k = min(max(k, 0), m - 2)
+        while k > 0 and L[k] > label:
+            k -= 1
+        while k < m - 2 and L[k + 1] <= label:
+            k += 1
+        if k >= 1 and k <= m - 3 and L[k - 1] < L[k] < L[k + 1] < L[k + 2]:
+            x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
+            w0 = (label - x1) * (label - x2) * (label - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
+            w1 = (label - x0) * (label - x2) * (label - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
+            w2 = (label - x0) * (label - x1) * (label - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
+            w3 = (label - x0) * (label - x1) * (label - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
+        else:
+            d = L[k + 1] - L[k]
+            w2 = (label - L[k]) / d if d > 0.0 else 0.0
+            w1 = 1.0 - w2
+    return (_cubic_value(mem[MEM_PLASTIC_RR], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_PLASTIC_TT], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_CUMULATIVE], k, w0, w1, w2, w3))
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _history_lookup(mem, label, k):
-    """The history at material `label` for the refresh: cubic in the labels, clipped (see "History").
-
-    The four-point Lagrange cubic through the labels L[k-1] .. L[k+2] around the bracket
-    L[k] <= label < L[k+1] (non-uniform), clipped as `history_lookup`; the linear
-    `_history_at` next to the ends of the memory and where the four labels are not increasing.
-    """
-    L = mem[MEM_LABEL]
-    m = L.size
-    if label <= L[0] or label >= L[m - 1]:
-        return _history_at(mem, label, k)
-    k = min(max(k, 0), m - 2)
-    while k > 0 and L[k] > label:
-        k -= 1
-    while k < m - 2 and L[k + 1] <= label:
-        k += 1
-    if k < 1 or k > m - 3 or not (L[k - 1] < L[k] < L[k + 1] < L[k + 2]):
-        return _history_at(mem, label, k)
-    x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
-    w0 = (label - x1) * (label - x2) * (label - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
-    w1 = (label - x0) * (label - x2) * (label - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
-    w2 = (label - x0) * (label - x1) * (label - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
-    w3 = (label - x0) * (label - x1) * (label - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
-    h = np.empty(3)
-    for j in range(3):
-        row = MEM_PLASTIC_RR + j
-        a, b, c, d = mem[row, k - 1], mem[row, k], mem[row, k + 1], mem[row, k + 2]
-        val = w0 * a + w1 * b + w2 * c + w3 * d
-        room = 0.5 * max(abs(a - 2.0 * b + c), abs(b - 2.0 * c + d))
-        h[j] = min(max(val, min(b, c) - room), max(b, c) + room)
-    return h[0], h[1], h[2]
+def _cubic_value(u, k, w0, w1, w2, w3):
+    """w0 u[k-1] + w1 u[k] + w2 u[k+1] + w3 u[k+2], clipped as `history_lookup` (the outer terms only
+    where their weights are non-zero: linear weights never leave the bracket)."""
+    b, c = u[k], u[k + 1]
+    if w0 == 0.0 and w3 == 0.0:
+        return w1 * b + w2 * c
+    a, d = u[k - 1], u[k + 2]
+    val = w0 * a + w1 * b + w2 * c + w3 * d
+    room = 0.5 * max(abs(a - 2.0 * b + c), abs(b - 2.0 * c + d))
+    return min(max(val, min(b, c) - room), max(b, c) + room)
 
 
 @nb.njit(cache=True, error_model="numpy")
