@@ -100,7 +100,8 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
 Measured against the Lagrangian solver (tests/test_eulerian_parity.py, 1601 nodes): the previous-step
 regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2:
 r_b 1.37e-2, 4.87e-3, 1.16e-3, 2.0e-4 at dr = eps = 0.08, 0.04, 0.02, 0.01 (order 1.5, 2.07, 2.5
-pairwise; deformation theory 1.2e-2, 3.1e-3, 7.6e-4), and at eps = 0.04 4.87e-3, 4.90e-3, 4.93e-3 for
+pairwise; deformation theory 1.2e-2, 3.1e-3, 7.6e-4; at sigma_Y0 = 1 and 3: 1.6e-3, 4.2e-4 at dr = 0.04,
+0.02, order 1.95, where the linear lookup gave 1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4), and at eps = 0.04 4.87e-3, 4.90e-3, 4.93e-3 for
 dr = 0.04, 0.02, 0.01: what is left is the interface's part, as for the flat laws. With the
 linear lookup it was 1.38e-2, 5.8e-3, 2.28e-3, 9.9e-4 (order ~1.25; see above). Tried before the
 cause was found, without effect on the order: weighting the plastic increment by phi or phi^4,
@@ -237,7 +238,8 @@ def _memory_at(mem, labels, cols, p):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import PlasticHistory
 
-        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
+        rows = (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)
+        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in rows]
         history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
     if p[_WR] and p[_RG]:
         from chemomech.wrinkling import WrinkleRegime
@@ -316,10 +318,7 @@ def update_memory_numpy(data, dr, p, mem):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import von_mises_stress
 
-        from chemomech.plasticity import PlasticHistory
-
-        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
-        history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
+        history, _ = _memory_at(mem, labels, None, p)   # `history_lookup` at the new labels
         h = von_mises_stress(a_rr, a_tt, history, p[_SY], p[_GP])[3]
         new[MEM_PLASTIC_RR], new[MEM_PLASTIC_TT], new[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
     if p[_WR] and p[_RG]:
