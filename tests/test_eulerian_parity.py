@@ -163,8 +163,11 @@ def test_previous_regime_radius_and_pattern_agree():
     assert np.isfinite(pattern_bounds(lag)["zigzag_outer"]).any()
     # issue: r_b within 1% to tau = 6, boundaries within 2% of r_b; measured at dr = 0.04: r_b 0.21%,
     # boundaries 1.4% (as the current-regime row: the two regimes differ by 1.8e-4 in the Lagrangian r_b).
-    # CPU ~4 s Eulerian (3.3-4.1 s measured under load; the current-regime row 2.6 s): a coarser dr
-    # would leave the boundaries at ~2%, so this row stays at the current rows' dr
+    # CPU ~3.1-3.2 s Eulerian, 0.45 s Lagrangian (warm, loaded machine), against 2.9-3.1 s and 0.36 s for the
+    # current-regime row measured side by side: the cost is the scene's (8092 vs 8089 rhs calls, 851 vs
+    # 813 Jacobians), not the memory's (the refresh takes 0.18 s of it). A coarser dr would leave the
+    # boundaries at ~2%, and the current-regime Lagrangian run cannot stand in for this one (its r_b
+    # differs by 1.8e-4), so this row stays at the current rows' dr
     assert radius_difference(eul, lag) < 0.01
     assert bounds_difference(eul, lag, sigma_c) < 0.02
 
