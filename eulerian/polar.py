@@ -66,13 +66,25 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
 
 * frozen during a step, the history is carried with the material through the reference map. Each
   column stores the material label R0 it held at the last refresh; the rate looks the history up
-  at the label R0 a cell or face holds now (linear interpolation in the labels), so
+  at the label R0 a cell or face holds now (`history_lookup`: a four-point cubic in the labels,
+  clipped to the two bracketing values widened by half the stencil's largest second difference;
+  linear in the end intervals), so
   D h/D tau = 0 during a step holds exactly for the discrete map R0, whose own transport is the
   second-order MUSCL scheme. No advected history field is added to the LSODA state: its
   transport error would smear the kinks that the yield and unloading fronts leave in the
   history, the Jacobian band would widen, and a rate form of the flow rule (D h/D tau = flow)
   would need grad v and would jump at the onset of yield. The rate is continuous in R0 (the
-  lookup is linear), so the step's Jacobian sees the lookup;
+  clipped cubic interpolates), so the step's Jacobian sees the lookup. The lookup must be better
+  than linear: the refresh re-samples the history at the fixed columns at every accepted step,
+  i.e. semi-Lagrangian transport, and with linear interpolation its error accumulates to first
+  order in dr whatever the number of steps (numerical diffusion ~ v dr/4 for shifts per step much
+  shorter than the column spacing dr/2). It smeared the steep plastic-strain profile at the rim
+  (the rim material is the least strained: eps_bar_p = 6.2 at the rim, 14 at 0.6 inside, tau = 3,
+  sigma_Y0 = 0.2), whose Eulerian value came out 1.0, 0.51, 0.37 too high at dr = eps = 0.04,
+  0.02, 0.01 (0.48 at dr = 0.01, eps = 0.04): more hardening at the rim, r_b ahead by a difference
+  that converged at order ~1.25. The cubic's accumulated error is third order; the clipping bounds
+  its overshoot at the kinks left by the yield and unloading fronts (clipping to the bracketing
+  values alone flattens a smooth extremum at every refresh and is first order there again);
 * at the accepted state, `update_memory` returns each column from the history its material
   carries (`chemomech.kernels.von_mises_stress_k`, the Lagrangian `PlasticLaw.update`): the
   return ends on the surface, so the rate at the accepted state is unchanged by the refresh;
@@ -85,20 +97,18 @@ driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagra
   (xi = 36, sigma_c = 9, dr = 0.04) the two regimes differ in r_b by 1.4e-7 here (LSODA's steps
   are short: 4431 to tau = 6) and by 1.8e-4 in the Lagrangian solver (401 nodes).
 
-Measured against the Lagrangian solver (tests/test_eulerian_parity.py): the previous-step
-regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2
-converges at order ~1.25 in eps = dr (r_b 1.4e-2, 5.8e-3, 2.3e-3, 9.9e-4 at dr = 0.08, 0.04,
-0.02, 0.01, against a 3201-node Lagrangian run; deformation theory: order 2), at sigma_Y0 = 1 and
-3 at order 1.75 and 1.9 (1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4 at dr = 0.04, 0.02, as deformation
-theory at those yield stresses, although the film yields from the centre to the rim there too:
-the memory scheme is not first order in itself). At sigma_Y0 = 0.2 the error is set by eps, not
-dr (eps = 0.04: 5.8e-3, 5.5e-3, 5.3e-3 at dr = 0.04, 0.02, 0.01) nor the steps (rtol 1e-4 to
-1e-7 move r_b by 1e-4). Its source is not identified: weighting the plastic increment by phi or
-phi^4, or returning no history outside the rim (R0 > 1), changed the r_b difference by at most
-2e-4, and extending the rim's history into the ghost material outside made it larger (6.7e-3
-and 2.9e-3 at dr = 0.04 and 0.02). The Lagrangian solver's own von Mises centre stress
-converges at ~1 (docs/model.md section 10.1: kinks of the history where the yield and
-unloading fronts passed).
+Measured against the Lagrangian solver (tests/test_eulerian_parity.py, 1601 nodes): the previous-step
+regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2:
+r_b 1.37e-2, 4.87e-3, 1.16e-3, 2.0e-4 at dr = eps = 0.08, 0.04, 0.02, 0.01 (order 1.5, 2.07, 2.5
+pairwise; deformation theory 1.2e-2, 3.1e-3, 7.6e-4; at sigma_Y0 = 1 and 3: 1.6e-3, 4.2e-4 at dr = 0.04,
+0.02, order 1.95, where the linear lookup gave 1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4), and at eps = 0.04 4.87e-3, 4.90e-3, 4.93e-3 for
+dr = 0.04, 0.02, 0.01: what is left is the interface's part, as for the flat laws. With the
+linear lookup it was 1.38e-2, 5.8e-3, 2.28e-3, 9.9e-4 (order ~1.25; see above). Tried before the
+cause was found, without effect on the order: weighting the plastic increment by phi or phi^4,
+no history outside the rim, extending the rim's history outward (worse). Returning the history in
+the layer (within ~2 eps of the rim) from the free edge's radial stretch (sigma_rr = 0) halved the
+remaining difference (2.2e-3, 5.8e-4 at dr = 0.04, 0.02, with the cubic lookup) but makes the
+refresh change the rate at its own state; it is not used.
 
 Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
 and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
@@ -124,7 +134,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
 from .model import PACK
 
 __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics", "no_memory", "initial_memory",
-           "update_memory", "update_memory_numpy", "MEMORY_ROWS"]
+           "update_memory", "update_memory_numpy", "history_lookup", "MEMORY_ROWS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -228,13 +238,47 @@ def _memory_at(mem, labels, cols, p):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import PlasticHistory
 
-        look = [np.interp(labels, mem[MEM_LABEL], mem[k]) for k in (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)]
+        rows = (MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE)
+        look = [history_lookup(labels, mem[MEM_LABEL], mem[k]) for k in rows]
         history = PlasticHistory(*look, np.zeros(labels.shape, dtype=bool))
     if p[_WR] and p[_RG]:
         from chemomech.wrinkling import WrinkleRegime
 
         regime = WrinkleRegime(mem[MEM_WRINKLED, cols] != 0.0, mem[MEM_ZIGZAG, cols] != 0.0)
     return history, regime
+
+
+def history_lookup(labels, L, values):
+    """The history `values` (given at the increasing labels `L`) at `labels`, as the refresh reads it
+    (plain numpy; the reference of the compiled `_history_lookup`).
+
+    Four-point Lagrange cubic in the labels around each bracket L[k] <= label < L[k+1], clipped
+    to the range of the bracket's two values widened by half the stencil's largest second
+    difference (a smooth extremum between the two values keeps its third order; the overshoot at a
+    kink stays bounded); linear (`numpy.interp`) in the first and last
+    interval, where the four labels are not increasing, and constant beyond the ends. Linear
+    interpolation at every refresh would be semi-Lagrangian transport with linear interpolation,
+    whose error accumulates to first order in the spacing (see the module docstring, "History").
+    """
+    labels = np.asarray(labels, dtype=float)
+    out = np.interp(labels, L, values)
+    m = L.size
+    k = np.searchsorted(L, labels, side="right") - 1
+    ok = (labels > L[0]) & (labels < L[-1]) & (k >= 1) & (k <= m - 3)
+    k = np.where(ok, k, 1)
+    x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
+    ok &= (x0 < x1) & (x1 < x2) & (x2 < x3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = labels
+        w0 = (x - x1) * (x - x2) * (x - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
+        w1 = (x - x0) * (x - x2) * (x - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
+        w2 = (x - x0) * (x - x1) * (x - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
+        w3 = (x - x0) * (x - x1) * (x - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
+        a, b, c, d = values[k - 1], values[k], values[k + 1], values[k + 2]
+        cubic = w0 * a + w1 * b + w2 * c + w3 * d
+    room = 0.5 * np.maximum(np.abs(a - 2.0 * b + c), np.abs(b - 2.0 * c + d))
+    cubic = np.clip(cubic, np.minimum(b, c) - room, np.maximum(b, c) + room)
+    return np.where(ok, cubic, out)
 
 
 def _face_kinematics(R0, q, dr):
@@ -274,7 +318,7 @@ def update_memory_numpy(data, dr, p, mem):
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import von_mises_stress
 
-        history, _ = _memory_at(mem, labels, None, p)
+        history, _ = _memory_at(mem, labels, None, p)   # `history_lookup` at the new labels
         h = von_mises_stress(a_rr, a_tt, history, p[_SY], p[_GP])[3]
         new[MEM_PLASTIC_RR], new[MEM_PLASTIC_TT], new[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
     if p[_WR] and p[_RG]:
@@ -378,29 +422,54 @@ def _growth_rate(c, p):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _history_at(mem, label, k):
+def _history_lookup(mem, label, k):
     """The von Mises history (E^p_rr, E^p_tt, eps_bar_p) that the material label R0 = `label` carries.
 
-    Linear interpolation in the labels of the last update (``mem[MEM_LABEL]``, increasing),
-    searched from column `k` (the asking position's own column, where the label was at the
-    update); constant beyond the first and the last label, as `numpy.interp`.
+    `history_lookup` compiled: the four-point Lagrange cubic in the labels of the last update
+    (``mem[MEM_LABEL]``, increasing) around the bracket L[k] <= label < L[k+1], clipped as there,
+    linear in the end intervals (or where the four labels do not increase), constant beyond the
+    first and the last label. The bracket is searched from column `k` (the asking position's own
+    column, where the label was at the update).
     """
     L = mem[MEM_LABEL]
     m = L.size
+    w0 = w1 = w2 = w3 = 0.0
     if label <= L[0]:
-        return mem[MEM_PLASTIC_RR, 0], mem[MEM_PLASTIC_TT, 0], mem[MEM_CUMULATIVE, 0]
-    if label >= L[m - 1]:
-        return mem[MEM_PLASTIC_RR, m - 1], mem[MEM_PLASTIC_TT, m - 1], mem[MEM_CUMULATIVE, m - 1]
-    k = min(max(k, 0), m - 2)
-    while k > 0 and L[k] > label:
-        k -= 1
-    while k < m - 2 and L[k + 1] <= label:
-        k += 1
-    d = L[k + 1] - L[k]
-    w = (label - L[k]) / d if d > 0.0 else 0.0
-    return ((1.0 - w) * mem[MEM_PLASTIC_RR, k] + w * mem[MEM_PLASTIC_RR, k + 1],
-            (1.0 - w) * mem[MEM_PLASTIC_TT, k] + w * mem[MEM_PLASTIC_TT, k + 1],
-            (1.0 - w) * mem[MEM_CUMULATIVE, k] + w * mem[MEM_CUMULATIVE, k + 1])
+        k, w1 = 0, 1.0
+    elif label >= L[m - 1]:
+        k, w2 = m - 2, 1.0
+    else:
+        k = min(max(k, 0), m - 2)
+        while k > 0 and L[k] > label:
+            k -= 1
+        while k < m - 2 and L[k + 1] <= label:
+            k += 1
+        if k >= 1 and k <= m - 3 and L[k - 1] < L[k] < L[k + 1] < L[k + 2]:
+            x0, x1, x2, x3 = L[k - 1], L[k], L[k + 1], L[k + 2]
+            w0 = (label - x1) * (label - x2) * (label - x3) / ((x0 - x1) * (x0 - x2) * (x0 - x3))
+            w1 = (label - x0) * (label - x2) * (label - x3) / ((x1 - x0) * (x1 - x2) * (x1 - x3))
+            w2 = (label - x0) * (label - x1) * (label - x3) / ((x2 - x0) * (x2 - x1) * (x2 - x3))
+            w3 = (label - x0) * (label - x1) * (label - x2) / ((x3 - x0) * (x3 - x1) * (x3 - x2))
+        else:
+            d = L[k + 1] - L[k]
+            w2 = (label - L[k]) / d if d > 0.0 else 0.0
+            w1 = 1.0 - w2
+    return (_cubic_value(mem[MEM_PLASTIC_RR], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_PLASTIC_TT], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_CUMULATIVE], k, w0, w1, w2, w3))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _cubic_value(u, k, w0, w1, w2, w3):
+    """w0 u[k-1] + w1 u[k] + w2 u[k+1] + w3 u[k+2], clipped as `history_lookup` (the outer terms only
+    where their weights are non-zero: linear weights never leave the bracket)."""
+    b, c = u[k], u[k + 1]
+    if w0 == 0.0 and w3 == 0.0:
+        return w1 * b + w2 * c
+    a, d = u[k - 1], u[k + 2]
+    val = w0 * a + w1 * b + w2 * c + w3 * d
+    room = 0.5 * max(abs(a - 2.0 * b + c), abs(b - 2.0 * c + d))
+    return min(max(val, min(b, c) - room), max(b, c) + room)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -413,7 +482,7 @@ def _membrane(Fe_rr, Fe_tt, p, mem, col, label):
     `chemomech.kernels.von_mises_stress_k` from the history that the material `label` carries.
     """
     if p[_PL] == _VON_MISES:
-        prr, ptt, cum = _history_at(mem, label, col)
+        prr, ptt, cum = _history_lookup(mem, label, col)
         g, srr, stt, _, _, _, _ = von_mises_stress_k(Fe_rr, Fe_tt, prr, ptt, cum, p[_SY], p[_GP])
         return g, g * srr, g * stt, 1.0
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
@@ -589,7 +658,7 @@ def update_memory(data, dr, p, mem, new):
         new[MEM_PLASTIC_RR, col] = new[MEM_PLASTIC_TT, col] = new[MEM_CUMULATIVE, col] = 0.0
         new[MEM_WRINKLED, col] = new[MEM_ZIGZAG, col] = 0.0
         if vm:
-            prr, ptt, cum = _history_at(mem, label, col)
+            prr, ptt, cum = _history_lookup(mem, label, col)
             _, _, _, prr, ptt, cum, _ = von_mises_stress_k(a_rr, a_tt, prr, ptt, cum, p[_SY], p[_GP])
             new[MEM_PLASTIC_RR, col], new[MEM_PLASTIC_TT, col], new[MEM_CUMULATIVE, col] = prr, ptt, cum
         if lagged:
