@@ -478,7 +478,7 @@ def free_edge_stretch(hoop_stretch, growth_stretch=1.0, sigma_c=np.inf):
 
     >>> round(float(free_edge_stretch(4.0)), 6)        # flat, lambda_g = 1: F_tt^(-1/2)
     0.5
-    >>> float(free_edge_stretch(0.5, 1.0, 0.5)) > float(free_edge_stretch(0.5))   # stripes relax the edge
+    >>> float(free_edge_stretch(0.5, 1.0, 0.5)) < float(free_edge_stretch(0.5))   # stripes: s0_rr = -D/2 < 0
     True
     """
     Ftt, lam = np.asarray(hoop_stretch, float), np.asarray(growth_stretch, float)
