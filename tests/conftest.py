@@ -25,6 +25,10 @@ eulerian.solve(p, tau_end=0.02, save_every=0.01, grid='cartesian', cells=16, dom
 """
 #: test modules run last (they compile or load the Eulerian kernels)
 _KERNEL_MODULES = ("test_eulerian", "test_merge", "test_interrupts")
+#: run first: their tests share one quick fit made under a lock (tests/test_fitting.py `_shared`);
+#: at the head of the first worker's queue they are never stolen by the other worker (xdist's
+#: worksteal takes from the tail), which would otherwise wait idle on the lock (36 s measured)
+_FIRST_MODULES = ("test_fitting",)
 
 
 def pytest_configure(config):
@@ -46,8 +50,9 @@ def pytest_unconfigure(config):
 
 
 def pytest_collection_modifyitems(config, items):
-    def last(item):
+    def rank(item):
         module = getattr(item, "module", None)
-        return module is not None and module.__name__.split(".")[-1].startswith(_KERNEL_MODULES)
+        name = module.__name__.split(".")[-1] if module is not None else ""
+        return 0 if name.startswith(_FIRST_MODULES) else 2 if name.startswith(_KERNEL_MODULES) else 1
 
-    items.sort(key=last)  # stable: the order within each group is kept
+    items.sort(key=rank)  # stable: the order within each group is kept
