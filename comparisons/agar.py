@@ -36,12 +36,16 @@ def scene_numerics(name, quick=False, params=None):
     """Numerical settings of the figure run of model ``name`` ("B", "C" or "1d").
 
     Full: the model's row of the defaults table, the cheapest setting of its accuracy-cost front
-    that meets its target (`SCENE_TARGETS`; ``benchmarks/choose_defaults.py``). Quick: `QUICK`
-    (for B with dz at most H_s/8).
+    that meets its target (`SCENE_TARGETS`; ``benchmarks/choose_defaults.py``). Quick: `QUICK`,
+    never finer than the full row in dr and dz (for B with dz at most H_s/8).
     """
+    row = model_defaults(name)
     if not quick:
-        return model_defaults(name)
+        return row
     num = dict(QUICK)
+    for k in ("dr", "dz"):  # never finer than the full default (model C's row has dz = 0.08)
+        if k in row:
+            num[k] = max(num[k], row[k])
     if name == "B":
         p = params if params is not None else AGAR_MODELS["B"]
         num["dz"] = min(num["dz"], p.depth / 8)
