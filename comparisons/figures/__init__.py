@@ -71,10 +71,13 @@ def _figure_job(name, out_dir, quick, options, fresh):
     return name, summary, text.getvalue(), None
 
 
-#: made first: euler-vs-lagrange compiles the Eulerian kernels (numba's disk cache then serves the
-#: other worker), and those whose cached runs others reuse (s1: the fit that fig2e and kinematics read;
-#: fig4: s11, s12; s2: s3); then the longest (accuracy-cost, stability, merge: explicit Cartesian runs)
-_FIRST = ("euler-vs-lagrange", "s1", "fig4", "s2", "accuracy-cost", "stability", "merge")
+#: made first, longest first: merge and euler-vs-lagrange compile the Cartesian and the polar
+#: Eulerian kernels side by side (numba's disk cache then serves the later figures; merge's polar
+#: run comes after its Cartesian ones), then the long study figures and those whose cached runs
+#: others reuse (s1: the fit that fig2e and kinematics read; fig4: s11, s12; s2: s3) ...
+_FIRST = ("merge", "euler-vs-lagrange", "accuracy-cost", "stability", "s1", "fig4", "s2")
+#: ... and those readers last, when the runs they read are in the cache
+_LAST = ("fig2e", "kinematics", "s11", "s12", "s3")
 
 
 def _make_all(out_dir, *, quick, progress, workers=None, **options):
@@ -91,7 +94,8 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
     from chemomech.results import cache_is_fresh
 
     names = list(available())
-    order = [n for n in _FIRST if n in names] + [n for n in names if n not in _FIRST]
+    order = ([n for n in _FIRST if n in names] + [n for n in names if n not in _FIRST + _LAST]
+             + [n for n in _LAST if n in names])
     n = workers or min(2, os.cpu_count() or 1)
     results, errors = {}, []
     bar = progress_bar(len(names), "figures", progress, unit="figure", delay=0.0, leave=True)
