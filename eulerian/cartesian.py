@@ -115,14 +115,18 @@ import numpy as np
 from numba.extending import register_jitable
 
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               film_stress_2d_k, incompressible_membrane_2d_k)
+                               film_regime_2d_k, film_stress_2d_k, incompressible_membrane_2d_k,
+                               principal_stretches_2d_k, rotate_2d_k, von_mises_stress_k, wrinkle_closure_k,
+                               wrinkle_regime_k)
 
 from .model import PACK
 from .polar import _limited_slope
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
-           "reference_radius", "cartesian_euler_steps", "film_law_numpy", "principal_stretches_2d", "PHYSICS"]
+           "reference_radius", "cartesian_euler_steps", "film_law_numpy", "principal_stretches_2d", "PHYSICS",
+           "cartesian_rate_memory", "update_memory", "update_memory_numpy", "initial_memory", "no_memory",
+           "MEMORY_ROWS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -130,13 +134,24 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
 _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic", "yield_stress",
     "hardening_exponent"))
-_TR = PACK["transport"]
+_TR, _RG, _GP = PACK["transport"], PACK["regime"], PACK["plastic_modulus"]
+#: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
+_VON_MISES = 2.0
+#: rows of the memory carried with the material (module docstring, "History"): the script closure's
+#: previous-step regime flags (1.0 / 0.0), the von Mises history in the principal frame of B
+#: (E^p along the major stretch a1, along the minor a2, eps_bar_p) and the material label chi it
+#: held at the last refresh
+MEM_WRINKLED, MEM_ZIGZAG, MEM_PLASTIC_1, MEM_PLASTIC_2, MEM_CUMULATIVE, MEM_LABEL_X, MEM_LABEL_Y = range(7)
+MEMORY_ROWS = 7
+#: the point sets of a memory of shape (MEMORY_ROWS, 3, n + 1, m + 1): cells [:n, :m], x-faces
+#: [:n + 1, :m], y-faces [:n, :m + 1], where the rate evaluates the film law
+CELLS, XFACES, YFACES = 0, 1, 2
 #: transport schemes of the advected fields chi and q on this grid (read by `eulerian.solver`; the
 #: default is `eulerian.defaults.DEFAULTS['cartesian']`'s, upwind: see the module docstring)
 TRANSPORTS = ("upwind", "muscl")
 #: physics implemented beyond the flat incompressible film (read by `eulerian.solver`); uniform growth
 #: is part of the growth law (``PACK['uniform']``)
-PHYSICS = ("compressible", "wrinkling", "deformation")
+PHYSICS = ("compressible", "wrinkling", "deformation", "von-mises", "previous-regime")
 #: K of the uptake Q_0 c/(K + c) (params.half_rate; the growth law's half_rate is a placeholder for
 #: uniform growth, see `eulerian.model.PACK`)
 _KU = PACK["uptake_half_rate"]
@@ -291,14 +306,17 @@ def principal_stretches_2d(F11, F12, F21, F22, lam):
     return a1, a2, c, s
 
 
-def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
+def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem=None):
     """phi, rho, gamma, T = gamma sigma (xx, xy, yy) and the friction factor q_w of the packed law.
 
     The readable reference: the film law of `chemomech` (`eulerian.polar.membrane_numpy`: the
-    incompressible, compressible or deformation-theory stress, relaxed by the wrinkling closure)
-    evaluated at the principal elastic stretches a1 >= a2 of F_e = A^-1/lambda_g ('rr' = a1,
-    'tt' = a2, the roles of `chemomech.kernels.film_stress_2d_k`) and rotated back to the lab
-    frame; rho = 1/J_e = lambda_g^2 det A. The flat incompressible film is `_tension` itself.
+    incompressible, compressible, deformation-theory or von Mises stress, relaxed by the wrinkling
+    closure) evaluated at the principal elastic stretches a1 >= a2 of F_e = A^-1/lambda_g
+    ('rr' = a1, 'tt' = a2, the roles of `chemomech.kernels.film_stress_2d_k`) and rotated back to
+    the lab frame; rho = 1/J_e = lambda_g^2 det A. The flat incompressible film is `_tension`
+    itself. `mem`: the memory rows of these points (shape (MEMORY_ROWS,) + a11.shape, one point
+    set of `update_memory`), read as the frozen von Mises history (E^p_1, E^p_2 along a1, a2) and,
+    with ``wrinkle_regime='previous'``, the script closure's previous-step flags.
     """
     if _plain(p):
         phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres)
@@ -307,12 +325,29 @@ def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
 
     det = a11 * a22 - a12 * a21
     a1, a2, c, s = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
-    m = membrane_numpy(a1, a2, p)
+    m = membrane_numpy(a1, a2, p, *_memory_args(mem, p))
     T1, T2 = m["T_rr"], m["T_tt"]
     Txx, Txy, Tyy = c * c * T1 + s * s * T2, c * s * (T1 - T2), s * s * T1 + c * c * T2
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
     phi = 0.5 * (1.0 - np.tanh(d / eps))
     return phi, lam * lam * det, m["gamma"], Txx, Txy, Tyy, m["q"]
+
+
+def _memory_args(mem, p):
+    """(history, regime) of `eulerian.polar.membrane_numpy` from memory rows `mem` (None: the current state)."""
+    history = regime = None
+    if mem is None:
+        return history, regime
+    if p[_PL] == _VON_MISES:
+        from chemomech.plasticity import PlasticHistory
+
+        history = PlasticHistory(mem[MEM_PLASTIC_1], mem[MEM_PLASTIC_2], mem[MEM_CUMULATIVE],
+                                 np.zeros(mem.shape[1:], dtype=bool))
+    if p[_WR] and p[_RG]:
+        from chemomech.wrinkling import WrinkleRegime
+
+        regime = WrinkleRegime(mem[MEM_WRINKLED] != 0.0, mem[MEM_ZIGZAG] != 0.0)
+    return history, regime
 
 
 def wrinkle_fields_numpy(a11, a12, a21, a22, lam, p):
@@ -333,39 +368,52 @@ def wrinkle_fields_numpy(a11, a12, a21, a22, lam, p):
     return m["amplitude"], m["shape"], m["wrinkle_phase"]
 
 
-def _rate(data, dx, dy, x0, y0, p):
+def _point_sets(data, dx, dy):
+    """(A11, A12, A21, A22, chi_x, chi_y, lambda_g) at the cells, the x-faces and the y-faces.
+
+    The points where the rate evaluates the film law (module docstring, "Discretisation"): cells
+    with central differences; faces with the normal derivative compact across the face and the
+    tangential one the mean of the two cells' central differences; chi and q averaged.
+    """
+    X, Y, q = data[0], data[1], data[2]
+    Xg, Yg, qg = _pad(X, 0), _pad(Y, 0), _pad(q, 1)
+    a11 = (Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx)
+    a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
+    a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
+    a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
+    cells = (a11, a12, a21, a22, X, Y, np.exp(q))
+    # x-faces (n+1, m): compact d/dx, averaged d/dy
+    a12g, a22g = _pad(a12, 1), _pad(a22, 1)
+    xf = ((Xg[1:, 1:-1] - Xg[:-1, 1:-1]) / dx, 0.5 * (a12g[1:, 1:-1] + a12g[:-1, 1:-1]),
+          (Yg[1:, 1:-1] - Yg[:-1, 1:-1]) / dx, 0.5 * (a22g[1:, 1:-1] + a22g[:-1, 1:-1]),
+          0.5 * (Xg[1:, 1:-1] + Xg[:-1, 1:-1]), 0.5 * (Yg[1:, 1:-1] + Yg[:-1, 1:-1]),
+          np.exp(0.5 * (qg[1:, 1:-1] + qg[:-1, 1:-1])))
+    # y-faces (n, m+1)
+    a11g, a21g = _pad(a11, 1), _pad(a21, 1)
+    yf = (0.5 * (a11g[1:-1, 1:] + a11g[1:-1, :-1]), (Xg[1:-1, 1:] - Xg[1:-1, :-1]) / dy,
+          0.5 * (a21g[1:-1, 1:] + a21g[1:-1, :-1]), (Yg[1:-1, 1:] - Yg[1:-1, :-1]) / dy,
+          0.5 * (Xg[1:-1, 1:] + Xg[1:-1, :-1]), 0.5 * (Yg[1:-1, 1:] + Yg[1:-1, :-1]),
+          np.exp(0.5 * (qg[1:-1, 1:] + qg[1:-1, :-1])))
+    return cells, xf, yf
+
+
+def _set_rows(mem, k, n, m):
+    """The memory rows of point set k (`CELLS`, `XFACES`, `YFACES`) on n x m cells; None passes through."""
+    if mem is None:
+        return None
+    return mem[:, k, :n + (k == XFACES), :m + (k == YFACES)]
+
+
+def _rate(data, dx, dy, x0, y0, p, mem=None):
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
     centres = inocula_centres(p)
     Xg, Yg, qg, cg = _pad(X, 0), _pad(Y, 0), _pad(q, 1), _pad(c, 2)
-    lam = np.exp(q)
-    # cell gradients (central)
-    a11 = (Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx)
-    a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
-    a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
-    a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
-    phi, rho, _, Txx, Txy, Tyy, qw = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p)
-    # x-faces (n+1, m): compact d/dx, averaged d/dy
-    a12g, a22g = _pad(a12, 1), _pad(a22, 1)
-    fx11 = (Xg[1:, 1:-1] - Xg[:-1, 1:-1]) / dx
-    fx21 = (Yg[1:, 1:-1] - Yg[:-1, 1:-1]) / dx
-    fx12 = 0.5 * (a12g[1:, 1:-1] + a12g[:-1, 1:-1])
-    fx22 = 0.5 * (a22g[1:, 1:-1] + a22g[:-1, 1:-1])
-    fxX = 0.5 * (Xg[1:, 1:-1] + Xg[:-1, 1:-1])
-    fxY = 0.5 * (Yg[1:, 1:-1] + Yg[:-1, 1:-1])
-    fxl = np.exp(0.5 * (qg[1:, 1:-1] + qg[:-1, 1:-1]))
-    ph_x, _, _, Sxx, Sxy, _, _ = film_law_numpy(fx11, fx12, fx21, fx22, fxX, fxY, fxl, eps, centres, p)
-    # y-faces (n, m+1)
-    a11g, a21g = _pad(a11, 1), _pad(a21, 1)
-    fy12 = (Xg[1:-1, 1:] - Xg[1:-1, :-1]) / dy
-    fy22 = (Yg[1:-1, 1:] - Yg[1:-1, :-1]) / dy
-    fy11 = 0.5 * (a11g[1:-1, 1:] + a11g[1:-1, :-1])
-    fy21 = 0.5 * (a21g[1:-1, 1:] + a21g[1:-1, :-1])
-    fyX = 0.5 * (Xg[1:-1, 1:] + Xg[1:-1, :-1])
-    fyY = 0.5 * (Yg[1:-1, 1:] + Yg[1:-1, :-1])
-    fyl = np.exp(0.5 * (qg[1:-1, 1:] + qg[1:-1, :-1]))
-    ph_y, _, _, _, Ryx, Ryy, _ = film_law_numpy(fy11, fy12, fy21, fy22, fyX, fyY, fyl, eps, centres, p)
+    cells, xf, yf = _point_sets(data, dx, dy)
+    phi, rho, _, Txx, Txy, Tyy, qw = film_law_numpy(*cells, eps, centres, p, _set_rows(mem, CELLS, n, m))
+    ph_x, _, _, Sxx, Sxy, _, _ = film_law_numpy(*xf, eps, centres, p, _set_rows(mem, XFACES, n, m))
+    ph_y, _, _, _, Ryx, Ryy, _ = film_law_numpy(*yf, eps, centres, p, _set_rows(mem, YFACES, n, m))
     Fxx, Fxy = ph_x * Sxx, ph_x * Sxy  # x-face fluxes of rows x and y of phi T
     Gxy, Gyy = ph_y * Ryx, ph_y * Ryy  # y-face fluxes
     divx = (Fxx[1:] - Fxx[:-1]) / dx + (Gxy[:, 1:] - Gxy[:, :-1]) / dy
@@ -433,11 +481,12 @@ def _nearest(xx, yy, centres):
     return near
 
 
-def cartesian_rate_numpy(data, grid, p):
-    """Right-hand side, shape (5, n, n), plain vectorised numpy (reference)."""
+def cartesian_rate_numpy(data, grid, p, mem=None):
+    """Right-hand side, shape (5, n, n), plain vectorised numpy (reference); `mem` the memory carried
+    with the material (`update_memory`), frozen during a step, None when the physics needs none."""
     dx, dy = grid.discretization
     x0, y0 = (a[0] for a in grid.axes_bounds)
-    return _rate(data, dx, dy, x0, y0, p)[0]
+    return _rate(data, dx, dy, x0, y0, p, mem)[0]
 
 
 @register_jitable
@@ -478,20 +527,35 @@ _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p):
-    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` (current regime).
+def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
+    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` at point (k, i, j).
 
-    Not inlined into the kernel (it is called at the cells and at both face sets): one compiled
-    copy instead of three.
+    With ``wrinkle_regime='previous'`` the script closure takes the flags frozen at memory point
+    (k, i, j); von Mises: `chemomech.kernels.von_mises_stress_k` at the principal stretches from
+    the history frozen there (E^p_1, E^p_2 along a1, a2), then the closure, rotated back as
+    `film_stress_2d_k` does. Not inlined into the kernel (it is called at the cells and at both
+    face sets): one compiled copy instead of three.
     """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
         return ph, g, g, Txx, Txy, Tyy, 1.0
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
+    wrinkled = zigzag = True   # the current-state closure
+    if p[_RG] != 0.0:
+        wrinkled = mem[MEM_WRINKLED, k, i, j] != 0.0
+        zigzag = mem[MEM_ZIGZAG, k, i, j] != 0.0
     det = a11 * a22 - a12 * a21
-    g, Txx, Txy, Tyy, _, _, qf, _ = film_stress_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law,
-                                                     p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure, True, True)
+    if p[_PL] == _VON_MISES:
+        a1, a2, cs, sn = principal_stretches_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
+        g, s1, s2, _, _, _, _ = von_mises_stress_k(a1, a2, mem[MEM_PLASTIC_1, k, i, j], mem[MEM_PLASTIC_2, k, i, j],
+                                                   mem[MEM_CUMULATIVE, k, i, j], p[_SY], p[_GP])
+        r1, r2, _, _, qf, _ = wrinkle_closure_k(s1, s2, g, p[_SC], p[_B], closure, wrinkled, zigzag)
+        Txx, Txy, Tyy = rotate_2d_k(g * r1, g * r2, cs, sn)
+    else:
+        g, Txx, Txy, Tyy, _, _, qf, _ = film_stress_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law,
+                                                         p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
+                                                         wrinkled, zigzag)
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
     return 0.5 * (1.0 - np.tanh(d / eps)), lam * lam * det, g, Txx, Txy, Tyy, qf
 
@@ -510,7 +574,24 @@ def _muscl_step(umm, um, u0, up, upp, v):
 
 @nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
-    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`)."""
+    """Compiled right-hand side without a memory (`cartesian_rate_memory` with `no_memory`; writes `out`).
+
+    For the physics without history (py-pde's compiled steppers); the solver's own paths call
+    `cartesian_rate_memory` from Python, so a cold start compiles one kernel.
+    """
+    if p[_PL] == _VON_MISES or p[_RG] != 0.0:
+        raise ValueError("von Mises plasticity and the previous-step regime need the memory: "
+                         "call cartesian_rate_memory")
+    return cartesian_rate_memory(data, dx, dy, x0, y0, p, out, np.zeros((MEMORY_ROWS, 3, 1, 1)))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
+    """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`).
+
+    `mem`: the memory carried with the material (`update_memory`), frozen during the step;
+    `no_memory()` when the physics needs none (never read then).
+    """
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
@@ -532,7 +613,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
             A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
             A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
             ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                             np.exp(q[i, j]), eps, centres, p)
+                                             np.exp(q[i, j]), eps, centres, p, mem, 0, i, j)
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
@@ -546,7 +627,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
                 (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, 1, i, j)
             Fxx[i, j] = ph * Sxx
             Fxy[i, j] = ph * Sxy
     Gxy = np.empty((n, m + 1))
@@ -557,7 +638,7 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
                 0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
                 0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, 2, i, j)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
     phig = _pad_nb(phi, 1, 1)
@@ -730,17 +811,33 @@ def cartesian_fields(health, grid, p):
     keys = ("R0", "phase", "c", "v", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt",
             "sigma_1", "sigma_2", "sigma_xx", "sigma_xy", "sigma_yy") + (
         ("amplitude", "shape", "wrinkle_phase") if wrinkles else ())
+    vm = p[_PL] == _VON_MISES
+    keys = keys + (("plastic_strain",) if vm else ())
     nt = len(health.states)
     arr = {k: np.empty((nt,) + xx.shape) for k in keys}
+    memories = getattr(health, "memories", None) or [None] * nt
     for j, data in enumerate(health.states):
         X, Y, q = data[0], data[1], data[2]
         a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
         lam = np.exp(q)
-        phi, _, gamma, Txx, Txy, Tyy, _ = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p)
+        mem = memories[j]
+        # reported: the frozen von Mises history, the current state's regime (as the polar grid reports)
+        cell = None if mem is None else _set_rows(mem, CELLS, *X.shape)
+        if cell is not None and p[_RG]:
+            cell = cell.copy()
+            cell[MEM_WRINKLED] = cell[MEM_ZIGZAG] = 1.0   # and-ed with the current test: the current regime
+        phi, _, gamma, Txx, Txy, Tyy, _ = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p, cell)
+        if vm:
+            from .polar import membrane_numpy
+
+            det = a11 * a22 - a12 * a21
+            a1, a2, _, _ = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
+            mask0 = np.where(phi >= 0.5, 1.0, np.nan)
+            arr["plastic_strain"][j] = membrane_numpy(a1, a2, p, *_memory_args(cell, p))["plastic_strain"] * mask0
         srr = (er[0] ** 2 * Txx + 2 * er[0] * er[1] * Txy + er[1] ** 2 * Tyy) / gamma
         stt = (er[1] ** 2 * Txx - 2 * er[0] * er[1] * Txy + er[0] ** 2 * Tyy) / gamma
         s1, s2 = principal_stresses(Txx / gamma, Txy / gamma, Tyy / gamma)
-        v = _radial_velocity(data, grid, p, er)
+        v = _radial_velocity(data, grid, p, er, mem)
         mask = np.where(phi >= 0.5, 1.0, np.nan)
         arr["R0"][j] = reference_radius(X, Y, centres)
         arr["phase"][j] = phi
@@ -763,11 +860,11 @@ def cartesian_fields(health, grid, p):
     return arr, {"x": x, "y": y}
 
 
-def _radial_velocity(data, grid, p, er):
-    """v . e_r of the velocity used by the right-hand side."""
+def _radial_velocity(data, grid, p, er, mem=None):
+    """v . e_r of the velocity used by the right-hand side (with its memory `mem`)."""
     dx, dy = grid.discretization
     x0, y0 = (a[0] for a in grid.axes_bounds)
-    _, vx, vy = _rate(data, dx, dy, x0, y0, p)
+    _, vx, vy = _rate(data, dx, dy, x0, y0, p, mem)
     return vx * er[0] + vy * er[1]
 
 
@@ -786,20 +883,205 @@ def jacobian_pattern(nfields, cells, reach=1):
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
 
 
-def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work):
-    """`steps` explicit Euler steps in place, data <- data + dt f(data) (f = `cartesian_rate_numba`).
+# ------------------------------------------------------------------ memory carried with the material
+def no_memory():
+    """The memory argument of `cartesian_rate_memory` when the physics needs none (never read)."""
+    return np.zeros((MEMORY_ROWS, 3, 1, 1))
+
+
+def has_memory(p) -> bool:
+    """True if the packed `p` need the memory: von Mises plasticity or the previous-step regime."""
+    return bool(p[_PL] == _VON_MISES or (p[_WR] != 0.0 and p[_RG] != 0.0))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _history_at(mem, k, nx, ny, xs, ys, x0, y0, dx, dy):
+    """The von Mises history (E^p_1, E^p_2, eps_bar_p) of point set k bilinearly at the lab point (xs, ys).
+
+    The set's points lie at x0 + (i + ox) dx, y0 + (j + oy) dy (ox = 0 on the x-faces, 1/2
+    otherwise; oy likewise); constant beyond the outermost points, as `numpy.interp`.
+    """
+    ox = 0.0 if k == XFACES else 0.5
+    oy = 0.0 if k == YFACES else 0.5
+    fi = min(max((xs - x0) / dx - ox, 0.0), nx - 1.0)
+    fj = min(max((ys - y0) / dy - oy, 0.0), ny - 1.0)
+    i0 = min(int(np.floor(fi)), nx - 2)
+    j0 = min(int(np.floor(fj)), ny - 2)
+    wi, wj = fi - i0, fj - j0
+    w00, w10, w01, w11 = (1 - wi) * (1 - wj), wi * (1 - wj), (1 - wi) * wj, wi * wj
+    h1 = (w00 * mem[MEM_PLASTIC_1, k, i0, j0] + w10 * mem[MEM_PLASTIC_1, k, i0 + 1, j0]
+          + w01 * mem[MEM_PLASTIC_1, k, i0, j0 + 1] + w11 * mem[MEM_PLASTIC_1, k, i0 + 1, j0 + 1])
+    h2 = (w00 * mem[MEM_PLASTIC_2, k, i0, j0] + w10 * mem[MEM_PLASTIC_2, k, i0 + 1, j0]
+          + w01 * mem[MEM_PLASTIC_2, k, i0, j0 + 1] + w11 * mem[MEM_PLASTIC_2, k, i0 + 1, j0 + 1])
+    hc = (w00 * mem[MEM_CUMULATIVE, k, i0, j0] + w10 * mem[MEM_CUMULATIVE, k, i0 + 1, j0]
+          + w01 * mem[MEM_CUMULATIVE, k, i0, j0 + 1] + w11 * mem[MEM_CUMULATIVE, k, i0 + 1, j0 + 1])
+    return h1, h2, hc
+
+
+@nb.njit(cache=True, error_model="numpy")
+def update_memory(data, dx, dy, x0, y0, p, mem, new):
+    """Compiled `update_memory_numpy`: the memory after an accepted step at `data` (writes and returns `new`).
+
+    `new` has the shape of `mem`, (MEMORY_ROWS, 3, n + 1, m + 1), and must not be `mem` (the
+    history is read from `mem` at the material's departure points).
+    """
+    X, Y, q = data[0], data[1], data[2]
+    n, m = X.shape
+    Xg, Yg, qg = _pad_nb(X, 0, 1), _pad_nb(Y, 0, 1), _pad_nb(q, 1, 1)
+    A = np.empty((4, n, m))
+    for i in range(n):
+        for j in range(m):
+            A[0, i, j] = (Xg[i + 2, j + 1] - Xg[i, j + 1]) / (2 * dx)
+            A[1, i, j] = (Xg[i + 1, j + 2] - Xg[i + 1, j]) / (2 * dy)
+            A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
+            A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
+    A0g, A1g, A2g, A3g = _pad_nb(A[0], 1, 1), _pad_nb(A[1], 1, 1), _pad_nb(A[2], 1, 1), _pad_nb(A[3], 1, 1)
+    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
+    vm = p[_PL] == _VON_MISES
+    lagged = p[_WR] != 0.0 and p[_RG] != 0.0
+    for r in range(MEMORY_ROWS):
+        for k in range(3):
+            for i in range(n + 1):
+                for j in range(m + 1):
+                    new[r, k, i, j] = 0.0
+    for k in range(3):
+        nx = n + 1 if k == XFACES else n
+        ny = m + 1 if k == YFACES else m
+        for i in range(nx):
+            for j in range(ny):
+                if k == CELLS:
+                    a11, a12, a21, a22 = A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j]
+                    chx, chy, lam = X[i, j], Y[i, j], np.exp(q[i, j])
+                elif k == XFACES:   # as the rate's x-faces
+                    a11 = (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx
+                    a12 = 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1])
+                    a21 = (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx
+                    a22 = 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1])
+                    chx, chy = 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1])
+                    lam = np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1]))
+                else:               # the y-faces
+                    a11 = 0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j])
+                    a12 = (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy
+                    a21 = 0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j])
+                    a22 = (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy
+                    chx, chy = 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j])
+                    lam = np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j]))
+                new[MEM_LABEL_X, k, i, j] = chx
+                new[MEM_LABEL_Y, k, i, j] = chy
+                det = a11 * a22 - a12 * a21
+                F11, F12, F21, F22 = a22 / det, -a12 / det, -a21 / det, a11 / det
+                if vm:
+                    # departure point x* of the material now at this point: chi_old(x*) = chi(x),
+                    # x* = x + F (chi - chi_old) to first order in the step
+                    ex, ey = chx - mem[MEM_LABEL_X, k, i, j], chy - mem[MEM_LABEL_Y, k, i, j]
+                    xk = x0 + (i + (0.0 if k == XFACES else 0.5)) * dx
+                    yk = y0 + (j + (0.0 if k == YFACES else 0.5)) * dy
+                    h1, h2, hc = _history_at(mem, k, nx, ny, xk + F11 * ex + F12 * ey, yk + F21 * ex + F22 * ey,
+                                             x0, y0, dx, dy)
+                    a1, a2, _, _ = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+                    _, s1, s2, h1, h2, hc, _ = von_mises_stress_k(a1, a2, h1, h2, hc, p[_SY], p[_GP])
+                    new[MEM_PLASTIC_1, k, i, j], new[MEM_PLASTIC_2, k, i, j] = h1, h2
+                    new[MEM_CUMULATIVE, k, i, j] = hc
+                    if lagged:
+                        wr, zz = wrinkle_regime_k(s1, s2, p[_SC])
+                        new[MEM_WRINKLED, k, i, j] = 1.0 if wr else 0.0
+                        new[MEM_ZIGZAG, k, i, j] = 1.0 if zz else 0.0
+                elif lagged:
+                    wr, zz = film_regime_2d_k(F11, F12, F21, F22, lam, law, p[_LAME], p[_SY], p[_HN], p[_SC])
+                    new[MEM_WRINKLED, k, i, j] = 1.0 if wr else 0.0
+                    new[MEM_ZIGZAG, k, i, j] = 1.0 if zz else 0.0
+    return new
+
+
+def _bilinear_numpy(h, xs, ys, k, x0, y0, dx, dy):
+    """`_history_at` for arrays: the rows `h` (r, nx, ny) of point set k bilinearly at (xs, ys)."""
+    nx, ny = h.shape[1:]
+    fi = np.clip((xs - x0) / dx - (0.0 if k == XFACES else 0.5), 0.0, nx - 1.0)
+    fj = np.clip((ys - y0) / dy - (0.0 if k == YFACES else 0.5), 0.0, ny - 1.0)
+    i0 = np.minimum(np.floor(fi).astype(int), nx - 2)
+    j0 = np.minimum(np.floor(fj).astype(int), ny - 2)
+    wi, wj = fi - i0, fj - j0
+    return ((1 - wi) * (1 - wj) * h[:, i0, j0] + wi * (1 - wj) * h[:, i0 + 1, j0]
+            + (1 - wi) * wj * h[:, i0, j0 + 1] + wi * wj * h[:, i0 + 1, j0 + 1])
+
+
+def update_memory_numpy(data, dx, dy, x0, y0, p, mem):
+    """The memory after an accepted step at state `data` (plain numpy; the reference of `update_memory`).
+
+    At every point where the rate evaluates the film law (`_point_sets`: cells, x-faces,
+    y-faces) the new memory holds the material label chi there; the von Mises history returned
+    (`chemomech.plasticity.von_mises_stress`, the Lagrangian `PlasticLaw.update`) at the point's
+    principal stretches from the history its material carried, read bilinearly in `mem` at the
+    departure point x* = x + F (chi - chi_old) (chi_old the labels of `mem` at x: chi_old(x*) = chi(x)
+    to first order in the step); and the script closure's regime flags of the flat pre-stress
+    there (`chemomech.wrinkle_regime` in the roles of `film_stress_2d_k`).
+    """
+    from chemomech import wrinkle_regime
+
+    from .polar import membrane_numpy
+
+    n, m = data[0].shape
+    new = np.zeros((MEMORY_ROWS, 3, n + 1, m + 1))
+    vm = p[_PL] == _VON_MISES
+    lagged = p[_WR] != 0.0 and p[_RG] != 0.0
+    for k, (a11, a12, a21, a22, chx, chy, lam) in enumerate(_point_sets(data, dx, dy)):
+        nx, ny = a11.shape
+        rows, old = new[:, k, :nx, :ny], mem[:, k, :nx, :ny]
+        rows[MEM_LABEL_X], rows[MEM_LABEL_Y] = chx, chy
+        det = a11 * a22 - a12 * a21
+        F11, F12, F21, F22 = a22 / det, -a12 / det, -a21 / det, a11 / det
+        a1, a2, _, _ = principal_stretches_2d(F11, F12, F21, F22, lam)
+        if vm:
+            from chemomech.plasticity import PlasticHistory, von_mises_stress
+
+            xk = x0 + (np.arange(nx) + (0.0 if k == XFACES else 0.5)) * dx
+            yk = y0 + (np.arange(ny) + (0.0 if k == YFACES else 0.5)) * dy
+            xx, yy = np.meshgrid(xk, yk, indexing="ij")
+            ex, ey = chx - old[MEM_LABEL_X], chy - old[MEM_LABEL_Y]
+            look = _bilinear_numpy(mem[[MEM_PLASTIC_1, MEM_PLASTIC_2, MEM_CUMULATIVE], k],
+                                   xx + F11 * ex + F12 * ey, yy + F21 * ex + F22 * ey, k, x0, y0, dx, dy)
+            _, s1, s2, h = von_mises_stress(a1, a2, PlasticHistory(*look, np.zeros(a1.shape, dtype=bool)),
+                                            p[_SY], p[_GP])
+            rows[MEM_PLASTIC_1], rows[MEM_PLASTIC_2], rows[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
+        if lagged:
+            if not vm:
+                mb = membrane_numpy(a1, a2, p)   # its s0_rr, s0_tt: the flat pre-stress
+                s1, s2 = mb["s0_rr"], mb["s0_tt"]
+            flags = wrinkle_regime(s1, s2, p[_SC])
+            rows[MEM_WRINKLED], rows[MEM_ZIGZAG] = flags.wrinkled, flags.zigzag
+    return new
+
+
+def initial_memory(data, dx, dy, x0, y0, p):
+    """The memory at the initial state: zero history, the labels and the regime flags of the initial
+    state (as the Lagrangian solver's `update_regime` at tau = 0)."""
+    n, m = data[0].shape
+    shape = (MEMORY_ROWS, 3, n + 1, m + 1)
+    return update_memory(np.ascontiguousarray(data), float(dx), float(dy), float(x0), float(y0), p,
+                         np.zeros(shape), np.zeros(shape))
+
+
+def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work, mem=None, new=None):
+    """`steps` explicit Euler steps in place, data <- data + dt f(data) (f = `cartesian_rate_memory`).
 
     The update of py-pde's fixed-step Euler stepper (`state + dt * rhs`). A Python loop around the
     compiled rate: the loop compiled with the rate cost ~5 s more of cold compilation (numba
     re-optimises the linked kernel in every entry point) and ran no faster (the rate is > 99 %
     of a step; measured at 44 x 44 cells). Stops before applying a non-finite rate; returns
-    (steps done, time reached), time reached t + i dt as py-pde counts it.
+    (steps done, time reached), time reached t + i dt as py-pde counts it. `mem` (with a scratch
+    `new` of its shape): the memory carried with the material, refreshed in place after every
+    step (each step is accepted: `update_memory`); None when the physics needs none.
     """
+    none = mem is None
+    if none:
+        mem = no_memory()
     for i in range(steps):
-        cartesian_rate_numba(data, dx, dy, x0, y0, p, work)
+        cartesian_rate_memory(data, dx, dy, x0, y0, p, work, mem)
         # a finite sum means every entry is finite (a nan or inf makes it non-finite); a sum that
         # overflows is checked entry by entry
         if not np.isfinite(work.sum()) and not np.isfinite(work).all():
             return i, t + i * dt
         data += dt * work
+        if not none:
+            mem[...] = update_memory(data, dx, dy, x0, y0, p, mem, new)
     return steps, t + steps * dt

@@ -219,6 +219,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                              "transport) for von Mises plasticity and the previous-step regime",
                              hint="their memory is carried with the material and refreshed at the accepted "
                                   "steps of the banded LSODA driver only")
+    if grid == "cartesian" and (params.plasticity == "von-mises" or (params.wrinkling and wrinkle_regime == "previous")) \
+            and not (backend == "numba" and integrator_asked is None and method in ("explicit", "runge-kutta")):
+        raise ParameterError("method", method, "'explicit' or 'runge-kutta' with backend='numba' and no integrator "
+                             "for von Mises plasticity and the previous-step regime on the cartesian grid",
+                             hint="their memory is carried with the material and refreshed at the accepted steps "
+                                  "of the compiled Euler loop and of scipy's RK23 only")
     if interface_width is not None:
         check_positive("interface_width", interface_width)
     if domain is not None:
@@ -551,8 +557,13 @@ def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
     the saved times accumulated as py-pde's `ConstantInterrupts` does. So the two paths give the
     same saved states up to the rounding of numba's rhs against numpy's (tests/test_eulerian_cartesian.py).
     A non-finite rate stops the run with `ConvergenceError` at the step where it appeared.
+
+    Physics with a memory carried with the material (von Mises plasticity, the previous-step regime;
+    `eulerian.cartesian`, "History"): every Euler step is accepted, so the memory is refreshed after
+    each one (`eulerian.cartesian.update_memory`) and is the accepted state's at the only rate
+    evaluation of the next step, as in the Lagrangian solver.
     """
-    from .cartesian import cartesian_euler_steps
+    from .cartesian import cartesian_euler_steps, has_memory, initial_memory
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -560,23 +571,25 @@ def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
     p = eq.constants.copy()
     data = np.ascontiguousarray(state.data)
     work = np.empty_like(data)
+    mem = initial_memory(data, dx, dy, x0, y0, p) if has_memory(p) else None
+    new = None if mem is None else np.empty_like(mem)
     atol_loop, atol_end = 0.5 * dt, 1e-6 * dt
     t, steps_done = 0.0, 0
-    _handle(health, state, data, t, 0.0, atol_loop)
+    _handle(health, state, data, t, 0.0, atol_loop, mem)
     t_save = _next_interrupt(0.0, save_every, t)
     while t < tau_end - atol_end:
         t_next = min(t_save, tau_end)
         steps = max(1, round((t_next - t) / dt))
         for first in range(0, steps, EULER_CHUNK):
             chunk = min(steps - first, EULER_CHUNK)
-            done, t_bad = cartesian_euler_steps(data, t + first * dt, chunk, dt, dx, dy, x0, y0, p, work)
+            done, t_bad = cartesian_euler_steps(data, t + first * dt, chunk, dt, dx, dy, x0, y0, p, work, mem, new)
             steps_done += done
             if done < chunk:
                 raise ConvergenceError("non-finite right-hand side (the explicit step blew up; a smaller dt "
                                        "is needed)", tau=t_bad)
         t = t + (steps - 1) * dt + dt  # py-pde's count of the time reached
         atol = atol_loop if t < tau_end - atol_end else atol_end
-        if _handle(health, state, data, t, t_save, atol):
+        if _handle(health, state, data, t, t_save, atol, mem):
             t_save = _next_interrupt(t_save, save_every, t)
     return {"rhs": steps_done, "steps": steps_done}
 
@@ -587,12 +600,17 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
     One `scipy.integrate.RK23` run from 0 to tau_end stepped from Python; the state at each saved
     time is its dense output (no restart), passed to `health`. A non-finite rate is replaced by
     1e20 so that the step fails the error test and is retried smaller (`pde_classes` 'reject').
+
+    Physics with a memory carried with the material (`eulerian.cartesian`, "History"): frozen at
+    each point during a step (all its stages and retries), refreshed at the accepted state before
+    the next step (`eulerian.cartesian.update_memory`), whose first stage is then re-evaluated with
+    it; a saved time inside a step is the dense output there, recorded with the step's memory.
     """
     from scipy.integrate import RK23
 
     from chemomech.results import save_times
 
-    from .cartesian import cartesian_rate_numba
+    from .cartesian import cartesian_rate_memory, has_memory, initial_memory, no_memory, update_memory
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -601,34 +619,44 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
     shape = state.data.shape
     work = np.empty(shape)
     counts = {"rhs": 0, "steps": 0, "rejected": 0}
+    memory = has_memory(p)
+    mem = initial_memory(state.data, dx, dy, x0, y0, p) if memory else no_memory()
+    new = np.empty_like(mem)
 
     def rate(t, y):
         counts["rhs"] += 1
-        out = cartesian_rate_numba(y.reshape(shape), dx, dy, x0, y0, p, work).ravel()
+        out = cartesian_rate_memory(y.reshape(shape), dx, dy, x0, y0, p, work, mem).ravel()
         if np.isfinite(out.sum()):  # a finite sum: every entry finite (no compiled guard: ~2 s less to compile)
             return out.copy()
         return np.where(np.isfinite(out), out, 1e20)
 
-    health.handle(state, 0.0)
+    health.handle(state, 0.0, mem if memory else None)
     solver = RK23(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol)
+    due = False   # the memory is refreshed at an accepted step's state just before the next step
     for t in save_times(tau_end, save_every)[1:]:
         while solver.t < t and solver.status == "running":
+            if due:
+                mem[...] = update_memory(solver.y.reshape(shape), dx, dy, x0, y0, p, mem, new)
+                # the first stage of the next step (RK23 reuses the last stage's rate) with the new memory
+                solver.f = rate(solver.t, solver.y)
             solver.step()
             counts["steps"] += 1
+            due = memory
         if solver.status == "failed":
             raise ConvergenceError("RK23 failed after the last saved state (step size too small)",
                                    tau=health.times[-1] if health.times else 0.0)
         y = solver.y if solver.t == t else solver.dense_output()(float(t))
         state.data[...] = y.reshape(shape)
-        health.handle(state, float(t))
+        health.handle(state, float(t), mem if memory else None)
     return counts
 
 
-def _handle(health, state, data, t, t_save, atol):
-    """Pass the state to `health` if `t` is past the saved time `t_save` within `atol` (py-pde's rule)."""
+def _handle(health, state, data, t, t_save, atol, mem=None):
+    """Pass the state (and its memory `mem`) to `health` if `t` is past the saved time `t_save` within
+    `atol` (py-pde's rule)."""
     if t > t_save - atol:
         state.data[...] = data
-        health.handle(state, t)
+        health.handle(state, t, mem)
         return True
     return False
 
@@ -661,8 +689,8 @@ def _check_implemented(params, grid, wrinkle_regime="current"):
               (params.plasticity or "deformation", "plasticity", params.plasticity, "None"))
     if wrinkle_regime == "previous" and params.wrinkling and "previous-regime" not in have:
         raise ParameterError("wrinkle_regime", wrinkle_regime, f"'current' on the {grid} grid",
-                             hint="the previous-step regime flags are carried with the material on the polar grid "
-                                  "only; the Lagrangian solver has them too")
+                             hint="the previous-step regime flags are carried with the material on the grids "
+                                  "that declare 'previous-regime'; the Lagrangian solver has them too")
     for name, pname, value, allowed in checks:
         on = value is not None and (pname != "critical_stress" or math.isfinite(value))
         if on and name not in have:
