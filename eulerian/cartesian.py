@@ -125,7 +125,8 @@ from .polar import _limited_slope
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
            "reference_radius", "cartesian_euler_steps", "film_law_numpy", "principal_stretches_2d", "PHYSICS",
-           "cartesian_rate_memory", "update_memory", "update_memory_numpy", "initial_memory", "no_memory",
+           "cartesian_rate_memory", "update_memory", "update_memory_numpy", "initial_memory", "initial_memory_numpy",
+           "no_memory",
            "MEMORY_ROWS"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
@@ -757,7 +758,9 @@ def cartesian_measure(grid, p):
 
         X, Y = data[0], data[1]
         a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
-        phi, rho, *_ = film_law_numpy(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps, centres, p)
+        # phi and rho do not depend on the law's history: a zero one stands in for von Mises
+        hist = np.zeros((MEMORY_ROWS,) + X.shape) if p[_PL] == _VON_MISES else None
+        phi, rho, *_ = film_law_numpy(a11, a12, a21, a22, X, Y, np.exp(data[2]), eps, centres, p, hist)
         det = a11 * a22 - a12 * a21
         radii, widths, edges = [], [], []
         for k, a in rays:
@@ -1059,6 +1062,12 @@ def initial_memory(data, dx, dy, x0, y0, p):
     shape = (MEMORY_ROWS, 3, n + 1, m + 1)
     return update_memory(np.ascontiguousarray(data), float(dx), float(dy), float(x0), float(y0), p,
                          np.zeros(shape), np.zeros(shape))
+
+
+def initial_memory_numpy(data, dx, dy, x0, y0, p):
+    """`initial_memory` by the numpy reference (`update_memory_numpy` from a zero memory)."""
+    n, m = data[0].shape
+    return update_memory_numpy(data, dx, dy, x0, y0, p, np.zeros((MEMORY_ROWS, 3, n + 1, m + 1)))
 
 
 def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work, mem=None, new=None):

@@ -304,3 +304,166 @@ def test_muscl_interior_profiles_are_second_order():
              / np.nanmax(np.abs(_coarsen2(b[name].values[-1], kb)[sel]))
              for (a, ka), (b, kb) in (((runs[0], 1), (runs[1], 2)), ((runs[1], 2), (runs[2], 4)))]
         assert math.log2(d[0] / d[1]) > 1.6, (name, d)
+
+
+# --- history carried with the material (von Mises, previous-step regime) ----------------------------
+
+#: the memory physics: von Mises at the SI's sigma_Y0 = 0.2 (tests/test_eulerian_parity.py's row) and the
+#: script closure's previous-step regime on the early-wrinkling scene of `PHYSICS` (sigma_c = 0.5, xi = 4:
+#: the paper's xi = 36, sigma_c = 9 does not wrinkle by tau = 0.5, where the single-disc check stops)
+MEMORY = {
+    "von-mises": (ModelParameters(plasticity="von-mises", yield_stress=0.2), "current"),
+    "previous": (ModelParameters(friction=4.0, critical_stress=0.5, closure="script"), "previous"),
+}
+
+
+def _moved(data):
+    """`_disc_state` moved on by a smooth non-radial displacement (a state one step later, for the refresh)."""
+    d = data.copy()
+    d[0] = d[0] * 1.02 + 0.01 * np.sin(d[1])
+    d[1] = d[1] + 0.01 * np.sin(d[0])
+    return d
+
+
+def test_history_refresh_carries_the_history_with_the_material():
+    """The numpy refresh (`update_memory_numpy`) moves the von Mises history with the reference map.
+
+    Refreshing at the same state is the identity (the history is its own return's fixed point, to
+    rounding). After a translation of the state by k = 1, 2 whole cells along x (chi(x) -> chi(x - u),
+    so the history should move k cells with it), the refreshed history at the interior cells and
+    x-faces equals the old one k cells back up to the departure point's error, second order in u
+    (x* = x + F (chi - chi_old), F the new inverse gradient): measured 6.8e-3 and 3.2e-2 of the
+    eps_bar_p maximum 1.67 at k = 1, 2 (ratio 4.7), against 0.41 and 0.78 had the history stayed at its
+    lab point. Bounds: a tenth of the frozen error, and a ratio > 3 (second order, not first)."""
+    from eulerian.cartesian import CELLS, MEM_CUMULATIVE, MEM_PLASTIC_1, XFACES, update_memory_numpy
+    from eulerian.model import pack_parameters
+
+    g, data = _disc_state()
+    h = g.discretization[0]
+    p = pack_parameters(MEMORY["von-mises"][0], 0.3)
+    m0 = update_memory_numpy(data, h, h, -2.5, -2.5, p, np.zeros((7, 3, 31, 31)))
+    assert np.max(m0[MEM_CUMULATIVE]) > 1.0                                   # the disc has yielded
+    np.testing.assert_allclose(update_memory_numpy(data, h, h, -2.5, -2.5, p, m0), m0, rtol=0, atol=1e-12)
+    for s in (CELLS, XFACES):
+        for row in (MEM_PLASTIC_1, MEM_CUMULATIVE):
+            moved, frozen = [], []
+            for k in (1, 2):
+                m2 = update_memory_numpy(np.roll(data, k, axis=1), h, h, -2.5, -2.5, p, m0)
+                # interior: np.roll wraps the first k rows round, and their neighbours' differences
+                new, old, here = m2[row, s, k + 2:28, :30], m0[row, s, 2:28 - k, :30], m0[row, s, k + 2:28, :30]
+                moved.append(np.max(np.abs(new - old)))
+                frozen.append(np.max(np.abs(here - old)))
+            assert moved[0] < 0.1 * frozen[0] and moved[1] < 0.1 * frozen[1], (s, row, moved, frozen)
+            assert moved[1] / moved[0] > 3.0, (s, row, moved)
+
+
+def test_previous_regime_flags_are_the_last_refresh():
+    """numpy reference: with the previous-step regime the rate takes the flags of the memory, not of the
+    current state: flags refreshed at the undeformed disc (flat: no point is wrinkled) give the flat film's
+    rate at a wrinkled state, and flags refreshed at that state give the current-state closure's rate."""
+    from eulerian.cartesian import cartesian_rate_numpy, initial_memory_numpy
+    from eulerian.model import pack_parameters
+
+    g, data = _disc_state()
+    h = g.discretization[0]
+    prm, reg = MEMORY["previous"]
+    p_prev = pack_parameters(prm, 0.3, wrinkle_regime=reg)
+    p_now = pack_parameters(prm, 0.3)
+    X, Y = data[0], data[1]
+    flat_state = np.array([X, Y, np.zeros_like(X), np.ones_like(X), np.zeros_like(X)])
+    m_flat = initial_memory_numpy(flat_state, h, h, -2.5, -2.5, p_prev)
+    m_now = initial_memory_numpy(data, h, h, -2.5, -2.5, p_prev)
+    assert m_flat[0].max() == 0.0 and m_now[0].max() == 1.0   # no point wrinkled at rest; some are now
+    now = cartesian_rate_numpy(data, g, p_now)
+    np.testing.assert_array_equal(cartesian_rate_numpy(data, g, p_prev, m_now), now)
+    flat = cartesian_rate_numpy(data, g, pack_parameters(ModelParameters(friction=4.0), 0.3))
+    lagged = cartesian_rate_numpy(data, g, p_prev, m_flat)
+    scale = np.abs(now).reshape(5, -1).max(axis=1)[:, None, None]
+    # the flat flags switch the closure off: the flat film's rate to rounding (the same law, another call path)
+    assert np.max(np.abs(lagged - flat) / scale) < 1e-12
+    assert np.max(np.abs(now - flat) / scale) > 1e-3
+
+
+@pytest.mark.slow  # compiled kernel and refresh (cold compile ~30 s; < 0.5 s warm)
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
+@pytest.mark.parametrize("name", list(MEMORY))
+def test_memory_numba_agrees_with_numpy(name, transport):
+    """With a history present: the compiled refresh (`update_memory`) against the numpy one, and the
+    compiled rate (`cartesian_rate_memory`) against the numpy rate with that memory; the memory does
+    change the rate (von Mises: against a zero history; previous regime: flags of another state)."""
+    from eulerian.cartesian import (cartesian_rate_memory, cartesian_rate_numpy, initial_memory, update_memory,
+                                    update_memory_numpy)
+    from eulerian.model import pack_parameters
+
+    g, data = _disc_state()
+    h = g.discretization[0]
+    prm, reg = MEMORY[name]
+    p = pack_parameters(prm, 0.3, wrinkle_regime=reg, transport=transport)
+    m0 = initial_memory(data, h, h, -2.5, -2.5, p)
+    m0 = update_memory(data, h, h, -2.5, -2.5, p, m0, np.empty_like(m0))   # a history (von Mises yields)
+    d1 = _moved(data)
+    m1 = update_memory(d1, h, h, -2.5, -2.5, p, m0, np.empty_like(m0))
+    # the same arithmetic in two codes: rounding (measured 3e-15)
+    np.testing.assert_allclose(m1, update_memory_numpy(d1, h, h, -2.5, -2.5, p, m0), rtol=0, atol=1e-12)
+    ref = cartesian_rate_numpy(d1, g, p, m0)
+    fast = cartesian_rate_memory(d1, h, h, -2.5, -2.5, p, np.empty_like(d1), m0)
+    scale = np.abs(ref).reshape(5, -1).max(axis=1)[:, None, None]
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10   # as the other rate tests (measured 2e-12)
+    other = np.zeros_like(m0) if name == "von-mises" else initial_memory(np.array(
+        [data[0], data[1], 0 * data[2], 1 + 0 * data[3], 0 * data[4]]), h, h, -2.5, -2.5, p)
+    assert np.max(np.abs(cartesian_rate_numpy(d1, g, p, other) - ref) / scale) > 1e-3
+
+
+@pytest.mark.slow  # compiled kernel; ~10-40 s (explicit Euler with a refresh per step, 32 x 32, tau 0.5)
+@pytest.mark.parametrize("name", list(MEMORY))
+def test_single_disc_with_memory_matches_the_polar_grid(name):
+    """As `test_single_disc_matches_the_polar_grid` (dx 0.25, eps 0.3, tau 0.5, upwind on both grids, the
+    same tolerances: r_b within 1 %, its growth within 3 %), with the memory carried with the material on
+    both grids (polar: banded LSODA). Measured: von Mises -0.69 % (r_b), -0.32 % (growth), eps_bar_p max
+    4.34 against 4.36; previous regime -0.16 %, +2.4 % (as the current regime's -0.16 %, +2.4 %)."""
+    from eulerian import solve
+
+    prm, reg = MEMORY[name]
+    half, dx, eps, tau = 4.0, 0.25, 0.3, 0.5
+    dt = 4e-4 if prm.friction > 5 else 2e-4
+    cart = solve(prm, tau_end=tau, save_every=0.25, grid="cartesian", cells=int(round(2 * half / dx)), domain=half,
+                 transport="upwind", interface_width=eps, method="explicit", dt=dt, check_domain=False,
+                 mass_tolerance=0.1, wrinkle_regime=reg)
+    pol = solve(prm, tau_end=tau, save_every=0.25, grid="polar", cells=int(round(half / dx)), domain=half,
+                interface_width=eps, transport="upwind", integrator="banded", check_domain=False,
+                mass_tolerance=0.2, wrinkle_regime=reg)
+    rc, rp = cart["r_b"].values, pol["r_b"].values
+    assert abs(rc[-1] / rp[-1] - 1) < 0.01
+    assert abs((rc[-1] - rc[0]) / (rp[-1] - rp[0]) - 1) < 0.03
+    if name == "von-mises":
+        ec, ep = np.nanmax(cart["plastic_strain"].values[-1]), np.nanmax(pol["plastic_strain"].values[-1])
+        assert ec > 1.0 and abs(ec / ep - 1) < 0.03   # both yield, by as much (measured -0.4 %)
+    else:
+        assert cart.attrs["wrinkle_regime"] == "previous"
+        assert np.nanmax(cart["amplitude"].values[-1]) > 0 and np.nanmax(pol["amplitude"].values[-1]) > 0
+
+
+@pytest.mark.slow  # compiled kernel (cold compile)
+def test_memory_rk23_agrees_with_compiled_euler():
+    """Von Mises with scipy's RK23 (memory refreshed at its accepted steps, frozen at each point within a
+    step) against explicit Euler (refreshed every step) at a small step: both carry the history with the
+    material and tend to the flow rule as the step shrinks; they agree to the memory scheme's first-order
+    lag, measured 2e-4 relative in r_b (a bound of 2e-3, 10x)."""
+    from eulerian import solve
+
+    kw = dict(TINY, tau_end=0.2, save_every=0.1)
+    prm = MEMORY["von-mises"][0]
+    rk = solve(prm, **dict(kw, method="runge-kutta"))
+    eu = solve(prm, dt=2.5e-4, **kw)
+    assert rk.attrs["integrator"] == "scipy-rk23"
+    rb_rk, rb_eu = rk.variables["r_b"][1], eu.variables["r_b"][1]
+    assert np.max(np.abs(rb_rk / rb_eu - 1)) < 2e-3
+    assert np.nanmax(rk.variables["plastic_strain"][1][-1]) > 0.1   # it yields
+
+
+def test_memory_physics_refuses_the_py_pde_paths():
+    from chemomech import ParameterError
+    from eulerian import solve
+
+    with pytest.raises(ParameterError, match="method"):
+        solve(MEMORY["von-mises"][0], dt=5e-4, backend="numpy", **TINY)
