@@ -22,8 +22,46 @@ a2 in 'tt'), rotated back to the lab frame; gamma is then the law's vertical
 stretch, T = gamma sigma, and q_w >= 1 the closure's friction factor, its excess
 weighted by phi as on the polar grid (`eulerian.polar`). `film_law_numpy` is the
 readable reference (chemomech's array laws, `eulerian.polar.membrane_numpy`); the
-script closure takes its regime on the current state. Uniform growth is part of
-the growth law k_g. The flat incompressible film keeps the earlier kernel bit for bit.
+script closure takes its regime on the current state or, with ``wrinkle_regime='previous'``, the
+flags of the last accepted step; von Mises plasticity (``plasticity='von-mises'``) through
+`chemomech.kernels.von_mises_stress_k` from the history the material carries (see "History").
+Uniform growth is part of the growth law k_g. The flat incompressible film keeps the earlier
+kernel bit for bit.
+
+History (von Mises plasticity; the script closure's previous-step regime), as on the polar grid
+(`eulerian.polar`, "History") and in the Lagrangian solver, which freezes a memory per material
+point during each time step and refreshes it at the accepted state. Here the memory is stored at
+every point where the rate evaluates the film law (cells, x-faces, y-faces: shape
+(MEMORY_ROWS, 3, n + 1, m + 1)) with the material label chi each point held at the last refresh:
+
+* during a step it is frozen at the point (no lookup by label): the compiled explicit Euler loop
+  evaluates the rate once per step, at the state just refreshed, so there it is exactly the
+  Lagrangian scheme's memory (frozen during the step, the accepted state's); scipy's RK23 refreshes
+  at its accepted steps and re-evaluates the first stage with the new memory, its inner stages see
+  the memory at the lab point, which lags the material by dtau v . grad h (the order of the memory
+  scheme's own lag, as dtau -> 0 both vanish);
+* at the accepted state, `update_memory` gives each point the history its material carried: read
+  bilinearly (in the point set's own lattice) at the departure point x* = x + F (chi - chi_old),
+  chi_old(x*) = chi(x) to first order in the step (second-order error in the displacement,
+  tests/test_eulerian_cartesian.py), then returned (`von_mises_stress_k`, the Lagrangian
+  `PlasticLaw.update`; the return leaves the stress at that state unchanged), and the regime flags
+  of the flat pre-stress there (`film_regime_2d_k`; with von Mises, of its stress). Limits: the
+  flow rule as dtau -> 0 (the history D h/D tau = 0 between returns, each point's return at its
+  own stretches), the current-state closure for the flags; and the sharp limit of the diffuse
+  domain as eps -> 0, as for the other laws. No advected history field is added to the state (the
+  polar grid's reasons: transport would smear the kinks of the yield front);
+* the von Mises history is scalar in the principal frame of B: E^p_1 along the major stretch a1,
+  E^p_2 along the minor a2 (the 'rr', 'tt' roles of `film_stress_2d_k`), with E^p_zz = -E^p_1 -
+  E^p_2, as the polar and Lagrangian laws hold E^p_rr, E^p_tt in the radial/hoop axes. For a round
+  colony the principal frame is radial/hoop everywhere and the ordering a1 >= a2 is that of
+  a_rr, a_tt, so this is the polar history exactly (tests: r_b and eps_bar_p against the polar grid).
+  Off axisymmetry it assumes the plastic strain coaxial with B and drops the rotation of the
+  principal axes between refreshes (no tensor E^p is carried); where the ordering of a1, a2 flips
+  (a1 = a2 crossing, e.g. where two colonies meet) the history is assigned to the other axis. That
+  is a modelling limit for the merge scene with von Mises, not measured here.
+
+Friction-free (kinematic) runs are polar-only; the memory physics run with the compiled Euler loop
+and scipy's RK23 only (`eulerian.solver` refuses py-pde's steppers and the numpy backend for them).
 
 phi = (1 - tanh(d/eps))/2 with the local signed distance to the rim of the
 initial biofilm. The initial biofilm is a union of K inocula, discs of radius 1
@@ -105,7 +143,6 @@ as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape c
 formatting, once per literal (mode, k)), the film law called rather than inlined at its three
 call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
 (`cartesian_euler_steps`; compiled, it re-optimised the whole kernel in a second entry point, ~5 s).
-Friction-free (kinematic) runs are polar-only.
 """
 
 from __future__ import annotations

@@ -444,21 +444,25 @@ def test_single_disc_with_memory_matches_the_polar_grid(name):
 
 
 @pytest.mark.slow  # compiled kernel (cold compile)
-def test_memory_rk23_agrees_with_compiled_euler():
-    """Von Mises with scipy's RK23 (memory refreshed at its accepted steps, frozen at each point within a
-    step) against explicit Euler (refreshed every step) at a small step: both carry the history with the
-    material and tend to the flow rule as the step shrinks; they agree to the memory scheme's first-order
-    lag, measured 2e-4 relative in r_b (a bound of 2e-3, 10x)."""
+@pytest.mark.parametrize("name", list(MEMORY))
+def test_memory_rk23_agrees_with_compiled_euler(name):
+    """The memory physics with scipy's RK23 (memory refreshed at its accepted steps, frozen at each point
+    within a step) against explicit Euler (refreshed after every step) at 25 x below RK23's mean step
+    (as `test_scipy_rk23_agrees_with_compiled_euler`). Von Mises: measured 1.4e-5 relative in r_b (Euler's
+    own error 4e-6: halving its step moves it by that), held to that test's 1e-4. The previous regime
+    lags by one step by definition, and RK23's steps are 25 x longer: measured 1.4e-4, held to 1e-3."""
     from eulerian import solve
 
     kw = dict(TINY, tau_end=0.2, save_every=0.1)
-    prm = MEMORY["von-mises"][0]
-    rk = solve(prm, **dict(kw, method="runge-kutta"))
-    eu = solve(prm, dt=2.5e-4, **kw)
+    prm, reg = MEMORY[name]
+    rk = solve(prm, **dict(kw, method="runge-kutta"), wrinkle_regime=reg)
+    eu = solve(prm, dt=2.5e-4 if prm.friction > 5 else 1.25e-4, **kw, wrinkle_regime=reg)
     assert rk.attrs["integrator"] == "scipy-rk23"
     rb_rk, rb_eu = rk.variables["r_b"][1], eu.variables["r_b"][1]
-    assert np.max(np.abs(rb_rk / rb_eu - 1)) < 2e-3
-    assert np.nanmax(rk.variables["plastic_strain"][1][-1]) > 0.1   # it yields
+    assert np.max(np.abs(rb_rk / rb_eu - 1)) < (1e-4 if name == "von-mises" else 1e-3)
+    assert rb_rk[-1] > rb_rk[0] + 0.005   # it grew
+    if name == "von-mises":
+        assert np.nanmax(rk.variables["plastic_strain"][1][-1]) > 0.1   # it yields
 
 
 def test_memory_physics_refuses_the_py_pde_paths():
