@@ -224,8 +224,8 @@ def test_bad_input_raises_parameter_error():
         solve(XI20, tau_end=3.0, domain=3.0)  # r_b(3) ~ 4 would not fit
     with pytest.raises(ParameterError, match="grid"):
         solve(XI20, grid="spherical")
-    with pytest.raises(ParameterError, match="plasticity"):   # the history is carried on the polar grid only
-        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), grid="cartesian", tau_end=0.5)
+    with pytest.raises(ParameterError, match="method"):   # Cartesian: carried by the compiled Euler / RK23 steps
+        solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), grid="cartesian", tau_end=0.5, method="BDF")
     with pytest.raises(ParameterError, match="integrator"):   # ... by the banded driver's accepted steps
         solve(ModelParameters(plasticity="von-mises", yield_stress=0.2), tau_end=0.5, integrator="py-pde")
     with pytest.raises(ParameterError, match="integrator"):
