@@ -565,6 +565,17 @@ _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _von_mises_pt(F11, F12, F21, F22, lam, h1, h2, hc, p, closure, wrinkled, zigzag):
+    """gamma, T (xx, xy, yy) and q_w of the von Mises film from the frozen history (h1, h2, hc) in the
+    principal frame of B (`von_mises_stress_k` at a1, a2, the closure, rotated back as `film_stress_2d_k`)."""
+    a1, a2, cs, sn = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+    g, s1, s2, _, _, _, _ = von_mises_stress_k(a1, a2, h1, h2, hc, p[_SY], p[_GP])
+    r1, r2, _, _, qf, _ = wrinkle_closure_k(s1, s2, g, p[_SC], p[_B], closure, wrinkled, zigzag)
+    Txx, Txy, Tyy = rotate_2d_k(g * r1, g * r2, cs, sn)
+    return g, Txx, Txy, Tyy, qf
+
+
+@nb.njit(cache=True, error_model="numpy")
 def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
     """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` at point (k, i, j).
 
@@ -585,11 +596,9 @@ def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
         zigzag = mem[MEM_ZIGZAG, k, i, j] != 0.0
     det = a11 * a22 - a12 * a21
     if p[_PL] == _VON_MISES:
-        a1, a2, cs, sn = principal_stretches_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
-        g, s1, s2, _, _, _, _ = von_mises_stress_k(a1, a2, mem[MEM_PLASTIC_1, k, i, j], mem[MEM_PLASTIC_2, k, i, j],
-                                                   mem[MEM_CUMULATIVE, k, i, j], p[_SY], p[_GP])
-        r1, r2, _, _, qf, _ = wrinkle_closure_k(s1, s2, g, p[_SC], p[_B], closure, wrinkled, zigzag)
-        Txx, Txy, Tyy = rotate_2d_k(g * r1, g * r2, cs, sn)
+        g, Txx, Txy, Tyy, qf = _von_mises_pt(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, mem[MEM_PLASTIC_1, k, i, j],
+                                             mem[MEM_PLASTIC_2, k, i, j], mem[MEM_CUMULATIVE, k, i, j], p, closure,
+                                             wrinkled, zigzag)
     else:
         g, Txx, Txy, Tyy, _, _, qf, _ = film_stress_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law,
                                                          p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
