@@ -143,6 +143,10 @@ as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape c
 formatting, once per literal (mode, k)), the film law called rather than inlined at its three
 call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
 (`cartesian_euler_steps`; compiled, it re-optimised the whole kernel in a second entry point, ~5 s).
+The memory (von Mises branch, `_von_mises_pt`, and the frozen flags) added ~3.5 s (~25 %) to the
+cold first solve (friction 20, 16 x 16 cells, domain 4.8, tau 0.2, empty caches, process CPU time:
+13.2 s before, 17.0 s after, means of 4 and 6 runs alternated side by side, load average ~2.5,
+run-to-run spread +-2 s); the compiled refresh `update_memory` compiles only for the memory physics.
 """
 
 from __future__ import annotations

@@ -7,6 +7,10 @@
   laws in the principal frame) and the numba kernel (`chemomech.kernels.film_stress_2d_k`) give the
   same rate per physics; a single disc on the Cartesian grid matches the polar run at the same
   (dx, eps) per physics.
+* History carried with the material (von Mises, previous-step regime): the numpy refresh moves the
+  history with the reference map (second order in the displacement) and the rate reads the frozen
+  flags; compiled and numpy refresh and rate agree; a single disc matches the polar grid; RK23
+  agrees with the compiled Euler loop.
 
 Every test here but the numpy-only ones uses the compiled Cartesian kernel, whose cold compilation
 takes ~1 min (a few seconds warm): they are marked slow, as tests/test_eulerian.py marks its own.
