@@ -116,7 +116,7 @@ FAMILY_SPECS = {
         base={}, ladder=tuple(dict(nodes=n, rtol=t) for n in (21, 41, 61, 101, 161, 241)
                               for t in (1e-3, 1e-4, 3e-5, 1e-5)),
         reference=dict(nodes=801, rtol=1e-7), quick_ladder=(dict(nodes=21, rtol=1e-3), dict(nodes=101, rtol=1e-3)),
-        quick_reference=dict(nodes=201, rtol=1e-6), row_keys=("nodes", "rtol")),
+        quick_reference=dict(nodes=161, rtol=1e-5), row_keys=("nodes", "rtol")),
     "lagrangian-wrinkled": Family(
         key="lagrangian-wrinkled", name="Lagrangian, wrinkled (Fig. 4C: xi = 36, sigma_c = 9, script closure, tau 0-6)",
         table="lagrangian", task="wrinkled_point", base={},
@@ -146,7 +146,7 @@ FAMILY_SPECS = {
         # 0.0125, dz 0.0075, ratio 1.04) did not finish within an hour on the shared 2-core machine
         reference=dict(dr=0.025, dz=0.015, ratio=1.08, rtol=3e-5, dz_max=0.05, dr_max=0.5),
         quick_ladder=_spacings([(0.2, 0.16)], (1e-2, 3e-3)), quick_reference=dict(dr=0.1, dz=0.08, ratio=1.15, rtol=1e-3),
-        quick_base=dict(tau_end=2.0), row_keys=("dr", "dz", "ratio", "rtol", "dz_max")),
+        quick_base=dict(tau_end=1.0), row_keys=("dr", "dz", "ratio", "rtol", "dz_max")),
     "nutrient3d-B": Family(
         key="nutrient3d-B", name="nutrient3d, model B (thin agar, (r, z) FiPy), tau 0-5", table="nutrient3d",
         task="nutrient3d_point", base=dict(model="B", geometry="axisymmetric"),
@@ -186,7 +186,7 @@ FAMILY_SPECS = {
         reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
         # quick: MUSCL only; the upwind scheme's py-pde LSODA took 5-10 s even at dx = 0.1 (2-core VM)
         quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0)),
-        quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
+        quick_reference=dict(tau_end=0.5, nodes=201, rtol=1e-6),
         quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
     "eulerian-cartesian": Family(
@@ -309,11 +309,12 @@ def _mesh_family(cache, quick, progress, scheduler=None):
     """The genuinely 3D FiPy mesh against the axisymmetric (r, z) model, model C to tau = 1."""
     from comparisons.studies import nutrient3d_point
 
-    ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, rtol=1e-4, tau_end=1.0)
+    tau_end = 0.5 if quick else 1.0
+    ref = dict(model="C", geometry="axisymmetric", dr=0.025, dz=0.0125, rtol=1e-4, tau_end=tau_end)
     if quick:
         ref.update(dr=0.1, dz=0.05, rtol=1e-3)
     spacings = [(0.2, 0.1)] if quick else [(0.2, 0.1), (0.1, 0.05), (0.07, 0.035)]
-    settings = [dict(model="C", geometry=g, dr=a, dz=b, rtol=1e-3, tau_end=1.0)
+    settings = [dict(model="C", geometry=g, dr=a, dz=b, rtol=1e-3, tau_end=tau_end)
                 for g in ("box", "axisymmetric") for a, b in spacings]
     res = run_sweep(nutrient3d_point, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
                     progress=progress, desc="3D mesh vs axisymmetric")
@@ -323,7 +324,8 @@ def _mesh_family(cache, quick, progress, scheduler=None):
         err = _nutrient_error(r, r_ref)
         points.append(dict(settings=s, error=err, wall=r["wall"], status=r["status"], default=False,
                            marker="s" if s["geometry"] == "box" else "o"))
-    return dict(name="nutrient3d: 3D Grid3D mesh (squares) vs axisymmetric (r, z) (circles), model C, tau 0-1",
+    return dict(name="nutrient3d: 3D Grid3D mesh (squares) vs axisymmetric (r, z) (circles), model C, "
+                f"tau 0-{tau_end:g}" + (" [quick]" if quick else ""),
                 reference=f"axisymmetric, dr {ref['dr']:g}, dz {ref['dz']:g}, rtol {ref['rtol']:g}",
                 metric="max rel. error of r_b(tau), c(0,0,tau>0)", points=points)
 
