@@ -358,6 +358,7 @@ def test_physics_agrees_with_lagrangian_coarse(case):
         assert np.max(np.abs(last_e["amplitude"].values[inside] - ref)) < 0.02 * ref.max()
 
 
+@pytest.mark.slow  # ~4 s (py-pde's LSODA); the default suite checks the upwind rate (test_numpy_and_numba_rhs_agree)
 def test_earlier_scheme_stays_selectable():
     """transport='upwind' is the earlier default (dr = 0.02, eps = 2 dr, py-pde's LSODA)."""
     ds = solve(XI20, tau_end=0.2, save_every=0.1, cells=50, domain=2.0, transport="upwind")

@@ -40,7 +40,10 @@ def _interrupt(tmp_path, args, marker, sig, timeout=120.0):
 LAGRANGIAN = ["lagrangian", "--nodes", "201", "--fixed-step", "2e-5", "--tau-end", "6"]
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+# SIGTERM through the Lagrangian run is slow-only: the default suite sends SIGTERM to nutrient3d below,
+# through the same handler (the CLI turns SIGTERM into KeyboardInterrupt), and SIGINT here
+@pytest.mark.parametrize("sig", [signal.SIGINT, pytest.param(signal.SIGTERM, marks=pytest.mark.slow)],
+                         ids=["SIGINT", "SIGTERM"])
 def test_lagrangian_interrupt(tmp_path, sig):
     code, err, files = _interrupt(tmp_path, LAGRANGIAN, "lagrangian", sig)
     assert code == 130, err[-300:]
