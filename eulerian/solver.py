@@ -105,9 +105,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         Physical parameters (default `ModelParameters()`, xi = 20): the incompressible or
         compressible (``poisson_ratio``) law, deformation-theory plasticity, normalised or
         uniform growth, wrinkling with either closure (``critical_stress``, ``closure``) and von
-        Mises plasticity (its history carried with the material; banded integrator) on the
-        polar grid; the Cartesian grid implements what `eulerian.cartesian` declares. A finite
-        ``growth_until`` raises `ParameterError`.
+        Mises plasticity (its history carried with the material: on the polar grid with the
+        banded integrator, on the Cartesian grid with its compiled explicit Euler or scipy RK23
+        paths; `eulerian.polar` and `eulerian.cartesian`, "History"). A finite ``growth_until``
+        raises `ParameterError`.
     tau_end : float
         Final time (> 0; units tau_0 = 10 h).
     save_every : float
@@ -168,9 +169,9 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
     wrinkle_regime : {'current', 'previous'}
         Where the script closure takes its regime test (as the Lagrangian solver's option):
-        on the current state, or on the last accepted step (polar grid, banded integrator:
-        flags frozen during each LSODA step and refreshed at its accepted state, see
-        `eulerian.polar`, "History"); reported stresses, amplitude and shape are the current
+        on the current state, or on the last accepted step (flags frozen during each accepted
+        step and refreshed at its end: the polar grid's banded integrator, the Cartesian grid's
+        explicit Euler and RK23 paths; see "History" in `eulerian.polar`, `eulerian.cartesian`); reported stresses, amplitude and shape are the current
         state's, as the Lagrangian solver reports them.
 
     Returns
