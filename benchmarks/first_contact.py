@@ -80,6 +80,10 @@ def commands(kind: str, tree: Path, out: Path, baseline: bool):
     return [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], tree, env
 
 
+#: the trees whose command failed in this invocation (their rows say so)
+FAILED = set()
+
+
 def timed(argv, cwd, env, tmp: Path) -> float:
     fresh = Path(tempfile.mkdtemp(dir=tmp))
     for cache in Path(cwd).rglob("__pycache__"):
@@ -88,9 +92,12 @@ def timed(argv, cwd, env, tmp: Path) -> float:
     t0 = time.perf_counter()
     res = subprocess.run(argv, cwd=cwd, env=full, capture_output=True, text=True)
     wall = time.perf_counter() - t0
-    if res.returncode != 0:
-        tail = (res.stdout + res.stderr).strip().splitlines()[-5:]
-        raise SystemExit(f"command failed ({res.returncode}): {' '.join(map(str, argv))}\n" + "\n".join(tail))
+    if res.returncode != 0:  # reported with its wall: a failing side is still timed, and named
+        lines = (res.stdout + res.stderr).strip().splitlines()
+        tail = [ln for ln in lines if "FAILED" in ln or "Error" in ln][-8:] or lines[-5:]
+        print(f"command failed ({res.returncode}) in {cwd}: {' '.join(map(str, argv))}\n  " + "\n  ".join(tail),
+              flush=True)
+        FAILED.add(str(cwd))
     return wall
 
 
@@ -116,8 +123,10 @@ def main(argv=None):
             now, old = statistics.median(walls["now"]), statistics.median(walls["base"])
             ok = "meets" if now <= BARS[kind] else "MISSES"
             rows.append((kind, now, old))
+            failed = [lb for lb, t in (("now", ROOT), ("baseline", base)) if str(t) in FAILED]
             print(f"{LABELS[kind]:<44} now {now:8.2f} s   baseline {old:8.2f} s   ratio {now / old:6.3f}   "
-                  f"bar {BARS[kind]:g} s: {ok}", flush=True)
+                  f"bar {BARS[kind]:g} s: {ok}" + (f"   (FAILED: {', '.join(failed)})" if failed else ""), flush=True)
+            FAILED.clear()
     finally:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=False)
         shutil.rmtree(tmp, ignore_errors=True)
