@@ -636,6 +636,21 @@ def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     return cartesian_rate_memory(data, dx, dy, x0, y0, p, out, np.zeros((MEMORY_ROWS, 3, 1, 1)))
 
 
+@register_jitable
+def _cell_gradients_nb(Xg, Yg, dx, dy, n, m):
+    """Loop form of `_cell_gradients`: grad chi = A (rows xx, xy, yx, yy) at the n x m cells by central
+    differences of the padded reference map Xg, Yg (one ghost layer); shared by the rate and the
+    memory refresh."""
+    A = np.empty((4, n, m))
+    for i in range(n):
+        for j in range(m):
+            A[0, i, j] = (Xg[i + 2, j + 1] - Xg[i, j + 1]) / (2 * dx)
+            A[1, i, j] = (Xg[i + 1, j + 2] - Xg[i + 1, j]) / (2 * dy)
+            A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
+            A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
+    return A
+
+
 @nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`).
@@ -653,16 +668,12 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
     Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
     cg = _pad_nb(c, 2, 1)
-    A = np.empty((4, n, m))
+    A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
     phi = np.empty((n, m))
     rho = np.empty((n, m))
     qw = np.empty((n, m))
     for i in range(n):
         for j in range(m):
-            A[0, i, j] = (Xg[i + 2, j + 1] - Xg[i, j + 1]) / (2 * dx)
-            A[1, i, j] = (Xg[i + 1, j + 2] - Xg[i + 1, j]) / (2 * dy)
-            A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
-            A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
             ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
                                              np.exp(q[i, j]), eps, centres, p, mem, 0, i, j)
             phi[i, j] = ph
@@ -981,13 +992,7 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
     X, Y, q = data[0], data[1], data[2]
     n, m = X.shape
     Xg, Yg, qg = _pad_nb(X, 0, 1), _pad_nb(Y, 0, 1), _pad_nb(q, 1, 1)
-    A = np.empty((4, n, m))
-    for i in range(n):
-        for j in range(m):
-            A[0, i, j] = (Xg[i + 2, j + 1] - Xg[i, j + 1]) / (2 * dx)
-            A[1, i, j] = (Xg[i + 1, j + 2] - Xg[i + 1, j]) / (2 * dy)
-            A[2, i, j] = (Yg[i + 2, j + 1] - Yg[i, j + 1]) / (2 * dx)
-            A[3, i, j] = (Yg[i + 1, j + 2] - Yg[i + 1, j]) / (2 * dy)
+    A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
     A0g, A1g, A2g, A3g = _pad_nb(A[0], 1, 1), _pad_nb(A[1], 1, 1), _pad_nb(A[2], 1, 1), _pad_nb(A[3], 1, 1)
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     vm = p[_PL] == _VON_MISES

@@ -1,6 +1,8 @@
 """The Lagrangian solver with both wrinkling closures: flat until onset, onset where the flat run first
 reaches sigma_c, slower expansion after it, the invariants, the Jacobian, and the previous-step regime."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -70,14 +72,27 @@ def test_relaxed_stresses_obey_the_closure_invariants(wrinkled):
     assert np.all(S[k][x < zig - 0.05] > 0) and np.all(S[k][x > zig + 0.05] == 0)
 
 
-@pytest.mark.parametrize("closure, regime", [("script", "current"), ("script", "previous"), ("si", "current")])
-def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime):
+@functools.lru_cache(maxsize=None)
+def _wrinkled_end_state(closure):
+    """The state (r, lambda_g, c interleaved) at tau = 1.4 of a 15-node wrinkled run: wrinkled, zigzag
+    and flat elements side by side (shared by the Jacobian tests; the run does not depend on the regime)."""
     p = ModelParameters(friction=XI, critical_stress=SC, closure=closure)
     ds = solve(p, tau_end=1.4, save_every=1.4, nodes=15, grading=20.0)
+    return p, np.stack([ds[k].values[-1] for k in ("r", "growth_stretch", "c")], axis=1).ravel()
+
+
+def _wrinkled_model(closure, regime):
+    """`ForceBalanceModel` on that state, its regime flags set from it; returns (model, y)."""
+    p, y = _wrinkled_end_state(closure)
     model = ForceBalanceModel(graded_mesh(15, 20.0), p, p.growth_law(), wrinkle_regime=regime)
-    y = np.empty(model.n)
-    y[0::3], y[1::3], y[2::3] = (ds[k].values[-1] for k in ("r", "growth_stretch", "c"))
+    y = y.copy()
     model.update_regime(y)
+    return model, y
+
+
+@pytest.mark.parametrize("closure, regime", [("script", "current"), ("script", "previous"), ("si", "current")])
+def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime):
+    model, y = _wrinkled_model(closure, regime)
     Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
     phase = model._closure(Frr, Ftt, lm)[3].phase
     assert (phase == 1).any() and (phase == 2).any() and (phase == 0).any()
@@ -101,12 +116,7 @@ def test_jacobian_evaluates_the_closure_once_and_its_stress_is_the_rhs_stress(cl
     """One closure call per Jacobian (it was three), with S_rr, S_tt, q bitwise those of the right-hand side."""
     import lagrangian.model as lm_mod
 
-    p = ModelParameters(friction=XI, critical_stress=SC, closure=closure)
-    ds = solve(p, tau_end=1.4, save_every=1.4, nodes=15, grading=20.0)
-    model = ForceBalanceModel(graded_mesh(15, 20.0), p, p.growth_law(), wrinkle_regime=regime)
-    y = np.empty(model.n)
-    y[0::3], y[1::3], y[2::3] = (ds[k].values[-1] for k in ("r", "growth_stretch", "c"))
-    model.update_regime(y)
+    model, y = _wrinkled_model(closure, regime)
     Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
     calls = []
     real = lm_mod.wrinkle_closure
