@@ -419,10 +419,7 @@ def _point_sets(data, dx, dy):
     """
     X, Y, q = data[0], data[1], data[2]
     Xg, Yg, qg = _pad(X, 0), _pad(Y, 0), _pad(q, 1)
-    a11 = (Xg[2:, 1:-1] - Xg[:-2, 1:-1]) / (2 * dx)
-    a12 = (Xg[1:-1, 2:] - Xg[1:-1, :-2]) / (2 * dy)
-    a21 = (Yg[2:, 1:-1] - Yg[:-2, 1:-1]) / (2 * dx)
-    a22 = (Yg[1:-1, 2:] - Yg[1:-1, :-2]) / (2 * dy)
+    a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)
     cells = (a11, a12, a21, a22, X, Y, np.exp(q))
     # x-faces (n+1, m): compact d/dx, averaged d/dy
     a12g, a22g = _pad(a12, 1), _pad(a22, 1)
