@@ -69,8 +69,12 @@ def test_space_convergence_order_is_two(params):
 
 
 def test_time_convergence_order_deformation_theory_is_two():
+    """Fixed steps 0.04 ... 0.005 to tau = 3 on 26 nodes: r_b and sigma_tt(0) at order 2.
+
+    The time error does not depend on the grid here: measured slopes 2.18 and 1.93 at 26 nodes,
+    2.22 and 1.94 at 51 (successive differences within 4% of each other), at 60% of the CPU."""
     steps = (0.04, 0.02, 0.01, 0.005)
-    runs = [solve(DEF, nodes=51, fixed_step=dt, tau_end=3.0, save_every=3.0, rtol=1e-7) for dt in steps]
+    runs = [solve(DEF, nodes=26, fixed_step=dt, tau_end=3.0, save_every=3.0, rtol=1e-7) for dt in steps]
     d = np.abs(np.diff(np.array([_q(ds) for ds in runs]), axis=0))
     for k in range(2):
         assert abs(_slope(np.array(steps[:-1]), d[:, k]) - 2.0) < 0.3, d[:, k]

@@ -33,11 +33,14 @@ def test_wrinkling_kept_above_sigma_c():
 def test_kinematic_reduction_is_the_zero_friction_limit(monkeypatch):
     # uniform growth: the kinematic biofilm is the exact xi -> 0 limit of the force balance;
     # the difference must vanish at first order in xi
+    # 61 nodes (both runs of a check share the numerics): the differences are properties of the
+    # models, not of the grid; measured 1.981e-2, 6.515e-3, 2.240e-3 (slope 0.9464) at 61 nodes and
+    # 1.981e-2, 6.513e-3, 2.239e-3 (0.9464) at the kinematic row's 241, at half the CPU
     scene = Scene(params=ModelParameters(friction=0.0, uniform_growth=True), tau_end=2.0)
     xis, diffs = [1e-2, 3e-3, 1e-3], []
     for xi in xis:
         monkeypatch.setattr(scenes, "CHECK_FRICTION", xi)
-        ds = scenes.run_scene(scene, check=True, rtol=1e-8)
+        ds = scenes.run_scene(scene, check=True, rtol=1e-8, nodes=61)
         assert ds.attrs["model_mechanics"] == "kinematic"
         diffs.append(ds.attrs["check_r_b_difference"])
     np.testing.assert_allclose(ds["r_b"].values, np.exp(ds["tau"].values), rtol=1e-5)
