@@ -411,7 +411,9 @@ def test_memory_numpy_and_numba_agree(physics):
 
     params, regime = MEMORY_PHYSICS[physics]
     p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
-    s0 = _state(seed=0).data
+    # C-ordered, as the solver's refresh buffer (eulerian.solver); py-pde's `data` is a strided view of its
+    # ghost-padded array, which would compile update_memory a second time for that layout (~2 s cold)
+    s0 = np.ascontiguousarray(_state(seed=0).data)
     s1 = s0.copy()
     n = s0.shape[1]
     s1[0] = s0[0] * (1.0 + 0.03 * np.sin(np.linspace(0.0, 3.0, n)))   # the material moved (monotone map)

@@ -58,7 +58,10 @@ def test_space_convergence_order_is_two(params):
     ~1 (measured 0.9-1.1): the history has kinks where the yield and unloading fronts passed,
     and the nodal value interpolates it across them.
     """
-    q = np.array([_q(solve(params, nodes=n, rtol=1e-7, tau_end=2.0, save_every=2.0)) for n in (26, 51, 101, 201)])
+    # rtol 1e-6: the time error stays below the spatial differences; the slopes measured at rtol 1e-6 are
+    # those at 1e-7 to 0.011 (deformation 2.064, 1.962, 1.953 vs 2.062, 1.962, 1.953; von Mises 2.101,
+    # 0.893, 1.992 vs 2.090, 0.896, 1.992), at 30-45% of the CPU
+    q = np.array([_q(solve(params, nodes=n, rtol=1e-6, tau_end=2.0, save_every=2.0)) for n in (26, 51, 101, 201)])
     d = np.abs(np.diff(q, axis=0))
     h = 1.0 / np.array([25, 50, 100])
     for k, name in enumerate(("r_b", "sigma_tt(0)", "|sigma_tt|_2")):
