@@ -24,8 +24,11 @@ _FIRST_MODULES = ("test_fitting",)
 
 #: the tests that compile numba kernels of `eulerian` and `chemomech.kernels` (cache=True: the compiled
 #: code is written to __pycache__ and loaded, in ~1-2 s, by any later process). A cold compile takes
-#: ~10 s CPU per kernel signature (polar: the LSODA rate and, separately, py-pde's rhs; Cartesian), and
-#: the kernels share their chemomech leaves: two workers compiling at once compile the shared parts twice,
+#: 6-9 s CPU per kernel signature (measured: the polar LSODA rate, and py-pde's rhs, which compiles the
+#: polar rate again for its read-only arguments; the Cartesian rate likewise), and the kernels share
+#: their chemomech leaves: two workers compiling at once compile the shared parts twice (measured before
+#: this order: monod_k and growth_rate_k in both workers; with the leaves compiled first in the same
+#: process, the polar rate's cold compilation took 19.6 s instead of 33.4 s, wall, loaded machine),
 #: and a subprocess (tests/test_interrupts.py, the CLI tests) started before the cache is written compiles
 #: all of it again. So they run as one block at the head of the second worker's slice: the leaves
 #: (test_chemomech_kernels), the polar LSODA rate (the first Eulerian test of test_defaults), the rest of
