@@ -8,6 +8,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import matplotlib  # noqa: E402
+import pytest  # noqa: E402
 
 matplotlib.use("Agg")
 
@@ -48,6 +49,7 @@ def _compile_rank(nodeid):
     return None
 
 
+@pytest.hookimpl(trylast=True)   # after `-m` has deselected the slow tests: the slices are of what runs
 def pytest_collection_modifyitems(config, items):
     def module_name(item):
         module = getattr(item, "module", None)
