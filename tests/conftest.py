@@ -37,7 +37,8 @@ _FIRST_MODULES = ("test_fitting",)
 _COMPILE_BLOCK = (
     re.compile(r"test_chemomech_kernels\.py|chemomech/kernels\.py"),
     re.compile(r"test_defaults\.py::test_eulerian_polar"),
-    re.compile(r"eulerian(?!_cartesian)", re.IGNORECASE),   # test_eulerian*.py, eulerian/ doctests, CLI runs
+    # test_eulerian*.py, eulerian/ doctests, Eulerian CLI runs; the README's example runs the polar solver
+    re.compile(r"eulerian(?!_cartesian)|test_readme\.py", re.IGNORECASE),
     re.compile(r"cartesian", re.IGNORECASE),
 )
 
