@@ -112,11 +112,15 @@ class EulerianPolarPDE(_EulerianBase):
         p = self.constants.copy()
         mem = no_memory()   # py-pde's paths run the physics without a memory only (see `eulerian.solver`)
 
-        reject = self.on_nonfinite == "reject"
+        # numba freezes arrays a compiled closure captures as read-only constants, and a captured
+        # bool as a literal: each would be a new signature of the kernel (a second compile of the
+        # whole rate, 8-12 s cold). The closure passes writable C-contiguous copies and a run-time flag.
+        reject = np.array([self.on_nonfinite == "reject"])
 
         def rhs(data, t):
-            out = polar_rate_numba(data, dr, p, np.empty_like(data), mem)
-            return _guard_nonfinite(out, reject)
+            x = np.ascontiguousarray(data)
+            out = polar_rate_numba(x, dr, p.copy(), np.empty_like(x), mem.copy())
+            return _guard_nonfinite(out, reject[0])
 
         return rhs if self.python_caller else nb.njit(error_model="numpy")(rhs)
 
@@ -144,10 +148,11 @@ class EulerianCartesianPDE(_EulerianBase):
         x0, y0 = (float(a[0]) for a in grid.axes_bounds)
         p = self.constants.copy()
 
-        reject = self.on_nonfinite == "reject"
+        reject = np.array([self.on_nonfinite == "reject"])   # as on the polar grid: no new signatures
 
         def rhs(data, t):
-            out = cartesian_rate_numba(data, dx, dy, x0, y0, p, np.empty_like(data))
-            return _guard_nonfinite(out, reject)
+            x = np.ascontiguousarray(data)
+            out = cartesian_rate_numba(x, dx, dy, x0, y0, p.copy(), np.empty_like(x))
+            return _guard_nonfinite(out, reject[0])
 
         return rhs if self.python_caller else nb.njit(error_model="numpy")(rhs)
