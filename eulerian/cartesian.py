@@ -237,9 +237,6 @@ def inocula_centres(p):
     return out
 
 
-_centres_nb = nb.njit(cache=True)(inocula_centres)
-
-
 @register_jitable
 def _disc_distance(a11, a12, a21, a22, ux, uy):
     """d_k = (|u| - 1)/|A^T u/|u||, u = chi - c_k: the local signed distance to disc k's rim."""
@@ -659,8 +656,17 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
     muscl = p[_TR] != 0.0
-    centres = _centres_nb(p)
-    nk = centres.shape[0]
+    # the inocula centres (`inocula_centres`) read here rather than by a compiled call of their own
+    nk = 1 if p.shape[0] <= _NINO else int(p[_NINO])
+    centres = np.zeros((nk, 2))
+    if p.shape[0] > _NINO:
+        for k in range(nk):
+            centres[k, 0] = p[_NINO + 1 + 2 * k]
+            centres[k, 1] = p[_NINO + 2 + 2 * k]
+    # the point set of each film-law call as a run-time value: literal 0, 1, 2 would compile `_law_pt` three
+    # times (numba specialises a callee on literal integer arguments)
+    cells_k = n - n + CELLS
+    xfaces_k, yfaces_k = cells_k + XFACES, cells_k + YFACES
     # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
     X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
     Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
@@ -672,7 +678,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     for i in range(n):
         for j in range(m):
             ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                             np.exp(q[i, j]), eps, centres, p, mem, 0, i, j)
+                                             np.exp(q[i, j]), eps, centres, p, mem, cells_k, i, j)
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
@@ -686,7 +692,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
                 (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, 1, i, j)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, xfaces_k, i, j)
             Fxx[i, j] = ph * Sxx
             Fxy[i, j] = ph * Sxy
     Gxy = np.empty((n, m + 1))
@@ -697,7 +703,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
                 0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, 2, i, j)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, yfaces_k, i, j)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
     phig = _pad_nb(phi, 1, 1)
