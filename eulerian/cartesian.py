@@ -697,9 +697,11 @@ def _make_rate(flat):
         # times (numba specialises a callee on literal integer arguments)
         cells_k = n - n + CELLS
         xfaces_k, yfaces_k = cells_k + XFACES, cells_k + YFACES
-        # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
-        X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
-        Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
+        if flat:   # upwind only: the mechanics' pad (the inner layer of the two-layer pad, the same values)
+            Xg, Yg, qg = _pad_nb(X, 0, 1), _pad_nb(Y, 0, 1), _pad_nb(q, 1, 1)
+        else:      # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
+            X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
+            Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
         cg = _pad_nb(c, 2, 1)
         A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
         phi = np.empty((n, m))
