@@ -147,6 +147,14 @@ The memory (von Mises branch, `_von_mises_pt`, and the frozen flags) added ~3.5 
 cold first solve (friction 20, 16 x 16 cells, domain 4.8, tau 0.2, empty caches, process CPU time:
 13.2 s before, 17.0 s after, means of 4 and 6 runs alternated side by side, load average ~2.5,
 run-to-run spread +-2 s); the compiled refresh `update_memory` compiles only for the memory physics.
+Since then: `_law_pt` is compiled once (its point-set code was a literal 0, 1, 2 at the three call
+sites, and numba compiles a callee once per literal integer argument), the inocula centres are read
+in the kernel (no compiled call of their own), and the flat incompressible film with upwind transport
+(`is_flat`, the default scene) runs a kernel compiled from the same source without the film law's
+chain and the MUSCL reconstruction (`_make_rate`; bit for bit the all-physics kernel's values there,
+tests/test_eulerian_compile.py). The default scene's cold first solve (tau 0.1, empty caches, 5 runs
+alternated side by side, load average 7-9): compilation 19.1 s CPU (35.6 s wall) before, 10.6 s
+(19.1 s) after; with wrinkling (SI closure, the all-physics kernel) 19.6 s before, 17.7 s after (one run).
 """
 
 from __future__ import annotations

@@ -119,9 +119,21 @@ the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr
 `polar_rate_numba` is the compiled loop that the solver uses, `interleaved_rate` and
 `interleaved_jacobian` its forms for the stiff driver of `eulerian.solver`. Tests check
 that they agree (every physics, both transports) and the band against dense differences.
+
+Cold compilation: the rate and the banded Jacobian are one compiled entry (`_interleaved`; each
+compiled entry re-optimises and emits the whole rate it links), and the flat incompressible film
+without history (`is_flat`, the default scene) runs a variant compiled from the same source
+without the film-law chain (`_make_polar_rate`; bit for bit the all-physics kernel's values there,
+tests/test_eulerian_compile.py). Inlining the small helpers (``inline='always'``) was measured
+slower to compile than calling them (numba types an inlined body anew at every call site).
+Measured (numba's compile events, first solve of the default scene to tau = 0.5 with empty caches,
+5 runs alternated side by side, load average 7-9 on the 2 shared cores): compilation 12.0 s CPU
+(22.9 s wall) before, 6.9 s (12.2 s) after; von Mises (all-physics kernel) unchanged, 12.3 s.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba as nb
 import numpy as np
@@ -541,7 +553,7 @@ def polar_rate_numba(data, dr, p, out, mem):
 def is_flat(p) -> bool:
     """True for the flat incompressible film without history (`PACK`): the film law is
     `chemomech.kernels.incompressible_membrane_k` and q_w = 1, the default scene's physics."""
-    return bool(p[_PL] == 0.0 and p[_CMP] == 0.0 and p[_WR] == 0.0 and np.isinf(p[_SC]))
+    return bool(p[_PL] == 0.0 and p[_CMP] == 0.0 and p[_WR] == 0.0 and math.isinf(p[_SC]))
 
 
 def _make_polar_rate(flat):
