@@ -235,7 +235,11 @@ def lagrangian_series(*, friction=20.0, tau_end=3.0, save_every=0.5, nodes=801, 
 
 def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every=0.5, method=None, dt=None,
                    grid="polar", transport=None):
-    """One Eulerian run on a domain sized for tau_end with spacing dx and eps = eps_factor dx."""
+    """One Eulerian run on a domain sized for tau_end with spacing dx and eps = eps_factor dx.
+
+    ``dx`` is the cell size on both grids (polar: domain / cells; Cartesian: the side 2 domain / cells
+    of the square cells of [-domain, domain]^2, an even count), as ``dr`` of `eulerian.defaults.TABLE`.
+    """
     from chemomech import ConvergenceError, ModelParameters
     from eulerian import solve
     from eulerian.domain import required_domain
@@ -246,10 +250,11 @@ def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every
     eps = eps_factor * dx
     rb = expected_radius(p, tau_end)
     domain = required_domain(p, tau_end, eps, rb) + 4 * dx
-    cells = int(np.ceil(domain / dx))
+    per = 2 if grid == "cartesian" else 1  # cells per unit of domain / dx: the Cartesian domain is a half side
+    cells = per * int(np.ceil(domain / dx))
     t0 = time.perf_counter()
     try:
-        ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx, interface_width=eps,
+        ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx / per, interface_width=eps,
                    method=method, dt=dt, grid=grid, expected_radius=rb, transport=transport)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
