@@ -13,7 +13,9 @@ writes the chosen rows into the tables the code reads:
 
 * ``nutrient3d/defaults.json`` (rows B, C, 1d, plane);
 * the generated block of ``lagrangian/defaults.py`` (rows flat, wrinkled, kinematic = model A);
-* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one.
+* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one; a chosen
+  Eulerian point that names its transport scheme (``transport='muscl'`` or ``'upwind'``, the Cartesian
+  family's ladders) writes it into the row, which ``eulerian.defaults.DEFAULTS`` reads.
 
 Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
 machine (the load average is printed): the candidate points (meeting the target, within 3x of
@@ -176,13 +178,19 @@ def report(fam_spec, fam, front, chosen):
 
 def new_row(fam_spec, current, settings):
     """The table row of the chosen settings, under the table's names (row keys from the run; a row key
-    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept)."""
+    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept; an
+    Eulerian point's named transport scheme written into the row)."""
     names = dict(fam_spec.row_names)
     row = {names.get(k, k): v for k, v in current.items()}
     for k in fam_spec.row_keys:
         if k not in settings:
             row.pop(names.get(k, k), None)
     row.update(fam_spec.to_table(settings))
+    if fam_spec.table == "eulerian" and "transport" in settings:
+        # a ladder point of a named transport scheme (the Cartesian family runs MUSCL and upwind side by
+        # side): the row carries it, `eulerian.defaults.DEFAULTS` reads it (a point without one ran with
+        # the row's own transport, which the row keeps)
+        row["transport"] = settings["transport"]
     return row
 
 

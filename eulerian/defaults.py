@@ -16,11 +16,29 @@ MUSCL with eps = dx scores 3.0e-3 (dx 0.06, 0.25 s), 1.4e-3 (0.04, 0.44 s), 7.7e
 (1.9e-3 at dx 0.02, eps 0.04, 247 s). ``benchmarks/eulerian_bench.py --part compare``, every
 save tau = 0.1..3: r_b error 9.2e-4 at the chosen row, in 1.19 s against 106 s for the earlier
 default (load average 2.8).
+
+Cartesian row: not chosen yet; the table keeps the earlier setting (dr 0.08, eps 1.6 dr, upwind), which
+scored 1.2e-2 (upwind) and 1.3e-2 (MUSCL) against the 1e-2 target at tau = 0.5
+(`comparisons.studies.TARGETS['eulerian-cartesian']`). Cost law measured to tau = 3 (scipy's RK23,
+rtol 1e-5, eps = dr; 2-core machine shared with three other jobs, load average 6-9, process CPU
+times): at dr = 0.16 (78^2 cells) upwind 393 s CPU (26.9k rhs calls, 8.9k steps), MUSCL 414 s (26.6k
+rhs, 8.8k steps): the same cost; the step is set by stability and shrinks as the colony grows (92 steps
+to tau = 0.5, 8.8k to tau = 3). To tau = 1: 1035 steps at dr = 0.1 against 603 at 0.16 (~1/dr), so
+the cost grows as ~dr^-3 (cells x steps): ~1.6e3 s CPU at dr = 0.1, ~3e3 s at 0.08. The r_b error
+against the Lagrangian solver (801 nodes), tau = 0.5, 1, ..., 3: at dr = 0.16 upwind -1.8e-2, -8.9e-3,
+-4.5e-4, +7.3e-3, +1.4e-2, +2.0e-2; MUSCL -2.0e-2, -1.3e-2, -6.9e-3, -1.1e-3, +2.8e-3, +5.4e-3: the
+early error is set by eps (as on the polar grid: 2.0e-2 at eps = 0.16 is the polar front's 3.0e-3 at
+eps = 0.06 scaled as eps^1.9), the late one by the transport (MUSCL's 4x smaller at tau = 3). At
+dr = eps = 0.1, MUSCL, to tau = 1: -8.6e-3, -4.9e-3 (38 s CPU). Prediction, not measured to tau = 3:
+MUSCL at dr = eps = 0.1 meets the target (~8.6e-3 at tau = 0.5, late error ~2e-3 if second order),
+upwind at 0.1 does not (late error ~1.25e-2 if first order). `ScipySolver` BDF with the sparse
+Jacobian pattern (rtol 1e-4, dr 0.16) had not finished after 220 s CPU (stopped).
 """
 
 #: the grid spacing and interface width per grid, chosen by ``benchmarks/choose_defaults.py``
 #: (polar: the cheapest point of the accuracy-cost front that meets the scene's target,
-#: `comparisons.studies.TARGETS['eulerian-polar']`; cartesian: not chosen yet, the earlier setting)
+#: `comparisons.studies.TARGETS['eulerian-polar']`; cartesian: not chosen yet, the earlier setting; a row
+#: may name its ``transport``, which `DEFAULTS` reads)
 # BEGIN TABLE (written by benchmarks/choose_defaults.py)
 TABLE = {
     "polar": {"dr": 0.03, "eps_cells": 1.0},
@@ -31,7 +49,8 @@ TABLE = {
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {
     "polar": dict(TABLE["polar"], method="LSODA", transport="muscl", integrator="banded"),
-    "cartesian": dict(TABLE["cartesian"], method="runge-kutta", transport="upwind", integrator="py-pde"),
+    # the row may name its transport (``benchmarks/choose_defaults.py`` writes the chosen point's); else upwind
+    "cartesian": {**dict(method="runge-kutta", transport="upwind", integrator="py-pde"), **TABLE["cartesian"]},
 }
 #: the earlier polar scheme, selected by ``transport='upwind'`` (settings of the 2026 default run)
 LEGACY = {"polar": dict(dr=0.02, eps_cells=2.0, method="LSODA", transport="upwind", integrator="py-pde")}

@@ -192,9 +192,18 @@ FAMILY_SPECS = {
     "eulerian-cartesian": Family(
         key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
         task="eulerian_point", base=dict(grid="cartesian", tau_end=3.0),
-        ladder=tuple(dict(dx=d, eps_factor=e) for d in (0.16, 0.12, 0.08, 0.04) for e in (2.0, 1.6)),
+        # MUSCL (second order) and upwind as separate ladders at eps = dx (the r_b error at tau <= 1 is set by
+        # eps, as on the polar grid; the late one by the transport: at dx = 0.16 MUSCL 5.4e-3 at tau 3,
+        # upwind 2.0e-2), and the table's current row (no transport named: the row's). Cost of RK23 to tau 3
+        # (explicit, step set by stability): ~400 s CPU at dx = 0.16 (78^2 cells, 8.9k steps), ~dx^-4
+        # beyond (eulerian.defaults); the current row's point alone is ~6000 s CPU
+        ladder=tuple(dict(dx=d, eps_factor=1.0, transport="muscl") for d in (0.16, 0.12, 0.1))
+        + tuple(dict(dx=d, eps_factor=1.0, transport="upwind") for d in (0.16, 0.12))
+        + (dict(dx=0.08, eps_factor=1.6),),
         reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
-        quick_ladder=(dict(dx=0.16, eps_factor=2.0),), quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
+        # quick: dx = 0.2 at eps = dx (eps = 1.6 dx there failed the mass guard by tau 0.5; 0.25 too)
+        quick_ladder=(dict(dx=0.2, eps_factor=1.0, transport="muscl"),),
+        quick_reference=dict(tau_end=0.5, nodes=401, rtol=1e-7),
         quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
 }
