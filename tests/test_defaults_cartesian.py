@@ -9,8 +9,8 @@
 * slow: the row meets the scene's target against the converged reference (tau 0-3, Lagrangian 801
   nodes). The row is not chosen yet (its family's points cost ~400 s CPU at dx = 0.16 and ~dx^-3
   beyond, `eulerian.defaults`), and the earlier setting scored 1.2e-2 against the 1e-2 target: the
-  test is an expected failure (strict) until ``choose_defaults.py --models eulerian-cartesian --write``
-  has written a point that meets it.
+  test is skipped while the table holds that row and runs once ``choose_defaults.py --models
+  eulerian-cartesian --write`` has written the chosen point.
 """
 
 import importlib.util
@@ -24,6 +24,9 @@ from comparisons.studies import TARGETS, target_error
 import eulerian.defaults as ed
 
 KEY = "eulerian-cartesian"
+#: the row before the choice (measured 1.2e-2 against the 1e-2 target, `eulerian.defaults`): the slow
+#: check runs once ``choose_defaults.py --write`` has replaced it
+EARLIER = {"dr": 0.08, "eps_cells": 1.6}
 
 
 def _choose_defaults():
@@ -107,8 +110,8 @@ def test_cartesian_error_falls_with_the_spacing_coarse():
 
 
 @pytest.mark.slow  # the row's run to tau 3: ~3e3 s CPU or more on the 2-core machine (eulerian.defaults)
-@pytest.mark.xfail(strict=True, reason="the Cartesian row is not chosen yet: the earlier setting (dr 0.08, "
-                                       "eps 1.6 dr, upwind) scored 1.2e-2 against the 1e-2 target")
+@pytest.mark.skipif(ed.TABLE["cartesian"] == EARLIER, reason="the Cartesian row is not chosen yet: the earlier "
+                    "setting (dr 0.08, eps 1.6 dr, upwind) scored 1.2e-2 against the 1e-2 target (~3e3 s CPU)")
 def test_cartesian_default_meets_its_target_against_the_converged_reference():
     """The table's row, run as the family runs it, meets the scene's target against the Lagrangian solver."""
     from comparisons import studies
