@@ -29,9 +29,13 @@ against the Lagrangian solver (801 nodes), tau = 0.5, 1, ..., 3: at dr = 0.16 up
 -4.5e-4, +7.3e-3, +1.4e-2, +2.0e-2; MUSCL -2.0e-2, -1.3e-2, -6.9e-3, -1.1e-3, +2.8e-3, +5.4e-3: the
 early error is set by eps (as on the polar grid: 2.0e-2 at eps = 0.16 is the polar front's 3.0e-3 at
 eps = 0.06 scaled as eps^1.9), the late one by the transport (MUSCL's 4x smaller at tau = 3). At
-dr = eps = 0.1, MUSCL, to tau = 1: -8.6e-3, -4.9e-3 (38 s CPU). Prediction, not measured to tau = 3:
-MUSCL at dr = eps = 0.1 meets the target (~8.6e-3 at tau = 0.5, late error ~2e-3 if second order),
-upwind at 0.1 does not (late error ~1.25e-2 if first order). `ScipySolver` BDF with the sparse
+dr = eps = 0.1, MUSCL (120^2 cells), to tau = 3: -8.65e-3, -4.95e-3, -1.07e-3, +1.59e-3, +3.33e-3,
++4.33e-3: it meets the target (8.65e-3, set at tau = 0.5 by eps) in 1343 s CPU (2235 s wall, load
+average 4-9), the cost law's ~dr^-3 (400 s x 1.6^3 = 1.6e3 s); its late error fell only from 5.4e-3
+(order ~0.5 in dr at eps = dr). Not measured: dr = 0.12 (eps^1.9 scaling predicts ~1.2e-2 at tau =
+0.5, missing the target), upwind at 0.1, and the current row to tau = 3; so the family's choice (the
+cheapest point meeting the target; dr = eps = 0.1 MUSCL if 0.12 misses) is left to
+``benchmarks/choose_defaults.py --models eulerian-cartesian``. `ScipySolver` BDF with the sparse
 Jacobian pattern (rtol 1e-4, dr 0.16) had not finished after 220 s CPU (stopped).
 """
 
