@@ -13,12 +13,19 @@ writes the chosen rows into the tables the code reads:
 
 * ``nutrient3d/defaults.json`` (rows B, C, 1d, plane);
 * the generated block of ``lagrangian/defaults.py`` (rows flat, wrinkled, kinematic = model A);
-* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one.
+* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one; a chosen
+  Eulerian point that names its transport scheme (``transport='muscl'`` or ``'upwind'``, the Cartesian
+  family's ladders) writes it into the row, which ``eulerian.defaults.DEFAULTS`` reads.
 
 Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
 machine (the load average is printed): the candidate points (meeting the target, within 3x of
 the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
 ``walls.json`` beside the cache, which the figure reads).
+
+Cost of the Eulerian Cartesian family (scipy's RK23 to tau = 3, its step set by stability; process CPU
+on the 2-core machine, `eulerian.defaults`): ~400 s per point at dx = 0.16, growing as ~dx^-3, so
+~1.6e3 s at dx = 0.1; the ladder (MUSCL 0.16, 0.12, 0.1; upwind 0.16, 0.12) ~4e3 s, and the current
+row's point (dx 0.08, eps 1.6 dx, run while it is the table's row) ~3e3 s more.
 
 ``--compare`` times the previous defaults (`OLD`, the single setting every model used before
 the per-model tables) against the tables now, side by side in one invocation, each in a fresh
@@ -176,13 +183,19 @@ def report(fam_spec, fam, front, chosen):
 
 def new_row(fam_spec, current, settings):
     """The table row of the chosen settings, under the table's names (row keys from the run; a row key
-    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept)."""
+    the run left to the solver is dropped; other keys of the row, e.g. the Eulerian method, kept; an
+    Eulerian point's named transport scheme written into the row)."""
     names = dict(fam_spec.row_names)
     row = {names.get(k, k): v for k, v in current.items()}
     for k in fam_spec.row_keys:
         if k not in settings:
             row.pop(names.get(k, k), None)
     row.update(fam_spec.to_table(settings))
+    if fam_spec.table == "eulerian" and "transport" in settings:
+        # a ladder point of a named transport scheme (the Cartesian family runs MUSCL and upwind side by
+        # side): the row carries it, `eulerian.defaults.DEFAULTS` reads it (a point without one ran with
+        # the row's own transport, which the row keeps)
+        row["transport"] = settings["transport"]
     return row
 
 
