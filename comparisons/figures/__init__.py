@@ -18,7 +18,7 @@ import importlib
 import inspect
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name", "script_main"]
+__all__ = ["available", "make_figure", "module_name", "script_main", "sweep_workers"]
 
 _HERE = Path(__file__).parent
 
@@ -38,6 +38,19 @@ def available() -> dict:
     return out
 
 
+#: local worker processes of a figure's own sweeps (`comparisons.sweep.run_sweep` ``workers``): None
+#: (one per core) for a figure made alone; 1 inside the worker processes of ``figure all``, which
+#: already makes two figures at a time: there a sweep's pool would start fresh interpreters (spawn,
+#: the workers' start method) that import the whole stack again, ~3 s of CPU each, for no speed-up
+#: on two cores (fig3 quick: 14.2 s of CPU in a worker against 4.7 s in one process, measured)
+_SWEEP_WORKERS = None
+
+
+def sweep_workers():
+    """``workers`` for a figure's sweeps: None (one per core), or 1 inside the workers of ``figure all``."""
+    return _SWEEP_WORKERS
+
+
 def _cpu_seconds():
     """User + system CPU seconds of this process and of its finished child processes (sweeps)."""
     import resource
@@ -46,13 +59,20 @@ def _cpu_seconds():
                                                  resource.getrusage(resource.RUSAGE_CHILDREN)))
 
 
-def _figure_job(name, out_dir, quick, options, fresh):
-    """One figure in a worker process: its printed summary captured, returned with its result."""
+def _figure_job(name, out_dir, quick, options, fresh, serial_sweeps=False):
+    """One figure in a worker process: its printed summary captured, returned with its result.
+
+    ``serial_sweeps``: the figure's sweeps run in this process (`sweep_workers`).
+    """
     import contextlib
     import io
     import time
 
     from chemomech.results import fresh_cache
+
+    global _SWEEP_WORKERS
+    if serial_sweeps:
+        _SWEEP_WORKERS = 1
 
     text = io.StringIO()
     start, cpu = time.perf_counter(), _cpu_seconds()
@@ -105,7 +125,7 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
             done = iter(jobs)
         else:
             pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
-            futs = [pool.submit(_figure_job, f, out_dir, quick, options, cache_is_fresh()) for f in order]
+            futs = [pool.submit(_figure_job, f, out_dir, quick, options, cache_is_fresh(), True) for f in order]
             done = (f.result() for f in as_completed(futs))
         for name, summary, text, error in done:
             print(f"--- {name}\n{text.rstrip()}" + (f"\nFAILED: {error}" if error else ""))
