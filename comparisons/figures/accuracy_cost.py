@@ -362,8 +362,10 @@ FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkl
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
 
 
-def _draw(families, path):
+def _draw(families, path, quick=False):
     import matplotlib.pyplot as plt
+
+    from comparisons.figures._quick import save
 
     n = len(families)
     fig, axes = grid_axes(n, ncol=2, width=6.4, height=4.8)
@@ -399,8 +401,7 @@ def _draw(families, path):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Accuracy against cost ({platform.machine()}, {platform.node()})", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    save(fig, path, dpi=130, quick=quick, layout={})
     plt.close(fig)
 
 
@@ -409,7 +410,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
     families, skipped = run_parts(FAMILIES, cache, quick=quick, progress=progress, scheduler=scheduler)
-    _draw(families, out_dir / f"{NAME}.png")
+    _draw(families, out_dir / f"{NAME}.png", quick)
     machine = f"{platform.machine()} {platform.node()}"
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)

@@ -55,6 +55,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import Scales
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -120,9 +121,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         rows[-1].attrs[f"eulerian_cells_xi{xi:g}"] = int(eul.attrs["cells"])
         rows[-1].attrs[f"eulerian_interface_width_xi{xi:g}"] = float(eps)
     fig.suptitle("Eulerian phase field (dashed) vs Lagrangian (solid)" + (" [quick]" if quick else ""))
-    fig.tight_layout()
     png = out_dir / f"{NAME}.png"
-    fig.savefig(png, dpi=90 if quick else 120)
+    save(fig, png, dpi=90 if quick else 120, quick=quick, layout={})
     plt.close(fig)
     ds = xr.concat(rows, dim="friction", combine_attrs="drop_conflicts")
     ds.attrs.update({k: v for r_ in rows for k, v in r_.attrs.items()})

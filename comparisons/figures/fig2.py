@@ -22,6 +22,7 @@ DATA_TIMES_H = (1, 6, 16)
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
@@ -56,8 +57,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     axc.legend(fontsize=8)
     axv.legend(fontsize=8)
     fig.suptitle(f"xi = {params.friction:g}, Q_0 = {params.uptake_rate:g}; normalised MSD = {fit['msd']:.4f}")
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
     plt.close(fig)
     out = sel.copy()
     out.attrs["normalised_msd"] = fit["msd"]

@@ -91,6 +91,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from comparisons.analysis import read_kymograph
     from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity
+    from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -175,7 +176,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     fig.colorbar(sm, ax=axs[1], label="rest angle phi_0 (degrees)", fraction=0.05, pad=0.02)
     fig.suptitle("Leading angle versus friction (data: comparisons/data/fei2021/leading_angle.csv, "
                  "mean +- std, n = 3)" + ("  [quick]" if quick else ""))
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120, bbox_inches="tight")
+    # quick: no bbox_inches="tight" (a third drawing pass to crop the margin; the layout engine fits the panels)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, **({} if quick else dict(bbox_inches="tight")))
     plt.close(fig)
 
     phi_pred = np.array([[np.degrees(steady_angle(x, p0, F_MAIN)) for x in (xf, xa)]

@@ -45,6 +45,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
 
     out_dir = Path(out_dir)
@@ -97,8 +98,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax[0, 3].legend(fontsize=8)
     ax[1, 3].axis("off")
     ax[2, 3].axis("off")
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
 
     data = xr.Dataset({"r_star_over_rb": ("xi", rstar), "alpha_star": ("xi", astar),

@@ -117,6 +117,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -144,7 +145,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.suptitle("Main Fig. 4C-D: wrinkle kymographs, colour = (A~, S~) (grey: flat, white: outside the biofilm)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     scenes, closures = list(SCENES), list(CLOSURES)

@@ -37,6 +37,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
     from comparisons.analysis import kinematic_stages, read_kymograph
     from comparisons.figures import sweep_workers
@@ -104,8 +105,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
         axx.set_xlim(0, T_END_H)
     fig.suptitle("Kinematics on 0.7 % agar: shading = stages of the fitted model, dotted = paper's parameters"
                  + ("  [quick]" if quick else ""))
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
     plt.close(fig)
 
     summary = {}

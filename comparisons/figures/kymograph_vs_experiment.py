@@ -171,6 +171,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -269,7 +270,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9, transform=ax.transAxes)
     fig.suptitle("Kymographs: model against experiment (kymograph_agar0.7.csv, kymograph_agar0.4.csv)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     nc = xr.Dataset({f"{k}_{a.replace('.', '_')}": (("tau",), v, {"units": "R_b0 = 2 mm"})

@@ -256,6 +256,7 @@ def mirror_defect(ds, name):
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     """Run the merge (cached), draw NAME.png, write NAME.nc; print and return the contact-line numbers."""
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -388,7 +389,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     else:
         fig.tight_layout()
     png = out_dir / f"{NAME}.png"
-    fig.savefig(png, dpi=80 if quick else 110)
+    save(fig, png, dpi=80 if quick else 110, quick=quick)
     plt.close(fig)
 
     # numbers: the facing rims against the outer rims and the centres

@@ -94,6 +94,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
@@ -136,7 +137,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax2.legend(fontsize=8, loc="lower right")
     fig.suptitle("Morphology map from one flat run per xi (exact until the first onset; both closures)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:

@@ -27,6 +27,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from comparisons.fit_defaults import FULL, QUICK
     from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity, model_runs, read_velocity_data, summary_lines
@@ -96,8 +97,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     axc.set(xlabel="r (mm)", ylabel="radial velocity v (um/min)", title="C: velocity profiles, 0.7 % agar")
     fig.suptitle(f"SI Fig. S1 refit on the three published times: xi* = {opt[0]:.3g}, Q_0* = {opt[1]:.3g}, "
                  f"MSD* = {a['msd_opt']:.4f}; paper (20, 2): {a['msd_paper']:.4f}" + ("  [quick]" if quick else ""))
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
     plt.close(fig)
 
     nmax = max(len(r) for r in p_opt["r_mm"])

@@ -24,6 +24,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
     from comparisons.analysis import measure_above
 
@@ -70,8 +71,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     c2.set_ylabel("Delta r_c (mm)", color="g")
     c.legend(loc="upper left", fontsize=8)
     c2.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
     data = xr.Dataset({"anisotropy_range_nutrient": ("xi", rng["nutrient-limited"]),
                        "anisotropy_range_uniform": ("xi", rng["uniform"]),

@@ -53,6 +53,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
     import xarray as xr
@@ -137,7 +138,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.legend(fontsize=7, loc="upper left")
     fig.suptitle("SI Fig. S11: closure regimes over the pre-strains, and the hoop stress with and without wrinkling"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     tau = sets["4C"]["flat"].tau.values

@@ -45,6 +45,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     from matplotlib.colors import LogNorm
     import xarray as xr
 
@@ -124,7 +125,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         store[c] = (A, S, d_stt, d_alpha, wr.r.values)
     fig.suptitle(f"SI Fig. S12: with against without wrinkling, {scene_label(SCENE)}"
                  + ("   [quick]" if quick else ""), fontsize=12)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=60 if quick else 100)
+    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick)
     plt.close(fig)
 
     cl = list(CLOSURES)

@@ -36,6 +36,7 @@ def cycle(law, e_max=1.0, steps=200):
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import PlasticLaw, Scales
@@ -59,8 +60,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.set(title=k, xlabel="equivalent deformation e = 3 eps_E / 2", ylim=(-0.4, 0.6))
         ax.legend(fontsize=8)
     axes[0].set_ylabel("sigma_e (kPa), compression positive")
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
     data = xr.Dataset({f"sigma_{k.replace('-', '_')}": ("step", s) for k, (_, s) in curves.items()},
                       coords={"step": np.arange(curves["deformation"][0].size),

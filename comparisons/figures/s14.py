@@ -95,6 +95,7 @@ def peak_hoop(ds, tau) -> float:
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -132,7 +133,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.set_xlabel("r (mm)")
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(plot_h[0], plot_h[-1]))
     fig.colorbar(sm, ax=axes, label="t (h)", shrink=0.6)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=60 if quick else 100)
+    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick)
     plt.close(fig)
 
     tau = runs["A"].tau.values

@@ -24,6 +24,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -100,7 +101,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     txt = "\n".join(f"{k}: local slope {a:.2f} .. {b:.2f} (t = 10-50 h)" for k, (a, b) in slopes.items())
     ax.text(0.03, 0.03, txt, transform=ax.transAxes, fontsize=7, va="bottom")
     fig.suptitle(parameter_text(p, "model C") + ("   [quick]" if quick else ""), fontsize=9)
-    fig.savefig(out_dir / "s2.png", dpi=130)
+    save(fig, out_dir / "s2.png", dpi=130, quick=quick)
     plt.close(fig)
 
     data = xr.Dataset(

@@ -23,6 +23,7 @@ def _draw(out_png, runs, params, *, title, quick):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
 
@@ -59,7 +60,7 @@ def _draw(out_png, runs, params, *, title, quick):
     ax.legend(fontsize=8)
     lines = [params[n]["text"] for n in ("A", "B", "C") if n in params]
     fig.suptitle(title + ("   [quick]" if quick else "") + "\n" + "\n".join(lines), fontsize=8)
-    fig.savefig(out_png, dpi=130)
+    save(fig, out_png, dpi=130, quick=quick)
     plt.close(fig)
 
 

@@ -16,6 +16,7 @@ NAME = "s6"
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
@@ -44,7 +45,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.set(xlabel="r (mm)", ylabel=label)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, float(sc.to_h(ds.tau[-1]))))
     fig.colorbar(sm, ax=axes, label="t (h)", shrink=0.8)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick)
     plt.close(fig)
     write_atomic(ds, out_dir / f"{NAME}.nc")
 

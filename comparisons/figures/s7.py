@@ -35,6 +35,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import ModelParameters
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
     from comparisons.analysis import stage1_duration
 
@@ -75,8 +76,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     b.loglog(xis, T1[0] * xis / xis[0], "k--", label="slope 1")
     b.set(xlabel="xi", ylabel="T_1 (tau)", title="B: duration of stage I")
     b.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
     plt.close(fig)
     write_atomic(xr.Dataset({"T1": ("xi", T1)}, coords={"xi": xis}, attrs={"threshold": THRESHOLD}),
                  out_dir / f"{NAME}.nc")

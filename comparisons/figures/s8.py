@@ -29,6 +29,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import ModelParameters
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
 
     out_dir = Path(out_dir)
@@ -64,8 +65,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         axes[row, 1].set(xlabel="xi", title="tau = 2, uniform growth")
         axes[row, 0].legend(fontsize=7)
         axes[row, 1].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
     data = xr.Dataset({k.replace("|", "").replace("(", "_").replace(")", ""): ("tau", v) for k, v in q.items()},
                       coords={"tau": tau})

@@ -193,10 +193,11 @@ MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-wrinkled", _wrinkled_map),
         ("eulerian-eps", _eulerian_eps_map)]
 
 
-def _draw(maps, path):
+def _draw(maps, path, quick=False):
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
+    from comparisons.figures._quick import save
 
     colours = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
     n = len(maps)
@@ -220,8 +221,7 @@ def _draw(maps, path):
         ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}\n"
                      "cell: error vs ref, steps the solver had to cut", fontsize=8)
     fig.legend(handles=[Patch(color=colours[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.savefig(path, dpi=130)
+    save(fig, path, dpi=130, quick=quick, layout=dict(rect=(0, 0.05, 1, 1)))
     plt.close(fig)
 
 
@@ -230,7 +230,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
     maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
-    _draw(maps, out_dir / f"{NAME}.png")
+    _draw(maps, out_dir / f"{NAME}.png", quick)
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["map", "x", "y", "class", "error", "steps_cut", "settings", "message"])

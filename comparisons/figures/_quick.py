@@ -1,0 +1,86 @@
+"""Cheaper drawing for the quick figures (``--quick``): the same panels, drawn with less work.
+
+Measured on the quick figures (2-core VM): most of a figure's drawing time went to
+matplotlib's mathtext parser, which typesets every log-axis tick label (``10^{-3}``) with
+pyparsing; its cache holds 50 labels, fewer than a figure of several log panels draws in
+each of its two passes (layout, then the picture), so every label was parsed again in
+each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_log_ticks`
+writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
+which the text engine lays out without the parser. `save` applies it and writes the PNG
+with light compression (zlib level 1 instead of 6: a larger file, less CPU).
+
+The full figures are drawn as before: both are applied only when ``quick`` is true.
+"""
+
+from __future__ import annotations
+
+import re
+
+__all__ = ["plain_log_ticks", "plain_label", "save"]
+
+_SUPERSCRIPT = str.maketrans("0123456789-+.", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺·")
+_POWER = re.compile(r"\^\{([^{}]*)\}")
+
+
+def plain_label(text: str) -> str:
+    r"""A log formatter's mathtext label as plain text: ``$\mathdefault{10^{-3}}$`` -> ``10⁻³``.
+
+    >>> plain_label(r"$\mathdefault{2\times10^{-3}}$"), plain_label(r"$\mathdefault{10^{2}}$"), plain_label("")
+    ('2×10⁻³', '10²', '')
+    """
+    if not (text.startswith("$") and text.endswith("$")):
+        return text
+    body = text[1:-1]
+    if body.startswith(r"\mathdefault{") and body.endswith("}"):
+        body = body[len(r"\mathdefault{"):-1]
+    body = body.replace(r"\times", "×").replace(r"\cdot", "·")
+    body = _POWER.sub(lambda m: m.group(1).translate(_SUPERSCRIPT), body)
+    if any(c in body for c in "\\{}^_$"):  # anything else: leave it to mathtext
+        return text
+    return body
+
+
+def _plain_formatter(fmt):
+    """A copy of the log formatter ``fmt`` whose labels are `plain_label` text (None: not a mathtext log formatter)."""
+    from matplotlib.ticker import LogFormatterMathtext
+
+    if not isinstance(fmt, LogFormatterMathtext) or getattr(fmt, "_plain", False):
+        return None
+
+    class Plain(type(fmt)):
+        _plain = True
+
+        def __call__(self, x, pos=None):
+            return plain_label(super().__call__(x, pos))
+
+    new = Plain.__new__(Plain)
+    new.__dict__.update(fmt.__dict__)
+    return new
+
+
+def plain_log_ticks(fig):
+    """Every log axis of ``fig`` (colour bars and insets too) labels its ticks in plain text (`plain_label`)."""
+    for ax in fig.get_axes():
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() not in ("log", "symlog"):
+                continue
+            for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                             (axis.get_minor_formatter, axis.set_minor_formatter)):
+                new = _plain_formatter(get())
+                if new is not None:
+                    put(new)
+
+
+def save(fig, path, *, dpi, quick=False, layout=None, **kwargs):
+    """Lay out and write ``fig`` to ``path`` at ``dpi``: as it always was, or cheaper when ``quick``.
+
+    ``layout``: keyword arguments of ``fig.tight_layout`` (``{}`` for the defaults), or None for
+    none (the figure's own layout engine, if any, runs in ``savefig``). Quick: `plain_log_ticks`
+    first, and zlib level 1 for the PNG.
+    """
+    if quick:
+        plain_log_ticks(fig)
+        kwargs.setdefault("pil_kwargs", {"compress_level": 1})
+    if layout is not None:
+        fig.tight_layout(**layout)
+    fig.savefig(path, dpi=dpi, **kwargs)
