@@ -6,8 +6,9 @@ pyparsing; its cache holds 50 labels, fewer than a figure of several log panels 
 each of its two passes (layout, then the picture), so every label was parsed again in
 each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_log_ticks`
 writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
-which the text engine lays out without the parser. `save` applies it and writes the PNG
-with light compression (zlib level 1 instead of 6: a larger file, less CPU).
+which the text engine lays out without the parser. `save` applies it, lays the panels out
+with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``), and
+writes the PNG with light compression (zlib level 1 instead of 6: a larger file, less CPU).
 
 The full figures are drawn as before: both are applied only when ``quick`` is true.
 """
@@ -16,7 +17,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["plain_log_ticks", "plain_label", "save"]
+__all__ = ["fixed_layout", "plain_log_ticks", "plain_label", "save"]
 
 _SUPERSCRIPT = str.maketrans("0123456789-+.", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺·")
 _POWER = re.compile(r"\^\{([^{}]*)\}")
@@ -71,16 +72,39 @@ def plain_log_ticks(fig):
                     put(new)
 
 
+def fixed_layout(fig, rect=(0.0, 0.0, 1.0, 1.0), *, left=0.85, right=0.2, bottom=0.65, top=0.75, wspace=0.95,
+                 hspace=0.95):
+    """Margins and gaps of a grid of panels in inches (no measuring pass): the quick stand-in of ``tight_layout``.
+
+    ``tight_layout`` measures every tick label and title in a drawing pass of its own (0.4-1.5 s
+    per quick figure, measured); these fixed margins leave room for one-line tick labels, an axis
+    label and a two-line title per panel. ``rect`` is ``tight_layout``'s (figure fractions).
+    """
+    w, h = fig.get_size_inches()
+    x0, y0, x1, y1 = rect
+    axes = [ax for ax in fig.get_axes() if ax.get_subplotspec() is not None]
+    if not axes:
+        return
+    nrows, ncols = axes[0].get_subplotspec().get_gridspec().get_geometry()
+    l_, r_ = x0 + left / w, x1 - right / w
+    b_, t_ = y0 + bottom / h, y1 - (top + (0.3 if fig._suptitle is not None else 0.0)) / h
+    ax_w = max((w * (r_ - l_) - (ncols - 1) * wspace) / ncols, 0.1)
+    ax_h = max((h * (t_ - b_) - (nrows - 1) * hspace) / nrows, 0.1)
+    fig.subplots_adjust(left=l_, right=r_, bottom=b_, top=t_, wspace=wspace / ax_w, hspace=hspace / ax_h)
+
+
 def save(fig, path, *, dpi, quick=False, layout=None, **kwargs):
     """Lay out and write ``fig`` to ``path`` at ``dpi``: as it always was, or cheaper when ``quick``.
 
     ``layout``: keyword arguments of ``fig.tight_layout`` (``{}`` for the defaults), or None for
     none (the figure's own layout engine, if any, runs in ``savefig``). Quick: `plain_log_ticks`
-    first, and zlib level 1 for the PNG.
+    first, `fixed_layout` in place of ``tight_layout``, and zlib level 1 for the PNG.
     """
     if quick:
         plain_log_ticks(fig)
         kwargs.setdefault("pil_kwargs", {"compress_level": 1})
-    if layout is not None:
+        if layout is not None:
+            fixed_layout(fig, **layout)
+    elif layout is not None:
         fig.tight_layout(**layout)
     fig.savefig(path, dpi=dpi, **kwargs)
