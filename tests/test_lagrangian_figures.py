@@ -50,3 +50,41 @@ def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatc
     out = capsys.readouterr().out
     assert (tmp_path / "fig2.png").exists() and (tmp_path / "s6.png").exists()
     assert "--- fig2\nfig2: xi = 20" in out and "--- s6\ns6:" in out
+
+
+def test_figure_job_runs_its_sweeps_in_its_own_process(tmp_path, monkeypatch):
+    """Inside `figure all` a figure's sweeps run serially in its worker (`sweep_workers` = 1): a nested
+    pool there spawned fresh interpreters that imported the stack again. Alone, one worker per core."""
+    import comparisons.figures as figures
+
+    monkeypatch.setattr(figures, "_SWEEP_WORKERS", None)
+    seen = {}
+    monkeypatch.setattr(figures, "make_figure", lambda *a, **k: seen.setdefault("workers", figures.sweep_workers()))
+    assert figures.sweep_workers() is None
+    name, summary, _, error = figures._figure_job("fig2", tmp_path, True, {}, False, True)
+    assert error is None and seen["workers"] == 1
+
+
+def test_quick_figures_label_log_axes_in_plain_text(tmp_path):
+    """`_quick.plain_log_ticks`: the same tick positions, labels without mathtext (no '$'), the
+    decades as 10 with superscripts; the full figure keeps matplotlib's mathtext labels."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures._quick import save
+
+    labels = {}
+    for quick in (False, True):
+        fig, ax = plt.subplots()
+        ax.loglog([1e-3, 1e2], [1e-5, 1.0])
+        save(fig, tmp_path / f"q{quick}.png", dpi=50, quick=quick, layout={})
+        labels[quick] = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        ticks = ax.get_xticks()
+        plt.close(fig)
+        labels[(quick, "ticks")] = ticks
+    np.testing.assert_array_equal(labels[(True, "ticks")], labels[(False, "ticks")])
+    assert all(s.startswith("$") for s in labels[False])
+    assert labels[True] and not any("$" in s for s in labels[True])
+    assert "10⁻³" in labels[True] and "10²" in labels[True]
