@@ -24,9 +24,11 @@ def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
     from comparisons.studies import lagrangian_profile
     from comparisons.sweep import run_sweep
     from comparisons.analysis import max_hoop_compression
+    from comparisons.figures import sweep_workers
 
     runs = run_sweep(lagrangian_profile, [dict(friction=float(xi), tau=tau, nodes=nodes) for xi in xis],
-                     cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep")
+                     cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep",
+                     workers=sweep_workers())
     rows, profiles = [], {}
     for xi, d in zip(xis, runs):
         r, stt, alpha = (np.asarray(d[k]) for k in ("r", "sigma_tt", "anisotropy"))
@@ -43,6 +45,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import ModelParameters, Scales
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from lagrangian import solve
 
     out_dir = Path(out_dir)
@@ -95,8 +98,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax[0, 3].legend(fontsize=8)
     ax[1, 3].axis("off")
     ax[2, 3].axis("off")
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=110)
+    save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
 
     data = xr.Dataset({"r_star_over_rb": ("xi", rstar), "alpha_star": ("xi", astar),

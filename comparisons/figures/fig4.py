@@ -37,6 +37,7 @@ def scene_label(scene):
 
 def runs(out_dir, *, quick=False, progress=False, scheduler=None):
     """{scene: {'flat'|'script'|'si': Dataset}} of main Fig. 4C/4D, cached in ``out_dir/cache/wrinkle-scenes``."""
+    from comparisons.figures import sweep_workers
     from comparisons.wrinkles import SCENES, scene_runs
 
     todo = []
@@ -44,7 +45,7 @@ def runs(out_dir, *, quick=False, progress=False, scheduler=None):
         xi, sc = kw["friction"], kw["critical_stress"]
         todo += [(scene, "flat", (xi, math.inf, "script"))] + [(scene, c, (xi, sc, c)) for c in CLOSURES]
     got = scene_runs(Path(out_dir) / "cache" / "wrinkle-scenes", [t[2] for t in todo], quick=quick,
-                     progress=progress, scheduler=scheduler)
+                     progress=progress, scheduler=scheduler, workers=sweep_workers())
     out = {}
     for (scene, kind, _), ds in zip(todo, got):
         out.setdefault(scene, {})[kind] = ds
@@ -116,6 +117,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     import xarray as xr
 
     from chemomech import Scales
@@ -143,7 +145,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.suptitle("Main Fig. 4C-D: wrinkle kymographs, colour = (A~, S~) (grey: flat, white: outside the biofilm)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     scenes, closures = list(SCENES), list(CLOSURES)

@@ -40,11 +40,13 @@ def grids(quick=False):
 
 def flat_series(cache_dir, xis, numerics, *, progress=False, scheduler=None, tau_end=6.0):
     """The flat-run series of each xi through the sweep runner (cached)."""
+    from comparisons.figures import sweep_workers
     from comparisons.studies import flat_onset_series
     from comparisons.sweep import run_sweep
 
     return run_sweep(flat_onset_series, [dict(friction=float(x), tau_end=tau_end, **numerics) for x in xis],
-                     cache_dir=cache_dir, scheduler=scheduler, progress=progress, desc="morphology flat runs")
+                     cache_dir=cache_dir, scheduler=scheduler, progress=progress, desc="morphology flat runs",
+                     workers=sweep_workers())
 
 
 def onset_map(series_list, scs):
@@ -92,6 +94,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from comparisons.figures._quick import save
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
@@ -134,7 +137,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax2.legend(fontsize=8, loc="lower right")
     fig.suptitle("Morphology map from one flat run per xi (exact until the first onset; both closures)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    fig.savefig(out_dir / f"{NAME}.png", dpi=72 if quick else 110)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
     plt.close(fig)
 
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:

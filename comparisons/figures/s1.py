@@ -27,14 +27,17 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
     from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
     from comparisons.fit_defaults import FULL, QUICK
+    from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity, model_runs, read_velocity_data, summary_lines
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     st = QUICK if quick else FULL
     cache = fit_cache_dir(out_dir, quick)
-    fit = fit_velocity(quick=quick, cache_dir=cache, scheduler=scheduler, progress=progress)
+    fit = fit_velocity(quick=quick, cache_dir=cache, scheduler=scheduler, progress=progress,
+                       workers=sweep_workers())
     a = fit.attrs
     data = read_velocity_data()
     opt = (a["friction_opt"], a["uptake_rate_opt"])
@@ -94,8 +97,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     axc.set(xlabel="r (mm)", ylabel="radial velocity v (um/min)", title="C: velocity profiles, 0.7 % agar")
     fig.suptitle(f"SI Fig. S1 refit on the three published times: xi* = {opt[0]:.3g}, Q_0* = {opt[1]:.3g}, "
                  f"MSD* = {a['msd_opt']:.4f}; paper (20, 2): {a['msd_paper']:.4f}" + ("  [quick]" if quick else ""))
-    fig.tight_layout()
-    fig.savefig(out_dir / f"{NAME}.png", dpi=120)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
     plt.close(fig)
 
     nmax = max(len(r) for r in p_opt["r_mm"])
