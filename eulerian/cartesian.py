@@ -147,14 +147,6 @@ The memory (von Mises branch, `_von_mises_pt`, and the frozen flags) added ~3.5 
 cold first solve (friction 20, 16 x 16 cells, domain 4.8, tau 0.2, empty caches, process CPU time:
 13.2 s before, 17.0 s after, means of 4 and 6 runs alternated side by side, load average ~2.5,
 run-to-run spread +-2 s); the compiled refresh `update_memory` compiles only for the memory physics.
-Since then: `_law_pt` is compiled once (its point-set code was a literal 0, 1, 2 at the three call
-sites, and numba compiles a callee once per literal integer argument), the inocula centres are read
-in the kernel (no compiled call of their own), and the flat incompressible film with upwind transport
-(`is_flat`, the default scene) runs a kernel compiled from the same source without the film law's
-chain and the MUSCL reconstruction (`_make_rate`; bit for bit the all-physics kernel's values there,
-tests/test_eulerian_compile.py). The default scene's cold first solve (tau 0.1, empty caches, 5 runs
-alternated side by side, load average 7-9): compilation 19.1 s CPU (35.6 s wall) before, 10.6 s
-(19.1 s) after; with wrinkling (SI closure, the all-physics kernel) 19.6 s before, 17.7 s after (one run).
 """
 
 from __future__ import annotations
@@ -243,6 +235,9 @@ def inocula_centres(p):
         out[i, 0] = p[_NINO + 1 + 2 * i]
         out[i, 1] = p[_NINO + 2 + 2 * i]
     return out
+
+
+_centres_nb = nb.njit(cache=True)(inocula_centres)
 
 
 @register_jitable
@@ -629,13 +624,13 @@ def _muscl_step(umm, um, u0, up, upp, v):
 def cartesian_rate_numba(data, dx, dy, x0, y0, p, out):
     """Compiled right-hand side without a memory (`cartesian_rate_memory` with `no_memory`; writes `out`).
 
-    For the physics without history (py-pde's compiled steppers): the all-physics kernel of
-    `cartesian_rate_memory`; the solver's own paths call `cartesian_rate_memory` from Python.
+    For the physics without history (py-pde's compiled steppers); the solver's own paths call
+    `cartesian_rate_memory` from Python, so a cold start compiles one kernel.
     """
     if p[_PL] == _VON_MISES or p[_RG] != 0.0:
         raise ValueError("von Mises plasticity and the previous-step regime need the memory: "
                          "call cartesian_rate_memory")
-    return _rate_full(data, dx, dy, x0, y0, p, out, np.zeros((MEMORY_ROWS, 3, 1, 1)))
+    return cartesian_rate_memory(data, dx, dy, x0, y0, p, out, np.zeros((MEMORY_ROWS, 3, 1, 1)))
 
 
 @register_jitable
@@ -653,162 +648,115 @@ def _cell_gradients_nb(Xg, Yg, dx, dy, n, m):
     return A
 
 
-def is_flat(p) -> bool:
-    """True if the flat kernel `_rate_flat` applies: the flat incompressible film (`_plain`, no history)
-    with upwind transport (the Cartesian default scene)."""
-    return bool(_plain(p) and p[_TR] == 0.0)
-
-
+@nb.njit(cache=True, error_model="numpy")
 def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     """Compiled right-hand side: the discretisation of `cartesian_rate_numpy` as loops (writes `out`).
 
     `mem`: the memory carried with the material (`update_memory`), frozen during the step;
-    `no_memory()` when the physics needs none (never read then). A Python call of the compiled
-    kernel: `_rate_flat` where `is_flat`, `_rate_full` otherwise (see `_make_rate`).
+    `no_memory()` when the physics needs none (never read then).
     """
-    kernel = _rate_flat if is_flat(p) else _rate_full
-    return kernel(data, dx, dy, x0, y0, p, out, mem)
-
-
-@nb.njit(cache=True, error_model="numpy")
-def _law_pt_flat(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
-    """`_law_pt` of the flat incompressible film (its first branch: `_tension`), for `_rate_flat`."""
-    ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
-    return ph, g, g, Txx, Txy, Tyy, 1.0
-
-
-def _make_rate(flat):
-    """The compiled kernel of `cartesian_rate_memory` for all physics and both transports (``flat``
-    False: `_rate_full`) or for the flat incompressible film with upwind transport (True: `_rate_flat`).
-
-    One source, two compiled kernels: numba prunes the branches on the closure's constant ``flat``
-    before typing, so the flat kernel compiles neither the film-law chain (`_law_pt`,
-    `film_stress_2d_k`, von Mises) nor the MUSCL reconstruction, about half of the cold compilation
-    of the default scene. On the flat film with upwind transport both evaluate the same arithmetic
-    (`_law_pt` returns `_tension` there), bit for bit (tests/test_eulerian_compile.py).
-    """
-
-    def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
-        X, Y, q, c = data[0], data[1], data[2], data[3]
-        n, m = X.shape
-        eps, xi, pc = p[_EPS], p[_XI], p[_PC]
-        muscl = False if flat else p[_TR] != 0.0   # the flat kernel: upwind only (pruned)
-        law_pt = _law_pt_flat if flat else _law_pt
-        # the inocula centres (`inocula_centres`) read here rather than by a compiled call of their own
-        nk = 1 if p.shape[0] <= _NINO else int(p[_NINO])
-        centres = np.zeros((nk, 2))
-        if p.shape[0] > _NINO:
+    X, Y, q, c = data[0], data[1], data[2], data[3]
+    n, m = X.shape
+    eps, xi, pc = p[_EPS], p[_XI], p[_PC]
+    muscl = p[_TR] != 0.0
+    centres = _centres_nb(p)
+    nk = centres.shape[0]
+    # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
+    X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
+    Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
+    cg = _pad_nb(c, 2, 1)
+    A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
+    phi = np.empty((n, m))
+    rho = np.empty((n, m))
+    qw = np.empty((n, m))
+    for i in range(n):
+        for j in range(m):
+            ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
+                                             np.exp(q[i, j]), eps, centres, p, mem, 0, i, j)
+            phi[i, j] = ph
+            rho[i, j] = rh
+            qw[i, j] = qf
+    A1g, A3g = _pad_nb(A[1], 1, 1), _pad_nb(A[3], 1, 1)
+    A0g, A2g = _pad_nb(A[0], 1, 1), _pad_nb(A[2], 1, 1)
+    Fxx = np.empty((n + 1, m))
+    Fxy = np.empty((n + 1, m))
+    for i in range(n + 1):
+        for j in range(m):
+            ph, _, _, Sxx, Sxy, _, _ = _law_pt(
+                (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
+                (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
+                0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, 1, i, j)
+            Fxx[i, j] = ph * Sxx
+            Fxy[i, j] = ph * Sxy
+    Gxy = np.empty((n, m + 1))
+    Gyy = np.empty((n, m + 1))
+    for i in range(n):
+        for j in range(m + 1):
+            ph, _, _, _, Ryx, Ryy, _ = _law_pt(
+                0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
+                0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
+                0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, 2, i, j)
+            Gxy[i, j] = ph * Ryx
+            Gyy[i, j] = ph * Ryy
+    phig = _pad_nb(phi, 1, 1)
+    vx = np.empty((n, m))
+    vy = np.empty((n, m))
+    Q = np.zeros(nk)
+    for i in range(n):
+        x = x0 + (i + 0.5) * dx
+        for j in range(m):
+            y = y0 + (j + 0.5) * dy
+            den = xi * (1.0 + phi[i, j] * (qw[i, j] - 1.0)) * (phi[i, j] + pc)
+            vx[i, j] = ((Fxx[i + 1, j] - Fxx[i, j]) / dx + (Gxy[i, j + 1] - Gxy[i, j]) / dy) / den
+            vy[i, j] = ((Fxy[i + 1, j] - Fxy[i, j]) / dx + (Gyy[i, j + 1] - Gyy[i, j]) / dy) / den
+            gpx = (phig[i + 2, j + 1] - phig[i, j + 1]) / (2 * dx)
+            gpy = (phig[i + 1, j + 2] - phig[i + 1, j]) / (2 * dy)
+            kn, best = 0, np.inf
             for k in range(nk):
-                centres[k, 0] = p[_NINO + 1 + 2 * k]
-                centres[k, 1] = p[_NINO + 2 + 2 * k]
-        # the point set of each film-law call as a run-time value: literal 0, 1, 2 would compile `_law_pt` three
-        # times (numba specialises a callee on literal integer arguments)
-        cells_k = n - n + CELLS
-        xfaces_k, yfaces_k = cells_k + XFACES, cells_k + YFACES
-        if flat:   # upwind only: the mechanics' pad (the inner layer of the two-layer pad, the same values)
-            Xg, Yg, qg = _pad_nb(X, 0, 1), _pad_nb(Y, 0, 1), _pad_nb(q, 1, 1)
-        else:      # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
-            X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
-            Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
-        cg = _pad_nb(c, 2, 1)
-        A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
-        phi = np.empty((n, m))
-        rho = np.empty((n, m))
-        qw = np.empty((n, m))
-        for i in range(n):
-            for j in range(m):
-                ph, rh, _, _, _, _, qf = law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                                 np.exp(q[i, j]), eps, centres, p, mem, cells_k, i, j)
-                phi[i, j] = ph
-                rho[i, j] = rh
-                qw[i, j] = qf
-        A1g, A3g = _pad_nb(A[1], 1, 1), _pad_nb(A[3], 1, 1)
-        A0g, A2g = _pad_nb(A[0], 1, 1), _pad_nb(A[2], 1, 1)
-        Fxx = np.empty((n + 1, m))
-        Fxy = np.empty((n + 1, m))
-        for i in range(n + 1):
-            for j in range(m):
-                ph, _, _, Sxx, Sxy, _, _ = law_pt(
-                    (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
-                    (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
-                    0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                    np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, xfaces_k, i, j)
-                Fxx[i, j] = ph * Sxx
-                Fxy[i, j] = ph * Sxy
-        Gxy = np.empty((n, m + 1))
-        Gyy = np.empty((n, m + 1))
-        for i in range(n):
-            for j in range(m + 1):
-                ph, _, _, _, Ryx, Ryy, _ = law_pt(
-                    0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
-                    0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
-                    0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                    np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, yfaces_k, i, j)
-                Gxy[i, j] = ph * Ryx
-                Gyy[i, j] = ph * Ryy
-        phig = _pad_nb(phi, 1, 1)
-        vx = np.empty((n, m))
-        vy = np.empty((n, m))
-        Q = np.zeros(nk)
-        for i in range(n):
-            x = x0 + (i + 0.5) * dx
-            for j in range(m):
-                y = y0 + (j + 0.5) * dy
-                den = xi * (1.0 + phi[i, j] * (qw[i, j] - 1.0)) * (phi[i, j] + pc)
-                vx[i, j] = ((Fxx[i + 1, j] - Fxx[i, j]) / dx + (Gxy[i, j + 1] - Gxy[i, j]) / dy) / den
-                vy[i, j] = ((Fxy[i + 1, j] - Fxy[i, j]) / dx + (Gyy[i, j + 1] - Gyy[i, j]) / dy) / den
-                gpx = (phig[i + 2, j + 1] - phig[i, j + 1]) / (2 * dx)
-                gpy = (phig[i + 1, j + 2] - phig[i + 1, j]) / (2 * dy)
-                kn, best = 0, np.inf
-                for k in range(nk):
-                    r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
-                    if r2 < best:
-                        kn, best = k, r2
-                Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
-        for i in range(n):
-            x = x0 + (i + 0.5) * dx
-            for j in range(m):
-                y = y0 + (j + 0.5) * dy
-                ux = vx[i, j]
-                uy = vy[i, j]
-                for k in range(nk):
-                    rx, ry = x - centres[k, 0], y - centres[k, 1]
-                    w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
-                    ux += w * rx
-                    uy += w * ry
-                for k in range(3):
-                    if muscl:  # MUSCL per axis (`muscl_axis0`); cell (i, j) is (i + 2, j + 2) of the 2-ghost pad
-                        g2 = X2 if k == 0 else (Y2 if k == 1 else q2)
-                        ddx = _muscl_step(g2[i, j + 2], g2[i + 1, j + 2], g2[i + 2, j + 2], g2[i + 3, j + 2],
-                                          g2[i + 4, j + 2], ux)
-                        ddy = _muscl_step(g2[i + 2, j], g2[i + 2, j + 1], g2[i + 2, j + 2], g2[i + 2, j + 3],
-                                          g2[i + 2, j + 4], uy)
-                        out[k, i, j] = -(ux * ddx / dx + uy * ddy / dy)
-                    else:
-                        g = Xg if k == 0 else (Yg if k == 1 else qg)
-                        uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
-                        out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
-                                         + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
-                                         + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
-                                         + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
-                cc = max(c[i, j], 0.0)
-                if p[_UNI] != 0.0:
-                    kg = p[_G]
+                r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
+                if r2 < best:
+                    kn, best = k, r2
+            Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
+    for i in range(n):
+        x = x0 + (i + 0.5) * dx
+        for j in range(m):
+            y = y0 + (j + 0.5) * dy
+            ux = vx[i, j]
+            uy = vy[i, j]
+            for k in range(nk):
+                rx, ry = x - centres[k, 0], y - centres[k, 1]
+                w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
+                ux += w * rx
+                uy += w * ry
+            for k in range(3):
+                if muscl:  # MUSCL per axis (`muscl_axis0`); cell (i, j) is (i + 2, j + 2) of the 2-ghost pad
+                    g2 = X2 if k == 0 else (Y2 if k == 1 else q2)
+                    ddx = _muscl_step(g2[i, j + 2], g2[i + 1, j + 2], g2[i + 2, j + 2], g2[i + 3, j + 2],
+                                      g2[i + 4, j + 2], ux)
+                    ddy = _muscl_step(g2[i + 2, j], g2[i + 2, j + 1], g2[i + 2, j + 2], g2[i + 2, j + 3],
+                                      g2[i + 2, j + 4], uy)
+                    out[k, i, j] = -(ux * ddx / dx + uy * ddy / dy)
                 else:
-                    kg = p[_KR] + (p[_G] - p[_KR]) * cc / (p[_K] + cc) / p[_PREF]
-                out[2, i, j] += kg
-                lap = ((cg[i + 2, j + 1] - 2 * c[i, j] + cg[i, j + 1]) / (dx * dx)
-                       + (cg[i + 1, j + 2] - 2 * c[i, j] + cg[i + 1, j]) / (dy * dy))
-                out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * cc / (p[_KU] + cc)
-                                - p[_KAP] * (1.0 - phi[i, j]) * (c[i, j] - 1.0))
-                out[4, i, j] = 2.0 * kg * phi[i, j] * rho[i, j]
-        return out
-
-    return nb.njit(cache=True, error_model="numpy")(cartesian_rate_memory)
-
-
-_rate_full = _make_rate(False)
-_rate_flat = _make_rate(True)
+                    g = Xg if k == 0 else (Yg if k == 1 else qg)
+                    uxp, uxm, uyp, uym = max(ux, 0.0), min(ux, 0.0), max(uy, 0.0), min(uy, 0.0)
+                    out[k, i, j] = -(uxp * (g[i + 1, j + 1] - g[i, j + 1]) / dx
+                                     + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
+                                     + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
+                                     + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
+            cc = max(c[i, j], 0.0)
+            if p[_UNI] != 0.0:
+                kg = p[_G]
+            else:
+                kg = p[_KR] + (p[_G] - p[_KR]) * cc / (p[_K] + cc) / p[_PREF]
+            out[2, i, j] += kg
+            lap = ((cg[i + 2, j + 1] - 2 * c[i, j] + cg[i, j + 1]) / (dx * dx)
+                   + (cg[i + 1, j + 2] - 2 * c[i, j] + cg[i + 1, j]) / (dy * dy))
+            out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * cc / (p[_KU] + cc)
+                            - p[_KAP] * (1.0 - phi[i, j]) * (c[i, j] - 1.0))
+            out[4, i, j] = 2.0 * kg * phi[i, j] * rho[i, j]
+    return out
 
 
 def _points(grid, data, pts):

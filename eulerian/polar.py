@@ -119,29 +119,17 @@ the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr
 `polar_rate_numba` is the compiled loop that the solver uses, `interleaved_rate` and
 `interleaved_jacobian` its forms for the stiff driver of `eulerian.solver`. Tests check
 that they agree (every physics, both transports) and the band against dense differences.
-
-Cold compilation: the rate and the banded Jacobian are one compiled entry (`_interleaved`; each
-compiled entry re-optimises and emits the whole rate it links), and the flat incompressible film
-without history (`is_flat`, the default scene) runs a variant compiled from the same source
-without the film-law chain (`_make_polar_rate`; bit for bit the all-physics kernel's values there,
-tests/test_eulerian_compile.py). Inlining the small helpers (``inline='always'``) was measured
-slower to compile than calling them (numba types an inlined body anew at every call site).
-Measured (numba's compile events, first solve of the default scene to tau = 0.5 with empty caches,
-5 runs alternated side by side, load average 7-9 on the 2 shared cores): compilation 12.0 s CPU
-(22.9 s wall) before, 6.9 s (12.2 s) after; von Mises (all-physics kernel) unchanged, 12.3 s.
 """
 
 from __future__ import annotations
-
-import math
 
 import numba as nb
 import numpy as np
 
 from chemomech.growth import GrowthLaw, monod
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               film_stress_k, growth_rate_k, incompressible_membrane_k, monod_k, plane_stress_k,
-                               von_mises_stress_k, wrinkle_regime_k)
+                               film_stress_k, growth_rate_k, monod_k, plane_stress_k, von_mises_stress_k,
+                               wrinkle_regime_k)
 
 from .model import PACK
 
@@ -550,115 +538,86 @@ def polar_rate_numba(data, dr, p, out, mem):
     return _polar_rate(data, dr, p, out, vbase, vbase.size < 0, mem)
 
 
-def is_flat(p) -> bool:
-    """True for the flat incompressible film without history (`PACK`): the film law is
-    `chemomech.kernels.incompressible_membrane_k` and q_w = 1, the default scene's physics."""
-    return bool(p[_PL] == 0.0 and p[_CMP] == 0.0 and p[_WR] == 0.0 and math.isinf(p[_SC]))
-
-
-def _make_polar_rate(flat):
-    """The compiled `_polar_rate` for all physics (``flat`` False) or for the flat film only (True).
-
-    One source, two compiled kernels: numba prunes the branch ``if flat`` on the closure's constant
-    before typing, so the flat kernel compiles without the film-law chain (`_membrane`,
-    `film_stress_k`, the history lookup), about half of the cold compilation of the default scene.
-    On the flat film both evaluate the same arithmetic (`incompressible_membrane_k` is
-    `plane_stress_k` of the incompressible law times gamma, and the closure is off), bit for bit
-    (tests/test_eulerian_compile.py).
-    """
-
-    def _polar_rate(data, dr, p, out, vbase, frozen, mem):
-        """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
-        continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
-        rate, for the banded Jacobian). Callers pass ``frozen`` as a run-time value (not a literal
-        True/False), so that numba compiles one specialisation for both uses."""
-        n = data.shape[1]
-        R0, q, c = data[0], data[1], data[2]
-        eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
-        muscl = p[_TR] != 0.0
-        v = np.empty(n)
-        phi = np.empty(n)
-        rho = np.empty(n)
-        flux_lo = 0.0  # r phi T_rr on the axis face
-        rv_lo = 0.0    # kinematic mode: r v on the lower face
-        prev = 0.0
+@nb.njit(cache=True, error_model="numpy")
+def _polar_rate(data, dr, p, out, vbase, frozen, mem):
+    """`polar_rate_numba` with the cell velocities written to `vbase`; ``frozen``: the ghost-flow
+    continuation outside the biofilm reads its upstream velocity from `vbase` instead (a local
+    rate, for the banded Jacobian). Callers pass ``frozen`` as a run-time value (not a literal
+    True/False), so that numba compiles one specialisation for both uses."""
+    n = data.shape[1]
+    R0, q, c = data[0], data[1], data[2]
+    eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
+    muscl = p[_TR] != 0.0
+    v = np.empty(n)
+    phi = np.empty(n)
+    rho = np.empty(n)
+    flux_lo = 0.0  # r phi T_rr on the axis face
+    rv_lo = 0.0    # kinematic mode: r v on the lower face
+    prev = 0.0
+    for i in range(n):
+        r = (i + 0.5) * dr
+        Rm = R0[i - 1] if i > 0 else -R0[0]
+        Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
+        G = (Rp - Rm) / (2 * dr)
+        lam = np.exp(q[i])
+        ph = 0.5 * (1.0 - np.tanh((R0[i] - 1.0) / G / eps))
+        phi[i] = ph
+        if kin:
+            rho[i] = 1.0
+            rv_hi = rv_lo + 2.0 * _growth_rate(c[i], p) * r * dr
+            v[i] = 0.5 * (rv_lo + rv_hi) / r
+            rv_lo = rv_hi
+            continue
+        Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
+        rho[i] = 1.0 / (Fe_rr * Fe_tt)
+        _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p, mem, 2 * i, R0[i])
+        # upper face
+        rf = (i + 1) * dr
+        R0f = 0.5 * (R0[i] + Rp)
+        Gf = (Rp - R0[i]) / dr
+        qhi = q[i + 1] if i < n - 1 else q[n - 1]
+        lamf = np.exp(0.5 * (q[i] + qhi))
+        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p, mem, 2 * i + 1, R0f)
+        phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
+        flux_hi = rf * phf * Trr_f
+        div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
+        flux_lo = flux_hi
+        up = vbase[i - 1] if frozen else prev
+        ext = up * (r - dr) / r if i > 0 else 0.0
+        # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
+        v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
+        prev = v[i]
+    if not frozen:
         for i in range(n):
-            r = (i + 0.5) * dr
+            vbase[i] = v[i]
+    if muscl:
+        # limited second-order upwinding with the cell velocity (see `muscl_advection`); the parity
+        # flags are run-time values (one compiled `_face_value`, not one per literal)
+        odd, even = n > 0, n < 0
+        for i in range(n):
+            vi = v[i]
+            out[0, i] = -vi * (_face_value(R0, i, n, odd, vi) - _face_value(R0, i - 1, n, odd, vi)) / dr
+            out[1, i] = -vi * (_face_value(q, i, n, even, vi) - _face_value(q, i - 1, n, even, vi)) / dr
+    for i in range(n):
+        r = (i + 0.5) * dr
+        cm = c[i - 1] if i > 0 else c[0]
+        cp = c[i + 1] if i < n - 1 else 2.0 - c[n - 1]
+        kg = _growth_rate(c[i], p)
+        if muscl:
+            out[1, i] += kg
+        else:
+            vp, vm = max(v[i], 0.0), min(v[i], 0.0)
             Rm = R0[i - 1] if i > 0 else -R0[0]
             Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
-            G = (Rp - Rm) / (2 * dr)
-            lam = np.exp(q[i])
-            ph = 0.5 * (1.0 - np.tanh((R0[i] - 1.0) / G / eps))
-            phi[i] = ph
-            if kin:
-                rho[i] = 1.0
-                rv_hi = rv_lo + 2.0 * _growth_rate(c[i], p) * r * dr
-                v[i] = 0.5 * (rv_lo + rv_hi) / r
-                rv_lo = rv_hi
-                continue
-            Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
-            rho[i] = 1.0 / (Fe_rr * Fe_tt)
-            if flat:
-                _, _, Ttt = incompressible_membrane_k(Fe_rr, Fe_tt)
-                qf = 1.0
-            else:
-                _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p, mem, 2 * i, R0[i])
-            # upper face
-            rf = (i + 1) * dr
-            R0f = 0.5 * (R0[i] + Rp)
-            Gf = (Rp - R0[i]) / dr
-            qhi = q[i + 1] if i < n - 1 else q[n - 1]
-            lamf = np.exp(0.5 * (q[i] + qhi))
-            if flat:
-                _, Trr_f, _ = incompressible_membrane_k(1.0 / Gf / lamf, rf / R0f / lamf)
-            else:
-                _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p, mem, 2 * i + 1, R0f)
-            phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
-            flux_hi = rf * phf * Trr_f
-            div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
-            flux_lo = flux_hi
-            up = vbase[i - 1] if frozen else prev
-            ext = up * (r - dr) / r if i > 0 else 0.0
-            # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
-            v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
-            prev = v[i]
-        if not frozen:
-            for i in range(n):
-                vbase[i] = v[i]
-        if muscl:
-            # limited second-order upwinding with the cell velocity (see `muscl_advection`); the parity
-            # flags are run-time values (one compiled `_face_value`, not one per literal)
-            odd, even = n > 0, n < 0
-            for i in range(n):
-                vi = v[i]
-                out[0, i] = -vi * (_face_value(R0, i, n, odd, vi) - _face_value(R0, i - 1, n, odd, vi)) / dr
-                out[1, i] = -vi * (_face_value(q, i, n, even, vi) - _face_value(q, i - 1, n, even, vi)) / dr
-        for i in range(n):
-            r = (i + 0.5) * dr
-            cm = c[i - 1] if i > 0 else c[0]
-            cp = c[i + 1] if i < n - 1 else 2.0 - c[n - 1]
-            kg = _growth_rate(c[i], p)
-            if muscl:
-                out[1, i] += kg
-            else:
-                vp, vm = max(v[i], 0.0), min(v[i], 0.0)
-                Rm = R0[i - 1] if i > 0 else -R0[0]
-                Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
-                qm = q[i - 1] if i > 0 else q[0]
-                qp = q[i + 1] if i < n - 1 else q[n - 1]
-                out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
-                out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
-            lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
-            out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_KU])
-                         - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
-            out[3, i] = 2.0 * kg * phi[i] * rho[i]
-        return out
-
-    return nb.njit(cache=True, error_model="numpy")(_polar_rate)
-
-
-_polar_rate = _make_polar_rate(False)
-_polar_rate_flat = _make_polar_rate(True)
+            qm = q[i - 1] if i > 0 else q[0]
+            qp = q[i + 1] if i < n - 1 else q[n - 1]
+            out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
+            out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
+        lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
+        out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_KU])
+                     - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
+        out[3, i] = 2.0 * kg * phi[i] * rho[i]
+    return out
 
 
 # ------------------------------------------------------------------ memory carried with the material
@@ -724,14 +683,33 @@ def interleaved_rate(y, dr, p, data, work, out, mem):
 
     `data` and `work` are (4, n) scratch arrays, `mem` the memory carried with the material
     (`update_memory`, or `no_memory()`); writes and returns `out` (shape of y). A Python call of
-    the compiled `_interleaved` with band 0 (the kernel `interleaved_jacobian` calls too: one
-    compiled entry for both, so the rate's code is optimised and emitted once on a cold start),
-    of its flat-film variant when `is_flat` (see `_make_polar_rate`).
+    the compiled `_interleaved_rate` (the specialisation `interleaved_jacobian` uses too), not a
+    compiled wrapper of its own: one compilation fewer on a cold start.
     """
-    kernel = _interleaved_flat if is_flat(p) else _interleaved
-    return kernel(y, float(dr), p, 0, data, work, out, _NO_F1, _NO_F1, _NO_JAC, mem)
+    return _interleaved_rate(y, float(dr), p, data, work, out, np.empty(data.shape[1]), False, mem)
 
 
+@nb.njit(cache=True, error_model="numpy")
+def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen, mem):
+    n = data.shape[1]
+    for i in range(n):
+        data[0, i] = y[3 * i]
+        data[1, i] = y[3 * i + 1]
+        data[2, i] = y[3 * i + 2]
+        data[3, i] = y[3 * n + i]
+    _polar_rate(data, dr, p, work, vbase, frozen, mem)
+    for i in range(n):
+        out[3 * i] = work[0, i]
+        out[3 * i + 1] = work[1, i]
+        out[3 * i + 2] = work[2, i]
+        out[3 * n + i] = work[3, i]
+    for k in range(out.size):
+        if not np.isfinite(out[k]):
+            out[k] = 1e20  # outside the admissible states: the step fails the error test (see pde_classes)
+    return out
+
+
+@nb.njit(cache=True, error_model="numpy")
 def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem):
     """Banded finite-difference Jacobian of `interleaved_rate` in LAPACK band storage, one compiled call.
 
@@ -744,79 +722,31 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem):
     unperturbed state during the differencing; and the rows of the cumulative source s (stored
     after the 3n transported unknowns, which nothing depends on), set to zero. The Newton
     iteration of the implicit integrator converges with that approximate Jacobian. `mem` (the
-    memory carried with the material) is frozen, as during a step. `f0` holds the rate at `y`
-    afterwards. The compiled `_interleaved` (or its flat-film variant, as `interleaved_rate`).
+    memory carried with the material) is frozen, as during a step.
     """
-    if band < 1:
-        raise ValueError(f"band = {band}: the Jacobian needs a half-width >= 1")
-    kernel = _interleaved_flat if is_flat(p) else _interleaved
-    kernel(y, float(dr), p, int(band), data, work, f0, f1, yp, jac, mem)
+    N = y.size
+    n = data.shape[1]
+    m = 2 * band + 1
+    vbase = np.empty(n)
+    _interleaved_rate(y, dr, p, data, work, f0, vbase, N < 0, mem)
+    for k in range(N):
+        yp[k] = y[k]
+    for j in range(jac.shape[1]):
+        for b in range(jac.shape[0]):
+            jac[b, j] = 0.0
+    for color in range(m):
+        for j in range(color, N, m):
+            h = 1.5e-8 * max(abs(y[j]), 1e-3)
+            yp[j] = y[j] + h
+        _interleaved_rate(yp, dr, p, data, work, f1, vbase, N >= 0, mem)
+        for j in range(color, N, m):
+            h = yp[j] - y[j]
+            lo = max(0, j - band)
+            hi = min(3 * n, j + band + 1)
+            for i in range(lo, hi):
+                jac[band + i - j, j] = (f1[i] - f0[i]) / h
+            yp[j] = y[j]
     return jac
-
-
-#: the unused scratch arguments of `_interleaved` for a rate alone (band 0): never read or written
-_NO_F1 = np.empty(1)
-_NO_JAC = np.empty((1, 1))
-
-
-def _make_interleaved(flat):
-    """The compiled `_interleaved` on the full (``flat`` False) or the flat-film `_polar_rate`."""
-
-    def _interleaved(y, dr, p, band, data, work, f0, f1, yp, jac, mem):
-        """The rate of the interleaved state `y` into `f0` (band 0), or also its banded Jacobian into
-        `jac` (band >= 1; `interleaved_jacobian`): one loop over the rate evaluations, the unperturbed
-        one first (colour -1), then one per colour of the grouping."""
-        N = y.size
-        n = data.shape[1]
-        m = 2 * band + 1
-        vbase = np.empty(n)
-        if band > 0:
-            for k in range(N):
-                yp[k] = y[k]
-            for j in range(jac.shape[1]):
-                for b in range(jac.shape[0]):
-                    jac[b, j] = 0.0
-        for color in range(-1, m if band > 0 else 0):
-            perturbed = color >= 0
-            if perturbed:
-                for j in range(color, N, m):
-                    h = 1.5e-8 * max(abs(y[j]), 1e-3)
-                    yp[j] = y[j] + h
-            src = yp if perturbed else y
-            dst = f1 if perturbed else f0
-            for i in range(n):
-                data[0, i] = src[3 * i]
-                data[1, i] = src[3 * i + 1]
-                data[2, i] = src[3 * i + 2]
-                data[3, i] = src[3 * n + i]
-            # the upstream velocity of the ghost flow frozen at the unperturbed state (see above)
-            if flat:
-                _polar_rate_flat(data, dr, p, work, vbase, perturbed, mem)
-            else:
-                _polar_rate(data, dr, p, work, vbase, perturbed, mem)
-            for i in range(n):
-                dst[3 * i] = work[0, i]
-                dst[3 * i + 1] = work[1, i]
-                dst[3 * i + 2] = work[2, i]
-                dst[3 * n + i] = work[3, i]
-            for k in range(N):
-                if not np.isfinite(dst[k]):
-                    dst[k] = 1e20  # outside the admissible states: the step fails the error test (see pde_classes)
-            if perturbed:
-                for j in range(color, N, m):
-                    h = yp[j] - y[j]
-                    lo = max(0, j - band)
-                    hi = min(3 * n, j + band + 1)
-                    for i in range(lo, hi):
-                        jac[band + i - j, j] = (f1[i] - f0[i]) / h
-                    yp[j] = y[j]
-        return f0
-
-    return nb.njit(cache=True, error_model="numpy")(_interleaved)
-
-
-_interleaved = _make_interleaved(False)
-_interleaved_flat = _make_interleaved(True)
 
 
 def interleave(data):
