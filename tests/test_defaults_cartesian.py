@@ -81,6 +81,8 @@ def test_family_ladder_has_muscl_and_upwind_and_the_row():
     assert ref["tau_end"] == 3.0 and ref["nodes"] == 801
 
 
+@pytest.mark.slow  # the compiled Cartesian kernel's cold compile (~13-17 s) is slow-only, as in
+# tests/test_eulerian_cartesian.py: 15.4 s of the default suite's 141 s (cold, idle 2-core VM)
 def test_cartesian_error_falls_with_the_spacing_coarse():
     """The coarse ordering (tau 0-0.5, where the r_b error is set by eps: MUSCL at eps = dx against the
     Lagrangian solver, 401 nodes): dx = 0.16 scores below dx = 0.2, by about the polar front's eps order.
