@@ -129,7 +129,11 @@ Transport measured (xi = 20; machine loaded, 2 shared cores, load average 4-6):
   -1.06e-2, -7.9e-3 (6545 rhs calls, 337 s); upwind -1.20e-2, -1.18e-2, -8.6e-3, -5.3e-3
   (7127 rhs calls, 331 s, side by side). The r_b error is set by eps, and upwind's is the smaller
   one: MUSCL is not the more accurate for the cost in the scene's measure, so upwind stays the
-  default (the table's row is unchanged; both miss the Cartesian target 1e-2 at tau = 0.5);
+  default (the table's row is unchanged; both miss the Cartesian target 1e-2 at tau = 0.5).
+  To tau = 3 (dx = eps = 0.16, `eulerian.defaults`) the late-time error is MUSCL's smaller
+  (+5.4e-3 against upwind's +2.0e-2 at tau = 3; both -1.8e-2 to -2.0e-2 at tau = 0.5, where eps
+  sets it), so the choice between the schemes is left to the Cartesian family of
+  ``benchmarks/choose_defaults.py``, which has both ladders (not run yet: ~2 h of CPU);
 * the interface: across the diffuse rim at eps = dx (tests/test_eulerian_cartesian.py) |chi|
   stays monotone along the axes and q has no new extremum and stays below tau k_g(1), with both
   schemes.
