@@ -82,6 +82,38 @@ def commands(kind: str, tree: Path, out: Path, baseline: bool):
 
 #: the trees whose command failed in this invocation (their rows say so)
 FAILED = set()
+#: CPU seconds (user + system, the command and its children) of each tree's last measured command
+CPU = {}
+
+
+def _children_cpu() -> float:
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def speed_probe() -> float:
+    """Seconds of one fixed single-core workload (pure Python and a numpy matrix product; median of 5).
+
+    Printed before and after the measurements: this VM's speed drifted by ~20 % within an hour
+    (the same cold suite took 220 s and 256 s of CPU twenty minutes apart), which a change in this
+    figure shows; read the side-by-side ratios rather than the absolute times.
+    """
+    import numpy as np
+
+    def once():
+        t0 = time.process_time()
+        acc = 0
+        for k in range(3_000_000):
+            acc += k % 7
+        a = np.random.default_rng(0).random((400, 400))
+        for _ in range(20):
+            a = a @ a
+            a /= np.abs(a).max()
+        return time.process_time() - t0
+
+    return statistics.median(once() for _ in range(5))
 
 
 def timed(argv, cwd, env, tmp: Path) -> float:
@@ -89,9 +121,10 @@ def timed(argv, cwd, env, tmp: Path) -> float:
     for cache in Path(cwd).rglob("__pycache__"):
         shutil.rmtree(cache, ignore_errors=True)
     full = dict(os.environ, **env, PYTHONDONTWRITEBYTECODE="1", NUMBA_CACHE_DIR=str(fresh / "numba"))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _children_cpu()
     res = subprocess.run(argv, cwd=cwd, env=full, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    CPU[str(cwd)] = _children_cpu() - c0
     if res.returncode != 0:  # reported with its wall: a failing side is still timed, and named
         lines = (res.stdout + res.stderr).strip().splitlines()
         tail = [ln for ln in lines if "FAILED" in ln or "Error" in ln][-8:] or lines[-5:]
@@ -109,6 +142,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     print(f"machine: {machine()}")
+    print(f"speed probe (fixed single-core workload): {speed_probe():.2f} s of CPU at start", flush=True)
     tmp = Path(tempfile.mkdtemp(prefix="first_contact-"))
     base = checkout_baseline(args.baseline, tmp)
     try:
@@ -116,17 +150,22 @@ def main(argv=None):
         for kind in args.only:
             n = args.repeat if kind in ("run", "help") else 1
             walls = {"now": [], "base": []}
+            cpus = {"now": [], "base": []}
             for _ in range(n):  # alternate, so both see the same machine load
                 for label, tree, is_base in (("now", ROOT, False), ("base", base, True)):
                     out = Path(tempfile.mkdtemp(dir=tmp))
                     walls[label].append(timed(*commands(kind, tree, out, is_base), tmp))
+                    cpus[label].append(CPU[str(tree)])
             now, old = statistics.median(walls["now"]), statistics.median(walls["base"])
+            cpu_now, cpu_old = statistics.median(cpus["now"]), statistics.median(cpus["base"])
             ok = "meets" if now <= BARS[kind] else "MISSES"
             rows.append((kind, now, old))
             failed = [lb for lb, t in (("now", ROOT), ("baseline", base)) if str(t) in FAILED]
             print(f"{LABELS[kind]:<44} now {now:8.2f} s   baseline {old:8.2f} s   ratio {now / old:6.3f}   "
-                  f"bar {BARS[kind]:g} s: {ok}" + (f"   (FAILED: {', '.join(failed)})" if failed else ""), flush=True)
+                  f"bar {BARS[kind]:g} s: {ok}   (CPU {cpu_now:.1f} s / {cpu_old:.1f} s)"
+                  + (f"   (FAILED: {', '.join(failed)})" if failed else ""), flush=True)
             FAILED.clear()
+        print(f"speed probe (fixed single-core workload): {speed_probe():.2f} s of CPU at the end", flush=True)
     finally:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=False)
         shutil.rmtree(tmp, ignore_errors=True)
