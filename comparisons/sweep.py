@@ -166,6 +166,25 @@ def _call(task, kwargs):
     return task(**kwargs)
 
 
+#: local worker processes of a sweep given no ``workers`` (None: one per core). `local_workers` sets it
+#: for a whole process: ``figure all`` sets 1 in its figure workers, which already make two figures at a
+#: time; a sweep's own pool there would start fresh interpreters (spawn) that import the whole stack
+#: again, ~3 s of CPU each, for no speed-up on two cores (fig3 quick: 14.2 s of CPU in a worker
+#: against 4.7 s in one process, measured)
+_DEFAULT_WORKERS = None
+
+
+def local_workers(n=None):
+    """Set the local worker processes of this process's sweeps given no ``workers`` (None: one per core)."""
+    global _DEFAULT_WORKERS
+    _DEFAULT_WORKERS = n
+
+
+def default_workers():
+    """The local worker processes of a sweep given no ``workers`` (`local_workers`; None: one per core)."""
+    return _DEFAULT_WORKERS
+
+
 def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, progress=True,
               desc=None, raise_errors=True):
     """Run ``task(**kw)`` for every ``kw`` in ``param_list``; return the results in order.
@@ -182,7 +201,8 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
     scheduler : str or distributed.Client, optional
         Dask scheduler address (``tcp://...``) or a client; None runs locally.
     workers : int, optional
-        Local worker processes (default: number of cores; 1 runs in this process).
+        Local worker processes (default: `default_workers`, else the number of cores; 1 runs in
+        this process).
     progress : bool
         Show a tqdm progress bar.
     raise_errors : bool
@@ -217,7 +237,7 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
         elif scheduler is not None:
             _run_dask(task, param_list, todo, scheduler, collect)
         else:
-            n = workers or os.cpu_count() or 1
+            n = workers or _DEFAULT_WORKERS or os.cpu_count() or 1
             if n <= 1 or len(todo) == 1:
                 for i in todo:
                     try:

@@ -68,12 +68,11 @@ def place_name(r_over_rb):
     return "rim" if r_over_rb >= RIM_FROM else "centre"
 
 
-def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, scheduler=None, workers=None):
+def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, scheduler=None):
     """Lagrangian runs ``[(friction, critical_stress, closure), ...]`` through the sweep runner, cached.
 
     ``critical_stress = inf`` is the flat run (its closure is then irrelevant and recorded as
-    'script'). ``workers``: local processes of the sweep runner (None: one per core). Returns the
-    datasets in order.
+    'script'). Returns the datasets in order.
     """
     from .studies import wrinkled_run
     from .sweep import run_sweep
@@ -82,7 +81,7 @@ def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, sch
     kw = [dict(friction=float(xi), critical_stress=float(sc), closure=closure if math.isfinite(sc) else "script",
                tau_end=float(tau_end), **num) for xi, sc, closure in runs]
     return run_sweep(wrinkled_run, kw, cache_dir=Path(cache_dir), scheduler=scheduler, progress=progress,
-                     desc="wrinkle scenes", workers=workers)
+                     desc="wrinkle scenes")
 
 
 def onsets(series, critical_stresses):

@@ -53,14 +53,16 @@ def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatc
 
 
 def test_figure_job_runs_its_sweeps_in_its_own_process(tmp_path, monkeypatch):
-    """Inside `figure all` a figure's sweeps run serially in its worker (`sweep_workers` = 1): a nested
-    pool there spawned fresh interpreters that imported the stack again. Alone, one worker per core."""
+    """Inside `figure all` a figure's sweeps run serially in its worker (`comparisons.sweep.default_workers`
+    = 1): a nested pool there spawned fresh interpreters that imported the stack again. Alone, one worker
+    per core."""
     import comparisons.figures as figures
+    import comparisons.sweep as sweep
 
-    monkeypatch.setattr(figures, "_SWEEP_WORKERS", None)
+    monkeypatch.setattr(sweep, "_DEFAULT_WORKERS", None)
     seen = {}
-    monkeypatch.setattr(figures, "make_figure", lambda *a, **k: seen.setdefault("workers", figures.sweep_workers()))
-    assert figures.sweep_workers() is None
+    monkeypatch.setattr(figures, "make_figure", lambda *a, **k: seen.setdefault("workers", sweep.default_workers()))
+    assert sweep.default_workers() is None
     name, summary, _, error = figures._figure_job("fig2", tmp_path, True, {}, False, True)
     assert error is None and seen["workers"] == 1
 

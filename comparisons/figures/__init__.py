@@ -18,7 +18,7 @@ import importlib
 import inspect
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name", "script_main", "sweep_workers"]
+__all__ = ["available", "make_figure", "module_name", "script_main"]
 
 _HERE = Path(__file__).parent
 
@@ -38,19 +38,6 @@ def available() -> dict:
     return out
 
 
-#: local worker processes of a figure's own sweeps (`comparisons.sweep.run_sweep` ``workers``): None
-#: (one per core) for a figure made alone; 1 inside the worker processes of ``figure all``, which
-#: already makes two figures at a time: there a sweep's pool would start fresh interpreters (spawn,
-#: the workers' start method) that import the whole stack again, ~3 s of CPU each, for no speed-up
-#: on two cores (fig3 quick: 14.2 s of CPU in a worker against 4.7 s in one process, measured)
-_SWEEP_WORKERS = None
-
-
-def sweep_workers():
-    """``workers`` for a figure's sweeps: None (one per core), or 1 inside the workers of ``figure all``."""
-    return _SWEEP_WORKERS
-
-
 def _cpu_seconds():
     """User + system CPU seconds of this process and of its finished child processes (sweeps)."""
     import resource
@@ -62,7 +49,7 @@ def _cpu_seconds():
 def _figure_job(name, out_dir, quick, options, fresh, serial_sweeps=False):
     """One figure in a worker process: its printed summary captured, returned with its result.
 
-    ``serial_sweeps``: the figure's sweeps run in this process (`sweep_workers`).
+    ``serial_sweeps``: the figure's sweeps run in this process (`comparisons.sweep.local_workers`).
     """
     import contextlib
     import io
@@ -70,9 +57,10 @@ def _figure_job(name, out_dir, quick, options, fresh, serial_sweeps=False):
 
     from chemomech.results import fresh_cache
 
-    global _SWEEP_WORKERS
     if serial_sweeps:
-        _SWEEP_WORKERS = 1
+        from comparisons.sweep import local_workers
+
+        local_workers(1)
 
     text = io.StringIO()
     start, cpu = time.perf_counter(), _cpu_seconds()

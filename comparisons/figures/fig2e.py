@@ -89,14 +89,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from chemomech.leading_angle import max_scaled_friction
     from chemomech.results import write_atomic
     from comparisons.analysis import read_kymograph
-    from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity
     from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress,
-                       workers=sweep_workers())
+    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress)
     xi_fit, xi_paper = fit.attrs["friction_opt"], fit.attrs["paper_friction"]
     rel_xi = 0.5 * (np.log(fit.attrs["bootstrap_friction_p84"]) - np.log(fit.attrs["bootstrap_friction_p16"]))
     rel_xi = float(rel_xi) if np.isfinite(rel_xi) else 0.0

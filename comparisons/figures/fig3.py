@@ -24,11 +24,9 @@ def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
     from comparisons.studies import lagrangian_profile
     from comparisons.sweep import run_sweep
     from comparisons.analysis import max_hoop_compression
-    from comparisons.figures import sweep_workers
 
     runs = run_sweep(lagrangian_profile, [dict(friction=float(xi), tau=tau, nodes=nodes) for xi in xis],
-                     cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep",
-                     workers=sweep_workers())
+                     cache_dir=cache, scheduler=scheduler, progress=progress, desc="fig3 xi sweep")
     rows, profiles = [], {}
     for xi, d in zip(xis, runs):
         r, stt, alpha = (np.asarray(d[k]) for k in ("r", "sigma_tt", "anisotropy"))

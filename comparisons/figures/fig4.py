@@ -37,7 +37,6 @@ def scene_label(scene):
 
 def runs(out_dir, *, quick=False, progress=False, scheduler=None):
     """{scene: {'flat'|'script'|'si': Dataset}} of main Fig. 4C/4D, cached in ``out_dir/cache/wrinkle-scenes``."""
-    from comparisons.figures import sweep_workers
     from comparisons.wrinkles import SCENES, scene_runs
 
     todo = []
@@ -45,7 +44,7 @@ def runs(out_dir, *, quick=False, progress=False, scheduler=None):
         xi, sc = kw["friction"], kw["critical_stress"]
         todo += [(scene, "flat", (xi, math.inf, "script"))] + [(scene, c, (xi, sc, c)) for c in CLOSURES]
     got = scene_runs(Path(out_dir) / "cache" / "wrinkle-scenes", [t[2] for t in todo], quick=quick,
-                     progress=progress, scheduler=scheduler, workers=sweep_workers())
+                     progress=progress, scheduler=scheduler)
     out = {}
     for (scene, kind, _), ds in zip(todo, got):
         out.setdefault(scene, {})[kind] = ds

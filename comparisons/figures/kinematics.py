@@ -40,14 +40,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from comparisons.figures._quick import save
     from lagrangian import solve
     from comparisons.analysis import kinematic_stages, read_kymograph
-    from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
-    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress,
-                       workers=sweep_workers())
+    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress)
     a = fit.attrs
     sets = {"fit": (a["friction_opt"], a["uptake_rate_opt"]), "paper": (a["paper_friction"], a["paper_uptake_rate"])}
     tk, rk = read_kymograph()

@@ -102,7 +102,6 @@ def fit_critical_stress(t_target_h, cache, *, quick=False, progress=False, sched
     from scipy.optimize import brentq
 
     from chemomech import Scales
-    from comparisons.figures import sweep_workers
     from comparisons.studies import flat_onset_series, wrinkled_run
     from comparisons.sweep import run_sweep
     from comparisons.wrinkles import NUMERICS, run_onset
@@ -114,7 +113,7 @@ def fit_critical_stress(t_target_h, cache, *, quick=False, progress=False, sched
     grid = np.geomspace(3.0, 12.0, 4 if quick else 7)
     runs = run_sweep(wrinkled_run, [dict(friction=XI_07, critical_stress=float(g), closure="script", tau_end=tau_end,
                                          **num) for g in grid], cache_dir=cache, scheduler=scheduler,
-                     progress=progress, desc="sigma_c grid", workers=sweep_workers())
+                     progress=progress, desc="sigma_c grid")
     onsets = [run_onset(d) for d in runs]
     taus = np.array([tau_end + 1.0 if on is None else on["tau"] for on in onsets])
     f = taus - target
@@ -176,7 +175,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import Scales
     from chemomech.results import write_atomic
-    from comparisons.figures import sweep_workers
     from comparisons.figures._wrinkle_plot import CURVES
     from comparisons.wrinkles import pattern_bounds, place_name, scaled_critical_stress, scene_runs
 
@@ -194,7 +192,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     need = needed_critical_stress(XI_04, dat["0.4"]["radial"]["t_h"], cache, quick=quick)
     todo = [(xi, sc, c) for a in AGARS for (xi, sc) in [scenes[a]] for c in ("script", "si")]
     got = scene_runs(out_dir / "cache" / "wrinkle-scenes", todo, quick=quick, progress=progress,
-                     scheduler=opts.get("scheduler"), workers=sweep_workers())
+                     scheduler=opts.get("scheduler"))
     model = {(a, c): got[2 * i + j] for i, a in enumerate(AGARS) for j, c in enumerate(("script", "si"))}
 
     fig, axes = plt.subplots(1, 3, figsize=(19, 6.4), constrained_layout=True,

@@ -40,13 +40,11 @@ def grids(quick=False):
 
 def flat_series(cache_dir, xis, numerics, *, progress=False, scheduler=None, tau_end=6.0):
     """The flat-run series of each xi through the sweep runner (cached)."""
-    from comparisons.figures import sweep_workers
     from comparisons.studies import flat_onset_series
     from comparisons.sweep import run_sweep
 
     return run_sweep(flat_onset_series, [dict(friction=float(x), tau_end=tau_end, **numerics) for x in xis],
-                     cache_dir=cache_dir, scheduler=scheduler, progress=progress, desc="morphology flat runs",
-                     workers=sweep_workers())
+                     cache_dir=cache_dir, scheduler=scheduler, progress=progress, desc="morphology flat runs")
 
 
 def onset_map(series_list, scs):

@@ -29,15 +29,13 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from chemomech.results import write_atomic
     from comparisons.figures._quick import save
     from comparisons.fit_defaults import FULL, QUICK
-    from comparisons.figures import sweep_workers
     from comparisons.fitting import fit_cache_dir, fit_velocity, model_runs, read_velocity_data, summary_lines
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     st = QUICK if quick else FULL
     cache = fit_cache_dir(out_dir, quick)
-    fit = fit_velocity(quick=quick, cache_dir=cache, scheduler=scheduler, progress=progress,
-                       workers=sweep_workers())
+    fit = fit_velocity(quick=quick, cache_dir=cache, scheduler=scheduler, progress=progress)
     a = fit.attrs
     data = read_velocity_data()
     opt = (a["friction_opt"], a["uptake_rate_opt"])
