@@ -22,10 +22,8 @@ machine (the load average is printed): the candidate points (meeting the target,
 the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
 ``walls.json`` beside the cache, which the figure reads).
 
-Cost of the Eulerian Cartesian family (scipy's RK23 to tau = 3, its step set by stability; process CPU
-on the 2-core machine, `eulerian.defaults`): ~400 s per point at dx = 0.16, growing as ~dx^-3, so
-~1.6e3 s at dx = 0.1; the ladder (MUSCL 0.16, 0.12, 0.1; upwind 0.16, 0.12) ~4e3 s, and the current
-row's point (dx 0.08, eps 1.6 dx, run while it is the table's row) ~3e3 s more.
+The Eulerian Cartesian family is the long one: ~4e3 s of CPU for its ladder and ~3e3 s more for the
+current row's point on the 2-core machine (the cost law measured in `eulerian.defaults`).
 
 ``--compare`` times the previous defaults (`OLD`, the single setting every model used before
 the per-model tables) against the tables now, side by side in one invocation, each in a fresh

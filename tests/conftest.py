@@ -25,8 +25,9 @@ _FIRST_MODULES = ("test_fitting",)
 
 #: the tests that compile numba kernels of `eulerian` and `chemomech.kernels` (cache=True: the compiled
 #: code is written to __pycache__ and loaded, in ~1-2 s, by any later process). A cold compile takes
-#: 6-9 s CPU per kernel signature (measured: the polar LSODA rate, and py-pde's rhs, which compiles the
-#: polar rate again for its read-only arguments; the Cartesian rate likewise), and the kernels share
+#: 6-9 s CPU per kernel signature (measured: the polar LSODA rate; py-pde's rhs compiled the polar rate
+#: a second time for its read-only arguments until `eulerian.pde_classes` passed writable copies; the
+#: Cartesian rate likewise), and the kernels share
 #: their chemomech leaves: two workers compiling at once compile the shared parts twice (measured before
 #: this order: monod_k and growth_rate_k in both workers; with the leaves compiled first in the same
 #: process, the polar rate's cold compilation took 19.6 s instead of 33.4 s, wall, loaded machine),

@@ -192,12 +192,9 @@ FAMILY_SPECS = {
     "eulerian-cartesian": Family(
         key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
         task="eulerian_point", base=dict(grid="cartesian", tau_end=3.0),
-        # MUSCL (second order) and upwind as separate ladders at eps = dx (the r_b error at tau <= 1 is set by
-        # eps, as on the polar grid; the late one by the transport: at dx = 0.16 MUSCL 5.4e-3 at tau 3,
-        # upwind 2.0e-2), and the table's current row (no transport named: the row's). Cost of RK23 to tau 3
-        # (explicit, step set by stability): ~400 s CPU at dx = 0.16 (78^2 cells, 8.9k steps), ~dx^-3
-        # beyond (dx 0.1 MUSCL: 1343 s CPU, error 8.65e-3, meets the 1e-2 target; eulerian.defaults);
-        # the current row's point alone is ~3e3 s CPU
+        # MUSCL (second order) and upwind as separate ladders at eps = dx, and the table's current row (no
+        # transport named: the row's); the errors and the cost law measured for them (~400 s CPU per point
+        # at dx = 0.16, ~dx^-3 beyond) are in the docstring of eulerian.defaults
         ladder=tuple(dict(dx=d, eps_factor=1.0, transport="muscl") for d in (0.16, 0.12, 0.1))
         + tuple(dict(dx=d, eps_factor=1.0, transport="upwind") for d in (0.16, 0.12))
         + (dict(dx=0.08, eps_factor=1.6),),
