@@ -63,6 +63,7 @@ import numpy as np
 from .errors import ParameterError
 from .mechanics import piola_stress, piola_stress_derivatives
 from .parameters import PLASTICITY_LAWS
+from .wrinkling import free_edge_stretch
 
 __all__ = ["PLASTICITY_LAWS", "PlasticHistory", "PlasticLaw", "deviatoric_deformation", "equivalent_stress",
            "deformation_equivalent_stress", "deformation_factor", "deformation_stress", "return_map",
@@ -376,7 +377,7 @@ class PlasticLaw:
         stress by beta > 0). `history` holds the edge point's values (scalars).
         """
         if not self.has_history:
-            return float(lam**1.5 / np.sqrt(F_tt))
+            return float(free_edge_stretch(F_tt, lam))
         att = F_tt / lam
         d = float(history.plastic_rr - (-(history.plastic_rr + history.plastic_tt)))
         x = 0.5 * (d + math.sqrt(d * d + 4.0 / att**2))

@@ -183,14 +183,19 @@ class ForceBalanceModel:
         wrinkling run is bitwise the flat run until the first element wrinkles. The
         closure's regime is the frozen one (`update_regime`) unless ``current`` is True.
         """
+        return self._stress(Frr, Ftt, lm, None if current else self.regime)[:3]
+
+    def _stress(self, Frr, Ftt, lm, regime):
+        """(S_rr, S_tt, q, closed): `element_stress` under the closure's ``regime`` flags, and the
+        closure output ``closed`` (`_closure`; None for the flat and plastic films)."""
         if self.plastic is not None:
             Srr, Stt = self.plastic.piola_stress(Frr, Ftt, lm, self.history)
-            return Srr, Stt, 1.0
+            return Srr, Stt, 1.0, None
         Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
         if not self.p.wrinkling:
-            return Srr, Stt, 1.0
-        closed = self._closure(Frr, Ftt, lm, None if current else self.regime)
-        return self._relaxed(Srr, Stt, Frr, Ftt, closed)
+            return Srr, Stt, 1.0, None
+        closed = self._closure(Frr, Ftt, lm, regime)
+        return (*self._relaxed(Srr, Stt, Frr, Ftt, closed), closed)
 
     @staticmethod
     def _relaxed(Srr, Stt, Frr, Ftt, closed):
@@ -202,23 +207,17 @@ class ForceBalanceModel:
             Stt = np.where(on, gamma * wr.sigma_tt * Frr, Stt)
         return Srr, Stt, wr.friction_factor
 
-    def element_stress_derivatives(self, Frr, Ftt, lm):
-        """d(S_rr, S_tt, q)/d(F_rr, F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure)."""
-        return self.stress_and_derivatives(Frr, Ftt, lm)[3]
-
     def stress_and_derivatives(self, Frr, Ftt, lm):
-        """(S_rr, S_tt, q, derivatives): `element_stress` (frozen regime) and `element_stress_derivatives`
-        with the closure evaluated once (the Jacobian needs both)."""
+        """(S_rr, S_tt, q, derivatives): `element_stress` (frozen regime) and d(S_rr, S_tt, q)/d(F_rr,
+        F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure), with the closure
+        evaluated once (the Jacobian needs both)."""
+        Srr, Stt, q, closed = self._stress(Frr, Ftt, lm, self.regime)
         if self.plastic is not None:
-            Srr, Stt = self.plastic.piola_stress(Frr, Ftt, lm, self.history)
-            return Srr, Stt, 1.0, self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
-        Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
+            return Srr, Stt, q, self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
         d = piola_stress_derivatives(Frr, Ftt, lm, self.nu)
-        if not self.p.wrinkling:
-            return Srr, Stt, 1.0, d
-        closed = self._closure(Frr, Ftt, lm, self.regime)
+        if closed is None:
+            return Srr, Stt, q, d
         gamma, srr, stt, wr = closed
-        Srr, Stt, q = self._relaxed(Srr, Stt, Frr, Ftt, closed)
         on = wr.phase > 0
         cd = wrinkle_closure_derivatives(srr, stt, self.sigma_c, self.b, closure=self.closure,
                                          vertical_stretch=gamma, regime=self.regime)

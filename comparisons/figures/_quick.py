@@ -87,7 +87,7 @@ def fixed_layout(fig, rect=(0.0, 0.0, 1.0, 1.0), *, left=0.85, right=0.2, bottom
         return
     nrows, ncols = axes[0].get_subplotspec().get_gridspec().get_geometry()
     l_, r_ = x0 + left / w, x1 - right / w
-    b_, t_ = y0 + bottom / h, y1 - (top + (0.3 if fig._suptitle is not None else 0.0)) / h
+    b_, t_ = y0 + bottom / h, y1 - (top + (0.3 if fig.get_suptitle() else 0.0)) / h
     ax_w = max((w * (r_ - l_) - (ncols - 1) * wspace) / ncols, 0.1)
     ax_h = max((h * (t_ - b_) - (nrows - 1) * hspace) / nrows, 0.1)
     fig.subplots_adjust(left=l_, right=r_, bottom=b_, top=t_, wspace=wspace / ax_w, hspace=hspace / ax_h)

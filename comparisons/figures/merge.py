@@ -51,8 +51,8 @@ import numpy as np
 
 NAME = "merge"
 CENTRES = ((-1.5, 0.0), (1.5, 0.0))
-#: the film wrinkles: sigma_c = 3 G_b with the script closure at xi = 20 (the polar grid's wrinkling
-#: scene of tests/test_eulerian.py); the single colony's isotropic centre passes it at tau ~ 0.4
+#: the film wrinkles: sigma_c = 4 G_b with the script closure at xi = 20; the single colony's isotropic
+#: centre passes it at tau ~ 0.65 (the module docstring's measurement)
 CRITICAL_STRESS = 4.0
 #: transport of chi and q on both grids (the Cartesian and the polar default)
 TRANSPORT = "muscl"
