@@ -295,7 +295,8 @@ def film_stress(Fe_rr, Fe_tt, *, poisson_ratio=None, plasticity=None, yield_stre
                 wrinkle_shape=2.0 / 3.0, closure="script", regime=None) -> FilmStress:
     """The whole film law of docs/model.md sections 3, 9 and 10 at elastic stretches (a_rr, a_tt).
 
-    The one dispatch over the flat laws that every solver makes, in the Lagrangian model's order:
+    One dispatch over the flat laws (the Eulerian solvers call it; the Lagrangian model composes the
+    same laws with their derivatives for its Jacobian), in the Lagrangian model's order:
     the flat pre-stress s0 of the incompressible law (`incompressible_stress`), the compressible
     one (``poisson_ratio``: `compressible_stress`), deformation theory
     (``plasticity='deformation'``: `chemomech.plasticity.deformation_stress`) or von Mises

@@ -164,7 +164,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
                                principal_stretches_2d_k, rotate_2d_k, von_mises_stress_k, wrinkle_closure_k,
                                wrinkle_regime_k)
 
-from .model import PACK
+from .model import PACK, PLASTIC_CODES
 from .polar import _limited_slope
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
@@ -182,7 +182,7 @@ _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "hardening_exponent"))
 _TR, _RG, _GP = PACK["transport"], PACK["regime"], PACK["plastic_modulus"]
 #: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
-_VON_MISES = 2.0
+_VON_MISES = PLASTIC_CODES["von-mises"]
 #: rows of the memory carried with the material (module docstring, "History"): the script closure's
 #: previous-step regime flags (1.0 / 0.0), the von Mises history in the principal frame of B
 #: (E^p along the major stretch a1, along the minor a2, eps_bar_p) and the material label chi it
@@ -588,7 +588,8 @@ def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
     (k, i, j); von Mises: `chemomech.kernels.von_mises_stress_k` at the principal stretches from
     the history frozen there (E^p_1, E^p_2 along a1, a2), then the closure, rotated back as
     `film_stress_2d_k` does. Not inlined into the kernel (it is called at the cells and at both
-    face sets): one compiled copy instead of three.
+    face sets); its point-set code ``k`` is a literal 0, 1 or 2 at the three call sites, which numba
+    compiles as three specialisations.
     """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
@@ -954,11 +955,6 @@ def no_memory():
     return np.zeros((MEMORY_ROWS, 3, 1, 1))
 
 
-def has_memory(p) -> bool:
-    """True if the packed `p` need the memory: von Mises plasticity or the previous-step regime."""
-    return bool(p[_PL] == _VON_MISES or (p[_WR] != 0.0 and p[_RG] != 0.0))
-
-
 @nb.njit(cache=True, error_model="numpy")
 def _history_at(mem, k, nx, ny, xs, ys, x0, y0, dx, dy):
     """The von Mises history (E^p_1, E^p_2, eps_bar_p) of point set k bilinearly at the lab point (xs, ys).
@@ -1146,7 +1142,8 @@ def cartesian_euler_steps(data, t, steps, dt, dx, dy, x0, y0, p, work, mem=None,
         # overflows is checked entry by entry
         if not np.isfinite(work.sum()) and not np.isfinite(work).all():
             return i, t + i * dt
-        data += dt * work
+        work *= dt   # in place: no temporary per step (the same products as data += dt * work)
+        data += work
         if not none:
             mem[...] = update_memory(data, dx, dy, x0, y0, p, mem, new)
     return steps, t + steps * dt

@@ -128,7 +128,8 @@ def check_supported(params: ModelParameters, *, wrinkle_regime: str = "current")
     normalised Monod or uniform growth, wrinkling with both closures (``params.closure``; the
     script closure's regime on the current state, or on the previous accepted step with
     ``wrinkle_regime='previous'``), deformation-theory and von Mises plasticity (the history
-    carried with the material, `eulerian.polar`; polar grid). Refused: a finite ``growth_until``.
+    carried with the material: `eulerian.polar`, `eulerian.cartesian`; both grids). Refused: a finite
+    ``growth_until``.
     """
     if wrinkle_regime not in REGIME_CODES:
         raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIME_CODES)))

@@ -131,7 +131,7 @@ from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW
                                film_stress_k, growth_rate_k, monod_k, plane_stress_k, von_mises_stress_k,
                                wrinkle_regime_k)
 
-from .model import PACK
+from .model import PACK, PLASTIC_CODES
 
 __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics", "no_memory", "initial_memory",
            "update_memory", "update_memory_numpy", "history_lookup", "MEMORY_ROWS"]
@@ -150,7 +150,7 @@ _KU, _RG, _GP = PACK["uptake_half_rate"], PACK["regime"], PACK["plastic_modulus"
 MEM_LABEL, MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE, MEM_WRINKLED, MEM_ZIGZAG = range(6)
 MEMORY_ROWS = 6
 #: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
-_VON_MISES = 2.0
+_VON_MISES = PLASTIC_CODES["von-mises"]
 
 
 def _law(p) -> GrowthLaw:
@@ -174,7 +174,7 @@ def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
     """
     from chemomech.mechanics import film_stress
 
-    plasticity = {0.0: None, 1.0: "deformation", _VON_MISES: "von-mises"}[float(p[_PL])]
+    plasticity = {code: law for law, code in PLASTIC_CODES.items()}[float(p[_PL])]
     lame = p[_LAME] if p[_CMP] else None
     f = film_stress(Fe_rr, Fe_tt, poisson_ratio=None if lame is None else _poisson_ratio(lame),
                     plasticity=plasticity, yield_stress=p[_SY], hardening_exponent=p[_HN],

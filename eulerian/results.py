@@ -21,7 +21,7 @@ from .model import PACK
 TRANSPORT_NAMES = {"upwind": "first-order upwind (flux splitting)",
                    "muscl": "MUSCL (limited second-order upwinding with the cell velocity, van Albada limiter)"}
 
-__all__ = ["make_measure", "build_dataset", "crossing", "cartesian_pattern", "material_frame"]
+__all__ = ["make_measure", "build_dataset", "crossing", "material_frame"]
 
 
 def crossing(x, f, level):
@@ -179,9 +179,3 @@ def material_frame(ds, nodes: int = 201):
     variables = {"r": (("tau", "R0"), r), **{k: (("tau", "R0"), v, ds[k].attrs) for k, v in out.items()},
                  "r_b": ("tau", ds["r_b"].values)}
     return xr.Dataset(variables, coords={"tau": taus, "R0": R0}, attrs=dict(ds.attrs, frame="material (from eulerian)"))
-
-
-def cartesian_pattern(nfields, cells):
-    from .cartesian import jacobian_pattern
-
-    return jacobian_pattern(nfields, cells)

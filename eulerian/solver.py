@@ -380,8 +380,8 @@ def _defaults(grid, transport):
     if grid == "cartesian":
         from . import cartesian
 
-        have = getattr(cartesian, "TRANSPORTS", ("upwind",))
-        if transport is None:  # the table's (upwind: MUSCL measured no more accurate in r_b, `eulerian.cartesian`)
+        have = cartesian.TRANSPORTS
+        if transport is None:  # the table's row (`eulerian.defaults`)
             transport = d["transport"]
         if transport not in have:
             raise ParameterError("transport", transport, " or ".join(map(repr, have)) + " on the cartesian grid")
@@ -565,7 +565,8 @@ def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
     each one (`eulerian.cartesian.update_memory`) and is the accepted state's at the only rate
     evaluation of the next step, as in the Lagrangian solver.
     """
-    from .cartesian import cartesian_euler_steps, has_memory, initial_memory
+    from .cartesian import cartesian_euler_steps, initial_memory
+    from .model import has_memory
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -612,7 +613,8 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
 
     from chemomech.results import save_times
 
-    from .cartesian import cartesian_rate_memory, has_memory, initial_memory, no_memory, update_memory
+    from .cartesian import cartesian_rate_memory, initial_memory, no_memory, update_memory
+    from .model import has_memory
 
     grid = state.grid
     dx, dy = (float(h) for h in grid.discretization)
@@ -683,7 +685,7 @@ def _check_implemented(params, grid, wrinkle_regime="current"):
     if grid == "cartesian":
         from . import cartesian
 
-        have = getattr(cartesian, "PHYSICS", ())
+        have = cartesian.PHYSICS
     else:
         have = _PHYSICS.get(grid, ())
     checks = (("compressible", "poisson_ratio", params.poisson_ratio, "None"),
