@@ -82,8 +82,6 @@ def commands(kind: str, tree: Path, out: Path, baseline: bool):
 
 #: the trees whose command failed in this invocation (their rows say so)
 FAILED = set()
-#: CPU seconds (user + system, the command and its children) of each tree's last measured command
-CPU = {}
 
 
 def _children_cpu() -> float:
@@ -116,7 +114,8 @@ def speed_probe() -> float:
     return statistics.median(once() for _ in range(5))
 
 
-def timed(argv, cwd, env, tmp: Path) -> float:
+def timed(argv, cwd, env, tmp: Path):
+    """(wall seconds, CPU seconds: user + system of the command and its children) of one cold run."""
     fresh = Path(tempfile.mkdtemp(dir=tmp))
     for cache in Path(cwd).rglob("__pycache__"):
         shutil.rmtree(cache, ignore_errors=True)
@@ -124,14 +123,14 @@ def timed(argv, cwd, env, tmp: Path) -> float:
     t0, c0 = time.perf_counter(), _children_cpu()
     res = subprocess.run(argv, cwd=cwd, env=full, capture_output=True, text=True)
     wall = time.perf_counter() - t0
-    CPU[str(cwd)] = _children_cpu() - c0
+    cpu = _children_cpu() - c0
     if res.returncode != 0:  # reported with its wall: a failing side is still timed, and named
         lines = (res.stdout + res.stderr).strip().splitlines()
         tail = [ln for ln in lines if "FAILED" in ln or "Error" in ln][-8:] or lines[-5:]
         print(f"command failed ({res.returncode}) in {cwd}: {' '.join(map(str, argv))}\n  " + "\n  ".join(tail),
               flush=True)
         FAILED.add(str(cwd))
-    return wall
+    return wall, cpu
 
 
 def main(argv=None):
@@ -154,8 +153,9 @@ def main(argv=None):
             for _ in range(n):  # alternate, so both see the same machine load
                 for label, tree, is_base in (("now", ROOT, False), ("base", base, True)):
                     out = Path(tempfile.mkdtemp(dir=tmp))
-                    walls[label].append(timed(*commands(kind, tree, out, is_base), tmp))
-                    cpus[label].append(CPU[str(tree)])
+                    wall, cpu = timed(*commands(kind, tree, out, is_base), tmp)
+                    walls[label].append(wall)
+                    cpus[label].append(cpu)
             now, old = statistics.median(walls["now"]), statistics.median(walls["base"])
             cpu_now, cpu_old = statistics.median(cpus["now"]), statistics.median(cpus["base"])
             ok = "meets" if now <= BARS[kind] else "MISSES"
