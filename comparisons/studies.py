@@ -318,7 +318,14 @@ def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, sa
 
 def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):
     """One flat Lagrangian run at friction xi, reduced by `onset_series` to what decides the first
-    wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9)."""
+    wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9).
+
+    It runs at the flat row's tolerance (``lagrangian.defaults.TABLE['flat']``, rtol 1e-4), while
+    `wrinkled_run` pins its flat baseline to the wrinkled row's (1e-3): the onsets it gives agree
+    with the wrinkled runs' to the tolerance of tests/test_morphology.py (the same save index, r/r_b
+    within 1e-3), not bit for bit. It is left at the flat row: moving it to 1e-3 would change the
+    cached morphology map, whose cells near the onset boundary were not re-checked at 1e-3.
+    """
     from chemomech import ModelParameters
     from lagrangian import solve
 
