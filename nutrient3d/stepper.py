@@ -213,6 +213,16 @@ class NutrientStepper:
         check = self.L_D @ np.ones(self.ncell)
         if np.max(np.abs(check)) > 1e-10 * abs(self.L_D).max():
             raise RuntimeError("FiPy diffusion matrix does not annihilate constants")
+        # the sweep matrix L_D + diag(V lhs) is built on L_D's own pattern: the position of each
+        # diagonal entry in the CSC data (every row has one: D > 0 couples each cell to a neighbour)
+        L_D = self.L_D
+        L_D.sort_indices()
+        cols = np.repeat(np.arange(self.ncell), np.diff(L_D.indptr))
+        diag = np.flatnonzero(L_D.indices == cols)
+        if diag.size != self.ncell or not np.array_equal(cols[diag], np.arange(self.ncell)):
+            self._diag_pos = None   # a cell without a diagonal entry: the general sparse sum
+        else:
+            self._diag_pos = diag
 
     def _linear_solve(self, lhs, rhs, guess):
         """Solve (L_D + diag(V lhs)) c = V rhs: FiPy's own solve (reference) or the reused matrix."""
@@ -225,7 +235,14 @@ class NutrientStepper:
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
 
-        A = (self.L_D + sp.diags(self.vol * lhs)).tocsc()
+        if self._diag_pos is not None:
+            # the same matrix as the sparse sum below (same pattern, same values), without its
+            # format conversions: a third of the sweep's cost on the quick meshes (measured)
+            data = self.L_D.data.copy()
+            data[self._diag_pos] += self.vol * lhs
+            A = sp.csc_matrix((data, self.L_D.indices, self.L_D.indptr), shape=self.L_D.shape)
+        else:
+            A = (self.L_D + sp.diags(self.vol * lhs)).tocsc()
         b = self.vol * rhs
         if self.solver_name == "lu":
             return spla.splu(A).solve(b)
