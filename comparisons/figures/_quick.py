@@ -7,17 +7,19 @@ each of its two passes (layout, then the picture), so every label was parsed aga
 each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_log_ticks`
 writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
 which the text engine lays out without the parser. `save` applies it, lays the panels out
-with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``), and
-writes the PNG with light compression (zlib level 1 instead of 6: a larger file, less CPU).
+with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``, or the
+constrained layout engine of a figure made by `subplots`: 0.5-1.3 s of CPU per quick figure,
+measured), and writes the PNG with light compression (zlib level 1 instead of 6: a larger file,
+less CPU).
 
-The full figures are drawn as before: both are applied only when ``quick`` is true.
+The full figures are drawn as before: all of this is applied only when ``quick`` is true.
 """
 
 from __future__ import annotations
 
 import re
 
-__all__ = ["fixed_layout", "plain_log_ticks", "plain_label", "save"]
+__all__ = ["fixed_layout", "plain_log_ticks", "plain_label", "save", "subplots"]
 
 _SUPERSCRIPT = str.maketrans("0123456789-+.", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺·")
 _POWER = re.compile(r"\^\{([^{}]*)\}")
@@ -72,20 +74,37 @@ def plain_log_ticks(fig):
                     put(new)
 
 
+def subplots(quick, *args, **kwargs):
+    """``plt.subplots(*args, **kwargs)`` with constrained layout, or, when ``quick``, with no layout engine.
+
+    The constrained layout engine measures every label in a drawing pass of its own; the quick
+    figure is laid out by `save` with fixed margins instead (its ``margins``, `fixed_layout`).
+    Without an engine ``fig.colorbar(..., ax=ax)`` takes its room from ``ax``'s grid cell
+    (``make_axes_gridspec``): the gap after that cell must hold the colour bar's labels.
+    """
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(*args, **kwargs) if quick else plt.subplots(*args, layout="constrained", **kwargs)
+
+
 def fixed_layout(fig, rect=(0.0, 0.0, 1.0, 1.0), *, left=0.85, right=0.2, bottom=0.65, top=0.75, wspace=0.95,
                  hspace=0.95):
     """Margins and gaps of a grid of panels in inches (no measuring pass): the quick stand-in of ``tight_layout``.
 
     ``tight_layout`` measures every tick label and title in a drawing pass of its own (0.4-1.5 s
     per quick figure, measured); these fixed margins leave room for one-line tick labels, an axis
-    label and a two-line title per panel. ``rect`` is ``tight_layout``'s (figure fractions).
+    label and a two-line title per panel (a suptitle adds 0.3 inch on top). ``rect`` is
+    ``tight_layout``'s (figure fractions). The grid is the figure's topmost one: a colour bar made
+    without a layout engine splits its panel's cell into a nested grid, which follows the cell;
+    axes outside any grid (insets) follow their parents.
     """
     w, h = fig.get_size_inches()
     x0, y0, x1, y1 = rect
-    axes = [ax for ax in fig.get_axes() if ax.get_subplotspec() is not None]
-    if not axes:
+    specs = [ax.get_subplotspec() for ax in fig.get_axes()]
+    grids = [ss.get_topmost_subplotspec().get_gridspec() for ss in specs if ss is not None]
+    if not grids:
         return
-    nrows, ncols = axes[0].get_subplotspec().get_gridspec().get_geometry()
+    nrows, ncols = grids[0].get_geometry()
     l_, r_ = x0 + left / w, x1 - right / w
     b_, t_ = y0 + bottom / h, y1 - (top + (0.3 if fig.get_suptitle() else 0.0)) / h
     ax_w = max((w * (r_ - l_) - (ncols - 1) * wspace) / ncols, 0.1)
@@ -93,18 +112,21 @@ def fixed_layout(fig, rect=(0.0, 0.0, 1.0, 1.0), *, left=0.85, right=0.2, bottom
     fig.subplots_adjust(left=l_, right=r_, bottom=b_, top=t_, wspace=wspace / ax_w, hspace=hspace / ax_h)
 
 
-def save(fig, path, *, dpi, quick=False, layout=None, **kwargs):
+def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
     """Lay out and write ``fig`` to ``path`` at ``dpi``: as it always was, or cheaper when ``quick``.
 
     ``layout``: keyword arguments of ``fig.tight_layout`` (``{}`` for the defaults), or None for
-    none (the figure's own layout engine, if any, runs in ``savefig``). Quick: `plain_log_ticks`
-    first, `fixed_layout` in place of ``tight_layout``, and zlib level 1 for the PNG.
+    none (the figure's own layout engine, if any, runs in ``savefig``). ``margins``: for a figure
+    made by `subplots`, the keyword arguments of `fixed_layout` of its quick version (``{}`` for
+    the defaults; not used by the full figure, whose constrained layout engine lays it out).
+    Quick: `plain_log_ticks` first, `fixed_layout` in place of ``tight_layout`` or of the layout
+    engine, and zlib level 1 for the PNG.
     """
     if quick:
         plain_log_ticks(fig)
         kwargs.setdefault("pil_kwargs", {"compress_level": 1})
-        if layout is not None:
-            fixed_layout(fig, **layout)
+        if layout is not None or margins is not None:
+            fixed_layout(fig, **{**(layout or {}), **(margins or {})})
     elif layout is not None:
         fig.tight_layout(**layout)
     fig.savefig(path, dpi=dpi, **kwargs)

@@ -90,7 +90,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     from chemomech.results import write_atomic
     from comparisons.analysis import read_kymograph
     from comparisons.fitting import fit_cache_dir, fit_velocity
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -125,7 +125,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     cmap = plt.cm.plasma
     pmin, pmax = deg(phi0.min()) - 3, deg(phi0.max()) + 3
     col = [cmap((deg(p) - pmin) / (pmax - pmin)) for p in phi0]
-    fig, axs = plt.subplots(1, 3, figsize=(19, 5.8), layout="constrained")
+    fig, axs = subplots(quick, 1, 3, figsize=(19, 5.8))
     for k, ax in enumerate(axs[:2]):
         for i in range(agar.size):
             if k == 0:
@@ -174,8 +174,10 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     fig.colorbar(sm, ax=axs[1], label="rest angle phi_0 (degrees)", fraction=0.05, pad=0.02)
     fig.suptitle("Leading angle versus friction (data: comparisons/data/fei2021/leading_angle.csv, "
                  "mean +- std, n = 3)" + ("  [quick]" if quick else ""))
-    # quick: no bbox_inches="tight" (a third drawing pass to crop the margin; the layout engine fits the panels)
-    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, **({} if quick else dict(bbox_inches="tight")))
+    # quick: no bbox_inches="tight" (a third drawing pass to crop the margin) and fixed margins: one-line
+    # titles, the gap after B holding its colour bar's labels
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, margins=dict(top=0.45, wspace=1.4),
+         **({} if quick else dict(bbox_inches="tight")))
     plt.close(fig)
 
     phi_pred = np.array([[np.degrees(steady_angle(x, p0, F_MAIN)) for x in (xf, xa)]

@@ -116,7 +116,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     import xarray as xr
 
     from chemomech import Scales
@@ -131,7 +131,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     r_max = max(float(s.to_mm(sets[sc][c].r_b.max())) for sc in SCENES for c in CLOSURES)
     r_edges = np.linspace(0.0, 1.02 * r_max, R_BINS + 1)
 
-    fig, axes = plt.subplots(2, 2, figsize=(13, 11), constrained_layout=True)
+    fig, axes = subplots(quick, 2, 2, figsize=(13, 11))
     data = {}
     for j, scene in enumerate(SCENES):
         for i, c in enumerate(CLOSURES):
@@ -144,7 +144,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.suptitle("Main Fig. 4C-D: wrinkle kymographs, colour = (A~, S~) (grey: flat, white: outside the biofilm)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(hspace=1.05))
     plt.close(fig)
 
     scenes, closures = list(SCENES), list(CLOSURES)

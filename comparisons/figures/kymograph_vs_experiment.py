@@ -170,7 +170,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     import xarray as xr
 
     from chemomech import Scales
@@ -195,8 +195,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                      scheduler=opts.get("scheduler"))
     model = {(a, c): got[2 * i + j] for i, a in enumerate(AGARS) for j, c in enumerate(("script", "si"))}
 
-    fig, axes = plt.subplots(1, 3, figsize=(19, 6.4), constrained_layout=True,
-                             gridspec_kw=dict(width_ratios=(1, 1, 0.9)))
+    fig, axes = subplots(quick, 1, 3, figsize=(19, 6.4),
+                         gridspec_kw=dict(width_ratios=(1, 1, 0.9)))
     curves = {}
     for ax, a in zip(axes, AGARS):
         tab = tabs[a]
@@ -268,7 +268,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9, transform=ax.transAxes)
     fig.suptitle("Kymographs: model against experiment (kymograph_agar0.7.csv, kymograph_agar0.4.csv)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
+    # quick: the text panel's lines run on to its right, into a wider right margin
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(right=1.0))
     plt.close(fig)
 
     nc = xr.Dataset({f"{k}_{a.replace('.', '_')}": (("tau",), v, {"units": "R_b0 = 2 mm"})

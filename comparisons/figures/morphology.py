@@ -92,7 +92,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
@@ -108,7 +108,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     m = onset_map(series, scs)
     jumps = jump_boundaries(series, xis, scs, m)
 
-    fig, axes = plt.subplots(1, 2, figsize=(15, 6.6), constrained_layout=True)
+    fig, axes = subplots(quick, 1, 2, figsize=(15, 6.6))
     t_h = s.to_h(m["tau"]).T
     ax = axes[0]
     ax.pcolormesh(xis, scs, m["category"].T, cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=4.5, shading="nearest")
@@ -135,7 +135,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax2.legend(fontsize=8, loc="lower right")
     fig.suptitle("Morphology map from one flat run per xi (exact until the first onset; both closures)"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
+    # quick: one-line titles; the right margin holds (B)'s colour bar labels
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(top=0.45, right=0.9))
     plt.close(fig)
 
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:

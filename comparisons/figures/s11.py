@@ -53,7 +53,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
     import xarray as xr
@@ -69,7 +69,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     sets = runs(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
     n = 121 if quick else 401
     order = ("4D", "4C")
-    fig, axes = plt.subplots(2, 2, figsize=(13, 12), constrained_layout=True)
+    fig, axes = subplots(quick, 2, 2, figsize=(13, 12))
     cmap = ListedColormap(COLOURS)
     out, data = {}, {}
     for j, scene in enumerate(order):
@@ -138,7 +138,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.legend(fontsize=7, loc="upper left")
     fig.suptitle("SI Fig. S11: closure regimes over the pre-strains, and the hoop stress with and without wrinkling"
                  + ("   [quick]" if quick else ""), fontsize=11)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(top=0.5))
     plt.close(fig)
 
     tau = sets["4C"]["flat"].tau.values

@@ -45,7 +45,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     from matplotlib.colors import LogNorm
     import xarray as xr
 
@@ -65,7 +65,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     t_h = s.to_h(flat.tau.values)
     dt = t_h[1] - t_h[0]
     ext = (t_h[0] - dt / 2, t_h[-1] + dt / 2, 0.0, 1.0)
-    fig, axes = plt.subplots(2, 4, figsize=(21, 10), constrained_layout=True)
+    fig, axes = subplots(quick, 2, 4, figsize=(21, 10))
     out, store = {}, {}
     for i, c in enumerate(CLOSURES):
         wr = sets[c]
@@ -125,7 +125,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         store[c] = (A, S, d_stt, d_alpha, wr.r.values)
     fig.suptitle(f"SI Fig. S12: with against without wrinkling, {scene_label(SCENE)}"
                  + ("   [quick]" if quick else ""), fontsize=12)
-    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick)
+    # quick: the gaps after (B) hold their colour bars' labels; (C)'s titles run past its square panels
+    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick,
+         margins=dict(right=1.0, wspace=1.4, hspace=1.05))
     plt.close(fig)
 
     cl = list(CLOSURES)

@@ -24,7 +24,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     import xarray as xr
 
     from chemomech import Scales
@@ -39,7 +39,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     dsC = scene_run(out_dir, "C", quick=quick, progress=progress)
     ds1 = scene_run(out_dir, "1d", quick=quick, progress=progress)
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8), constrained_layout=True)
+    fig, axes = subplots(quick, 1, 3, figsize=(15, 4.8))
     # (A) c(r, z) at 20 h
     ax = axes[0]
     snap = dsC.sel(tau=2.0, method="nearest")
@@ -101,7 +101,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     txt = "\n".join(f"{k}: local slope {a:.2f} .. {b:.2f} (t = 10-50 h)" for k, (a, b) in slopes.items())
     ax.text(0.03, 0.03, txt, transform=ax.transAxes, fontsize=7, va="bottom")
     fig.suptitle(parameter_text(p, "model C") + ("   [quick]" if quick else ""), fontsize=9)
-    save(fig, out_dir / "s2.png", dpi=130, quick=quick)
+    # quick: one-line titles; the gap after (A) holds its colour bar's labels
+    save(fig, out_dir / "s2.png", dpi=130, quick=quick, margins=dict(top=0.4, wspace=1.2))
     plt.close(fig)
 
     data = xr.Dataset(

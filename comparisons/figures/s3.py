@@ -23,14 +23,14 @@ def _draw(out_png, runs, params, *, title, quick):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import save, subplots
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
 
     from chemomech import Scales
 
     sc = Scales()
-    fig, axes = plt.subplots(1, 4, figsize=(18, 4.6), constrained_layout=True)
+    fig, axes = subplots(quick, 1, 4, figsize=(18, 4.6))
     norm = Normalize(0, sc.to_h(5.0))
     cmap = plt.cm.viridis
     for ax, name in zip(axes[:3], ("A", "B", "C")):
@@ -60,7 +60,8 @@ def _draw(out_png, runs, params, *, title, quick):
     ax.legend(fontsize=8)
     lines = [params[n]["text"] for n in ("A", "B", "C") if n in params]
     fig.suptitle(title + ("   [quick]" if quick else "") + "\n" + "\n".join(lines), fontsize=8)
-    save(fig, out_png, dpi=130, quick=quick)
+    # quick: room for the four-line suptitle and, after (C), its colour bar's labels
+    save(fig, out_png, dpi=130, quick=quick, margins=dict(top=0.6, wspace=1.1))
     plt.close(fig)
 
 
