@@ -90,3 +90,58 @@ def test_quick_figures_label_log_axes_in_plain_text(tmp_path):
     assert all(s.startswith("$") for s in labels[False])
     assert labels[True] and not any("$" in s for s in labels[True])
     assert "10⁻³" in labels[True] and "10²" in labels[True]
+
+
+def test_quick_figures_have_no_layout_engine_and_fixed_margins(tmp_path):
+    """`_quick.subplots`: the full figure keeps the constrained layout engine (the same pixels as
+    ``plt.subplots(constrained_layout=True)``); the quick one has none, and `save(margins=)` lays it
+    out with `fixed_layout`, which reads the topmost grid: a colour bar on the first panel (a grid
+    nested in that panel's cell) leaves the margins and gaps at the inches asked for and stays
+    inside the figure (reading the nested 1 x 2 grid gave gaps of the wrong width)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    from comparisons.figures._quick import save, subplots
+
+    def draw(fig, ax, ax_inset):
+        mesh = ax.pcolormesh(np.arange(12.0).reshape(3, 4))
+        cbar = fig.colorbar(mesh, ax=ax, label="c / c_0")
+        ax_inset.inset_axes([0.5, 0.5, 0.4, 0.4]).plot([0, 1])
+        fig.suptitle("suptitle")
+        return cbar.ax
+
+    pixels = []  # one panel and its colour bar (a constrained layout of three panels: 0.6 s a drawing)
+    for make in (lambda: plt.subplots(1, 1, figsize=(2, 2), dpi=20, squeeze=False, constrained_layout=True),
+                 lambda: subplots(False, 1, 1, figsize=(2, 2), dpi=20, squeeze=False)):
+        fig, axes = make()
+        draw(fig, axes[0, 0], axes[0, 0])
+        assert isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine)
+        fig.canvas.draw()
+        pixels.append(np.asarray(fig.canvas.buffer_rgba()).copy())
+        plt.close(fig)
+    np.testing.assert_array_equal(pixels[0], pixels[1])
+
+    w, h = 9.0, 3.0
+    fig, axes = subplots(True, 1, 3, figsize=(w, h))
+    cax = draw(fig, axes[0], axes[1])
+    assert fig.get_layout_engine() is None
+    left, right, wspace, bottom, top = 0.5, 0.3, 1.2, 0.65, 0.75    # bottom, top: fixed_layout's defaults
+    save(fig, tmp_path / "quick.png", dpi=30, quick=True, margins=dict(left=left, right=right, wspace=wspace))
+    assert fig.get_layout_engine() is None and (tmp_path / "quick.png").stat().st_size > 0
+    cell = [ax.get_position(original=True) for ax in axes]
+    bar = cax.get_position(original=True)
+    # exact up to rounding (1e-9): the positions are sums and ratios of the margins in inches
+    assert cell[0].x0 == pytest.approx(left / w, abs=1e-9)
+    assert cell[2].x1 == pytest.approx(1.0 - right / w, abs=1e-9)
+    assert cell[0].y0 == pytest.approx(bottom / h, abs=1e-9)
+    assert cell[0].y1 == pytest.approx(1.0 - (top + 0.3) / h, abs=1e-9)    # + 0.3 inch: the suptitle
+    # the colour bar ends where its panel's cell does: the gap to the next panel is wspace inches
+    assert (cell[1].x0 - bar.x1) * w == pytest.approx(wspace, abs=1e-9)
+    assert (cell[2].x0 - cell[1].x1) * w == pytest.approx(wspace, abs=1e-9)
+    assert cell[0].x1 < bar.x0
+    drawn = cax.get_position()
+    assert 0.0 <= drawn.x0 < drawn.x1 <= 1.0 and 0.0 <= drawn.y0 < drawn.y1 <= 1.0
+    plt.close(fig)
