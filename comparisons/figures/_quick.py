@@ -8,7 +8,7 @@ each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_
 writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
 which the text engine lays out without the parser. `save` applies it, lays the panels out
 with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``, or the
-constrained layout engine of a figure made by `subplots`: 0.5-1.3 s of CPU per quick figure,
+constrained layout engine of a figure made by `subplots`: 0.3-2.5 s of CPU per quick figure,
 measured), and writes the PNG with light compression (zlib level 1 instead of 6: a larger file,
 less CPU).
 
