@@ -173,7 +173,14 @@ def test_previous_regime_radius_and_pattern_agree():
     assert bounds_difference(eul, lag, sigma_c) < 0.02
 
 
-@pytest.mark.parametrize("xi, sigma_c, closure, tau_end", WRINKLING)
+#: the default suite runs one row per closure and one per scene (xi = 36 with the script closure, xi = 4 with
+#: the SI's); the other two rows are slow-only, as are the convergence checks of all four below (the suite's
+#: time bar: each default row costs 2-5 s of CPU)
+_DEFAULT_ROWS = {(36.0, "script"), (4.0, "si")}
+
+
+@pytest.mark.parametrize("xi, sigma_c, closure, tau_end", [
+    w if (w[0], w[2]) in _DEFAULT_ROWS else pytest.param(*w, marks=pytest.mark.slow) for w in WRINKLING])
 def test_wrinkling_radius_and_pattern_agree(xi, sigma_c, closure, tau_end):
     p = ModelParameters(friction=xi, critical_stress=sigma_c, closure=closure)
     lag = lagrangian_run(p, tau_end)
