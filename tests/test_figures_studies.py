@@ -50,3 +50,17 @@ def test_study_parts_quick(tmp_path, module, keys):
             assert all(c["cls"] in mod.CLASSES for c in part["cells"])
     again, _ = run_parts(parts, tmp_path, quick=True, progress=False)
     assert again == first  # every run served by the cache: the same numbers, walls included
+
+
+def test_full_accuracy_cost_figure_draws_every_default_choosing_family():
+    """Every family `benchmarks/choose_defaults.py` chooses a default on is a part of the full figure, under the
+    part name whose cache folder the script fills (`PART`), so the figure marks each chosen default; the quick
+    figure leaves out only `FULL_ONLY` (the Eulerian Cartesian ladder)."""
+    from comparisons.figures import accuracy_cost as ac
+
+    full = dict(ac.FAMILIES + ac.FULL_ONLY)
+    for key in ac.FAMILY_SPECS:
+        assert ac.PART[key] in full, key
+        assert full[ac.PART[key]].__name__ == f"_{key}_family", key
+    assert [k for k, _ in ac.FULL_ONLY] == ["eulerian-cartesian"]
+    assert not set(dict(ac.FULL_ONLY)) & set(dict(ac.FAMILIES))

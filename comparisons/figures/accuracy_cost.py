@@ -23,6 +23,11 @@ finest run:
   (so the bar 1e-3 is 1e-5 absolute there), tau = 0.5, 1, ..., 5.
 * Eulerian: polar grid, (dx, eps = 2 dx or dx) with LSODA and explicit Euler at fixed steps;
   reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
+* Eulerian Cartesian (full figure only): the (x, y) grid at eps = dx with MUSCL and upwind transport, and
+  the table's row; reference: the Lagrangian solver (801 nodes); error = max relative difference of
+  r_b(tau), tau 0-3. About 2 h of CPU on a 2-core machine (the cost grows like dx^-3); the quick
+  figure leaves it out (`FULL_ONLY`): its one point would compile the Cartesian kernel (~15 s cold),
+  which the quick merge figure compiles beside it.
 * nutrient3d mesh: the genuinely 3D FiPy mesh (Grid3D quarter cylinder) against the axisymmetric
   (r, z) model at the same spacings; reference: a fine axisymmetric run; model C, tau 0-1.
 * model choice: two reduced 2D models against the full 3D thin-agar model B, error in r_b(tau)
@@ -367,6 +372,8 @@ FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkl
             ("nutrient3d-B", _spec_family("nutrient3d-B")), ("nutrient3d-1d", _spec_family("nutrient3d-1d")),
             ("nutrient3d-plane", _spec_family("nutrient3d-plane")), ("nutrient3d-A", _spec_family("nutrient3d-A")),
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
+#: families of the full figure only (see the module docstring): the Eulerian Cartesian ladder
+FULL_ONLY = [("eulerian-cartesian", _spec_family("eulerian-cartesian"))]
 
 
 def _draw(families, path, quick=False):
@@ -416,7 +423,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    families, skipped = run_parts(FAMILIES, cache, quick=quick, progress=progress, scheduler=scheduler)
+    parts = FAMILIES + ([] if quick else FULL_ONLY)
+    families, skipped = run_parts(parts, cache, quick=quick, progress=progress, scheduler=scheduler)
     _draw(families, out_dir / f"{NAME}.png", quick)
     machine = f"{platform.machine()} {platform.node()}"
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
