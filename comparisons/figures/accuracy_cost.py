@@ -368,7 +368,7 @@ def _model_choice_family(cache, quick, progress, scheduler=None):
 
 
 FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkled", _spec_family("lagrangian-wrinkled")),
-            ("eulerian", _spec_family("eulerian-polar")), ("nutrient3d", _spec_family("nutrient3d-C")),
+            ("eulerian-polar", _spec_family("eulerian-polar")), ("nutrient3d", _spec_family("nutrient3d-C")),
             ("nutrient3d-B", _spec_family("nutrient3d-B")), ("nutrient3d-1d", _spec_family("nutrient3d-1d")),
             ("nutrient3d-plane", _spec_family("nutrient3d-plane")), ("nutrient3d-A", _spec_family("nutrient3d-A")),
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
