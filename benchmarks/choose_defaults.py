@@ -22,8 +22,10 @@ machine (the load average is printed): the candidate points (meeting the target,
 the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
 ``walls.json`` beside the cache, which the figure reads).
 
-The Eulerian Cartesian family is the long one: ~4e3 s of CPU for its ladder and ~3e3 s more for the
-current row's point on the 2-core machine (the cost law measured in `eulerian.defaults`).
+The Eulerian Cartesian family is the long one: about 2 h of CPU on the 2-core machine (its chosen point,
+dx = eps = 0.1, ~1.4e3 s; the earlier row ~2.5e3 s; `eulerian.defaults`). Its points are independent: a
+sweep of them on two workers through the same cache folder (``comparisons.sweep.run_sweep`` with the
+family's settings) fills the cache this script then reads.
 
 ``--compare`` times the previous defaults (`OLD`, the single setting every model used before
 the per-model tables) against the tables now, side by side in one invocation, each in a fresh

@@ -160,9 +160,9 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
-        Cartesian grid: chi and q, both schemes on the same defaults, 'upwind' the default
-        (MUSCL measured no more accurate in r_b to tau = 1 there, more accurate late, to tau = 3:
-        `eulerian.cartesian`; the Cartesian row is not chosen yet).
+        Cartesian grid: chi and q, both schemes on the same defaults; the default is the table
+        row's, MUSCL (chosen on the Cartesian family's front: upwind's late r_b error is 3-4x
+        MUSCL's by tau = 3, `eulerian.defaults`).
     integrator : {'banded', 'py-pde'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
         method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default

@@ -256,7 +256,7 @@ def test_default_meets_its_target_against_the_converged_reference(key):
     """The table's row meets the scene's target against the family's finest run (what choose_defaults measured)."""
     fam = FAMILY_SPECS[key]
     if key == "eulerian-cartesian":
-        pytest.skip("the Cartesian row is not chosen yet (its family takes hours on this machine)")
+        pytest.skip("checked by tests/test_defaults_cartesian.py (its run to tau 3 takes ~25 min of CPU)")
     target = TARGETS[key]
     if fam.table == "eulerian":
         from comparisons import studies

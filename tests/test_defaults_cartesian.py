@@ -7,10 +7,9 @@
   Lagrangian solver): the r_b error falls with the spacing, and `comparisons.studies.eulerian_point` runs
   the Cartesian grid at the cell side it is given (the family's ``dx`` is the table's ``dr``);
 * slow: the row meets the scene's target against the converged reference (tau 0-3, Lagrangian 801
-  nodes). The row is not chosen yet (its family's points cost ~400 s CPU at dx = 0.16 and ~dx^-3
-  beyond, `eulerian.defaults`), and the earlier setting scored 1.2e-2 against the 1e-2 target: the
-  test is skipped while the table holds that row and runs once ``choose_defaults.py --models
-  eulerian-cartesian --write`` has written the chosen point.
+  nodes). The row chosen by ``choose_defaults.py --models eulerian-cartesian --write`` (dr = eps = 0.1,
+  MUSCL) scored 8.65e-3 there (`eulerian.defaults`); the earlier setting (dr 0.08, eps 1.6 dr, upwind)
+  scored 1.29e-2, so the test fails should the table hold that row again.
 """
 
 import importlib.util
@@ -24,9 +23,6 @@ from comparisons.studies import TARGETS, target_error
 import eulerian.defaults as ed
 
 KEY = "eulerian-cartesian"
-#: the row before the choice (measured 1.2e-2 against the 1e-2 target, `eulerian.defaults`): the slow
-#: check runs once ``choose_defaults.py --write`` has replaced it
-EARLIER = {"dr": 0.08, "eps_cells": 1.6}
 
 
 def _choose_defaults():
@@ -79,6 +75,16 @@ def test_family_ladder_has_muscl_and_upwind_and_the_row():
     row = ed.TABLE["cartesian"]
     assert any(s["dx"] == row["dr"] and s["eps_factor"] == row["eps_cells"] for s in ladder)
     assert ref["tau_end"] == 3.0 and ref["nodes"] == 801
+    # exactly one ladder point is the row, transport included (`_is_row`), so the figure stars that point and
+    # runs no copy of it (a point naming its transport was never the row: the chosen MUSCL point ran twice)
+    from comparisons.figures.accuracy_cost import _is_row
+
+    fam = FAMILY_SPECS[KEY]
+    row_in = {k: v for k, v in table_row(fam).items() if k in fam.row_keys or k == "transport"}
+    assert sum(_is_row(fam, s, row_in) for s in ladder) == 1
+    same_cells = [s for s in ladder if s["dx"] == row["dr"] and s["eps_factor"] == row["eps_cells"]]
+    other = {"muscl": "upwind", "upwind": "muscl"}[ed.DEFAULTS["cartesian"]["transport"]]
+    assert not any(_is_row(fam, dict(s, transport=other), row_in) for s in same_cells)
 
 
 @pytest.mark.slow  # the compiled Cartesian kernel's cold compile (~13-17 s) is slow-only, as in
@@ -111,9 +117,7 @@ def test_cartesian_error_falls_with_the_spacing_coarse():
     assert 1.2 < e[0] / e[1] < 2.0
 
 
-@pytest.mark.slow  # the row's run to tau 3: ~3e3 s CPU or more on the 2-core machine (eulerian.defaults)
-@pytest.mark.skipif(ed.TABLE["cartesian"] == EARLIER, reason="the Cartesian row is not chosen yet: the earlier "
-                    "setting (dr 0.08, eps 1.6 dr, upwind) scored 1.2e-2 against the 1e-2 target (~3e3 s CPU)")
+@pytest.mark.slow  # the row's run to tau 3: ~1.4e3 s CPU at dr 0.1 on the 2-core machine (eulerian.defaults)
 def test_cartesian_default_meets_its_target_against_the_converged_reference():
     """The table's row, run as the family runs it, meets the scene's target against the Lagrangian solver."""
     from comparisons import studies

@@ -218,8 +218,10 @@ def _row_settings(family, settings):
 
 
 def _is_row(family, settings, row):
-    """True if ``settings`` are the row ``row`` (every row key equal; lagrangian rows carry the grading too)."""
-    return bool(row) and not settings.get("transport") and all(
+    """True if ``settings`` are the row ``row``: every row key equal (lagrangian rows carry the grading too)
+    and the same transport scheme (a point naming one is the row only if the row names the same one:
+    the Cartesian family's MUSCL and upwind ladders at one spacing are different points)."""
+    return bool(row) and settings.get("transport") == row.get("transport") and all(
         k in settings and float(settings[k]) == float(row[k]) for k in family.row_keys if k in row)
 
 
@@ -253,7 +255,7 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
         ref = dict(fam.quick_reference if quick else fam.reference)
     row = table_row(fam)
     base = {**fam.base, **(fam.quick_base if quick else {})}
-    row_in = {k: v for k, v in row.items() if k in fam.row_keys}
+    row_in = {k: v for k, v in row.items() if k in fam.row_keys or k == "transport"}
     # the full figure runs and marks the table's row; the quick one (a smoke run of the machinery)
     # runs its ladder only: the rows are fine settings (model B's cost 3.7 s of the quick figure)
     if row_in and not quick and not any(_is_row(fam, s, row_in) for s in settings):
