@@ -16,11 +16,30 @@ import time
 import pytest
 
 
+def _default_sigint():
+    """In the child, before Python starts: SIGINT back to its default action.
+
+    A shell that starts pytest in the background (``cmd &`` without job control, as ``nohup`` does)
+    ignores SIGINT, every child inherits the ignored disposition, and Python then installs no
+    KeyboardInterrupt handler: the run would ignore Ctrl-C, as its caller asked, and this test would
+    wait out its timeout (seen twice, with pytest started that way)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt(tmp_path, args, marker, sig, timeout=120.0):
     out = tmp_path / "out"
     out.mkdir()
     proc = subprocess.Popen([sys.executable, "-m", "comparisons", "run", *args, "--out", str(out / "x.nc")],
-                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
+    try:
+        return _signal_and_wait(proc, out, marker, sig, timeout)
+    finally:
+        if proc.poll() is None:   # a failed check leaves no run behind
+            proc.kill()
+            proc.wait()
+
+
+def _signal_and_wait(proc, out, marker, sig, timeout):
     buf = []
     reader = threading.Thread(target=lambda: buf.extend(iter(lambda: proc.stderr.read(1), "")), daemon=True)
     reader.start()
