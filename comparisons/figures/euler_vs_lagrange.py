@@ -39,7 +39,8 @@ def _run(friction, tau_end, quick, progress):
     params = ModelParameters(friction=friction)
     lag = lsolve(params, tau_end=tau_end, save_every=0.1)
     kw = {}
-    if quick:  # coarse: dr = 0.04, eps = 0.08 (the default is dr = 0.02, eps = 0.04)
+    if quick:  # coarse: dr ~ 0.04 and eps = dr (the default row is dr = eps = 0.03); the domain is sized
+        # as for eps = 0.08, a margin wider than the run needs
         from eulerian.solver import _default_domain
 
         kw["domain"] = _default_domain(params, tau_end, 0.08, expected_radius(params, tau_end))
