@@ -23,9 +23,9 @@ the cheapest) are timed ``--repeat`` more times and the least wall kept (written
 ``walls.json`` beside the cache, which the figure reads).
 
 The Eulerian Cartesian family is the long one: about 2 h of CPU on the 2-core machine (its chosen point,
-dx = eps = 0.1, ~1.4e3 s; the earlier row ~2.5e3 s; `eulerian.defaults`). Its points are independent: a
-sweep of them on two workers through the same cache folder (``comparisons.sweep.run_sweep`` with the
-family's settings) fills the cache this script then reads.
+dx = eps = 0.1, ~1.4e3 s; the earlier row ~2.5e3 s; `eulerian.defaults`). Its points are independent:
+``--workers 2`` runs them two at a time (the walls then share the machine; the choice, the cheapest point
+meeting the target, was the same: the points differ in cost by 1.3-2x).
 
 ``--compare`` times the previous defaults (`OLD`, the single setting every model used before
 the per-model tables) against the tables now, side by side in one invocation, each in a fresh
@@ -252,10 +252,14 @@ def main(argv=None):
     ap.add_argument("--compare", action="store_true",
                     help="after the families: time the old defaults against the tables, side by side")
     ap.add_argument("--rounds", type=int, default=1, help="--compare: alternating old/new rounds (default 1)")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="local processes for a family's ladder (default 1: one point at a time, walls undisturbed)")
     ap.add_argument("--repeat", type=int, default=2,
                     help="time the candidate points (meeting the target, within 3x of the cheapest) this many "
                          "more times and keep the least wall (default 2; 0: the cached walls only)")
     args = ap.parse_args(argv)
+    if args.workers < 1:
+        ap.error(f"--workers: {args.workers} is not an allowed value; allowed: an integer >= 1")
 
     from comparisons.figures.accuracy_cost import FAMILY_SPECS, PART, run_family, table_row
 
@@ -278,7 +282,7 @@ def main(argv=None):
         spec = FAMILY_SPECS[key]
         # the accuracy-cost figure's cache folder: `biofilm figure accuracy-cost --out OUT` draws these runs
         cache = args.out / "cache" / ("accuracy-cost" + ("-quick" if args.quick else "")) / PART[key]
-        fam = run_family(key, cache, args.quick, True, repeat=args.repeat)
+        fam = run_family(key, cache, args.quick, True, repeat=args.repeat, workers=args.workers)
         front, chosen = choose(fam["points"], fam["target"])
         report(spec, fam, front, chosen)
         families.append((fam, chosen))

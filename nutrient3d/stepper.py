@@ -214,15 +214,13 @@ class NutrientStepper:
         if np.max(np.abs(check)) > 1e-10 * abs(self.L_D).max():
             raise RuntimeError("FiPy diffusion matrix does not annihilate constants")
         # the sweep matrix L_D + diag(V lhs) is built on L_D's own pattern: the position of each
-        # diagonal entry in the CSC data (every row has one: D > 0 couples each cell to a neighbour)
+        # diagonal entry in the CSC data (a cell coupled to no neighbour has none: then the sparse sum)
         L_D = self.L_D
         L_D.sort_indices()
         cols = np.repeat(np.arange(self.ncell), np.diff(L_D.indptr))
         diag = np.flatnonzero(L_D.indices == cols)
-        if diag.size != self.ncell or not np.array_equal(cols[diag], np.arange(self.ncell)):
-            self._diag_pos = None   # a cell without a diagonal entry: the general sparse sum
-        else:
-            self._diag_pos = diag
+        # at most one diagonal entry per column: ncell of them is one in every column
+        self._diag_pos = diag if diag.size == self.ncell else None   # else: the general sparse sum
 
     def _linear_solve(self, lhs, rhs, guess):
         """Solve (L_D + diag(V lhs)) c = V rhs: FiPy's own solve (reference) or the reused matrix."""

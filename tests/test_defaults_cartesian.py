@@ -77,10 +77,10 @@ def test_family_ladder_has_muscl_and_upwind_and_the_row():
     assert ref["tau_end"] == 3.0 and ref["nodes"] == 801
     # exactly one ladder point is the row, transport included (`_is_row`), so the figure stars that point and
     # runs no copy of it (a point naming its transport was never the row: the chosen MUSCL point ran twice)
-    from comparisons.figures.accuracy_cost import _is_row
+    from comparisons.figures.accuracy_cost import _is_row, row_point
 
     fam = FAMILY_SPECS[KEY]
-    row_in = {k: v for k, v in table_row(fam).items() if k in fam.row_keys or k == "transport"}
+    row_in = row_point(fam)
     assert sum(_is_row(fam, s, row_in) for s in ladder) == 1
     same_cells = [s for s in ladder if s["dx"] == row["dr"] and s["eps_factor"] == row["eps_cells"]]
     other = {"muscl": "upwind", "upwind": "muscl"}[ed.DEFAULTS["cartesian"]["transport"]]

@@ -217,6 +217,11 @@ def _row_settings(family, settings):
     return {k: settings[k] for k in family.row_keys if k in settings}
 
 
+def row_point(family) -> dict:
+    """The table's row as a ladder point's settings: its row keys and, if it names one, its transport."""
+    return {k: v for k, v in table_row(family).items() if k in family.row_keys or k == "transport"}
+
+
 def _is_row(family, settings, row):
     """True if ``settings`` are the row ``row``: every row key equal (lagrangian rows carry the grading too)
     and the same transport scheme (a point naming one is the row only if the row names the same one:
@@ -235,12 +240,14 @@ def _wall_key(settings):
     return json.dumps(settings, sort_keys=True)
 
 
-def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
+def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, workers=1):
     """Run family ``key`` of `FAMILY_SPECS` (and the table's current default if not on the ladder).
 
     Returns the family dict of the figure: name, reference, metric, target, points (each with
     its settings, error `target_error`, wall, status, ``default`` = it is the table's row).
     Walls come from ``cache/walls.json`` where it has the point (`WALLS_FILE`). ``repeat`` > 0
+    ``workers``: local processes for the ladder (1, the figure's: its parts run one after another;
+    ``benchmarks/choose_defaults.py --workers``). ``repeat`` > 0
     runs each point that meets the target and costs at most 3x the cheapest such point (and under
     30 s) that many more times, uncached, and keeps the least wall: on a shared machine one timing
     of a sub-second run is mostly load; the walls of all points are then written to `WALLS_FILE`.
@@ -253,9 +260,8 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
     settings, ref = fam.settings(quick)
     if fam.reference_task:  # another solver's run: only the reference's own settings
         ref = dict(fam.quick_reference if quick else fam.reference)
-    row = table_row(fam)
     base = {**fam.base, **(fam.quick_base if quick else {})}
-    row_in = {k: v for k, v in row.items() if k in fam.row_keys or k == "transport"}
+    row_in = row_point(fam)
     # the full figure runs and marks the table's row; the quick one (a smoke run of the machinery)
     # runs its ladder only: the rows are fine settings (model B's cost 3.7 s of the quick figure)
     if row_in and not quick and not any(_is_row(fam, s, row_in) for s in settings):
@@ -266,10 +272,10 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
             settings.append(s)
     if fam.reference_task:
         r_ref = run_sweep(getattr(studies, fam.reference_task), [ref], cache_dir=cache, workers=1, progress=False)[0]
-        res = [r_ref] + run_sweep(task, settings, cache_dir=cache, workers=1, scheduler=scheduler,
+        res = [r_ref] + run_sweep(task, settings, cache_dir=cache, workers=workers, scheduler=scheduler,
                                   progress=progress, desc=key)
     else:
-        res = run_sweep(task, [ref] + settings, cache_dir=cache, workers=1, scheduler=scheduler,
+        res = run_sweep(task, [ref] + settings, cache_dir=cache, workers=workers, scheduler=scheduler,
                         progress=progress, desc=key)
     r_ref = res[0]
     walls_path = Path(cache) / WALLS_FILE
@@ -294,17 +300,12 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0):
                 target_text=target.describe(), points=points)
 
 
-#: the part of the figure (`FAMILIES` key, its cache folder) of each default-choosing family
-PART = {"lagrangian-flat": "lagrangian", "lagrangian-wrinkled": "lagrangian-wrinkled", "nutrient3d-C": "nutrient3d",
-        "nutrient3d-B": "nutrient3d-B", "nutrient3d-1d": "nutrient3d-1d", "nutrient3d-plane": "nutrient3d-plane",
-        "nutrient3d-A": "nutrient3d-A", "eulerian-polar": "eulerian-polar", "eulerian-cartesian": "eulerian-cartesian"}
-
-
 def _spec_family(key):
     def run(cache, quick, progress, scheduler=None):
         return run_family(key, cache, quick, progress, scheduler)
 
     run.__name__ = f"_{key}_family"
+    run.family = key
     return run
 
 
@@ -376,6 +377,8 @@ FAMILIES = [("lagrangian", _spec_family("lagrangian-flat")), ("lagrangian-wrinkl
             ("nutrient3d-mesh", _mesh_family), ("model-choice", _model_choice_family)]
 #: families of the full figure only (see the module docstring): the Eulerian Cartesian ladder
 FULL_ONLY = [("eulerian-cartesian", _spec_family("eulerian-cartesian"))]
+#: the part of the figure (its cache folder) of each default-choosing family, read off the parts
+PART = {fn.family: name for name, fn in FAMILIES + FULL_ONLY if hasattr(fn, "family")}
 
 
 def _draw(families, path, quick=False):
