@@ -197,12 +197,12 @@ FAMILY_SPECS = {
     "eulerian-cartesian": Family(
         key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
         task="eulerian_point", base=dict(grid="cartesian", tau_end=3.0),
-        # MUSCL (second order) and upwind as separate ladders at eps = dx, and the table's current row (no
-        # transport named: the row's); the errors and the cost law measured for them (~400 s CPU per point
-        # at dx = 0.16, ~dx^-3 beyond) are in the docstring of eulerian.defaults
+        # MUSCL (second order) and upwind as separate ladders at eps = dx; the table's row (dx = eps = 0.1,
+        # MUSCL) is the finest MUSCL point. The earlier row (dx 0.08, eps 1.6 dx, upwind: 1.29e-2 in ~5e3 s,
+        # twice the row's cost) is left out, as is MUSCL there (more again). The errors and the cost law
+        # measured (~400 s CPU per point at dx = 0.16, ~dx^-3 beyond) are in the docstring of eulerian.defaults
         ladder=tuple(dict(dx=d, eps_factor=1.0, transport="muscl") for d in (0.16, 0.12, 0.1))
-        + tuple(dict(dx=d, eps_factor=1.0, transport="upwind") for d in (0.16, 0.12))
-        + (dict(dx=0.08, eps_factor=1.6),),
+        + tuple(dict(dx=d, eps_factor=1.0, transport="upwind") for d in (0.16, 0.12)),
         reference=dict(tau_end=3.0, nodes=801, rtol=1e-7), reference_task="lagrangian_series",
         # quick: dx = 0.2 at eps = dx (eps = 1.6 dx there failed the mass guard by tau 0.5; 0.25 too)
         quick_ladder=(dict(dx=0.2, eps_factor=1.0, transport="muscl"),),
