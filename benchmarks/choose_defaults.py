@@ -18,9 +18,12 @@ writes the chosen rows into the tables the code reads:
   family's ladders) writes it into the row, which ``eulerian.defaults.DEFAULTS`` reads.
 
 Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
-machine (the load average is printed): the candidate points (meeting the target, within 3x of
-the cheapest) are timed ``--repeat`` more times and the least wall kept (written to
-``walls.json`` beside the cache, which the figure reads).
+machine (the load average is printed). A sweep's wall also holds the JIT compile of the first run
+in each process, and the other points' load with ``--workers`` > 1. So every point under
+``RETIME_BELOW`` (30 s) is timed ``--repeat`` more times, one after another in this process, and
+the least of those walls kept (written to ``walls.json`` beside the cache, which the figure reads):
+all cheap points stand on one footing, whether or not they meet the target. Run it on an idle
+machine: the choice between two sub-second settings turns on these walls.
 
 The Eulerian Cartesian family is the long one: about 2 h of CPU on the 2-core machine (its chosen point,
 dx = eps = 0.1, ~1.4e3 s; the earlier row ~2.5e3 s; `eulerian.defaults`). Its points are independent:
@@ -255,8 +258,8 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=1,
                     help="local processes for a family's ladder (default 1: one point at a time, walls undisturbed)")
     ap.add_argument("--repeat", type=int, default=2,
-                    help="time the candidate points (meeting the target, within 3x of the cheapest) this many "
-                         "more times and keep the least wall (default 2; 0: the cached walls only)")
+                    help="time every point under 30 s this many more times, one after another, and keep the "
+                         "least of those walls (default 2; 0: the cached walls only)")
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.error(f"--workers: {args.workers} is not an allowed value; allowed: an integer >= 1")

@@ -301,3 +301,35 @@ def test_eulerian_polar_default_meets_its_target_coarse():
     print(f"eulerian-polar: default error {e_default:.2e}, doubled {e_coarse:.2e}")
     assert e_default <= target.bar
     assert e_coarse > e_default
+
+
+def test_repeat_retimes_every_cheap_point_and_keeps_only_the_fresh_walls(tmp_path, monkeypatch):
+    """``run_family(repeat=n)``: every ok point under `RETIME_BELOW` is timed n more times -- those that
+    miss the target too (a first run in a process holds the JIT compile, and `choose_defaults --workers`
+    shares the machine) -- and its wall is the least of those timings only, never the sweep's."""
+    import functools
+
+    from comparisons import studies
+    from comparisons.figures import accuracy_cost as ac
+
+    key = "lagrangian-flat"
+    first = ac.run_family(key, tmp_path, True, False)           # the sweep, cached
+    real = getattr(studies, FAMILY_SPECS[key].task)
+    calls = []
+
+    @functools.wraps(real)        # same module and name: the cached sweep is served, only re-timing calls
+    def slower(**kw):
+        calls.append(kw)
+        out = dict(real(**kw))
+        out["wall"] = 1000.0 + len(calls)                        # dearer than any cached wall
+        return out
+
+    monkeypatch.setattr(studies, FAMILY_SPECS[key].task, slower)
+    again = ac.run_family(key, tmp_path, True, False, repeat=2)
+    cheap = [p for p in first["points"] if p["status"] == "ok" and p["wall"] < ac.RETIME_BELOW]
+    assert any(p["error"] > TARGETS[key].bar for p in cheap)   # the family has points missing the target
+    assert len(calls) == 2 * len(cheap)
+    n = len(cheap)
+    for i, p in enumerate(again["points"]):                    # round 1 is calls 1..n, round 2 n+1..2n
+        assert p["wall"] == 1000.0 + 1 + i, (p["settings"], p["wall"])
+    assert len(again["points"]) == n

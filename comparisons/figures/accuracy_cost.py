@@ -240,17 +240,25 @@ def _wall_key(settings):
     return json.dumps(settings, sort_keys=True)
 
 
+#: points under this wall (s) are re-timed by ``run_family(repeat=...)`` (`benchmarks/choose_defaults.py`)
+RETIME_BELOW = 30.0
+
+
 def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, workers=1):
     """Run family ``key`` of `FAMILY_SPECS` (and the table's current default if not on the ladder).
 
     Returns the family dict of the figure: name, reference, metric, target, points (each with
     its settings, error `target_error`, wall, status, ``default`` = it is the table's row).
-    Walls come from ``cache/walls.json`` where it has the point (`WALLS_FILE`). ``repeat`` > 0
+    Walls come from ``cache/walls.json`` where it has the point (`WALLS_FILE`).
     ``workers``: local processes for the ladder (1, the figure's: its parts run one after another;
-    ``benchmarks/choose_defaults.py --workers``). ``repeat`` > 0
-    runs each point that meets the target and costs at most 3x the cheapest such point (and under
-    30 s) that many more times, uncached, and keeps the least wall: on a shared machine one timing
-    of a sub-second run is mostly load; the walls of all points are then written to `WALLS_FILE`.
+    ``benchmarks/choose_defaults.py --workers``). ``repeat`` > 0 runs every point under
+    `RETIME_BELOW` s that many more times, uncached, one after another in this process (interleaved
+    rounds), and keeps the least of those walls; the walls of all points are then written to `WALLS_FILE`.
+    A sweep's wall is not the solver's cost alone: the first run in a process holds the JIT
+    compile (the polar kernel's ~12 s beside a 0.3 s run), a ladder run ``workers`` at a time shares
+    the machine, and on a loaded machine one timing of a sub-second run is mostly load. So every
+    cheap point, not only those meeting the target, is timed on the same footing; the longer points
+    keep their sweep wall (the compile is then a few per cent of it).
     """
     from comparisons import studies
 
@@ -284,13 +292,13 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, 
                    wall=float(walls.get(_wall_key(s), r["wall"])), status=r["status"],
                    default=_is_row(fam, s, row_in)) for s, r in zip(settings, res[1:])]
     if repeat > 0:
-        ok = [p for p in points if p["error"] <= target.bar]
-        if ok:
-            cheapest = min(p["wall"] for p in ok)
-            cands = [p for p in ok if p["wall"] <= 3 * cheapest and p["wall"] < 30]
-            for _ in range(repeat):   # interleaved rounds: a burst of load hits every candidate alike
-                for p in cands:
-                    p["wall"] = min(p["wall"], float(task(**p["settings"])["wall"]))
+        cands = [p for p in points if p["wall"] < RETIME_BELOW and p["status"] == "ok"]
+        fresh = {id(p): [] for p in cands}
+        for _ in range(repeat):   # interleaved rounds: a burst of load hits every point alike
+            for p in cands:
+                fresh[id(p)].append(float(task(**p["settings"])["wall"]))
+        for p in cands:           # these timings only: the sweep's and earlier walls stood on other footings
+            p["wall"] = min(fresh[id(p)])
         walls.update({_wall_key(p["settings"]): p["wall"] for p in points})
         walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
