@@ -350,13 +350,20 @@ def key_digest(key, length: int = 20) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:length]
 
 
+#: the files of a package that `source_digest` reads: its code and the data it loads
+_SOURCE_SUFFIXES = (".py", ".json", ".csv", ".toml", ".txt")
+
+
 @functools.lru_cache(maxsize=None)
 def source_digest(*packages: str) -> str:
-    """Digest of the source of the named packages (every ``.py`` file, path and content).
+    """Digest of the source of the named packages (every ``.py`` and package data file, path and content).
 
     A cache key that carries it changes whenever the code that produced a result
     changes, so a cached entry is never served to code that would compute otherwise.
     Names may be packages (``'lagrangian'``) or modules (``'comparisons.studies'``).
+    A package's data files count as its code (``nutrient3d/defaults.json``, the table a run
+    given no spacing falls back on); compiled files (``__pycache__``: bytecode, numba's cache)
+    do not.
     """
     import importlib.util
 
@@ -366,7 +373,8 @@ def source_digest(*packages: str) -> str:
         if spec is None or spec.origin is None:
             raise ValueError(f"source_digest: cannot locate {name!r}")
         origin = Path(spec.origin)
-        files = sorted(origin.parent.rglob("*.py")) if origin.name == "__init__.py" else [origin]
+        files = sorted(f for f in origin.parent.rglob("*") if f.is_file() and "__pycache__" not in f.parts
+                       and f.suffix in _SOURCE_SUFFIXES) if origin.name == "__init__.py" else [origin]
         for f in files:
             h.update(f"{name}:{f.relative_to(origin.parent)}\n".encode())
             h.update(f.read_bytes())

@@ -52,6 +52,23 @@ def test_second_call_is_served_and_equal(tmp_path, fake_solver):
     assert len(calls) == 1 and float(b.r_b[-1]) == float(a.r_b[-1])
 
 
+def test_changed_package_data_recomputes(tmp_path, fake_solver):
+    """A package's data file is its code too (``nutrient3d/defaults.json``, the table a run given no spacing
+    falls back on): editing it recomputes; numba's and Python's compiled files beside it do not."""
+    calls = []
+    (fake_solver / "table.json").write_text('{"dr": 0.1}\n')
+    _run(tmp_path / "c", calls)
+    (fake_solver / "__pycache__").mkdir()
+    (fake_solver / "__pycache__" / "kernel.nbi").write_bytes(b"compiled")
+    source_digest.cache_clear()
+    _run(tmp_path / "c", calls)
+    assert len(calls) == 1
+    (fake_solver / "table.json").write_text('{"dr": 0.05}\n')
+    source_digest.cache_clear()
+    _run(tmp_path / "c", calls)
+    assert len(calls) == 2
+
+
 def test_changed_source_recomputes(tmp_path, fake_solver):
     calls = []
     _run(tmp_path / "c", calls)
