@@ -103,6 +103,21 @@ def test_every_table_row_is_a_point_of_its_family(key):
     assert key in TARGETS
 
 
+@pytest.mark.parametrize("key", sorted(FAMILY_SPECS))
+def test_exactly_one_ladder_point_is_the_row(key):
+    """The figure stars one point per family: `_is_row` holds for exactly one ladder point (model C's
+    ladder has the row's spacings twice, with and without ``dz_max = 0.1``, and both were starred, one
+    'OFF the front'); and the row itself, as `row_point` gives it, is the row."""
+    from comparisons.figures.accuracy_cost import _is_row, row_point
+
+    fam = FAMILY_SPECS[key]
+    row = row_point(fam)
+    ladder, _ = fam.settings(False)
+    base = fam.base
+    assert sum(_is_row(fam, dict(base, **s), row) for s in ladder) == 1, (key, row)
+    assert _is_row(fam, dict(base, **row), row)
+
+
 def test_targets_are_stated_for_every_family():
     assert set(FAMILY_SPECS) <= set(TARGETS)
     for t in TARGETS.values():

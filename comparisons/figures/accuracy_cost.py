@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -223,11 +224,15 @@ def row_point(family) -> dict:
 
 
 def _is_row(family, settings, row):
-    """True if ``settings`` are the row ``row``: every row key equal (lagrangian rows carry the grading too)
-    and the same transport scheme (a point naming one is the row only if the row names the same one:
-    the Cartesian family's MUSCL and upwind ladders at one spacing are different points)."""
+    """True if ``settings`` are the row ``row``: every row key of the family set in both and equal, or in
+    neither (a point that sets a key the row leaves to the solver's fallback is another point: model C's
+    ``dz_max = 0.1`` twin of its row, where the row runs the solver's 0.25), and the same transport scheme
+    (a point naming one is the row only if the row names the same one: the Cartesian family's MUSCL and
+    upwind ladders at one spacing are different points). Row entries outside the family's keys (the
+    Lagrangian flat row's grading) are not compared."""
     return bool(row) and settings.get("transport") == row.get("transport") and all(
-        k in settings and float(settings[k]) == float(row[k]) for k in family.row_keys if k in row)
+        (k in settings) == (k in row) and (k not in row or float(settings[k]) == float(row[k]))
+        for k in family.row_keys)
 
 
 #: the wall time of every point as the choice of the defaults measured it (``benchmarks/choose_defaults.py``
@@ -389,6 +394,22 @@ FULL_ONLY = [("eulerian-cartesian", _spec_family("eulerian-cartesian"))]
 PART = {fn.family: name for name, fn in FAMILIES + FULL_ONLY if hasattr(fn, "family")}
 
 
+def _readable_log_x(ax):
+    """Wall-time tick labels that do not run into each other: decades only over more than two decades,
+    else plain numbers at 1, 2, 5 (1 ... 7 within less than a decade) and no minor labels (matplotlib's
+    default labels every minor tick of a short log axis in mathtext, which overlapped at 6.4 in)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    lo, hi = ax.get_xlim()
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    decades = math.log10(hi / lo)
+    if decades > 2:
+        return
+    subs = (1.0, 2.0, 5.0) if decades > 0.7 else (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0)
+    ax.xaxis.set_major_locator(LogLocator(10, subs=subs))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+
+
 def _draw(families, path, quick=False):
     import matplotlib.pyplot as plt
 
@@ -422,13 +443,16 @@ def _draw(families, path, quick=False):
             ax.axhline(bar, color="0.3", ls=":", lw=1, label=f"target {bar:g}")
         else:
             ax.axhline(1e-3, color="0.3", ls=":", lw=1, label="1e-3")
+        if not quick:
+            _readable_log_x(ax)
         ax.set_xlabel("solver wall time (s)")
         ax.set_ylabel(f"error: {fam['metric']}")
         ax.set_title(f"{fam['name']}\nreference: {fam['reference']}", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Accuracy against cost ({platform.machine()}, {platform.node()})", fontsize=10)
-    save(fig, path, dpi=130, quick=quick, layout={})
+    # the top 0.45 in for the suptitle (tight_layout alone laid the first titles over it)
+    save(fig, path, dpi=130, quick=quick, layout={"rect": (0, 0, 1, 1 - 0.45 / fig.get_figheight())})
     plt.close(fig)
 
 
