@@ -25,10 +25,11 @@ the least of those walls kept (written to ``walls.json`` beside the cache, which
 all cheap points stand on one footing, whether or not they meet the target. Run it on an idle
 machine: the choice between two sub-second settings turns on these walls.
 
-The Eulerian Cartesian family is the long one: about 2 h of CPU on the 2-core machine (its chosen point,
-dx = eps = 0.1, ~1.4e3 s; the earlier row ~2.5e3 s; `eulerian.defaults`). Its points are independent:
-``--workers 2`` runs them two at a time (the walls then share the machine; the choice, the cheapest point
-meeting the target, was the same: the points differ in cost by 1.3-2x).
+The Eulerian Cartesian family is the long one: its five points took 4.1e3 s of wall two at a time on the
+2-core machine (its chosen point, dx = eps = 0.1, 1.4e3 s of them; `eulerian.defaults`). Its points are
+independent: ``--workers 2`` runs them two at a time (the walls then share the machine; they are over
+30 s, so ``--repeat`` leaves them; the choice, the cheapest point meeting the target, was the same in
+both runs made: the points differ in cost by 1.3-2x).
 
 ``--compare`` times the previous defaults (`OLD`, the single setting every model used before
 the per-model tables) against the tables now, side by side in one invocation, each in a fresh

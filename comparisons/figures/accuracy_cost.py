@@ -236,8 +236,8 @@ def _is_row(family, settings, row):
 
 
 #: the wall time of every point as the choice of the defaults measured it (``benchmarks/choose_defaults.py``
-#: ``--repeat``: the least of the cached run and the repeats), kept beside the family's cache so the figure
-#: draws the fronts the choice saw, also after a defaults table changed the solver's code digest
+#: ``--repeat``: the least of the fresh timings of a point under `RETIME_BELOW`, else its sweep's wall), kept
+#: beside the family's cache so the figure draws the fronts the choice saw
 WALLS_FILE = "walls.json"
 
 
