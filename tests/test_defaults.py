@@ -80,7 +80,8 @@ def test_lagrangian_runs_take_the_row_of_their_physics_and_record_it(tmp_path, p
 
 def test_sweep_cache_keys_cover_the_defaults_table():
     """A cached run made under an earlier table is not served: the sweep key carries the source digest of the
-    solver packages (`chemomech.results.source_digest`), which covers lagrangian/defaults.py, the table's file."""
+    solver packages (`chemomech.results.source_digest`), which covers lagrangian/defaults.py, the table's file
+    (and package data such as nutrient3d/defaults.json: tests/test_cache.py::test_changed_package_data_recomputes)."""
     from pathlib import Path
 
     from chemomech.results import SOLVER_PACKAGES

@@ -75,13 +75,13 @@ def test_family_ladder_has_muscl_and_upwind_and_the_row():
     row = ed.TABLE["cartesian"]
     assert any(s["dx"] == row["dr"] and s["eps_factor"] == row["eps_cells"] for s in ladder)
     assert ref["tau_end"] == 3.0 and ref["nodes"] == 801
-    # exactly one ladder point is the row, transport included (`_is_row`), so the figure stars that point and
-    # runs no copy of it (a point naming its transport was never the row: the chosen MUSCL point ran twice)
+    # that exactly one ladder point is the row, transport included, is checked for every family by
+    # tests/test_defaults.py::test_exactly_one_ladder_point_is_the_row; here: the other scheme at the row's
+    # cells is not the row (a point naming its transport was never the row: the chosen MUSCL point ran twice)
     from comparisons.figures.accuracy_cost import _is_row, row_point
 
     fam = FAMILY_SPECS[KEY]
     row_in = row_point(fam)
-    assert sum(_is_row(fam, s, row_in) for s in ladder) == 1
     same_cells = [s for s in ladder if s["dx"] == row["dr"] and s["eps_factor"] == row["eps_cells"]]
     other = {"muscl": "upwind", "upwind": "muscl"}[ed.DEFAULTS["cartesian"]["transport"]]
     assert not any(_is_row(fam, dict(s, transport=other), row_in) for s in same_cells)
