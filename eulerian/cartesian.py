@@ -588,8 +588,9 @@ def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
     (k, i, j); von Mises: `chemomech.kernels.von_mises_stress_k` at the principal stretches from
     the history frozen there (E^p_1, E^p_2 along a1, a2), then the closure, rotated back as
     `film_stress_2d_k` does. Not inlined into the kernel (it is called at the cells and at both
-    face sets); its point-set code ``k`` is a literal 0, 1 or 2 at the three call sites, which numba
-    compiles as three specialisations.
+    face sets); its point-set code ``k`` (0 cells, 1 x faces, 2 y faces) is passed as a typed int64,
+    not as a literal: numba compiles a function once per literal argument value (three
+    specialisations of this one, 4.9 s of compile cold against 3.4 s for one; 2-core VM).
     """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
@@ -674,10 +675,11 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     phi = np.empty((n, m))
     rho = np.empty((n, m))
     qw = np.empty((n, m))
+    k_cells, k_xfaces, k_yfaces = np.int64(0), np.int64(1), np.int64(2)   # not literals (see `_law_pt`)
     for i in range(n):
         for j in range(m):
             ph, rh, _, _, _, _, qf = _law_pt(A[0, i, j], A[1, i, j], A[2, i, j], A[3, i, j], X[i, j], Y[i, j],
-                                             np.exp(q[i, j]), eps, centres, p, mem, 0, i, j)
+                                             np.exp(q[i, j]), eps, centres, p, mem, k_cells, i, j)
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
@@ -691,7 +693,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 (Xg[i + 1, j + 1] - Xg[i, j + 1]) / dx, 0.5 * (A1g[i + 1, j + 1] + A1g[i, j + 1]),
                 (Yg[i + 1, j + 1] - Yg[i, j + 1]) / dx, 0.5 * (A3g[i + 1, j + 1] + A3g[i, j + 1]),
                 0.5 * (Xg[i + 1, j + 1] + Xg[i, j + 1]), 0.5 * (Yg[i + 1, j + 1] + Yg[i, j + 1]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, 1, i, j)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i, j + 1])), eps, centres, p, mem, k_xfaces, i, j)
             Fxx[i, j] = ph * Sxx
             Fxy[i, j] = ph * Sxy
     Gxy = np.empty((n, m + 1))
@@ -702,7 +704,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 0.5 * (A0g[i + 1, j + 1] + A0g[i + 1, j]), (Xg[i + 1, j + 1] - Xg[i + 1, j]) / dy,
                 0.5 * (A2g[i + 1, j + 1] + A2g[i + 1, j]), (Yg[i + 1, j + 1] - Yg[i + 1, j]) / dy,
                 0.5 * (Xg[i + 1, j + 1] + Xg[i + 1, j]), 0.5 * (Yg[i + 1, j + 1] + Yg[i + 1, j]),
-                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, 2, i, j)
+                np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, k_yfaces, i, j)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
     phig = _pad_nb(phi, 1, 1)

@@ -29,14 +29,17 @@ __all__ = ["EulerianPolarPDE", "EulerianCartesianPDE"]
 
 @nb.njit(error_model="numpy", cache=True)
 def _guard_nonfinite(out, reject):
-    """Raise on a non-finite rhs, or (``reject``) replace its non-finite entries by 1e20 (see module doc)."""
-    if not np.all(np.isfinite(out)):
-        if not reject:
-            raise FloatingPointError("non-finite right-hand side")
-        flat = out.ravel()
-        for k in range(flat.size):
-            if not np.isfinite(flat[k]):
-                flat[k] = 1e20
+    """Raise on a non-finite rhs, or (``reject``) replace its non-finite entries by 1e20 (see module doc).
+
+    A plain loop over the entries: ``np.all(np.isfinite(out))`` compiled about 0.9 s slower (cold,
+    2-core VM), for the same answer.
+    """
+    flat = out.ravel()
+    for k in range(flat.size):
+        if not np.isfinite(flat[k]):
+            if not reject:
+                raise FloatingPointError("non-finite right-hand side")
+            flat[k] = 1e20
     return out
 
 

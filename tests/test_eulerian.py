@@ -468,3 +468,22 @@ def test_history_lookup_resampling_is_not_first_order():
     # measured (n = 40, 80, 160): linear 9.1e-2, 4.9e-2, 2.5e-2 (order 0.93), cubic 2.9e-3, 3.7e-4, 4.7e-5
     # (2.97; clipped to the bracketing values alone: 1.6e-2, 6.1e-3, 2.4e-3, order 1.4, the flattened peak)
     assert orders["linear"] < 1.3 and orders["cubic"] > 2.5, orders
+
+
+def test_nonfinite_guard_raises_or_rejects():
+    """The compiled rhs guard (`eulerian.pde_classes._guard_nonfinite`): a finite rhs passes as it is;
+    a NaN or inf raises FloatingPointError, or with ``reject`` becomes 1e20 (a trial step scipy's
+    implicit integrators then refuse and retry smaller), other entries untouched."""
+    from eulerian.pde_classes import _guard_nonfinite
+
+    finite = np.arange(12.0).reshape(3, 4)
+    np.testing.assert_array_equal(_guard_nonfinite(finite.copy(), False), finite)
+    for bad in (np.nan, np.inf, -np.inf):
+        out = finite.copy()
+        out[1, 2] = bad
+        with pytest.raises(FloatingPointError, match="non-finite"):
+            _guard_nonfinite(out.copy(), False)
+        fixed = _guard_nonfinite(out, True)
+        expect = finite.copy()
+        expect[1, 2] = 1e20
+        np.testing.assert_array_equal(fixed, expect)

@@ -155,6 +155,7 @@ def test_von_mises_plasticity_radius_agrees():
     assert radius_difference(eul, lag) < 0.005
 
 
+@pytest.mark.slow  # 3.5 s (2-core VM, warm): the default suite keeps one wrinkling row per closure below
 def test_previous_regime_radius_and_pattern_agree():
     """The script closure's regime test on the previous accepted step, in both solvers (xi = 36, sigma_c = 9)."""
     p, sigma_c = PREVIOUS

@@ -5,17 +5,22 @@ import importlib
 import numpy as np
 import pytest
 
-FIGURES = ["fig2", "fig3", "s6", "s7", "s8", "s10", "s13", "s14"]
+#: fig2 and s6 are made (and checked the same way) by the `figure all` test below, in its workers
+FIGURES = ["fig3", "s7", "s8", "s10", "s13", "s14"]
+
+
+def _check_written(out_dir, name, summary, printed):
+    assert (out_dir / f"{name}.png").stat().st_size > 1000
+    assert (out_dir / f"{name}.nc").exists() or (out_dir / f"{name}.csv").exists()
+    assert isinstance(summary, dict) and summary
+    assert name in printed
 
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_figure_quick(name, tmp_path, capsys):
     mod = importlib.import_module(f"comparisons.figures.{name}")
     out = mod.make(tmp_path, quick=True, progress=False)
-    assert (tmp_path / f"{name}.png").stat().st_size > 1000
-    assert (tmp_path / f"{name}.nc").exists() or (tmp_path / f"{name}.csv").exists()
-    assert isinstance(out, dict) and out
-    assert name in capsys.readouterr().out
+    _check_written(tmp_path, name, out, capsys.readouterr().out)
 
 
 def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
@@ -39,8 +44,9 @@ def test_measure_above_and_max_hoop():
 
 
 def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatch, capsys):
-    """`figure all` on two worker processes: every figure written, each printed block whole,
-    and a failing figure reported after the others finished (here: a name with no module)."""
+    """`figure all` on two worker processes: every figure written (fig2 and s6, checked as
+    `test_figure_quick` checks the others), each printed block whole, and a failing figure reported
+    after the others finished (here: a name with no module)."""
     import comparisons.figures as figures
     from chemomech import ConvergenceError
 
@@ -48,8 +54,10 @@ def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatc
     with pytest.raises(ConvergenceError, match="1 of 3 figures failed: no-such"):
         figures.make_figure("all", tmp_path, quick=True, progress=False, workers=2)
     out = capsys.readouterr().out
-    assert (tmp_path / "fig2.png").exists() and (tmp_path / "s6.png").exists()
     assert "--- fig2\nfig2: xi = 20" in out and "--- s6\ns6:" in out
+    for name in ("fig2", "s6"):     # the summary as printed (the call raised, so it returns none)
+        printed = out.split(f"--- {name}\n", 1)[1].split("\n--- ", 1)[0]
+        _check_written(tmp_path, name, {"printed": printed}, printed)
 
 
 def test_figure_job_runs_its_sweeps_in_its_own_process(tmp_path, monkeypatch):
@@ -90,6 +98,41 @@ def test_quick_figures_label_log_axes_in_plain_text(tmp_path):
     assert all(s.startswith("$") for s in labels[False])
     assert labels[True] and not any("$" in s for s in labels[True])
     assert "10⁻³" in labels[True] and "10²" in labels[True]
+
+
+def test_quick_figures_drop_minor_log_ticks_only_where_majors_label_the_axis(tmp_path, monkeypatch):
+    """`_quick.no_minor_log_ticks`: a log axis over several decades loses its (unlabelled) minor
+    ticks in the quick figure and keeps the same labelled major ticks as the quick figure drawn with
+    them; one within a decade, where matplotlib labels minor ticks, keeps them and their labels."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures import _quick
+
+    seen = {}
+    for drop in (False, True):
+        if not drop:
+            monkeypatch.setattr(_quick, "no_minor_log_ticks", lambda fig: None)
+        else:
+            monkeypatch.undo()
+        fig, (wide, narrow) = plt.subplots(1, 2, figsize=(10, 3))
+        wide.loglog([1e-3, 1e2], [1e-5, 1.0])
+        narrow.semilogx([2.0, 7.0], [0.0, 1.0])
+        _quick.save(fig, tmp_path / f"m{drop}.png", dpi=40, quick=True, layout={})
+        seen[drop] = dict(
+            wide_minor=len(wide.xaxis.get_minorticklocs()), wide_major=list(wide.get_xticks()),
+            wide_labels=[t.get_text() for t in wide.get_xticklabels() if t.get_text()],
+            wide_minor_labels=[t.get_text() for t in wide.get_xticklabels(minor=True) if t.get_text()],
+            narrow_minor=list(narrow.xaxis.get_minorticklocs()),
+            narrow_labels=[t.get_text() for t in narrow.get_xticklabels(minor=True) if t.get_text()])
+        plt.close(fig)
+    kept, dropped = seen[False], seen[True]
+    assert kept["wide_minor"] > 20 and not kept["wide_minor_labels"] and dropped["wide_minor"] == 0
+    assert dropped["wide_major"] == kept["wide_major"] and dropped["wide_labels"] == kept["wide_labels"]
+    assert dropped["narrow_minor"] == kept["narrow_minor"] and len(kept["narrow_minor"]) > 0
+    assert dropped["narrow_labels"] == kept["narrow_labels"] and kept["narrow_labels"]
 
 
 def test_quick_figures_have_no_layout_engine_and_fixed_margins(tmp_path):

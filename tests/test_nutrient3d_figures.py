@@ -6,7 +6,15 @@ import pytest
 from comparisons.figures import make_figure
 
 
-def test_s2_quick(tmp_path):
+@pytest.fixture(scope="module")
+def s2_s3_dir(tmp_path_factory):
+    """One folder for the quick S2 and S3 figures of a worker: S3 reads the runs S2 cached there, as in
+    ``biofilm figure all`` (S3 after S2: 2.3 s against 3.7 s alone, 2-core VM)."""
+    return tmp_path_factory.mktemp("s2-s3")
+
+
+def test_s2_quick(s2_s3_dir):
+    tmp_path = s2_s3_dir
     out = make_figure("s2", tmp_path, quick=True, progress=False)
     assert (tmp_path / "s2.png").stat().st_size > 10_000
     assert (tmp_path / "s2.nc").exists()
@@ -18,7 +26,8 @@ def test_s2_quick(tmp_path):
     assert again["slope_C_range"] == out["slope_C_range"]
 
 
-def test_s3_quick(tmp_path):
+def test_s3_quick(s2_s3_dir):
+    tmp_path = s2_s3_dir
     out = make_figure("s3", tmp_path, quick=True, progress=False)
     assert (tmp_path / "s3.png").stat().st_size > 10_000
     assert (tmp_path / "s3.nc").exists()

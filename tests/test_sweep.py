@@ -1,5 +1,6 @@
 """The sweep runner: local and Dask paths agree, the cache resumes an interrupted sweep."""
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -59,10 +60,11 @@ def test_interrupted_sweep_resumes_from_cache(tmp_path):
         sys.path.insert(0, {str(Path(__file__).parent)!r})
         import sweep_tasks
         from comparisons.sweep import run_sweep
-        params = [{{"x": x, "marker_dir": {str(tmp_path / 'm')!r}, "delay": 0.4}} for x in range(10)]
+        params = [{{"x": x, "marker_dir": {str(tmp_path / 'm')!r}}} for x in range(10)]
         run_sweep(sweep_tasks.square, params, cache_dir={str(tmp_path / 'c')!r}, workers=1, progress=False)
     """))
-    proc = subprocess.Popen([sys.executable, str(script)])
+    # slowed through the environment (0.4 s a run), so the resumed sweep below runs the same cache keys fast
+    proc = subprocess.Popen([sys.executable, str(script)], env=dict(os.environ, SQUARE_DELAY="0.4"))
     cache = tmp_path / "c"
     deadline = time.time() + 60
     while time.time() < deadline and len(list(cache.glob("*.json"))) < 3:
@@ -72,9 +74,7 @@ def test_interrupted_sweep_resumes_from_cache(tmp_path):
     done_before = len(list(cache.glob("*.json")))
     assert 3 <= done_before < 10, "the sweep was not interrupted mid-way"
     calls_before = len(list((tmp_path / "m").iterdir()))
-    params = [{"x": x, "marker_dir": str(tmp_path / "m"), "delay": 0.0} for x in range(10)]
-    # same cache keys need the same kwargs: rerun with the interrupted parameters
-    params = [dict(p, delay=0.4) for p in params]
+    params = [{"x": x, "marker_dir": str(tmp_path / "m")} for x in range(10)]
     res = run_sweep(sweep_tasks.square, params, cache_dir=cache, workers=1, progress=False)
     assert [r["y"] for r in res] == [x * x for x in range(10)]
     calls_after = len(list((tmp_path / "m").iterdir()))

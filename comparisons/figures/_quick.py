@@ -6,7 +6,10 @@ pyparsing; its cache holds 50 labels, fewer than a figure of several log panels 
 each of its two passes (layout, then the picture), so every label was parsed again in
 each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_log_ticks`
 writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
-which the text engine lays out without the parser. `save` applies it, lays the panels out
+which the text engine lays out without the parser. `no_minor_log_ticks` leaves out the unlabelled
+minor ticks of a log axis that spans more than a decade (matplotlib makes each tick as objects of
+its own, about 4 ms apiece: 374 of them in the quick accuracy-cost figure, 2.2 of its 4.9 s of
+drawing; measured). `save` applies both, lays the panels out
 with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``, or the
 constrained layout engine of a figure made by `subplots`: 0.3-2.5 s of CPU per quick figure,
 measured), and writes the PNG with light compression (zlib level 1 instead of 6: a larger file,
@@ -19,7 +22,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["fixed_layout", "plain_log_ticks", "plain_label", "save", "subplots"]
+__all__ = ["fixed_layout", "no_minor_log_ticks", "plain_log_ticks", "plain_label", "save", "subplots"]
 
 _SUPERSCRIPT = str.maketrans("0123456789-+.", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺·")
 _POWER = re.compile(r"\^\{([^{}]*)\}")
@@ -74,6 +77,30 @@ def plain_log_ticks(fig):
                     put(new)
 
 
+def no_minor_log_ticks(fig):
+    """Drop the minor ticks of every log axis of ``fig`` that spans more than a decade and shows two
+    major ticks or more.
+
+    There matplotlib's log formatter labels the major ticks only (``minor_thresholds``), so the
+    labels are the same. An axis of a decade or less keeps its minor ticks: it labels some of them,
+    and they may be the only labels it has.
+    """
+    import math
+
+    from matplotlib.ticker import NullLocator
+
+    for ax in fig.get_axes():
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() != "log":
+                continue
+            lo, hi = sorted(axis.get_view_interval())
+            if not (lo > 0.0 and math.log10(hi / lo) > 1.0):
+                continue
+            majors = [v for v in axis.get_major_locator()() if lo <= v <= hi]
+            if len(majors) >= 2:
+                axis.set_minor_locator(NullLocator())
+
+
 def subplots(quick, *args, **kwargs):
     """``plt.subplots(*args, **kwargs)`` with constrained layout, or, when ``quick``, with no layout engine.
 
@@ -119,11 +146,12 @@ def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
     none (the figure's own layout engine, if any, runs in ``savefig``). ``margins``: for a figure
     made by `subplots`, the keyword arguments of `fixed_layout` of its quick version (``{}`` for
     the defaults; not used by the full figure, whose constrained layout engine lays it out).
-    Quick: `plain_log_ticks` first, `fixed_layout` in place of ``tight_layout`` or of the layout
+    Quick: `plain_log_ticks` and `no_minor_log_ticks` first, `fixed_layout` in place of ``tight_layout`` or of the layout
     engine, and zlib level 1 for the PNG.
     """
     if quick:
         plain_log_ticks(fig)
+        no_minor_log_ticks(fig)
         kwargs.setdefault("pil_kwargs", {"compress_level": 1})
         if layout is not None or margins is not None:
             fixed_layout(fig, **{**(layout or {}), **(margins or {})})
