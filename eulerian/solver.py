@@ -118,10 +118,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         [-domain, domain]^2 (no symmetry assumed).
     cells : int, optional
         Cells across the domain radius (polar) or per side (cartesian); default from
-        `DEFAULTS` (dr = 0.03 polar with MUSCL, 0.02 with ``transport='upwind'``; 0.08 cartesian).
+        `DEFAULTS` (dr = 0.03 polar with MUSCL, 0.02 with ``transport='upwind'``; dx = 0.1
+        cartesian, MUSCL).
     interface_width : float, optional
         eps, lab-frame interface width (default dr polar with MUSCL, 2 dr with upwind,
-        1.6 dx cartesian).
+        dx cartesian).
     domain : float, optional
         Domain radius (half side); default the expected r_b(tau_end) plus room for the
         layer. A domain too small for the expected radius raises `ParameterError`.
