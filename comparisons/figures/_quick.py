@@ -8,8 +8,9 @@ each pass (accuracy-cost: 172 parses, about half of its 7 s of drawing). `plain_
 writes the same labels as plain text with Unicode superscripts (``10⁻³``, ``2×10⁻³``),
 which the text engine lays out without the parser. `no_minor_log_ticks` leaves out the unlabelled
 minor ticks of a log axis that spans more than a decade (matplotlib makes each tick as objects of
-its own, about 4 ms apiece: 374 of them in the quick accuracy-cost figure, 2.2 of its 4.9 s of
-drawing; measured). `save` applies both, lays the panels out
+its own: the quick accuracy-cost figure has 374 ticks, and its drawing takes 2.44 s of CPU without
+those minor ones against 2.82 s with them, stability 0.94 s against 1.03 s; means of 3 alternated
+drawings in one process, 2-core VM). `save` applies both, lays the panels out
 with fixed margins (`fixed_layout`) where the full figure measures them (``tight_layout``, or the
 constrained layout engine of a figure made by `subplots`: 0.3-2.5 s of CPU per quick figure,
 measured), and writes the PNG with light compression (zlib level 1 instead of 6: a larger file,
@@ -146,8 +147,8 @@ def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
     none (the figure's own layout engine, if any, runs in ``savefig``). ``margins``: for a figure
     made by `subplots`, the keyword arguments of `fixed_layout` of its quick version (``{}`` for
     the defaults; not used by the full figure, whose constrained layout engine lays it out).
-    Quick: `plain_log_ticks` and `no_minor_log_ticks` first, `fixed_layout` in place of ``tight_layout`` or of the layout
-    engine, and zlib level 1 for the PNG.
+    Quick: `plain_log_ticks` and `no_minor_log_ticks` first, `fixed_layout` in place of
+    ``tight_layout`` or of the layout engine, and zlib level 1 for the PNG.
     """
     if quick:
         plain_log_ticks(fig)
