@@ -43,7 +43,8 @@ PHYSICS = {"flat": ModelParameters(friction=20.0), "kinematic": ModelParameters(
            "deformation": ModelParameters(plasticity="deformation", yield_stress=0.2)}
 
 
-@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+# upwind, the earlier polar transport (no default uses it), is slow-only: 1.5 s warm (2-core VM)
+@pytest.mark.parametrize("transport", [pytest.param("upwind", marks=pytest.mark.slow), "muscl"])
 def test_numpy_and_numba_rhs_agree(transport):
     for physics in PHYSICS:
         _check_rhs_agree(physics, transport, pde_check=physics == "flat")

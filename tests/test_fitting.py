@@ -121,6 +121,7 @@ def test_fit_finds_noise_free_synthetic_optimum_on_a_coarse_grid(tmp_path):
 
 
 # ------------------------------------------------------------------------------ resume
+@pytest.mark.slow  # 2.6 s: the default suite resumes a killed sweep in test_sweep.py (the same runner)
 def test_grid_sweep_resumes_after_the_process_is_killed(tmp_path, caplog):
     from comparisons.fitting import model_runs
 

@@ -167,6 +167,7 @@ def _orders(runs, key):
     return np.log2(d[:-1] / d[1:])
 
 
+@pytest.mark.slow  # 3.8 s (2-core VM, warm); the default suite keeps the wrinkled row's accuracy target
 def test_wrinkled_space_convergence_orders():
     """Fig. 4C scene, script closure, nodes 51/101/201 at rtol 1e-7: r_b(6) and the stripe boundary
     (tau = 3) converge at order >= 1.4 (measured 1.61 and 2.07; 1.83 and 2.16 on 101/201/401), the
