@@ -667,10 +667,13 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     muscl = p[_TR] != 0.0
     centres = _centres_nb(p)
     nk = centres.shape[0]
+    # ghost modes and widths as typed int64, not literals: numba compiles `_pad_nb` once per literal
+    # (mode, width) pair otherwise (see `_law_pt`)
+    linear, constant, mirror, one, two = np.int64(0), np.int64(1), np.int64(2), np.int64(1), np.int64(2)
     # two ghost layers for the transport (MUSCL), the inner one is the mechanics' pad
-    X2, Y2, q2 = _pad_nb(X, 0, 2), _pad_nb(Y, 0, 2), _pad_nb(q, 1, 2)
+    X2, Y2, q2 = _pad_nb(X, linear, two), _pad_nb(Y, linear, two), _pad_nb(q, constant, two)
     Xg, Yg, qg = X2[1:-1, 1:-1], Y2[1:-1, 1:-1], q2[1:-1, 1:-1]
-    cg = _pad_nb(c, 2, 1)
+    cg = _pad_nb(c, mirror, one)
     A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
     phi = np.empty((n, m))
     rho = np.empty((n, m))
@@ -683,8 +686,8 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
             phi[i, j] = ph
             rho[i, j] = rh
             qw[i, j] = qf
-    A1g, A3g = _pad_nb(A[1], 1, 1), _pad_nb(A[3], 1, 1)
-    A0g, A2g = _pad_nb(A[0], 1, 1), _pad_nb(A[2], 1, 1)
+    A1g, A3g = _pad_nb(A[1], constant, one), _pad_nb(A[3], constant, one)
+    A0g, A2g = _pad_nb(A[0], constant, one), _pad_nb(A[2], constant, one)
     Fxx = np.empty((n + 1, m))
     Fxy = np.empty((n + 1, m))
     for i in range(n + 1):
@@ -707,7 +710,7 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j])), eps, centres, p, mem, k_yfaces, i, j)
             Gxy[i, j] = ph * Ryx
             Gyy[i, j] = ph * Ryy
-    phig = _pad_nb(phi, 1, 1)
+    phig = _pad_nb(phi, constant, one)
     vx = np.empty((n, m))
     vy = np.empty((n, m))
     Q = np.zeros(nk)
@@ -990,9 +993,11 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
     """
     X, Y, q = data[0], data[1], data[2]
     n, m = X.shape
-    Xg, Yg, qg = _pad_nb(X, 0, 1), _pad_nb(Y, 0, 1), _pad_nb(q, 1, 1)
+    linear, constant, one = np.int64(0), np.int64(1), np.int64(1)   # not literals (see `cartesian_rate_memory`)
+    Xg, Yg, qg = _pad_nb(X, linear, one), _pad_nb(Y, linear, one), _pad_nb(q, constant, one)
     A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
-    A0g, A1g, A2g, A3g = _pad_nb(A[0], 1, 1), _pad_nb(A[1], 1, 1), _pad_nb(A[2], 1, 1), _pad_nb(A[3], 1, 1)
+    A0g, A1g, A2g, A3g = (_pad_nb(A[0], constant, one), _pad_nb(A[1], constant, one), _pad_nb(A[2], constant, one),
+                          _pad_nb(A[3], constant, one))
     law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     vm = p[_PL] == _VON_MISES
     lagged = p[_WR] != 0.0 and p[_RG] != 0.0
