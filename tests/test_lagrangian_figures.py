@@ -44,9 +44,10 @@ def test_measure_above_and_max_hoop():
 
 
 def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatch, capsys):
-    """`figure all` on two worker processes: every figure written (fig2 and s6, checked as
-    `test_figure_quick` checks the others), each printed block whole, and a failing figure reported
-    after the others finished (here: a name with no module)."""
+    """`figure all` on two worker processes: every figure written (fig2 and s6: picture, data and
+    printed summary, as `test_figure_quick` checks the others, which also checks the returned
+    summary), each printed block whole, and a failing figure reported after the others finished
+    (here: a name with no module)."""
     import comparisons.figures as figures
     from chemomech import ConvergenceError
 
@@ -55,9 +56,10 @@ def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatc
         figures.make_figure("all", tmp_path, quick=True, progress=False, workers=2)
     out = capsys.readouterr().out
     assert "--- fig2\nfig2: xi = 20" in out and "--- s6\ns6:" in out
-    for name in ("fig2", "s6"):     # the summary as printed (the call raised, so it returns none)
+    for name in ("fig2", "s6"):     # the summary as printed: the call raised, so it returned none
         printed = out.split(f"--- {name}\n", 1)[1].split("\n--- ", 1)[0]
-        _check_written(tmp_path, name, {"printed": printed}, printed)
+        assert printed.startswith(f"{name}:") and "FAILED" not in printed
+        _check_written(tmp_path, name, {name: printed}, printed)
 
 
 def test_figure_job_runs_its_sweeps_in_its_own_process(tmp_path, monkeypatch):
