@@ -11,6 +11,8 @@
   history with the reference map (second order in the displacement) and the rate reads the frozen
   flags; compiled and numpy refresh and rate agree; a single disc matches the polar grid; RK23
   agrees with the compiled Euler loop.
+* The Cartesian grid against the polar grid without the compiled kernel: the numpy rate of a stressed
+  disc converges to the polar grid's at second order (default suite).
 
 Every test here but the numpy-only ones uses the compiled Cartesian kernel, whose cold compilation
 takes ~1 min (a few seconds warm): they are marked slow, as tests/test_eulerian.py marks its own.
@@ -475,3 +477,72 @@ def test_memory_physics_refuses_the_py_pde_paths():
 
     with pytest.raises(ParameterError, match="method"):
         solve(MEMORY["von-mises"][0], dt=5e-4, backend="numpy", **TINY)
+
+
+# --- the Cartesian grid against the polar grid, numpy only (the default suite's check of this pair) ---
+
+def _disc_profiles(r):
+    """An axisymmetric, stressed, smooth state: compressed inside r = 1.4, growth stretch and nutrient dip."""
+    bump = np.where(r < 1.4, (1.0 - np.minimum(r / 1.4, 1.0) ** 2) ** 3, 0.0)
+    return r * (1.0 - 0.15 * bump), 0.4 * bump, 1.0 - 0.5 * bump, 0.1 * bump
+
+
+def _polar_disc_rate(prm, eps, n, half=3.0):
+    from pde import FieldCollection, PolarSymGrid, ScalarField
+
+    from eulerian.pde_classes import EulerianPolarPDE
+
+    g = PolarSymGrid(half, n)
+    r = g.axes_coords[0]
+    state = FieldCollection([ScalarField(g, a) for a in _disc_profiles(r)])
+    eq = EulerianPolarPDE(prm, interface_width=eps, transport="muscl", python_caller=True)
+    return r, eq.evolution_rate(state).data
+
+
+def _cartesian_disc_rate_on_the_axis(prm, eps, n, half=3.0):
+    """The numpy rate of the same disc on a 2n x 2n grid, on the cell row just above y = 0 (x > 0)."""
+    from pde import CartesianGrid, FieldCollection, ScalarField
+
+    from eulerian.pde_classes import EulerianCartesianPDE
+
+    g = CartesianGrid([[-half, half], [-half, half]], [2 * n, 2 * n])
+    X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
+    r = np.hypot(X, Y)
+    R0, q, c, s = _disc_profiles(r)
+    state = FieldCollection([ScalarField(g, a) for a in (X * R0 / r, Y * R0 / r, q, c, s)])
+    eq = EulerianCartesianPDE(prm, interface_width=eps, transport="muscl", python_caller=True)
+    rate = eq.evolution_rate(state).data[:, n:, n]
+    rr = r[n:, n]
+    return rr, X[n:, n] / rr, rate
+
+
+@pytest.mark.parametrize("name", ["flat", "compressible", "deformation", "si"])
+def test_cartesian_rate_of_a_disc_converges_to_the_polar_rate(name):
+    """A stressed axisymmetric disc (eps = 0.3, MUSCL on both grids): inside the biofilm (r < 1), the
+    Cartesian grid's numpy rate of chi_x, q and c at dx = 0.2, 0.1, 0.05 against the polar grid's at
+    dr = 0.00625, relative to the polar rate's largest value there. The differences shrink at second
+    order: by at least 8x from dx = 0.2 to 0.05 (measured 12-27x for every physics and field), and are
+    within 2e-3, 3e-4 and 6e-3 at dx = 0.05 (measured at most 1.2e-3, 1.4e-4, 3.8e-3). This is the
+    default suite's coarse agreement of the Cartesian grid with the polar one; the run-level check
+    (`test_single_disc_matches_the_polar_grid`) needs the compiled kernel and is slow. The script
+    closure is left out here: its zigzag switch is a jump in the friction factor, so a cell whose
+    stress sits at the switch takes the other branch on the other grid (one cell of 0.56 at dx = 0.05;
+    the run-level check and the Lagrangian parity rows cover it)."""
+    prm = {"flat": XI20, "compressible": ModelParameters(poisson_ratio=0.3),
+           "deformation": ModelParameters(plasticity="deformation", yield_stress=0.2),
+           "si": ModelParameters(critical_stress=0.3, closure="si")}[name]
+    eps = 0.3
+    rp, ref = _polar_disc_rate(prm, eps, 480)
+    diffs = []
+    for n in (15, 30, 60):
+        rr, cos, rate = _cartesian_disc_rate_on_the_axis(prm, eps, n)
+        inside = rr < 1.0
+        row = []
+        for kc, kp, factor in ((0, 0, cos), (2, 1, 1.0), (3, 2, 1.0)):   # chi_x <-> R0 x/r, q, c
+            polar = np.interp(rr, rp, ref[kp]) * factor
+            scale = np.max(np.abs(ref[kp][rp < 1.0]))
+            row.append(np.max(np.abs(rate[kc][inside] - polar[inside])) / scale)
+        diffs.append(row)
+    diffs = np.array(diffs)
+    assert np.all(diffs[0] / diffs[2] > 8.0), diffs
+    assert np.all(diffs[2] < [2e-3, 3e-4, 6e-3]), diffs
