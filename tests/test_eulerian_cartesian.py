@@ -20,10 +20,16 @@ takes ~1 min (a few seconds warm): they are marked slow, as tests/test_eulerian.
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from chemomech import ConvergenceError, ModelParameters
+
+sys.path.insert(0, str(Path(__file__).parent))
+from disc_states import disc_profiles  # noqa: E402
 
 XI20 = ModelParameters(friction=20.0)
 #: a tiny grid: 24 x 24 cells on [-3, 3]^2, eps = 0.3 (1.2 dx); 40 steps of 5e-4
@@ -481,12 +487,6 @@ def test_memory_physics_refuses_the_py_pde_paths():
 
 # --- the Cartesian grid against the polar grid, numpy only (the default suite's check of this pair) ---
 
-def _disc_profiles(r):
-    """An axisymmetric, stressed, smooth state: compressed inside r = 1.4, growth stretch and nutrient dip."""
-    bump = np.where(r < 1.4, (1.0 - np.minimum(r / 1.4, 1.0) ** 2) ** 3, 0.0)
-    return r * (1.0 - 0.15 * bump), 0.4 * bump, 1.0 - 0.5 * bump, 0.1 * bump
-
-
 def _polar_disc_rate(prm, eps, n, half=3.0):
     from pde import FieldCollection, PolarSymGrid, ScalarField
 
@@ -494,7 +494,7 @@ def _polar_disc_rate(prm, eps, n, half=3.0):
 
     g = PolarSymGrid(half, n)
     r = g.axes_coords[0]
-    state = FieldCollection([ScalarField(g, a) for a in _disc_profiles(r)])
+    state = FieldCollection([ScalarField(g, a) for a in disc_profiles(r)])
     eq = EulerianPolarPDE(prm, interface_width=eps, transport="muscl", python_caller=True)
     return r, eq.evolution_rate(state).data
 
@@ -508,7 +508,7 @@ def _cartesian_disc_rate_on_the_axis(prm, eps, n, half=3.0):
     g = CartesianGrid([[-half, half], [-half, half]], [2 * n, 2 * n])
     X, Y = np.meshgrid(*g.axes_coords, indexing="ij")
     r = np.hypot(X, Y)
-    R0, q, c, s = _disc_profiles(r)
+    R0, q, c, s = disc_profiles(r)
     state = FieldCollection([ScalarField(g, a) for a in (X * R0 / r, Y * R0 / r, q, c, s)])
     eq = EulerianCartesianPDE(prm, interface_width=eps, transport="muscl", python_caller=True)
     rate = eq.evolution_rate(state).data[:, n:, n]

@@ -9,10 +9,10 @@ import pytest
 FIGURES = ["fig3", "s7", "s8", "s10", "s13", "s14"]
 
 
-def _check_written(out_dir, name, summary, printed):
+def _check_written(out_dir, name, printed):
+    """The figure's picture and data beside it, and its printed summary."""
     assert (out_dir / f"{name}.png").stat().st_size > 1000
     assert (out_dir / f"{name}.nc").exists() or (out_dir / f"{name}.csv").exists()
-    assert isinstance(summary, dict) and summary
     assert name in printed
 
 
@@ -20,7 +20,8 @@ def _check_written(out_dir, name, summary, printed):
 def test_figure_quick(name, tmp_path, capsys):
     mod = importlib.import_module(f"comparisons.figures.{name}")
     out = mod.make(tmp_path, quick=True, progress=False)
-    _check_written(tmp_path, name, out, capsys.readouterr().out)
+    assert isinstance(out, dict) and out
+    _check_written(tmp_path, name, capsys.readouterr().out)
 
 
 def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
@@ -59,7 +60,7 @@ def test_figure_all_runs_two_at_a_time_and_reports_failures(tmp_path, monkeypatc
     for name in ("fig2", "s6"):     # the summary as printed: the call raised, so it returned none
         printed = out.split(f"--- {name}\n", 1)[1].split("\n--- ", 1)[0]
         assert printed.startswith(f"{name}:") and "FAILED" not in printed
-        _check_written(tmp_path, name, {name: printed}, printed)
+        _check_written(tmp_path, name, printed)
 
 
 def test_figure_job_runs_its_sweeps_in_its_own_process(tmp_path, monkeypatch):
@@ -114,11 +115,8 @@ def test_quick_figures_drop_minor_log_ticks_only_where_majors_label_the_axis(tmp
     from comparisons.figures import _quick
 
     seen = {}
-    for drop in (False, True):
-        if not drop:
-            monkeypatch.setattr(_quick, "no_minor_log_ticks", lambda fig: None)
-        else:
-            monkeypatch.undo()
+    for drop, fn in ((False, lambda fig: None), (True, _quick.no_minor_log_ticks)):
+        monkeypatch.setattr(_quick, "no_minor_log_ticks", fn)
         fig, (wide, narrow) = plt.subplots(1, 2, figsize=(10, 3))
         wide.loglog([1e-3, 1e2], [1e-5, 1.0])
         narrow.semilogx([2.0, 7.0], [0.0, 1.0])

@@ -13,11 +13,17 @@ pattern is mirror-symmetric and the single colony's matches the polar run's.
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from chemomech import AGAR_MODELS, ModelParameters, ParameterError
 from chemomech.scene import Scene, least_model
+
+sys.path.insert(0, str(Path(__file__).parent))
+from disc_states import bump  # noqa: E402
 
 XI20 = ModelParameters(friction=20.0)
 CENTRES = ((-1.5, 0.0), (1.5, 0.0))
@@ -37,11 +43,6 @@ def _grid(x, y, n, m):
     return CartesianGrid([list(x), list(y)], [n, m])
 
 
-def _bump(r):
-    """C2 bump, 1 at r = 0, 0 for r >= 1.4: the colony's deformation vanishes in the ghost material."""
-    return np.where(r < 1.4, (1.0 - np.minimum(r / 1.4, 1.0) ** 2) ** 3, 0.0)
-
-
 def _colony_state(grid, centres):
     """A non-trivial state: each colony compressed about its centre (map continuous across the bisector:
     the identity outside r = 1.4), growth stretch and nutrient dip inside, small ghost offsets."""
@@ -51,11 +52,11 @@ def _colony_state(grid, centres):
     near = np.argmin(d2, axis=0)
     rx, ry = X - cx[near, 0], Y - cx[near, 1]
     r = np.hypot(rx, ry)
-    f = 1.0 - 0.15 * _bump(r)
-    chx, chy = cx[near, 0] + rx * f, cx[near, 1] + ry * f * (1.0 + 0.2 * _bump(r) * rx**2)  # not radial
-    q = 0.4 * _bump(r)
-    c = 1.0 - 0.5 * _bump(r)
-    return np.array([chx, chy, q, c, 0.1 * _bump(r)])
+    f = 1.0 - 0.15 * bump(r)
+    chx, chy = cx[near, 0] + rx * f, cx[near, 1] + ry * f * (1.0 + 0.2 * bump(r) * rx**2)  # not radial
+    q = 0.4 * bump(r)
+    c = 1.0 - 0.5 * bump(r)
+    return np.array([chx, chy, q, c, 0.1 * bump(r)])
 
 
 def _rate(data, grid, p):
