@@ -234,11 +234,12 @@ def lagrangian_series(*, friction=20.0, tau_end=3.0, save_every=0.5, nodes=801, 
 
 
 def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every=0.5, method=None, dt=None,
-                   grid="polar", transport=None):
+                   grid="polar", transport=None, backend="numba"):
     """One Eulerian run on a domain sized for tau_end with spacing dx and eps = eps_factor dx.
 
     ``dx`` is the cell size on both grids (polar: domain / cells; Cartesian: the side 2 domain / cells
     of the square cells of [-domain, domain]^2, an even count), as ``dr`` of `eulerian.defaults.TABLE`.
+    ``backend``: `eulerian.solve`'s (the quick figures' polar runs: 'numpy', `figures._quick.polar_backend`).
     """
     from chemomech import ConvergenceError, ModelParameters
     from eulerian import solve
@@ -255,7 +256,7 @@ def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every
     t0 = time.perf_counter()
     try:
         ds = solve(p, tau_end=tau_end, save_every=save_every, cells=cells, domain=cells * dx / per, interface_width=eps,
-                   method=method, dt=dt, grid=grid, expected_radius=rb, transport=transport)
+                   method=method, dt=dt, grid=grid, expected_radius=rb, transport=transport, backend=backend)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),

@@ -330,7 +330,7 @@ def update_memory_numpy(data, dr, p, mem):
     return new
 
 
-def polar_diagnostics(data, dr, p, mem=None):
+def polar_diagnostics(data, dr, p, mem=None, upstream=None):
     """Cell fields of the state: dict with phi, v, rho, gamma, sigma_rr, sigma_tt, k_g, F_rr, F_tt, lam,
     the friction factor q, the pre-stresses s0_rr, s0_tt and the closure's amplitude, shape, wrinkle_phase
     (and plastic_strain, eps_bar_p, with von Mises).
@@ -339,6 +339,9 @@ def polar_diagnostics(data, dr, p, mem=None):
     memory carried with the material (von Mises, previous-step regime; `update_memory`). The
     velocity is the rate's (with the memory's regime flags); the stresses, amplitude and shape
     reported are those of the current state's regime, as the Lagrangian solver reports them.
+    `upstream`: the cell velocities the ghost-flow continuation outside the biofilm reads its
+    upstream value from, frozen (a local rate, for the banded Jacobian: ``frozen`` of the
+    compiled `_polar_rate`); None: the state's own.
     """
     R0, q, c = data[0], data[1], data[2]
     n = R0.size
@@ -374,24 +377,33 @@ def polar_diagnostics(data, dr, p, mem=None):
         div = (flux[1:] - flux[:-1]) / (r * dr) - phi * mr["T_tt"] / r
         vf = div / (xi * (1.0 + phi * (mr["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
         w = pc / (phi + pc)
-        v = np.empty(n)
+        # the recursion on Python floats (the same double arithmetic as on numpy scalars, 10x faster)
+        vl, wl, rl = vf.tolist(), w.tolist(), r.tolist()
+        ups = None if upstream is None else np.asarray(upstream, dtype=float).tolist()
+        v = [0.0] * n
         prev = 0.0
         for i in range(n):
-            ext = prev * r[i - 1] / r[i] if i > 0 else 0.0
-            v[i] = vf[i] + w[i] * ext
+            up = prev if ups is None else ups[i - 1]
+            ext = up * rl[i - 1] / rl[i] if i > 0 else 0.0
+            v[i] = vl[i] + wl[i] * ext
             prev = v[i]
+        v = np.array(v)
     out = dict(phi=phi, v=v, rho=rho, k_g=kg, F_rr=F_rr, F_tt=F_tt, lam=lam, r=r)
     out.update({k: m[k] for k in ("gamma", "sigma_rr", "sigma_tt", "s0_rr", "s0_tt", "q", "amplitude", "shape",
                                   "wrinkle_phase", "plastic_strain") if k in m})
     return out
 
 
-def polar_rate_numpy(data, dr, p, mem=None):
+def polar_rate_numpy(data, dr, p, mem=None, upstream=None, velocity=None):
     """Right-hand side d(state)/dtau, shape (4, n), plain numpy (reference implementation).
 
-    `mem`: the memory carried with the material (`update_memory`), frozen during a step."""
+    `mem`: the memory carried with the material (`update_memory`), frozen during a step;
+    `upstream`: frozen upstream velocities of the ghost flow (`polar_diagnostics`). The cell
+    velocities are written to `velocity` when it is given (``vbase`` of `_polar_rate`)."""
     R0, q, c = data[0], data[1], data[2]
-    dg = polar_diagnostics(data, dr, p, mem)
+    dg = polar_diagnostics(data, dr, p, mem, upstream)
+    if velocity is not None:
+        velocity[...] = dg["v"]
     v, phi, rho, kg, r = dg["v"], dg["phi"], dg["rho"], dg["k_g"], dg["r"]
     rf = np.arange(R0.size + 1) * dr
     R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
@@ -677,6 +689,11 @@ def initial_memory(data, dr, p):
                          np.zeros((MEMORY_ROWS, 2 * n)))
 
 
+def initial_memory_numpy(data, dr, p):
+    """`initial_memory` by the numpy reference (`update_memory_numpy` from a zero memory)."""
+    return update_memory_numpy(data, dr, p, np.zeros((MEMORY_ROWS, 2 * data.shape[1])))
+
+
 # ------------------------------------------------------------------ interleaved form for the stiff driver
 def interleaved_rate(y, dr, p, data, work, out, mem):
     """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
@@ -746,6 +763,41 @@ def interleaved_jacobian(y, dr, p, band, data, work, f0, f1, yp, jac, mem):
             for i in range(lo, hi):
                 jac[band + i - j, j] = (f1[i] - f0[i]) / h
             yp[j] = y[j]
+    return jac
+
+
+def interleaved_rate_numpy(y, dr, p, mem=None, upstream=None, velocity=None):
+    """`interleaved_rate` by the numpy reference (`polar_rate_numpy`), non-finite entries set to 1e20 as
+    there; `upstream` and `velocity` as in `polar_rate_numpy`."""
+    n = y.size // 4
+    out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem, upstream, velocity))
+    return np.where(np.isfinite(out), out, 1e20)
+
+
+def interleaved_jacobian_numpy(y, dr, p, band, mem=None):
+    """`interleaved_jacobian` by the numpy reference: the same grouped differences, increments, frozen
+    ghost flow and dropped rows of s (LAPACK band storage, shape (2 band + 1, y.size)).
+
+    2 band + 2 calls of `interleaved_rate_numpy`, about 10 ms at 100 cells (2-core VM): for runs
+    too short to repay numba's compile of the polar kernel (the quick figures').
+    """
+    N = y.size
+    n = N // 4
+    m = 2 * band + 1
+    vbase = np.empty(n)
+    f0 = interleaved_rate_numpy(y, dr, p, mem, velocity=vbase)
+    jac = np.zeros((m, N))
+    h_all = 1.5e-8 * np.maximum(np.abs(y), 1e-3)
+    for color in range(m):
+        cols = np.arange(color, N, m)
+        yp = y.copy()
+        yp[cols] = y[cols] + h_all[cols]
+        f1 = interleaved_rate_numpy(yp, dr, p, mem, upstream=vbase)
+        h = yp[cols] - y[cols]
+        for d in range(-band, band + 1):   # row i = j + d of column j, stored at jac[band + d, j]
+            rows = cols + d
+            ok = (rows >= 0) & (rows < 3 * n)
+            jac[band + d, cols[ok]] = (f1[rows[ok]] - f0[rows[ok]]) / h[ok]
     return jac
 
 

@@ -145,7 +145,13 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     progress : bool
         Show a progress bar over tau (`chemomech.progress`; py-pde's own bar is never used).
     backend : {'numba', 'numpy'}
-        Right-hand side implementation (numpy is the slow reference).
+        Right-hand side implementation. 'numba' (default): the compiled kernels, cached on
+        disk; the first run on a fresh machine compiles the polar kernel (about 12-14 s of CPU on
+        a 2-core VM) or the Cartesian one (11-16 s). 'numpy': the plain reference, no compile,
+        slower per rate call (about 20x on the polar grid, 3x on the Cartesian one; measured at
+        60 and 38 x 38 cells). On the polar grid both take the same banded LSODA
+        path (the same Jacobian, states equal to rounding), so numpy is the cheaper choice for
+        runs of a few hundred rate calls (the quick figures' polar runs).
     check_domain : bool
         Check the domain against the expected radius before the run (the run-time
         edge check of `HealthTracker` is always on).
@@ -445,8 +451,9 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     from chemomech.results import save_times
 
     from .model import has_memory
-    from .polar import (deinterleave, initial_memory, interleave, interleaved_jacobian, interleaved_rate, no_memory,
-                        polar_rate_numpy, update_memory, update_memory_numpy)
+    from .polar import (deinterleave, initial_memory, initial_memory_numpy, interleave, interleaved_jacobian,
+                        interleaved_jacobian_numpy, interleaved_rate, interleaved_rate_numpy, no_memory, update_memory,
+                        update_memory_numpy)
 
     dr = float(state.grid.discretization[0])
     p = eq.constants.copy()
@@ -457,7 +464,10 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     jac = np.empty((2 * band + 1, y0.size))
     counts = {"rhs": 0, "jacobians": 0}
     memory = has_memory(p)
-    mem = initial_memory(state.data, dr, p) if memory else no_memory()
+    if not memory:
+        mem = no_memory()
+    else:
+        mem = initial_memory(state.data, dr, p) if backend == "numba" else initial_memory_numpy(state.data, dr, p)
     if backend == "numba":
         def rate(t, y):
             counts["rhs"] += 1
@@ -473,16 +483,21 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             buf[:3] = y[: 3 * n].reshape(n, 3).T   # `deinterleave` into a kept buffer
             buf[3] = y[3 * n:]
             mem[...] = update_memory(buf, dr, p, mem, new)
-    else:  # the numpy reference: slow, for checks only
+    else:  # the numpy reference, the same rate and Jacobian: for checks, and for runs too short to
+        # repay the polar kernel's compile (see `solve`'s ``backend``)
+        ref_mem = mem if memory else None
+
         def rate(t, y):
             counts["rhs"] += 1
-            out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem if memory else None))
-            return np.where(np.isfinite(out), out, 1e20)
+            return interleaved_rate_numpy(y, dr, p, ref_mem)
+
+        def jacobian(t, y):
+            counts["jacobians"] += 1
+            return interleaved_jacobian_numpy(y, dr, p, band, ref_mem)
 
         def refresh(y):
             mem[...] = update_memory_numpy(deinterleave(y, n), dr, p, mem)
 
-        jacobian = None
     def start(y, t):
         solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
                                                     nsteps=100000)

@@ -116,6 +116,52 @@ def test_banded_jacobian_matches_finite_differences_inside_the_biofilm(transport
     assert worst < 1e-4
 
 
+@pytest.mark.parametrize("transport", ["upwind", "muscl"])
+def test_numpy_banded_jacobian_is_the_compiled_one(transport):
+    """`interleaved_jacobian_numpy` is `interleaved_jacobian` (same groups, increments, frozen ghost flow,
+    dropped rows of s) to the rounding of the two rates, over the whole domain, with and without a memory.
+
+    The entries agree to 2.6e-7 of the largest (measured), the rates' rounding (3e-13) over the
+    increment (1.5e-8). Without the frozen ghost flow (the perturbed rates' own recursion) they differ
+    by up to 0.45 of the largest, and more entries are non-zero (measured: 1022 against 780).
+    """
+    from eulerian.model import pack_parameters
+    from eulerian.polar import (JACOBIAN_BAND, initial_memory, interleave, interleaved_jacobian,
+                                interleaved_jacobian_numpy, no_memory)
+
+    state = _state(n=40)
+    dr, n = state.grid.discretization[0], 40
+    y = interleave(state.data)
+    band = JACOBIAN_BAND[transport]
+    w = np.empty((4, n))
+    for prm in (PHYSICS["si"], ModelParameters(plasticity="von-mises", yield_stress=0.2)):
+        p = pack_parameters(prm, 0.15, transport=transport)
+        vm = prm.plasticity == "von-mises"
+        mem = initial_memory(state.data, dr, p) if vm else no_memory()
+        J = interleaved_jacobian(y, dr, p, band, w, w.copy(), *(np.empty_like(y) for _ in range(3)),
+                                 np.empty((2 * band + 1, y.size)), mem)
+        Jn = interleaved_jacobian_numpy(y, dr, p, band, mem if vm else None)
+        assert np.count_nonzero(J) > 0.9 * np.count_nonzero(Jn) > 0
+        assert np.max(np.abs(Jn - J)) < 1e-5 * np.max(np.abs(J))
+
+
+def test_polar_numpy_backend_steps_as_the_compiled_one():
+    """backend='numpy' on the polar grid takes LSODA's path of the numba backend (the same rate and banded
+    Jacobian): equal rhs, Jacobian and step counts, states equal to rounding, for von Mises plasticity
+    (the memory carried with the material: numpy's initial memory and refresh; measured 5e-12 in r_b, 3e-10
+    in R0, tau 0.5, 60 cells, and alike for the flat film, the SI closure and the previous-step regime)."""
+    from eulerian import solve as esolve
+
+    prm = ModelParameters(plasticity="von-mises", yield_stress=0.2)
+    kw = dict(tau_end=0.5, save_every=0.1, cells=60, domain=2.4, interface_width=0.04)
+    fast, ref = (esolve(prm, backend=b, **kw) for b in ("numba", "numpy"))
+    stats = [{k: int(v) for k, v in ds.attrs.items() if k.startswith("stats_")} for ds in (fast, ref)]
+    assert stats[0] == stats[1] and stats[0]["stats_steps"] > 50
+    for name, tol in (("r_b", 1e-10), ("R0", 1e-8), ("c", 1e-9), ("sigma_rr", 1e-8)):
+        a, b = fast[name].values, ref[name].values
+        assert np.nanmax(np.abs(a - b)) <= tol * np.nanmax(np.abs(a)), name
+
+
 @pytest.mark.slow  # stiff stepping / compiling the Cartesian kernel (40 s each cold)
 def test_cartesian_numpy_and_numba_rhs_agree_and_respect_symmetry():
     from pde import CartesianGrid, FieldCollection, ScalarField

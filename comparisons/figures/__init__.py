@@ -81,7 +81,8 @@ def _figure_job(name, out_dir, quick, options, fresh, serial_sweeps=False):
 
 #: made first, longest first: merge and euler-vs-lagrange compile the Cartesian and the polar
 #: Eulerian kernels side by side (numba's disk cache then serves the later figures; merge's polar
-#: run comes after its Cartesian ones), then the long study figures and those whose cached runs
+#: run comes after its Cartesian ones; the quick figures' polar runs compile nothing, they use
+#: numpy: `_quick.polar_backend`), then the long study figures and those whose cached runs
 #: others reuse (s1: the fit that fig2e and kinematics read; fig4: s11, s12; s2: s3) ...
 _FIRST = ("merge", "euler-vs-lagrange", "accuracy-cost", "stability", "s1", "fig4", "s2")
 #: ... and those readers last, when the runs they read are in the cache

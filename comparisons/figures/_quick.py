@@ -16,14 +16,19 @@ constrained layout engine of a figure made by `subplots`: 0.3-2.5 s of CPU per q
 measured), and writes the PNG with light compression (zlib level 1 instead of 6: a larger file,
 less CPU).
 
-The full figures are drawn as before: all of this is applied only when ``quick`` is true.
+The quick figures' polar Eulerian runs use the numpy backend (`polar_backend`): they are too
+short to repay numba's compile of the polar kernel.
+
+The full figures are drawn and computed as before: all of this is applied only when ``quick``
+is true.
 """
 
 from __future__ import annotations
 
 import re
 
-__all__ = ["fixed_layout", "no_minor_log_ticks", "plain_log_ticks", "plain_label", "save", "subplots"]
+__all__ = ["fixed_layout", "no_minor_log_ticks", "plain_log_ticks", "plain_label", "polar_backend", "save",
+           "subplots"]
 
 _SUPERSCRIPT = str.maketrans("0123456789-+.", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺·")
 _POWER = re.compile(r"\^\{([^{}]*)\}")
@@ -159,3 +164,15 @@ def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
     elif layout is not None:
         fig.tight_layout(**layout)
     fig.savefig(path, dpi=dpi, **kwargs)
+
+
+def polar_backend(quick: bool) -> str:
+    """``backend`` of `eulerian.solve` for a figure's polar-grid runs: 'numpy' when ``quick``, else 'numba'.
+
+    The same rate and banded Jacobian either way (`eulerian.polar.interleaved_jacobian_numpy`;
+    r_b of the quick euler-vs-lagrange runs agrees to 7e-13 and 7e-9). The quick figures' polar
+    runs make about 2,200 rate and 100 Jacobian calls in all (euler-vs-lagrange, accuracy-cost,
+    stability, merge), about 3 s of CPU with numpy, against 13.5 s for numba's cold compile of
+    the polar kernel alone (compile probe, `figure all --quick` from an empty numba cache, 2-core VM).
+    """
+    return "numpy" if quick else "numba"

@@ -193,7 +193,8 @@ FAMILY_SPECS = {
         # quick: MUSCL only; the upwind scheme's py-pde LSODA took 5-10 s even at dx = 0.1 (2-core VM)
         quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0)),
         quick_reference=dict(tau_end=0.5, nodes=201, rtol=1e-6),
-        quick_base=dict(tau_end=0.5), row_keys=("dx", "eps_factor"),
+        # the numpy backend: two short runs do not repay the polar kernel's compile (`_quick.polar_backend`)
+        quick_base=dict(tau_end=0.5, backend="numpy"), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
     "eulerian-cartesian": Family(
         key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
@@ -308,7 +309,8 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, 
         walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
                         if k not in base)
-    return dict(name=fam.name + (" [quick]" if quick else ""), key=key, reference=f"finest run: {ref_txt}",
+    tag = ", numpy backend" if base.get("backend") == "numpy" else ""
+    return dict(name=fam.name + (f" [quick{tag}]" if quick else ""), key=key, reference=f"finest run: {ref_txt}",
                 metric="target measure (comparisons.studies.target_error)", target=target.bar,
                 target_text=target.describe(), points=points)
 

@@ -38,7 +38,9 @@ def _run(friction, tau_end, quick, progress):
 
     params = ModelParameters(friction=friction)
     lag = lsolve(params, tau_end=tau_end, save_every=0.1)
-    kw = {}
+    from ._quick import polar_backend
+
+    kw = dict(backend=polar_backend(quick))
     if quick:  # coarse: dr ~ 0.04 and eps = dr (the default row is dr = eps = 0.03); the domain is sized
         # as for eps = 0.08, a margin wider than the run needs
         from eulerian.solver import _default_domain

@@ -100,10 +100,11 @@ def _domain(dx, tau_end, eps):
 
 
 def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False, mass_tolerance=0.05,
-             eps=None):
+             eps=None, polar_backend="numba"):
     """The two-colony run, the single colony on the same cells and the polar run at the same (dx, eps).
 
     Returns dict(two=, single=, polar=) of Datasets (cached in ``cache_dir`` when given).
+    ``polar_backend``: the polar run's `eulerian.solve` backend (the Cartesian runs: numba).
     """
     from chemomech.results import cached_run
     from chemomech.scene import Scene
@@ -126,12 +127,13 @@ def run_pair(dx, tau_end, dt, *, save_every=0.05, cache_dir=None, progress=False
                                          cells=int(round(2 * half1 / dx)), domain=half1, **num),
         "polar": lambda: eulerian_solve(params, tau_end=tau_end, save_every=save_every, grid="polar",
                                         cells=n_polar, domain=n_polar * dx, interface_width=eps,
-                                        transport=TRANSPORT, mass_tolerance=0.2),  # a reference radius only
+                                        transport=TRANSPORT, mass_tolerance=0.2,  # a reference radius only
+                                        backend=polar_backend),
     }
     out = {}
     for name, compute in jobs.items():
         key = dict(run=name, dx=dx, eps=eps, dt=dt, tau_end=tau_end, save_every=save_every, params=repr(params),
-                   centres=CENTRES, transport=TRANSPORT)
+                   centres=CENTRES, transport=TRANSPORT, **({"backend": polar_backend} if name == "polar" else {}))
         out[name] = compute() if cache_dir is None else cached_run(Path(cache_dir), f"{NAME}-{name}", key, compute)
     return out
 
@@ -256,7 +258,7 @@ def mirror_defect(ds, name):
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     """Run the merge (cached), draw NAME.png, write NAME.nc; print and return the contact-line numbers."""
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+    from comparisons.figures._quick import polar_backend, save
     import xarray as xr
 
     from chemomech import Scales
@@ -266,7 +268,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
     st = SETTINGS[bool(quick)]
-    runs = run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], cache_dir=out_dir / "cache", progress=progress)
+    runs = run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], cache_dir=out_dir / "cache", progress=progress,
+                    polar_backend=polar_backend(quick))
     two, single, polar = runs["two"], runs["single"], runs["polar"]
     tau = two["tau"].values
     t_touch = touch_time(two)

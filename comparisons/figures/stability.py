@@ -131,10 +131,19 @@ def _nutrient_map(cache, quick, progress, scheduler=None):
                 tolerance=tol, cells=cells)
 
 
-def _eulerian_refs(cache, dxs, tau_end, progress, scheduler, friction=20.0):
+def _backend(quick):
+    """The quick maps' Eulerian runs use the numpy backend (`_quick.polar_backend`; the full maps: the
+    default, numba, not written into their cache keys)."""
+    from comparisons.figures._quick import polar_backend
+
+    return {"backend": polar_backend(quick)} if quick else {}
+
+
+def _eulerian_refs(cache, dxs, tau_end, progress, scheduler, friction=20.0, quick=False):
     from comparisons.studies import eulerian_point
 
-    return run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=friction) for dx in dxs],
+    return run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=friction, **_backend(quick))
+                                      for dx in dxs],
                      cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="eulerian refs")
 
 
@@ -145,8 +154,8 @@ def _eulerian_explicit_map(cache, quick, progress, scheduler=None):
     tau_end, tol = (0.5 if quick else 1.0), 1e-3
     dxs = [0.1] if quick else [0.1, 0.08, 0.04]
     steps = [2e-3, 1e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4, 6e-5]
-    refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler)
-    grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt) for dx in dxs for dt in steps]
+    refs = _eulerian_refs(cache, dxs, tau_end, progress, scheduler, quick=quick)
+    grid = [dict(dx=dx, tau_end=tau_end, method="explicit", dt=dt, **_backend(quick)) for dx in dxs for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit")
     cells = _cells(grid, res, lambda s: refs[dxs.index(s["dx"])], ("r_b",), tol, "dt", "dx")
@@ -161,9 +170,11 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     tau_end, tol, dx = (0.5 if quick else 1.0), 1e-3, (0.1 if quick else 0.08)
     xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
     steps = [2e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
-    refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x) for x in xis], cache_dir=cache,
+    refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x, **_backend(quick)) for x in xis],
+                     cache_dir=cache,
                      workers=1, scheduler=scheduler, progress=progress, desc="eulerian xi refs")
-    grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt) for x in xis for dt in steps]
+    grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt, **_backend(quick)) for x in xis
+            for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian explicit xi")
     cells = _cells(grid, res, lambda s: refs[xis.index(s["friction"])], ("r_b",), tol, "dt", "friction")
@@ -180,7 +191,7 @@ def _eulerian_eps_map(cache, quick, progress, scheduler=None):
                     progress=False)[0]
     dxs = [0.1] if quick else [0.1, 0.08, 0.04]
     factors = [0.25, 2.0] if quick else [0.2, 0.3, 0.4, 0.6, 1.0, 2.0, 3.0]
-    grid = [dict(dx=dx, tau_end=tau_end, eps_factor=f) for dx in dxs for f in factors]
+    grid = [dict(dx=dx, tau_end=tau_end, eps_factor=f, **_backend(quick)) for dx in dxs for f in factors]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
                     desc="eulerian eps")
     cells = _cells(grid, res, lambda s: ref, ("r_b",), tol, "eps_factor", "dx")
