@@ -6,6 +6,9 @@ neo-Hookean plane-stress laws, the stress anisotropy, the wrinkling closure,
 the elasto-plastic laws (docs/model.md section 10) and the leading-angle relation. Every solver imports its laws from here.
 """
 
+#: the distribution's version, its one source (pyproject.toml reads it: ``[tool.setuptools.dynamic]``)
+__version__ = "0.1.0"
+
 #: public name -> submodule; imported on first use so that light commands (``--help``) stay light
 _LAZY = {
     "ConvergenceError": "errors", "Interrupted": "errors", "ParameterError": "errors",
@@ -78,4 +81,3 @@ __all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "von_mises_stress",
     "return_map",
 ]
-__version__ = "0.1.0"

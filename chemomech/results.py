@@ -101,15 +101,15 @@ def machine_info() -> dict:
     }
 
 
-@functools.lru_cache(maxsize=1)
 def package_version() -> str:
-    """The installed version of this distribution ('unknown' when run from a bare source tree)."""
-    try:
-        from importlib.metadata import version
+    """The version of this distribution: ``chemomech.__version__``, which pyproject.toml's version is read from.
 
-        return version("biofilm-chemomech")
-    except Exception:  # noqa: BLE001 - metadata missing: not installed
-        return "unknown"
+    Not from the installed metadata: `importlib.metadata` costs 50 ms to import and search, a
+    tenth of ``biofilm run lagrangian`` (measured), and a bare source tree has none.
+    """
+    from chemomech import __version__
+
+    return __version__
 
 
 def _attr_value(v):

@@ -15,6 +15,22 @@ def test_doctests_are_collected_from_every_package():
     assert set(cfg["testpaths"]) >= {"chemomech", "lagrangian", "eulerian", "nutrient3d", "comparisons"}
 
 
+def test_the_version_has_one_source():
+    """pyproject.toml reads its version from ``chemomech.__version__``, which results and cache keys record
+    (`chemomech.results.package_version`); the installed metadata says the same."""
+    import tomllib
+    from importlib.metadata import version
+    from pathlib import Path
+
+    import chemomech
+    from chemomech.results import package_version
+
+    cfg = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())
+    assert "version" not in cfg["project"] and "version" in cfg["project"]["dynamic"]
+    assert cfg["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "chemomech.__version__"}
+    assert package_version() == chemomech.__version__ == version("biofilm-chemomech")
+
+
 def _biofilm(*args):
     return subprocess.run([sys.executable, "-m", "comparisons", *args], capture_output=True, text=True, timeout=120)
 
