@@ -377,7 +377,8 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
         div = (flux[1:] - flux[:-1]) / (r * dr) - phi * mr["T_tt"] / r
         vf = div / (xi * (1.0 + phi * (mr["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
         w = pc / (phi + pc)
-        # the recursion on Python floats (the same double arithmetic as on numpy scalars, 10x faster)
+        # the recursion on Python floats: the same double arithmetic as on numpy scalars, 3x faster
+        # (19 against 60 us at 63 cells)
         vl, wl, rl = vf.tolist(), w.tolist(), r.tolist()
         ups = None if upstream is None else np.asarray(upstream, dtype=float).tolist()
         v = [0.0] * n
@@ -778,7 +779,7 @@ def interleaved_jacobian_numpy(y, dr, p, band, mem=None):
     """`interleaved_jacobian` by the numpy reference: the same grouped differences, increments, frozen
     ghost flow and dropped rows of s (LAPACK band storage, shape (2 band + 1, y.size)).
 
-    2 band + 2 calls of `interleaved_rate_numpy`, about 10 ms at 100 cells (2-core VM): for runs
+    2 band + 2 calls of `interleaved_rate_numpy`, 17 ms at 100 cells with MUSCL (2-core VM): for runs
     too short to repay numba's compile of the polar kernel (the quick figures').
     """
     N = y.size

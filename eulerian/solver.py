@@ -146,10 +146,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         Show a progress bar over tau (`chemomech.progress`; py-pde's own bar is never used).
     backend : {'numba', 'numpy'}
         Right-hand side implementation. 'numba' (default): the compiled kernels, cached on
-        disk; the first run on a fresh machine compiles the polar kernel (about 12-14 s of CPU on
+        disk; the first run on a fresh machine compiles the polar kernel (up to 12-14 s of CPU on
         a 2-core VM) or the Cartesian one (11-16 s). 'numpy': the plain reference, no compile,
         slower per rate call (about 20x on the polar grid, 3x on the Cartesian one; measured at
-        60 and 38 x 38 cells). On the polar grid both take the same banded LSODA
+        63 and 38 x 38 cells). On the polar grid both take the same banded LSODA
         path (the same Jacobian, states equal to rounding), so numpy is the cheaper choice for
         runs of a few hundred rate calls (the quick figures' polar runs).
     check_domain : bool

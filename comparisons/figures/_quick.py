@@ -171,8 +171,10 @@ def polar_backend(quick: bool) -> str:
 
     The same rate and banded Jacobian either way (`eulerian.polar.interleaved_jacobian_numpy`;
     r_b of the quick euler-vs-lagrange runs agrees to 7e-13 and 7e-9). The quick figures' polar
-    runs make about 2,200 rate and 100 Jacobian calls in all (euler-vs-lagrange, accuracy-cost,
-    stability, merge), about 3 s of CPU with numpy, against 13.5 s for numba's cold compile of
-    the polar kernel alone (compile probe, `figure all --quick` from an empty numba cache, 2-core VM).
+    runs make about 2,200 rate calls and 100 Jacobians in all (euler-vs-lagrange, accuracy-cost,
+    stability, merge): about 4 s of CPU with numpy, against 12-14 s for numba's cold compile of
+    the polar kernel alone (compile probe, `figure all --quick` from an empty numba cache, 2-core
+    VM). `figure all --quick` from empty caches, three runs alternated with the numba polar runs:
+    95, 94 and 101 s of CPU against 108, 92 and 114 s (mean 97 against 105 s).
     """
     return "numpy" if quick else "numba"
