@@ -47,6 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
+from comparisons.figures._quick import polar_backend
 from comparisons.studies import grid_axes, lagrangian_point, pareto_front, relative_error, run_parts
 from comparisons.sweep import run_sweep
 
@@ -194,7 +195,7 @@ FAMILY_SPECS = {
         quick_ladder=(dict(dx=0.1, eps_factor=1.0), dict(dx=0.1, eps_factor=2.0)),
         quick_reference=dict(tau_end=0.5, nodes=201, rtol=1e-6),
         # the numpy backend: two short runs do not repay the polar kernel's compile (`_quick.polar_backend`)
-        quick_base=dict(tau_end=0.5, backend="numpy"), row_keys=("dx", "eps_factor"),
+        quick_base=dict(tau_end=0.5, backend=polar_backend(True)), row_keys=("dx", "eps_factor"),
         row_names=(("dx", "dr"), ("eps_factor", "eps_cells"))),
     "eulerian-cartesian": Family(
         key="eulerian-cartesian", name="Eulerian phase field, Cartesian grid (xi = 20, tau 0-3)", table="eulerian",
