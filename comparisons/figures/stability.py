@@ -171,8 +171,7 @@ def _eulerian_xi_map(cache, quick, progress, scheduler=None):
     xis = [4.0, 20.0] if quick else [4.0, 20.0, 100.0]
     steps = [2e-3] if quick else [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
     refs = run_sweep(eulerian_point, [dict(dx=dx, tau_end=tau_end, friction=x, **_backend(quick)) for x in xis],
-                     cache_dir=cache,
-                     workers=1, scheduler=scheduler, progress=progress, desc="eulerian xi refs")
+                     cache_dir=cache, workers=1, scheduler=scheduler, progress=progress, desc="eulerian xi refs")
     grid = [dict(dx=dx, tau_end=tau_end, friction=x, method="explicit", dt=dt, **_backend(quick)) for x in xis
             for dt in steps]
     res = run_sweep(eulerian_point, grid, cache_dir=cache, workers=1, scheduler=scheduler, progress=progress,
