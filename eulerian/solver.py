@@ -464,11 +464,9 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     jac = np.empty((2 * band + 1, y0.size))
     counts = {"rhs": 0, "jacobians": 0}
     memory = has_memory(p)
-    if not memory:
-        mem = no_memory()
-    else:
-        mem = initial_memory(state.data, dr, p) if backend == "numba" else initial_memory_numpy(state.data, dr, p)
     if backend == "numba":
+        mem = initial_memory(state.data, dr, p) if memory else no_memory()
+
         def rate(t, y):
             counts["rhs"] += 1
             return interleaved_rate(y, dr, p, data, work, np.empty_like(y), mem)
@@ -484,16 +482,17 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             buf[3] = y[3 * n:]
             mem[...] = update_memory(buf, dr, p, mem, new)
     else:  # the numpy reference, the same rate and Jacobian: for checks, and for runs too short to
-        # repay the polar kernel's compile (see `solve`'s ``backend``)
-        ref_mem = mem if memory else None
+        # repay the polar kernel's compile (see `solve`'s ``backend``). Without a memory the physics
+        # reads none (`eulerian.polar._memory_at`), as the compiled rate ignores `no_memory()`.
+        mem = initial_memory_numpy(state.data, dr, p) if memory else no_memory()
 
         def rate(t, y):
             counts["rhs"] += 1
-            return interleaved_rate_numpy(y, dr, p, ref_mem)
+            return interleaved_rate_numpy(y, dr, p, mem)
 
         def jacobian(t, y):
             counts["jacobians"] += 1
-            return interleaved_jacobian_numpy(y, dr, p, band, ref_mem)
+            return interleaved_jacobian_numpy(y, dr, p, band, mem)
 
         def refresh(y):
             mem[...] = update_memory_numpy(deinterleave(y, n), dr, p, mem)
