@@ -9,8 +9,10 @@ names the parameter, the offending value and the allowed range.
 from __future__ import annotations
 
 import math
+import numbers
 
-__all__ = ["ParameterError", "ConvergenceError", "Interrupted", "check_range", "check_positive", "check_finite"]
+__all__ = ["ParameterError", "ConvergenceError", "Interrupted", "check_range", "check_positive", "check_finite",
+           "check_real", "check_flag", "check_choice"]
 
 
 class ParameterError(ValueError):
@@ -24,13 +26,18 @@ class ParameterError(ValueError):
         The offending value.
     allowed : str
         Human-readable description of the allowed range, e.g. ``"(0, 0.5)"``.
+
+    problem : str, optional
+        What is wrong, ``"is out of range"`` by default (``"is not a real number"`` for a value
+        of the wrong type).
     """
 
-    def __init__(self, name: str, value, allowed: str, hint: str = ""):
+    def __init__(self, name: str, value, allowed: str, hint: str = "", *, problem: str = "is out of range"):
         self.name = name
         self.value = value
         self.allowed = allowed
-        msg = f"parameter '{name}' = {value!r} is out of range; allowed: {allowed}"
+        self.problem = problem
+        msg = f"parameter '{name}' = {value!r} {problem}; allowed: {allowed}"
         if hint:
             msg += f" ({hint})"
         super().__init__(msg)
@@ -106,3 +113,94 @@ def check_range(name: str, value, lo=None, hi=None, *, lo_open=False, hi_open=Fa
 def check_positive(name: str, value) -> float:
     """Check ``value > 0`` and return it as float."""
     return check_range(name, value, 0, None, lo_open=True)
+
+
+def _is_bool(value) -> bool:
+    """True for ``bool`` and numpy's bool scalar (``np.bool_``, named ``numpy.bool`` from numpy 2)."""
+    t = type(value)
+    return isinstance(value, bool) or (t.__module__ == "numpy" and t.__name__ in ("bool_", "bool"))
+
+
+def _real_kind(value) -> bool:
+    """True for a real number that is not a bool: int, float, numpy int/float scalars, 0-d arrays of them."""
+    if _is_bool(value):
+        return False
+    if isinstance(value, numbers.Real):
+        return True
+    dtype = getattr(value, "dtype", None)  # numpy scalars and 0-d arrays, without importing numpy here
+    return dtype is not None and getattr(value, "ndim", 1) == 0 and dtype.kind in "iuf"
+
+
+def _interval(low, high, low_open, high_open) -> str:
+    left = "(" if (low_open or low is None) else "["
+    right = ")" if (high_open or high is None) else "]"
+    lo_s = "-inf" if low is None else f"{low:g}"
+    hi_s = "inf" if high is None else f"{high:g}"
+    return f"{left}{lo_s}, {hi_s}{right}"
+
+
+def check_real(name: str, value, low=None, high=None, *, low_open=False, high_open=False,
+               allow_inf=False) -> float:
+    """Check that ``value`` is a real number in ``[low, high]`` (open ends where asked); return it as float.
+
+    Accepts ``int``, ``float`` and numpy integer or float scalars of any width (``np.float32(9)``
+    is 9.0); refuses ``bool``, strings, ``None``, arrays and NaN with a `ParameterError` that
+    names the allowed type and range. Infinity is refused unless ``allow_inf`` (then it must
+    still lie in the range, so ``allow_inf`` with ``high=None`` admits ``+inf`` only).
+
+    >>> check_real("dt", 0.1, 0, None, low_open=True)
+    0.1
+    >>> check_real("friction", True, 0)
+    Traceback (most recent call last):
+    ...
+    chemomech.errors.ParameterError: parameter 'friction' = True is not a real number; allowed: a real number in [0, inf)
+    """
+    allowed = f"a real number in {_interval(low, high, low_open, high_open)}"
+    if allow_inf:
+        allowed = f"a real number or inf in {_interval(low, high, low_open, high_open)}"
+    if not _real_kind(value):
+        raise ParameterError(name, value, allowed, problem="is not a real number")
+    v = float(value)
+    if math.isnan(v) or (math.isinf(v) and not allow_inf):
+        raise ParameterError(name, value, allowed)
+    bad = False
+    if low is not None:
+        bad |= v <= low if low_open else v < low
+    if high is not None:
+        bad |= v >= high if high_open else v > high
+    if bad:
+        raise ParameterError(name, value, allowed)
+    return v
+
+
+def check_flag(name: str, value) -> bool:
+    """Check that ``value`` is a bool (``True``/``False`` or ``np.bool_``) and return it as bool.
+
+    Strings such as ``'no'`` and numbers are refused: they would be taken as true.
+
+    >>> check_flag("uniform_growth", False)
+    False
+    >>> check_flag("uniform_growth", "no")
+    Traceback (most recent call last):
+    ...
+    chemomech.errors.ParameterError: parameter 'uniform_growth' = 'no' is not a bool; allowed: True or False
+    """
+    if _is_bool(value):
+        return bool(value)
+    raise ParameterError(name, value, "True or False", problem="is not a bool")
+
+
+def check_choice(name: str, value, choices, *, allow_none=False):
+    """Check that ``value`` is one of ``choices`` (or None where ``allow_none``) and return it.
+
+    >>> check_choice("method", "bdf", ("bdf", "explicit"))
+    'bdf'
+    """
+    if value is None and allow_none:
+        return None
+    if isinstance(value, str) and value in choices:
+        return value
+    allowed = " or ".join(map(repr, choices))
+    if allow_none:
+        allowed = "None or " + allowed
+    raise ParameterError(name, value, allowed)
