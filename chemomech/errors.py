@@ -12,7 +12,7 @@ import math
 import numbers
 
 __all__ = ["ParameterError", "ConvergenceError", "Interrupted", "check_range", "check_positive", "check_finite",
-           "check_real", "check_flag", "check_choice"]
+           "check_real", "check_flag", "check_choice", "check_int"]
 
 
 class ParameterError(ValueError):
@@ -75,11 +75,14 @@ class Interrupted(KeyboardInterrupt):
 
 
 def check_finite(name: str, value) -> float:
-    """Return ``float(value)``, raising `ParameterError` if it is not a finite number."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(name, value, "a finite real number") from None
+    """Return ``float(value)``, raising `ParameterError` if it is not a finite real number.
+
+    Strings and bools are refused (``'20'`` and ``True`` are not frictions), numpy scalars of
+    any width accepted, as in `check_real`.
+    """
+    if not _real_kind(value):
+        raise ParameterError(name, value, "a finite real number", problem="is not a real number")
+    v = float(value)
     if not math.isfinite(v):
         raise ParameterError(name, value, "a finite real number")
     return v
@@ -131,22 +134,23 @@ def _real_kind(value) -> bool:
     return dtype is not None and getattr(value, "ndim", 1) == 0 and dtype.kind in "iuf"
 
 
-def _interval(low, high, low_open, high_open) -> str:
+def _interval(low, high, low_open, high_open, allow_inf=False) -> str:
     left = "(" if (low_open or low is None) else "["
-    right = ")" if (high_open or high is None) else "]"
+    right = ")" if (high_open or (high is None and not allow_inf)) else "]"
     lo_s = "-inf" if low is None else f"{low:g}"
     hi_s = "inf" if high is None else f"{high:g}"
     return f"{left}{lo_s}, {hi_s}{right}"
 
 
 def check_real(name: str, value, low=None, high=None, *, low_open=False, high_open=False,
-               allow_inf=False) -> float:
+               allow_inf=False, hint: str = "") -> float:
     """Check that ``value`` is a real number in ``[low, high]`` (open ends where asked); return it as float.
 
     Accepts ``int``, ``float`` and numpy integer or float scalars of any width (``np.float32(9)``
     is 9.0); refuses ``bool``, strings, ``None``, arrays and NaN with a `ParameterError` that
     names the allowed type and range. Infinity is refused unless ``allow_inf`` (then it must
-    still lie in the range, so ``allow_inf`` with ``high=None`` admits ``+inf`` only).
+    still lie in the range, so ``allow_inf`` with ``high=None`` admits ``+inf`` only). ``hint``
+    is added to the message (what the bound means, say).
 
     >>> check_real("dt", 0.1, 0, None, low_open=True)
     0.1
@@ -155,21 +159,19 @@ def check_real(name: str, value, low=None, high=None, *, low_open=False, high_op
     ...
     chemomech.errors.ParameterError: parameter 'friction' = True is not a real number; allowed: a real number in [0, inf)
     """
-    allowed = f"a real number in {_interval(low, high, low_open, high_open)}"
-    if allow_inf:
-        allowed = f"a real number or inf in {_interval(low, high, low_open, high_open)}"
+    allowed = f"a real number in {_interval(low, high, low_open, high_open, allow_inf)}"
     if not _real_kind(value):
-        raise ParameterError(name, value, allowed, problem="is not a real number")
+        raise ParameterError(name, value, allowed, hint, problem="is not a real number")
     v = float(value)
     if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise ParameterError(name, value, allowed)
+        raise ParameterError(name, value, allowed, hint)
     bad = False
     if low is not None:
         bad |= v <= low if low_open else v < low
     if high is not None:
         bad |= v >= high if high_open else v > high
     if bad:
-        raise ParameterError(name, value, allowed)
+        raise ParameterError(name, value, allowed, hint)
     return v
 
 
@@ -204,3 +206,27 @@ def check_choice(name: str, value, choices, *, allow_none=False):
     if allow_none:
         allowed = "None or " + allowed
     raise ParameterError(name, value, allowed)
+
+
+def check_int(name: str, value, low=None, high=None) -> int:
+    """Check that ``value`` is a whole number in ``[low, high]`` and return it as int.
+
+    Accepts ints, numpy integers and integral floats (``20.0``); refuses bool, strings and
+    fractions.
+
+    >>> check_int("cells", 20.0, 16)
+    20
+    """
+    lo_s = "-inf" if low is None else str(low)
+    hi_s = "inf" if high is None else str(high)
+    allowed = f"an integer in [{lo_s}, {hi_s}]" if high is not None else f"an integer >= {lo_s}"
+    if low is None and high is None:
+        allowed = "an integer"
+    if not _real_kind(value):
+        raise ParameterError(name, value, allowed, problem="is not an integer")
+    v = float(value)
+    if not (math.isfinite(v) and v == int(v)):
+        raise ParameterError(name, value, allowed, problem="is not an integer")
+    if (low is not None and v < low) or (high is not None and v > high):
+        raise ParameterError(name, value, allowed)
+    return int(v)

@@ -6,7 +6,10 @@ modulus G_b, nutrient by its value c_0 at the biofilm edge. `Scales` is the one
 place that converts to mm, h, um/min and kPa.
 
 All dataclasses are frozen and validate themselves on construction: a bad
-value raises `ParameterError` naming the parameter and the allowed range.
+value raises `ParameterError` naming the parameter and the allowed type and range
+(`chemomech.errors.check_real`: ``'20'`` and ``True`` are not frictions; numpy scalars
+of any width are accepted). Numbers are stored as Python floats, so a parameter set
+reads the same whatever types built it.
 """
 
 from __future__ import annotations
@@ -16,8 +19,13 @@ import math
 from dataclasses import dataclass
 
 
-from .errors import ParameterError, check_positive, check_range
+from .errors import ParameterError, check_choice, check_flag, check_real
 from .closures import DEFAULT_CLOSURE, check_closure
+
+
+def _store(obj, name: str, value):
+    """Set a field of a frozen dataclass to its validated (normalised) value."""
+    object.__setattr__(obj, name, value)
 
 
 def _array(x):
@@ -60,7 +68,7 @@ class Scales:
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
-            check_positive(f.name, getattr(self, f.name))
+            _store(self, f.name, check_real(f.name, getattr(self, f.name), 0, low_open=True))
 
     def to_mm(self, x):
         """Dimensionless length -> mm."""
@@ -161,32 +169,26 @@ class ModelParameters:
     growth_until: float = math.inf
 
     def __post_init__(self):
-        check_range("friction", self.friction, 0, None)
-        check_positive("uptake_rate", self.uptake_rate)
-        check_positive("rim_width", self.rim_width)
-        check_positive("half_rate", self.half_rate)
-        check_range("residual_growth", self.residual_growth, 0, 1, hi_open=True)
-        cs = self.critical_stress
-        if not (isinstance(cs, (int, float)) and (cs == math.inf or (math.isfinite(cs) and cs > 0))):
-            raise ParameterError("critical_stress", cs, "(0, inf]")
-        check_range("wrinkle_shape", self.wrinkle_shape, 0, 1, lo_open=True, hi_open=True)
+        positive = dict(low=0, low_open=True)
+        for name, kw in (("friction", dict(low=0)), ("uptake_rate", positive), ("rim_width", positive),
+                         ("half_rate", positive), ("residual_growth", dict(low=0, high=1, high_open=True)),
+                         ("critical_stress", dict(positive, allow_inf=True)),
+                         ("wrinkle_shape", dict(low=0, high=1, low_open=True, high_open=True)),
+                         ("yield_stress", dict(positive, allow_inf=True)),
+                         ("hardening_exponent", dict(low=1, high=100, low_open=True)),
+                         ("plastic_modulus", dict(low=0, high=1, low_open=True, high_open=True)),
+                         ("growth_until", dict(positive, allow_inf=True))):
+            _store(self, name, check_real(name, getattr(self, name), **kw))
         check_closure(self.closure)
         if self.poisson_ratio is not None:
-            check_range("poisson_ratio", self.poisson_ratio, 0, 0.5, lo_open=True, hi_open=True)
+            _store(self, "poisson_ratio", check_real("poisson_ratio", self.poisson_ratio, 0, 0.5,
+                                                     low_open=True, high_open=True))
+        _store(self, "uniform_growth", check_flag("uniform_growth", self.uniform_growth))
+        check_choice("plasticity", self.plasticity, PLASTICITY_LAWS, allow_none=True)
         self._check_plasticity()
-        gu = self.growth_until
-        if not (isinstance(gu, (int, float)) and (gu == math.inf or (math.isfinite(gu) and gu > 0))):
-            raise ParameterError("growth_until", gu, "(0, inf]")
 
     def _check_plasticity(self):
-        law = self.plasticity
-        if law is not None and law not in PLASTICITY_LAWS:
-            raise ParameterError("plasticity", law, "None or " + " or ".join(map(repr, PLASTICITY_LAWS)))
-        ys = self.yield_stress
-        if not (isinstance(ys, (int, float)) and (ys == math.inf or (math.isfinite(ys) and ys > 0))):
-            raise ParameterError("yield_stress", ys, "(0, inf]")
-        check_range("hardening_exponent", self.hardening_exponent, 1, 100, lo_open=True)
-        check_range("plastic_modulus", self.plastic_modulus, 0, 1, lo_open=True, hi_open=True)
+        law, ys = self.plasticity, self.yield_stress
         if law is None:
             if math.isfinite(ys):
                 raise ParameterError("yield_stress", ys, "inf without plasticity",
@@ -283,12 +285,10 @@ class AgarParameters:
     growth_factor: float = 2.0
 
     def __post_init__(self):
-        check_range("radius", self.radius, 1.0, None, lo_open=True)
-        check_positive("depth", self.depth)
-        check_positive("half_rate", self.half_rate)
-        check_range("surface_uptake", self.surface_uptake, 0, None)
-        check_positive("diffusivity", self.diffusivity)
-        check_positive("growth_factor", self.growth_factor)
+        positive = dict(low=0, low_open=True)
+        for name, kw in (("radius", dict(low=1.0, low_open=True)), ("depth", positive), ("half_rate", positive),
+                         ("surface_uptake", dict(low=0)), ("diffusivity", positive), ("growth_factor", positive)):
+            _store(self, name, check_real(name, getattr(self, name), **kw))
 
     def growth_law(self):
         """Areal growth law k_a = growth_factor * phi(c), no normalisation, no residual."""
