@@ -68,11 +68,11 @@ import time
 import numpy as np
 
 from chemomech import ConvergenceError, Interrupted, ModelParameters, ParameterError
-from chemomech.errors import check_positive, check_range
+from chemomech.errors import check_choice, check_flag, check_int, check_real
 from chemomech.progress import progress_bar
 
 from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, INTEGRATORS, LEGACY, METHODS, TRANSPORTS
-from .model import check_supported, nominal_width
+from .model import REGIME_CODES, check_supported, nominal_width
 
 __all__ = ["solve", "DEFAULTS"]
 
@@ -194,32 +194,30 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     ConvergenceError
         The run blew up or lost accuracy (message names the cause and tau).
     """
-    params = params or ModelParameters()
+    a = _check_arguments(params, tau_end=tau_end, save_every=save_every, grid=grid, cells=cells,
+                         interface_width=interface_width, domain=domain, method=method, dt=dt, rtol=rtol,
+                         atol=atol, mass_tolerance=mass_tolerance, width_tolerance=width_tolerance,
+                         progress=progress, backend=backend, check_domain=check_domain,
+                         expected_radius=expected_radius, dataset=dataset, transport=transport,
+                         integrator=integrator, wrinkle_regime=wrinkle_regime)
+    (params, tau_end, save_every, cells, interface_width, domain, dt, rtol, atol, mass_tolerance,
+     width_tolerance, progress, check_domain, expected_radius, dataset) = (
+        a["params"], a["tau_end"], a["save_every"], a["cells"], a["interface_width"], a["domain"], a["dt"],
+        a["rtol"], a["atol"], a["mass_tolerance"], a["width_tolerance"], a["progress"], a["check_domain"],
+        a["expected_radius"], a["dataset"])
     check_supported(params, wrinkle_regime=wrinkle_regime)
     _check_implemented(params, grid, wrinkle_regime)
-    if grid not in DEFAULTS:
-        raise ParameterError("grid", grid, "'polar' or 'cartesian'")
     d = _defaults(grid, transport)
     transport = d["transport"]
     integrator_asked = integrator  # None: the Cartesian grid's compiled explicit paths may be used
     if integrator is None:
         integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
-    if integrator not in INTEGRATORS:
-        raise ParameterError("integrator", integrator, " or ".join(map(repr, INTEGRATORS)))
     if grid == "cartesian" and params.friction == 0:
         raise ParameterError("friction", params.friction, "> 0 on the Cartesian grid (kinematic mode is polar-only)")
-    check_positive("tau_end", tau_end)
-    check_range("save_every", save_every, 0, tau_end, lo_open=True)
     if method is None:
         method = d["method"]
-    check_range("rtol", rtol, 1e-12, 0.1)
-    check_range("atol", atol, 0, 1, lo_open=True)
-    if method not in METHODS:
-        raise ParameterError("method", method, "'LSODA', 'BDF', 'Radau', 'explicit' or 'runge-kutta'")
-    if method == "explicit" and (dt is None or not dt > 0):
+    if method == "explicit" and dt is None:
         raise ParameterError("dt", dt, "> 0 (required for method='explicit')")
-    if backend not in ("numba", "numpy"):
-        raise ParameterError("backend", backend, "'numba' or 'numpy'")
     if integrator == "banded" and not (grid == "polar" and method == "LSODA"):
         raise ParameterError("integrator", integrator, "'py-pde' unless grid='polar' and method='LSODA'")
     if grid == "polar" and integrator != "banded" and (params.plasticity == "von-mises" or (
@@ -234,12 +232,6 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                              "for von Mises plasticity and the previous-step regime on the cartesian grid",
                              hint="their memory is carried with the material and refreshed at the accepted steps "
                                   "of the compiled Euler loop and of scipy's RK23 only")
-    if interface_width is not None:
-        check_positive("interface_width", interface_width)
-    if domain is not None:
-        check_positive("domain", domain)
-    if cells is not None and (int(cells) != cells or cells < 16):
-        raise ParameterError("cells", cells, "an integer >= 16")
     offset = _inocula_offset(inocula, grid)
     # resolution first (needs a domain guess), then the domain check
     if domain is None:
@@ -366,6 +358,45 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     if inocula is not None:
         res.attrs["inocula"] = np.asarray(inocula, dtype=float).ravel()
     return res.to_dataset() if dataset else res
+
+
+def _check_arguments(params, *, tau_end, save_every, grid, cells, interface_width, domain, method, dt, rtol,
+                     atol, mass_tolerance, width_tolerance, progress, backend, check_domain, expected_radius,
+                     dataset, transport, integrator, wrinkle_regime) -> dict:
+    """Every public argument of `solve` checked for its type and range (`chemomech.errors`), before any work.
+
+    Returns the numbers as Python floats / ints and the switches as bools; raises `ParameterError`
+    naming the argument. The combinations (which method on which grid, and so on) are checked
+    by `solve` itself afterwards.
+    """
+    if params is None:
+        params = ModelParameters()
+    if not isinstance(params, ModelParameters):
+        raise ParameterError("params", type(params).__name__, "a chemomech.ModelParameters",
+                             hint="AgarParameters describe the agar block of nutrient3d.solve",
+                             problem="is not a ModelParameters")
+    check_choice("grid", grid, tuple(DEFAULTS))
+    check_choice("method", method, METHODS, allow_none=True)
+    check_choice("backend", backend, ("numba", "numpy"))
+    check_choice("transport", transport, TRANSPORTS, allow_none=True)
+    check_choice("integrator", integrator, INTEGRATORS, allow_none=True)
+    check_choice("wrinkle_regime", wrinkle_regime, tuple(REGIME_CODES))
+    out = {"params": params}
+    out["tau_end"] = t = check_real("tau_end", tau_end, 0, low_open=True)
+    out["save_every"] = h = check_real("save_every", save_every, 0, t, low_open=True)
+    # a fixed (or first) step longer than the saved interval would step past the saved times
+    out["dt"] = None if dt is None else check_real("dt", dt, 0, h, low_open=True, hint="at most save_every")
+    out["rtol"] = check_real("rtol", rtol, 1e-12, 0.1)
+    out["atol"] = check_real("atol", atol, 0, 1, low_open=True)
+    out["cells"] = None if cells is None else check_int("cells", cells, 16)
+    for name, value in (("interface_width", interface_width), ("domain", domain),
+                        ("expected_radius", expected_radius)):
+        out[name] = None if value is None else check_real(name, value, 0, low_open=True)
+    out["mass_tolerance"] = check_real("mass_tolerance", mass_tolerance, 0, low_open=True)
+    out["width_tolerance"] = check_real("width_tolerance", width_tolerance, 0, low_open=True)
+    for name, value in (("progress", progress), ("check_domain", check_domain), ("dataset", dataset)):
+        out[name] = check_flag(name, value)
+    return out
 
 
 def _inocula_offset(inocula, grid) -> float:
