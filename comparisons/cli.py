@@ -125,7 +125,7 @@ def _err(prefix: str, msg: str):
 def _flag_message(exc, flags: dict) -> str:
     """The message of a `ParameterError`, with the core's parameter name replaced by its flag."""
     flag = flags.get(exc.name, exc.name)
-    msg = f"{flag} = {exc.value!r} is out of range; allowed: {exc.allowed}"
+    msg = f"{flag} = {exc.value!r} {getattr(exc, 'problem', 'is out of range')}; allowed: {exc.allowed}"
     hint = str(exc).split(f"allowed: {exc.allowed}", 1)[-1].strip()
     return msg + (f" {hint}" if hint else "")
 
