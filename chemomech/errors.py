@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import numbers
 
-__all__ = ["ParameterError", "ConvergenceError", "Interrupted", "check_range", "check_positive", "check_finite",
+__all__ = ["ParameterError", "ConvergenceError", "Interrupted", "WriteError", "check_range", "check_positive", "check_finite",
            "check_real", "check_flag", "check_choice", "check_int"]
 
 
@@ -36,6 +36,7 @@ class ParameterError(ValueError):
         self.name = name
         self.value = value
         self.allowed = allowed
+        self.hint = hint
         self.problem = problem
         msg = f"parameter '{name}' = {value!r} {problem}; allowed: {allowed}"
         if hint:
@@ -72,6 +73,21 @@ class Interrupted(KeyboardInterrupt):
         self.tau = tau
         where = "before the first step" if tau is None else f"at tau = {tau:.6g}"
         super().__init__(f"interrupted {where}")
+
+
+class WriteError(OSError):
+    """A result could not be written (full disk, file-size limit, quota, ...): the OS reason in one line.
+
+    An `OSError` with ``errno`` and ``filename`` set; ``str()`` is the sentence alone, e.g.
+    ``"no space left on results (writing run.nc)"``. Nothing half-written is left behind.
+
+    >>> import errno
+    >>> str(WriteError(errno.ENOSPC, "no space left on results", "results/run.nc"))
+    'no space left on results'
+    """
+
+    def __str__(self):
+        return str(self.strerror)
 
 
 def check_finite(name: str, value) -> float:
