@@ -121,21 +121,14 @@ def cached_result(task, kwargs, cache_dir):
 
 
 def _store(result, task, kwargs, cache_dir: Path):
-    import tempfile
+    from chemomech.results import atomic_file
 
     nc, js = _paths(cache_dir, task, kwargs)
     stored = _stored_key(task, kwargs)
     if isinstance(result, dict):
         body = _jsonable_result(result)
-        fd, tmp = tempfile.mkstemp(prefix=f".{js.name}.", suffix=".tmp", dir=cache_dir)
-        try:
-            with os.fdopen(fd, "w") as f:
-                json.dump({"key": stored, "checksum": _json_checksum(body),
-                           "result": body}, f, indent=1)
-            os.replace(tmp, js)
-        finally:
-            with contextlib.suppress(FileNotFoundError):
-                os.unlink(tmp)
+        with atomic_file(js) as tmp, open(tmp, "w") as f:  # temporary file, renamed when written
+            json.dump({"key": stored, "checksum": _json_checksum(body), "result": body}, f, indent=1)
     else:
         from chemomech.results import Result, data_checksum, write_atomic
 
@@ -164,6 +157,43 @@ def _jsonable_result(d):
 
 def _call(task, kwargs):
     return task(**kwargs)
+
+
+#: seconds the workers of an interrupted pool get to stop on their own (`stop_workers`)
+STOP_GRACE = 3.0
+
+
+def stop_workers(pool, grace: float = STOP_GRACE):
+    """Stop a `ProcessPoolExecutor` now: pending work cancelled, every worker interrupted.
+
+    Each worker gets SIGINT (a KeyboardInterrupt, as Ctrl-C in a terminal would give it: it removes
+    its temporary files and staging folder), ``grace`` seconds to end, then SIGTERM and finally
+    SIGKILL. Used when the parent is interrupted by a signal sent to it alone (``kill``, ``docker
+    stop``, Slurm: SIGTERM), which its workers never see: ``shutdown(wait=True)`` would wait for
+    every running task to finish. Returns the process ids stopped.
+    """
+    import signal
+    import time
+
+    procs = [p for p in dict(getattr(pool, "_processes", None) or {}).values() if p is not None]
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        with contextlib.suppress(OSError, ValueError):
+            if p.is_alive():
+                os.kill(p.pid, signal.SIGINT)
+    deadline = time.monotonic() + grace
+    for p in procs:
+        with contextlib.suppress(ValueError):
+            p.join(max(0.0, deadline - time.monotonic()))
+    for stop in ("terminate", "kill"):
+        for p in procs:
+            with contextlib.suppress(OSError, ValueError):
+                if p.is_alive():
+                    getattr(p, stop)()
+        for p in procs:
+            with contextlib.suppress(ValueError):
+                p.join(1.0)
+    return [p.pid for p in procs]
 
 
 #: local worker processes of a sweep given no ``workers`` (None: one per core). `local_workers` sets it
@@ -211,8 +241,9 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
     """
     from chemomech.progress import progress_bar
 
-    cache_dir = Path(cache_dir)
-    cache_dir.mkdir(parents=True, exist_ok=True)
+    from chemomech.results import make_folder
+
+    cache_dir = make_folder(cache_dir)
     param_list = [dict(p) for p in param_list]
     results = [cached_result(task, kw, cache_dir) for kw in param_list]
     todo = [i for i, r in enumerate(results) if r is None]
@@ -247,11 +278,16 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
                     else:
                         collect(i, r, None)
             else:
-                with ProcessPoolExecutor(max_workers=min(n, len(todo))) as pool:
+                pool = ProcessPoolExecutor(max_workers=min(n, len(todo)))
+                try:
                     futs = {pool.submit(_call, task, param_list[i]): i for i in todo}
                     for fut in as_completed(futs):
                         exc = fut.exception()
                         collect(futs[fut], None if exc else fut.result(), exc)
+                except BaseException:  # an interrupt (SIGTERM to this process alone) or a failed store
+                    stop_workers(pool)
+                    raise
+                pool.shutdown(wait=True)
     finally:
         bar.close()
     if errors and raise_errors:
@@ -264,7 +300,12 @@ def _run_dask(task, param_list, todo, scheduler, collect):
     from distributed import as_completed as dask_completed
 
     own = not hasattr(scheduler, "submit")
-    client = Client(scheduler) if own else scheduler
+    try:
+        client = Client(scheduler) if own else scheduler
+    except Exception as exc:  # noqa: BLE001 - whatever answered is no usable scheduler (a refused port, a
+        # server that is not Dask: its reply read as a frame length gave a MemoryError of 3 EiB)
+        raise ConnectionError(f"cannot connect to the Dask scheduler {scheduler} "
+                              f"({type(exc).__name__}: {str(exc)[:200]})") from None
     try:
         futs = []
         index = {}
