@@ -5,15 +5,20 @@ memory, or the value (in GiB) of the environment variable ``BIOFILM_MEMORY_GB``.
 `check_memory` refuses an estimate above it; `check_steps` refuses a fixed-step run of
 more than `MAX_STEPS` steps (``BIOFILM_MAX_STEPS`` overrides). Each solver estimates its
 own memory from the settings (bytes per node or cell, measured, times the saved fields).
+
+The two variables are read when needed, and `check_environment` (called by the command line
+before any work) refuses a value that is not a positive finite number (``inf``, ``nan``,
+``abc``) with a `ParameterError` naming the variable.
 """
 
 from __future__ import annotations
 
+import math
 import os
 
 from .errors import ParameterError
 
-__all__ = ["memory_budget", "check_memory", "check_steps", "MAX_STEPS"]
+__all__ = ["memory_budget", "check_memory", "check_steps", "check_environment", "max_steps", "MAX_STEPS"]
 
 #: most fixed steps a run may take (1e7 steps of even the cheapest solver take hours)
 MAX_STEPS = 10_000_000
@@ -26,15 +31,38 @@ def _physical_memory() -> int:
         return 8 * 2**30
 
 
+def _env_number(name: str, allowed: str, *, whole: bool = False):
+    """The environment variable ``name`` as a positive finite number (None if unset or empty)."""
+    env = os.environ.get(name)
+    if env is None or not env.strip():
+        return None
+    try:
+        v = float(env)
+    except ValueError:
+        raise ParameterError(name, env, allowed, problem="is not a number") from None
+    if not (math.isfinite(v) and v > 0) or (whole and v != int(v)):
+        raise ParameterError(name, env, allowed)
+    return v
+
+
 def memory_budget() -> int:
     """Bytes a run may plan to use (75 % of physical memory, or ``BIOFILM_MEMORY_GB``)."""
-    env = os.environ.get("BIOFILM_MEMORY_GB")
-    if env:
-        try:
-            return int(float(env) * 2**30)
-        except ValueError:
-            raise ParameterError("BIOFILM_MEMORY_GB", env, "a number of GiB") from None
+    gib = _env_number("BIOFILM_MEMORY_GB", "a finite number of GiB > 0")
+    if gib is not None:
+        return int(gib * 2**30)
     return int(0.75 * _physical_memory())
+
+
+def max_steps() -> int:
+    """Most fixed steps a run may take: `MAX_STEPS`, or ``BIOFILM_MAX_STEPS``."""
+    v = _env_number("BIOFILM_MAX_STEPS", "a whole number of steps >= 1", whole=True)
+    return MAX_STEPS if v is None else int(v)
+
+
+def check_environment():
+    """Refuse (`ParameterError` naming the variable) a bad ``BIOFILM_MEMORY_GB`` or ``BIOFILM_MAX_STEPS``."""
+    memory_budget()
+    max_steps()
 
 
 def check_memory(what: str, estimate_bytes: float, *, flags: str):
@@ -48,7 +76,7 @@ def check_memory(what: str, estimate_bytes: float, *, flags: str):
 
 def check_steps(flag: str, value, steps: float):
     """Raise `ParameterError` if a fixed step ``value`` means more than `MAX_STEPS` steps."""
-    limit = int(float(os.environ.get("BIOFILM_MAX_STEPS", MAX_STEPS)))
+    limit = max_steps()
     if steps > limit:
         raise ParameterError(flag, value, f"a step giving at most {limit:,} steps",
                              hint=f"this one needs {steps:.3g} steps")
