@@ -9,18 +9,33 @@ which writes ``out_dir/NAME.png`` and the data drawn in it (``NAME.nc`` or
 ``.csv``), prints a short summary of the numbers the paper states for the
 panel and returns them. The registry reads docstrings without importing the
 modules, so ``biofilm figure --list`` is fast.
+
+`make_figure` gives ``make`` a staging folder inside ``out_dir`` (``.NAME.staging-PID-*``, whose
+``cache`` is a link to ``out_dir/cache``, so the runs are cached where they always were) and
+moves what the figure wrote into ``out_dir`` only once ``make`` has returned: a figure's
+picture and data are replaced together, and a failed or interrupted figure (a full disk, a
+killed process) leaves the previous pair as it was. A staging folder left by a killed process
+is removed by the next figure made in that folder once it is `STALE_SECONDS` old.
 """
 
 from __future__ import annotations
 
 import ast
+import contextlib
+import errno
 import importlib
 import inspect
+import os
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name", "script_main"]
+__all__ = ["available", "make_figure", "module_name", "script_main", "uses_scheduler"]
 
 _HERE = Path(__file__).parent
+
+#: the staging folders of `make_figure` in an output folder
+_STAGING = ".{name}.staging-{pid}-"
+#: the errors of a write the disk refused (no space, quota, file-size limit, read-only)
+_WRITE_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS)
 
 
 def module_name(figure: str) -> str:
@@ -36,6 +51,15 @@ def available() -> dict:
         doc = ast.get_docstring(ast.parse(path.read_text())) or ""
         out[path.stem.replace("_", "-")] = doc.strip().splitlines()[0] if doc.strip() else ""
     return out
+
+
+def uses_scheduler(figure: str) -> bool:
+    """True if the figure's module passes a Dask ``scheduler`` on (it runs sweeps); read without importing it."""
+    if figure == "all":
+        return True
+    tree = ast.parse((_HERE / f"{module_name(figure)}.py").read_text())
+    return any((isinstance(node, ast.Name) and node.id == "scheduler")
+               or (isinstance(node, ast.keyword) and node.arg == "scheduler") for node in ast.walk(tree))
 
 
 def _cpu_seconds():
@@ -123,6 +147,13 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
             else:
                 results[name] = summary
             bar.update(1)
+    except BaseException:  # interrupted (Ctrl-C, or SIGTERM sent to this process alone): stop the workers now
+        if n > 1:
+            from comparisons.sweep import stop_workers
+
+            _remove_stages_of(out_dir, stop_workers(pool))
+            n = 1
+        raise
     finally:
         bar.close()
         if n > 1:
@@ -136,9 +167,15 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
 
 
 def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=True, **options):
-    """Make one figure (or every figure for ``name='all'``, two at a time); returns its summary dict."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """Make one figure (or every figure for ``name='all'``, two at a time); returns its summary dict.
+
+    The figure is made in a staging folder and its files moved into ``out_dir`` together when it
+    is done (see the module's docstring); a write the disk refuses raises
+    `chemomech.errors.WriteError`.
+    """
+    from chemomech.results import make_folder
+
+    out_dir = make_folder(out_dir)
     if name == "all":
         return _make_all(out_dir, quick=quick, progress=progress, **options)
     mod = importlib.import_module(f"{__name__}.{module_name(name)}")
@@ -147,7 +184,94 @@ def make_figure(name: str, out_dir=Path("figures"), *, quick=False, progress=Tru
     kwargs = {k: v for k, v in options.items() if takes_any or k in params}
     if "progress" in params:
         kwargs["progress"] = progress
-    return mod.make(out_dir, quick=quick, **kwargs)
+    with _staged(out_dir, name) as stage:
+        return mod.make(stage, quick=quick, **kwargs)
+
+
+class _FinalPaths:
+    """A text stream that shows the staging folder's paths as the output folder's (what the figure printed)."""
+
+    def __init__(self, stream, stage: Path, out_dir: Path):
+        self._stream, self._old, self._new = stream, str(stage), str(out_dir)
+
+    def write(self, text):
+        return self._stream.write(text.replace(self._old, self._new))
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _remove_stages_of(out_dir: Path, pids):
+    """Remove the staging folders of the (stopped) worker processes ``pids`` in ``out_dir``."""
+    import shutil
+
+    for pid in pids:
+        for p in Path(out_dir).glob(f".*.staging-{pid}-*"):
+            shutil.rmtree(p, ignore_errors=True)
+
+
+def _remove_stale_stages(out_dir: Path):
+    import shutil
+    import time
+
+    from chemomech.results import STALE_SECONDS
+
+    for p in out_dir.glob(".*.staging-*"):
+        try:
+            if p.is_dir() and not p.is_symlink() and time.time() - p.stat().st_mtime > STALE_SECONDS:
+                shutil.rmtree(p, ignore_errors=True)
+        except OSError:
+            pass
+
+
+def _commit(stage: Path, out_dir: Path):
+    """Move every file the figure wrote in ``stage`` to the same place under ``out_dir`` (data first, pictures last)."""
+    from chemomech.results import write_error
+
+    files = [p for p in stage.rglob("*") if p.relative_to(stage).parts[0] != "cache" and p.is_file()]
+    files.sort(key=lambda p: (p.suffix == ".png", str(p)))
+    for f in files:
+        dest = out_dir / f.relative_to(stage)
+        try:
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(f, dest)
+        except OSError as exc:
+            raise write_error(dest, exc) from None
+
+
+@contextlib.contextmanager
+def _staged(out_dir: Path, name: str):
+    """A staging folder for one figure in ``out_dir``: its files moved into ``out_dir`` on success, removed always."""
+    import shutil
+    import sys
+    import tempfile
+
+    from chemomech.results import make_folder, write_error
+
+    _remove_stale_stages(out_dir)
+    make_folder(out_dir / "cache")
+    try:
+        stage = Path(tempfile.mkdtemp(prefix=_STAGING.format(name=name, pid=os.getpid()), dir=out_dir))
+    except OSError as exc:
+        raise write_error(out_dir / f"{name}.png", exc) from None
+    try:
+        try:
+            os.symlink(os.path.join("..", "cache"), stage / "cache")
+        except OSError as exc:
+            raise write_error(stage / "cache", exc) from None
+        stdout = sys.stdout
+        sys.stdout = _FinalPaths(stdout, stage, out_dir)
+        try:
+            yield stage
+        except OSError as exc:  # a picture or table the disk refused (the data come as WriteError)
+            if exc.errno not in _WRITE_ERRNOS or type(exc) is not OSError:
+                raise
+            raise write_error(Path(exc.filename) if exc.filename else out_dir / f"{name}.png", exc) from None
+        finally:
+            sys.stdout = stdout
+        _commit(stage, out_dir)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def script_main(module_file):
