@@ -10,9 +10,16 @@ Every option is validated before any work starts (`comparisons.commands`), the o
 path included. Errors are one line; the exit code says what happened:
 
 * 0 done; 2 bad input (the message names the flag, the value and the allowed range);
-* 3 numerical failure (where and why); 130 interrupted (Ctrl-C or SIGTERM: "interrupted
-  at tau = ..."; no partial or temporary file is left, and finished figure runs stay
-  in the cache).
+* 3 numerical failure (where and why);
+* 4 a result could not be written: the OS reason in one line ("no space left on FOLDER",
+  "file too large; the file-size limit (ulimit -f) is ... bytes", ...); nothing half-written
+  is left, and a figure's picture and data are replaced together or not at all;
+* 130 interrupted (Ctrl-C or SIGTERM: "interrupted at tau = ..."; no partial or temporary
+  file is left, and finished figure runs stay in the cache; ``figure all`` stops its worker
+  processes within seconds and keeps the figures already made).
+
+``--out`` of ``biofilm run`` names a file: a symbolic link is followed (and said so), a device
+node or other non-regular file is refused, and a path ending in ``/`` (a folder) is refused.
 
 Heavy libraries are imported only by the command that needs them.
 """
@@ -29,9 +36,9 @@ import sys
 import time
 from pathlib import Path
 
-__all__ = ["main", "build_parser", "SOLVERS", "EXIT_BAD_INPUT", "EXIT_NUMERICAL", "EXIT_INTERRUPTED"]
+__all__ = ["main", "build_parser", "SOLVERS", "EXIT_BAD_INPUT", "EXIT_NUMERICAL", "EXIT_WRITE", "EXIT_INTERRUPTED"]
 
-EXIT_BAD_INPUT, EXIT_NUMERICAL, EXIT_INTERRUPTED = 2, 3, 130
+EXIT_BAD_INPUT, EXIT_NUMERICAL, EXIT_WRITE, EXIT_INTERRUPTED = 2, 3, 4, 130
 
 # One BLAS thread unless the user chose otherwise: the solves here are small or sparse, and on
 # 2 cores multithreaded OpenBLAS made the FiPy 3D box 1.5-5x slower (measured); sweep workers
@@ -48,6 +55,14 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _result_file(text: str) -> Path:
+    """``--out FILE.nc`` of ``biofilm run``: a path ending in a separator names a folder, refused."""
+    if text.endswith(("/", os.sep)) or text in (".", ".."):
+        raise argparse.ArgumentTypeError(f"{text!r} names a folder; give a file, e.g. {text.rstrip('/') or '.'}"
+                                         f"/result.nc")
+    return Path(text)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -68,8 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
         sp = rsub.add_parser(name, help=mod.DESCRIPTION, description=mod.DESCRIPTION)
         mod.add_arguments(sp)
         o = sp.add_argument_group("output")
-        o.add_argument("--out", type=Path, default=None, metavar="FILE.nc",
-                       help=f"result file, netCDF (default results/{name}.nc)")
+        o.add_argument("--out", type=_result_file, default=None, metavar="FILE.nc",
+                       help=f"result file, netCDF (default results/{name}.nc; a symbolic link is followed)")
         o.add_argument("--no-progress", action="store_true", help="do not show a progress bar")
         sp.set_defaults(_module=modname)
 
@@ -153,6 +168,8 @@ def _cmd_run(args) -> int:
         return EXIT_BAD_INPUT
     from chemomech.errors import ConvergenceError, ParameterError
 
+    from chemomech.errors import WriteError
+
     prefix = f"biofilm run {args.solver}"
     mod = importlib.import_module(args._module)
     out = args.out or Path("results") / f"{args.solver}.nc"
@@ -160,10 +177,12 @@ def _cmd_run(args) -> int:
         from chemomech.results import check_output_path
 
         s = mod.settings(args)
-        check_output_path(out)
+        target = check_output_path(out)
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, getattr(mod, "FLAGS", {})))
         return EXIT_BAD_INPUT
+    if target != out:
+        _err(prefix, f"note: --out {out} is a symbolic link; writing its target {target}")
     t0 = time.perf_counter()
     try:
         res = mod.run(s, progress=not args.no_progress)
@@ -175,6 +194,9 @@ def _cmd_run(args) -> int:
         except KeyboardInterrupt:
             _err(prefix, f"interrupted while writing {out}; nothing written")
             return EXIT_INTERRUPTED
+    except WriteError as exc:
+        _err(prefix, f"{exc}; nothing written")
+        return EXIT_WRITE
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, getattr(mod, "FLAGS", {})))
         return EXIT_BAD_INPUT
@@ -211,9 +233,15 @@ def _cmd_figure(args) -> int:
     if args.calibrate and args.name not in ("s3", "all"):
         _err(prefix, "--calibrate applies to s3 (and all) only")
         return EXIT_BAD_INPUT
-    from chemomech.errors import ConvergenceError, ParameterError
+    from chemomech.errors import ConvergenceError, ParameterError, WriteError
+
+    from .figures import uses_scheduler
 
     try:
+        if args.scheduler is not None and not uses_scheduler(args.name):
+            raise ParameterError("--scheduler", args.scheduler, "not given",
+                                 hint=f"figure {args.name} runs no parameter sweep")
+        _check_scheduler(args.scheduler)
         _check_out_folder(args.out, f"{args.name}.png")
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, {}))
@@ -226,8 +254,16 @@ def _cmd_figure(args) -> int:
         with fresh_cache(args.fresh), _quiet_bars(not args.no_progress):
             make_figure(args.name, out_dir=args.out, quick=args.quick, calibrate=args.calibrate,
                         progress=not args.no_progress, scheduler=args.scheduler)
+    except WriteError as exc:
+        _err(prefix, f"{exc}; the previous files (if any) are left as they were")
+        return EXIT_WRITE
     except ParameterError as exc:
         _err(prefix, str(exc))
+        return EXIT_BAD_INPUT
+    except (OSError, TimeoutError) as exc:
+        if args.scheduler is None:
+            raise
+        _err(prefix, f"--scheduler {args.scheduler}: cannot use the cluster ({type(exc).__name__}: {exc})")
         return EXIT_BAD_INPUT
     except ConvergenceError as exc:
         _err(prefix, f"stopped: {exc}")
@@ -236,6 +272,47 @@ def _cmd_figure(args) -> int:
         _err(prefix, f"interrupted; finished runs are kept in {args.out / 'cache'}")
         return EXIT_INTERRUPTED
     return 0
+
+
+#: the address schemes of a Dask scheduler (`distributed.comm`)
+_SCHEDULER_SCHEMES = ("tcp", "tls", "ucx", "ws", "wss", "inproc")
+#: seconds to wait for a scheduler's port to answer (Dask's own connect timeout is 30 s)
+SCHEDULER_CONNECT_TIMEOUT = 5.0
+
+
+def _check_scheduler(address):
+    """Refuse (`ParameterError` naming ``--scheduler``) an address that is no Dask address or does not answer.
+
+    ``SCHEME://HOST:PORT`` (scheme one of `_SCHEDULER_SCHEMES`) or ``HOST:PORT``; a tcp, tls or
+    websocket address must accept a connection within `SCHEDULER_CONNECT_TIMEOUT` seconds, so an
+    unreachable cluster is reported at once, not after a figure's first runs.
+    """
+    import socket
+    from urllib.parse import urlsplit
+
+    from chemomech.errors import ParameterError
+
+    if address is None:
+        return
+    allowed = "a Dask scheduler address SCHEME://HOST:PORT, e.g. tcp://127.0.0.1:8786"
+    text = address if "://" in address else f"tcp://{address}"
+    parts = urlsplit(text)
+    if parts.scheme == "inproc":
+        return
+    try:
+        port = parts.port
+    except ValueError:
+        port = None
+    if parts.scheme not in _SCHEDULER_SCHEMES or not parts.hostname or port is None or parts.path not in ("", "/"):
+        raise ParameterError("--scheduler", address, allowed)
+    if parts.scheme == "ucx":
+        return
+    try:
+        socket.create_connection((parts.hostname, port), timeout=SCHEDULER_CONNECT_TIMEOUT).close()
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ParameterError("--scheduler", address, "a scheduler that answers",
+                             hint=f"cannot connect to {parts.hostname}:{port}: {reason}") from None
 
 
 def _check_out_folder(folder: Path, filename: str) -> Path:
@@ -253,7 +330,7 @@ def _cmd_fit(args) -> int:
         _err("biofilm fit", "name what to fit: velocity")
         return EXIT_BAD_INPUT
     prefix = f"biofilm fit {args.target}"
-    from chemomech.errors import ConvergenceError, ParameterError
+    from chemomech.errors import ConvergenceError, ParameterError, WriteError
 
     from .fit_defaults import MAX_BOOTSTRAP
     from .fitting import DataError, fit_cache_dir, read_velocity_data
@@ -261,6 +338,7 @@ def _cmd_fit(args) -> int:
     try:
         if args.bootstrap is not None and not (0 <= args.bootstrap <= MAX_BOOTSTRAP):
             raise ParameterError("--bootstrap", args.bootstrap, f"0 ... {MAX_BOOTSTRAP}")
+        _check_scheduler(args.scheduler)
         out_file = _check_out_folder(args.out, "fit-velocity.nc")
     except ParameterError as exc:
         _err(prefix, _flag_message(exc, {}))
@@ -280,6 +358,9 @@ def _cmd_fit(args) -> int:
             ds = fit_velocity(args.data, quick=args.quick, cache_dir=cache, scheduler=args.scheduler,
                               progress=not args.no_progress, bootstrap=args.bootstrap)
         write_atomic(ds, out_file)
+    except WriteError as exc:
+        _err(prefix, f"{exc}; nothing written")
+        return EXIT_WRITE
     except (OSError, TimeoutError) as exc:
         if args.scheduler is None:
             raise
@@ -317,6 +398,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
+    if args.command in ("run", "figure", "fit"):
+        from chemomech.errors import ParameterError
+        from chemomech.limits import check_environment
+
+        try:
+            check_environment()
+        except ParameterError as exc:
+            _err(f"biofilm {args.command}", _flag_message(exc, {}))
+            return EXIT_BAD_INPUT
     with _sigterm_as_interrupt():
         try:
             if args.command == "run":
