@@ -33,6 +33,16 @@ INNER_FACTOR = 2.0
 #: largest spacings: the initial biofilm (radius 1) spans at least 4 cells, the depth at least 2
 DR_LIMIT = 0.25
 DZ_LIMIT = 0.5
+#: thinnest agar the models take (units R_b0 = 2 mm: 2 um). Thinner agar is a few gel pores (0.1-1 um)
+#: thick, not the continuum the diffusion equation describes, and the nutrient under the biofilm is used
+#: up within H_s / J_0 (< 5e-4 tau_0 at the default J_0), a transient the steppers then chase with very
+#: many steps (measured: the 1D column took 17 s to tau = 5 at H_s = 1e-3 and over a minute at 1e-4)
+DEPTH_MIN = 1e-3
+#: smallest Monod half-rate K (units c_0). Below it the uptake phi(c) = c/(K + c) is zero-order
+#: (phi = 1) wherever c exceeds 1e-12 c_0, far below any concentration the time-error control
+#: resolves, so a smaller K changes no result; and the linearised flux's slope phi'(c) = K/(K + c)^2
+#: underflows to 0/0 once K^2 does (K < ~1e-154: 'Factor is exactly singular')
+HALF_RATE_MIN = 1e-12
 #: bytes of memory per cell of a run (FiPy mesh, sparse LU fill, saved fields), measured upper bounds
 BYTES_PER_CELL = {"axisymmetric": 6000, "plane": 3000, "column": 3000, "box": 20000}
 

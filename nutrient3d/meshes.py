@@ -30,7 +30,7 @@ import numpy as np
 
 from chemomech import ParameterError
 
-__all__ = ["Geometry", "graded", "radial_spacing", "depth_spacing", "axisymmetric_geometry",
+__all__ = ["Geometry", "graded", "graded_count", "radial_spacing", "radial_count", "depth_spacing", "depth_count", "axisymmetric_geometry",
            "column_geometry", "plane_geometry", "box_geometry", "disc_rectangle_area"]
 
 
@@ -55,11 +55,47 @@ class Geometry:
     spacing: dict                # the spacing arrays used (for the record)
 
 
-def graded(h0: float, length: float, ratio: float, h_max: float) -> np.ndarray:
+#: most cells `graded` makes along one direction (a bound, far above any resolution that fits in memory:
+#: the solvers refuse a mesh from its estimated memory first, `graded_count`)
+MAX_GRADED_CELLS = 100_000_000
+
+
+def graded_count(h0: float, length: float, ratio: float, h_max: float) -> int:
+    """An upper bound (exact or at most 4 above) of the number of cells `graded` makes, from the arguments alone.
+
+    The sizes grow geometrically from ``h0`` by ``ratio`` until they reach ``h_max``, then stay
+    there: the count follows from the geometric sum, with no allocation, whatever the count.
+
+    >>> graded_count(0.1, 1.0, 1.5, 0.4) >= len(graded(0.1, 1.0, 1.5, 0.4))
+    True
+    >>> graded_count(1e-9, 3.0, 1.0, 0.25)
+    3000000003
+    """
+    if not length > 0:
+        return 0
+    if h0 >= length:
+        return 1
+    h0, length, q = float(h0), float(length), float(ratio) - 1.0
+    h_cap = max(min(h_max, length), h0)
+    if q > 0 and h_cap > h0:
+        n_geo = math.ceil(math.log(h_cap / h0) / math.log1p(q))      # cells below the cap
+        s_geo = h0 * math.expm1(n_geo * math.log1p(q)) / q            # their total length
+        if s_geo >= length:
+            return int(math.ceil(math.log1p(length * q / h0) / math.log1p(q))) + 3
+        return n_geo + int(math.ceil((length - s_geo) / h_cap)) + 3
+    if h0 > h_max:                                                   # h0, then cells of h_max
+        return 1 + int(math.ceil((length - h0) / h_max)) + 3
+    return int(math.ceil(length / h0)) + 3                           # uniform (ratio 1)
+
+
+def graded(h0: float, length: float, ratio: float, h_max: float, *, max_cells: int = MAX_GRADED_CELLS) -> np.ndarray:
     """Cell sizes starting at exactly ``h0`` and growing by ``ratio`` (capped at ``h_max``) to fill ``length``.
 
     All cells but the first are rescaled by a common factor (within about [2/3, 3/2]) so that
-    the sizes sum to ``length`` exactly.
+    the sizes sum to ``length`` exactly. More than ``max_cells`` cells (`graded_count`, before
+    any allocation) raise `ParameterError`. Vectorised; the same sizes, bit for bit, as the
+    plain loop (h_k = min(h_{k-1} ratio, h_max) appended while their running sum is below
+    ``length (1 - 1e-12)``; tests/test_nutrient3d_limits.py keeps it and compares).
 
     >>> h = graded(0.1, 1.0, 1.5, 0.4); round(float(h.sum()), 12), len(h), float(h[0])
     (1.0, 4, 0.1)
@@ -68,12 +104,23 @@ def graded(h0: float, length: float, ratio: float, h_max: float) -> np.ndarray:
         return np.zeros(0)
     if h0 >= length:
         return np.array([float(length)])
-    sizes, total, h = [], 0.0, h0
-    while total < length * (1 - 1e-12):
-        sizes.append(h)
-        total += h
-        h = min(h * ratio, h_max)
-    sizes = np.asarray(sizes)
+    n_max = graded_count(h0, length, ratio, h_max)
+    if n_max > max_cells:
+        raise ParameterError("h0", h0, f"a first cell giving at most {max_cells:,} cells over {length:g}",
+                             hint=f"ratio {ratio:g}, largest cell {h_max:g}: about {n_max:.3g} cells")
+    # h_k = min(h_{k-1} ratio, h_max): cumprod multiplies in the loop's order; once capped it stays capped,
+    # so only the cells up to the cap are multiplied (no overflow however many cells follow)
+    q = float(ratio) - 1.0
+    n_geo = n_max if q <= 0 else min(n_max, max(2, math.ceil(math.log(max(h_max, h0) / h0) / math.log1p(q)) + 3))
+    grow = np.full(n_geo, float(ratio))
+    grow[0] = h0
+    sizes = np.concatenate([np.minimum(np.cumprod(grow), h_max), np.full(n_max - n_geo, float(h_max))])
+    sizes[0] = h0                                   # the loop's first cell is h0 even above h_max
+    total = np.cumsum(sizes)                        # sequential, as the loop's running sum
+    n = int(np.argmax(total >= length * (1 - 1e-12))) + 1
+    if not total[n - 1] >= length * (1 - 1e-12):    # pragma: no cover - graded_count is an upper bound
+        raise RuntimeError("graded: the cell count estimate fell short")
+    sizes, total = sizes[:n], float(total[n - 1])
     if len(sizes) > 2 and total - length > 0.5 * sizes[-1]:
         sizes = sizes[:-1]
     rest = sizes[1:]
@@ -89,20 +136,46 @@ def _check_spacing(dr, dz, ratio):
         raise ParameterError("ratio", ratio, "[1, 2]")
 
 
-def radial_spacing(radius, *, dr, r_lo, r_hi, ratio, dr_max, inner_factor=3.0) -> np.ndarray:
-    """Cell widths on [0, R_s]: fine ``dr`` on the rim band [r_lo, r_hi], graded on both sides."""
+def _band(radius, dr, r_lo, r_hi):
+    """(r_lo, r_hi, cells, width) of the fine band as `radial_spacing` lays it."""
     r_lo = max(0.0, min(r_lo, radius))
     r_hi = min(max(r_hi, r_lo + dr), radius)
     n_band = max(1, int(round((r_hi - r_lo) / dr)))
-    band = np.full(n_band, (r_hi - r_lo) / n_band)
+    return r_lo, r_hi, n_band, (r_hi - r_lo) / n_band
+
+
+def radial_spacing(radius, *, dr, r_lo, r_hi, ratio, dr_max, inner_factor=3.0) -> np.ndarray:
+    """Cell widths on [0, R_s]: fine ``dr`` on the rim band [r_lo, r_hi], graded on both sides."""
+    r_lo, r_hi, n_band, width = _band(radius, dr, r_lo, r_hi)
+    if n_band > MAX_GRADED_CELLS:
+        raise ParameterError("dr", dr, f"a spacing giving at most {MAX_GRADED_CELLS:,} cells on the band "
+                             f"[{r_lo:g}, {r_hi:g}]")
+    band = np.full(n_band, width)
     inner = graded(band[0], r_lo, ratio, inner_factor * dr)[::-1] if r_lo > 0 else np.zeros(0)
     outer = graded(band[-1], radius - r_hi, ratio, dr_max)
     return np.concatenate([inner, band, outer])
 
 
+def radial_count(radius, *, dr, r_lo, r_hi, ratio, dr_max, inner_factor=3.0) -> int:
+    """Upper bound (at most 8 above) of ``len(radial_spacing(...))``, from the arguments alone (no allocation).
+
+    >>> kw = dict(dr=0.1, r_lo=0.9, r_hi=4.0, ratio=1.15, dr_max=1.0)
+    >>> 0 <= radial_count(22.5, **kw) - len(radial_spacing(22.5, **kw)) <= 8
+    True
+    """
+    r_lo, r_hi, n_band, width = _band(radius, dr, r_lo, r_hi)
+    inner = graded_count(width, r_lo, ratio, inner_factor * dr) if r_lo > 0 else 0
+    return inner + n_band + graded_count(width, radius - r_hi, ratio, dr_max)
+
+
 def depth_spacing(depth, *, dz, ratio, dz_max) -> np.ndarray:
     """Cell heights listed bottom (z = -H_s) to top (z = 0): ``dz`` at the surface, graded downwards."""
     return graded(min(dz, depth), depth, ratio, dz_max)[::-1]
+
+
+def depth_count(depth, *, dz, ratio, dz_max) -> int:
+    """Upper bound (at most 4 above) of ``len(depth_spacing(...))``, from the arguments alone (no allocation)."""
+    return graded_count(min(dz, depth), depth, ratio, dz_max)
 
 
 def _top_faces(mesh, axis):

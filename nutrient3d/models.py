@@ -39,13 +39,14 @@ from chemomech import ParameterError
 from chemomech.errors import check_positive, check_range
 from chemomech.results import save_times
 
-from .meshes import axisymmetric_geometry, box_geometry, column_geometry, plane_geometry
+from .meshes import (axisymmetric_geometry, box_geometry, column_geometry, depth_count, plane_geometry,
+                     radial_count)
 from .stepper import NutrientStepper, RimOutsideBand
 
 __all__ = ["solve", "solve_axisymmetric", "solve_box", "solve_column", "solve_plane", "DEFAULTS"]
 
-from .defaults import (ATOL_FACTOR, BOX_DEFAULTS, BYTES_PER_CELL, DEFAULTS, DR_LIMIT, DR_MAX, DZ_LIMIT, DZ_MAX,
-                       GEOMETRY_ROW, INNER_FACTOR, TABLE)
+from .defaults import (ATOL_FACTOR, BOX_DEFAULTS, BYTES_PER_CELL, DEFAULTS, DEPTH_MIN, DR_LIMIT, DR_MAX, DZ_LIMIT,
+                       DZ_MAX, GEOMETRY_ROW, HALF_RATE_MIN, INNER_FACTOR, TABLE)
 
 
 def _spacing(name, value, default, limit, what):
@@ -64,6 +65,14 @@ def _numerics(params, *, dr=None, dz=None, ratio=None, rtol=None, atol=None, tau
 
     if not isinstance(params, AgarParameters):
         raise ParameterError("params", params, "a chemomech.AgarParameters")
+    if params.depth < DEPTH_MIN:
+        raise ParameterError("depth", params.depth, f"[{DEPTH_MIN:g}, inf)",
+                             hint=f"agar thinner than {DEPTH_MIN:g} R_b0 = {2000 * DEPTH_MIN:g} um is a few gel "
+                                  "pores, not a continuum (nutrient3d.defaults.DEPTH_MIN)")
+    if params.half_rate < HALF_RATE_MIN:
+        raise ParameterError("half_rate", params.half_rate, f"[{HALF_RATE_MIN:g}, inf)",
+                             hint=f"below {HALF_RATE_MIN:g} c_0 the Monod uptake is already zero-order to double "
+                                  "precision, and its slope K/(K + c)^2 underflows (nutrient3d.defaults.HALF_RATE_MIN)")
     tau_end = check_positive("tau_end", tau_end)
     check_range("save_every", save_every, 0, tau_end, lo_open=True)
     out = {}
@@ -96,11 +105,34 @@ def _cap(name, value, row, default):
     return check_positive(name, value)
 
 
-def _check_memory(kind, cells, n_saved):
+#: the settings that set the cell count of each mesh direction, as a memory refusal names them
+_DIRECTION = {"r": ("radius", "dr", "ratio"), "z": ("depth", "dz", "ratio")}
+
+
+def _check_memory(kind, counts, n_saved):
+    """Refuse a mesh whose estimated memory exceeds the budget (`chemomech.limits.check_memory`), before it is built.
+
+    ``counts``: cells per direction, {"r": n_r, "z": n_z} (the box: n_r = cells along x and y, n_r^2 n_z
+    cells; the column has "z" only, the plane model "r" only), upper bounds from `meshes.radial_count`
+    and `meshes.depth_count`. The refusal names the settings of the direction with the most cells (both
+    when within a factor 10): "radius/dr/ratio", "depth/dz/ratio" or "radius/depth/dr/dz/ratio".
+    """
     from chemomech.limits import check_memory
 
-    check_memory(f"nutrient3d {kind} mesh of {cells:,} cells",
-                 cells * (BYTES_PER_CELL[kind] + 8 * (n_saved + 4)), flags="--dr/--dz/--ratio")
+    n_r, n_z = counts.get("r", 1), counts.get("z", 1)
+    cells = n_r * n_r * n_z if kind == "box" else n_r * n_z
+    big = max(counts.values())
+    names = []
+    for d in ("r", "z"):
+        if d in counts and 10 * counts[d] >= big:
+            names += [n for n in _DIRECTION[d] if n not in names]
+    names.sort(key=["radius", "depth", "dr", "dz", "ratio"].index)
+    if kind == "box":
+        dims = f"{n_r:,} x {n_r:,} x {n_z:,}"
+    else:
+        dims = " x ".join(f"{counts[d]:,} {label}" for d, label in (("r", "radial"), ("z", "vertical")) if d in counts)
+    check_memory(f"nutrient3d {kind} mesh of {cells:,} cells ({dims})",
+                 cells * (BYTES_PER_CELL[kind] + 8 * (n_saved + 4)), flags="/".join(names))
 
 
 def _surface_values(st, c, r_b):
@@ -165,21 +197,32 @@ def _result(st, res, params, *, model, settings, wall, dataset=True):
     return out.to_dataset() if dataset else out
 
 
+#: the narrowest fine band a run can choose: r_b(tau) >= r_b(0) = 1, and the band is [0.9, r_b(tau_end) + 0.3]
+NARROWEST_BAND = (0.9, 1.3)
+
+
 def _run_with_band(build, params, *, tau_end, save_every, rtol, atol, r_band, progress, assembly, solver,
-                   coarse_build, uptake=None, solver_tolerance=1e-12):
+                   coarse_build, count, coarse_count, kind, uptake=None, solver_tolerance=1e-12):
+    """Run on the mesh ``build(band)``, the band from a coarse pre-run on ``coarse_build()`` unless given.
+
+    ``count(band)`` and ``coarse_count()`` are the meshes' cells per direction from the settings alone:
+    every mesh's memory is checked before it is built, and before the pre-run the run's own mesh with the
+    narrowest band it can have (`NARROWEST_BAND`), so a resolution that cannot fit is refused at once.
+    """
     times = save_times(tau_end, save_every)
     tol, floor = rtol, atol / rtol
     backend = assembly
     if r_band is None:
+        _check_memory(kind, count(NARROWEST_BAND), len(times))
+        _check_memory("axisymmetric" if kind == "box" else kind, coarse_count(), 2)
         g0 = coarse_build()
         st0 = NutrientStepper(g0, params, uptake=uptake, tol=min(10 * tol, 1e-2), backend=backend,
                               solver=solver, floor=floor)
         rb_end = float(st0.run(tau_end, [0.0, tau_end])["r_b"][-1])
         r_band = (0.9, rb_end + 0.3)
     for attempt in range(4):
+        _check_memory(kind, count(r_band), len(times))
         g = build(r_band)
-        if attempt == 0:
-            _check_memory(g.kind, int(np.count_nonzero(g.active)), len(times))
         st = NutrientStepper(g, params, uptake=uptake, tol=tol, backend=backend, solver=solver,
                              r_stop=r_band[1] if r_band[1] < g.r_limit else None,
                              solver_tolerance=solver_tolerance, floor=floor)
@@ -250,13 +293,19 @@ def solve_axisymmetric(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None,
     kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, smear=smear, inner_factor=inner_factor)
     build = lambda band: axisymmetric_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                                r_hi=band[1], **kw)
-    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=4 * dr, dz=min(4 * dz, params.depth / 2),
-                                           r_lo=0.9, r_hi=0.5 * params.radius, ratio=ratio, dr_max=dr_max,
-                                           dz_max=dz_max)
+    coarse_kw = dict(dr=4 * dr, r_lo=0.9, r_hi=0.5 * params.radius, ratio=ratio, dr_max=dr_max)
+    coarse_dz = min(4 * dz, params.depth / 2)
+    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dz=coarse_dz, dz_max=dz_max, **coarse_kw)
+    count = lambda band: {"r": radial_count(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
+                                            dr_max=dr_max, inner_factor=inner_factor),
+                          "z": depth_count(params.depth, dz=dz, ratio=ratio, dz_max=dz_max)}
+    coarse_count = lambda: {"r": radial_count(params.radius, **coarse_kw),
+                            "z": depth_count(params.depth, dz=coarse_dz, ratio=ratio, dz_max=dz_max)}
     t0 = time.perf_counter()
     st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
                                    atol=num["atol"], r_band=r_band, progress=progress, assembly=assembly,
-                                   solver="lu", coarse_build=coarse, solver_tolerance=solver_tolerance)
+                                   solver="lu", coarse_build=coarse, count=count, coarse_count=coarse_count,
+                                   kind="axisymmetric", solver_tolerance=solver_tolerance)
     settings.update(r_band_lo=band[0], r_band_hi=band[1])
     return _result(st, res, params, model="axisymmetric", settings=settings, wall=time.perf_counter() - t0,
                    dataset=dataset)
@@ -281,12 +330,16 @@ def solve_plane(params, *, tau_end=5.0, save_every=0.1, dr=None, ratio=None, rto
     J = params.surface_uptake / params.depth
     build = lambda band: plane_geometry(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
                                         dr_max=dr_max, inner_factor=inner_factor)
-    coarse = lambda: plane_geometry(params.radius, dr=4 * dr, r_lo=0.9, r_hi=0.5 * params.radius,
-                                    ratio=ratio, dr_max=dr_max)
+    coarse_kw = dict(dr=4 * dr, r_lo=0.9, r_hi=0.5 * params.radius, ratio=ratio, dr_max=dr_max)
+    coarse = lambda: plane_geometry(params.radius, **coarse_kw)
+    count = lambda band: {"r": radial_count(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
+                                            dr_max=dr_max, inner_factor=inner_factor)}
+    coarse_count = lambda: {"r": radial_count(params.radius, **coarse_kw)}
     t0 = time.perf_counter()
     st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
                                    atol=num["atol"], r_band=r_band, progress=progress, assembly="matrix",
-                                   solver="lu", coarse_build=coarse, uptake=J)
+                                   solver="lu", coarse_build=coarse, count=count, coarse_count=coarse_count,
+                                   kind="plane", uptake=J)
     settings = dict(num, dr_max=dr_max, inner_factor=inner_factor, r_band_lo=band[0], r_band_hi=band[1])
     return _result(st, res, params, model="plane", settings=settings, wall=time.perf_counter() - t0,
                    dataset=dataset)
@@ -311,8 +364,9 @@ def solve_column(params, *, tau_end=5.0, save_every=0.1, dz=None, ratio=None, rt
     dz_max = _cap("dz_max", dz_max, row, DZ_MAX)
     t0 = time.perf_counter()
     times = save_times(tau_end, save_every)
+    _check_memory("column", {"z": depth_count(params.depth, dz=num["dz"], ratio=num["ratio"], dz_max=dz_max)},
+                  len(times))
     g = column_geometry(params.depth, dz=num["dz"], ratio=num["ratio"], dz_max=dz_max)
-    _check_memory("column", len(g.spacing["z"]), len(times))
     st = NutrientStepper(g, params, tol=num["rtol"], floor=num["atol"] / num["rtol"], backend=assembly,
                          solver_tolerance=solver_tolerance)
     res = st.run(tau_end, times, progress=progress)
@@ -339,12 +393,20 @@ def solve_box(params, *, tau_end=5.0, save_every=0.1, dr=None, dz=None, ratio=No
     kw = dict(ratio=ratio, dr_max=dr_max, dz_max=dz_max, inner_factor=inner_factor)
     build = lambda band: box_geometry(params.radius, params.depth, dr=dr, dz=dz, r_lo=band[0],
                                       r_hi=band[1], **kw)
-    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=2 * dr, dz=min(2 * dz, params.depth / 2),
+    coarse_dz = min(2 * dz, params.depth / 2)
+    coarse = lambda: axisymmetric_geometry(params.radius, params.depth, dr=2 * dr, dz=coarse_dz,
                                            r_lo=0.9, r_hi=0.5 * params.radius, **kw)
+    count = lambda band: {"r": radial_count(params.radius, dr=dr, r_lo=band[0], r_hi=band[1], ratio=ratio,
+                                            dr_max=dr_max, inner_factor=inner_factor),
+                          "z": depth_count(params.depth, dz=dz, ratio=ratio, dz_max=dz_max)}
+    coarse_count = lambda: {"r": radial_count(params.radius, dr=2 * dr, r_lo=0.9, r_hi=0.5 * params.radius,
+                                              ratio=ratio, dr_max=dr_max, inner_factor=inner_factor),
+                            "z": depth_count(params.depth, dz=coarse_dz, ratio=ratio, dz_max=dz_max)}
     t0 = time.perf_counter()
     st, res, band = _run_with_band(build, params, tau_end=tau_end, save_every=save_every, rtol=num["rtol"],
                                    atol=num["atol"], r_band=r_band, progress=progress, assembly="matrix",
-                                   solver="pcg", coarse_build=coarse)
+                                   solver="pcg", coarse_build=coarse, count=count, coarse_count=coarse_count,
+                                   kind="box")
     settings = dict(num, dr_max=dr_max, dz_max=dz_max, r_band_lo=band[0], r_band_hi=band[1])
     return _result(st, res, params, model="box", settings=settings, wall=time.perf_counter() - t0,
                    dataset=dataset)

@@ -32,7 +32,10 @@ APPLIES = {
 FLAGS = {"radius": "--radius", "depth": "--depth", "surface_uptake": "--uptake", "uptake_rate": "--uptake",
          "half_rate": "--half-rate", "diffusivity": "--diffusivity", "rim_width": "--diffusivity",
          "dr": "--dr", "dz": "--dz", "ratio": "--ratio", "rtol": "--rtol", "atol": "--rtol", "nodes": "--nodes",
-         "tau_end": "--tau-end", "save_every": "--save-every", "--dr/--dz/--ratio": "--dr/--dz/--ratio"}
+         "tau_end": "--tau-end", "save_every": "--save-every",
+         # a mesh refused for its memory names the settings of its largest direction(s) (nutrient3d.models)
+         "radius/dr/ratio": "--radius/--dr/--ratio", "depth/dz/ratio": "--depth/--dz/--ratio",
+         "radius/depth/dr/dz/ratio": "--radius/--depth/--dr/--dz/--ratio"}
 
 
 def add_arguments(parser):
