@@ -182,7 +182,11 @@ def _top_faces(mesh, axis):
     """Exterior faces at z = 0 (coordinate ``axis``), their cells, areas and centre distances."""
     fc = np.asarray(mesh.faceCenters.value)
     ext = np.asarray(mesh.exteriorFaces.value)
-    faces = np.flatnonzero(ext & (np.abs(fc[axis]) < 1e-12))
+    # z = 0 to the round-off of the mesh's extent: FiPy's face positions are running sums of the cell
+    # sizes from z = -H_s, off by up to ~1e-16 H_s per cell (1.9e-8 at H_s = 1e4 with 1e5 cells), while
+    # the next faces down lie a whole top cell (>= H_s / 1e7 in any mesh that fits in memory) lower
+    tol = 1e-9 * max(1.0, float(np.max(np.abs(fc[axis]))))
+    faces = np.flatnonzero(ext & (np.abs(fc[axis]) < tol))
     cells = np.asarray(mesh.faceCellIDs[0])[faces].astype(int)
     areas = np.asarray(mesh._faceAreas)[faces]
     cc = np.asarray(mesh.cellCenters.value)

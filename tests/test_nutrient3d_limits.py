@@ -145,6 +145,16 @@ def test_counts_bound_the_meshes_they_estimate(radius, dr, band, ratio, dr_max, 
         assert m <= depth_count(depth, dz=dz, ratio=ratio, dz_max=dz_max) <= m + 4
 
 
+def test_deep_agar_keeps_its_uptake_surface():
+    """At H_s = 1e4 the mesh's top face sat 1.7e-9 off z = 0 (a running sum of 1e4 cells; 3.9e-12 at
+    H_s = 300 already) and the surface, found to 1e-12, was lost: no uptake element, an IndexError after
+    the run. The tolerance follows the mesh's extent."""
+    from nutrient3d.meshes import column_geometry
+
+    g = column_geometry(1e4, dz=0.1, ratio=1.15, dz_max=1.0)
+    assert len(g.cells) == 1 and g.cells[0] == len(g.spacing["z"]) - 1
+
+
 def test_api_refuses_the_physics_floors():
     import nutrient3d as n3
 
