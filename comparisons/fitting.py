@@ -121,15 +121,16 @@ class VelocityData:
 
 
 def _read_csv(path: Path, columns) -> np.ndarray:
-    try:
-        with open(path) as f:
+    try:  # utf-8-sig: a byte-order mark (spreadsheets write one) is no part of the first column's name
+        with open(path, encoding="utf-8-sig") as f:
             header = [c.strip() for c in f.readline().strip().split(",")]
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError(f"{path.name}: cannot be read ({type(exc).__name__})") from None
     if tuple(header[:len(columns)]) != tuple(columns):
-        raise DataError(f"{path.name}: the header must start with {','.join(columns)} (found {','.join(header)})")
+        found = ",".join(c if c.isprintable() and c.isascii() else ascii(c) for c in header)
+        raise DataError(f"{path.name}: the header must start with {','.join(columns)} (found {found})")
     try:
-        d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=range(len(columns)))
+        d = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, usecols=range(len(columns)), encoding="utf-8-sig")
     except (ValueError, IndexError) as exc:
         raise DataError(f"{path.name}: not a table of numbers ({str(exc).splitlines()[0][:80]})") from None
     if d.shape[0] < 3:
@@ -137,6 +138,31 @@ def _read_csv(path: Path, columns) -> np.ndarray:
     if not np.isfinite(d).all():
         raise DataError(f"{path.name}: contains non-finite values (nan or inf)")
     return d
+
+
+#: a profile point may lie this fraction beyond the colony's radius (the kymograph's at its time; PIV
+#: windows reach a little past the edge): farther out there is no biofilm to move
+EDGE_SLACK = 0.05
+#: the largest speed a measured point may have, in um/min: 20 V_0 (V_0 = 3 um/min, the MSD's scale;
+#: colonies expand at a few um/min, and the model's velocity scale is 3.33 um/min)
+MAX_SPEED_UM_PER_MIN = 20 * V0_UM_PER_MIN
+
+
+def _check_physical(path: Path, hours: float, d: np.ndarray, edge_mm: float):
+    """Refuse profile points outside the colony (r > (1 + EDGE_SLACK) r_b(t)) or faster than MAX_SPEED_UM_PER_MIN."""
+    limit = (1 + EDGE_SLACK) * edge_mm
+    rows = np.flatnonzero(d[:, 0] > limit)
+    if rows.size:
+        i = int(rows[0])
+        raise DataError(f"{path.name}: row {i + 2} (r_mm = {d[i, 0]:g}) lies beyond the colony: its radius at "
+                        f"{hours:g} h is {edge_mm:.4g} mm (kymograph), and points may reach {limit:.4g} mm "
+                        f"({EDGE_SLACK:.0%} more); {rows.size} such row(s)")
+    for col, name in ((1, "v_mean_um_per_min"), (2, "v_std_um_per_min")):
+        rows = np.flatnonzero(np.abs(d[:, col]) > MAX_SPEED_UM_PER_MIN)
+        if rows.size:
+            i = int(rows[0])
+            raise DataError(f"{path.name}: row {i + 2} ({name} = {d[i, col]:g}) is not a biofilm's speed: "
+                            f"|v| <= {MAX_SPEED_UM_PER_MIN:g} um/min")
 
 
 def read_velocity_data(data_dir=None) -> VelocityData:
@@ -147,7 +173,10 @@ def read_velocity_data(data_dir=None) -> VelocityData:
     DataError
         A missing folder, no profile files, a bad header, non-numeric or non-finite values,
         fewer than 3 rows, radii that are negative or not increasing, negative standard
-        deviations, no or an ambiguous kymograph, times outside the kymograph or (0, 60] h.
+        deviations, no or an ambiguous kymograph, times outside the kymograph or (0, 60] h,
+        points beyond the colony's radius at their time (more than `EDGE_SLACK` past the
+        kymograph's) or speeds above `MAX_SPEED_UM_PER_MIN`. A UTF-8 byte-order mark is read
+        past.
     """
     folder = Path(data_dir) if data_dir is not None else fei2021_dir()
     if not folder.is_dir():
@@ -189,6 +218,7 @@ def read_velocity_data(data_dir=None) -> VelocityData:
             raise DataError(f"{p.name}: r_mm must be >= 0 and increase strictly")
         if np.any(d[:, 2] < 0):
             raise DataError(f"{p.name}: v_std_um_per_min must be >= 0")
+        _check_physical(p, h, d, float(np.interp(h, tk, rk)))
         rs.append(d[:, 0])
         vs.append(d[:, 1])
         ss.append(d[:, 2])

@@ -481,3 +481,70 @@ def test_a_read_only_cache_is_a_write_error(tmp_path, monkeypatch):
         with fresh_cache(), pytest.raises(WriteError, match=f"cannot write {tmp_path}.*Permission denied"):
             run_sweep(task, [kw], cache_dir=tmp_path, workers=1, progress=False)
     assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------ item 8: measured points the fit may use
+
+
+def _packaged_copy(folder):
+    import shutil
+
+    from comparisons.analysis import fei2021_dir
+
+    folder.mkdir()
+    for p in fei2021_dir().glob("*.csv"):
+        shutil.copy(p, folder / p.name)
+    return folder
+
+
+def test_fit_refuses_a_point_outside_the_colony(tmp_path, capsys):
+    """A row r = 50 mm at 6 h moved the fit from xi* 6.9 to 5 (MSD 1.99), exit 0."""
+    data = _packaged_copy(tmp_path / "data")
+    prof = data / "velocity_profile_agar0.7_t6h.csv"
+    prof.write_text(prof.read_text() + "50,1.0,0.1\n")
+    assert main(["fit", "velocity", "--quick", "--no-progress", "--data", str(data),
+                 "--out", str(tmp_path / "out")]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "velocity_profile_agar0.7_t6h.csv: row 15 (r_mm = 50) lies beyond the colony" in err[0]
+    assert "2.85 mm" in err[0] and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("row", ["2.7,500,0.1", "2.7,-80,0.1", "2.7,1.0,1000"])
+def test_fit_refuses_a_speed_no_biofilm_has(tmp_path, row):
+    from comparisons.fitting import DataError, read_velocity_data
+
+    data = _packaged_copy(tmp_path / "data")
+    prof = data / "velocity_profile_agar0.7_t6h.csv"
+    prof.write_text(prof.read_text() + row + "\n")
+    with pytest.raises(DataError, match="row 15 .* is not a biofilm's speed"):
+        read_velocity_data(data)
+
+
+def test_the_packaged_points_all_lie_in_the_colony():
+    """The check does not touch the published data: every point within 5 % of the kymograph's radius."""
+    from comparisons.fitting import read_velocity_data
+
+    d = read_velocity_data()
+    assert all(r.max() <= 1.05 * e for r, e in zip(d.r_mm, d.edge_radius_mm))
+
+
+def test_a_byte_order_mark_is_read_past(tmp_path):
+    """A UTF-8 BOM before the header was refused with a message that showed the same header (item 9)."""
+    from comparisons.fitting import read_velocity_data
+
+    data = _packaged_copy(tmp_path / "data")
+    for p in data.glob("*.csv"):
+        p.write_bytes(b"\xef\xbb\xbf" + p.read_bytes())
+    with_bom, plain = read_velocity_data(data), read_velocity_data()
+    assert with_bom.hours == plain.hours and all(np.array_equal(a, b) for a, b in zip(with_bom.r_mm, plain.r_mm))
+    assert np.array_equal(with_bom.kymograph_radius_mm, plain.kymograph_radius_mm)
+
+
+def test_an_invisible_character_in_a_header_is_shown(tmp_path):
+    from comparisons.fitting import DataError, read_velocity_data
+
+    data = _packaged_copy(tmp_path / "data")
+    prof = data / "velocity_profile_agar0.7_t6h.csv"
+    prof.write_text("r_mm\u200b," + prof.read_text().split(",", 1)[1])
+    with pytest.raises(DataError, match=r"found 'r_mm\\u200b',v_mean"):
+        read_velocity_data(data)
