@@ -200,16 +200,24 @@ class NutrientStepper:
         """
         import scipy.sparse as sp
 
+        def assemble(lhs, rhs):
+            self.lhs.value, self.rhs.value = lhs, rhs
+            fsol = self.eq._prepareLinearSystem(self.var, fp.LinearLUSolver(tolerance=1e-12), (), None)
+            # copies: FiPy's matrix storage can be reused by the next assembly
+            return sp.csr_matrix(fsol.matrix.matrix, copy=True), np.array(fsol.RHSvector, float)
+
+        # L_D itself from lhs = 0 (no cell term to subtract: with a small D, say 1e-12, L_D's entries
+        # are far below V lhs and a difference L - diag(V lhs) would be round-off), then the cell-term
+        # scaling checked with a random probe
+        L_D, _ = assemble(0.0, 0.0)
         rng = np.random.default_rng(0)
         probe_l, probe_r = 1.0 + rng.random(self.ncell), rng.random(self.ncell)
-        self.lhs.value, self.rhs.value = probe_l, probe_r
-        fsol = fp.LinearLUSolver(tolerance=1e-12)
-        fsol = self.eq._prepareLinearSystem(self.var, fsol, (), None)
-        L = sp.csr_matrix(fsol.matrix.matrix)
-        b = np.asarray(fsol.RHSvector, float)
-        self.L_D = (L - sp.diags(self.vol * probe_l)).tocsc()
-        if not np.allclose(b, self.vol * probe_r, rtol=1e-12, atol=0):
-            raise RuntimeError("FiPy right-hand side scaling differs from V * rhs")
+        L, b = assemble(probe_l, probe_r)
+        cell = self.vol * probe_l
+        if (not np.allclose(b, self.vol * probe_r, rtol=1e-12, atol=0)
+                or abs(L - L_D - sp.diags(cell)).max() > 1e-12 * (abs(L_D).max() + cell.max())):
+            raise RuntimeError("FiPy cell-term scaling differs from V * lhs, V * rhs")
+        self.L_D = L_D.tocsc()
         check = self.L_D @ np.ones(self.ncell)
         if np.max(np.abs(check)) > 1e-10 * abs(self.L_D).max():
             raise RuntimeError("FiPy diffusion matrix does not annihilate constants")

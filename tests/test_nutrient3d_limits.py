@@ -155,6 +155,32 @@ def test_deep_agar_keeps_its_uptake_surface():
     assert len(g.cells) == 1 and g.cells[0] == len(g.spacing["z"]) - 1
 
 
+def test_diffusion_matrix_is_linear_in_the_diffusivity():
+    """The diffusion matrix is taken from FiPy with no cell term (it was the difference of a matrix with
+    the cell term V lhs and that term): at D = 1e-12 it is 1e-12 times the matrix at D = 1, where the
+    difference kept round-off of V lhs ~ 1e-17 against entries ~ 1e-11 and failed its own check."""
+    from nutrient3d.meshes import axisymmetric_geometry, column_geometry
+    from nutrient3d.stepper import NutrientStepper
+
+    for g in (column_geometry(3.0, dz=0.1), axisymmetric_geometry(22.5, 3.0, dr=0.2, dz=0.16, r_lo=0.9, r_hi=2.0)):
+        unit = NutrientStepper(g, AGAR_MODELS["C"].replace(diffusivity=1.0)).L_D
+        small = NutrientStepper(g, AGAR_MODELS["C"].replace(diffusivity=1e-12)).L_D
+        assert abs(small - 1e-12 * unit).max() <= 1e-12 * 1e-12 * abs(unit).max()
+
+
+def test_small_diffusivity_runs_and_starves_the_biofilm(tmp_path, capsys):
+    """``--model 1d --diffusivity 1e-12`` ended in 'FiPy diffusion matrix does not annihilate constants'.
+    It runs: no nutrient reaches the surface (flux <= D c / d ~ 2e-11), so r_b stays 1 to ~1e-10."""
+    from chemomech.results import read_result
+
+    code, err, out = _run(["--model", "1d", "--diffusivity", "1e-12", "--tau-end", "0.5"], tmp_path, capsys)
+    assert code == 0, err
+    ds = read_result(out)
+    assert float(ds.r_b[-1]) - 1.0 < 1e-9
+    total = ds.nutrient_total + ds.uptake_total
+    assert float(abs(total / ds.attrs["initial_total"] - 1).max()) < 1e-12
+
+
 def test_api_refuses_the_physics_floors():
     import nutrient3d as n3
 
