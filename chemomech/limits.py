@@ -18,10 +18,14 @@ import os
 
 from .errors import ParameterError
 
-__all__ = ["memory_budget", "check_memory", "check_steps", "check_environment", "max_steps", "MAX_STEPS"]
+__all__ = ["memory_budget", "check_memory", "check_steps", "check_saved_times", "check_environment", "max_steps",
+           "MAX_STEPS", "MAX_SAVED_TIMES"]
 
 #: most fixed steps a run may take (1e7 steps of even the cheapest solver take hours)
 MAX_STEPS = 10_000_000
+#: most saved times a run may ask for (tau_end / save_every): each is a copy of every field, and
+#: 1e5 of them at 1,000 cells are ~10 GB; more is a save interval typed wrong, not a resolution
+MAX_SAVED_TIMES = 100_000
 
 
 def _physical_memory() -> int:
@@ -80,3 +84,12 @@ def check_steps(flag: str, value, steps: float):
     if steps > limit:
         raise ParameterError(flag, value, f"a step giving at most {limit:,} steps",
                              hint=f"this one needs {steps:.3g} steps")
+
+
+def check_saved_times(flag: str, value, tau_end: float):
+    """Raise `ParameterError` naming ``flag`` if a save interval ``value`` means more than `MAX_SAVED_TIMES`
+    saved times to ``tau_end`` (the memory estimate would otherwise blame the resolution)."""
+    count = tau_end / float(value)
+    if count > MAX_SAVED_TIMES:
+        raise ParameterError(flag, value, f">= {tau_end / MAX_SAVED_TIMES:.3g} (at most {MAX_SAVED_TIMES:,} saved times)",
+                             hint=f"this one saves {count:.3g} times")

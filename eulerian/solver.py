@@ -69,6 +69,7 @@ import numpy as np
 
 from chemomech import ConvergenceError, Interrupted, ModelParameters, ParameterError
 from chemomech.errors import check_choice, check_flag, check_int, check_real
+from chemomech.limits import check_saved_times
 from chemomech.progress import progress_bar
 
 from .defaults import DEFAULT_ATOL, DEFAULT_RTOL, DEFAULTS, INTEGRATORS, LEGACY, METHODS, TRANSPORTS
@@ -384,6 +385,7 @@ def _check_arguments(params, *, tau_end, save_every, grid, cells, interface_widt
     out = {"params": params}
     out["tau_end"] = t = check_real("tau_end", tau_end, 0, low_open=True)
     out["save_every"] = h = check_real("save_every", save_every, 0, t, low_open=True)
+    check_saved_times("save_every", h, t)
     # a fixed (or first) step longer than the saved interval would step past the saved times
     out["dt"] = None if dt is None else check_real("dt", dt, 0, h, low_open=True, hint="at most save_every")
     out["rtol"] = check_real("rtol", rtol, 1e-12, 0.1)

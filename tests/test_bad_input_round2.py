@@ -548,3 +548,38 @@ def test_an_invisible_character_in_a_header_is_shown(tmp_path):
     prof.write_text("r_mm\u200b," + prof.read_text().split(",", 1)[1])
     with pytest.raises(DataError, match=r"found 'r_mm\\u200b',v_mean"):
         read_velocity_data(data)
+
+
+# ------------------------------------------------------------------ item 9: the smaller ones
+
+
+@pytest.mark.parametrize("solver", ["lagrangian", "eulerian"])
+def test_a_tiny_save_interval_is_blamed_on_save_every(tmp_path, capsys, solver):
+    """``--save-every 1e-7`` was refused as a memory estimate naming --nodes."""
+    assert main(["run", solver, "--save-every", "1e-7", "--out", str(tmp_path / "r.nc")]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "--save-every = 1e-07" in err and "saved times" in err and "--nodes" not in err
+
+
+def test_eulerian_api_refuses_a_tiny_save_interval():
+    import eulerian
+
+    with pytest.raises(ParameterError, match="'save_every'.*saved times"):
+        eulerian.solve(tau_end=1.0, save_every=1e-7, backend="numpy")
+
+
+def test_closure_with_critical_stress_inf_says_what_is_wrong(tmp_path, capsys):
+    """It said the closure 'applies with --critical-stress only', which was given (inf)."""
+    assert main(["run", "lagrangian", "--critical-stress", "inf", "--closure", "si",
+                 "--out", str(tmp_path / "r.nc")]) == EXIT_BAD_INPUT
+    assert "a finite --critical-stress" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("solver", ["lagrangian", "eulerian"])
+def test_a_vanishing_friction_is_refused_at_once(tmp_path, capsys, solver):
+    """``--friction 1e-9`` took 43 s to fail (and now 210 s to run): the stiffness grows as 1/xi."""
+    t0 = time.perf_counter()
+    assert main(["run", solver, "--friction", "1e-9", "--out", str(tmp_path / "r.nc")]) == EXIT_BAD_INPUT
+    assert time.perf_counter() - t0 < 5
+    err = capsys.readouterr().err
+    assert "--friction = 1e-09" in err and "[0.0001, 1e+06]" in err

@@ -18,7 +18,16 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["flag_error", "in_range", "positive_int", "refuse", "fmt", "add_time_options", "time_settings"]
+__all__ = ["flag_error", "in_range", "positive_int", "refuse", "fmt", "add_time_options", "time_settings",
+           "FRICTION_MIN", "friction_setting"]
+
+#: the smallest friction a run accepts (but 0, the kinematic mode, where a solver has it). The force
+#: balance's stiffness grows as 1/xi, and so does the work (measured, loaded 2-core machine): the
+#: Lagrangian default scene to tau = 5 took 0.55 s at xi = 1e-3, 0.64 s at 1e-4, 3.7 s at 1e-6 and
+#: 210 s at 1e-9; the Eulerian polar grid to tau = 1 took 4 s at 1e-3, 7 s at 1e-4, 48 s at 1e-5 and
+#: more than 120 s at 1e-6, where its r_b(1) = 2.4773 at 1e-4 and 1e-5 is within 0.1 % of
+#: friction 0's 2.4748
+FRICTION_MIN = 1e-4
 
 def fmt(value) -> str:
     """A default as the help states it."""
@@ -70,6 +79,20 @@ def refuse(args, flags: dict, why: str):
             raise flag_error(flag, v, "not given", hint=f"it does not apply {why}")
 
 
+def friction_setting(flag: str, value, *, default: float, zero: str | None = None) -> float:
+    """``--friction``: ``default`` if not given, else in [`FRICTION_MIN`, 1e6] (or 0 where ``zero`` says how)."""
+    if value is None:
+        return default
+    if zero is not None and value == 0:
+        return 0.0
+    hint = (f"below {fmt(FRICTION_MIN)} the force balance grows stiff as 1/xi and a run takes minutes to hours; "
+            f"the friction-free mode: {zero or '--kinematic'}")
+    v = in_range(flag, value, 0, 1e6, lo_open=True)
+    if v < FRICTION_MIN:
+        raise flag_error(flag, value, f"[{fmt(FRICTION_MIN)}, 1e+06]" + (" or 0" if zero else ""), hint=hint)
+    return v
+
+
 def add_time_options(parser, *, tau_end: float, save_every: float, tau_limit: float):
     g = parser.add_argument_group("time")
     g.add_argument("--tau-end", type=float, default=None, metavar="T",
@@ -83,4 +106,7 @@ def time_settings(args, *, tau_end: float, save_every: float, tau_limit: float) 
     h = save_every if args.save_every is None else in_range("--save-every", args.save_every, 0, t, lo_open=True)
     if args.save_every is None and h > t:
         h = t
+    from chemomech.limits import check_saved_times
+
+    check_saved_times("--save-every", h, t)
     return {"tau_end": t, "save_every": h}

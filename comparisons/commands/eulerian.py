@@ -5,7 +5,7 @@ Only argparse and `eulerian.defaults` at import time.
 
 from __future__ import annotations
 
-from . import add_time_options, fmt, in_range, positive_int, refuse, time_settings
+from . import FRICTION_MIN, add_time_options, fmt, friction_setting, in_range, positive_int, refuse, time_settings
 
 __all__ = ["DESCRIPTION", "add_arguments", "settings", "run", "FLAGS"]
 
@@ -28,7 +28,8 @@ def add_arguments(parser) -> None:
     pol, car = DEFAULTS["polar"], DEFAULTS["cartesian"]
     g = parser.add_argument_group("physics")
     g.add_argument("--friction", type=float, default=None, metavar="XI",
-                   help=f"dimensionless friction xi, >= 0 (0: polar grid only; default {fmt(FRICTION)})")
+                   help=f"dimensionless friction xi, 0 or in [{fmt(FRICTION_MIN)}, 1e6] (0, the kinematic mode: "
+                        f"polar grid only; default {fmt(FRICTION)})")
     g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
     add_film_arguments(g)   # both plastic laws (von Mises: its history carried with the material, polar grid)
     add_time_options(parser, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
@@ -65,8 +66,8 @@ def settings(args) -> dict:
     out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     grid = out["grid"] = args.grid
     lo_open = grid == "cartesian"
-    out["friction"] = FRICTION if args.friction is None else in_range("--friction", args.friction, 0, 1e6,
-                                                                      lo_open=lo_open)
+    out["friction"] = friction_setting("--friction", args.friction, default=FRICTION,
+                                       zero=None if lo_open else "--friction 0 (polar grid)")
     out["uniform_growth"] = bool(args.uniform_growth)
     from .lagrangian import film_settings
 

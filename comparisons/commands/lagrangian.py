@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import math
 
-from . import add_time_options, flag_error, fmt, in_range, positive_int, refuse, time_settings
+from . import FRICTION_MIN, add_time_options, flag_error, fmt, friction_setting, in_range, positive_int, refuse, \
+    time_settings
 
 __all__ = ["DESCRIPTION", "add_arguments", "settings", "run", "FLAGS"]
 
@@ -78,7 +79,8 @@ def add_arguments(parser):
 
     g = parser.add_argument_group("physics")
     g.add_argument("--friction", type=float, default=None, metavar="XI",
-                   help=f"dimensionless friction xi, > 0 (default {fmt(FRICTION)}; not with --kinematic)")
+                   help=f"dimensionless friction xi, in [{fmt(FRICTION_MIN)}, 1e6] (default {fmt(FRICTION)}; "
+                        f"the friction-free limit is --kinematic)")
     g.add_argument("--kinematic", action="store_true",
                    help="friction-free kinematic mode (J_e = 1, area law, no force balance)")
     g.add_argument("--uniform-growth", action="store_true", help="k_g = 1 everywhere (SI III)")
@@ -111,8 +113,7 @@ def settings(args) -> dict:
                "with --kinematic (friction-free, stress-free mode)")
         out["friction"] = 0.0
     else:
-        out["friction"] = FRICTION if args.friction is None else in_range("--friction", args.friction, 0, 1e6,
-                                                                          lo_open=True)
+        out["friction"] = friction_setting("--friction", args.friction, default=FRICTION)
     out["uniform_growth"] = bool(args.uniform_growth)
     out.update(film_settings(args))
     _, num = resolve(kinematic=out["kinematic"], critical_stress=out["critical_stress"],
@@ -134,7 +135,9 @@ def film_settings(args) -> dict:
                               else in_range("--critical-stress", args.critical_stress, 0, None, lo_open=True,
                                             allow_inf=True))
     if args.closure is not None and math.isinf(out["critical_stress"]):
-        raise flag_error("--closure", args.closure, "not given", hint="it applies with --critical-stress only")
+        hint = ("it applies with a finite --critical-stress only (--critical-stress inf is no wrinkling)"
+                if args.critical_stress is not None else "it applies with --critical-stress only")
+        raise flag_error("--closure", args.closure, "not given", hint=hint)
     from chemomech.closures import DEFAULT_CLOSURE
 
     out["closure"] = args.closure or DEFAULT_CLOSURE
