@@ -583,3 +583,19 @@ def test_a_vanishing_friction_is_refused_at_once(tmp_path, capsys, solver):
     assert time.perf_counter() - t0 < 5
     err = capsys.readouterr().err
     assert "--friction = 1e-09" in err and "[0.0001, 1e+06]" in err
+
+
+def test_figure_all_reports_a_write_failure_as_one(tmp_path, monkeypatch):
+    """A full disk under `figure all` was reported as a numerical failure (exit 3)."""
+    import comparisons.figures as figures
+    from chemomech.errors import WriteError
+
+    def full(name, *args, **kwargs):
+        if name == "s13":
+            raise WriteError(errno.ENOSPC, f"no space left on {tmp_path} (writing s13.nc)")
+        return {}
+
+    monkeypatch.setattr(figures, "available", lambda: {"s13": "", "s6": ""})
+    monkeypatch.setattr(figures, "make_figure", full)
+    with pytest.raises(WriteError, match="1 of 2 figures failed: s13: WriteError: no space left on"):
+        figures._make_all(tmp_path, quick=True, progress=False, workers=1)

@@ -160,9 +160,12 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
             pool.shutdown(wait=False, cancel_futures=True)
     print(f"all figures written to {Path(out_dir).resolve()}")
     if errors:
-        from chemomech.errors import ConvergenceError
+        from chemomech.errors import ConvergenceError, WriteError
 
-        raise ConvergenceError(f"{len(errors)} of {len(names)} figures failed: " + "; ".join(errors))
+        message = f"{len(errors)} of {len(names)} figures failed: " + "; ".join(errors)
+        if any(e.split(": ", 1)[1].startswith("WriteError: ") for e in errors):  # a full disk, say: exit 4, not 3
+            raise WriteError(None, message)
+        raise ConvergenceError(message)
     return {name: results[name] for name in names}
 
 
