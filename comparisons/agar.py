@@ -14,11 +14,16 @@ from pathlib import Path
 from chemomech import AGAR_MODELS
 
 from chemomech.results import cached_run
+from comparisons.studies import NUTRIENT_SAVE_EVERY
 
 from nutrient3d.defaults import model_defaults
 from nutrient3d.models import solve_axisymmetric, solve_column
 
-__all__ = ["QUICK", "SCENE_TARGETS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
+__all__ = ["QUICK", "SAVE_EVERY", "SCENE_TARGETS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
+
+#: interval of the saved times of the figure runs (1 h): Figs. S2 and S3 draw c(0, 0, tau) and r_b(tau)
+#: at each, so the scenes' accuracy target is measured at each (defined with the target)
+SAVE_EVERY = NUTRIENT_SAVE_EVERY
 
 #: numerical settings of the quick figure runs (tests); the full runs take each model's row of
 #: the defaults table (`nutrient3d.defaults.TABLE`)
@@ -58,7 +63,7 @@ def scene_parameters(name, **changes):
     return base.replace(**changes) if changes else base
 
 
-def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_every=0.1, **changes):
+def scene_run(out_dir, name, *, quick=False, progress=False, tau_end=5.0, save_every=SAVE_EVERY, **changes):
     """Cached run of model ``name`` in {"B", "C", "1d"} with parameter changes."""
     p = scene_parameters(name, **changes)
     num = scene_numerics(name, quick, p)

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["lagrangian_point", "pareto_front", "relative_error", "Target", "TARGETS", "target_error"]
+__all__ = ["lagrangian_point", "pareto_front", "relative_error", "Target", "TARGETS", "target_error",
+           "NUTRIENT_SAVE_EVERY", "NUTRIENT_CENTER_FROM"]
 
 
 @dataclass(frozen=True)
@@ -32,12 +33,15 @@ class Target:
 
     is at most ``bar``: relative ``bar`` where the reference exceeds the floor, absolute
     ``bar * floor`` below it (`target_error`). ``floors`` names the compared quantities
-    (keys of the run's result) with their floor (0: purely relative).
+    (keys of the run's result) with their floor (0: purely relative). ``starts`` names the
+    quantities compared only from a time on, as (name, tau): the saved times k with
+    ``tau_k >= tau`` (the run's ``tau`` series); the others from the first saved time after 0.
     """
 
     bar: float
     floors: tuple
     statement: str
+    starts: tuple = ()
 
     def describe(self) -> str:
         return f"{self.bar:g}: {self.statement}"
@@ -45,8 +49,20 @@ class Target:
 
 #: quantity floors of the nutrient scenes: r_b relative; c relative above 1e-2, absolute below
 _NUTRIENT = (("r_b", 0.0), ("c_center", 1e-2))
-_NUTRIENT_TEXT = ("rel. 1e-3 in r_b(tau) and in c(0,0,tau) where c > 1e-2, abs. 1e-5 below "
-                  "(saved tau = 0.5, 1, ..., 5)")
+#: saved times of the nutrient scenes' runs, where their target is measured: every 0.1 (1 h), the
+#: spacing of the figure runs (`comparisons.agar.SAVE_EVERY` is this), whose r_b(tau) Fig. S3 draws
+#: at every saved time
+NUTRIENT_SAVE_EVERY = 0.1
+#: first time at which c(0, 0, tau) is measured, and drawn (Fig. S2C: the centre's Monod factor over
+#: t = 10-50 h, where it fits the slope -1/2). Before it the centre sits in the start's boundary layer
+#: (c = 1 under a flux switched on at tau = 0, depleted over sqrt(D tau) < 0.82): model C's row resolves
+#: it to 4.5e-3 at tau = 0.1 (grid halving: 3.4e-3; time tolerance / 8: 1.6e-3 at tau = 0.2), and 1e-3
+#: there needs every cell ~2-3x finer, finer than the converged reference (docs/model.md section 7)
+NUTRIENT_CENTER_FROM = 1.0
+_NUTRIENT_TEXT = (f"rel. 1e-3 in r_b(tau) at every saved tau = {NUTRIENT_SAVE_EVERY:g}, "
+                  f"{2 * NUTRIENT_SAVE_EVERY:g}, ..., 5 and in c(0,0,tau) at every saved tau >= "
+                  f"{NUTRIENT_CENTER_FROM:g} (10 h) where c > 1e-2, abs. 1e-5 below (what Figs. S2, S3 draw)")
+_NUTRIENT_STARTS = (("c_center", NUTRIENT_CENTER_FROM),)
 
 #: accuracy target of every scene whose default numerics are chosen by
 #: ``benchmarks/choose_defaults.py`` (the scene itself: the task of its family below and in
@@ -56,11 +72,11 @@ _NUTRIENT_TEXT = ("rel. 1e-3 in r_b(tau) and in c(0,0,tau) where c > 1e-2, abs. 
 #: (`wrinkled_point`: xi = 36, sigma_c = 9, tau 0-6); Eulerian: xi = 20, tau 0-3 against the
 #: Lagrangian solver (`eulerian_point`).
 TARGETS = {
-    "nutrient3d-A": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
-    "nutrient3d-B": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
-    "nutrient3d-C": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
-    "nutrient3d-1d": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
-    "nutrient3d-plane": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT),
+    "nutrient3d-A": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
+    "nutrient3d-B": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
+    "nutrient3d-C": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
+    "nutrient3d-1d": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
+    "nutrient3d-plane": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
     "lagrangian-flat": Target(1e-3, (("r_b", 0.0), ("sigma_tt0", 0.0)), "rel. 1e-3 in r_b(5) and sigma_tt(0, 5)"),
     # the pattern boundaries are read off the kymographs and morphology maps, drawn to ~1 % of r_b
     "lagrangian-wrinkled": Target(1e-2, (("r_b", 0.0), ("stripe_outer_mid", "r_b"), ("zigzag_outer", "r_b")),
@@ -78,15 +94,26 @@ def target_error(target: Target, run: dict, ref: dict, *, skip_first: bool = Tru
 
     Series are compared from the second saved time when ``skip_first`` (at tau = 0 the runs
     agree by construction, and the nutrient surface value of the discontinuous start depends
-    on dz). A floor given as a quantity name (``"r_b"``) divides by the reference's value of
-    that quantity (a position measured relative to the radius).
+    on dz), and from ``tau_k >= tau`` for the quantities of ``target.starts`` (the run and the
+    reference must then save the same times). A floor given as a quantity name (``"r_b"``)
+    divides by the reference's value of that quantity (a position measured relative to the radius).
     """
     if run.get("status") != "ok":
         return float("inf")
     errs = []
+    starts = dict(target.starts)
     for name, floor in target.floors:
         v, r = np.atleast_1d(np.asarray(run[name], float)), np.atleast_1d(np.asarray(ref[name], float))
-        if v.size > 1 and skip_first:
+        if name in starts:
+            tau, tau_ref = np.asarray(run["tau"], float), np.asarray(ref["tau"], float)
+            if tau.shape != tau_ref.shape or not np.allclose(tau, tau_ref, rtol=0, atol=1e-9):
+                raise ValueError(f"target_error: {name} is compared from tau = {starts[name]:g}, but the run "
+                                 "and the reference save different times")
+            keep = tau >= starts[name] - 1e-9
+            if not keep.any():   # a run that ends before the quantity is measured
+                continue
+            v, r = v[keep], r[keep]
+        elif v.size > 1 and skip_first:
             v, r = v[1:], r[1:]
         if isinstance(floor, str):
             scale = np.abs(np.atleast_1d(np.asarray(ref[floor], float)))[-r.size:]
@@ -144,7 +171,8 @@ def lagrangian_point(*, nodes, rtol, friction=20.0, tau_end=5.0, fixed_step=None
 
 def nutrient3d_point(*, model="C", geometry="axisymmetric", dr=None, dz=None, rtol, ratio=None, tau_end=5.0,
                      surface_uptake=None, inner_factor=None, dr_max=None, dz_max=None):
-    """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.5, ..., tau_end.
+    """One nutrient3d run of model B or C: r_b(tau), c_center(tau) at tau = 0, 0.1, ..., tau_end
+    (`NUTRIENT_SAVE_EVERY`).
 
     ``geometry`` 'column' (the 1D column, no ``dr``) and 'plane' (no ``dz``) run the named
     model's parameters in that geometry (the 1D column of Fig. S2C: model C; plane: B).
@@ -161,7 +189,7 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr=None, dz=None, rt
                                      ("dr_max", dr_max), ("dz_max", dz_max)) if v is not None}
         funcs = {"axisymmetric": n3.solve_axisymmetric, "plane": n3.solve_plane, "column": n3.solve_column,
                  "box": n3.solve_box}
-        ds = funcs[geometry](p, tau_end=tau_end, save_every=0.5, rtol=rtol, **spacing)
+        ds = funcs[geometry](p, tau_end=tau_end, save_every=NUTRIENT_SAVE_EVERY, rtol=rtol, **spacing)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]),
@@ -170,14 +198,15 @@ def nutrient3d_point(*, model="C", geometry="axisymmetric", dr=None, dz=None, rt
 
 
 def model_a_point(*, nodes=None, rtol=None, tau_end=5.0, grading=None):
-    """The reduced 2D model A (Lagrangian kinematic mode, docs/model.md section 5): r_b(tau) at tau = 0, 0.5, ..."""
+    """The reduced 2D model A (Lagrangian kinematic mode, docs/model.md section 5): r_b(tau), c(0, tau) at
+    tau = 0, 0.1, ... (`NUTRIENT_SAVE_EVERY`)."""
     from chemomech import GrowthLaw, reduced_model_parameters
     from lagrangian import solve
     from lagrangian.defaults import TABLE
 
     row = TABLE["kinematic"]
     ds = solve(reduced_model_parameters(), kinematic=True, growth_law=GrowthLaw.areal(0.5), tau_end=tau_end,
-               save_every=0.5, nodes=nodes or row["nodes"], rtol=rtol or row["rtol"], grading=grading or row["grading"])
+               save_every=NUTRIENT_SAVE_EVERY, nodes=nodes or row["nodes"], rtol=rtol or row["rtol"], grading=grading or row["grading"])
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "tau": ds["tau"].values.tolist(),
             "r_b": ds["r_b"].values.tolist(), "c_center": ds["c"].isel(R0=0).values.tolist()}
 

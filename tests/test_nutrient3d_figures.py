@@ -17,7 +17,13 @@ def test_s2_quick(s2_s3_dir):
     tmp_path = s2_s3_dir
     out = make_figure("s2", tmp_path, quick=True, progress=False)
     assert (tmp_path / "s2.png").stat().st_size > 10_000
-    assert (tmp_path / "s2.nc").exists()
+    import xarray as xr
+
+    from comparisons.studies import NUTRIENT_CENTER_FROM
+
+    with xr.open_dataset(tmp_path / "s2.nc") as data:   # the centre drawn where the target measures it
+        assert float(data.tau.min()) == pytest.approx(NUTRIENT_CENTER_FROM)
+        assert float(data.tau_1d.min()) == pytest.approx(NUTRIENT_CENTER_FROM)
     lo, hi = out["slope_1d_range"]
     assert -2.0 < lo <= hi < 0.0                  # a decaying Monod factor
     assert out["c_center_C_50h"] > out["c_center_1d_50h"]

@@ -18,9 +18,11 @@ finest run:
   error of r_b(5) and sigma_tt(0, 5).
 * Lagrangian wrinkled: the Fig. 4C scene: r_b(6) and the pattern boundaries relative to r_b.
 * nutrient3d models C, B (axisymmetric FiPy, (dr, dz, grading, time tolerance)), the 1D
-  column, the plane model and model A (Lagrangian kinematic mode, nodes x tolerance):
-  relative error of r_b(tau) and of c(0, 0, tau) where c > 1e-2, absolute error / 1e-2 below
-  (so the bar 1e-3 is 1e-5 absolute there), tau = 0.5, 1, ..., 5.
+  column, the plane model and model A (Lagrangian kinematic mode, nodes x tolerance), saved
+  every 0.1 as the figure runs are: relative error of r_b(tau) at every saved tau, and of
+  c(0, 0, tau) at every saved tau >= 1 (10 h, where Fig. S2 draws it) where c > 1e-2, absolute
+  error / 1e-2 below (so the bar 1e-3 is 1e-5 absolute there); the measure of
+  tests/test_nutrient3d_convergence.py.
 * Eulerian: polar grid, (dx, eps = 2 dx or dx) with LSODA and explicit Euler at fixed steps;
   reference: the Lagrangian solver; error = max relative difference of r_b(tau), tau 0-3.
 * Eulerian Cartesian (full figure only): the (x, y) grid at eps = dx with MUSCL and upwind transport, and

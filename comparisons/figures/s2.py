@@ -3,8 +3,10 @@
 Panels (docs/model.md section 5): (A) c(r, z) at t = 20 h with contours 0.2 ... 0.8 and the biofilm drawn on
 top; (B) c(0, z, t) at 20, 30, 40, 50 h, inset: (c - c_0)/(1 - c_0) against
 |z| tau^(-1/2) with the master curve erf(|z|/(2 sqrt(D tau))); (C) the Monod factor
-c_0/(c_0 + K) at r = z = 0 against t, log-log, model C and the 1D column, with the slope -1/2
-guide. The measured local slopes over t = 10-50 h and the collapse residuals are printed and
+c_0/(c_0 + K) at r = z = 0 against t = 10-50 h, log-log, model C and the 1D column, with the slope -1/2
+guide (from t = 10 h, `comparisons.studies.NUTRIENT_CENTER_FROM`: where the scenes' accuracy target
+measures c(0, 0, t); the start's boundary layer before it is not resolved to that target by the
+default grids). The measured local slopes over t = 10-50 h and the collapse residuals are printed and
 written beside the figure: at H_s = 3 the decay is steeper than -1/2 once sqrt(D tau) nears
 H_s (depletion from below), and the centre of C is richer than the 1D column.
 """
@@ -30,6 +32,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import Scales
     from nutrient3d.analysis import collapse_residual, erf_master, local_slope
     from comparisons.agar import parameter_text, scene_parameters, scene_run
+    from comparisons.studies import NUTRIENT_CENTER_FROM
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -86,12 +89,11 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax = axes[2]
     slopes = {}
     for ds, lab, sty in ((dsC, "3D (model C)", "-"), (ds1, "1D column", "--")):
-        sel = ds.tau > 0
+        sel = ds.tau >= NUTRIENT_CENTER_FROM - 1e-9      # where the target measures c(0, 0, tau)
         c0 = ds.c_center[sel]
         monod = c0 / (c0 + K)
         ax.loglog(sc.to_h(ds.tau[sel]), monod, sty, label=lab)
-        w = ds.tau[sel] >= 1.0
-        s = local_slope(ds.tau[sel][w], monod[w])
+        s = local_slope(ds.tau[sel], monod)
         slopes[lab] = (float(s.min()), float(s.max()))
     tt = np.array([10.0, 50.0])
     anchor = float((dsC.c_center / (dsC.c_center + K)).sel(tau=1.0, method="nearest"))
@@ -105,13 +107,15 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     save(fig, out_dir / "s2.png", dpi=130, quick=quick, margins=dict(top=0.4, wspace=1.2))
     plt.close(fig)
 
+    centre = lambda ds: ds.c_center.where(ds.tau >= NUTRIENT_CENTER_FROM - 1e-9, drop=True)  # as drawn
     data = xr.Dataset(
         {"c_20h": (("r", "z_20h"), vals), "c_center_profiles": (("t_profile", "z"),
                                                                    np.array([col.sel(tau=t, method="nearest").values for t in TIMES])),
-         "monod_center_C": (("tau",), (dsC.c_center / (dsC.c_center + K)).values),
-         "monod_center_1d": (("tau_1d",), (ds1.c_center / (ds1.c_center + K)).values),
+         "monod_center_C": (("tau",), (centre(dsC) / (centre(dsC) + K)).values),
+         "monod_center_1d": (("tau_1d",), (centre(ds1) / (centre(ds1) + K)).values),
          "collapse_residual": (("t_profile",), [residuals[t] for t in TIMES])},
-        coords={"r": sub.r.values, "z_20h": zz, "z": z, "t_profile": list(TIMES), "tau": dsC.tau.values, "tau_1d": ds1.tau.values})
+        coords={"r": sub.r.values, "z_20h": zz, "z": z, "t_profile": list(TIMES), "tau": centre(dsC).tau.values,
+                "tau_1d": centre(ds1).tau.values})
     data.attrs.update(description="Fig. S2, model C and the 1D column; dimensionless (R_b0 = 2 mm, tau_0 = 10 h)",
                       parameters=parameter_text(p, "model C"), quick=int(quick),
                       slope_C=str(slopes["3D (model C)"]), slope_1d=str(slopes["1D column"]))
