@@ -9,7 +9,11 @@ each run's error with the scene's target measure (`comparisons.studies.TARGETS`,
 `comparisons.studies.target_error`), prints the Pareto front (error against solver wall
 time) and the chosen point -- the cheapest run whose error meets the target, which is on
 the front by construction -- beside the table's current default, and with ``--write``
-writes the chosen rows into the tables the code reads:
+writes the chosen rows into the tables the code reads. For models B and C, whose figure runs
+tests/test_nutrient3d_convergence.py checks, the chosen point is the cheapest that meets the target
+*and* passes that check (every cell halved, and the time tolerance / 8, change it by at most the bar:
+`comparisons.agar.convergence_check`, `CONVERGENCE`); so the test, the accuracy-cost figure and the
+choice measure the same thing (`comparisons.studies.target_error` at the saved times the figures draw):
 
 * ``nutrient3d/defaults.json`` (rows B, C, 1d, plane);
 * the generated block of ``lagrangian/defaults.py`` (rows flat, wrinkled, kinematic = model A);
@@ -120,6 +124,34 @@ def compare(out, rounds=1):
 #: tests/test_morphology.py), and the wrinkled row at the flat row while the solver had one default rtol
 #: (it now takes the row of the run's physics, `lagrangian.defaults.resolve`)
 PINNED = {}
+
+
+#: families whose figure runs tests/test_nutrient3d_convergence.py checks (the model of
+#: `comparisons.agar.convergence_check`): the chosen point must pass that check too -- its error against
+#: the converged run can meet the target while its grid and time errors, of opposite sign, do not each
+#: (model B's dr 0.025, rtol 1e-3: 6.1e-4 against the converged run, yet c(0, 0, 1) moved by 1.6e-5 at
+#: tol / 8 and 1.5e-5 with every cell halved, against the bar 1e-5 below c = 1e-2)
+CONVERGENCE = {"nutrient3d-B": "B", "nutrient3d-C": "C"}
+#: the settings of a nutrient ladder point that are numerics (the rest name the model and geometry)
+_NUMERICS = ("dr", "dz", "ratio", "rtol", "inner_factor", "dr_max", "dz_max")
+
+
+def converged_choice(key, fam):
+    """The cheapest point of ``fam`` meeting its target whose figure run also passes the convergence check
+    (`comparisons.agar.convergence_check`, in order of wall time until one passes), or None; each check printed."""
+    from comparisons.agar import convergence_check
+
+    bar = fam["target"]
+    pts = fam["points"]
+    for i in sorted((i for i, p in enumerate(pts) if p["error"] <= bar), key=lambda i: pts[i]["wall"]):
+        num = {k: v for k, v in pts[i]["settings"].items() if k in _NUMERICS}
+        errors, _ = convergence_check(CONVERGENCE[key], num)
+        ok = max(errors.values()) <= bar
+        print(f"   convergence check of {_fmt_settings(num, _NUMERICS)}: every cell halved {errors['grid']:.2e}, "
+              f"rtol / 8 {errors['step']:.2e}: {'passes' if ok else 'fails'} (bar {bar:g})")
+        if ok:
+            return i
+    return None
 
 
 def available(specs):
@@ -288,6 +320,8 @@ def main(argv=None):
         cache = args.out / "cache" / ("accuracy-cost" + ("-quick" if args.quick else "")) / PART[key]
         fam = run_family(key, cache, args.quick, True, repeat=args.repeat, workers=args.workers)
         front, chosen = choose(fam["points"], fam["target"])
+        if chosen is not None and key in CONVERGENCE and not args.quick:
+            chosen = converged_choice(key, fam)
         report(spec, fam, front, chosen)
         families.append((fam, chosen))
         d = next((p for p in fam["points"] if p["default"]), None)

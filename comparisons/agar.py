@@ -19,7 +19,8 @@ from comparisons.studies import NUTRIENT_SAVE_EVERY
 from nutrient3d.defaults import model_defaults
 from nutrient3d.models import solve_axisymmetric, solve_column
 
-__all__ = ["QUICK", "SAVE_EVERY", "SCENE_TARGETS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text"]
+__all__ = ["QUICK", "SAVE_EVERY", "SCENE_TARGETS", "scene_numerics", "scene_parameters", "scene_run", "parameter_text",
+           "halved_cells", "convergence_check"]
 
 #: interval of the saved times of the figure runs (1 h): Figs. S2 and S3 draw c(0, 0, tau) and r_b(tau)
 #: at each, so the scenes' accuracy target is measured at each (defined with the target)
@@ -81,3 +82,38 @@ def parameter_text(p, label):
     """One-line statement of a model's parameters for a figure."""
     return (f"{label}: R_s = {p.radius:g}, H_s = {p.depth:g}, K = {p.half_rate:g}, "
             f"J_0 = {p.surface_uptake:.4g}, D = {p.diffusivity:.4g} (units R_b0 = 2 mm, tau_0 = 10 h)")
+
+
+def halved_cells(num):
+    """Every cell of the numerics ``num`` halved: dr, dz, the largest cells (the row's dr_max, dz_max, else
+    the solver's `nutrient3d.defaults.DR_MAX`, `DZ_MAX`) and ratio - 1 (halving dr and dz alone would keep
+    the graded cells); inner_factor, a multiple of dr, follows dr."""
+    from nutrient3d.defaults import DR_MAX, DZ_MAX
+
+    return dict(num, dr=num["dr"] / 2, dz=num["dz"] / 2, ratio=1 + (num["ratio"] - 1) / 2,
+                dr_max=num.get("dr_max", DR_MAX) / 2, dz_max=num.get("dz_max", DZ_MAX) / 2)
+
+
+def convergence_check(name, num, *, tau_end=5.0):
+    """The figure run of model ``name`` ("B" or "C") at numerics ``num`` against every cell halved and
+    against the time tolerance / 8 (the BDF2 local error ~ h^3: tol / 8 halves the steps).
+
+    Returns ``({"grid": e, "step": e}, (base, grid, step))``: the scene's target measure
+    (`comparisons.studies.target_error` of `SCENE_TARGETS`) of each refined run against the run at
+    ``num``, all saved every `SAVE_EVERY` as the figures are, on the fine band of the base run, and
+    the three datasets. A setting passes when both are at most the target's bar: the check of
+    tests/test_nutrient3d_convergence.py, which ``benchmarks/choose_defaults.py`` applies to the
+    point it chooses for B and C.
+    """
+    from comparisons.studies import TARGETS, target_error
+
+    target = TARGETS[SCENE_TARGETS[name]]
+    p = AGAR_MODELS[name]
+    base = solve_axisymmetric(p, tau_end=tau_end, save_every=SAVE_EVERY, **num)
+    band = (base.attrs["r_band_lo"], base.attrs["r_band_hi"])
+    grid = solve_axisymmetric(p, tau_end=tau_end, save_every=SAVE_EVERY, r_band=band, **halved_cells(num))
+    step = solve_axisymmetric(p, tau_end=tau_end, save_every=SAVE_EVERY, r_band=band,
+                              **dict(num, rtol=num["rtol"] / 8))
+    point = lambda ds: {"status": "ok", "tau": ds.tau.values, "r_b": ds.r_b.values, "c_center": ds.c_center.values}
+    errors = {lab: target_error(target, point(ds), point(base)) for lab, ds in (("grid", grid), ("step", step))}
+    return errors, (base, grid, step)

@@ -6,7 +6,10 @@ wall time (log-log), every point a real run (cached by its parameters in
 scene's accuracy target as a dotted line, the solver's default setting (its row of the
 defaults table) drawn as a star and the cheapest run meeting the target ringed: the point
 ``benchmarks/choose_defaults.py`` chooses as the default, so after the script has written
-the tables the star sits in the ring, on the front. The data beside the picture
+the tables the star sits in the ring, on the front -- except for models B and C, whose default is
+the cheapest point meeting the target that also passes the figure runs' convergence check
+(`comparisons.agar.convergence_check`, which this figure does not run): model B's star sits right of
+its ring. The data beside the picture
 (``accuracy-cost.csv``) holds every point with its settings and the machine it ran on.
 
 Families (a family whose solver is not installed is skipped and said so). The families of
