@@ -42,7 +42,11 @@ from .lapack import load as _load_lapack
 
 dgbtrf, dgbtrs = _load_lapack()
 
-__all__ = ["TRBDF2", "StepStats"]
+__all__ = ["TRBDF2", "StepStats", "RESTART"]
+
+#: What ``after_step`` returns when it replaced the state (a rezoned mesh): besides refreshing
+#: f and the Jacobian, the predictor forgets the previous step, which lived on the old nodes.
+RESTART = "restart"
 
 GAMMA = 2.0 - math.sqrt(2.0)
 D = GAMMA / 2.0
@@ -79,11 +83,14 @@ class TRBDF2:
     jacobian_at_iterate : bool
         After a failure with a fresh Jacobian, retry once with the Jacobian at the
         last Newton iterate before shortening the step (default False).
+    settle_step : float
+        After ``after_step`` returns `RESTART`, the next step is one backward-Euler step of
+        at most ``settle_step * max(1, |t|)`` (`_settle`), then TR-BDF2 resumes.
     """
 
     def __init__(self, fun, jac, kl, ku, *, rtol=1e-3, atol=1e-3, fixed_step=None, check=None,
                  h0=1e-3, hmin=1e-10, hmax=np.inf, newton_tol=0.03, max_newton=6, held=None, reuse_jacobian=True,
-                 jacobian_at_iterate=False):
+                 jacobian_at_iterate=False, settle_step=1e-6):
         self.fun, self.jac, self.kl, self.ku = fun, jac, kl, ku
         self.rtol, self.atol = rtol, atol
         self.fixed_step = fixed_step
@@ -91,6 +98,7 @@ class TRBDF2:
         self.held = held
         self.reuse_jacobian = reuse_jacobian
         self.jacobian_at_iterate = jacobian_at_iterate
+        self.settle_step = settle_step
         self._last = None
         self._dh = None
         self._slow = False
@@ -149,6 +157,21 @@ class TRBDF2:
             prev = nrm
         return None, f"Newton iteration not converged in {self.max_newton} iterations"
 
+    def _settle(self, jab, y, h, scale):
+        """One backward-Euler step z = y + h f(z) (L-stable and free of f(y)), or None if Newton fails.
+
+        After a RESTART the state is off the slow manifold: its stiffest modes (the rezoned rim)
+        move at rates far beyond 1/h. TR-BDF2's trapezoidal stage uses f(y) explicitly and would
+        aim at f(z) = -f(y), which such a mode cannot reach; backward Euler damps it instead, at a
+        first-order error O(h) over one short step.
+        """
+        fac = self._factor(jab, h / D)
+        if fac is None:
+            return None
+        self._dh = h
+        out, _ = self._newton(fac, y, y.copy(), scale)
+        return out
+
     # -------------------------------------------------------------- integration
     def integrate(self, y0, t0, t_end, on_step=None, stops=(), after_step=None):
         """Integrate from t0 to t_end; ``on_step(t0, y0, f0, t1, y1, f1)`` after each accepted step.
@@ -158,7 +181,9 @@ class TRBDF2:
         ``after_step(t1, y1)``, called after `on_step`, may change switches that
         `fun` keeps frozen during a step (e.g. regime flags); it returns True if it
         did, and then f(y1) is re-evaluated and the Jacobian refreshed, so every
-        step sees one smooth right-hand side and a consistent Jacobian.
+        step sees one smooth right-hand side and a consistent Jacobian. It may also
+        overwrite y1 in place (a rezoned mesh) and return `RESTART`: the same refresh,
+        and the next predictor starts afresh.
         Returns the final state y(t_end).
         """
         t, y = float(t0), np.array(y0, dtype=float)
@@ -171,6 +196,7 @@ class TRBDF2:
         jab, fac, h_fac, fresh = None, None, None, False
         moved = False  # Jacobian already taken at a Newton iterate for this step (jacobian_at_iterate)
         y_prev, h_prev = None, None
+        settle = False  # the next step is a backward-Euler step (after a RESTART)
         while t < t_end - eps:
             h = min(h_free, self.hmax)
             nxt = stops[np.searchsorted(stops, t + eps, side="right")]
@@ -189,6 +215,23 @@ class TRBDF2:
             if fac is None:
                 reason, h_free = "singular iteration matrix", h / 4
                 self.stats["rejected"] += 1
+                continue
+            if settle:
+                out = self._settle(jab, y, h, scale)
+                if out is None:
+                    if not fresh:
+                        jab = None
+                        continue
+                    reason, h_free = "backward-Euler step after a restart failed", h / 4
+                    self.stats["rejected"] += 1
+                    continue
+                y1, f1 = out
+                t_new = nxt if h == nxt - t else t + h
+                if on_step is not None:
+                    on_step(t, y, f, t_new, y1, f1)
+                t, y, f = t_new, y1, f1
+                self.stats["steps"] += 1
+                settle, fac, h_free = False, None, 4 * h
                 continue
             self._dh = D * h
             self._slow = False
@@ -243,13 +286,18 @@ class TRBDF2:
             fresh, moved = False, False
             if not self.reuse_jacobian or self._slow:
                 jab = None
-            if after_step is not None and after_step(t, y):
+            changed = after_step(t, y) if after_step is not None else False
+            if changed:
                 f, jab = self._f(y), None
+                if changed is RESTART:
+                    y_prev, settle = None, True
             if self.fixed_step is None:
                 h_new = h * min(5.0, max(0.2, fac_h))
                 h_free = max(h_new, h_free) if clipped else h_new
             else:
                 h_free = self.fixed_step
+            if settle:
+                h_free = min(h_free, self.settle_step * max(1.0, abs(t)))
         return y
 
 

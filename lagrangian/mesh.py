@@ -20,7 +20,7 @@ import numpy as np
 
 from chemomech import ParameterError
 
-__all__ = ["Mesh", "graded_mesh"]
+__all__ = ["Mesh", "graded_mesh", "mesh_from_sizes"]
 
 
 @dataclass(frozen=True)
@@ -84,11 +84,36 @@ def graded_mesh(nodes: int, grading: float = 1.0) -> Mesh:
     h /= h.sum()
     R = np.concatenate([[0.0], np.cumsum(h)])
     R[-1] = 1.0
-    h = np.diff(R)
+    return _mesh(R, np.diff(R))
+
+
+def mesh_from_sizes(h) -> Mesh:
+    """The mesh of element sizes `h` (summing to 1), kept exactly as given.
+
+    Node positions are summed from the centre on the inner half and from the rim on the outer
+    half, so elements far smaller than the rounding of R0 near 1 (the rezoned rim layer,
+    `lagrangian.remesh`) keep their sizes exactly; only the positions round.
+
+    >>> mesh_from_sizes(np.array([0.5, 0.25, 0.25])).nodes.tolist()
+    [0.0, 0.5, 0.75, 1.0]
+    >>> float(mesh_from_sizes(np.array([1 - 3e-17, 2e-17, 1e-17])).h[-1])
+    1e-17
+    """
+    h = np.asarray(h, dtype=float)
+    if h.ndim != 1 or h.size < 2 or not np.all(h > 0):
+        raise ParameterError("h", h, "at least two positive element sizes")
+    from_centre = np.concatenate([[0.0], np.cumsum(h)])
+    from_rim = np.concatenate([np.cumsum(h[::-1])[::-1], [0.0]])
+    R = np.where(from_centre < 0.5, from_centre, 1.0 - from_rim)
+    R[0], R[-1] = 0.0, 1.0
+    return _mesh(R, h)
+
+
+def _mesh(R, h) -> Mesh:
     a, b = R[:-1], R[1:]
     wl = h * (2 * a + b) / 6.0
     wr = h * (a + 2 * b) / 6.0
-    weight = np.zeros(nodes)
+    weight = np.zeros(R.size)
     weight[:-1] += wl
     weight[1:] += wr
     return Mesh(R, h, 0.5 * (a + b), wl, wr, weight)

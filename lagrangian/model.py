@@ -66,6 +66,8 @@ from chemomech import (ParameterError, anisotropy, monod, monod_derivative, piol
                        wrinkle_regime)
 from chemomech.wrinkling import free_edge_stretch
 
+from .remesh import distance_from_rim, remap
+
 __all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian", "REGIMES"]
 
 #: Where the script closure takes its regime tests: the current state, or the previous accepted step.
@@ -272,6 +274,107 @@ class ForceBalanceModel:
         new = wrinkle_regime(srr, stt, self.sigma_c)
         old, self.regime = self.regime, new
         return old is None or any(not np.array_equal(a, b) for a, b in zip(old, new))
+
+    def remesh(self, y, layout):
+        """Rezone (`lagrangian.remesh`): new material nodes at the current positions r_b * layout.
+
+        lambda_g and c are the P1 fields at the new nodes. The positions are not taken from the
+        P1 map: near the rim S_rr = lambda_g [F_e,rr - 1/(F_e,rr^3 F_e,tt^2)] is a small difference of
+        large terms, and a new element inside an old one that kept the old F_rr but not its
+        lambda_g moved at 10^6 (tau ~ 11). They start from the elastic stretch, F_e,rr = F_rr/lambda_g
+        (element midpoints, and the free-edge value at the rim) interpolated in the material
+        coordinate, r_{e+1} = r_e + h_e lambda_g(M_e) F_e,rr(M_e), mapped piecewise linearly so that
+        the old nodes (r_b among them) keep their positions, and are then corrected by Newton's
+        method (`_match_velocity`) until the nodal velocities of the force balance on the new mesh
+        are the old velocity field at the new positions: the remapped state lies on the slow
+        manifold, and the run does not restart in a transient far faster than its time step. The
+        mesh becomes the new one, a von Mises history moves with the material coordinate (linear
+        between element midpoints), the previous-step regime flags are taken anew. Returns the
+        remapped state.
+        """
+        r, lam, c = self.split(y)
+        old = self.mesh
+        Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
+        v_old = self.fields(y)["v"]                          # the rim node's velocity extrapolated (smooth)
+        Frr_nodes, _ = self.nodal_stretch(r, lam)            # the free-edge F_rr at the rim
+        mesh, _, f, s_new = remap(old, r, {"lam": lam, "c": c}, layout)
+        s_old = distance_from_rim(old)
+        mid_old = (s_old[1:] + 0.5 * old.h)[::-1]           # increasing, for np.interp
+        mid_new = (s_new[1:] + 0.5 * mesh.h)[::-1]
+        fe_old = np.concatenate([[Frr_nodes[-1] / lam[-1]], (Frr_e / lm)[::-1]])
+        fe_new = np.interp(mid_new, np.concatenate([[0.0], mid_old]), fe_old)[::-1]
+        lam_new = f["lam"]
+        rec = np.zeros_like(r)
+        rec[1:] = np.cumsum(mesh.h * 0.5 * (lam_new[:-1] + lam_new[1:]) * fe_new)
+        # anchored at the old nodes: inside each old element the new nodes are spread by the
+        # elastic stretch, and the old nodes (r_b among them) keep their positions
+        rec_at_old = np.interp(s_old[::-1], s_new[::-1], rec[::-1])[::-1]
+        r_new = np.interp(rec, rec_at_old, r)
+        r_new[0], r_new[-1] = 0.0, r[-1]
+        if self.history is not None:
+            moved = self.history.at(mid_new, mid_old)
+            self.history = type(moved)(*(a[::-1].copy() for a in moved))
+        self.mesh = mesh
+        out = np.empty_like(y)
+        out[0::3], out[1::3], out[2::3] = r_new, lam_new, f["c"]
+        if self.lagged:
+            self.update_regime(out)
+        self.velocity_mismatch = self._match_velocity(out, r, v_old)
+        return out
+
+    def _match_velocity(self, y, r_old, v_old, *, iterations=20):
+        """Newton on the positions (lambda_g, c fixed) for v(y) = v_old at the new positions, in place.
+
+        dv/dr is tridiagonal (the r-rows and r-columns of `jac`). Keeps the iterate with the
+        smallest velocity mismatch if it is below a tenth of the starting one, else the starting
+        positions (Newton does not converge on a coarse rim or across a kink of the film law);
+        returns the mismatch kept, relative to max |v_old|. What is left is damped by the time integrator's
+        backward-Euler restart step.
+        """
+        from scipy.linalg import solve_banded
+
+        N, kl, ku = self.N, self.kl, self.ku
+        start = y[0::3].copy()
+        i = np.arange(1, N)
+        vmax = float(np.max(np.abs(v_old))) or 1.0
+        slope = np.gradient(v_old, r_old)
+        best, best_r, first = np.inf, y[0::3].copy(), None
+        for _ in range(iterations):
+            r, lam, _c = self.split(y)
+            Frr, Ftt, lm = self.element_kinematics(r, lam)
+            if np.any(Frr <= 0):
+                break
+            v, _ = self.velocity(r, lam, Frr, Ftt, lm)
+            res = v[1:] - np.interp(r[1:], r_old, v_old)
+            err = float(np.max(np.abs(res))) / vmax
+            if not np.isfinite(err):
+                break
+            first = err if first is None else first
+            if err < best:
+                best, best_r = err, r.copy()
+            if err < 1e-10:
+                break
+            ab = self.jac(y)
+
+            def entry(rows, cols):
+                return ab[kl + ku + rows - cols, cols]
+
+            band = np.zeros((3, N - 1))
+            band[1] = entry(3 * i, 3 * i) - np.interp(r[1:], r_old, slope)   # d(v_i - target_i)/d r_i
+            band[0, 1:] = entry(3 * i[:-1], 3 * i[1:])                       # d v_i / d r_{i+1}
+            band[2, :-1] = entry(3 * i[1:], 3 * i[:-1])                      # d v_{i+1} / d r_i
+            try:
+                dr = solve_banded((1, 1), band, -res)
+            except (ValueError, np.linalg.LinAlgError):
+                break
+            if not np.all(np.isfinite(dr)):
+                break
+            y[3::3] += dr
+        if first is not None and best > 0.1 * first:   # no real improvement (a coarse or kinked film):
+            y[0::3] = start                            # keep the positions it started from
+            return first
+        y[0::3] = best_r
+        return best
 
     # ---------------------------------------------------------- right-hand side
     def velocity(self, r, lam, Frr, Ftt, lm, stress=None):

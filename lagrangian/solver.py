@@ -26,20 +26,27 @@ from chemomech.progress import progress_bar
 from chemomech.results import make_result, save_times
 
 from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL, resolve
-from .integrator import TRBDF2, hermite
+from .integrator import RESTART, TRBDF2, hermite
 from .kinematic import KinematicModel
 from .mesh import graded_mesh
 from .model import REGIMES, ForceBalanceModel
+from .remesh import COARSENING, LOG_JUMP, coarsening, layout
 
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
 
+#: A run stops (`ConvergenceError`) if lambda_g anywhere exceeds GROWTH_SLACK e^(k_max tau), the most
+#: the growth law allows (k_max its rate at c = 1; the slack covers the time integrator's error), or
+#: changes by more than MAX_GROWTH_JUMP across one element: the mesh then no longer resolves the growing
+#: rim (what a fixed material mesh did after tau ~ 7, `lagrangian.remesh`). A rezoned run keeps the jump
+#: below ~1.1 (tests/test_lagrangian_long.py).
+GROWTH_SLACK = 1.05
+MAX_GROWTH_JUMP = 2.0
 
 #: bytes per node besides the saved fields: state, banded Jacobian and LU (3 fields x 14 bands), work
 #: arrays (an upper bound read off a 10^6-node run)
 BYTES_PER_NODE = 3000
 
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
-
 
 def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law, fixed_step):
     if not isinstance(params, ModelParameters):
@@ -77,7 +84,6 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
     check_memory(f"{int(nodes):,} nodes", int(nodes) * (BYTES_PER_NODE + 8 * (len(FIELDS) + 2) * n_saved),
                  flags="nodes")
     return tau_end, save_every, rtol
-
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
           grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
@@ -188,11 +194,13 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     names = FIELDS + (("amplitude", "shape") if wrinkles else ()) + (
         ("plastic_strain",) if params.plasticity is not None and not kinematic else ())
     data = {k: np.empty((times.size, mesh.n)) for k in names}
+    material = np.empty((times.size, mesh.n))   # the nodes' material radius R0 at each save (rezoning)
     saved = [0]
 
     def store(k, y):
         for name, val in model.fields(y).items():
             data[name][k] = val
+        material[k] = model.mesh.nodes
 
     bar = progress_bar(tau_end, "lagrangian", progress, delay=2.0)
 
@@ -219,18 +227,46 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     store(0, y0)
     saved[0] = 1
     reached = [0.0]
-    after_step = None
     stepwise = getattr(model, "has_step_state", False)   # previous-step regime, plastic history
     stop_growth = params.growth_until < tau_end
+    rezoned = []                   # tau of each rezone
     if stepwise:
         model.update_regime(y0)
-    if stepwise or stop_growth:
-        def after_step(t, y):
-            changed = model.after_step(y) if stepwise else False
-            if stop_growth and t >= params.growth_until - 1e-9 * tau_end and model.law.gain > 0:
-                model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
-                changed = True
-            return changed
+
+    def after_step(t, y):
+        changed = model.after_step(y) if stepwise else False
+        if stop_growth and t >= params.growth_until - 1e-9 * tau_end and model.law.gain > 0:
+            model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
+            changed = True
+        if not kinematic and (coarsening(y[0::3], mesh.nodes) > COARSENING
+                              or np.max(np.abs(np.diff(np.log(y[1::3])))) > LOG_JUMP):
+            target = layout(y[0::3], mesh.nodes, y[1::3])
+            y[:] = model.remesh(y, target)
+            rezoned.append(float(t))
+            check_growth(t, y)
+            return RESTART
+        check_growth(t, y)
+        return changed
+
+    k_max = law.gain if law.is_uniform else float(max(law.rate(1.0), law.residual))   # c <= 1
+    lam_of = (lambda y: y[0::2]) if kinematic else (lambda y: y[1::3])
+
+    def check_growth(t, y):
+        """Stop a run whose growth its growth law cannot produce, or whose mesh no longer resolves it."""
+        lam = lam_of(y)
+        top, bound = float(np.max(lam)), math.exp(k_max * t)
+        if top > GROWTH_SLACK * bound:
+            i = int(np.argmax(lam))
+            raise ConvergenceError(f"growth beyond what the growth law allows: lambda_g = {top:.6g} at R0 = "
+                                   f"{model.mesh.nodes[i]:.6g}, above e^(k_max tau) = {bound:.6g}", tau=t)
+        jump = lam[1:] / lam[:-1]
+        e = int(np.argmax(jump))
+        if jump[e] > MAX_GROWTH_JUMP:
+            raise ConvergenceError(
+                f"the mesh no longer resolves the growth: lambda_g changes by a factor {jump[e]:.3g} across "
+                f"the element R0 in [{model.mesh.nodes[e]:.6g}, {model.mesh.nodes[e + 1]:.6g}]; "
+                "refine the mesh (nodes, grading)", tau=t)
+
     stops = times[1:]
     if stop_growth and not np.any(np.abs(stops - params.growth_until) <= 1e-9 * tau_end):
         stops = np.sort(np.append(stops, params.growth_until))   # a step lands where growth stops
@@ -245,11 +281,14 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     for name, arr in data.items():
         if not np.all(np.isfinite(arr)):
             raise ConvergenceError(f"non-finite {name} in the result", tau=float(times[saved[0] - 1]))
-    res = _result(times, mesh, data, params, law, wall, integ.stats,
+    if rezoned:   # the nodes are other material points after a rezone: their R0 at each save
+        data["material_radius"] = material
+    stats = dict(integ.stats, rezones=len(rezoned))
+    res = _result(times, mesh, data, params, law, wall, stats,
                   dict(nodes=int(nodes), grading=float(grading), rtol=rtol, atol=atol, kinematic=bool(kinematic),
-                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row))
+                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row,
+                       rezoned_at=np.array(rezoned), rezone_coarsening=COARSENING))
     return res.to_dataset() if dataset else res
-
 
 def _result(times, mesh, data, params, law, wall, stats, settings):
     variables = {k: (("tau", "R0"), v) for k, v in data.items()}
