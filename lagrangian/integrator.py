@@ -222,7 +222,8 @@ class TRBDF2:
                     if not fresh:
                         jab = None
                         continue
-                    reason, h_free = "backward-Euler step after a restart failed", h / 4
+                    # leave it to TR-BDF2 and its own step control (a kinked law, e.g. yielding)
+                    settle, fac = False, None
                     self.stats["rejected"] += 1
                     continue
                 y1, f1 = out

@@ -37,10 +37,10 @@ __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_ti
 #: A run stops (`ConvergenceError`) if lambda_g anywhere exceeds GROWTH_SLACK e^(k_max tau), the most
 #: the growth law allows (k_max its rate at c = 1; the slack covers the time integrator's error), or
 #: changes by more than MAX_GROWTH_JUMP across one element: the mesh then no longer resolves the growing
-#: rim (what a fixed material mesh did after tau ~ 7, `lagrangian.remesh`). A rezoned run keeps the jump
-#: below ~1.1 (tests/test_lagrangian_long.py).
+#: rim (what a fixed material mesh did after tau ~ 7, `lagrangian.remesh`: the jump at the rim was 2.5
+#: at tau 7 and 5.5 at tau 8 at 101 nodes). A rezoned run keeps it below 1.25 (`remesh.LOG_JUMP`).
 GROWTH_SLACK = 1.05
-MAX_GROWTH_JUMP = 2.0
+MAX_GROWTH_JUMP = 3.0
 
 #: bytes per node besides the saved fields: state, banded Jacobian and LU (3 fields x 14 bands), work
 #: arrays (an upper bound read off a 10^6-node run)
@@ -233,12 +233,17 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     if stepwise:
         model.update_regime(y0)
 
+    # von Mises runs keep their material mesh: moving the plastic history onto new nodes put the
+    # peak hoop stress of SI Fig. S14's row C 20 % off at tau = 6 (6.1 against 5.10 converged on
+    # fixed meshes of 401 and 801 nodes); the resolution guard below still stops them
+    rezone = not kinematic and getattr(model, "history", None) is None
+
     def after_step(t, y):
         changed = model.after_step(y) if stepwise else False
         if stop_growth and t >= params.growth_until - 1e-9 * tau_end and model.law.gain > 0:
             model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
             changed = True
-        if not kinematic and (coarsening(y[0::3], mesh.nodes) > COARSENING
+        if rezone and (coarsening(y[0::3], mesh.nodes) > COARSENING
                               or np.max(np.abs(np.diff(np.log(y[1::3])))) > LOG_JUMP):
             target = layout(y[0::3], mesh.nodes, y[1::3])
             y[:] = model.remesh(y, target)
