@@ -237,6 +237,10 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     # peak hoop stress of SI Fig. S14's row C 20 % off at tau = 6 (6.1 against 5.10 converged on
     # fixed meshes of 401 and 801 nodes); the resolution guard below still stops them
     rezone = not kinematic and getattr(model, "history", None) is None
+    jump_after = [0.0]
+
+    def _log_jump(y):
+        return float(np.max(np.abs(np.diff(np.log(y[1::3])))))
 
     def after_step(t, y):
         changed = model.after_step(y) if stepwise else False
@@ -244,9 +248,10 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
             model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
             changed = True
         if rezone and (coarsening(y[0::3], mesh.nodes) > COARSENING
-                              or np.max(np.abs(np.diff(np.log(y[1::3])))) > LOG_JUMP):
+                       or _log_jump(y) > max(LOG_JUMP, 1.5 * jump_after[0])):
             target = layout(y[0::3], mesh.nodes, y[1::3])
             y[:] = model.remesh(y, target)
+            jump_after[0] = _log_jump(y)   # too few nodes to meet LOG_JUMP: do not rezone every step
             rezoned.append(float(t))
             check_growth(t, y)
             return RESTART
