@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from chemomech import ConvergenceError, GrowthLaw, Interrupted, ModelParameters, ParameterError
-from chemomech.errors import check_finite
+from chemomech.errors import check_finite, check_flag, check_real
 from chemomech.limits import check_memory, check_steps
 from chemomech.progress import progress_bar
 from chemomech.results import make_result, save_times
@@ -48,7 +48,7 @@ BYTES_PER_NODE = 3000
 
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
 
-def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law, fixed_step):
+def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law, fixed_step, atol=None):
     if not isinstance(params, ModelParameters):
         raise ParameterError("params", params, "a chemomech.ModelParameters")
     tau_end = check_finite("tau_end", tau_end)
@@ -59,9 +59,7 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
         raise ParameterError("save_every", save_every, "(0, inf)")
     if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or nodes < 3:
         raise ParameterError("nodes", nodes, "an integer >= 3")
-    rtol = check_finite("rtol", rtol)
-    if not (1e-10 <= rtol <= 0.1):
-        raise ParameterError("rtol", rtol, "[1e-10, 0.1]")
+    rtol = check_real("rtol", rtol, 1e-10, 0.1)
     if growth_law is not None and not isinstance(growth_law, GrowthLaw):
         raise ParameterError("growth_law", growth_law, "a chemomech.GrowthLaw or None")
     if not kinematic and params.friction <= 0:
@@ -73,17 +71,18 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
                        else ("critical_stress", params.critical_stress))
         raise ParameterError(name, value, "its default (None / inf) in kinematic mode",
                              hint="the kinematic mode is stress-free: it would be ignored")
-    if not (1.0 <= grading <= 1e4):
-        raise ParameterError("grading", grading, "[1, 1e4]")
+    grading = check_real("grading", grading, 1.0, 1e4)
+    if atol is not None:   # error weights atol + rtol |y|: the state is O(1)-O(1e9), so atol <= 0.1 like rtol
+        check_real("atol", atol, 0.0, 0.1, low_open=True, hint="absolute error weight, like rtol")
     if fixed_step is not None:
-        fixed_step = check_finite("fixed_step", fixed_step)
+        fixed_step = check_real("fixed_step", fixed_step, 0.0, None, low_open=True)
         if not (0 < fixed_step <= tau_end):
             raise ParameterError("fixed_step", fixed_step, f"(0, tau_end = {tau_end:g}]")
         check_steps("fixed_step", fixed_step, tau_end / fixed_step)
     n_saved = int(tau_end / save_every) + 2
     check_memory(f"{int(nodes):,} nodes", int(nodes) * (BYTES_PER_NODE + 8 * (len(FIELDS) + 2) * n_saved),
                  flags="nodes")
-    return tau_end, save_every, rtol
+    return tau_end, save_every, rtol, grading
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
           grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
@@ -179,8 +178,9 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     row, num = resolve(kinematic=bool(kinematic), critical_stress=params.critical_stress, nodes=nodes,
                        grading=grading, rtol=rtol)
     nodes, grading, rtol = num["nodes"], num["grading"], num["rtol"]
-    tau_end, save_every, rtol = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
-                                          growth_law, fixed_step)
+    tau_end, save_every, rtol, grading = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
+                                                   growth_law, fixed_step, atol)
+    kinematic = check_flag("kinematic", kinematic)
     if wrinkle_regime not in REGIMES:
         raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
     if kinematic:

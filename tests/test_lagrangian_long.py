@@ -121,3 +121,15 @@ def test_long_scene_converges():
     e2 = np.abs(r[401] / r[801] - 1)
     assert np.all(e2 < 2e-3)
     assert np.all(e2[2:] < e1[2:])       # refinement closes in on it where the rezones matter
+
+
+@pytest.mark.parametrize("kw, name", [(dict(atol=-1), "atol"), (dict(atol=1e6), "atol"), (dict(atol="x"), "atol"),
+                                      (dict(grading="x"), "grading"), (dict(fixed_step="0.1"), "fixed_step"),
+                                      (dict(kinematic="no"), "kinematic")])
+def test_solve_refuses_nonsense_settings(kw, name):
+    """Issue 29 item 7, the Lagrangian side: each refused with its name (atol=-1 and 1e6 ran before;
+    the strings ended in raw TypeErrors or, for kinematic='no', switched the kinematic mode on)."""
+    from chemomech import ParameterError
+
+    with pytest.raises(ParameterError, match=f"'{name}'"):
+        lagrangian.solve(ModelParameters(), tau_end=0.2, **kw)
