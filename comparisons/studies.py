@@ -387,7 +387,7 @@ def onset_series(ds):
 
 
 def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stress=9.0, closure="script",
-                   tau_end=6.0, grading=None):
+                   tau_end=6.0, grading=None, rezone=True):
     """One wrinkled Lagrangian run of the Fig. 4C scene: r_b and the pattern boundaries at tau_end.
 
     The accuracy-cost figure's wrinkled family and the stability figure's wrinkled map
@@ -402,6 +402,8 @@ def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stre
     t0 = time.perf_counter()
     try:
         extra = {} if grading is None else {"grading": grading}
+        if not rezone:
+            extra["rezone"] = False
         ds = solve(p, tau_end=tau_end, save_every=tau_end / 2, nodes=nodes, rtol=rtol, fixed_step=fixed_step, **extra)
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}

@@ -86,7 +86,7 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
           grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
-          progress=False, fixed_step=None, atol=None, dataset=True, wrinkle_regime="current"):
+          progress=False, fixed_step=None, atol=None, dataset=True, wrinkle_regime="current", rezone=True):
     """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
 
     .. math::
@@ -148,6 +148,12 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         wrinkled scene's target (1e-2 of r_b; benchmarks/lagrangian_wrinkling.py; at rtol
         3e-5 it was ~5e-5 and 5e-4/4e-3), and refreshes the Jacobian at every flag change. Outputs
         (amplitude, shape, stresses) are always evaluated on the saved state's current regime.
+
+    rezone : bool
+        Rezone the material mesh when the rim outgrows it (`lagrangian.remesh`, docs/model.md
+        section 4; default True). False keeps the starting mesh, e.g. to measure the time
+        integrator's order alone; such a run stops where the resolution guard fires (~tau 7 at
+        101 nodes). Von Mises runs never rezone.
 
     Returns
     -------
@@ -236,7 +242,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     # von Mises runs keep their material mesh: moving the plastic history onto new nodes put the
     # peak hoop stress of SI Fig. S14's row C 20 % off at tau = 6 (6.1 against 5.10 converged on
     # fixed meshes of 401 and 801 nodes); the resolution guard below still stops them
-    rezone = not kinematic and getattr(model, "history", None) is None
+    rezone = check_flag("rezone", rezone) and not kinematic and getattr(model, "history", None) is None
     jump_after = [0.0]
 
     def _log_jump(y):
@@ -296,7 +302,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     stats = dict(integ.stats, rezones=len(rezoned))
     res = _result(times, mesh, data, params, law, wall, stats,
                   dict(nodes=int(nodes), grading=float(grading), rtol=rtol, atol=atol, kinematic=bool(kinematic),
-                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row,
+                       fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row, rezone=bool(rezone),
                        rezoned_at=np.array(rezoned), rezone_coarsening=COARSENING))
     return res.to_dataset() if dataset else res
 

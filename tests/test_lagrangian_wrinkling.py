@@ -187,8 +187,12 @@ def test_wrinkled_time_convergence_with_fixed_steps():
     steps as the closure switches node by node, so the order is not clean: docs/model.md section 9)."""
     from comparisons.studies import wrinkled_point
 
-    ref = wrinkled_point(nodes=101, rtol=1e-8)
-    coarse, fine = (wrinkled_point(nodes=101, rtol=1e-6, fixed_step=h) for h in (0.04, 0.01))
+    # On the starting mesh: a rezone (here at tau ~ 4.9, lagrangian.remesh) happens after the step
+    # that crosses its trigger, a different state in each run, so with it the errors of the three
+    # runs stop shrinking with the step (measured 1.5e-4 -> 7.6e-5 in r_b); this test is the time
+    # integrator's order, the rezoned runs' convergence in space is tests/test_lagrangian_long.py's.
+    ref = wrinkled_point(nodes=101, rtol=1e-8, rezone=False)
+    coarse, fine = (wrinkled_point(nodes=101, rtol=1e-6, fixed_step=h, rezone=False) for h in (0.04, 0.01))
     for key in ("r_b", "stripe_outer_mid", "zigzag_outer"):
         e_coarse, e_fine = abs(coarse[key] - ref[key]), abs(fine[key] - ref[key])
         assert e_fine < e_coarse / 4, (key, e_coarse, e_fine)
