@@ -199,16 +199,28 @@ def prestress(ds):
     return arr**2 - g**2, att**2 - g**2
 
 
+def material_radius(ds):
+    """The nodes' material radius R0 at each save, array (tau, R0).
+
+    A rezoned Lagrangian run (`lagrangian.remesh`) carries it as ``material_radius``: its nodes are
+    other material points after each rezone, and the ``R0`` coordinate is the starting mesh's.
+    Otherwise it is the ``R0`` coordinate at every save.
+    """
+    if "material_radius" in ds:
+        return ds["material_radius"].values
+    return np.broadcast_to(ds.R0.values, (ds.sizes["tau"], ds.sizes["R0"]))
+
+
 def elastic_stretches(ds):
     """Elastic stretches (F_e,rr, F_e,tt) of the flat film at the nodes, arrays (tau, R0), incompressible law.
 
     F_e,tt = r/(R0 lambda_g), F_e,rr = 1/(gamma F_e,tt), and F_e = gamma^(-1/2) at R0 = 0 (see
     `prestress`); the pre-strains are |eps0_ii| = 1 - F_e,ii.
     """
-    R0 = ds.R0.values
+    R0 = material_radius(ds)
     r, lam, g = ds.r.values, ds.growth_stretch.values, ds.vertical_stretch.values
     att = np.empty_like(r)
-    att[:, 1:] = r[:, 1:] / (R0[1:] * lam[:, 1:])
+    att[:, 1:] = r[:, 1:] / (R0[:, 1:] * lam[:, 1:])
     att[:, 0] = g[:, 0] ** -0.5
     return 1.0 / (g * att), att
 
@@ -260,7 +272,7 @@ def wrinkle_onset(ds):
         return None
     k = int(np.argmax(on))
     j = np.flatnonzero(A[k] > 0)
-    R0 = ds.R0.values
+    R0 = material_radius(ds)[k]
     x = ds.r.values[k] / ds.r.values[k, -1]
     return dict(tau=float(ds.tau.values[k]), R0=(float(R0[j[0]]), float(R0[j[-1]])),
                 r_over_rb=(float(x[j[0]]), float(x[j[-1]])), index=k)

@@ -133,3 +133,17 @@ def test_solve_refuses_nonsense_settings(kw, name):
 
     with pytest.raises(ParameterError, match=f"'{name}'"):
         lagrangian.solve(ModelParameters(), tau_end=0.2, **kw)
+
+
+def test_prestress_of_a_rezoned_run_reads_the_material_radius():
+    """comparisons.analysis recovers F_e,tt = r/(R0 lambda_g) with the nodes' own R0 after a rezone:
+    in a flat run the recovered pre-stress is the solver's own sigma_tt (the starting mesh's R0
+    coordinate would put it off by far more)."""
+    from comparisons.analysis import material_radius, prestress
+
+    ds = _rb(101, 8.0)
+    assert ds.attrs["stats_rezones"] >= 1
+    assert not np.allclose(material_radius(ds)[-1], ds.R0.values)   # the coordinate is the starting mesh's
+    _, s0tt = prestress(ds)
+    stt = ds.sigma_tt.values
+    np.testing.assert_allclose(s0tt[:, 1:], stt[:, 1:], rtol=1e-9, atol=1e-9 * np.abs(stt).max())
