@@ -25,7 +25,7 @@ unset ones came from). A setting passed explicitly always overrides the table.
 TABLE = {
     "flat": {"nodes": 101, "grading": 300.0, "rtol": 0.0001},
     "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 0.001},
-    "kinematic": {"nodes": 241, "grading": 30.0, "rtol": 1e-05},
+    "kinematic": {"nodes": 161, "grading": 30.0, "rtol": 3e-06},
 }
 # END TABLE
 
