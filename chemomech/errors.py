@@ -111,21 +111,8 @@ def check_range(name: str, value, lo=None, hi=None, *, lo_open=False, hi_open=Fa
     0.15
     """
     v = check_finite(name, value)
-    bad = False
-    if lo is not None:
-        bad |= v <= lo if lo_open else v < lo
-    if hi is not None:
-        bad |= v >= hi if hi_open else v > hi
-    if bad:
-        left = "(" if lo_open else "["
-        right = ")" if hi_open else "]"
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
-        if lo is None:
-            left = "("
-        if hi is None:
-            right = ")"
-        raise ParameterError(name, value, f"{left}{lo_s}, {hi_s}{right}")
+    if _outside(v, lo, hi, lo_open, hi_open):
+        raise ParameterError(name, value, _interval(lo, hi, lo_open, hi_open))
     return v
 
 
@@ -148,6 +135,13 @@ def _real_kind(value) -> bool:
         return True
     dtype = getattr(value, "dtype", None)  # numpy scalars and 0-d arrays, without importing numpy here
     return dtype is not None and getattr(value, "ndim", 1) == 0 and dtype.kind in "iuf"
+
+
+def _outside(v, low, high, low_open, high_open) -> bool:
+    """True if v lies outside the interval (open ends where asked, None for no bound)."""
+    if low is not None and (v <= low if low_open else v < low):
+        return True
+    return high is not None and (v >= high if high_open else v > high)
 
 
 def _interval(low, high, low_open, high_open, allow_inf=False) -> str:
@@ -181,12 +175,7 @@ def check_real(name: str, value, low=None, high=None, *, low_open=False, high_op
     v = float(value)
     if math.isnan(v) or (math.isinf(v) and not allow_inf):
         raise ParameterError(name, value, allowed, hint)
-    bad = False
-    if low is not None:
-        bad |= v <= low if low_open else v < low
-    if high is not None:
-        bad |= v >= high if high_open else v > high
-    if bad:
+    if _outside(v, low, high, low_open, high_open):
         raise ParameterError(name, value, allowed, hint)
     return v
 

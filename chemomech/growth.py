@@ -111,6 +111,20 @@ class GrowthLaw:
             return np.full_like(c, self.gain)
         return self.residual + (self.gain - self.residual) * monod(c, self.half_rate) / self._phi_ref
 
+    @property
+    def max_rate(self) -> float:
+        """The largest stretch rate the law gives for 0 <= c <= 1 (the agar's c = 1 bounds the nutrient).
+
+        k is monotone in c, so it is k(1) or k_r at c = 0, whichever is larger; a run's lambda_g
+        cannot exceed e^(max_rate tau).
+
+        >>> GrowthLaw.normalised().max_rate, GrowthLaw.uniform(2.0).max_rate
+        (1.0, 2.0)
+        """
+        if self.is_uniform:
+            return float(self.gain)
+        return float(max(self.rate(1.0), self.residual))
+
     def areal_rate(self, c):
         """k_a = 2 k_g(c), the rate of areal growth (area or areal density)."""
         return 2.0 * self.rate(c)

@@ -288,14 +288,17 @@ class ForceBalanceModel:
         method (`_match_velocity`) until the nodal velocities of the force balance on the new mesh
         are the old velocity field at the new positions: the remapped state lies on the slow
         manifold, and the run does not restart in a transient far faster than its time step. The
-        mesh becomes the new one, a von Mises history moves with the material coordinate (linear
-        between element midpoints), the previous-step regime flags are taken anew. Returns the
-        remapped state.
+        mesh becomes the new one and the previous-step regime flags are taken anew. Returns the
+        remapped state. A von Mises history is not moved (ValueError): moving it put the peak
+        hoop stress of SI Fig. S14's row C 20 % off, so such runs keep their material mesh.
         """
+        if self.history is not None:
+            raise ValueError("remesh: a von Mises history is not moved onto new nodes (lagrangian.solver "
+                             "keeps such runs on their material mesh)")
         r, lam, c = self.split(y)
         old = self.mesh
         Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
-        v_old = self.fields(y)["v"]                          # the rim node's velocity extrapolated (smooth)
+        v_old = self.reported_velocity(r, lam, Frr_e, Ftt_e, lm)   # the rim node's extrapolated (smooth)
         Frr_nodes, _ = self.nodal_stretch(r, lam)            # the free-edge F_rr at the rim
         mesh, _, f, s_new = remap(old, r, {"lam": lam, "c": c}, layout)
         s_old = distance_from_rim(old)
@@ -311,9 +314,6 @@ class ForceBalanceModel:
         rec_at_old = np.interp(s_old[::-1], s_new[::-1], rec[::-1])[::-1]
         r_new = np.interp(rec, rec_at_old, r)
         r_new[0], r_new[-1] = 0.0, r[-1]
-        if self.history is not None:
-            moved = self.history.at(mid_new, mid_old)
-            self.history = type(moved)(*(a[::-1].copy() for a in moved))
         self.mesh = mesh
         out = np.empty_like(y)
         out[0::3], out[1::3], out[2::3] = r_new, lam_new, f["c"]
@@ -338,7 +338,7 @@ class ForceBalanceModel:
         i = np.arange(1, N)
         vmax = float(np.max(np.abs(v_old))) or 1.0
         slope = np.gradient(v_old, r_old)
-        best, best_r, first = np.inf, y[0::3].copy(), None
+        best, best_r, first = np.inf, start, None
         for _ in range(iterations):
             r, lam, _c = self.split(y)
             Frr, Ftt, lm = self.element_kinematics(r, lam)
@@ -581,6 +581,23 @@ class ForceBalanceModel:
         Ftt[0] = a
         return Frr, Ftt
 
+    def reported_velocity(self, r, lam, Frr, Ftt, lm):
+        """Nodal velocity as the results report it: the force balance's, the rim node's extrapolated.
+
+        The rim node's lumped force balance is the stiffest mode: its v_N is set by the
+        error-controlled gap r_N - r_{N-1} and is noise (it grew with refinement: 2.0 vs 4.3
+        at 101 vs 401 nodes, xi = 4, tau = 1, while dr_b/dtau = 1.288). The rim velocity is the
+        quadratic extrapolation in R0 from the three inner nodes instead; a test checks it
+        against dr_b/dtau.
+        """
+        v, _ = self.velocity(r, lam, Frr, Ftt, lm)
+        R = self.mesh.nodes
+        if R.size >= 4:
+            v = v.copy()
+            x = R[-4:-1]
+            v[-1] = float(np.polyval(np.polyfit(x - R[-1], v[-4:-1], 2), 0.0))
+        return v
+
     def fields(self, y):
         """Nodal output fields of the shared schema (dict of arrays).
 
@@ -591,17 +608,7 @@ class ForceBalanceModel:
         """
         r, lam, c = self.split(y)
         Frr_e, Ftt_e, lm = self.element_kinematics(r, lam)
-        v, _ = self.velocity(r, lam, Frr_e, Ftt_e, lm)
-        # The rim node's lumped force balance is the stiffest mode: its v_N is set by the
-        # error-controlled gap r_N - r_{N-1} and is noise (it grew with refinement: 2.0 vs 4.3
-        # at 101 vs 401 nodes, xi = 4, tau = 1, while dr_b/dtau = 1.288). Report the rim
-        # velocity by quadratic extrapolation in R0 from the three inner nodes instead; a test
-        # checks it against dr_b/dtau.
-        R = self.mesh.nodes
-        if R.size >= 4:
-            v = v.copy()
-            x = R[-4:-1]
-            v[-1] = float(np.polyval(np.polyfit(x - R[-1], v[-4:-1], 2), 0.0))
+        v = self.reported_velocity(r, lam, Frr_e, Ftt_e, lm)
         if self.plastic is not None:
             # von Mises: the element history after the return at y (a function of y and the frozen
             # history), interpolated to the nodes; returning at the nodes from the frozen history

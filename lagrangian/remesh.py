@@ -124,7 +124,7 @@ def remap(mesh: Mesh, r: np.ndarray, fields: dict, layout: np.ndarray):
     -------
     (Mesh, ndarray, dict, ndarray)
         The new mesh, the new positions r_b * layout, the fields at the new nodes, and the new
-        nodes' distance from the rim (to move per-element data such as a plastic history).
+        nodes' distance from the rim (to move element data, e.g. the elastic stretch, with the material).
 
     Examples
     --------

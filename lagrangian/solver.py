@@ -48,6 +48,7 @@ BYTES_PER_NODE = 3000
 
 FIELDS = ("r", "v", "c", "growth_stretch", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy")
 
+
 def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, growth_law, fixed_step, atol=None):
     if not isinstance(params, ModelParameters):
         raise ParameterError("params", params, "a chemomech.ModelParameters")
@@ -83,6 +84,7 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
     check_memory(f"{int(nodes):,} nodes", int(nodes) * (BYTES_PER_NODE + 8 * (len(FIELDS) + 2) * n_saved),
                  flags="nodes")
     return tau_end, save_every, rtol, grading
+
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
           grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
@@ -181,12 +183,12 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     """
     if not isinstance(params, ModelParameters):
         raise ParameterError("params", params, "a chemomech.ModelParameters")
-    row, num = resolve(kinematic=bool(kinematic), critical_stress=params.critical_stress, nodes=nodes,
+    kinematic = check_flag("kinematic", kinematic)
+    row, num = resolve(kinematic=kinematic, critical_stress=params.critical_stress, nodes=nodes,
                        grading=grading, rtol=rtol)
     nodes, grading, rtol = num["nodes"], num["grading"], num["rtol"]
     tau_end, save_every, rtol, grading = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
                                                    growth_law, fixed_step, atol)
-    kinematic = check_flag("kinematic", kinematic)
     if wrinkle_regime not in REGIMES:
         raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
     if kinematic:
@@ -264,7 +266,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         check_growth(t, y)
         return changed
 
-    k_max = law.gain if law.is_uniform else float(max(law.rate(1.0), law.residual))   # c <= 1
+    k_max = law.max_rate
     lam_of = (lambda y: y[0::2]) if kinematic else (lambda y: y[1::3])
 
     def check_growth(t, y):
@@ -305,6 +307,7 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
                        fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row, rezone=bool(rezone),
                        rezoned_at=np.array(rezoned), rezone_coarsening=COARSENING))
     return res.to_dataset() if dataset else res
+
 
 def _result(times, mesh, data, params, law, wall, stats, settings):
     variables = {k: (("tau", "R0"), v) for k, v in data.items()}

@@ -74,7 +74,7 @@ def test_growth_guard_exits_3_on_the_command_line(monkeypatch, tmp_path, capsys)
 
 
 def test_remap_keeps_the_finite_element_fields():
-    """New nodes at the target positions; the P1 fields there are those of the old element."""
+    """New nodes at the target positions; the P1 fields there are those of the old mesh (np.interp)."""
     m = graded_mesh(9, 4.0)
     R = m.nodes
     r = R * (1 + R**4)
@@ -83,10 +83,8 @@ def test_remap_keeps_the_finite_element_fields():
     np.testing.assert_allclose(r_new, np.linspace(0, 1, 9) * r[-1])
     np.testing.assert_allclose(new.h.sum(), 1.0, rtol=1e-14)
     np.testing.assert_allclose(s, 1 - new.nodes, atol=1e-15)
-    e = np.clip(np.searchsorted(r, r_new, side="right") - 1, 0, 7)   # the P1 interpolant, element by element
-    th = (r_new - r[e]) / (r[e + 1] - r[e])
-    np.testing.assert_allclose(f["lam"], lam[e] + th * (lam[e + 1] - lam[e]), rtol=1e-13)
-    np.testing.assert_allclose(new.nodes, R[e] + th * m.h[e], rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(np.interp(new.nodes, R, r), r_new, rtol=1e-13)   # the P1 map puts them there
+    np.testing.assert_allclose(f["lam"], np.interp(new.nodes, R, lam), rtol=1e-13)
 
 
 def test_tiny_rim_elements_keep_their_size():
