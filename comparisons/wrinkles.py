@@ -33,14 +33,18 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["SCENES", "REFERENCE", "RIM_FROM", "NUMERICS", "scaled_critical_stress", "scene_runs", "onsets",
-           "run_onset", "pattern_bounds", "kymograph", "place_name", "strain_phases",
-           "on_normalised_radius"]
+__all__ = ["SCENES", "REFERENCE", "RIM_FROM", "EDGE_FROM", "NUMERICS", "FIGURE_NUMERICS", "scaled_critical_stress",
+           "scene_runs", "onsets", "run_onset", "pattern_bounds", "kymograph", "place_name", "strain_phases",
+           "on_normalised_radius", "figure_run", "figure_flat_series", "figure_runs", "figure_series", "finer",
+           "boundary_differences"]
 
-#: the published script's scene (Fig. 4C): (xi, sigma_c), the reference of the xi^(2/3) scaling
+#: the published script's own scene (xi, sigma_c): a high-friction, centre-first scene (the paper's
+#: text puts high friction in Fig. 4D, docs/model.md section 9.4); the reference of the xi^(2/3) scaling
 REFERENCE = (36.0, 9.0)
 #: r/r_b from which an onset counts as at the rim
 RIM_FROM = 0.5
+#: the stricter "near the outer edge": r/r_b from which an onset counts as at the edge
+EDGE_FROM = 0.8
 #: numerical settings of the figure runs: full and quick (tau 0-6 in both)
 NUMERICS = {False: dict(nodes=101, save_every=0.01), True: dict(nodes=41, save_every=0.1)}
 
@@ -58,7 +62,10 @@ def scaled_critical_stress(friction, reference=REFERENCE):
     return float(s_ref * (float(friction) / xi_ref) ** (2.0 / 3.0))
 
 
-#: main Fig. 4C (the script's defaults) and 4D (softer agar, sigma_c scaled from 4C)
+#: the two scenes the first fig4 drew, under its old (wrong) labels: "4C" is the published script's
+#: (36, 9), a stiff, centre-first scene; "4D" xi = 4 with sigma_c scaled from it by xi^(2/3),
+#: centre-first too. Kept for s11, s12 and morphology, which draw them; fig4 now draws the scenes
+#: of `comparisons.figures.fig4` (C soft, D stiff, as the paper's text reads).
 SCENES = {"4C": dict(friction=36.0, critical_stress=9.0),
           "4D": dict(friction=4.0, critical_stress=scaled_critical_stress(4.0))}
 
@@ -82,6 +89,109 @@ def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, sch
                tau_end=float(tau_end), **num) for xi, sc, closure in runs]
     return run_sweep(wrinkled_run, kw, cache_dir=Path(cache_dir), scheduler=scheduler, progress=progress,
                      desc="wrinkle scenes")
+
+
+#: settings of the fig4 and switch runs (full, quick; tau 0-6). The full row was chosen by a measured
+#: refinement (`boundary_differences` against the `finer` settings; fig4 and switch print theirs):
+#: at 201 nodes, rtol 1e-6 the stripe region's inner boundary of the xi 20, sigma_c 15.3 SI-closure
+#: run moved by 0.032 r_b with the nodes doubled, at 401 nodes, rtol 1e-6 by 0.0096 with rtol / 10;
+#: at 401 nodes, rtol 1e-7 the worst change is 0.0043 r_b (measured 23 Dec with `figure_run` and
+#: `boundary_differences` on the scenes (3.2, 4.5), (20, 15.3), (36, 9), (4, 2.08), both closures).
+#: The quick row is coarse and only for the tests.
+FIGURE_NUMERICS = {False: dict(nodes=401, rtol=1e-7, grading=300.0, save_every=0.01),
+                   True: dict(nodes=41, rtol=1e-4, grading=300.0, save_every=0.05)}
+
+
+def finer(numerics, which):
+    """The settings ``numerics`` refined once: ``'nodes'`` (nodes doubled, 2n - 1) or ``'rtol'`` (rtol / 10).
+
+    >>> finer(dict(nodes=201, rtol=1e-6), "nodes")["nodes"], finer(dict(nodes=201, rtol=1e-6), "rtol")["rtol"]
+    (401, 1e-07)
+    """
+    out = dict(numerics)
+    if which == "nodes":
+        out["nodes"] = 2 * int(numerics["nodes"]) - 1
+    elif which == "rtol":
+        out["rtol"] = float(numerics["rtol"]) / 10.0
+    else:
+        raise ValueError(f"finer: which must be 'nodes' or 'rtol', not {which!r}")
+    return out
+
+
+def figure_run(*, friction, critical_stress, closure="script", uptake_rate=2.0, tau_end=6.0, save_every=0.01,
+               nodes=201, rtol=1e-6, grading=300.0):
+    """One Lagrangian run at explicit settings (a sweep task of fig4 and switch): a Dataset.
+
+    ``critical_stress = inf`` is the flat run (its closure is then recorded as 'script').
+    ``uptake_rate`` is Q_0 (the velocity fit's optimum moves it with xi). The settings are
+    explicit so that the figures do not depend on the solver's default rows.
+    """
+    from chemomech import ModelParameters
+    from lagrangian import solve
+
+    sc = float(critical_stress)
+    p = ModelParameters(friction=float(friction), critical_stress=sc, uptake_rate=float(uptake_rate),
+                        closure=closure if math.isfinite(sc) else "script")
+    return solve(p, tau_end=float(tau_end), save_every=float(save_every), nodes=int(nodes), rtol=float(rtol),
+                 grading=float(grading))
+
+
+def figure_flat_series(*, friction, uptake_rate=2.0, tau_end=6.0, save_every=0.01, nodes=201, rtol=1e-6,
+                       grading=300.0):
+    """The flat run of `figure_run` reduced to `comparisons.studies.onset_series` (a sweep task): a dict."""
+    from .studies import onset_series
+
+    ds = figure_run(friction=friction, critical_stress=math.inf, uptake_rate=uptake_rate, tau_end=tau_end,
+                    save_every=save_every, nodes=nodes, rtol=rtol, grading=grading)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), **onset_series(ds)}
+
+
+def figure_runs(cache_dir, runs, numerics, *, tau_end=6.0, progress=False, scheduler=None):
+    """`figure_run` for each ``(friction, critical_stress, closure, uptake_rate)`` at ``numerics``, cached."""
+    from .sweep import run_sweep
+
+    kw = [dict(friction=float(xi), critical_stress=float(sc), closure=c if math.isfinite(sc) else "script",
+               uptake_rate=float(q), tau_end=float(tau_end), **numerics) for xi, sc, c, q in runs]
+    return run_sweep(figure_run, kw, cache_dir=Path(cache_dir), scheduler=scheduler, progress=progress,
+                     desc="wrinkle runs")
+
+
+def figure_series(cache_dir, points, numerics, *, tau_end=6.0, progress=False, scheduler=None):
+    """`figure_flat_series` for each ``(friction, uptake_rate)`` at ``numerics``, cached."""
+    from .sweep import run_sweep
+
+    kw = [dict(friction=float(xi), uptake_rate=float(q), tau_end=float(tau_end), **numerics) for xi, q in points]
+    return run_sweep(figure_flat_series, kw, cache_dir=Path(cache_dir), scheduler=scheduler, progress=progress,
+                     desc="flat runs")
+
+
+def boundary_differences(ds, ref):
+    """How far the pattern boundaries and the onset of run ``ds`` are from those of a finer run ``ref``.
+
+    Both runs must save at the same times. Returns a dict: ``boundaries`` = the largest
+    difference of the stripe region's outer and inner and the zigzag region's outer boundary,
+    in units of r_b, over the saves where both runs have the region; ``presence`` = the number
+    of saves where one run has a region the other has not (an onset or a disappearance moved by
+    a save); ``r_b`` = the largest relative difference of r_b; ``onset_tau``, ``onset_place``
+    (r/r_b) and ``zigzag_tau`` differences (nan if a run never wrinkles).
+    """
+    if ds.tau.size != ref.tau.size or not np.allclose(ds.tau.values, ref.tau.values):
+        raise ValueError("boundary_differences: the two runs must save at the same times")
+    ba, bb = pattern_bounds(ds), pattern_bounds(ref)
+    rb_a, rb_b = ds.r_b.values, ref.r_b.values
+    worst, presence = 0.0, 0
+    for key in ("wrinkled_outer", "wrinkled_inner", "zigzag_outer"):
+        a, b = ba[key] / rb_a, bb[key] / rb_b
+        both = np.isfinite(a) & np.isfinite(b)
+        presence += int((np.isfinite(a) != np.isfinite(b)).sum())
+        if both.any():
+            worst = max(worst, float(np.abs(a[both] - b[both]).max()))
+    oa, ob = run_onset(ds), run_onset(ref)
+    nan = float("nan")
+    return dict(boundaries=worst, presence=presence, r_b=float(np.abs(rb_a / rb_b - 1).max()),
+                onset_tau=abs(oa["tau"] - ob["tau"]) if oa and ob else nan,
+                onset_place=abs(oa["r_over_rb"] - ob["r_over_rb"]) if oa and ob else nan,
+                zigzag_tau=abs(oa["zigzag_tau"] - ob["zigzag_tau"]) if oa and ob else nan)
 
 
 def onsets(series, critical_stresses):
