@@ -22,11 +22,13 @@ import math
 import numpy as np
 import pytest
 
-from chemomech import (ModelParameters, PlasticHistory, PlasticLaw, kinematics, monod, monod_derivative, piola_stress,
+# `leading_angle` from the package, not its submodule: importing chemomech.leading_angle binds the package's
+# attribute `leading_angle` to the module, and a later `from chemomech import leading_angle` gets the module
+from chemomech import (ModelParameters, PlasticHistory, PlasticLaw, kinematics, leading_angle, max_scaled_friction,
+                       monod, monod_derivative, piola_stress,
                        piola_stress_derivatives, plane_stress, plane_stress_derivatives, return_map, wrinkle_closure,
                        wrinkle_closure_derivatives, wrinkle_regime)
 from chemomech.growth import GrowthLaw
-from chemomech.leading_angle import leading_angle, max_scaled_friction
 from chemomech.plasticity import (deformation_equivalent_stress, deformation_factor, deviatoric_deformation,
                                   equivalent_stress, von_mises_stress)
 from chemomech.wrinkling import free_edge_stretch
@@ -360,17 +362,20 @@ def test_growth_derivatives():
 
 
 def test_growth_law_closed_forms():
-    """k_g(c) = k_r + (1 - k_r) phi(c)/phi(1) (normalised), phi(c) (areal), and the defaults K 0.5, k_r 0.15."""
+    """k_g(c) = k_r + (1 - k_r) phi(c)/phi(1) (normalised), phi(c) (areal), 1 (uniform), 0 (stopped); the
+    constructors' defaults are the parameter sets' (docs/model.md section 3 table: K 0.5, k_r 0.15; agar K 0.4)."""
+    from chemomech import AgarParameters
+
     c = np.linspace(0, 1, 11)
-    law = GrowthLaw.normalised()
-    assert (law.half_rate, law.residual) == (0.5, 0.15)
-    assert (GrowthLaw().half_rate, GrowthLaw().residual, GrowthLaw().gain) == (0.5, 0.15, 1.0)
-    np.testing.assert_allclose(law.rate(c), 0.15 + 0.85 * (c / (0.5 + c)) / (1 / 1.5), rtol=1e-14)
-    areal = GrowthLaw.areal()
-    assert areal.half_rate == 0.4
+    assert GrowthLaw.normalised() == GrowthLaw() == ModelParameters().growth_law()
+    assert GrowthLaw.areal() == AgarParameters().growth_law()
+    law = GrowthLaw.normalised(0.3, 0.2)
+    np.testing.assert_allclose(law.rate(c), 0.2 + 0.8 * (c / (0.3 + c)) / (1 / 1.3), rtol=1e-14)
+    areal = GrowthLaw.areal(0.4)
     np.testing.assert_allclose(areal.rate(c), c / (0.4 + c), rtol=1e-14)
     np.testing.assert_allclose(areal.areal_rate(c), 2 * c / (0.4 + c), rtol=1e-14)
     np.testing.assert_array_equal(GrowthLaw.uniform().rate(c), 1.0)
+    np.testing.assert_array_equal(GrowthLaw.uniform(2.5).rate(c), 2.5)
     np.testing.assert_array_equal(GrowthLaw.stopped().rate(c), 0.0)
 
 
