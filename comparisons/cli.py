@@ -130,6 +130,9 @@ def build_parser() -> argparse.ArgumentParser:
                          f"quick {QUICK.bootstrap}; 0: none)")
     pv.add_argument("--fresh", action="store_true", help="ignore (and overwrite) cached runs")
     pv.add_argument("--no-progress", action="store_true", help="do not show progress bars")
+    from .report import add_parser as add_report_parser  # biofilm report (comparisons.report)
+
+    add_report_parser(sub)
     return parser
 
 
@@ -398,7 +401,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
-    if args.command in ("run", "figure", "fit"):
+    if args.command in ("run", "figure", "fit", "report"):
         from chemomech.errors import ParameterError
         from chemomech.limits import check_environment
 
@@ -415,6 +418,10 @@ def main(argv=None) -> int:
                 return _cmd_figure(args)
             if args.command == "fit":
                 return _cmd_fit(args)
+            if args.command == "report":
+                from .report import command
+
+                return command(args)
         except KeyboardInterrupt:
             _err("biofilm", "interrupted")
             return EXIT_INTERRUPTED

@@ -1,12 +1,17 @@
-"""SI Fig. S3: reduced 2D model (A) vs full 3D thin (B) and thick (C) agar: surface nutrient c(r, 0)/K under the biofilm coloured by time, and r_b(t).
+"""SI Fig. S3: reduced 2D model (A) vs full 3D thin (B) and thick (C) agar: surface nutrient c(r, 0)/K under the biofilm coloured by time, and r_b(t); A against B at the printed and the calibrated J_0.
 
 Panels (docs/model.md section 5): (A-C) c(r, z = 0)/K against r inside the biofilm at t = 0, 5, ..., 50 h
-(colour = time) for models A, B and C; (D) r_b(t) of the three. Drawn with the paper's
-J_0 (B: 0.26, C: 2.2) into ``s3.png``; with ``calibrate=True`` (``biofilm figure s3
---calibrate``) J_0 of B and C is also fitted so that r_b(t) matches model A's over
-t = 0-50 h in least squares, the fitted values are printed beside the paper's, and the
-calibrated figure is drawn into ``s3_calibrated.png``. Model A is the Lagrangian solver's
-kinematic mode; if it cannot be imported, A is left out and the figure says so.
+(colour = time) for models A, B and C; (D) r_b(t) of the three, with the paper's J_0 (B: 0.26,
+C: 2.2). Second row, model A against model B side by side: (E) at the printed J_0 = 0.26 and (F)
+at J_0 of B fitted so that r_b(t) matches model A's over t = 0-50 h in least squares
+(`comparisons.calibration.calibrate_uptake`): c(r, 0)/K of A (solid) and B (dashed) at 10, 30 and
+50 h; (G) the relative difference r_b^B/r_b^A - 1 against t for both J_0. The SI says A and B are
+"nearly identical except at very early times", and that the reduced model stands for a thin
+substrate with Q_0 = J_0/H_s (here Q_0 H_s = 0.1). All drawn into ``s3.png``. With
+``calibrate=True`` (``biofilm figure s3 --calibrate``) J_0 of C is fitted too, the fitted values are
+printed beside the paper's, and the calibrated A-C figure is drawn into ``s3_calibrated.png``.
+Model A is the Lagrangian solver's kinematic mode; if it cannot be imported, A is left out and
+the figure says so.
 """
 
 from __future__ import annotations
@@ -16,9 +21,64 @@ from pathlib import Path
 import numpy as np
 
 SNAP_EVERY = 0.5                    # 5 h
+#: times (tau) of the A-B profiles in panels E-F: 10, 30, 50 h
+PROFILE_TAUS = (1.0, 3.0, 5.0)
+#: the A-B difference is measured from tau = 0.1 (1 h): "except at very early times tau << H_s^2 = 0.0025"
+COMPARE_FROM = 0.1
 
 
-def _draw(out_png, runs, params, *, title, quick):
+def compare_a_b(a, b, J0):
+    """Model B's r_b(t) against model A's: the largest and rms |r_b^B/r_b^A - 1| from `COMPARE_FROM` on.
+
+    >>> import xarray as xr
+    >>> a = xr.Dataset({"r_b": ("tau", [1.0, 2.0, 3.0])}, coords={"tau": [0.0, 1.0, 2.0]})
+    >>> b = xr.Dataset({"r_b": ("tau", [1.0, 2.2, 3.0])}, coords={"tau": [0.0, 1.0, 2.0]})
+    >>> round(compare_a_b(a, b, 0.1)["max_rel_r_b"], 3)
+    0.1
+    """
+    tau = b.tau.values
+    keep = tau >= COMPARE_FROM - 1e-12
+    ra = np.interp(tau, a.tau.values, a.r_b.values)
+    rel = b.r_b.values / ra - 1.0
+    return {"J0": float(J0), "max_rel_r_b": float(np.max(np.abs(rel[keep]))),
+            "rms_rel_r_b": float(np.sqrt(np.mean(rel[keep] ** 2))), "from_tau": COMPARE_FROM,
+            "r_b_A_50h": float(a.r_b.values[-1]), "r_b_B_50h": float(b.r_b.values[-1]),
+            "tau": tau.tolist(), "rel_r_b": rel.tolist()}
+
+
+def _draw_a_vs_b(axes, runA, versus, KA, KB):
+    """Row E-G: A against B at the printed J_0 (E) and the fitted one (F), and r_b^B/r_b^A - 1 (G)."""
+    import matplotlib.pyplot as plt
+
+    from chemomech import Scales
+
+    sc = Scales()
+    cols = plt.cm.viridis(np.linspace(0.0, 0.85, len(PROFILE_TAUS)))
+    for ax, (which, (dsB, cmp_)) in zip(axes[:2], versus.items()):
+        for t, col in zip(PROFILE_TAUS, cols):
+            k = int(np.argmin(np.abs(runA.tau.values - t)))
+            ax.plot(sc.to_mm(runA.r.values[k]), runA.c.values[k] / KA, "-", color=col, lw=1.4,
+                    label=f"A, {sc.to_h(runA.tau.values[k]):.0f} h")
+            j = int(np.argmin(np.abs(dsB.tau.values - t)))
+            inside = dsB.r.values < float(dsB.r_b[j])
+            ax.plot(sc.to_mm(dsB.r.values[inside]), dsB.c_surface.values[j][inside] / KB, "--", color=col, lw=1.4,
+                    label=f"B, {sc.to_h(dsB.tau.values[j]):.0f} h")
+        ax.set(xlabel="r (mm)", ylabel="c(r, z = 0) / K",
+               title=f"({'E' if which == 'printed' else 'F'}) A vs B, J_0 = {cmp_['J0']:.3g} "
+                     f"({'printed' if which == 'printed' else 'fitted to A'}): max |r_b^B/r_b^A - 1| = "
+                     f"{100 * cmp_['max_rel_r_b']:.1f} %")
+        ax.title.set_fontsize(8)
+        ax.legend(fontsize=6, ncol=2)
+    ax = axes[2]
+    for (which, (_, cmp_)), sty in zip(versus.items(), ("C0--", "C3-")):
+        ax.plot(sc.to_h(np.array(cmp_["tau"])), 100 * np.array(cmp_["rel_r_b"]), sty,
+                label=f"J_0 = {cmp_['J0']:.3g} ({which})")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set(xlabel="t (h)", ylabel="r_b^B / r_b^A - 1 (%)", title="(G) model B against model A")
+    ax.legend(fontsize=8)
+
+
+def _draw(out_png, runs, params, *, title, quick, versus=None):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,7 +90,13 @@ def _draw(out_png, runs, params, *, title, quick):
     from chemomech import Scales
 
     sc = Scales()
-    fig, axes = subplots(quick, 1, 4, figsize=(18, 4.6))
+    if versus is None:
+        fig, axes = subplots(quick, 1, 4, figsize=(18, 4.6))
+    else:
+        fig, grid = subplots(quick, 2, 4, figsize=(18, 9.6))
+        axes, lower = grid[0], grid[1]
+        _draw_a_vs_b(lower, runs["A"], versus, params["A"]["K"], params["B"]["K"])
+        lower[3].axis("off")
     norm = Normalize(0, sc.to_h(5.0))
     cmap = plt.cm.viridis
     for ax, name in zip(axes[:3], ("A", "B", "C")):
@@ -61,11 +127,11 @@ def _draw(out_png, runs, params, *, title, quick):
     lines = [params[n]["text"] for n in ("A", "B", "C") if n in params]
     fig.suptitle(title + ("   [quick]" if quick else "") + "\n" + "\n".join(lines), fontsize=8)
     # quick: room for the four-line suptitle and, after (C), its colour bar's labels
-    save(fig, out_png, dpi=130, quick=quick, margins=dict(top=0.6, wspace=1.1))
+    save(fig, out_png, dpi=130, quick=quick, margins=dict(top=0.6, wspace=1.1, hspace=0.9))
     plt.close(fig)
 
 
-def _write_data(path, runs, extra_attrs):
+def _write_data(path, runs, extra_attrs, versus=None):
     import xarray as xr
 
     from chemomech.results import write_atomic
@@ -84,6 +150,16 @@ def _write_data(path, runs, extra_attrs):
     coords.update({f"r_{n}": ds.r.values for n, ds in runs.items() if ds is not None and n != "A"})
     if runs.get("A") is not None:
         coords["R0"] = runs["A"].R0.values
+    if versus is not None:  # row E-G: B at the fitted J_0 and r_b^B/r_b^A - 1 for both J_0
+        dsB = versus["calibrated"][0]
+        coords["tau_B_fit"], coords["r_B_fit"] = dsB.tau.values, dsB.r.values
+        data["r_b_B_fit"] = (("tau_B_fit",), dsB.r_b.values)
+        data["c_surface_B_fit"] = (("tau_B_fit", "r_B_fit"), dsB.c_surface.values)
+        for w, (ds, c) in versus.items():
+            dim = "tau_B" if w == "printed" else "tau_B_fit"
+            data[f"rel_r_b_B_{w}"] = ((dim,), np.array(c["rel_r_b"]),
+                                      {"long_name": f"r_b^B/r_b^A - 1, J_0 = {c['J0']:.4g} ({w})"})
+            extra_attrs = {**extra_attrs, f"J0_B_{w}": c["J0"], f"max_rel_r_b_B_{w}": c["max_rel_r_b"]}
     out = xr.Dataset(data, coords=coords)
     out.attrs.update(extra_attrs)
     write_atomic(out, path)
@@ -107,24 +183,42 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate
     for n in ("B", "C"):
         p = scene_parameters(n)
         params[n] = {"K": p.half_rate, "text": parameter_text(p, n)}
-    _draw(out_dir / "s3.png", runs, params, title="Fig. S3 with the paper's J_0", quick=quick)
+    versus, cal = None, {}
+    if runs["A"] is not None:
+        J, dsB, cal["B"] = calibrate_uptake(out_dir, "B", runs["A"], quick=quick, progress=progress)
+        versus = {"printed": (runs["B"], compare_a_b(runs["A"], runs["B"], PAPER_UPTAKE["B"])),
+                  "calibrated": (dsB, compare_a_b(runs["A"], dsB, J))}
+    _draw(out_dir / "s3.png", runs, params, title="Fig. S3 with the paper's J_0; row 2: A against B at the printed "
+          "and the fitted J_0", quick=quick, versus=versus)
     rb5 = {n: (float(ds.r_b[-1]) if ds is not None else None) for n, ds in runs.items()}
     _write_data(out_dir / "s3.nc", runs, {"description": "Fig. S3 with the paper's J_0 (dimensionless)",
                                           "quick": int(quick), "model_A_available": int(runs["A"] is not None),
-                                          **{f"parameters_{n}": v["text"] for n, v in params.items()}})
+                                          **{f"parameters_{n}": v["text"] for n, v in params.items()}},
+                versus=versus)
     summary = {"r_b_50h": rb5, "model_A_available": runs["A"] is not None}
+    if versus is not None:
+        q0_hs = mp.uptake_rate * scene_parameters("B").depth
+        summary["B_vs_A"] = {w: {k: v for k, v in c.items() if k not in ("tau", "rel_r_b")} | {"Q0_Hs": q0_hs}
+                             for w, (_, c) in versus.items()}
     print("Fig. S3 (paper: A and B nearly identical with J_0 calibrated; C keeps a rich rim, centre ~ t^-1/2)")
     print("  r_b(50 h) in mm: " + ", ".join(f"{n} {2 * v:.3f}" for n, v in rb5.items() if v is not None))
     if runs["A"] is None:
         print("  model A (lagrangian kinematic mode) not available: drawn without it")
+    else:
+        for w, c in summary["B_vs_A"].items():
+            print(f"  A vs B, J_0 = {c['J0']:.4g} ({w}): max |r_b^B/r_b^A - 1| from {10 * c['from_tau']:g} h "
+                  f"{100 * c['max_rel_r_b']:.2f} %, rms {100 * c['rms_rel_r_b']:.2f} % (Q_0 H_s = {c['Q0_Hs']:.3g})")
     if calibrate:
         if runs["A"] is None:
             print("  --calibrate needs model A (lagrangian); skipped")
             return summary
         cal_runs = {"A": runs["A"]}
-        cal = {}
         for n in ("B", "C"):
-            J, ds, info = calibrate_uptake(out_dir, n, runs["A"], quick=quick, progress=progress)
+            if n in cal:    # B: fitted above (cached)
+                J, info = cal[n]["J0_fit"], cal[n]
+                ds = versus["calibrated"][0]
+            else:
+                J, ds, info = calibrate_uptake(out_dir, n, runs["A"], quick=quick, progress=progress)
             cal_runs[n] = ds
             cal[n] = info
             p = info["params"]
