@@ -2,7 +2,7 @@
 
 A seeded, reproducible sample of first-order mutants of each module named by ``--modules``
 (default: the law modules of `chemomech` and `lagrangian/model.py`), ``--per-module`` of each
-(default 7). A mutant is one of
+(default 8). A mutant is one of
 
 * an arithmetic operator swapped: ``+`` <-> ``-``, ``*`` <-> ``/`` (``**`` and ``//`` untouched);
 * a comparison flipped at its boundary: ``<`` <-> ``<=``, ``>`` <-> ``>=``, ``==`` <-> ``!=``;
@@ -42,7 +42,7 @@ counted as not killed.
 
 Usage (long: each mutant runs the core tests, survivors the whole default suite)::
 
-    nice -n 10 python benchmarks/mutation_check.py --seed 31 --per-module 7 --timeout 420
+    nice -n 10 python benchmarks/mutation_check.py --seed 31 --per-module 8 --timeout 420
     python benchmarks/mutation_check.py --list --modules chemomech/growth.py   # the sample, no runs
 """
 
@@ -81,8 +81,21 @@ EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",)}
 #: Survivors judged equivalent: stable key (see `Mutant.key`) -> reason. Hand-kept; a key that no
 #: longer matches a sampled mutant is simply unused.
 EQUIVALENT: dict[str, str] = {
-    "chemomech/mechanics.py::film_stress::zero = np.zeros_like(gamma)::":
-        "placeholder (never matches): equivalent mutants are added here with their reason",
+    "chemomech/plasticity.py::deformation_equivalent_stress::x = np.minimum(a, a ** (1.0 / (n + 1.0)))::"
+    "1.0 -> 1.1 @28":
+        "Newton's start x0 = min(a, a^(1.1/(n+1))) is still >= the root of x + x^(n+1) = a, so the iteration "
+        "still decreases monotonically to the same root (measured: 3e-16 relative over e in [1e-6, 1e3], n 1.5-4)",
+    "chemomech/leading_angle.py::leading_angle::if np.any(zeta >= zmax * (1 - 1e-12)):::>= -> > @19":
+        "differs only at the single float zeta = zmax (1 - 1e-12), the refusal margin's own value",
+    "lagrangian/model.py::ForceBalanceModel::kl, ku = 8, 5::8 -> 9 @13":
+        "a wider band: the builder and the banded solver both read kl, and a band of 9 holds the same matrix",
+    "lagrangian/model.py::ForceBalanceModel.jac::cols = np.arange(max(0, row - self.ku), min(self.n, row + "
+    "self.kl + 1))::- -> + @40":
+        "the held rows (r_0, c_{N-1}) are zero before they are zeroed: Jv[0] = 0 and the rim's 1/cmass is 0",
+    "lagrangian/model.py::ForceBalanceModel.nodal_stretch::Frr[-1] = De[-1] + hb * (De[-1] - De[-2]) / (ha + hb)::"
+    "+ -> - @25":
+        "every caller passes lambda_g, and then the rim value is the free-edge root (closed form, or Newton "
+        "started from max(this, De[-1]) for the compressible law), not the extrapolation",
 }
 
 #: The five mutants issue 31 names (two survivors of every test, three that only slowed the suite):
@@ -369,7 +382,7 @@ def judge(copy: Path, env: dict, module: str, timeout: float, full: bool = True)
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seed", type=int, default=31, help="sample seed (default 31)")
-    ap.add_argument("--per-module", type=int, default=7, help="mutants per module (default 7)")
+    ap.add_argument("--per-module", type=int, default=8, help="mutants per module (default 8)")
     ap.add_argument("--timeout", type=float, default=420.0, help="seconds per mutant, both stages (default 420)")
     ap.add_argument("--modules", nargs="+", default=list(DEFAULT_MODULES), help="modules to mutate (repo-relative)")
     ap.add_argument("--worktree", action="store_true", help="copy the working tree instead of HEAD")

@@ -439,6 +439,11 @@ def test_lagrangian_stress_and_derivatives(name, params, regime):
             lab = model.plastic.update(F / L, T / L, model.history).yielding.astype(int)
         return lab
 
+    if params.wrinkling:   # flat elements keep piola_stress itself (bitwise the flat run until an onset)
+        flat = model._closure(*x, model.regime)[3].phase == 0
+        Sf = piola_stress(*x, params.poisson_ratio)
+        np.testing.assert_array_equal(Srr[flat], Sf[0][flat])
+        np.testing.assert_array_equal(Stt[flat], Sf[1][flat])
     labels = set(np.unique(branch(*x)))
     assert labels == ({0, 1, 2} if params.wrinkling else {0, 1} if model.history is not None else {0})
     for i, nm in enumerate(NAMES):
