@@ -34,8 +34,10 @@ __all__ = ["CLAIMS", "Context", "Verdict", "REPRODUCED", "PARTLY", "CONTRADICTED
 
 REPRODUCED, PARTLY, CONTRADICTED, NOT_ADDRESSED = "reproduced", "partly", "contradicted", "not addressed"
 VERDICTS = (REPRODUCED, PARTLY, CONTRADICTED, NOT_ADDRESSED)
-#: the packages whose source the cached figure numbers depend on
-_SOURCE = ("chemomech", "lagrangian", "eulerian", "nutrient3d", "comparisons")
+#: the solver packages whose source the cached figure numbers depend on (with `_source_names`)
+_SOLVERS = ("chemomech", "lagrangian", "eulerian", "nutrient3d")
+#: modules of `comparisons` that draw no figure: editing them does not change a figure's numbers
+_NOT_FIGURE_CODE = ("__init__", "__main__", "claims", "report", "cli")
 #: the Fig. 4C (authors' script: high friction) and the xi^(2/3)-scaled soft scene (xi = 4)
 _WRINKLE_SCENES = {"xi 36, sigma_c 9": (36.0, 9.0), "xi 4, sigma_c 2.08": (4.0, None)}
 
@@ -82,11 +84,21 @@ def _plain(obj):
     return json.loads(json.dumps(obj, default=_jsonable))
 
 
+def _source_names() -> tuple:
+    """What a figure's numbers depend on: the solvers, every module and subpackage of `comparisons`
+    (its figures, studies, data) but this module, `comparisons.report` and the command line."""
+    here = Path(__file__).parent
+    mods = [f"comparisons.{p.stem}" for p in here.glob("*.py") if p.stem not in _NOT_FIGURE_CODE]
+    subs = [f"comparisons.{p.parent.name}" for p in here.glob("*/__init__.py")]
+    return _SOLVERS + tuple(sorted(mods + subs))
+
+
 def figure_summary(ctx: Context, name: str, **options) -> dict:
     """The numbers ``make`` of figure ``name`` returns, the figure drawn into ``ctx.out`` (cached).
 
     The summary is kept in ``ctx.out/cache/report/NAME-<digest>.json``; the digest covers the
-    figure, ``quick``, the options and the source of the solvers and of `comparisons`. It is used
+    figure, ``quick``, the options and the source of the solvers and of `comparisons` (`_source_names`:
+    not of the claims, the report or the command line, so a changed criterion re-judges cached numbers). It is used
     only while the figure's picture is in ``ctx.out`` and not inside
     `chemomech.results.fresh_cache`. What the figure printed goes to ``ctx.log``.
     """
@@ -94,7 +106,7 @@ def figure_summary(ctx: Context, name: str, **options) -> dict:
 
     from comparisons.figures import make_figure
 
-    stored = full_key({"figure": name, "quick": bool(ctx.quick), "options": options}, _SOURCE)
+    stored = full_key({"figure": name, "quick": bool(ctx.quick), "options": options}, _source_names())
     folder = make_folder(ctx.out / "cache" / "report")
     path = folder / f"{name}-{key_digest(stored)}.json"
     if path.exists() and (ctx.out / f"{name}.png").exists() and not cache_is_fresh():
@@ -243,7 +255,7 @@ def anisotropy_positive(ctx):
         parts.append(f"{label}: min alpha {m:+.2e}")
     return Verdict(REPRODUCED if worst >= -1e-3 else PARTLY if worst >= -0.05 else CONTRADICTED,
                    "; ".join(parts) + " over all saved times and nodes with |sigma_tt| > 1e-6",
-                   "min alpha >= -1e-3: reproduced; >= -0.05: partly", ("s6.png", "s14.png", "fig3.png"))
+                   "min alpha >= -1e-3: reproduced; >= -0.05: partly", ("s6.png", "s14.png"))
 
 
 def rstar_moves_inward(ctx):
@@ -385,6 +397,7 @@ def zigzag_core(ctx):
     from comparisons.analysis import prestress
     from comparisons.wrinkles import pattern_bounds
 
+    figure_summary(ctx, "s12")   # the kymograph of the 36/9 scene, drawn from the same cached runs
     scenes = [(36.0, 9.0), (4.0, _soft_sigma_c())]
     rows, n_ok = [], 0
     for (xi, sc), ds in zip(scenes, _scene_runs(ctx, scenes)):
@@ -405,7 +418,7 @@ def zigzag_core(ctx):
     return Verdict(_grade(n_ok, len(scenes)), "; ".join(rows),
                    "per scene: a zigzag region from the centre inside the stripe annulus, with a lower mean pre-stress "
                    "anisotropy than the stripes. Both scenes: reproduced; one: partly",
-                   ("s12.png", "fig4.png"))
+                   ("s12.png",))
 
 
 def _panel_scene(entry):
@@ -426,58 +439,68 @@ def _fig4_scenes(ctx):
     return got
 
 
-def _onset_story(ds):
-    """Onset place/pattern, and whether the stripes then spread inward (rim-first) or outward (centre-first)."""
-    from comparisons.wrinkles import pattern_bounds, run_onset
+def _fig4_story(ctx, panel, numbers):
+    """Per closure: the onset (fig4's numbers) and how the stripe region moves after it (fig4.nc's boundaries)."""
+    ds = _read(ctx, "fig4")
+    out = {}
+    for c in ("script", "si"):
+        o = numbers.get(c)
+        if not isinstance(o, dict) or o.get("onset_tau") is None:
+            out[c] = None
+            continue
+        sel = dict(scene=panel, closure=c)
+        tau = ds.tau.values
+        rb = ds.r_b.sel(**sel).values
+        after = tau >= o["onset_tau"] - 1e-9
+        inner = ds.wrinkled_inner.sel(**sel).values[after] / rb[after]
+        outer = ds.wrinkled_outer.sel(**sel).values[after] / rb[after]
+        first = lambda a: a[np.isfinite(a)][0] if np.isfinite(a).any() else math.nan
+        out[c] = dict(o, reaches_centre=bool(np.nanmin(inner) == 0.0) if np.isfinite(inner).any() else False,
+                      inward=bool(np.isfinite(inner).any() and np.nanmin(inner) < first(inner) - 0.05),
+                      outward=bool(np.isfinite(outer).any() and np.nanmax(outer) > first(outer) + 0.05))
+    return out
 
-    on = run_onset(ds)
-    if on is None:
-        return None
-    b = pattern_bounds(ds)
-    k = on["index"]
-    rb = ds.r_b.values
-    inner, outer = b["wrinkled_inner"][k:] / rb[k:], b["wrinkled_outer"][k:] / rb[k:]
-    return dict(on, inward=bool(np.nanmin(inner) < inner[0] - 0.05 or inner[0] == 0.0),
-                reaches_centre=bool(np.nanmin(inner) == 0.0), outward=bool(np.nanmax(outer) > outer[0] + 0.05))
+
+def _fig4_claim(ctx, panel, tests_of, criterion):
+    scenes = _fig4_scenes(ctx)
+    if scenes is None:
+        return Verdict(NOT_ADDRESSED + " (fig4 does not give C = soft, D = stiff panels with (xi, sigma_c))", "-",
+                       "-", ("fig4.png",))
+    numbers = figure_summary(ctx, "fig4")[panel]
+    xi, sc = scenes[panel]
+    rows, n_ok, n = [], 0, 0
+    for c, o in _fig4_story(ctx, panel, numbers).items():
+        if o is None:
+            rows.append(f"closure {c}: no wrinkles by 60 h")
+            n += 3
+            continue
+        tests = tests_of(o)
+        n_ok += _passed(tests)
+        n += len(tests)
+        zz = f"{_h(o['zigzag_tau']):.1f} h at r/r_b {o['zigzag_r_over_rb']:.2f}" if math.isfinite(
+            o["zigzag_tau"]) else "never"
+        rows.append(f"closure {c}: first wrinkles {_h(o['onset_tau']):.1f} h at r/r_b {o['onset_r_over_rb']:.2f}, "
+                    f"stripes reach the centre {o['reaches_centre']}, spread outward {o['outward']}, zigzag {zz}")
+    return Verdict(_grade(n_ok, n), f"panel {panel}, xi {xi:.3g}, sigma_c {sc:.3g}: " + "; ".join(rows)
+                   + f"; {n_ok} of {n} tests hold", criterion, ("fig4.png",))
 
 
 def fig4_soft(ctx):
-    scenes = _fig4_scenes(ctx)
-    if scenes is None:
-        return Verdict(NOT_ADDRESSED + " (fig4 does not give C = soft, D = stiff panels with (xi, sigma_c))", "-",
-                       "-", ("fig4.png",))
-    xi, sc = scenes["C"]
-    o = _onset_story(_scene_runs(ctx, [(xi, sc)])[0])
-    if o is None:
-        return Verdict(CONTRADICTED, f"xi {xi:g}, sigma_c {sc:.3g}: no wrinkles by 60 h", "-", ("fig4.png",))
-    tests = (o["r_over_rb"] >= 0.8, o["inward"] and o["reaches_centre"],
-             math.isfinite(o["zigzag_tau"]) and o["zigzag_tau"] > o["tau"] and o["zigzag_r_over_rb"] < 0.5)
-    return Verdict(_grade(_passed(tests), 3),
-                   f"panel C xi {xi:g}, sigma_c {sc:.3g}: first wrinkles at {_h(o['tau']):.1f} h, r/r_b "
-                   f"{o['r_over_rb']:.2f}; stripes reach the centre: {o['reaches_centre']}; zigzag from "
-                   f"{_h(o['zigzag_tau']):.1f} h at r/r_b {o['zigzag_r_over_rb']:.2f}",
-                   "three tests: onset at r/r_b >= 0.8 ('near the outer edge'); the stripe region then reaches the "
-                   "centre; zigzags later, in the core (r/r_b < 0.5). All: reproduced", ("fig4.png",))
+    return _fig4_claim(
+        ctx, "C", lambda o: (o["onset_r_over_rb"] >= 0.8, o["reaches_centre"],
+                             math.isfinite(o["zigzag_tau"]) and o["zigzag_tau"] > o["onset_tau"]
+                             and o["zigzag_r_over_rb"] < 0.5),
+        "per closure, three tests: onset at r/r_b >= 0.8 ('near the outer edge'); the stripe region then reaches the "
+        "centre; zigzags later, in the core (r/r_b < 0.5). All: reproduced")
 
 
 def fig4_stiff(ctx):
-    scenes = _fig4_scenes(ctx)
-    if scenes is None:
-        return Verdict(NOT_ADDRESSED + " (fig4 does not give C = soft, D = stiff panels with (xi, sigma_c))", "-",
-                       "-", ("fig4.png",))
-    xi, sc = scenes["D"]
-    o = _onset_story(_scene_runs(ctx, [(xi, sc)])[0])
-    if o is None:
-        return Verdict(CONTRADICTED, f"xi {xi:g}, sigma_c {sc:.3g}: no wrinkles by 60 h", "-", ("fig4.png",))
-    tests = (o["r_over_rb"] < 0.5, o["outward"],
-             math.isfinite(o["zigzag_tau"]) and o["zigzag_tau"] - o["tau"] <= 0.2 and o["zigzag_r_over_rb"] < 0.5)
-    return Verdict(_grade(_passed(tests), 3),
-                   f"panel D xi {xi:g}, sigma_c {sc:.3g}: first wrinkles at {_h(o['tau']):.1f} h, r/r_b "
-                   f"{o['r_over_rb']:.2f}; stripes spread outward: {o['outward']}; zigzag from "
-                   f"{_h(o['zigzag_tau']):.1f} h at r/r_b {o['zigzag_r_over_rb']:.2f}",
-                   "three tests: onset at r/r_b < 0.5 ('in the center'); the stripe region's outer edge then moves "
-                   "out by > 0.05 r_b; zigzags in the core within 2 h of the onset ('simultaneously'). All: reproduced",
-                   ("fig4.png",))
+    return _fig4_claim(
+        ctx, "D", lambda o: (o["onset_r_over_rb"] < 0.5, o["outward"],
+                             math.isfinite(o["zigzag_tau"]) and o["zigzag_tau"] - o["onset_tau"] <= 0.2
+                             and o["zigzag_r_over_rb"] < 0.5),
+        "per closure, three tests: onset at r/r_b < 0.5 ('in the center'); the stripe region's outer edge then moves "
+        "out by > 0.05 r_b; zigzags in the core within 2 h of the onset ('simultaneously'). All: reproduced")
 
 
 def morphology_switch(ctx):
