@@ -140,7 +140,7 @@ def test_wrinkled_run_is_the_same_through_the_cli_the_api_and_the_sweep_runner(t
     cli.close()
 
 
-# --- the figures in quick mode, in one folder so that fig4, s11 and s12 share their runs ---
+# --- the figures in quick mode, in one folder so that s11 and s12 share their runs ---
 
 @pytest.fixture(scope="module")
 def figdir(tmp_path_factory):
@@ -158,16 +158,24 @@ def _make(name, figdir, capsys):
 
 
 def test_fig4_quick(figdir, capsys):
+    """C soft, D stiff (sigma_c by xi^(2/3) from C's, fitted to the 0.4 % onset), and the script's scene."""
     out, text = _make("fig4", figdir, capsys)
-    assert "closure: authors' script" in text and "r_b at 30/45/60 h" in text
-    for scene, (t_on, rb60) in {"4C": (2.528, 6.766), "4D": (0.977, 8.395)}.items():
+    assert "closure: authors' script" in text and "r_b at 30/45/60 h" in text and "refinement" in text
+    sc = out["scenes"]
+    assert sc["C"]["friction"] < sc["D"]["friction"] == 20.0 and (sc["script"]["friction"], sc["script"]["critical_stress"]) == (36.0, 9.0)
+    assert sc["D"]["critical_stress"] / sc["C"]["critical_stress"] == pytest.approx(
+        (sc["D"]["friction"] / sc["C"]["friction"]) ** (2 / 3), rel=1e-12)
+    for c in ("script", "si"):
+        # the wrinkled runs of C wrinkle first at the 0.4 % data's onset (32.5 h), within one quick save
+        assert out["C"][c]["onset_tau"] == pytest.approx(3.25, abs=0.05)
+        assert out["C"][c]["onset_place"] == "rim" and out["script"][c]["onset_place"] == "centre"
+        assert out["script"][c]["onset_pattern"] == "zigzag"
+    for scene in ("C", "D", "script"):
         n = out[scene]
         assert n["si"]["r_b"][2] < n["script"]["r_b"][2] < n["flat"]["r_b"][2]
-        assert n["script"]["r_b"][2] == pytest.approx(rb60, rel=0.02)          # 41 nodes against 101
-        assert n["onset_flat"]["tau"] == pytest.approx(t_on, abs=0.02)
-        assert n["onset_flat"]["place"] == n["script"]["onset_place"] == n["si"]["onset_place"] == "centre"
     ds = xr.open_dataset(figdir / "fig4.nc")
-    assert ds.amplitude.sizes["closure"] == 2 and np.isnan(ds.amplitude.values).any()
+    assert list(ds.scene.values) == ["C", "D", "script"] and ds.amplitude.sizes["closure"] == 2
+    assert np.isnan(ds.amplitude.values).any()
     ds.close()
 
 

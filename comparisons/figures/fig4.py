@@ -1,15 +1,28 @@
-"""Main Fig. 4C-D: wrinkle kymographs over (r, t), coloured by A~ and S~, for xi = 36 and xi = 4, both closures.
+"""Main Fig. 4C-D as the paper's text reads: C soft, low-friction agar; D stiff agar; beside them the published script's scene.
 
-C: xi = 36, sigma_c = 9 (the published script's own parameters); D: a softer agar,
-xi = 4, with sigma_c scaled like xi^(2/3): sigma_c = 9 (4/36)^(2/3) = 2.08 (docs/model.md
-section 9.4). tau 0-6 (0-60 h), other parameters the defaults. The top row uses the
-closure of the authors' published script (the one that made the paper's figure), the
-bottom row the SI-derived closure (docs/model.md sections 9.1-9.3). Each (r, t) bin is
-coloured by (A~, S~) with one 2D code (key inset; A~ in each closure's own normalisation),
-grey where flat, white outside the biofilm; curves: the edge, the outer (and inner) boundary
-of the stripe region and the outer boundary of the zigzag region. Printed: r_b at 30, 45,
-60 h with each closure and without wrinkling, and the onset time and place (from the flat
-run, exact, and from each wrinkled run) and the first pattern.
+The paper's text (main, wrinkle section): on low-concentration agar (small friction) "radial
+wrinkles initiate near the outer edge, then propagate inward" (Fig. 4C); on high-concentration
+agar (large friction) they "initiate in the center and expand outward" (Fig. 4D). The caption:
+sigma_c of C "is chosen such that the wrinkling instability occurs at a time similar to that in
+experiment", sigma_c of D "is then inferred" by sigma_c ~ (G_s/G_b)^(2/3) ~ xi^(2/3). The panels'
+numbers are not published; here they follow that recipe with frictions from the data
+(`comparisons.switch`, docs/model.md section 9):
+
+* D (stiff, 0.7 % agar): xi = 20, the paper's fit on 0.7 % agar;
+* C (soft, 0.4 % agar): xi = 20 x 0.159 = 3.19, the ratio of eta v_b at 0.4 and 0.7 % from a power
+  law through the leading-angle data at 0.6 and 0.8 % (`comparisons.switch.friction_ratios`);
+  sigma_c fitted so that the first wrinkles come at the 0.4 % data's onset, 32.5 h (exact from the
+  flat run: the running maximum of max_R |s0_tt| there);
+* D's sigma_c = C's x (20/3.19)^(2/3);
+* right: the authors' script defaults, xi = 36, sigma_c = 9 (high friction).
+
+Top row: the closure of the authors' script, bottom row the SI-derived one (docs/model.md
+sections 9.1-9.3). Each (r, t) bin is coloured by (A~, S~) with one 2D code (key inset), grey
+where flat, white outside the biofilm; curves: the edge, the stripe region's outer (and inner)
+boundary, the zigzag region's outer boundary; a star at the first wrinkles. Runs at
+`comparisons.wrinkles.FIGURE_NUMERICS`; printed: each panel's (xi, sigma_c) and how it was
+chosen, r_b at 30/45/60 h, the onsets, and the refinement (nodes doubled, rtol / 10) of every
+panel's pattern boundaries. `biofilm figure switch` asks where such a pair exists at all.
 """
 
 from __future__ import annotations
@@ -24,19 +37,26 @@ TIMES_H = (30.0, 45.0, 60.0)
 CLOSURES = ("script", "si")
 CLOSURE_TEXT = {"script": "closure: authors' script", "si": "closure: SI-derived"}
 R_BINS = 160
+#: the scenes' order in the figure
+ORDER = ("C", "D", "script")
+#: the friction family of the panels (`comparisons.switch.AGAR_07`)
+FAMILY = "paper"
+#: the cache folder shared with `comparisons.figures.switch`
+CACHE = "wrinkle-figures"
 
 
 def scene_label(scene):
+    """Title of one of `comparisons.wrinkles.SCENES` (the first fig4's scenes, drawn by s11 and s12)."""
     from comparisons.wrinkles import SCENES
 
     xi, sc = SCENES[scene]["friction"], SCENES[scene]["critical_stress"]
     if scene == "4D":
-        return f"D: xi = {xi:g}, sigma_c = 9 (4/36)^(2/3) = {sc:.2f}"
-    return f"C: xi = {xi:g}, sigma_c = {sc:g}"
+        return f"xi = {xi:g}, sigma_c = 9 (4/36)^(2/3) = {sc:.2f} (centre-first)"
+    return f"xi = {xi:g}, sigma_c = {sc:g} (the authors' script defaults: high friction)"
 
 
 def runs(out_dir, *, quick=False, progress=False, scheduler=None):
-    """{scene: {'flat'|'script'|'si': Dataset}} of main Fig. 4C/4D, cached in ``out_dir/cache/wrinkle-scenes``."""
+    """{scene: {'flat'|'script'|'si': Dataset}} of `comparisons.wrinkles.SCENES` (s11, s12), cached in ``out_dir/cache/wrinkle-scenes``."""
     from comparisons.wrinkles import SCENES, scene_runs
 
     todo = []
@@ -49,6 +69,75 @@ def runs(out_dir, *, quick=False, progress=False, scheduler=None):
     for (scene, kind, _), ds in zip(todo, got):
         out.setdefault(scene, {})[kind] = ds
     return out
+
+
+def scenes(out_dir, *, quick=False, progress=False, scheduler=None):
+    """The three panels' scenes: {name: dict(friction, critical_stress, uptake_rate, label, how)}.
+
+    C and D from `comparisons.switch.literal` on the two flat runs (cached in ``out_dir/cache/CACHE``).
+    """
+    from comparisons.switch import agar_frictions, data_onsets, friction_ratios, literal
+    from comparisons.wrinkles import FIGURE_NUMERICS, REFERENCE, figure_series
+
+    f = agar_frictions()[FAMILY]
+    q, xi_h, xi_s = f["uptake_rate"], f["hard"], f["soft"]
+    soft, hard = figure_series(Path(out_dir) / "cache" / CACHE, [(xi_s, q), (xi_h, q)], FIGURE_NUMERICS[bool(quick)],
+                               progress=progress, scheduler=scheduler)
+    data = data_onsets()
+    lit = literal(soft, xi_s, hard, xi_h, data)
+    r = friction_ratios()
+    sc_s, sc_h = lit["soft"]["sigma_c"], lit["hard"]["sigma_c"]
+    return {
+        "C": dict(friction=xi_s, critical_stress=sc_s, uptake_rate=q,
+                  label=f"C (soft, 0.4 %): xi = {xi_s:.3g}, sigma_c = {sc_s:.3g}",
+                  how=f"xi = {xi_h:g} x {r['leading_angle']:.3f} (eta v_b ratio 0.4/0.7 % from the leading-angle data); "
+                      f"sigma_c fitted: first wrinkles at {data['0.4']['t_h']:g} h (0.4 % data)"),
+        "D": dict(friction=xi_h, critical_stress=sc_h, uptake_rate=q,
+                  label=f"D (stiff, 0.7 %): xi = {xi_h:g}, sigma_c = {sc_h:.3g}",
+                  how=f"xi = {xi_h:g} (the paper's fit on 0.7 % agar); sigma_c = {sc_s:.3g} ({xi_h:g}/{xi_s:.3g})^(2/3)"),
+        "script": dict(friction=REFERENCE[0], critical_stress=REFERENCE[1], uptake_rate=2.0,
+                       label=f"the authors' script defaults: high friction, xi = {REFERENCE[0]:g}, sigma_c = {REFERENCE[1]:g}",
+                       how="the published FEniCS script's parameters (biofilm_morphogenesis_circle_CLEANED.py)"),
+    }
+
+
+def scene_sets(out_dir, scene_dict, numerics, *, progress=False, scheduler=None):
+    """{scene: {'flat'|'script'|'si': Dataset}} of ``scene_dict`` at ``numerics``, cached in ``out_dir/cache/CACHE``."""
+    from comparisons.wrinkles import figure_runs
+
+    todo = []
+    for name, kw in scene_dict.items():
+        xi, sc, q = kw["friction"], kw["critical_stress"], kw["uptake_rate"]
+        todo += [(name, "flat", (xi, math.inf, "script", q))] + [(name, c, (xi, sc, c, q)) for c in CLOSURES]
+    got = figure_runs(Path(out_dir) / "cache" / CACHE, [t[2] for t in todo], numerics, progress=progress,
+                      scheduler=scheduler)
+    out = {}
+    for (name, kind, _), ds in zip(todo, got):
+        out.setdefault(name, {})[kind] = ds
+    return out
+
+
+def refinement(out_dir, scene_dict, sets, numerics, *, closures=CLOSURES, progress=False, scheduler=None):
+    """`comparisons.wrinkles.boundary_differences` of the wrinkled runs of ``scene_dict`` against nodes doubled and rtol / 10.
+
+    Returns {(scene, closure, 'nodes'|'rtol'): dict} and the worst boundary difference (r/r_b).
+    """
+    from comparisons.wrinkles import boundary_differences, figure_runs, finer
+
+    keys, todo = [], []
+    for which in ("nodes", "rtol"):
+        for name, kw in scene_dict.items():
+            for c in closures:
+                keys.append((name, c, which))
+                todo.append((kw["friction"], kw["critical_stress"], c, kw["uptake_rate"]))
+    fine = {}
+    for which in ("nodes", "rtol"):
+        sel = [i for i, k in enumerate(keys) if k[2] == which]
+        got = figure_runs(Path(out_dir) / "cache" / CACHE, [todo[i] for i in sel], finer(numerics, which),
+                          progress=progress, scheduler=scheduler)
+        fine.update({keys[i]: ds for i, ds in zip(sel, got)})
+    out = {k: boundary_differences(sets[k[0]][k[1]], ds) for k, ds in fine.items()}
+    return out, max(d["boundaries"] for d in out.values())
 
 
 def scene_numbers(sets, sc):
@@ -65,9 +154,10 @@ def scene_numbers(sets, sc):
            "onset_flat": {"tau": float(short["tau"][0]), "r_over_rb": float(short["r_over_rb"][0]),
                           "place": place_name(float(short["r_over_rb"][0])),
                           "pattern": "zigzag" if short["zigzag"][0] else "stripes"}}
+    nan = float("nan")
     for c in CLOSURES:
         ds = sets[c]
-        on = run_onset(ds)
+        on = run_onset(ds) or dict(tau=nan, r_over_rb=nan, zigzag=False, zigzag_tau=nan, zigzag_r_over_rb=nan)
         out[c] = {"r_b": [float(np.interp(t, ds.tau.values, ds.r_b.values)) for t in taus],
                   "onset_tau": on["tau"], "onset_r_over_rb": on["r_over_rb"], "onset_place": place_name(on["r_over_rb"]),
                   "onset_pattern": "zigzag" if on["zigzag"] else "stripes", "zigzag_tau": on["zigzag_tau"],
@@ -111,7 +201,7 @@ def draw_kymograph(ax, ds, r_edges_mm, amax, *, title, key=True, onset=None):
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    """Draw Fig. 4C-D into ``out_dir/fig4.png`` with the data in ``out_dir/fig4.nc``; returns the numbers."""
+    """Draw Fig. 4C-D and the script's scene into ``out_dir/fig4.png``, data ``out_dir/fig4.nc``; returns the numbers."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -121,62 +211,76 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech import Scales
     from chemomech.results import write_atomic
-    from comparisons.wrinkles import SCENES, pattern_bounds, run_onset
+    from comparisons.wrinkles import FIGURE_NUMERICS, pattern_bounds, run_onset
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     s = Scales()
-    sets = runs(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
-    numbers = {sc: scene_numbers(sets[sc], SCENES[sc]["critical_stress"]) for sc in SCENES}
-    r_max = max(float(s.to_mm(sets[sc][c].r_b.max())) for sc in SCENES for c in CLOSURES)
+    sch = opts.get("scheduler")
+    num = FIGURE_NUMERICS[bool(quick)]
+    sd = scenes(out_dir, quick=quick, progress=progress, scheduler=sch)
+    sets = scene_sets(out_dir, sd, num, progress=progress, scheduler=sch)
+    # quick: one sample run (C, script closure); full: every panel run
+    ref, worst = refinement(out_dir, {"C": sd["C"]} if quick else sd, sets, num,
+                            closures=("script",) if quick else CLOSURES, progress=progress, scheduler=sch)
+    numbers = {name: scene_numbers(sets[name], sd[name]["critical_stress"]) for name in ORDER}
+    r_max = max(float(s.to_mm(sets[n][c].r_b.max())) for n in ORDER for c in CLOSURES)
     r_edges = np.linspace(0.0, 1.02 * r_max, R_BINS + 1)
 
-    fig, axes = subplots(quick, 2, 2, figsize=(13, 11))
+    fig, axes = subplots(quick, 2, 3, figsize=(19, 11))
     data = {}
-    for j, scene in enumerate(SCENES):
+    for j, name in enumerate(ORDER):
         for i, c in enumerate(CLOSURES):
-            ds = sets[scene][c]
-            amax = float(np.nanmax(ds.amplitude.values))
-            A, S = draw_kymograph(axes[i, j], ds, r_edges, amax, onset=run_onset(ds),
-                                  title=f"{scene_label(scene)}\n{CLOSURE_TEXT[c]}")
-            b = pattern_bounds(ds)
-            data[(scene, c)] = (A, S, ds.r_b.values, b)
+            ds = sets[name][c]
+            on = run_onset(ds)
+            amax = float(np.nanmax(ds.amplitude.values)) if on else 1.0
+            A, S = draw_kymograph(axes[i, j], ds, r_edges, max(amax, 1e-12), onset=on,
+                                  title=f"{sd[name]['label']}\n{CLOSURE_TEXT[c]}")
+            data[(name, c)] = (A, S, ds.r_b.values, pattern_bounds(ds))
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
-    fig.suptitle("Main Fig. 4C-D: wrinkle kymographs, colour = (A~, S~) (grey: flat, white: outside the biofilm)"
-                 + ("   [quick]" if quick else ""), fontsize=11)
+    fig.suptitle("Main Fig. 4C-D as the text reads (C soft agar, D stiff agar; sigma_c of D by xi^(2/3)) and the "
+                 "script's scene; colour = (A~, S~), grey: flat" + ("   [quick]" if quick else ""), fontsize=11)
     save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(hspace=1.05))
     plt.close(fig)
 
-    scenes, closures = list(SCENES), list(CLOSURES)
-    arr = lambda key: np.array([[data[(sc, c)][key] for c in closures] for sc in scenes])
-    bnd = lambda key: np.array([[data[(sc, c)][3][key] for c in closures] for sc in scenes])
-    tau = sets[scenes[0]]["script"].tau.values
+    order = list(ORDER)
+    arr = lambda key: np.array([[data[(sc, c)][key] for c in CLOSURES] for sc in order])
+    bnd = lambda key: np.array([[data[(sc, c)][3][key] for c in CLOSURES] for sc in order])
+    tau = sets[order[0]]["script"].tau.values
     ds_out = xr.Dataset(
         {"amplitude": (("scene", "closure", "tau", "r"), arr(0), {"long_name": "A~ binned (nan: outside)"}),
          "shape": (("scene", "closure", "tau", "r"), arr(1), {"long_name": "S~ binned (nan: outside)"}),
          "r_b": (("scene", "closure", "tau"), arr(2), {"units": "R_b0 = 2 mm"}),
-         "r_b_flat": (("scene", "tau"), np.array([sets[sc]["flat"].r_b.values for sc in scenes]),
+         "r_b_flat": (("scene", "tau"), np.array([sets[sc]["flat"].r_b.values for sc in order]),
                       {"units": "R_b0 = 2 mm", "long_name": "edge without wrinkling"}),
          **{k: (("scene", "closure", "tau"), bnd(k), {"units": "R_b0 = 2 mm"})
             for k in ("wrinkled_outer", "wrinkled_inner", "zigzag_outer")}},
-        coords={"scene": scenes, "closure": closures, "tau": tau,
+        coords={"scene": order, "closure": list(CLOSURES), "tau": tau,
                 "r": 0.5 * (s.from_mm(r_edges[1:]) + s.from_mm(r_edges[:-1])),
-                "friction": ("scene", [SCENES[sc]["friction"] for sc in scenes]),
-                "critical_stress": ("scene", [SCENES[sc]["critical_stress"] for sc in scenes])})
-    ds_out.attrs.update(description="main Fig. 4C-D kymographs; dimensionless (R_b0 = 2 mm, tau_0 = 10 h)",
-                        quick=int(quick), closures="script: the authors' published script; si: SI-derived")
+                "friction": ("scene", [sd[sc]["friction"] for sc in order]),
+                "critical_stress": ("scene", [sd[sc]["critical_stress"] for sc in order]),
+                "uptake_rate": ("scene", [sd[sc]["uptake_rate"] for sc in order])})
+    ds_out.attrs.update(description="main Fig. 4C-D kymographs (C soft, D stiff) and the script's scene; "
+                                    "dimensionless (R_b0 = 2 mm, tau_0 = 10 h)",
+                        quick=int(quick), closures="script: the authors' published script; si: SI-derived",
+                        how_chosen="; ".join(f"{n}: {sd[n]['how']}" for n in order),
+                        numerics=str(num), refinement_worst_boundary_r_over_rb=worst)
     write_atomic(ds_out, out_dir / f"{NAME}.nc")
 
-    print(f"{NAME}: main Fig. 4C-D, tau 0-6 (0-60 h)" + (" [quick]" if quick else ""))
-    for scene in scenes:
-        n = numbers[scene]
-        print(f"  {scene_label(scene)}")
+    print(f"{NAME}: main Fig. 4C-D as the paper's text reads, tau 0-6 (0-60 h), {num['nodes']} nodes, "
+          f"rtol {num['rtol']:g}" + (" [quick]" if quick else ""))
+    for name in order:
+        n = numbers[name]
+        print(f"  {sd[name]['label']}\n    chosen: {sd[name]['how']}")
         for kind in ("script", "si", "flat"):
             rb = n[kind]["r_b"]
             lab = {"script": "closure: authors' script", "si": "closure: SI-derived", "flat": "without wrinkling"}[kind]
             print(f"    r_b at 30/45/60 h = {rb[0]:.3f}/{rb[1]:.3f}/{rb[2]:.3f} R_b0"
                   f" = {s.to_mm(rb[0]):.2f}/{s.to_mm(rb[1]):.2f}/{s.to_mm(rb[2]):.2f} mm  ({lab})")
         o = n["onset_flat"]
+        if not math.isfinite(o["tau"]):
+            print("    no wrinkles by 60 h")
+            continue
         print(f"    onset from the flat run: tau = {o['tau']:.3f} ({s.to_h(o['tau']):.1f} h) at r/r_b = "
               f"{o['r_over_rb']:.2f} ({o['place']}), first pattern {o['pattern']}")
         for c in CLOSURES:
@@ -184,6 +288,18 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             print(f"    {CLOSURE_TEXT[c]}: onset tau = {w['onset_tau']:.3f} ({s.to_h(w['onset_tau']):.1f} h) at "
                   f"r/r_b = {w['onset_r_over_rb']:.2f} ({w['onset_place']}), {w['onset_pattern']}; zigzag from "
                   f"tau = {w['zigzag_tau']:.3f} ({s.to_h(w['zigzag_tau']):.1f} h) at r/r_b = {w['zigzag_r_over_rb']:.2f}")
+    print(f"  refinement ({'the C scene, script closure' if quick else 'each panel run'} against nodes {num['nodes']} -> {2 * num['nodes'] - 1} and rtol "
+          f"{num['rtol']:g} -> {num['rtol'] / 10:g}): largest change of a pattern boundary (r/r_b), of r_b (rel.), "
+          "of the onset time (tau), saves where a region appears in one run only")
+    for (name, c, which), d in ref.items():
+        print(f"    {name:6s} {c:6s} {which:5s}: boundaries {d['boundaries']:.2g}, r_b {d['r_b']:.2g}, "
+              f"onset {d['onset_tau']:.2g}, presence {d['presence']}")
+    print(f"  worst boundary change {worst:.3g} r_b (target <= 0.01)")
+    numbers["scenes"] = {n: dict(friction=sd[n]["friction"], critical_stress=sd[n]["critical_stress"],
+                                 uptake_rate=sd[n]["uptake_rate"], how=sd[n]["how"]) for n in order}
+    for n in order:                                  # each panel's numbers carry its (xi, sigma_c) too
+        numbers[n].update(numbers["scenes"][n])
+    numbers["refinement_worst"] = worst
     return numbers
 
 
