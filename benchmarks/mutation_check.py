@@ -76,7 +76,16 @@ DEFAULT_MODULES = ("chemomech/mechanics.py", "chemomech/plasticity.py", "chemome
 #: Core tests, run first (stage 1); the default suite follows (stage 2).
 CORE_TESTS = ("tests/test_law_derivatives.py", "tests/test_chemomech_mechanics.py", "tests/test_plasticity.py",
               "tests/test_chemomech_wrinkling.py", "tests/test_chemomech_core.py", "tests/test_chemomech_kernels.py")
-EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",)}
+#: tests run in stage 1 for a module besides the core ones (where the module's own checks live)
+EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",),
+              "chemomech/errors.py": ("tests/test_bad_input.py", "tests/test_bad_input_round2.py"),
+              "chemomech/parameters.py": ("tests/test_bad_input.py", "tests/test_scene_checks.py"),
+              "chemomech/limits.py": ("tests/test_bad_input_round2.py",),
+              "chemomech/scene.py": ("tests/test_scene_checks.py", "tests/test_scene_rule.py"),
+              "chemomech/results.py": ("tests/test_merge.py", "tests/test_cache.py")}
+#: the other modules of chemomech (infrastructure: errors, limits, parameter sets, results, scenes)
+OTHER_CHEMOMECH = ("chemomech/errors.py", "chemomech/parameters.py", "chemomech/limits.py", "chemomech/scene.py",
+                   "chemomech/results.py", "chemomech/progress.py")
 
 #: Survivors judged equivalent: stable key (see `Mutant.key`) -> reason. Hand-kept; a key that no
 #: longer matches a sampled mutant is simply unused.

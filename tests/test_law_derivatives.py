@@ -131,6 +131,16 @@ def test_kinematics_fields_are_their_definitions():
     np.testing.assert_allclose(k.Je * lam * lam, Frr * Ftt, rtol=1e-15)
 
 
+def test_anisotropy_is_its_formula():
+    """alpha = (s_tt - s_rr)/(s_tt + s_rr): -1, -3 gives 1/2; 0 where both vanish."""
+    from chemomech import anisotropy
+
+    np.testing.assert_allclose(anisotropy([-1.0, -3.0, -2.0, 0.0], [-3.0, -1.0, -2.0, 0.0]), [0.5, -0.5, 0.0, 0.0],
+                               rtol=1e-15)
+    srr, stt, _ = _prestress(n=50, seed=14)
+    np.testing.assert_allclose(anisotropy(srr, stt), (stt - srr) / (stt + srr), rtol=1e-14)
+
+
 # ------------------------------------------------------------------ closures
 def _prestress(n=3000, seed=4):
     """Flat pre-stresses of incompressible films: flat, stripes and zigzag with sigma_c = 0.5."""
@@ -452,3 +462,39 @@ def test_lagrangian_stress_and_derivatives(name, params, regime):
         for k, key in enumerate(("rr_", "tt_", "q_")):
             exact = d.get(key + nm, 0.0)   # q = 1 without wrinkling
             assert_derivative(exact, Dh[k], Dh2[k], ok, err_msg=f"{name} {key}{nm}")
+
+
+# ------------------------------------------------------------------ the mutation check's mutator (benchmarks/)
+def _mutation_check():
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "mutation_check.py"
+    spec = importlib.util.spec_from_file_location("mutation_check", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("mutation_check", mod)   # its dataclass looks its module up there
+    spec.loader.exec_module(sys.modules["mutation_check"])
+    return sys.modules["mutation_check"]
+
+
+def test_mutation_check_sample_is_reproducible_and_each_mutant_changes_one_token():
+    import ast
+
+    mc = _mutation_check()
+    a = mc.sample(["chemomech/growth.py", "chemomech/mechanics.py"], 5, seed=3)
+    b = mc.sample(["chemomech/growth.py", "chemomech/mechanics.py"], 5, seed=3)
+    assert [m.key for m in a] == [m.key for m in b] and len(a) == 10
+    assert [m.key for m in mc.sample(["chemomech/mechanics.py"], 5, seed=4)] != [m.key for m in a[5:]]
+    for m in a + mc.issue_mutants():
+        text = (mc.ROOT / m.path).read_text()
+        new = m.apply(text)
+        ast.parse(new)
+        old_lines, new_lines = text.split("\n"), new.split("\n")
+        diff = [i for i, (x, y) in enumerate(zip(old_lines, new_lines)) if x != y]
+        assert diff == [m.line - 1] and len(old_lines) == len(new_lines)
+        o, n = old_lines[m.line - 1].encode(), new_lines[m.line - 1].encode()
+        assert o[m.col:m.end_col] == m.old.encode() and n[m.col:m.col + len(m.new.encode())] == m.new.encode()
+        assert n[:m.col] == o[:m.col] and n[m.col + len(m.new.encode()):] == o[m.end_col:]
+    kinds = {m.kind for m in mc.candidates("chemomech/plasticity.py", (mc.ROOT / "chemomech/plasticity.py").read_text())}
+    assert kinds == {"binop", "compare", "constant"}
