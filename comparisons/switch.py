@@ -257,11 +257,12 @@ def verdict(literal_result, windows, lags=()):
     why = (f"literal recipe: soft at r/r_b {s['r_over_rb']:.2f} ({s['tau'] * 10:.1f} h), stiff "
            + (f"at r/r_b {h['r_over_rb']:.2f} ({h['tau'] * 10:.1f} h)" if math.isfinite(h["tau"]) else "not wrinkled by 60 h")
            + "; data: soft 0.87 r_b at 32.5 h, stiff 0.38 r_b at 16.25 h")
-    lags = [x for x in lags if math.isfinite(x)]
+    lags = [x[0] for x in lags if math.isfinite(x[0])]
     if some:
         order = ("; in none of them does the soft agar wrinkle later (largest lag soft - stiff "
                  f"{max(lags) * 10:.1f} h)" if lags and max(lags) <= 0 else
-                 (f"; the soft agar wrinkles later somewhere in them (up to {max(lags) * 10:.1f} h)" if lags else ""))
+                 (f"; the soft agar wrinkles later somewhere in them, by up to {max(lags) * 10:.1f} h (data: "
+                  "16.25 h)" if lags else ""))
         return "partly", why + f"; a k window with soft rim-first and stiff centre-first exists for {len(some)} of the xi pairs" + order
     return "contradicted", why + "; no k puts the soft agar at the rim and the stiff one at the centre"
 
@@ -300,14 +301,16 @@ def study(cache_dir, *, quick=False, progress=False, scheduler=None, ratios=RATI
 
 
 def lag(soft, xi_s, hard, xi_h, w, n=201):
-    """The largest onset lag tau_soft - tau_stiff over k in the window ``w`` (n log-spaced k); nan if no window.
+    """The largest onset lag tau_soft - tau_stiff over k in the window ``w`` (n log-spaced k) and its k; nan if no window.
 
     The data's order (the soft agar later: 32.5 h against 16.25 h) needs it positive somewhere.
     """
     if not w:
-        return float("nan")
+        return float("nan"), float("nan")
     ks = np.geomspace(w[0], w[1], n)
-    return float(np.nanmax(place(soft, xi_s, ks)["tau"] - place(hard, xi_h, ks)["tau"]))
+    d = place(soft, xi_s, ks)["tau"] - place(hard, xi_h, ks)["tau"]
+    j = int(np.nanargmax(d))
+    return float(d[j]), float(ks[j])
 
 
 def pair_name(family, xi_s, xi_h, uptake_rate):

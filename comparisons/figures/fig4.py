@@ -91,13 +91,17 @@ def scenes(out_dir, *, quick=False, progress=False, scheduler=None):
         "C": dict(friction=xi_s, critical_stress=sc_s, uptake_rate=q,
                   label=f"C (soft, 0.4 %): xi = {xi_s:.3g}, sigma_c = {sc_s:.3g}",
                   how=f"xi = {xi_h:g} x {r['leading_angle']:.3f} (eta v_b ratio 0.4/0.7 % from the leading-angle data); "
-                      f"sigma_c fitted: first wrinkles at {data['0.4']['t_h']:g} h (0.4 % data)"),
+                      f"sigma_c fitted: first wrinkles at {data['0.4']['t_h']:g} h (0.4 % data)",
+                  short=f"xi: 20 x {r['leading_angle']:.3f} (leading-angle data); sigma_c: onset at "
+                        f"{data['0.4']['t_h']:g} h (0.4 % data)"),
         "D": dict(friction=xi_h, critical_stress=sc_h, uptake_rate=q,
                   label=f"D (stiff, 0.7 %): xi = {xi_h:g}, sigma_c = {sc_h:.3g}",
-                  how=f"xi = {xi_h:g} (the paper's fit on 0.7 % agar); sigma_c = {sc_s:.3g} ({xi_h:g}/{xi_s:.3g})^(2/3)"),
+                  how=f"xi = {xi_h:g} (the paper's fit on 0.7 % agar); sigma_c = {sc_s:.3g} ({xi_h:g}/{xi_s:.3g})^(2/3)",
+                  short=f"xi: the paper's 0.7 % fit; sigma_c = C's x ({xi_h:g}/{xi_s:.3g})^(2/3)"),
         "script": dict(friction=REFERENCE[0], critical_stress=REFERENCE[1], uptake_rate=2.0,
                        label=f"the authors' script defaults: high friction, xi = {REFERENCE[0]:g}, sigma_c = {REFERENCE[1]:g}",
-                       how="the published FEniCS script's parameters (biofilm_morphogenesis_circle_CLEANED.py)"),
+                       how="the published FEniCS script's parameters (biofilm_morphogenesis_circle_CLEANED.py)",
+                       short="the published FEniCS script's parameters"),
     }
 
 
@@ -234,8 +238,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             ds = sets[name][c]
             on = run_onset(ds)
             amax = float(np.nanmax(ds.amplitude.values)) if on else 1.0
+            how = f"\n{sd[name]['short']}" if i == 0 else ""
             A, S = draw_kymograph(axes[i, j], ds, r_edges, max(amax, 1e-12), onset=on,
-                                  title=f"{sd[name]['label']}\n{CLOSURE_TEXT[c]}")
+                                  title=f"{sd[name]['label']}{how}\n{CLOSURE_TEXT[c]}")
             data[(name, c)] = (A, S, ds.r_b.values, pattern_bounds(ds))
     axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.suptitle("Main Fig. 4C-D as the text reads (C soft agar, D stiff agar; sigma_c of D by xi^(2/3)) and the "
@@ -248,8 +253,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     bnd = lambda key: np.array([[data[(sc, c)][3][key] for c in CLOSURES] for sc in order])
     tau = sets[order[0]]["script"].tau.values
     ds_out = xr.Dataset(
-        {"amplitude": (("scene", "closure", "tau", "r"), arr(0), {"long_name": "A~ binned (nan: outside)"}),
-         "shape": (("scene", "closure", "tau", "r"), arr(1), {"long_name": "S~ binned (nan: outside)"}),
+        {"amplitude": (("scene", "closure", "tau", "r"), arr(0).astype("float32"), {"long_name": "A~ binned (nan: outside)"}),
+         "shape": (("scene", "closure", "tau", "r"), arr(1).astype("float32"), {"long_name": "S~ binned (nan: outside)"}),
          "r_b": (("scene", "closure", "tau"), arr(2), {"units": "R_b0 = 2 mm"}),
          "r_b_flat": (("scene", "tau"), np.array([sets[sc]["flat"].r_b.values for sc in order]),
                       {"units": "R_b0 = 2 mm", "long_name": "edge without wrinkling"}),

@@ -38,6 +38,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import xarray as xr
+    from matplotlib.ticker import NullFormatter
 
     from chemomech import Scales
     from chemomech.results import write_atomic
@@ -106,6 +107,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                ylabel="k = sigma_c / xi^(2/3) (sigma_c in G_b = 1 kPa)",
                title=f"A: place of the first wrinkles, r/r_b (hatched: zigzag)\n{FAMILY_TEXT[fam]}; dotted: 0.4 % estimates")
         ax.legend(fontsize=7, loc="lower left")
+        ax.xaxis.set_minor_formatter(NullFormatter())
         fig.colorbar(im, ax=ax, label="r / r_b of the first wrinkles")
 
     ax = axes[0, 2]
@@ -124,6 +126,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.set(xscale="log", yscale="log", xlabel="xi_s / xi_h (soft over stiff friction)", ylabel="k window",
            title="A': k with soft rim-first and stiff centre-first\nwide light: r/r_b >= 1/2; narrow dark: >= 0.8")
     ax.legend(fontsize=7, loc="upper right")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks([0.03, 0.05, 0.1, 0.2, 0.5, 1.0], ["0.03", "0.05", "0.1", "0.2", "0.5", "1"])
 
     ax = axes[0, 3]
     for a, mk in (("0.4", "*"), ("0.7", "*")):
@@ -210,8 +214,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         for xi_s in f["soft_sweep"]:
             name = sw.pair_name(fam, xi_s, f["hard"], f["uptake_rate"])
             w = table["script"][name]
-            lags = [st["lag"][(fam, float(xi_s), c)] * 10 for c in ("rim", "edge")]
-            print(f"    {name:45s}: {_fmt(w['rim']):>15s} [{lags[0]:6.1f}] | {_fmt(w['edge'])} [{lags[1]:.1f}]")
+            lags = [st["lag"][(fam, float(xi_s), c)] for c in ("rim", "edge")]
+            txt = ["" if not math.isfinite(g) else f" [{g * 10:5.1f} h at k {kk:.3g}]" for g, kk in lags]
+            print(f"    {name:45s}: {_fmt(w['rim']):>15s}{txt[0]} | {_fmt(w['edge'])}{txt[1]}")
+    both = [f"{fam} {xi / fr[fam]['hard']:.3g} (xi_s {xi:.3g}): {g * 10:.1f} h at k {kk:.3g}"
+            for (fam, xi, c), (g, kk) in st["lag"].items() if c == "edge" and math.isfinite(g) and g > 0]
+    print(f"  near-the-edge window and the soft agar later (the data's order) at ratios: {'; '.join(both) or 'none'}")
     print("  literal recipe (soft sigma_c fitted to the 0.4 % onset, stiff by xi^(2/3)) at the estimated frictions:")
     for fam in ("paper", "fit"):
         for side in ("soft", "hard"):
@@ -251,7 +259,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         print("  C: no estimated pair has a window; Fig. 4C-D not redrawn")
     print(f"  verdict: {verdict[0]}: {verdict[1]}")
     worst_c = max((d["boundaries"] for d in cref.values()), default=float("nan"))
-    return {"window": table, "lag_h": {sw.pair_name(fam, xi, fr[fam]["hard"], fr[fam]["uptake_rate"]) + f" {c}": v * 10
+    return {"window": table, "lag_h": {sw.pair_name(fam, xi, fr[fam]["hard"], fr[fam]["uptake_rate"]) + f" {c}": v[0] * 10
                                         for (fam, xi, c), v in st["lag"].items()},
             "literal": {**literal[fam0], "data": data_out, "family": fam0,
                                          "others": {"fit": literal["fit"]}},
