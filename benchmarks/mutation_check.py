@@ -1,8 +1,10 @@
 """Mutation check of the core laws: do the tests catch a changed law? (issue 31)
 
 A seeded, reproducible sample of first-order mutants of each module named by ``--modules``
-(default: the law modules of `chemomech` and `lagrangian/model.py`), ``--per-module`` of each
-(default 8). A mutant is one of
+(default: every module of `chemomech` that has mutants, the law modules first, and
+`lagrangian/model.py`), ``--per-module`` of each (default 8; each module's sample is drawn from its
+own generator, seeded by the seed and the path, so a module's mutants are the same whichever
+modules are run with it). A mutant is one of
 
 * an arithmetic operator swapped: ``+`` <-> ``-``, ``*`` <-> ``/`` (``**`` and ``//`` untouched);
 * a comparison flipped at its boundary: ``<`` <-> ``<=``, ``>`` <-> ``>=``, ``==`` <-> ``!=``;
@@ -67,14 +69,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: The default sample: the modules holding the laws (the issue's five, the compiled kernels) and
-#: the Lagrangian model that composes them.
-DEFAULT_MODULES = ("chemomech/mechanics.py", "chemomech/plasticity.py", "chemomech/wrinkling.py",
-                   "chemomech/growth.py", "chemomech/leading_angle.py", "chemomech/kernels.py",
-                   "lagrangian/model.py")
+#: The modules holding the laws (the issue's five, the compiled kernels) and the Lagrangian model
+#: that composes them.
+LAW_MODULES = ("chemomech/mechanics.py", "chemomech/plasticity.py", "chemomech/wrinkling.py",
+               "chemomech/growth.py", "chemomech/leading_angle.py", "chemomech/kernels.py",
+               "lagrangian/model.py")
 
 #: Core tests, run first (stage 1); the default suite follows (stage 2).
-CORE_TESTS = ("tests/test_law_derivatives.py", "tests/test_chemomech_mechanics.py", "tests/test_plasticity.py",
+CORE_TESTS = ("tests/test_law_derivatives.py", "tests/test_law_gaps.py", "tests/test_chemomech_mechanics.py", "tests/test_plasticity.py",
               "tests/test_chemomech_wrinkling.py", "tests/test_chemomech_core.py", "tests/test_chemomech_kernels.py")
 #: tests run in stage 1 for a module besides the core ones (where the module's own checks live)
 EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",),
@@ -84,8 +86,11 @@ EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",),
               "chemomech/scene.py": ("tests/test_scene_checks.py", "tests/test_scene_rule.py"),
               "chemomech/results.py": ("tests/test_merge.py", "tests/test_cache.py")}
 #: the other modules of chemomech (infrastructure: errors, limits, parameter sets, results, scenes)
+#: (chemomech/__init__.py and chemomech/closures.py have no mutant of the three kinds)
 OTHER_CHEMOMECH = ("chemomech/errors.py", "chemomech/parameters.py", "chemomech/limits.py", "chemomech/scene.py",
                    "chemomech/results.py", "chemomech/progress.py")
+#: The default sample: every module of chemomech that has mutants, the laws first, and lagrangian/model.py.
+DEFAULT_MODULES = LAW_MODULES + OTHER_CHEMOMECH
 
 #: Survivors judged equivalent: stable key (see `Mutant.key`) -> reason. Hand-kept; a key that no
 #: longer matches a sampled mutant is simply unused.
@@ -105,6 +110,20 @@ EQUIVALENT: dict[str, str] = {
     "+ -> - @25":
         "every caller passes lambda_g, and then the rim value is the free-edge root (closed form, or Newton "
         "started from max(this, De[-1]) for the compressible law), not the extrapolation",
+    "chemomech/errors.py::_real_kind::return dtype is not None and getattr(value, \"ndim\", 1) == 0 and dtype.kind "
+    "in \"iuf\"::1 -> 2 @56":
+        "the default is read only for an object with a dtype but no ndim; 1 and 2 are both != 0, so such an "
+        "object is refused either way",
+    "chemomech/limits.py::_physical_memory::return 8 * 2**30::30 -> 33 @22":
+        "the fallback for a platform whose os.sysconf lacks SC_PHYS_PAGES (marked 'no cover'): never run on "
+        "POSIX, where the budget is 75 % of the sysconf memory",
+    "chemomech/results.py::_umask::old = os.umask(0o022)::0o022 -> 20 @19":
+        "the fallback where /proc/self/status has no Umask line: the umask set here is restored on the next "
+        "line before anything is created, and the function returns the old one, whatever was set",
+    "chemomech/progress.py::progress_bar::def progress_bar(total, desc: str, enabled: bool, *, unit: str = "
+    "\"tau\", delay: float = 0.5, leave: bool = False):::0.5 -> 0.55 @87":
+        "display only: how long tqdm waits before it first draws a bar (0.55 s instead of 0.5 s); no result, "
+        "file, message or bar content changes",
 }
 
 #: The five mutants issue 31 names (two survivors of every test, three that only slowed the suite):
@@ -399,6 +418,8 @@ def main(argv=None):
     ap.add_argument("--issue", action="store_true", help="judge the five mutants issue 31 names instead of a sample")
     ap.add_argument("--core-only", action="store_true",
                     help="judge by the core tests alone (stage 1; quick, not the benchmark's score)")
+    ap.add_argument("--only", type=int, nargs="+", metavar="N",
+                    help="judge only these mutants of the sample (1-based numbers, as --list prints them)")
     ap.add_argument("--json", type=Path, help="write the results here")
     args = ap.parse_args(argv)
     for m in args.modules:
@@ -410,13 +431,20 @@ def main(argv=None):
         ap.error("--timeout must be > 0 seconds")
 
     mutants = issue_mutants() if args.issue else sample(args.modules, args.per_module, args.seed)
-    if args.issue:
+    number = list(range(1, len(mutants) + 1))   # each mutant's number in the sample
+    if args.only:
+        bad = [n for n in args.only if not 1 <= n <= len(mutants)]
+        if bad:
+            ap.error(f"--only: {bad} outside 1..{len(mutants)} (the sample's numbers, see --list)")
+        number = sorted(set(args.only))
+        mutants = [mutants[n - 1] for n in number]
+    if args.issue or args.only:
         args.modules = sorted({m.path for m in mutants})
-    print(f"mutation_check: seed {args.seed}, {args.per_module} per module, {len(mutants)} mutants, "
-          f"timeout {args.timeout:.0f} s")
+    print(f"mutation_check: seed {args.seed}, {args.per_module} per module, {len(mutants)} mutants"
+          + (f" (--only {' '.join(map(str, number))})" if args.only else "") + f", timeout {args.timeout:.0f} s")
     if args.list:
-        for m in mutants:
-            print("  " + m.describe())
+        for n, m in zip(number, mutants):
+            print(f"  [{n}] " + m.describe())
         return 0
 
     work = Path(tempfile.mkdtemp(prefix="mutation_check_"))
@@ -439,7 +467,7 @@ def main(argv=None):
             print(out)
             raise SystemExit("mutation_check: the unmutated copy does not pass the judge")
         results = []
-        for i, m in enumerate(mutants, 1):
+        for i, m in zip(number, mutants):
             target = copy / m.path
             if _sha(target) != hashes[m.path]:
                 raise SystemExit(f"mutation_check: {m.path} in the copy is not pristine before mutant {i}")
@@ -463,9 +491,9 @@ def main(argv=None):
                     shutil.rmtree(cache, ignore_errors=True)
             eq = EQUIVALENT.get(m.key) if status == "survived" else None
             by = killer(out) if status == "killed" else ""
-            results.append(dict(asdict(m), key=m.key, status=status, stage=stage, seconds=round(secs, 1),
+            results.append(dict(asdict(m), number=i, key=m.key, status=status, stage=stage, seconds=round(secs, 1),
                                 equivalent=eq, killed_by=by))
-            print(f"  [{i}/{len(mutants)}] {status:8s} (stage {stage}, {secs:5.0f} s) {m.describe()}"
+            print(f"  [{i}] {status:8s} (stage {stage}, {secs:5.0f} s) {m.describe()}"
                   + (f"\n        by {by}" if by else ""), flush=True)
         total = time.monotonic() - t0
     finally:
@@ -499,13 +527,14 @@ def _table(results, args, total):
     surv = [r for r in results if r["status"] != "killed" and not r["equivalent"]]
     print("\nsurvivors and timed out (not equivalent):" if surv else "\nno survivors apart from the equivalent ones")
     for r in surv:
-        print(f"  {r['status']:8s} {r['path']}:{r['line']} ({r['function']}): {r['old']!r} -> {r['new']!r} "
+        print(f"  [{r['number']}] {r['status']:8s} {r['path']}:{r['line']} ({r['function']}): {r['old']!r} -> {r['new']!r} "
               f"in `{r['source_line']}`")
     eq = [r for r in results if r["equivalent"]]
     if eq:
         print("\nsurvivors judged equivalent:")
         for r in eq:
-            print(f"  {r['path']}:{r['line']} ({r['function']}): {r['old']!r} -> {r['new']!r}: {r['equivalent']}")
+            print(f"  [{r['number']}] {r['path']}:{r['line']} ({r['function']}): {r['old']!r} -> {r['new']!r}: "
+                  f"{r['equivalent']}")
 
 
 if __name__ == "__main__":
