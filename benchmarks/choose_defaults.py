@@ -154,6 +154,128 @@ def converged_choice(key, fam):
     return None
 
 
+#: the family chosen on a sample of scenes, not on one (`run_wrinkled_sample`): its folder under OUT/cache
+SAMPLE_FAMILIES = {"lagrangian-wrinkled": "wrinkled-sample"}
+#: the quick sample (a smoke run of the machinery): issue 25's two bad cases
+QUICK_SAMPLE = ("xi4-sc2.08-script", "xi36-sc9-si")
+
+
+def _refinement(ref):
+    """The reference's own refinement: half its nodes (every element doubled), its time tolerance x 10."""
+    return dict(ref, nodes=(ref["nodes"] - 1) // 2 + 1, rtol=ref["rtol"] * 10)
+
+
+def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
+    """The wrinkled family on the scene sample `comparisons.studies.WRINKLED_SAMPLE` (issue 25 item 3).
+
+    Every setting of the family's ladder (`FAMILY_SPECS['lagrangian-wrinkled']`, and the table's row) runs
+    every scene (`comparisons.studies.wrinkled_series_point`, saved every 0.01 as the figure runs, through the
+    sweep cache ``cache``); its error is the worst case over the scenes of the wrinkled target
+    (`comparisons.studies.target_error`) against each scene's converged run (the family's reference), its
+    ``masks`` the worst `comparisons.studies.pattern_mismatch` (how far its drawn stripe and zigzag regions
+    reach beyond the converged run's, or fall short of them, in r/r_b), its
+    wall the mean solver wall per run. The reference's own refinement (half its nodes, rtol x 10) is
+    measured the same way and printed: it bounds the reference's error. ``repeat`` > 0 re-times the
+    points under `RETIME_BELOW` s per run: every scene that many more times, the least wall of each kept
+    (in ``cache/walls.json``, which a later invocation with ``--repeat 0`` reads).
+    Returns the family dict of `report` / `choose` (points with ``scenes``: the per-scene errors).
+    """
+    from comparisons import studies
+    from comparisons.figures.accuracy_cost import (FAMILY_SPECS, RETIME_BELOW, WALLS_FILE, _is_row, _wall_key,
+                                                   row_point)
+    from comparisons.sweep import run_sweep
+
+    key = "lagrangian-wrinkled"
+    fam = FAMILY_SPECS[key]
+    target = studies.TARGETS[key]
+    names = list(QUICK_SAMPLE) if quick else [n for n, *_ in studies.WRINKLED_SAMPLE]
+    settings, ref = fam.settings(quick)
+    row = row_point(fam)
+    if row and not any(_is_row(fam, s, row) for s in settings):
+        settings.append(dict(row))
+    refine = _refinement(ref)
+    every = [ref, refine] + settings
+    tasks = [dict(s, **studies.sample_scene(n)) for s in every for n in names]
+    res = run_sweep(studies.wrinkled_series_point, tasks, cache_dir=cache, workers=workers, progress=progress,
+                    desc="wrinkled scene sample")
+    by = [dict(zip(names, res[i * len(names):(i + 1) * len(names)])) for i in range(len(every))]
+    ref_res = studies.sample_result(by[0])
+
+    def measure(s, runs):
+        out = studies.sample_result(runs)
+        per = {}
+        for n, r in runs.items():
+            ok = r["status"] == "ok"
+            per[n] = dict(error=studies.target_error(target, r, by[0][n]) if ok else float("inf"),
+                          masks=studies.pattern_mismatch(r, by[0][n])["worst"] if ok else float("inf"),
+                          wall=r["wall"])
+        return dict(settings=s, error=studies.target_error(target, out, ref_res), wall=out["wall"],
+                    masks=max(v["masks"] for v in per.values()), status=out["status"], scenes=per,
+                    default=_is_row(fam, s, row))
+
+    refinement = measure(refine, by[1])
+    points = [measure(s, runs) for s, runs in zip(settings, by[2:])]
+    # the re-timed walls of an earlier invocation (per setting and scene), as `run_family` keeps them
+    walls_path = Path(cache) / WALLS_FILE
+    walls = json.loads(walls_path.read_text()) if walls_path.exists() else {}
+    for p in points:
+        for n in names:
+            p["scenes"][n]["wall"] = float(walls.get(_wall_key(dict(p["settings"], scene=n)), p["scenes"][n]["wall"]))
+        p["wall"] = sum(v["wall"] for v in p["scenes"].values()) / len(names)
+    if repeat > 0:
+        cands = [p for p in points if p["wall"] < RETIME_BELOW and p["status"] == "ok"]
+        fresh = {id(p): {n: [] for n in names} for p in cands}
+        for _ in range(repeat):   # interleaved rounds, as `run_family`
+            for p in cands:
+                for n in names:
+                    fresh[id(p)][n].append(float(studies.wrinkled_series_point(**p["settings"],
+                                                                               **studies.sample_scene(n))["wall"]))
+        for p in cands:
+            for n in names:
+                p["scenes"][n]["wall"] = min(fresh[id(p)][n])
+                walls[_wall_key(dict(p["settings"], scene=n))] = p["scenes"][n]["wall"]
+            p["wall"] = sum(v["wall"] for v in p["scenes"].values()) / len(names)
+        walls_path.write_text(json.dumps(walls, indent=0))
+    ref_txt = f"each scene's run at nodes {ref['nodes']}, rtol {ref['rtol']:g}"
+    return dict(name=f"Lagrangian, wrinkled: worst case over {len(names)} scenes (xi 2-200, k 0.5-3, both closures), "
+                     "tau 0-6" + (" [quick]" if quick else ""),
+                key=key, reference=ref_txt, metric="target measure, worst scene (comparisons.studies.target_error)",
+                target=target.bar, target_text=target.describe(), points=points, refinement=refinement,
+                scene_names=names)
+
+
+def sample_choice(fam):
+    """The cheapest point of a sample family meeting its target whose drawn patterns also stay within
+    `comparisons.studies.MASK_TOLERANCE` of the converged runs' (``masks``, the check tests/test_wrinkled_defaults.py
+    makes), or None."""
+    from comparisons.studies import MASK_TOLERANCE
+
+    bar = fam["target"]
+    ok = [i for i, p in enumerate(fam["points"]) if p["error"] <= bar and p["masks"] <= MASK_TOLERANCE + 1e-12]
+    return min(ok, key=lambda i: fam["points"][i]["wall"]) if ok else None
+
+
+def report_sample(fam, chosen):
+    """Print a sample family's per-scene errors of the table's row and of the chosen point, and the refinement."""
+    from comparisons.studies import MASK_TOLERANCE
+
+    ref = fam["refinement"]
+    print(f"   the reference's own refinement ({_fmt_settings(ref['settings'], ('nodes', 'rtol'))} against it): "
+          f"worst error {ref['error']:.2e}, masks {ref['masks']:.3f}, over the scenes:")
+    show = [("refinement", ref)] + [(("current default" if p["default"] else "") +
+                                     (" CHOSEN" if i == chosen else ""), p)
+                                    for i, p in enumerate(fam["points"]) if p["default"] or i == chosen]
+    for label, p in show:
+        print(f"   {label.strip()}: {_fmt_settings(p['settings'], ('nodes', 'rtol'))}: worst error {p['error']:.2e}, "
+              f"masks {p['masks']:.3f}, {p['wall']:.2f} s per run")
+        for n, v in p["scenes"].items():
+            print(f"      {n:<20} error {v['error']:.2e}  masks {v['masks']:.3f}  wall {v['wall']:.2f} s")
+    print("   masks: how far a drawn stripe or zigzag region reaches beyond the converged run's, or falls short "
+          "(r/r_b: a region the converged run lacks scores its distance from the converged run's pattern of that kind, "
+          "1 if it has none); the choice needs the error <= the bar and the masks <= "
+          f"{MASK_TOLERANCE:g} (comparisons.studies.MASK_TOLERANCE)")
+
+
 def available(specs):
     """The families that can choose a default now (an Eulerian family needs the generated ``TABLE``
     block in ``eulerian/defaults.py``, which the Eulerian second-order scheme adds)."""
@@ -203,8 +325,13 @@ def report(fam_spec, fam, front, chosen):
         if i == chosen:
             tags.append("CHOSEN")
         ok = "meets" if p["error"] <= fam["target"] else ""
+        if "masks" in p:   # a sample family: the pattern masks' check too (`sample_choice`)
+            from comparisons.studies import MASK_TOLERANCE
+
+            ok = ok if p["masks"] <= MASK_TOLERANCE + 1e-12 else ("masks" if ok else "")
+        masks = f"  masks {p['masks']:.3f}" if "masks" in p else ""
         print(f"   {_fmt_settings(p['settings'], keys):<52}{p['error']:>10.2e}{p['wall']:>9.2f}  {ok:<6}"
-              + " ".join(tags))
+              + " ".join(tags) + masks)
     if chosen is None:
         print("   no point meets the target: the table keeps its row")
     else:
@@ -318,11 +445,19 @@ def main(argv=None):
         spec = FAMILY_SPECS[key]
         # the accuracy-cost figure's cache folder: `biofilm figure accuracy-cost --out OUT` draws these runs
         cache = args.out / "cache" / ("accuracy-cost" + ("-quick" if args.quick else "")) / PART[key]
-        fam = run_family(key, cache, args.quick, True, repeat=args.repeat, workers=args.workers)
-        front, chosen = choose(fam["points"], fam["target"])
+        if key in SAMPLE_FAMILIES:
+            cache = args.out / "cache" / (SAMPLE_FAMILIES[key] + ("-quick" if args.quick else ""))
+            fam = run_wrinkled_sample(cache, args.quick, repeat=args.repeat, workers=args.workers)
+            front, _ = choose(fam["points"], fam["target"])
+            chosen = sample_choice(fam)
+        else:
+            fam = run_family(key, cache, args.quick, True, repeat=args.repeat, workers=args.workers)
+            front, chosen = choose(fam["points"], fam["target"])
         if chosen is not None and key in CONVERGENCE and not args.quick:
             chosen = converged_choice(key, fam)
         report(spec, fam, front, chosen)
+        if key in SAMPLE_FAMILIES:
+            report_sample(fam, chosen)
         families.append((fam, chosen))
         d = next((p for p in fam["points"] if p["default"]), None)
         summary[key] = dict(target=fam["target_text"], front=[fam["points"][i] for i in front],

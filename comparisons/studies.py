@@ -18,7 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["lagrangian_point", "pareto_front", "relative_error", "Target", "TARGETS", "target_error",
-           "NUTRIENT_SAVE_EVERY", "NUTRIENT_CENTER_FROM"]
+           "NUTRIENT_SAVE_EVERY", "NUTRIENT_CENTER_FROM", "windowed_difference", "WRINKLED_SAMPLE",
+           "WRINKLED_SAVE_EVERY", "wrinkled_series_point", "sample_result", "pattern_masks", "pattern_mismatch",
+           "mask_excess", "MASK_TOLERANCE"]
 
 
 @dataclass(frozen=True)
@@ -36,12 +38,18 @@ class Target:
     (keys of the run's result) with their floor (0: purely relative). ``starts`` names the
     quantities compared only from a time on, as (name, tau): the saved times k with
     ``tau_k >= tau`` (the run's ``tau`` series); the others from the first saved time after 0.
+    ``windows`` names series compared within a time window (`windowed_difference`). A floor of 1
+    on a quantity in [0, 1] (a position r/r_b) makes its error absolute.
     """
 
     bar: float
     floors: tuple
     statement: str
     starts: tuple = ()
+    #: (name, dtau): series compared within a time window: the error at a save is the least distance
+    #: to the other run's values at saves within dtau, taken both ways (`windowed_difference`), so that
+    #: a region appearing one save earlier or later (a jump of its outer radius) is not an error
+    windows: tuple = ()
 
     def describe(self) -> str:
         return f"{self.bar:g}: {self.statement}"
@@ -68,9 +76,10 @@ _NUTRIENT_STARTS = (("c_center", NUTRIENT_CENTER_FROM),)
 #: ``benchmarks/choose_defaults.py`` (the scene itself: the task of its family below and in
 #: `comparisons.figures.accuracy_cost`). Nutrient scenes: models B, C (`chemomech.AGAR_MODELS`),
 #: the 1D column (C's parameters), the plane model (B's), model A (`model_a_point`), tau 0-5;
-#: Lagrangian flat: xi = 20, tau 0-5 (`lagrangian_point`); wrinkled: the Fig. 4C scene
-#: (`wrinkled_point`: xi = 36, sigma_c = 9, tau 0-6); Eulerian: xi = 20, tau 0-3 against the
-#: Lagrangian solver (`eulerian_point`).
+#: Lagrangian flat: xi = 20, tau 0-5 (`lagrangian_point`); wrinkled: the worst case over the scene
+#: sample `WRINKLED_SAMPLE` (`wrinkled_series_point` per scene, tau 0-6; `wrinkled_point`, the
+#: accuracy-cost figure's task, measures the script's scene xi = 36, sigma_c = 9 alone at its saves
+#: tau = 3, 6); Eulerian: xi = 20, tau 0-3 against the Lagrangian solver (`eulerian_point`).
 TARGETS = {
     "nutrient3d-A": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
     "nutrient3d-B": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
@@ -78,10 +87,13 @@ TARGETS = {
     "nutrient3d-1d": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
     "nutrient3d-plane": Target(1e-3, _NUTRIENT, _NUTRIENT_TEXT, _NUTRIENT_STARTS),
     "lagrangian-flat": Target(1e-3, (("r_b", 0.0), ("sigma_tt0", 0.0)), "rel. 1e-3 in r_b(5) and sigma_tt(0, 5)"),
-    # the pattern boundaries are read off the kymographs and morphology maps, drawn to ~1 % of r_b
-    "lagrangian-wrinkled": Target(1e-2, (("r_b", 0.0), ("stripe_outer_mid", "r_b"), ("zigzag_outer", "r_b")),
-                                  "rel. 1e-2 in r_b(6), and in the stripe (tau 3) and zigzag (tau 6) "
-                                  "boundaries relative to r_b"),
+    # the pattern boundaries are read off the kymographs and morphology maps, drawn to ~1 % of r_b; the
+    # worst case over the scene sample `WRINKLED_SAMPLE` (`wrinkled_series_point`, `sample_result`), at every save
+    "lagrangian-wrinkled": Target(1e-2, (("r_b", 0.0), ("wrinkled_outer", 1.0), ("zigzag_outer", 1.0)),
+                                  "worst case over the scene sample (xi 2-200, sigma_c = k xi^(2/3), k 0.5-3, both "
+                                  "closures): rel. 1e-2 in r_b(tau), abs. 1e-2 in the outer radius r/r_b of the "
+                                  "wrinkled (stripe) and of the zigzag region, at every save (0.01) of tau 0-6, "
+                                  "matched within one save", windows=(("wrinkled_outer", 0.01), ("zigzag_outer", 0.01))),
     # the cross-check's bar (the Eulerian parity issue): r_b(tau) within 1e-3 of the Lagrangian solver's
     "eulerian-polar": Target(1e-3, (("r_b", 0.0),), "rel. 1e-3 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
     "eulerian-cartesian": Target(1e-2, (("r_b", 0.0),),
@@ -97,13 +109,30 @@ def target_error(target: Target, run: dict, ref: dict, *, skip_first: bool = Tru
     on dz), and from ``tau_k >= tau`` for the quantities of ``target.starts`` (the run and the
     reference must then save the same times). A floor given as a quantity name (``"r_b"``)
     divides by the reference's value of that quantity (a position measured relative to the radius).
+    A sample result (`sample_result`: ``scenes``) scores the worst of its scenes, the same scenes as the
+    reference's; a result with ``series`` (`wrinkled_point`) is measured on them.
     """
     if run.get("status") != "ok":
         return float("inf")
+    if "scenes" in run:   # a sample of scenes (`sample_result`): the worst case over them
+        if set(run["scenes"]) != set(ref["scenes"]):
+            raise ValueError("target_error: the run and the reference cover different scenes")
+        return max(target_error(target, sc, ref["scenes"][name], skip_first=skip_first)
+                   for name, sc in run["scenes"].items())
+    if "series" in run:   # a result whose measured quantities sit apart from its scalars (`wrinkled_point`)
+        return target_error(target, dict(run["series"], status="ok"), ref["series"], skip_first=skip_first)
     errs = []
     starts = dict(target.starts)
+    windows = dict(target.windows)
     for name, floor in target.floors:
         v, r = np.atleast_1d(np.asarray(run[name], float)), np.atleast_1d(np.asarray(ref[name], float))
+        if name in windows:
+            scale = floor if not isinstance(floor, str) else np.abs(np.asarray(ref[floor], float))
+            if not np.isscalar(scale) or not scale > 0:
+                raise ValueError(f"target_error: the windowed quantity {name} needs a positive number as floor")
+            k0 = 1 if skip_first and v.size > 1 else 0
+            errs.append(windowed_difference(run["tau"], v, ref["tau"], r, windows[name], start=k0) / scale)
+            continue
         if name in starts:
             tau, tau_ref = np.asarray(run["tau"], float), np.asarray(ref["tau"], float)
             if tau.shape != tau_ref.shape or not np.allclose(tau, tau_ref, rtol=0, atol=1e-9):
@@ -121,6 +150,51 @@ def target_error(target: Target, run: dict, ref: dict, *, skip_first: bool = Tru
             scale = np.maximum(np.abs(r), floor)
         errs.append(float(np.max(np.abs(v - r) / scale)))
     return max(errs)
+
+def windowed_difference(tau, values, tau_ref, values_ref, window, *, start=0) -> float:
+    r"""The largest distance between two series, each value matched within a time window, taken both ways.
+
+    .. math::
+
+        d = \max\Big(\max_k \operatorname{dist}\big(v_k, \{v^{ref}(t): |t - \tau_k| \le w\}\big),\
+                       \max_j \operatorname{dist}\big(v^{ref}_j, \{v(t): |t - \tau^{ref}_j| \le w\}\big)\Big)
+
+    over the saves from index ``start`` on, each series taken piecewise linear in time between its saves (the
+    set is the interval between the least and the largest value of the curve over the window): a Hausdorff
+    distance in value with the time matched to within ``w``. A pattern boundary jumps where a region appears
+    (a rim-first region at r/r_b ~ 0.9) and moves fast just after it (a centre zigzag core grows ~0.08 r_b per
+    save 0.01 at xi 2, sigma_c 0.79, tau 0.26): two runs whose onsets fall a fraction of a save apart differ
+    there by that motion at one save, not by their accuracy. Matching only the saved values (no interpolation)
+    scored 1.0e-2 for 401 nodes, rtol 1e-5 against 801 nodes, rtol 1e-8 there (0.081 against the saved 0.071
+    and 0.15); the curve passes 0.081 within the save.
+
+    >>> windowed_difference([0, 1, 2, 3], [0, 0, 5, 5], [0, 1, 2, 3], [0, 5, 5, 5], 1.0)
+    0.0
+    >>> windowed_difference([0, 1, 2, 3], [0, 0, 5, 5], [0, 1, 2, 3], [0, 0, 0, 5], 0.5)
+    2.5
+    >>> windowed_difference([0, 1, 2, 3], [0, 0, 5, 5], [0, 1, 2, 3], [0, 0, 0, 5], 0.0)
+    5.0
+    """
+    t, v = np.asarray(tau, float)[start:], np.asarray(values, float)[start:]
+    tr, vr = np.asarray(tau_ref, float)[start:], np.asarray(values_ref, float)[start:]
+    if t.size == 0 or tr.size == 0:
+        return 0.0
+
+    def directed(ta, va, tb, vb):
+        # the curve (tb, vb) over [t - w, t + w] (clipped to its span): its saves inside and its two ends
+        lo, hi = np.clip(ta - window, tb[0], tb[-1]), np.clip(ta + window, tb[0], tb[-1])
+        ends_lo, ends_hi = np.interp(lo, tb, vb), np.interp(hi, tb, vb)
+        vmin, vmax = np.minimum(ends_lo, ends_hi), np.maximum(ends_lo, ends_hi)
+        i0 = np.searchsorted(tb, lo - 1e-9, side="left")
+        i1 = np.searchsorted(tb, hi + 1e-9, side="right")
+        for k in range(ta.size):   # the saves inside each window (a few: the window is about one save)
+            if i1[k] > i0[k]:
+                inside = vb[i0[k]:i1[k]]
+                vmin[k], vmax[k] = min(vmin[k], inside.min()), max(vmax[k], inside.max())
+        return float(np.max(np.maximum(np.maximum(vmin - va, va - vmax), 0.0)))
+
+    return max(directed(t, v, tr, vr), directed(tr, vr, t, v))
+
 
 #: material grid on which Lagrangian c profiles are compared
 PROFILE_R0 = np.linspace(0.0, 1.0, 201)
@@ -328,12 +402,12 @@ def grid_axes(n, *, ncol, width, height):
     return fig, list(axes.flat[:n])
 
 
-def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=101, rtol=None):
+def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, save_every=0.01, nodes=None, rtol=None):
     """One Lagrangian run with wrinkling (``critical_stress = inf``: the flat run), as a Dataset.
 
     The wrinkle-morphology figures (fig4, s11, s12, kymograph-vs-experiment; docs/model.md
-    section 9) share these runs through the sweep cache. Time tolerance: the solver's
-    ``wrinkled`` row (`lagrangian.defaults.TABLE`, what `lagrangian.solve` takes for a
+    section 9) share these runs through the sweep cache. Nodes and time tolerance left ``None``:
+    the solver's ``wrinkled`` row (`lagrangian.defaults.TABLE`, what `lagrangian.solve` takes for a
     wrinkling run) for the flat baseline too, so that a wrinkled run and its flat baseline
     are the same run up to the first onset (s12 checks it) and differ by physics only.
     """
@@ -342,11 +416,11 @@ def wrinkled_run(*, friction, critical_stress, closure="script", tau_end=6.0, sa
     from lagrangian.defaults import TABLE
 
     p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
-    return solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes,
+    return solve(p, tau_end=tau_end, save_every=save_every, nodes=TABLE["wrinkled"]["nodes"] if nodes is None else nodes,
                  rtol=TABLE["wrinkled"]["rtol"] if rtol is None else rtol)
 
 
-def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):
+def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101, rtol=None):
     """One flat Lagrangian run at friction xi, reduced by `onset_series` to what decides the first
     wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9).
 
@@ -355,12 +429,38 @@ def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101):
     with the wrinkled runs' to the tolerance of tests/test_morphology.py (the same save index, r/r_b
     within 1e-3), not bit for bit. It is left at the flat row: moving it to 1e-3 would change the
     cached morphology map, whose cells near the onset boundary were not re-checked at 1e-3.
+    ``rtol`` None: that row's; the morphology figure's refinement passes a tighter one.
     """
     from chemomech import ModelParameters
     from lagrangian import solve
 
-    ds = solve(ModelParameters(friction=float(friction)), tau_end=tau_end, save_every=save_every, nodes=nodes)
+    extra = {} if rtol is None else {"rtol": rtol}
+    ds = solve(ModelParameters(friction=float(friction)), tau_end=tau_end, save_every=save_every, nodes=nodes,
+               **extra)
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), **onset_series(ds)}
+
+
+def peak_position(x, y):
+    """Per row of ``y`` (rows, nodes) on the positions ``x`` (rows, nodes): the vertex of the parabola through its
+    largest node and that node's neighbours (the node itself at the ends, or where the three are not concave).
+
+    >>> round(float(peak_position(np.array([[0.0, 0.1, 0.3, 0.6]]), -(np.array([[0.0, 0.1, 0.3, 0.6]]) - 0.2) ** 2)[0]), 12)
+    0.2
+    """
+    x, y = np.atleast_2d(np.asarray(x, float)), np.atleast_2d(np.asarray(y, float))
+    rows = np.arange(y.shape[0])
+    j = y.argmax(axis=1)
+    out = x[rows, j].copy()
+    inner = (j > 0) & (j < y.shape[1] - 1)
+    r, k = rows[inner], j[inner]
+    x0, x1, x2 = x[r, k - 1], x[r, k], x[r, k + 1]
+    y0, y1, y2 = y[r, k - 1], y[r, k], y[r, k + 1]
+    d01, d12 = (y1 - y0) / (x1 - x0), (y2 - y1) / (x2 - x1)
+    d012 = (d12 - d01) / (x2 - x0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = np.where(d012 < 0, 0.5 * (x0 + x1) - d01 / (2 * d012), x1)
+    out[inner] = np.clip(v, x0, x2)
+    return out
 
 
 def onset_series(ds):
@@ -369,7 +469,9 @@ def onset_series(ds):
     A run with wrinkling equals the flat run until its first onset, so these series of the
     flat pre-stresses (the stresses of a flat run) give the onset for every sigma_c at once
     (`comparisons.wrinkles.onsets`; docs/model.md section 9): ``hoop_max`` = max_R |s0_tt|,
-    ``hoop_max_x`` its r/r_b, ``zigzag_level`` = max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|) (some
+    ``hoop_max_x`` its r/r_b (the node's), ``hoop_max_x_fit`` the vertex of the parabola through that node
+    and its neighbours (second order in the node spacing: the node's r/r_b is off by up to half an
+    element, ~0.01 at r/r_b 0.3-0.5 on 201 nodes; `peak_position`), ``zigzag_level`` = max_R min(|s0_tt|, 2|s0_rr| - |s0_tt|) (some
     wrinkled element is zigzag iff sigma_c is below it), and ``hoop_centre``,
     ``hoop_edge``, ``hoop_off_centre_max`` (max over r/r_b >= 1/4, away from the central
     plateau), ``r_b``, as lists.
@@ -381,7 +483,8 @@ def onset_series(ds):
     j = ctt.argmax(axis=1)
     rows = np.arange(ctt.shape[0])
     return {"tau": ds["tau"].values.tolist(), "r_b": ds["r_b"].values.tolist(), "hoop_max": ctt.max(axis=1).tolist(),
-            "hoop_max_x": x[rows, j].tolist(), "zigzag_level": np.minimum(ctt, 2 * crr - ctt).max(axis=1).tolist(),
+            "hoop_max_x": x[rows, j].tolist(), "hoop_max_x_fit": peak_position(x, ctt).tolist(),
+            "zigzag_level": np.minimum(ctt, 2 * crr - ctt).max(axis=1).tolist(),
             "hoop_centre": ctt[:, 0].tolist(), "hoop_edge": ctt[:, -1].tolist(),
             "hoop_off_centre_max": np.where(x >= 0.25, ctt, -np.inf).max(axis=1).tolist()}
 
@@ -408,6 +511,184 @@ def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stre
     except ConvergenceError as exc:
         return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
     pe = pattern_extent(ds)
+    # r_b, stripe_outer_mid, zigzag_outer: the scalars of the stability map and the convergence tests
+    # (units of R_b0); "series": the wrinkled target's quantities at the saves tau = 0, 3, 6 (`series_of`)
     return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), "r_b": float(ds.r_b[-1]),
             "stripe_outer_mid": float(pe["wrinkled_outer"][1]), "zigzag_outer": float(pe["zigzag_outer"][-1]),
+            "series": series_of(ds),
             "steps": int(ds.attrs.get("stats_steps", 0)), "rejected": int(ds.attrs.get("stats_rejected", 0))}
+
+
+# ---- the wrinkled target: a sample of scenes over the morphology map ----------------------------------
+
+#: saves of the wrinkled target's runs: every 0.01, as the full fig4 and kymograph runs save
+#: (`comparisons.wrinkles.NUMERICS`); the solver's steps land on the saves, so the spacing is part
+#: of the numerics measured
+WRINKLED_SAVE_EVERY = 0.01
+#: bins of r/r_b on which the pattern masks are drawn (`pattern_masks`): 0.005 wide
+MASK_BINS = 200
+
+
+def _k_scene(friction, k):
+    """sigma_c = k xi^(2/3) (the Methods' scaling, docs/model.md section 9.4)."""
+    return float(k * float(friction) ** (2.0 / 3.0))
+
+
+#: the scene sample of the wrinkled target: (name, xi, sigma_c, closure, why), spanning the morphology
+#: map (xi 2-200, sigma_c = k xi^(2/3) with k 0.5-3, both closures; onsets from the flat runs at 101
+#: nodes). k = 9 / 36^(2/3) = 0.825 is the xi^(2/3) line through the published script's scene.
+WRINKLED_SAMPLE = (
+    ("xi4-sc2.08-script", 4.0, 9.0 * (4.0 / 36.0) ** (2.0 / 3.0), "script",
+     "issue 25's bad case: the old row drew a zigzag region at the rim for tau 4.5-5.4"),
+    ("xi36-sc9-si", 36.0, 9.0, "si", "the script's scene with the SI closure: r_b 1.4 % off at the old row"),
+    ("xi36-sc9-script", 36.0, 9.0, "script", "the published script's scene (Fig. 4C), the old family's only one"),
+    ("xi2-k0.5-si", 2.0, _k_scene(2.0, 0.5), "si", "lowest friction, smallest k: centre zigzag at tau 0.25"),
+    ("xi2-k3-script", 2.0, _k_scene(2.0, 3.0), "script", "lowest friction, largest k: rim-first at r/r_b 0.97"),
+    ("xi4-k1.5-si", 4.0, _k_scene(4.0, 1.5), "si", "soft agar, rim-first at r/r_b 0.79 (the place moving outward)"),
+    ("xi20-k1.2-script", 20.0, _k_scene(20.0, 1.2), "script", "the 0.7 % agar's friction, rim-first at 0.91"),
+    ("xi200-k0.5-script", 200.0, _k_scene(200.0, 0.5), "script", "highest friction, centre zigzag at tau 1.8"),
+    ("xi200-k1.2-si", 200.0, _k_scene(200.0, 1.2), "si", "highest friction, a late rim-first onset (tau 5.3)"),
+)
+
+
+def sample_scene(name):
+    """The keyword arguments (friction, critical_stress, closure) of a scene of `WRINKLED_SAMPLE`."""
+    for n, xi, sc, closure, _ in WRINKLED_SAMPLE:
+        if n == name:
+            return dict(friction=xi, critical_stress=sc, closure=closure)
+    raise ValueError(f"sample_scene: {name!r} is not a scene of WRINKLED_SAMPLE; one of "
+                     + ", ".join(n for n, *_ in WRINKLED_SAMPLE))
+
+
+def series_of(ds):
+    """The wrinkled target's series of a run with wrinkling, per save: ``tau``, ``r_b`` and the outer radius
+    r/r_b of the wrinkled region (``wrinkled_outer``: stripes with any zigzag core) and of the zigzag region
+    (``zigzag_outer``), 0 where a region is absent (`comparisons.wrinkles.pattern_bounds`: the closure's
+    regions on the pre-stresses, the outer zero of the piecewise-linear margin)."""
+    from .wrinkles import pattern_bounds
+
+    pb = pattern_bounds(ds)
+    rb = ds.r_b.values
+    return {"tau": ds.tau.values.tolist(), "r_b": rb.tolist(),
+            "wrinkled_outer": np.nan_to_num(pb["wrinkled_outer"] / rb, nan=0.0).tolist(),
+            "zigzag_outer": np.nan_to_num(pb["zigzag_outer"] / rb, nan=0.0).tolist()}
+
+
+def pattern_masks(ds, bins=MASK_BINS):
+    """The pattern the run draws on (tau, r/r_b): boolean arrays ``stripes`` (A~ > 0, S~ = 0) and ``zigzag``
+    (S~ > 0) on ``bins`` equal bins of r/r_b in [0, 1] (the node values interpolated at the bin centres,
+    `comparisons.wrinkles.kymograph`: what fig4's kymographs draw)."""
+    from .wrinkles import kymograph
+
+    A, S, _ = kymograph(ds, np.linspace(0.0, 1.0, bins + 1), normalised=True)
+    A, S = np.nan_to_num(A), np.nan_to_num(S)
+    return {"stripes": (A > 0) & ~(S > 0), "zigzag": S > 0}
+
+
+def mask_intervals(mask):
+    """A boolean (tau, bin) mask as, per save, its runs of set bins [[first, past the last], ...] (JSON-able).
+
+    >>> mask_intervals(np.array([[0, 1, 1, 0, 1], [0, 0, 0, 0, 0]], bool))
+    [[[1, 3], [4, 5]], []]
+    """
+    out = []
+    for row in np.asarray(mask, bool):
+        d = np.diff(np.concatenate([[0], row.astype(np.int8), [0]]))
+        out.append([[int(a), int(b)] for a, b in zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1))])
+    return out
+
+
+def intervals_mask(intervals, bins=MASK_BINS):
+    """The boolean (tau, bin) mask of `mask_intervals` output."""
+    m = np.zeros((len(intervals), bins), bool)
+    for k, row in enumerate(intervals):
+        for a, b in row:
+            m[k, a:b] = True
+    return m
+
+
+#: how far (r/r_b) a drawn pattern may reach beyond the converged run's of its kind, or fall short of it, at a
+#: save within one save (`pattern_mismatch`): beyond it the run draws a region the converged run does not have
+#: (or lacks one). Not the boundary bar (1e-2, held by the target on the outer radii, which are read to below an
+#: element as the zero of the piecewise-linear margin): a drawn region's edge is resolved only to one element
+#: (the kymograph interpolates node values), and the elements are coarsest at the centre (grading 300: 0.028 R_0
+#: at 201 nodes, 0.055 at 101); and a band that has just appeared moves up to 0.025 r_b per save, so the first
+#: save after it sees it anywhere along that (401 nodes, rtol 1e-7 against 801 nodes, rtol 1e-8 at xi 200,
+#: sigma_c 41, SI closure, tau 5.71: 0.02; 201 nodes at xi 2, sigma_c 0.79, tau 0.26: 0.035, the centre).
+#: The defects issue 25 names are 0.2-1.0 (101 nodes, rtol 1e-3: a zigzag region at the rim 0.40 from the
+#: converged run's zigzag at xi 4, sigma_c 2.08)
+MASK_TOLERANCE = 0.05
+
+
+def mask_excess(tau, mask, tau_ref, mask_ref, *, window=WRINKLED_SAVE_EVERY):
+    """How far (in r/r_b) the pattern of a run reaches beyond the reference's: the largest distance from a set
+    bin of ``mask`` to the nearest set bin of ``mask_ref`` at the saves within ``window`` of its own; 1 (the
+    whole radius) where the reference has no such bin (a region the reference does not have). 0 if ``mask``
+    is empty. Masks are (tau, bin) over equal bins of r/r_b in [0, 1] (`pattern_masks`).
+
+    >>> m = np.zeros((2, 200), bool); r = m.copy(); m[1, 10:20] = True; r[1, 12:20] = True
+    >>> mask_excess([0, 1], m, [0, 1], r, window=0.5)
+    0.01
+    >>> mask_excess([0, 1], r, [0, 1], np.zeros_like(r), window=0.5)
+    1.0
+    """
+    tau, tau_ref = np.asarray(tau, float), np.asarray(tau_ref, float)
+    mask, mask_ref = np.asarray(mask, bool), np.asarray(mask_ref, bool)
+    width = 1.0 / mask.shape[1]
+    worst = 0.0
+    for k in np.flatnonzero(mask.any(axis=1)):
+        near = np.abs(tau_ref - tau[k]) <= window + 1e-9
+        ref_bins = np.flatnonzero(mask_ref[near].any(axis=0))
+        if ref_bins.size == 0:
+            return 1.0
+        bins = np.flatnonzero(mask[k])
+        j = np.clip(np.searchsorted(ref_bins, bins), 1, max(ref_bins.size - 1, 1))
+        d = np.minimum(np.abs(bins - ref_bins[j - 1]), np.abs(bins - ref_bins[np.minimum(j, ref_bins.size - 1)]))
+        worst = max(worst, float(d.max()) * width)
+    return round(worst, 12)
+
+
+def pattern_mismatch(run, ref, *, window=WRINKLED_SAVE_EVERY):
+    """Per pattern (``stripes``, ``zigzag``): how far the run's pattern reaches beyond the reference's
+    (``excess``: a region the reference does not have scores its distance from the reference's pattern of
+    that kind, 1 if the reference has none) and the reference's beyond the run's (``missing``),
+    from two `wrinkled_series_point` results (their ``masks``); and ``worst``, the largest of the four,
+    which the defaults' check holds to `MASK_TOLERANCE`."""
+    out = {}
+    for kind in ("stripes", "zigzag"):
+        m = intervals_mask(run["masks"][kind], run["mask_bins"])
+        mr = intervals_mask(ref["masks"][kind], ref["mask_bins"])
+        out[kind] = dict(excess=mask_excess(run["tau"], m, ref["tau"], mr, window=window),
+                         missing=mask_excess(ref["tau"], mr, run["tau"], m, window=window))
+    out["worst"] = max(v for kind in ("stripes", "zigzag") for v in out[kind].values())
+    return out
+
+
+def wrinkled_series_point(*, nodes, rtol, friction, critical_stress, closure="script", tau_end=6.0,
+                          save_every=WRINKLED_SAVE_EVERY, grading=None):
+    """One wrinkled Lagrangian run of a scene, measured for the wrinkled target at every save: `series_of`
+    (r_b and the outer radii of the wrinkled and zigzag regions) and the drawn pattern (`pattern_masks`, as
+    ``masks``: per save the runs of set bins, `mask_intervals`, on ``mask_bins`` bins of r/r_b)."""
+    from chemomech import ConvergenceError, ModelParameters
+    from lagrangian import solve
+
+    p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
+    t0 = time.perf_counter()
+    extra = {} if grading is None else {"grading": grading}
+    try:
+        ds = solve(p, tau_end=tau_end, save_every=save_every, nodes=nodes, rtol=rtol, **extra)
+    except ConvergenceError as exc:
+        return {"status": "unstable", "message": str(exc), "wall": time.perf_counter() - t0}
+    masks = pattern_masks(ds)
+    return {"status": "ok", "wall": float(ds.attrs["wall_time_s"]), **series_of(ds),
+            "masks": {k: mask_intervals(v) for k, v in masks.items()}, "mask_bins": MASK_BINS,
+            "steps": int(ds.attrs.get("stats_steps", 0)), "rejected": int(ds.attrs.get("stats_rejected", 0))}
+
+
+def sample_result(results):
+    """The runs of one setting over `WRINKLED_SAMPLE` (``{scene name: wrinkled_series_point result}``) as one
+    result for `target_error` (its worst case over the scenes): status ``ok`` if every scene's is, and
+    ``wall`` the mean solver wall per run."""
+    ok = all(r["status"] == "ok" for r in results.values())
+    return {"status": "ok" if ok else "unstable", "wall": float(np.mean([r["wall"] for r in results.values()])),
+            "scenes": {n: r for n, r in results.items()}}

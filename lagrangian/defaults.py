@@ -6,9 +6,15 @@ edit it by hand): per physics, the cheapest point of its scene's accuracy-cost P
 
 * ``flat``: no wrinkling (critical_stress = inf; elastic, compressible or plastic). Chosen on
   the default scene (xi = 20, tau 0 -> 5): rel. 1e-3 in r_b(5) and sigma_tt(0, 5);
-* ``wrinkled``: wrinkling (critical_stress finite), either closure. Chosen on the Fig. 4C
-  scene (xi = 36, sigma_c = 9, script closure, tau 0 -> 6): rel. 1e-2 in r_b(6) and in the
-  stripe and zigzag boundaries relative to r_b;
+* ``wrinkled``: wrinkling (critical_stress finite), either closure. Chosen on the worst case over
+  a sample of 9 scenes spanning the morphology map (`comparisons.studies.WRINKLED_SAMPLE`: xi 2-200,
+  sigma_c = k xi^(2/3) with k 0.5-3, both closures, tau 0 -> 6, saves every 0.01) against each
+  scene's run at 801 nodes, rtol 1e-8: rel. 1e-2 in r_b(tau) and abs. 1e-2 in the outer radius r/r_b
+  of the stripe and of the zigzag region at every save, and the drawn pattern masks within
+  `comparisons.studies.MASK_TOLERANCE` of the converged run's (issue 25; the previous row, 101
+  nodes, rtol 1e-3, chosen on the Fig. 4C scene alone, scored 1.0 there: a region the converged
+  run lacks). 201 nodes, rtol 3e-5: worst error 6.8e-3, masks 0.035, 1.8 s per run (2-core
+  machine, load 4-7; the previous row 1.7 s);
 * ``kinematic``: the kinematic mode (``kinematic=True``), chosen on the reduced 2D nutrient
   model A (docs/model.md section 5).
 
@@ -24,7 +30,7 @@ unset ones came from). A setting passed explicitly always overrides the table.
 # BEGIN TABLE (written by benchmarks/choose_defaults.py)
 TABLE = {
     "flat": {"nodes": 101, "grading": 300.0, "rtol": 0.0001},
-    "wrinkled": {"nodes": 101, "grading": 300.0, "rtol": 0.001},
+    "wrinkled": {"nodes": 201, "grading": 300.0, "rtol": 3e-05},
     "kinematic": {"nodes": 161, "grading": 30.0, "rtol": 3e-06},
 }
 # END TABLE

@@ -165,10 +165,12 @@ def test_target_error_is_relative_above_the_floor_and_absolute_below():
     # r_b: 1e-3; c: 8e-4 relative at 0.5, 5e-6 / 1e-2 = 5e-4 below the floor; tau = 0 skipped
     assert target_error(t, run, ref) == pytest.approx(1e-3)
     assert target_error(t, dict(run, status="unstable"), ref) == math.inf
-    w = TARGETS["lagrangian-wrinkled"]
-    ref = {"r_b": 10.0, "stripe_outer_mid": 5.0, "zigzag_outer": 8.0}
-    run = {"status": "ok", "r_b": 10.0, "stripe_outer_mid": 5.05, "zigzag_outer": 8.0}
-    assert target_error(w, run, ref) == pytest.approx(0.05 / 10.0)  # a boundary relative to r_b
+    w = TARGETS["lagrangian-wrinkled"]   # boundaries in r/r_b, absolute, matched within one save (0.01)
+    ref = {"tau": [0.0, 3.0, 6.0], "r_b": [1.0, 4.0, 8.0], "wrinkled_outer": [0.0, 0.5, 1.0],
+           "zigzag_outer": [0.0, 0.3, 0.6]}
+    run = dict(ref, status="ok", wrinkled_outer=[0.0, 0.505, 1.0], r_b=[1.0, 4.0, 8.02])
+    assert target_error(w, run, ref) == pytest.approx(0.005)      # 0.505 - 0.5; r_b 2.5e-3
+    assert target_error(w, {"status": "ok", "series": run}, {"series": ref}) == pytest.approx(0.005)
 
 
 def test_choice_is_the_cheapest_point_meeting_the_target_and_on_the_front():

@@ -1,6 +1,8 @@
 """Wrinkle morphology (docs/model.md section 9): the flat-run onset shortcut against real wrinkled runs, the
 regime conditions, the morphology map's centre- and rim-first regions and their boundary, one wrinkled run
-through the CLI, the Python API and the sweep runner, and the five figures in quick mode."""
+through the CLI, the Python API and the sweep runner, the five figures in quick mode, and the morphology map's
+refinement measure (`comparisons.figures.morphology.refinement`) on synthetic maps and (slow) on three xi of
+the full map."""
 
 import math
 
@@ -14,7 +16,8 @@ from comparisons.studies import flat_onset_series, wrinkled_run
 from comparisons.sweep import run_sweep
 from comparisons.wrinkles import onsets, run_onset, strain_phases
 
-RUN = dict(tau_end=3.0, save_every=0.02, nodes=41)
+#: the flat and the wrinkled runs at the same numerics (a run with wrinkling equals the flat run until its onset)
+RUN = dict(tau_end=3.0, save_every=0.02, nodes=41, rtol=1e-5)
 #: (xi, sigma_c, expected place): the Fig. 4D scene (centre, zigzag), rim-first at xi = 4 and 2, Fig. 4C (centre)
 CASES = [(4.0, 2.08, "centre"), (4.0, 3.0, "rim"), (2.0, 3.0, "rim"), (36.0, 9.0, "centre")]
 
@@ -117,19 +120,22 @@ def test_morphology_map_has_both_regions_and_its_boundary_is_where_centre_and_ri
 
 def test_wrinkled_run_is_the_same_through_the_cli_the_api_and_the_sweep_runner(tmp_path):
     from comparisons.cli import main
-    from lagrangian import DEFAULT_NODES, solve
+    from lagrangian import solve
+    from lagrangian.defaults import TABLE
+
+    nodes = TABLE["wrinkled"]["nodes"]     # the wrinkled row's, which the CLI takes
 
     out = tmp_path / "w.nc"
     assert main(["run", "lagrangian", "--critical-stress", "9", "--friction", "36", "--closure", "script",
                  "--tau-end", "3", "--out", str(out)]) == 0
     cli = xr.open_dataset(out)
     api = solve(ModelParameters(friction=36.0, critical_stress=9.0, closure="script"), tau_end=3.0, save_every=0.1,
-                nodes=DEFAULT_NODES)
+                nodes=nodes)
     swept = run_sweep(wrinkled_run, [dict(friction=36.0, critical_stress=9.0, closure="script", tau_end=3.0,
-                                          save_every=0.1, nodes=DEFAULT_NODES)], cache_dir=tmp_path / "c",
+                                          save_every=0.1, nodes=nodes)], cache_dir=tmp_path / "c",
                       workers=1, progress=False)[0]
     again = run_sweep(wrinkled_run, [dict(friction=36.0, critical_stress=9.0, closure="script", tau_end=3.0,
-                                          save_every=0.1, nodes=DEFAULT_NODES)], cache_dir=tmp_path / "c",
+                                          save_every=0.1, nodes=nodes)], cache_dir=tmp_path / "c",
                       workers=1, progress=False)[0]            # from the cache
     assert cli.attrs["closure"] == "script" and float(cli.attrs["critical_stress"]) == 9.0
     for name in ("r", "amplitude", "shape", "sigma_tt", "r_b"):
@@ -202,6 +208,9 @@ def test_morphology_quick(figdir, capsys):
     assert out["has_rim_first"] and out["has_centre_first"]
     assert out["jump_mismatch_max"] <= 2 * out["sigma_c_step"]
     assert out["scenes"]["4C"]["r_over_rb"] < 0.5 and out["scenes"]["4C"]["zigzag"]
+    # the map's refinement is printed with the figure and written beside it
+    assert "refinement (" in text and (figdir / "morphology-refinement.csv").exists()
+    assert set(out["refinement"]) >= {"place_max", "place_plateau_max", "tau_max", "flips", "numerics"}
 
 
 def test_kymograph_vs_experiment_quick(figdir, capsys):
@@ -218,3 +227,34 @@ def test_kymograph_vs_experiment_quick(figdir, capsys):
     first = {(r["agar"], r["closure"]): float(r["model_first_h"]) for r in rows}
     assert abs(first[("0.7", "script")] - 16.25) < 0.3                         # the fit
     assert math.isfinite(first[("0.4", "script")])
+
+
+def test_morphology_refinement_measure():
+    from comparisons.figures.morphology import refinement
+
+    xis, scs = np.array([4.0]), np.array([1.0, 2.0, 3.0, 4.0])
+    m = dict(category=np.array([[2, 2, 3, 3]]), r_over_rb=np.array([[0.0, 0.1, 0.6, 0.9]]),
+             tau=np.array([[1.0, 2.0, 3.0, 4.0]]))
+    fine = dict(category=np.array([[2, 3, 3, 3]]), r_over_rb=np.array([[0.2, 0.51, 0.61, 0.9]]),
+                tau=np.array([[1.0, 2.0, 3.001, 4.0]]))
+    out = refinement(m, fine, xis, scs)
+    assert out["place_max"] == pytest.approx(0.01)        # 0.6 -> 0.61, off the plateau
+    assert out["place_plateau_max"] == pytest.approx(0.2)  # 0 -> 0.2, both on the central plateau
+    assert out["tau_max"] == pytest.approx(1e-3)
+    assert [(f["sigma_c"], f["beside_boundary"]) for f in out["flips"]] == [(2.0, True)]
+
+
+@pytest.mark.slow
+def test_morphology_map_numerics_are_converged_to_a_hundredth_of_r_b(tmp_path):
+    """Three xi of the full map (2, 36, 200; ~30-60 s here): its onset places off the central plateau are within
+    0.01 r_b of the refined runs' and every cell whose category differs sits beside a category boundary."""
+    from comparisons.figures.morphology import flat_series, grids, onset_map, refined, refinement
+
+    _, scs, num = grids(False)
+    xis = np.array([2.0, 36.0, 200.0])
+    m = onset_map(flat_series(tmp_path, xis, num), scs)
+    fine = onset_map(flat_series(tmp_path, xis, refined(num)), scs)
+    out = refinement(m, fine, xis, scs)
+    print(out)
+    assert out["place_max"] <= 0.01
+    assert all(f["beside_boundary"] for f in out["flips"])

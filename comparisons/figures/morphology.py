@@ -5,8 +5,11 @@ One flat Lagrangian run per friction xi (through the sweep runner, task
 sigma_c exactly: a run with wrinkling equals the flat run until then, so the first wrinkles
 appear when and where max_R |s0_tt| first reaches sigma_c, and as zigzag if there
 2|s0_rr| > |s0_tt| + sigma_c (`comparisons.wrinkles.onsets`; docs/model.md section 9). The
-same holds for both closures. Place: r/r_b of the first wrinkled node, "centre" below 1/2,
-"rim" from 1/2 on. Contours: onset time (h). Marked: the Fig. 4C and 4D scenes and the line
+same holds for both closures. Place: r/r_b of the largest flat hoop compression at the first save after
+the onset, the vertex of the parabola through its node and the neighbours (`comparisons.studies.peak_position`:
+the node alone is off by up to half an element), "centre" below 1/2, "rim" from 1/2 on. The map's
+numerics (`MAP_NUMERICS`) are checked by a refinement printed with the figure and written beside it
+(``morphology-refinement.csv``: every element halved and the time tolerance / 10, `refinement`). Contours: onset time (h). Marked: the Fig. 4C and 4D scenes and the line
 sigma_c = 9 (xi/36)^(2/3) that joins them (sigma_c ~ G_s^(2/3), xi ~ G_s). Printed: for each xi
 the sigma_c ranges with a rim-first onset, and along each centre -> rim jump of the map the
 flat run's centre and rim hoop compressions at the onset time (equal on the boundary).
@@ -15,6 +18,7 @@ flat run's centre and rim hoop compressions at the onset time (equal on the boun
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import numpy as np
@@ -28,23 +32,73 @@ CONTOURS_H = (2, 5, 10, 20, 30, 40, 50)
 JUMP = 0.25
 
 
+#: numerics of the map's flat runs (full, quick). Full: 201 nodes, rtol 1e-5, checked by the refinement
+#: printed with the figure (`refined`, `refinement`); the flat row's 101 nodes, rtol 1e-4 (the map before
+#: issue 25) differed from 401 nodes, rtol 1e-6 by up to 0.21 r_b in the onset place and in 25 of 3703 cells'
+#: category (node places; measured 23 Dec on this 2-core machine, docs/model.md section 9)
+MAP_NUMERICS = {False: dict(nodes=201, rtol=1e-5, save_every=0.01), True: dict(nodes=41, save_every=0.05)}
+#: the xi of the quick figure's refinement (its 41-node map is a smoke run; the full one refines every xi)
+QUICK_REFINED_XI = (4.0, 36.0)
+#: the onset place r/r_b below which it lies on the broad central plateau of |s0_tt| (as `JUMP`'s 1/4)
+PLATEAU = 0.25
+
+
 def grids(quick=False):
     """(xi values, sigma_c values, numerics of the flat runs) of the map."""
     extra = (4.0, 20.0, 36.0)          # the Fig. 4 scenes and the friction fitted on 0.7 % agar
     if quick:
-        xis, scs, num = np.geomspace(*XI_RANGE, 4), np.geomspace(*SC_RANGE, 41), dict(nodes=41, save_every=0.05)
+        xis, scs = np.geomspace(*XI_RANGE, 4), np.geomspace(*SC_RANGE, 41)
     else:
-        xis, scs, num = np.geomspace(*XI_RANGE, 21), np.geomspace(*SC_RANGE, 161), dict(nodes=101, save_every=0.01)
-    return np.unique(np.round(np.concatenate([xis, extra]), 10)), scs, num
+        xis, scs = np.geomspace(*XI_RANGE, 21), np.geomspace(*SC_RANGE, 161)
+    return np.unique(np.round(np.concatenate([xis, extra]), 10)), scs, dict(MAP_NUMERICS[bool(quick)])
+
+
+def refined(numerics):
+    """The refinement of the map's numerics: every element halved (2 n - 1 nodes), the time tolerance / 10
+    (the flat row's 1e-4 when unset), the same saves (the onset place is read at the first save after onset)."""
+    from lagrangian.defaults import TABLE
+
+    return dict(numerics, nodes=2 * numerics["nodes"] - 1, rtol=numerics.get("rtol", TABLE["flat"]["rtol"]) / 10)
+
+
+def refinement(m, m_fine, xis, scs):
+    """How far the map ``m`` is from the map ``m_fine`` of the refined runs (same xi, sigma_c; `onset_map`).
+
+    Returns the largest |difference| of the onset place r/r_b over the cells of the same category, apart
+    from the cells whose place lies on the central plateau in both (r/r_b < `PLATEAU`: the maximum of a
+    nearly flat |s0_tt| hops between nodes, drawn as 'centre'), and on the plateau; the largest onset-time
+    difference; and the cells whose category differs, each with whether it sits beside a category boundary
+    (a neighbouring sigma_c cell of either map has the other category) and its place in both maps.
+    """
+    cat, cat_f = m["category"], m_fine["category"]
+    x, x_f = m["r_over_rb"], m_fine["r_over_rb"]
+    same = (cat == cat_f) & np.isfinite(x) & np.isfinite(x_f)
+    plateau = (x < PLATEAU) & (x_f < PLATEAU)
+    dx = np.abs(x - x_f)
+    off, on = same & ~plateau, same & plateau
+    flips = []
+    for i, j in np.argwhere(cat != cat_f):
+        lo, hi = max(j - 1, 0), min(j + 2, cat.shape[1])
+        beside = bool((cat[i, lo:hi] != cat[i, j]).any() or (cat_f[i, lo:hi] != cat_f[i, j]).any())
+        flips.append(dict(xi=float(xis[i]), sigma_c=float(scs[j]), category=CATEGORIES[cat[i, j]],
+                          refined=CATEGORIES[cat_f[i, j]], r_over_rb=float(x[i, j]), refined_r_over_rb=float(x_f[i, j]),
+                          beside_boundary=beside))
+    both = np.isfinite(m["tau"]) & np.isfinite(m_fine["tau"])
+    return dict(place_max=float(dx[off].max()) if off.any() else 0.0,
+                place_plateau_max=float(dx[on].max()) if on.any() else 0.0,
+                tau_max=float(np.abs(m["tau"] - m_fine["tau"])[both].max()) if both.any() else 0.0,
+                cells=int(cat.size), flips=flips)
 
 
 def flat_series(cache_dir, xis, numerics, *, progress=False, scheduler=None, tau_end=6.0):
-    """The flat-run series of each xi through the sweep runner (cached)."""
+    """The flat-run series of each xi through the sweep runner (cached), the place of the largest hoop
+    compression the fitted one (``hoop_max_x`` <- ``hoop_max_x_fit``, `comparisons.studies.onset_series`)."""
     from comparisons.studies import flat_onset_series
     from comparisons.sweep import run_sweep
 
-    return run_sweep(flat_onset_series, [dict(friction=float(x), tau_end=tau_end, **numerics) for x in xis],
+    runs = run_sweep(flat_onset_series, [dict(friction=float(x), tau_end=tau_end, **numerics) for x in xis],
                      cache_dir=cache_dir, scheduler=scheduler, progress=progress, desc="morphology flat runs")
+    return [dict(r, hoop_max_x=r["hoop_max_x_fit"]) for r in runs]
 
 
 def onset_map(series_list, scs):
@@ -107,6 +161,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     series = flat_series(cache, xis, num, progress=progress, scheduler=opts.get("scheduler"))
     m = onset_map(series, scs)
     jumps = jump_boundaries(series, xis, scs, m)
+    # the map's own refinement (every xi of the full map; the quick one at QUICK_REFINED_XI)
+    fine_num = refined(num)
+    rxi = np.array([x for x in xis if not quick or any(np.isclose(x, QUICK_REFINED_XI))])
+    fine = flat_series(cache, rxi, fine_num, progress=progress, scheduler=opts.get("scheduler"))
+    rows = [int(np.flatnonzero(np.isclose(xis, x))[0]) for x in rxi]
+    ref_check = refinement({k: v[rows] for k, v in m.items()}, onset_map(fine, scs), rxi, scs)
 
     fig, axes = subplots(quick, 1, 2, figsize=(15, 6.6))
     t_h = s.to_h(m["tau"]).T
@@ -151,6 +211,17 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                             ("rim" if m["rim"][i, j] else "centre") if ok else "",
                             ("zigzag" if m["zigzag"][i, j] else "stripes") if ok else "", CATEGORIES[m["category"][i, j]]])
 
+    with open(out_dir / f"{NAME}-refinement.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["quantity", "value", "map numerics", "refined numerics"])
+        for k in ("place_max", "place_plateau_max", "tau_max"):
+            w.writerow([k, f"{ref_check[k]:.6g}", json.dumps(num), json.dumps(fine_num)])
+        for fl in ref_check["flips"]:
+            w.writerow([f"category at xi {fl['xi']:.6g}, sigma_c {fl['sigma_c']:.6g}",
+                        f"{fl['category']} -> {fl['refined']} (r/r_b {fl['r_over_rb']:.4f} -> "
+                        f"{fl['refined_r_over_rb']:.4f}; beside a boundary: {fl['beside_boundary']})",
+                        json.dumps(num), json.dumps(fine_num)])
+
     rim_ranges = {}
     for i, xi in enumerate(xis):
         rim = m["rim"][i]
@@ -176,7 +247,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     summary = {"xi": xis.tolist(), "sigma_c": scs.tolist(), "rim_first_ranges": rim_ranges, "jumps": jumps,
                "jump_mismatch_max": max(mismatch) if mismatch else float("nan"),
                "sigma_c_step": float(scs[1] / scs[0] - 1), "scenes": scene_cells,
-               "has_rim_first": bool(m["rim"].any()), "has_centre_first": bool((~m["rim"] & np.isfinite(m["tau"])).any())}
+               "has_rim_first": bool(m["rim"].any()), "has_centre_first": bool((~m["rim"] & np.isfinite(m["tau"])).any()),
+               "numerics": num, "refinement": dict(ref_check, numerics=fine_num, xi=rxi.tolist())}
 
     print(f"{NAME}: first wrinkles over xi = {xis[0]:g}..{xis[-1]:g} ({len(xis)} flat runs), "
           f"sigma_c = {scs[0]:g}..{scs[-1]:g}" + (" [quick]" if quick else ""))
@@ -196,6 +268,17 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     for name, c in scene_cells.items():
         print(f"  Fig. {name} (xi = {c['xi']:.3g}): onset {s.to_h(c['tau']):.1f} h at r/r_b = "
               f"{c['r_over_rb']:.2f}, {'zigzag' if c['zigzag'] else 'stripes'}")
+    rc = ref_check
+    fmt = lambda d: ", ".join(f"{k} {v:g}" for k, v in d.items())
+    print(f"  refinement ({fmt(num)} against {fmt(fine_num)}, {len(rxi)} xi x {len(scs)} sigma_c):")
+    print(f"    onset place r/r_b: max |difference| {rc['place_max']:.4f} off the central plateau, "
+          f"{rc['place_plateau_max']:.4f} on it (r/r_b < {PLATEAU:g} in both: the maximum of a nearly flat "
+          f"|s0_tt| hops between nodes; drawn as 'centre'); onset time: max {rc['tau_max']:.2g} (tau)")
+    beside = sum(f["beside_boundary"] for f in rc["flips"])
+    print(f"    category differs in {len(rc['flips'])} of {rc['cells']} cells ({beside} of them beside a category boundary)")
+    for fl in rc["flips"]:
+        print(f"      xi = {fl['xi']:.3g}, sigma_c = {fl['sigma_c']:.3g}: {fl['category']} -> {fl['refined']} "
+              f"(r/r_b {fl['r_over_rb']:.3f} -> {fl['refined_r_over_rb']:.3f})")
     return summary
 
 
