@@ -246,8 +246,9 @@ def test_morphology_refinement_measure():
 
 @pytest.mark.slow
 def test_morphology_map_numerics_are_converged_to_a_hundredth_of_r_b(tmp_path):
-    """Three xi of the full map (2, 36, 200; ~30-60 s here): its onset places off the central plateau are within
-    0.01 r_b of the refined runs' and every cell whose category differs sits beside a category boundary."""
+    """Three xi of the full map (2, 36, 200; 6 s here, load ~5): its onset places off the central plateau are
+    within 0.01 r_b of the refined runs' (measured 0.0022; 0.0074 over all 23 xi) and every cell whose category
+    differs sits beside a category boundary (none here; 1 of 3703 over the full map)."""
     from comparisons.figures.morphology import flat_series, grids, onset_map, refined, refinement
 
     _, scs, num = grids(False)

@@ -35,7 +35,11 @@ JUMP = 0.25
 #: numerics of the map's flat runs (full, quick). Full: 201 nodes, rtol 1e-5, checked by the refinement
 #: printed with the figure (`refined`, `refinement`); the flat row's 101 nodes, rtol 1e-4 (the map before
 #: issue 25) differed from 401 nodes, rtol 1e-6 by up to 0.21 r_b in the onset place and in 25 of 3703 cells'
-#: category (node places; measured 23 Dec on this 2-core machine, docs/model.md section 9)
+#: category (node places; measured 23 Dec on this 2-core machine, docs/model.md section 9). 201 nodes, rtol 1e-5
+#: against 401 nodes, rtol 1e-6 over the full map (23 xi x 161 sigma_c, fitted places; measured 23 Dec, 2-core
+#: machine, load ~5): onset place within 0.0074 r_b off the central plateau (0.20 on it, r/r_b < 1/4 in both:
+#: drawn dark in panel B either way), onset time within 0.0027 (tau), category in 1 of 3703 cells (beside a
+#: boundary: xi 5.02, sigma_c 2.57, centre stripes -> zigzag); 48 s for the figure with its refinement
 MAP_NUMERICS = {False: dict(nodes=201, rtol=1e-5, save_every=0.01), True: dict(nodes=41, save_every=0.05)}
 #: the xi of the quick figure's refinement (its 41-node map is a smoke run; the full one refines every xi)
 QUICK_REFINED_XI = (4.0, 36.0)
