@@ -46,9 +46,10 @@ class Target:
     floors: tuple
     statement: str
     starts: tuple = ()
-    #: (name, dtau): series compared within a time window: the error at a save is the least distance
-    #: to the other run's values at saves within dtau, taken both ways (`windowed_difference`), so that
-    #: a region appearing one save earlier or later (a jump of its outer radius) is not an error
+    #: (name, dtau): series compared within a time window: the error at a save is the distance to the
+    #: other run's curve (linear between its saves) over the times within dtau, taken both ways
+    #: (`windowed_difference`), so that a region appearing one save earlier or later (a jump of its outer
+    #: radius) or a fast-moving boundary a fraction of a save ahead is not an error
     windows: tuple = ()
 
     def describe(self) -> str:
@@ -93,7 +94,7 @@ TARGETS = {
                                   "worst case over the scene sample (xi 2-200, sigma_c = k xi^(2/3), k 0.5-3, both "
                                   "closures): rel. 1e-2 in r_b(tau), abs. 1e-2 in the outer radius r/r_b of the "
                                   "wrinkled (stripe) and of the zigzag region, at every save (0.01) of tau 0-6, "
-                                  "matched within one save", windows=(("wrinkled_outer", 0.01), ("zigzag_outer", 0.01))),
+                                  "matched within one save (each curve linear between saves)", windows=(("wrinkled_outer", 0.01), ("zigzag_outer", 0.01))),
     # the cross-check's bar (the Eulerian parity issue): r_b(tau) within 1e-3 of the Lagrangian solver's
     "eulerian-polar": Target(1e-3, (("r_b", 0.0),), "rel. 1e-3 in r_b(tau), tau = 0.5..3, vs the Lagrangian solver"),
     "eulerian-cartesian": Target(1e-2, (("r_b", 0.0),),
@@ -424,12 +425,11 @@ def flat_onset_series(*, friction, tau_end=6.0, save_every=0.01, nodes=101, rtol
     """One flat Lagrangian run at friction xi, reduced by `onset_series` to what decides the first
     wrinkle onset for any sigma_c (the morphology map, docs/model.md section 9).
 
-    It runs at the flat row's tolerance (``lagrangian.defaults.TABLE['flat']``, rtol 1e-4), while
-    `wrinkled_run` pins its flat baseline to the wrinkled row's (1e-3): the onsets it gives agree
-    with the wrinkled runs' to the tolerance of tests/test_morphology.py (the same save index, r/r_b
-    within 1e-3), not bit for bit. It is left at the flat row: moving it to 1e-3 would change the
-    cached morphology map, whose cells near the onset boundary were not re-checked at 1e-3.
-    ``rtol`` None: that row's; the morphology figure's refinement passes a tighter one.
+    ``rtol`` None: the flat row's tolerance (``lagrangian.defaults.TABLE['flat']``, rtol 1e-4), while
+    `wrinkled_run` pins its flat baseline to the wrinkled row's (3e-5): at the same ``rtol`` and nodes the
+    onsets it gives are the wrinkled runs' (tests/test_morphology.py: the same save index, r/r_b within
+    1e-3). The morphology map passes its own (`comparisons.figures.morphology.MAP_NUMERICS`, checked by
+    its refinement).
     """
     from chemomech import ModelParameters
     from lagrangian import solve
