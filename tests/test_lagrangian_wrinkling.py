@@ -173,10 +173,30 @@ def test_wrinkled_space_convergence_orders():
     (tau = 3) converge at order >= 1.4 (measured 1.61 and 2.07; 1.83 and 2.16 on 101/201/401), the
     zigzag boundary (tau = 6), whose margin has a kink, at least at order 0.8 (measured 1.54; 0.98
     on 101/201/401)."""
-    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-7)
+    # On the starting mesh (rezone=False): a rezone (tau ~ 4.9, lagrangian.remesh) lays out a different
+    # mesh at each node count, and the differences between levels no longer measure an order (zigzag
+    # boundary 4.1884, 4.1805, 4.1727 at 51/101/201: differences 0.0079, 0.0078); the rezoned runs'
+    # convergence is `test_rezoned_wrinkled_boundaries_approach_the_converged_run`.
+    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-7, rezone=False)
     assert _orders(runs, "r_b")[0] > 1.4
     assert _orders(runs, "stripe_outer_mid")[0] > 1.4
     assert _orders(runs, "zigzag_outer")[0] > 0.8
+
+
+@pytest.mark.slow  # ~10 s (2-core VM): the 801-node reference
+def test_rezoned_wrinkled_boundaries_approach_the_converged_run():
+    """Fig. 4C scene, script closure, rezoned as the solver runs by default: the errors of r_b(6) and of the
+    zigzag boundary (tau = 6) against 801 nodes, rtol 1e-8 shrink with every doubling of the nodes 51/101/201
+    (rtol 1e-7), the zigzag boundary's to < 0.01 r_b at 201 (measured 0.0208, 0.0129, 0.0050 in units of
+    R_b0, r_b 6.74; the starting mesh's 0.095, 0.035, 0.013)."""
+    from comparisons.studies import wrinkled_point
+
+    ref = wrinkled_point(nodes=801, closure="script", rtol=1e-8)
+    runs = _wrinkled_ladder("script", (51, 101, 201), rtol=1e-7)
+    for key in ("r_b", "zigzag_outer"):
+        err = [abs(r[key] - ref[key]) for r in runs]
+        assert err[0] > err[1] > err[2], (key, err)
+    assert abs(runs[-1]["zigzag_outer"] - ref["zigzag_outer"]) < 0.01 * ref["r_b"]
 
 
 @pytest.mark.slow  # 10 s: the fixed step 0.01 takes 600 steps
@@ -204,7 +224,7 @@ def test_wrinkled_space_convergence_orders_fine_both_closures():
     """The same ladder one level finer (101/201/401), both closures: r_b and the stripe boundary at
     order >= 1.5 (script 1.83 / 2.16, SI 1.76 / 2.18), the zigzag boundary shrinking (script 0.98)."""
     for closure in ("script", "si"):
-        runs = _wrinkled_ladder(closure, (101, 201, 401), rtol=1e-8)
+        runs = _wrinkled_ladder(closure, (101, 201, 401), rtol=1e-8, rezone=False)   # starting mesh: see above
         assert _orders(runs, "r_b")[0] > 1.5, closure
         assert _orders(runs, "stripe_outer_mid")[0] > 1.5, closure
         assert _orders(runs, "zigzag_outer")[0] > 0.8, closure
