@@ -24,12 +24,19 @@ Maps (a method whose solver is not installed is skipped and said so):
   solver's width and mass-drift checks stop runs whose interface is not resolved;
 * Lagrangian, TR-BDF2 with a fixed step at high friction (xi = 200, tau 0 -> 3); reference: the
   adaptive run (rtol 1e-7) at the same node count; tolerance 1e-3 in r_b(3) and sigma_tt(0, 3).
+
+The floating-point warnings of the unstable cells (numpy's overflow / invalid value, scipy's "lsoda:
+excess work") are caught and counted in the printed summary (`expected_warnings`); any other warning
+is shown.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import warnings
+from collections import Counter
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -235,11 +242,36 @@ def _draw(maps, path, quick=False):
     plt.close(fig)
 
 
+def _expected(w) -> bool:
+    """A warning the maps expect from their deliberately unstable cells: numpy's floating-point
+    RuntimeWarnings (overflow, invalid value, divide by zero) and scipy's integrator complaints."""
+    if issubclass(w.category, RuntimeWarning) and any(
+            t in str(w.message) for t in ("overflow", "invalid value", "divide by zero", "underflow")):
+        return True
+    return issubclass(w.category, UserWarning) and str(w.message).startswith(("lsoda:", "vode:", "dopri5:"))
+
+
+@contextmanager
+def expected_warnings():
+    """Catch the warnings the unstable cells are expected to raise and count them (yields a Counter of
+    message kinds); every other warning is shown as usual, once the block ends."""
+    counts = Counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield counts
+    for w in caught:
+        if _expected(w):
+            counts[str(w.message).split(" encountered")[0].split(" (")[0]] += 1
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **_):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
+    with expected_warnings() as caught:
+        maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
     _draw(maps, out_dir / f"{NAME}.png", quick)
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -255,6 +287,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
         print(f"{m['name']}: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
     for s in skipped:
         print("skipped", s)
+    if caught:
+        print(f"{sum(caught.values())} floating-point and integrator warnings from the runs, expected of the "
+              "unstable cells, caught (not shown): " + ", ".join(f"{k} {v}" for k, v in caught.most_common()))
     print(f"wrote {out_dir / (NAME + '.png')} and {NAME}.csv")
     return summary
 
