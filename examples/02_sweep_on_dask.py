@@ -11,7 +11,9 @@ friction xi = e^0.7 ... e^5.3 (2 to 200). For each xi the script prints the radi
 hoop compression is largest (r*/r_b) and the hoop stress |sigma_tt| at the centre and at the
 edge, in kPa (G_b = 1 kPa). The paper's reading (main Fig. 3F): at low friction the edge is the
 more compressed, at high friction the centre, which decides where the first radial wrinkles
-appear.
+appear; it puts the transition near 0.7 % agar (xi ~ 20). The script prints where the sweep
+finds it by two measures: the centre's |sigma_tt| overtaking the edge's, and r* reaching the
+centre.
 
 The cluster: ``--scheduler ADDRESS`` (e.g. ``tcp://HOST:8786``, as ``biofilm figure fig3
 --scheduler``) uses a running cluster; without it the script starts a local one
@@ -102,9 +104,12 @@ def main(argv=None):
         rows.append((float(xi), sc.to_mm(d["r_b"]), r_star / d["r_b"], centre, edge))
         print(f"  {xi:7.3g} {rows[-1][1]:9.3f} {rows[-1][2]:7.3f} {centre:20.3f} {edge:18.3f}  "
               f"{'edge' if edge > centre else 'centre'}")
-    switch = [f"{a[0]:.3g}-{b[0]:.3g}" for a, b in zip(rows, rows[1:]) if (a[4] > a[3]) != (b[4] > b[3])]
-    print("  the more compressed place switches from edge to centre between xi = " + (", ".join(switch) or "(none)")
-          + " (the paper: near 0.7 % agar, xi ~ 20)")
+    switch = [f"{a[0]:.3g} and {b[0]:.3g}" for a, b in zip(rows, rows[1:]) if (a[4] > a[3]) != (b[4] > b[3])]
+    centre = [f"{a[0]:.3g} and {b[0]:.3g}" for a, b in zip(rows, rows[1:]) if (a[2] > 0) != (b[2] > 0)]
+    print("  the centre overtakes the edge between xi = " + (", ".join(switch) or "(nowhere in the sweep)")
+          + " (the paper puts this transition near 0.7 % agar, xi ~ 20);")
+    print("  the largest hoop compression r* moves to the centre between xi = " + (", ".join(centre) or
+                                                                                 "(nowhere in the sweep)"))
     with open(out / "sweep.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["friction", "r_b_mm", "r_star_over_r_b", "hoop_centre_kPa", "hoop_edge_kPa"])

@@ -18,7 +18,7 @@ published, so the refit differs (see `comparisons.fitting`).
 
 Run
 ---
-    python examples/03_fit_velocity.py              # 17 x 17 grid, 101 nodes (minutes)
+    python examples/03_fit_velocity.py              # 17 x 17 grid, 101 nodes (about a minute)
     python examples/03_fit_velocity.py --quick      # 4 x 4 grid, 31 nodes, seconds
     python examples/03_fit_velocity.py --data MY_PROFILES/   # your own profiles, same CSV format
 
