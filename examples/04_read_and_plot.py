@@ -20,7 +20,7 @@ into ``read_and_plot.png``.
 Run
 ---
     python examples/04_read_and_plot.py             # 0-50 h, saved every 1 h
-    python examples/04_read_and_plot.py --quick     # 0-20 h at 51 nodes, a second or two
+    python examples/04_read_and_plot.py --quick     # 0-20 h at 51 nodes, seconds
 
 ``--out DIR`` (default ``./examples-output/04_read_and_plot``) receives ``lagrangian.nc`` and
 ``read_and_plot.png``.
