@@ -170,7 +170,8 @@ from .polar import _limited_slope
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
            "jacobian_pattern", "pack_inocula", "inocula_centres", "check_inocula", "principal_stresses",
            "reference_radius", "cartesian_euler_steps", "film_law_numpy", "principal_stretches_2d", "PHYSICS",
-           "cartesian_rate_memory", "update_memory", "update_memory_numpy", "initial_memory", "initial_memory_numpy",
+           "cartesian_rate_memory", "cartesian_rate_frozen", "SparseJacobian", "STENCIL", "lattice_colouring",
+           "update_memory", "update_memory_numpy", "initial_memory", "initial_memory_numpy",
            "no_memory",
            "MEMORY_ROWS"]
 
@@ -661,6 +662,20 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
     `mem`: the memory carried with the material (`update_memory`), frozen during the step;
     `no_memory()` when the physics needs none (never read then).
     """
+    return cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, np.zeros(_centres_nb(p).shape[0]), False)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
+    """`cartesian_rate_memory` with the ghost flow's source rates Q_k given or reported (writes `out`).
+
+    `sources` (one per inoculum): with ``frozen`` False the rates Q_k of this state are computed
+    and written into it (the rate is `cartesian_rate_memory`'s); with ``frozen`` True the ghost flow
+    uses them as given. The sparse Jacobian (`cartesian_jacobian`) differences the rate with the
+    sources frozen at the unperturbed state: Q_k is a sum over the whole interface, the one coupling
+    beyond the stencil, which grouped differences would otherwise add to the in-stencil entries
+    (as the polar grid freezes its ghost-flow recursion, `eulerian.polar.interleaved_jacobian`).
+    """
     X, Y, q, c = data[0], data[1], data[2], data[3]
     n, m = X.shape
     eps, xi, pc = p[_EPS], p[_XI], p[_PC]
@@ -729,6 +744,12 @@ def cartesian_rate_memory(data, dx, dy, x0, y0, p, out, mem):
                 if r2 < best:
                     kn, best = k, r2
             Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
+    if frozen:
+        for k in range(nk):
+            Q[k] = sources[k]
+    else:
+        for k in range(nk):
+            sources[k] = Q[k]
     for i in range(n):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
@@ -952,6 +973,108 @@ def jacobian_pattern(nfields, cells, reach=1):
     one = sparse.diags([np.ones(n - abs(k)) for k in offs], offs)
     block = sparse.kron(one, one, format="csr")
     return sparse.bmat([[block] * nfields for _ in range(nfields)], format="csr")
+
+
+#: stencil of the rate in cell offsets (di, dj) per column field: a row (any field) at cell P depends on
+#: chi_x, chi_y and q at P + offset and on c at P + (c's offsets); nothing depends on s. The velocity at
+#: P reads chi and q in the 3 x 3 box (the face fluxes and their divergence), the transport two cells
+#: along each axis with MUSCL (one with upwind); c enters by growth and uptake at P and by diffusion
+#: on the 5-point star. Checked against a dense difference quotient (tests/test_eulerian_cartesian_implicit.py).
+_BOX = tuple((a, b) for a in (-1, 0, 1) for b in (-1, 0, 1))
+STENCIL = {"muscl": _BOX + ((-2, 0), (2, 0), (0, -2), (0, 2)), "upwind": _BOX}
+_STAR = ((0, 0), (-1, 0), (1, 0), (0, -1), (0, 1))
+
+
+def lattice_colouring(offsets):
+    """Colours (a i + b j) mod M of the cells, the fewest M found, for columns whose rows reach `offsets`.
+
+    Two cells may share a colour when no row depends on both, i.e. their difference is not in
+    offsets - offsets; the linear colouring with the smallest M (searched from len(offsets) up) whose
+    kernel misses that difference set. Returns (a, b, M).
+
+    >>> lattice_colouring(_STAR)
+    (1, 2, 5)
+    """
+    off = np.array(offsets)
+    diff = {(int(u[0] - v[0]), int(u[1] - v[1])) for u in off for v in off} - {(0, 0)}
+    for M in range(len(offsets), 4 * len(offsets) * len(offsets)):
+        for a in range(1, M):
+            for b in range(M):
+                if all((a * di + b * dj) % M for di, dj in diff):
+                    return a, b, M
+    raise ValueError(f"no lattice colouring found for {offsets}")  # pragma: no cover (a box always has one)
+
+
+class SparseJacobian:
+    """The Jacobian d rate/d state of the Cartesian rate by grouped differences on its known stencil.
+
+    The state is the flattened (5, n, m) array (chi_x, chi_y, q, c, s). The pattern (`STENCIL`) is
+    fixed by the transport; the columns of each field are coloured by a lattice colouring
+    (`lattice_colouring`: 13 colours with MUSCL, 9 with upwind for chi_x, chi_y, q; 5 for c; none
+    for s, which nothing reads), so a Jacobian costs 1 + 3 M + 5 rate calls (45 with MUSCL), each
+    with every column of one colour perturbed together (Curtis-Powell-Reid). The ghost flow's
+    source rates Q_k, a sum over the whole interface, are frozen at the unperturbed state during
+    the differencing (`cartesian_rate_frozen`), as the polar grid freezes its ghost-flow recursion.
+    Returned as a `scipy.sparse.csc_matrix` for scipy's implicit integrators (`splu`).
+    """
+
+    def __init__(self, n, m, transport="muscl", sources=1):
+        from scipy import sparse
+
+        if transport not in STENCIL:
+            from chemomech import ParameterError
+
+            raise ParameterError("transport", transport, " or ".join(map(repr, STENCIL)))
+        self.shape = (5, n, m)
+        self.sources = sources
+        N = 5 * n * m
+        cell = np.arange(n * m).reshape(n, m)
+        ii, jj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+        rows, cols, colour = [], [], np.full(N, -1)
+        first = 0
+        for fields, offsets in (((0, 1, 2), STENCIL[transport]), ((3,), _STAR)):
+            a, b, M = lattice_colouring(offsets)
+            for f in fields:
+                colour[f * n * m:(f + 1) * n * m] = first + ((a * ii + b * jj) % M).ravel()
+                first += M
+                for di, dj in offsets:   # row cell P + (di, dj) reads column cell P
+                    ok = (ii + di >= 0) & (ii + di < n) & (jj + dj >= 0) & (jj + dj < m)
+                    src = f * n * m + cell[ok]
+                    dst = cell[(ii + di)[ok], (jj + dj)[ok]]
+                    for r in range(5):
+                        rows.append(r * n * m + dst)
+                        cols.append(src)
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        pattern = sparse.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(N, N))
+        pattern.sum_duplicates()
+        pattern.sort_indices()
+        self.pattern = pattern
+        self.colours = first
+        col_of = np.repeat(np.arange(N), np.diff(pattern.indptr))
+        self.groups = []
+        for g in range(first):
+            cs = np.flatnonzero(colour == g)
+            nz = np.flatnonzero(colour[col_of] == g)
+            self.groups.append((cs, nz, pattern.indices[nz], col_of[nz]))
+
+    def __call__(self, y, rate):
+        """The Jacobian at `y` (flat state) of ``rate(y, sources, frozen)``, a flat rate with the ghost
+        flow's source rates reported (``frozen`` False: written into `sources`, one per inoculum) or
+        used as given (True)."""
+        from scipy import sparse
+
+        sources = np.zeros(self.sources)
+        f0 = np.array(rate(y, sources, False))
+        h = 1.5e-8 * np.maximum(np.abs(y), 1.0)
+        vals = np.zeros(self.pattern.nnz)
+        yp = y.copy()
+        for cs, nz, rows, cols in self.groups:
+            yp[cs] = y[cs] + h[cs]
+            f1 = rate(yp, sources, True)
+            vals[nz] = (f1[rows] - f0[rows]) / (yp[cols] - y[cols])
+            yp[cs] = y[cs]
+        vals[~np.isfinite(vals)] = 0.0
+        return sparse.csc_matrix((vals, self.pattern.indices, self.pattern.indptr), shape=self.pattern.shape)
 
 
 # ------------------------------------------------------------------ memory carried with the material

@@ -67,5 +67,7 @@ DEFAULT_ATOL = 1e-8
 METHODS = ("LSODA", "BDF", "Radau", "explicit", "runge-kutta")
 TRANSPORTS = ("muscl", "upwind")
 #: 'banded': scipy's LSODA called once over the run on the interleaved state with its true banded
-#: Jacobian (polar grid); 'py-pde': py-pde's ScipySolver (restarted at each saved time)
-INTEGRATORS = ("banded", "py-pde")
+#: Jacobian (polar grid); 'py-pde': py-pde's ScipySolver (restarted at each saved time); 'sparse': scipy's
+#: BDF (or Radau) over the run with the grouped-difference sparse Jacobian of the compiled rate (Cartesian
+#: grid, `eulerian.solver._integrate_sparse_cartesian`)
+INTEGRATORS = ("banded", "py-pde", "sparse")

@@ -171,9 +171,12 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         Cartesian grid: chi and q, both schemes on the same defaults; the default is the table
         row's, MUSCL (chosen on the Cartesian family's front: upwind's late r_b error is 3-4x
         MUSCL's by tau = 3, `eulerian.defaults`).
-    integrator : {'banded', 'py-pde'}, optional
+    integrator : {'banded', 'py-pde', 'sparse'}, optional
         'banded': one LSODA run on the interleaved state with its banded Jacobian (polar,
-        method 'LSODA'; the default with MUSCL); 'py-pde': py-pde's solvers (the default
+        method 'LSODA'; the default with MUSCL); 'sparse': scipy's BDF (``method`` None or
+        'BDF'; or 'Radau') over the run with the sparse grouped-difference Jacobian of the
+        compiled rate (cartesian, numba backend, physics without a memory:
+        `_integrate_sparse_cartesian`); 'py-pde': py-pde's solvers (the default
         otherwise, but for the Cartesian grid's compiled explicit paths, see `method`; the
         result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
     wrinkle_regime : {'current', 'previous'}
@@ -211,6 +214,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     d = _defaults(grid, transport)
     transport = d["transport"]
     integrator_asked = integrator  # None: the Cartesian grid's compiled explicit paths may be used
+    if integrator == "sparse":
+        method = _check_sparse(params, grid, method, backend, wrinkle_regime)
     if integrator is None:
         integrator = d["integrator"] if method in (None, "LSODA") else "py-pde"
     if grid == "cartesian" and params.friction == 0:
@@ -301,6 +306,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
 
         stats = _guarded(lambda: _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
                                                    band=JACOBIAN_BAND[transport], backend=backend), health, bar)
+        solver_kw = None
+    elif integrator == "sparse":
+        stats = _guarded(lambda: _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, rtol=rtol,
+                                                             atol=atol, method=method, transport=transport),
+                         health, bar)
         solver_kw = None
     elif method == "runge-kutta" and grid == "cartesian" and backend == "numba" and integrator_asked is None:
         integrator = "scipy-rk23"
@@ -399,6 +409,25 @@ def _check_arguments(params, *, tau_end, save_every, grid, cells, interface_widt
     for name, value in (("progress", progress), ("check_domain", check_domain), ("dataset", dataset)):
         out[name] = check_flag(name, value)
     return out
+
+
+def _check_sparse(params, grid, method, backend, wrinkle_regime):
+    """The method of ``integrator='sparse'`` (default 'BDF'), or `ParameterError` for what it does not run."""
+    if grid != "cartesian":
+        raise ParameterError("integrator", "sparse", "'banded' or 'py-pde' on the polar grid",
+                             hint="'sparse' is the Cartesian grid's implicit integrator; the polar grid's is 'banded'")
+    if method is None:
+        method = "BDF"
+    if method not in ("BDF", "Radau"):
+        raise ParameterError("method", method, "'BDF' or 'Radau' with integrator='sparse'")
+    if backend != "numba":
+        raise ParameterError("backend", backend, "'numba' with integrator='sparse' (the compiled rate)")
+    if params.plasticity == "von-mises" or (params.wrinkling and wrinkle_regime == "previous"):
+        raise ParameterError("integrator", "sparse", "None (RK23) or method='explicit' for von Mises plasticity "
+                             "and the previous-step regime on the cartesian grid",
+                             hint="their memory is refreshed at accepted steps; the sparse implicit path has no "
+                                  "refresh yet")
+    return method
 
 
 def _inocula_offset(inocula, grid) -> float:
@@ -700,6 +729,67 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
         y = solver.y if solver.t == t else solver.dense_output()(float(t))
         state.data[...] = y.reshape(shape)
         health.handle(state, float(t), mem if memory else None)
+    return counts
+
+
+def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol, atol, method, transport):
+    """scipy's implicit integrator (`scipy.integrate.BDF`, or `Radau`) with a sparse Jacobian, Cartesian grid.
+
+    The polar grid's banded idea (`_integrate_banded`) carried to 2D: one integrator instance runs
+    from 0 to tau_end, stepped from Python, the state at each saved time its dense output (no
+    restart). The Jacobian is the grouped finite differences of the compiled rate on its known
+    stencil with the ghost flow's source rates frozen (`eulerian.cartesian.SparseJacobian`: 45
+    rate calls with MUSCL transport), a csc matrix that scipy factors with `splu`. A non-finite
+    rate is replaced by 1e20, so that the step fails and is retried smaller (as RK23's path).
+    Physics with a memory is refused by `solve` (no refresh at accepted steps on this path yet).
+    """
+    import scipy.integrate
+
+    from chemomech.results import save_times
+
+    from .cartesian import SparseJacobian, cartesian_rate_frozen, inocula_centres, no_memory
+
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    p = eq.constants.copy()
+    shape = state.data.shape
+    work = np.empty(shape)
+    mem = no_memory()
+    counts = {"rhs": 0, "jacobians": 0, "jacobian_rhs": 0, "steps": 0}
+    kept = np.zeros(len(inocula_centres(p)))
+
+    def raw(y, sources, frozen):
+        counts["jacobian_rhs"] += 1
+        return cartesian_rate_frozen(y.reshape(shape), dx, dy, x0, y0, p, work, mem, sources, frozen).ravel()
+
+    def rate(t, y):
+        counts["rhs"] += 1
+        out = cartesian_rate_frozen(y.reshape(shape), dx, dy, x0, y0, p, work, mem, kept, False).ravel()
+        if np.isfinite(out.sum()):
+            return out.copy()
+        return np.where(np.isfinite(out), out, 1e20)
+
+    jacobian = SparseJacobian(shape[1], shape[2], transport, sources=len(kept))
+
+    def jac(t, y):
+        counts["jacobians"] += 1
+        return jacobian(y, raw)
+
+    health.handle(state, 0.0, None)
+    stepper = getattr(scipy.integrate, method)
+    solver = stepper(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
+    for t in save_times(tau_end, save_every)[1:]:
+        while solver.t < t and solver.status == "running":
+            solver.step()
+            counts["steps"] += 1
+        if solver.status == "failed":
+            raise ConvergenceError(f"{method} failed after the last saved state (step size too small)",
+                                   tau=health.times[-1] if health.times else 0.0)
+        y = solver.y if solver.t == t else solver.dense_output()(float(t))
+        state.data[...] = y.reshape(shape)
+        health.handle(state, float(t), None)
+    counts["lu"] = int(solver.nlu)
     return counts
 
 

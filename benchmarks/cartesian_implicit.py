@@ -1,0 +1,103 @@
+"""The Cartesian grid's implicit integrator against today's RK23, side by side in one run.
+
+The default Cartesian scene (xi = 20, tau 0 -> `--tau-end`, the default grid of
+`eulerian.defaults.TABLE['cartesian']`: dx = eps = 0.1, MUSCL) is run with scipy's RK23 (the
+Cartesian default, ``integrator=None``) and with ``integrator='sparse'`` (scipy's BDF with the
+grouped-difference sparse Jacobian, `eulerian.solver._integrate_sparse_cartesian`), both at the
+solver's default tolerances unless ``--rtol`` is given. Printed per run: wall time of the
+integration (the kernel compiled beforehand by a tiny warm-up run), rate calls of the integrator,
+Jacobians (and the rate calls spent in them), LU factorisations, steps, and the r_b error against
+the Lagrangian reference (`lagrangian.solve`, 401 nodes, rtol 1e-7): the largest relative error
+over the saved times tau >= 0.5 (the measure of `comparisons.studies.TARGETS['eulerian-cartesian']`)
+and the one at tau_end.
+
+    nice -n 10 python benchmarks/cartesian_implicit.py                 # tau 0-3, both
+    nice -n 10 python benchmarks/cartesian_implicit.py --tau-end 1 --runs sparse
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+
+from chemomech import ModelParameters
+
+RUNS = {"rk23": {}, "sparse": {"integrator": "sparse"}}
+
+
+def _warm_up():
+    """Compile (or load from numba's cache) the Cartesian kernel outside the timed runs."""
+    from eulerian import solve
+
+    kw = dict(tau_end=0.02, save_every=0.01, grid="cartesian", cells=20, domain=4.0, interface_width=0.4, dataset=False,
+              check_domain=False)
+    solve(ModelParameters(friction=20.0), **kw)
+    solve(ModelParameters(friction=20.0), integrator="sparse", **kw)
+
+
+def rb_errors(res, lag_tau, lag_rb, start=0.5):
+    """(max relative r_b error over the saved tau >= start, the relative error at the last saved tau)."""
+    tau = np.asarray(res.coords["tau"])
+    rb = np.asarray(res.variables["r_b"][1])
+    ref = np.interp(tau, lag_tau, lag_rb)
+    rel = rb / ref - 1.0
+    keep = tau >= start - 1e-9
+    return float(np.max(np.abs(rel[keep]))), float(rel[-1])
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tau-end", type=float, default=3.0, help="final time (default 3, the default scene)")
+    ap.add_argument("--save-every", type=float, default=0.1, help="saved interval (default 0.1)")
+    ap.add_argument("--runs", default="rk23,sparse", help="comma list of rk23, sparse (default both)")
+    ap.add_argument("--rtol", type=float, default=None, help="relative tolerance of both (default the solver's)")
+    ap.add_argument("--cells", type=int, default=None, help="cells per side (default the table's grid)")
+    args = ap.parse_args(argv)
+    runs = [r.strip() for r in args.runs.split(",") if r.strip()]
+    for r in runs:
+        if r not in RUNS:
+            raise SystemExit(f"--runs: {r!r} is not one of {', '.join(RUNS)}")
+
+    import lagrangian
+    from eulerian import solve
+
+    params = ModelParameters(friction=20.0)
+    t0 = time.perf_counter()
+    lag = lagrangian.solve(params, tau_end=args.tau_end, save_every=args.save_every, nodes=401, rtol=1e-7,
+                           dataset=False)
+    wall_lag = time.perf_counter() - t0
+    lag_tau, lag_rb = np.asarray(lag.coords["tau"]), np.asarray(lag.variables["r_b"][1])
+    _warm_up()
+    extra = {} if args.rtol is None else {"rtol": args.rtol}
+    if args.cells is not None:
+        extra["cells"] = args.cells
+    rows = []
+    for name in runs:
+        load0 = os.getloadavg()[0]
+        res = solve(params, tau_end=args.tau_end, save_every=args.save_every, grid="cartesian", dataset=False,
+                    **RUNS[name], **extra)
+        a = res.attrs
+        err, err_end = rb_errors(res, lag_tau, lag_rb)
+        stats = {k[len("stats_"):]: v for k, v in a.items() if k.startswith("stats_")}
+        rows.append(dict(run=name, integrator=a.get("integrator"), cells=a.get("cells"), wall=a.get("wall_time_s"),
+                         rhs=stats.get("rhs"), jac=stats.get("jacobians", 0), jac_rhs=stats.get("jacobian_rhs", 0),
+                         lu=stats.get("lu", 0), steps=stats.get("steps"), err=err, err_end=err_end,
+                         load=0.5 * (load0 + os.getloadavg()[0])))
+        print(f"done {name}: {rows[-1]}", flush=True)
+    print(f"\nCartesian default scene, xi = 20, tau 0-{args.tau_end:g}; Lagrangian reference 401 nodes, "
+          f"rtol 1e-7 ({wall_lag:.1f} s); {os.cpu_count()} cores")
+    head = (f"{'run':8s} {'integrator':>11s} {'cells':>6s} {'wall s':>8s} {'rhs':>7s} {'jac':>5s} {'jac rhs':>8s} "
+            f"{'LU':>5s} {'steps':>6s} {'r_b err':>9s} {'at end':>9s} {'load':>5s}")
+    print(head)
+    for r in rows:
+        print(f"{r['run']:8s} {str(r['integrator']):>11s} {str(r['cells']):>6s} {r['wall']:8.1f} {r['rhs']!s:>7s} "
+              f"{r['jac']!s:>5s} {r['jac_rhs']!s:>8s} {r['lu']!s:>5s} {r['steps']!s:>6s} {r['err']:9.2e} "
+              f"{r['err_end']:+9.2e} {r['load']:5.1f}")
+    return rows
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,132 @@
+"""The Cartesian grid's implicit integrator (``integrator='sparse'``: scipy's BDF with a sparse Jacobian).
+
+* The Jacobian (`eulerian.cartesian.SparseJacobian`, grouped differences on the known stencil with
+  the ghost flow's source rates frozen) equals the dense one-column-at-a-time difference quotient of
+  the same frozen rate, and the dense quotient has nothing outside the stencil (`STENCIL`): the
+  pattern is the rate's, not a guess that drops couplings.
+* The colourings are valid: no two columns of one colour are read by one row.
+* The integrator agrees with scipy's RK23 path on a small scene to the tolerance both run at, and
+  with the Lagrangian solver's r_b to the Cartesian grid's own discretisation error.
+* What it does not run is refused by name (the polar grid, explicit methods, the numpy backend, the
+  physics with a memory).
+
+The compiled kernel compiles cold in ~20-30 s (a few seconds warm from numba's cache), so the tests
+that run it are marked slow, as tests/test_eulerian_cartesian.py marks its own.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from chemomech import ModelParameters, ParameterError
+
+XI20 = ModelParameters(friction=20.0)
+
+
+def _disc_state(n=14, L=2.1):
+    """A compressed, sheared disc with growth stretch and nutrient dip (tests/test_eulerian_cartesian.py's)."""
+    h = 2 * L / n
+    x = -L + (np.arange(n) + 0.5) * h
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    r = np.hypot(X, Y)
+    b = np.where(r < 1.4, (1 - np.minimum(r / 1.4, 1) ** 2) ** 3, 0.0)
+    data = np.array([X * (1 - 0.15 * b), Y * (1 - 0.15 * b) * (1 + 0.2 * b * X**2), 0.4 * b, 1 - 0.5 * b, 0.1 * b])
+    return data, h, -L
+
+
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
+def test_colouring_separates_the_columns_of_each_row(transport):
+    """Every row's pattern entries lie in distinct colours (the grouped differences do not mix columns)."""
+    from eulerian.cartesian import SparseJacobian
+
+    jac = SparseJacobian(11, 9, transport)
+    col_colour = np.empty(jac.pattern.shape[1], dtype=int)
+    col_colour[:] = -1
+    for g, (cs, _, _, _) in enumerate(jac.groups):
+        col_colour[cs] = g
+    pat = jac.pattern.tocsr()
+    for r in range(pat.shape[0]):
+        cols = pat.indices[pat.indptr[r]:pat.indptr[r + 1]]
+        assert len(set(col_colour[cols])) == len(cols), r
+    assert jac.colours == {"muscl": 3 * 13 + 5, "upwind": 3 * 9 + 5}[transport]
+
+
+@pytest.mark.slow  # compiled kernel (cold compile)
+@pytest.mark.parametrize("transport", ["muscl", "upwind"])
+@pytest.mark.parametrize("inocula", [None, [(-1.05, 0.0), (1.05, 0.1)]])
+def test_sparse_jacobian_is_the_dense_difference_quotient(transport, inocula):
+    from eulerian.cartesian import SparseJacobian, cartesian_rate_frozen, no_memory, pack_inocula
+    from eulerian.model import pack_parameters
+
+    data, h, x0 = _disc_state()
+    p = pack_parameters(XI20, 0.3, transport=transport)
+    k = 1
+    if inocula is not None:
+        p, k = pack_inocula(p, inocula), len(inocula)
+    shape, mem, work = data.shape, no_memory(), np.empty(data.shape)
+
+    def rate(y, sources, frozen):
+        return cartesian_rate_frozen(y.reshape(shape), h, h, x0, x0, p, work, mem, sources, frozen).ravel().copy()
+
+    y = data.ravel().copy()
+    sparse = SparseJacobian(shape[1], shape[2], transport, sources=k)(y, rate).toarray()
+    sources = np.zeros(k)
+    f0 = rate(y, sources, False)
+    assert np.all(sources != 0.0)   # the state grows: each colony has a source
+    dense = np.zeros((y.size, y.size))
+    for j in range(y.size):
+        yp = y.copy()
+        yp[j] += 1.5e-8 * max(abs(y[j]), 1.0)
+        dense[:, j] = (rate(yp, sources, True) - f0) / (yp[j] - y[j])
+    scale = np.max(np.abs(dense))
+    outside = np.abs(dense[sparse == 0.0])
+    # nothing outside the stencil: exact zeros but for rounding of the rate (1e-16 x 1e2 / 1.5e-8)
+    assert outside.max() <= 1e-6 * scale
+    # the grouped columns give the dense quotient's values (the same differences, other rounding)
+    assert np.max(np.abs(sparse - dense)) <= 1e-5 * scale
+    assert np.count_nonzero(np.abs(dense) > 1e-3 * scale) > 10 * y.size // 5   # a coupled, non-trivial Jacobian
+
+
+def test_sparse_integrator_refuses_what_it_does_not_run():
+    from eulerian import solve
+
+    kw = dict(tau_end=0.1, save_every=0.05, grid="cartesian", cells=16, domain=3.0, dataset=False,
+              integrator="sparse")
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(XI20, **dict(kw, grid="polar"))
+    with pytest.raises(ParameterError, match="method"):
+        solve(XI20, method="runge-kutta", **kw)
+    with pytest.raises(ParameterError, match="backend"):
+        solve(XI20, backend="numpy", **kw)
+    vm = ModelParameters(friction=20.0, plasticity="von-mises", yield_stress=1.0)
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(vm, **kw)
+    script = ModelParameters(friction=20.0, critical_stress=1.0)
+    with pytest.raises(ParameterError, match="integrator"):
+        solve(script, wrinkle_regime="previous", **kw)
+
+
+@pytest.mark.slow  # compiled kernel; ~10-20 s warm (two runs of 32 x 32 cells to tau = 0.6)
+def test_sparse_bdf_agrees_with_rk23_and_the_lagrangian_radius():
+    """BDF with the sparse Jacobian against scipy's RK23 path at the same grid, both at rtol 1e-6:
+    r_b(tau) agrees to ~10 x rtol relative, far inside the grid's own error against the Lagrangian
+    solver (~1e-2 at dx = eps = 0.2), which both reproduce to 3e-2 (the Cartesian target at this coarse grid)."""
+    import lagrangian
+    from eulerian import solve
+
+    kw = dict(tau_end=0.6, save_every=0.2, grid="cartesian", cells=32, domain=3.2, interface_width=0.2,
+              dataset=False, rtol=1e-6, atol=1e-9, check_domain=False)
+    rk = solve(XI20, **kw)
+    bdf = solve(XI20, integrator="sparse", **kw)
+    assert rk.attrs["integrator"] == "scipy-rk23" and bdf.attrs["integrator"] == "sparse"
+    a, b = np.asarray(rk.variables["r_b"][1]), np.asarray(bdf.variables["r_b"][1])
+    assert b[-1] > b[0] + 0.1   # it grew
+    assert np.max(np.abs(a - b) / a) < 1e-4
+    for k in ("c", "q"):
+        if k in rk.variables:
+            u, w = np.asarray(rk.variables[k][1]), np.asarray(bdf.variables[k][1])
+            assert np.nanmax(np.abs(u - w)) < 1e-3 * np.nanmax(np.abs(u)), k
+    ref = lagrangian.solve(XI20, tau_end=0.6, save_every=0.2, nodes=201, rtol=1e-7, dataset=False)
+    r_lag = np.asarray(ref.variables["r_b"][1])
+    assert np.max(np.abs(b[1:] - r_lag[1:]) / r_lag[1:]) < 3e-2
