@@ -44,7 +44,12 @@ counted as not killed.
 
 Usage (long: each mutant runs the core tests, survivors the whole default suite)::
 
-    nice -n 10 python benchmarks/mutation_check.py --seed 31 --per-module 8 --timeout 420
+    nice -n 10 python benchmarks/mutation_check.py --seed 31 --per-module 8 --timeout 600
+    python benchmarks/mutation_check.py --only 73 74     # re-judge mutants 73 and 74 of that sample
+
+Measured (seed 31, commit 3bbbecd, 2-core machine at load average 2.5-7): 98 mutants in 40 min;
+stage 1 kills in 2-20 s (64 s for one lagrangian/model.py mutant), a survivor's default-suite stage
+84-244 s; no mutant timed out at 600 s. Score: README, section "Mutation check".
     python benchmarks/mutation_check.py --list --modules chemomech/growth.py   # the sample, no runs
 """
 
@@ -105,7 +110,9 @@ EQUIVALENT: dict[str, str] = {
         "a wider band: the builder and the banded solver both read kl, and a band of 9 holds the same matrix",
     "lagrangian/model.py::ForceBalanceModel.jac::cols = np.arange(max(0, row - self.ku), min(self.n, row + "
     "self.kl + 1))::- -> + @40":
-        "the held rows (r_0, c_{N-1}) are zero before they are zeroed: Jv[0] = 0 and the rim's 1/cmass is 0",
+        "the held rows (r_0, c_{N-1}) are zero before they are zeroed: Jv[0] = 0 and every entry of the rim's "
+        "c row is a product with 1/cmass = 0 there (ic[-1] = 0); the mutant's columns row+5..row+8 fall in "
+        "LAPACK's fill-in rows of the band, which dgbtrf does not read on entry",
     "lagrangian/model.py::ForceBalanceModel.nodal_stretch::Frr[-1] = De[-1] + hb * (De[-1] - De[-2]) / (ha + hb)::"
     "+ -> - @25":
         "every caller passes lambda_g, and then the rim value is the free-edge root (closed form, or Newton "
@@ -411,7 +418,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seed", type=int, default=31, help="sample seed (default 31)")
     ap.add_argument("--per-module", type=int, default=8, help="mutants per module (default 8)")
-    ap.add_argument("--timeout", type=float, default=420.0, help="seconds per mutant, both stages (default 420)")
+    ap.add_argument("--timeout", type=float, default=600.0, help="seconds per mutant, both stages (default 600)")
     ap.add_argument("--modules", nargs="+", default=list(DEFAULT_MODULES), help="modules to mutate (repo-relative)")
     ap.add_argument("--worktree", action="store_true", help="copy the working tree instead of HEAD")
     ap.add_argument("--list", action="store_true", help="print the sample and exit")
