@@ -11,6 +11,20 @@ the Lagrangian reference (`lagrangian.solve`, 401 nodes, rtol 1e-7): the largest
 over the saved times tau >= 0.5 (the measure of `comparisons.studies.TARGETS['eulerian-cartesian']`)
 and the one at tau_end.
 
+Measured on the 2-core machine (``--tau-end 1``, the default grid for that end: 80 x 80 cells,
+dx = eps = 0.1, rtol 1e-5; load average 1.5-2.2):
+
+==========  ========  =========  ======  ===========  =====  ======  ============================
+run         wall s    rate calls  jac     jac rate     LU     steps   r_b err (tau >= 0.5; at 1)
+==========  ========  =========  ======  ===========  =====  ======  ============================
+sparse BDF  219.8     869        107     4815         164    219     8.65e-3; -4.95e-3
+RK23        10.6      3272       0       0            0      1056    8.65e-3; -4.95e-3
+==========  ========  =========  ======  ===========  =====  ======  ============================
+
+The sparse path is 21x slower: `splu` of the 5 n^2 system costs ~1.2 s per factorisation here
+(0.6 s at 60^2, 3.3 s at 120^2 cells), and BDF refactors at nearly every step. The full scene
+(tau 0-3, 120 x 120 cells) with the sparse path had not finished after 26 min of wall (stopped).
+
     nice -n 10 python benchmarks/cartesian_implicit.py                 # tau 0-3, both
     nice -n 10 python benchmarks/cartesian_implicit.py --tau-end 1 --runs sparse
 """

@@ -742,6 +742,12 @@ def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol,
     rate calls with MUSCL transport), a csc matrix that scipy factors with `splu`. A non-finite
     rate is replaced by 1e20, so that the step fails and is retried smaller (as RK23's path).
     Physics with a memory is refused by `solve` (no refresh at accepted steps on this path yet).
+
+    Not faster than RK23 yet (benchmarks/cartesian_implicit.py, 2-core machine, load 1.5-2.2): the
+    default scene to tau = 1 (80 x 80 cells) took 220 s (219 steps, 164 LU factorisations, 107
+    Jacobians) against RK23's 10.6 s (1056 steps), the same r_b error; scipy's `splu` of the
+    5 n^2 system is the cost (0.6 s at 60^2, 3.3 s at 120^2 cells, COLAMD, load ~5) and BDF
+    refactors at every change of step. The way on: a Krylov solve with a preconditioner.
     """
     import scipy.integrate
 
