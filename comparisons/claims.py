@@ -139,6 +139,13 @@ def _read(ctx, name):
         return ds.load()
 
 
+def figure_data(ctx, name):
+    """The data file of figure ``name`` at its default options, the figure made first if its cached
+    numbers are not fresh (`figure_summary`): never a data file an earlier code left in ``ctx.out``."""
+    figure_summary(ctx, name)
+    return _read(ctx, name)
+
+
 def _grade(n_ok: int, n: int) -> str:
     """All criteria met: reproduced; none: contradicted; some: partly."""
     return REPRODUCED if n_ok == n else CONTRADICTED if n_ok == 0 else PARTLY
@@ -196,10 +203,7 @@ def stage2_exponents(ctx):
 
 
 def steady_edge_velocity(ctx):
-    ds = _read(ctx, "s6") if (ctx.out / "s6.nc").exists() else None
-    if ds is None:
-        figure_summary(ctx, "s6")
-        ds = _read(ctx, "s6")
+    ds = figure_data(ctx, "s6")
     from chemomech import Scales
 
     sc = Scales()
@@ -242,9 +246,7 @@ def active_rim(ctx):
 # ------------------------------------------------------------------ stresses before wrinkling
 
 def anisotropy_positive(ctx):
-    figure_summary(ctx, "s6")
-    figure_summary(ctx, "s14")
-    s6, s14 = _read(ctx, "s6"), _read(ctx, "s14")
+    s6, s14 = figure_data(ctx, "s6"), figure_data(ctx, "s14")
     parts, worst = [], math.inf
     for label, alpha, stt in (("xi 20 (s6)", s6.anisotropy, s6.sigma_tt), ("xi 4 (s14 A)", s14.anisotropy_A,
                               s14.sigma_tt_A), ("xi 30 (s14 D)", s14.anisotropy_D, s14.sigma_tt_D)):
@@ -345,8 +347,7 @@ def thin_agar_calibrated(ctx):
 # ------------------------------------------------------------------ wrinkling
 
 def wrinkling_caps_stress(ctx):
-    figure_summary(ctx, "s11")
-    ds = _read(ctx, "s11")
+    ds = figure_data(ctx, "s11")
     rows, worst, flat_over = [], 0.0, 0.0
     for i, scene in enumerate(ds.scene.values):
         sc = float(ds.critical_stress.values[i])

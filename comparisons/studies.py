@@ -530,15 +530,24 @@ MASK_BINS = 200
 
 
 def _k_scene(friction, k):
-    """sigma_c = k xi^(2/3) (the Methods' scaling, docs/model.md section 9.4)."""
-    return float(k * float(friction) ** (2.0 / 3.0))
+    """sigma_c = k xi^(2/3) (the Methods' scaling, `comparisons.wrinkles.k_critical_stress`)."""
+    from .wrinkles import k_critical_stress
+
+    return float(k_critical_stress(k, friction))
+
+
+def _scaled(friction):
+    """sigma_c scaled by xi^(2/3) from the published script's (36, 9) (`comparisons.wrinkles.scaled_critical_stress`)."""
+    from .wrinkles import scaled_critical_stress
+
+    return scaled_critical_stress(friction)
 
 
 #: the scene sample of the wrinkled target: (name, xi, sigma_c, closure, why), spanning the morphology
 #: map (xi 2-200, sigma_c = k xi^(2/3) with k 0.5-3, both closures; onsets from the flat runs at 101
 #: nodes). k = 9 / 36^(2/3) = 0.825 is the xi^(2/3) line through the published script's scene.
 WRINKLED_SAMPLE = (
-    ("xi4-sc2.08-script", 4.0, 9.0 * (4.0 / 36.0) ** (2.0 / 3.0), "script",
+    ("xi4-sc2.08-script", 4.0, _scaled(4.0), "script",
      "issue 25's bad case: the old row drew a zigzag region at the rim for tau 4.5-5.4"),
     ("xi36-sc9-si", 36.0, 9.0, "si", "the script's scene with the SI closure: r_b 1.4 % off at the old row"),
     ("xi36-sc9-script", 36.0, 9.0, "script", "the published script's scene (Fig. 4C), the old family's only one"),

@@ -123,12 +123,10 @@ def agar_frictions(ratios=RATIOS):
 
 
 def critical_stress(k, friction):
-    """sigma_c = k xi^(2/3) (the Methods' scaling).
+    """sigma_c = k xi^(2/3) (the Methods' scaling: `comparisons.wrinkles.k_critical_stress`)."""
+    from comparisons.wrinkles import k_critical_stress
 
-    >>> round(float(critical_stress(1.0, 8.0)), 12)
-    4.0
-    """
-    return np.asarray(k, float) * float(friction) ** (2.0 / 3.0)
+    return k_critical_stress(k, friction)
 
 
 def place(series, friction, ks):

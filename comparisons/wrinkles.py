@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["SCENES", "REFERENCE", "RIM_FROM", "EDGE_FROM", "NUMERICS", "FIGURE_NUMERICS", "scaled_critical_stress",
+__all__ = ["SCENES", "REFERENCE", "RIM_FROM", "EDGE_FROM", "NUMERICS", "FIGURE_NUMERICS", "scaled_critical_stress", "k_critical_stress",
            "scene_runs", "onsets", "run_onset", "pattern_bounds", "kymograph", "place_name", "strain_phases",
            "on_normalised_radius", "figure_run", "figure_flat_series", "figure_runs", "figure_series", "finer",
            "boundary_differences"]
@@ -47,6 +47,16 @@ RIM_FROM = 0.5
 EDGE_FROM = 0.8
 #: numerical settings of the figure runs: full and quick (tau 0-6 in both)
 NUMERICS = {False: dict(nodes=101, save_every=0.01), True: dict(nodes=41, save_every=0.1)}
+
+
+def k_critical_stress(k, friction):
+    """sigma_c = k xi^(2/3), the Methods' scaling written with its prefactor k (`scaled_critical_stress`
+    writes it through a reference scene; docs/model.md section 9.4).
+
+    >>> round(float(k_critical_stress(1.0, 8.0)), 12)
+    4.0
+    """
+    return np.asarray(k, float) * float(friction) ** (2.0 / 3.0)
 
 
 def scaled_critical_stress(friction, reference=REFERENCE):

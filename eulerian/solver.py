@@ -674,6 +674,15 @@ def _integrate_explicit_cartesian(eq, state, tau_end, save_every, dt, health):
     return {"rhs": steps_done, "steps": steps_done}
 
 
+def _cartesian_frame(eq, state):
+    """What the Cartesian integrators hand the compiled rate: cell sizes, lower corner, a copy of the packed
+    parameters, the state's shape and a scratch array of it."""
+    grid = state.grid
+    dx, dy = (float(h) for h in grid.discretization)
+    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
+    return dx, dy, x0, y0, eq.constants.copy(), state.data.shape, np.empty(state.data.shape)
+
+
 def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, atol):
     """Adaptive explicit Runge-Kutta (scipy's RK23, Bogacki-Shampine) with the numba rhs, Cartesian grid.
 
@@ -693,12 +702,7 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
     from .cartesian import cartesian_rate_memory, initial_memory, no_memory, update_memory
     from .model import has_memory
 
-    grid = state.grid
-    dx, dy = (float(h) for h in grid.discretization)
-    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
-    p = eq.constants.copy()
-    shape = state.data.shape
-    work = np.empty(shape)
+    dx, dy, x0, y0, p, shape, work = _cartesian_frame(eq, state)
     counts = {"rhs": 0, "steps": 0, "rejected": 0}
     memory = has_memory(p)
     mem = initial_memory(state.data, dx, dy, x0, y0, p) if memory else no_memory()
@@ -755,12 +759,7 @@ def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol,
 
     from .cartesian import SparseJacobian, cartesian_rate_frozen, inocula_centres, no_memory
 
-    grid = state.grid
-    dx, dy = (float(h) for h in grid.discretization)
-    x0, y0 = (float(a[0]) for a in grid.axes_bounds)
-    p = eq.constants.copy()
-    shape = state.data.shape
-    work = np.empty(shape)
+    dx, dy, x0, y0, p, shape, work = _cartesian_frame(eq, state)
     mem = no_memory()
     counts = {"rhs": 0, "jacobians": 0, "jacobian_rhs": 0, "steps": 0}
     kept = np.zeros(len(inocula_centres(p)))

@@ -123,10 +123,9 @@ def test_sparse_bdf_agrees_with_rk23_and_the_lagrangian_radius():
     a, b = np.asarray(rk.variables["r_b"][1]), np.asarray(bdf.variables["r_b"][1])
     assert b[-1] > b[0] + 0.1   # it grew
     assert np.max(np.abs(a - b) / a) < 1e-4
-    for k in ("c", "q"):
-        if k in rk.variables:
-            u, w = np.asarray(rk.variables[k][1]), np.asarray(bdf.variables[k][1])
-            assert np.nanmax(np.abs(u - w)) < 1e-3 * np.nanmax(np.abs(u)), k
+    for k in ("c", "growth_stretch"):   # the nutrient and the growth stretch lambda_g = e^q (the result has no q)
+        u, w = np.asarray(rk.variables[k][1]), np.asarray(bdf.variables[k][1])
+        assert np.nanmax(np.abs(u - w)) < 1e-3 * np.nanmax(np.abs(u)), k
     ref = lagrangian.solve(XI20, tau_end=0.6, save_every=0.2, nodes=201, rtol=1e-7, dataset=False)
     r_lag = np.asarray(ref.variables["r_b"][1])
     assert np.max(np.abs(b[1:] - r_lag[1:]) / r_lag[1:]) < 3e-2
