@@ -37,17 +37,15 @@ def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
     return np.array(rows), profiles
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    import matplotlib.pyplot as plt
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The runs: profiles at xi = 20 and 4 at `TIMES_H` ("xi20", "xi4"), the xi curves of panel D
+    ("profiles") and the xi sweep of E-F ("sweep"), each a Dataset; the sweeps cached in ``out_dir/cache``."""
     import xarray as xr
 
     from chemomech import ModelParameters, Scales
-    from chemomech.results import write_atomic
-    from comparisons.figures._quick import save
     from lagrangian import solve
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
     nodes = 51 if quick else 101
     taus = [float(sc.from_h(h)) for h in TIMES_H]
@@ -57,53 +55,101 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     xi_curves = np.exp([0.7, 1.7, 2.7, 3.7, 4.7])
     xi_sweep = np.exp(np.linspace(0.7, 5.3, 6 if quick else 19))
     cache = out_dir / "cache" / ("fig3-quick" if quick else "fig3")
-    scheduler = opts.get("scheduler")
     _, profiles = _sweep(xi_curves, tau30, nodes, progress, cache, scheduler)
     table, _ = _sweep(xi_sweep, tau30, nodes, progress, cache, scheduler)
+    prof = xr.Dataset({k: (("xi", "node"), np.array([p[j] for p in profiles.values()]))
+                       for j, k in enumerate(("r_over_rb", "sigma_tt_over_centre", "alpha"))},
+                      coords={"xi": list(profiles)})
+    prof["r_star_over_rb"] = ("xi", np.array([p[3] for p in profiles.values()]))
+    names = ("r_star_over_rb", "alpha_star", "sigma_tt_star", "sigma_tt_edge", "sigma_tt_center", "r_b")
+    sweep = xr.Dataset({k: ("xi", table[:, j + 1]) for j, k in enumerate(names)}, coords={"xi": table[:, 0]})
+    sweep.attrs.update(time_h=T_SWEEP_H, note="stresses dimensionless (G_b = 1 kPa); xi sweep of main Fig. 3E-F; "
+                       "sigma_tt_star as max_hoop_compression gives it, "
+                       "sigma_tt_edge and sigma_tt_center the magnitudes -sigma_tt")
+    return {"xi20": runs[20.0], "xi4": runs[4.0], "profiles": prof, "sweep": sweep,
+            "meta": xr.Dataset(attrs=dict(quick=int(quick)))}
 
-    fig, ax = plt.subplots(3, 4, figsize=(17, 11))
+
+def draw(data, fig=None):
+    """Panels A-F from `compute`'s Datasets."""
+    import matplotlib.pyplot as plt
+
+    from chemomech import Scales
+    from comparisons import style
+
+    sc = Scales()
+    fig, ax = style.figure(fig, 3, 4, figsize=(17, 11), quick=bool(data["meta"].attrs.get("quick")))
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(TIMES_H)))
-    for j, (xi, ds) in enumerate(runs.items()):
+    for j, (xi, ds) in enumerate(((20.0, data["xi20"]), (4.0, data["xi4"]))):
         for h, col in zip(TIMES_H, colors):
             d = ds.sel(tau=float(sc.from_h(h)), method="nearest")
             r = sc.to_mm(d.r.values)
             ax[0, j].plot(r, -sc.to_kPa(d.sigma_tt.values), color=col, label=f"{h} h")
             ax[1, j].plot(r, -sc.to_kPa(d.sigma_rr.values), color=col)
             ax[2, j].plot(r, d.anisotropy.values, color=col)
-        ax[0, j].set(title=f"A: |sigma_tt|, xi = {xi:g}", ylabel="|sigma_tt| (kPa)")
-        ax[1, j].set(title=f"B: |sigma_rr|, xi = {xi:g}", ylabel="|sigma_rr| (kPa)")
-        ax[2, j].set(title=f"C: anisotropy, xi = {xi:g}", ylabel="alpha", xlabel="r (mm)")
-        ax[0, j].legend(fontsize=7)
+        ax[0, j].set(title=rf"$|\sigma_{{\theta\theta}}|$, $\xi$ = {xi:g}", ylabel=r"$|\sigma_{\theta\theta}|$ (kPa)")
+        ax[1, j].set(title=rf"$|\sigma_{{rr}}|$, $\xi$ = {xi:g}", ylabel=r"$|\sigma_{rr}|$ (kPa)")
+        ax[2, j].set(title=rf"stress anisotropy, $\xi$ = {xi:g}", ylabel=r"$\alpha_\sigma$")
+        for row, letter in enumerate("ABC"):
+            ax[row, j].set_xlabel(r"$r$ (mm)")
+            style.panel_letter(ax[row, j], letter)
+        ax[0, j].legend(loc="best")
     cmap = plt.cm.cool
-    for k, (xi, (x, s, a, xs)) in enumerate(profiles.items()):
-        col = cmap(k / (len(profiles) - 1))
-        ax[0, 2].plot(x, s, color=col, label=f"xi = {xi:.3g}")
+    prof = data["profiles"]
+    for k, xi in enumerate(prof.xi.values):
+        col = cmap(k / (prof.xi.size - 1))
+        p = prof.sel(xi=xi)
+        xs = float(p.r_star_over_rb)
+        ax[0, 2].plot(p.r_over_rb.values, p.sigma_tt_over_centre.values, color=col, label=rf"$\xi$ = {xi:.3g}")
         ax[0, 2].axvline(xs, color=col, ls=":", lw=0.8)
-        ax[1, 2].plot(x, a, color=col)
+        ax[1, 2].plot(p.r_over_rb.values, p.alpha.values, color=col)
         ax[1, 2].axvline(xs, color=col, ls=":", lw=0.8)
-    ax[0, 2].set(title=f"D: sigma_tt/sigma_tt(0), t = {T_SWEEP_H:g} h", xlabel="r/r_b")
-    ax[1, 2].set(title="D: alpha (dotted: r*)", xlabel="r/r_b", ylabel="alpha")
-    ax[0, 2].legend(fontsize=7)
-    xi, rstar, astar, sstar, sedge, scen = table[:, 0], table[:, 1], table[:, 2], table[:, 3], table[:, 4], table[:, 5]
-    ax[2, 2].semilogx(xi, rstar, "k-", label="r*/r_b")
-    ax[2, 2].semilogx(xi, astar, "m-", label="alpha*")
-    ax[2, 2].set(title=f"E: t = {T_SWEEP_H:g} h", xlabel="xi")
-    ax[2, 2].legend(fontsize=8)
-    ax[0, 3].loglog(xi, sc.to_kPa(sstar), "k-", label="|sigma_tt| at r*")
-    ax[0, 3].loglog(xi, sc.to_kPa(sedge), "k:", label="edge")
-    ax[0, 3].loglog(xi, sc.to_kPa(scen), "k--", label="centre")
-    ax[0, 3].set(title=f"F: t = {T_SWEEP_H:g} h", xlabel="xi", ylabel="|sigma_tt| (kPa)")
-    ax[0, 3].legend(fontsize=8)
+    ax[0, 2].set(title=f"$t$ = {T_SWEEP_H:g} h", xlabel=r"$r/r_\mathrm{b}$",
+                 ylabel=r"$\sigma_{\theta\theta}/\sigma_{\theta\theta}^0$")
+    ax[1, 2].set(title=r"$\alpha_\sigma$ (dotted: $r^*$)", xlabel=r"$r/r_\mathrm{b}$", ylabel=r"$\alpha_\sigma$")
+    ax[0, 2].legend(loc="best")
+    style.panel_letter(ax[0, 2], "D")
+    style.panel_letter(ax[1, 2], "D")
+    sw = data["sweep"]
+    xi = sw.xi.values
+    ax[2, 2].semilogx(xi, sw.r_star_over_rb.values, "k-", label=r"$r^*/r_\mathrm{b}$")
+    ax[2, 2].semilogx(xi, sw.alpha_star.values, "m-", label=r"$\alpha_\sigma^* = \alpha_\sigma(r^*)$")
+    ax[2, 2].set(title=f"$t$ = {T_SWEEP_H:g} h", xlabel=r"$\xi$", ylabel=r"$r^*/r_\mathrm{b}$, $\alpha_\sigma^*$")
+    ax[2, 2].legend(loc="best")
+    style.panel_letter(ax[2, 2], "E")
+    ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_star.values), "k-", label=r"$|\sigma_{\theta\theta}|$ at $r^*$")
+    ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_edge.values), "k:", label="edge")
+    ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_center.values), "k--", label="centre")
+    ax[0, 3].set(title=f"$t$ = {T_SWEEP_H:g} h", xlabel=r"$\xi$", ylabel=r"$|\sigma_{\theta\theta}|$ (kPa)")
+    ax[0, 3].legend(loc="best")
+    style.panel_letter(ax[0, 3], "F")
     ax[1, 3].axis("off")
     ax[2, 3].axis("off")
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    import matplotlib.pyplot as plt
+
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
     save(fig, out_dir / f"{NAME}.png", dpi=110, quick=quick, layout={})
     plt.close(fig)
 
-    data = xr.Dataset({"r_star_over_rb": ("xi", rstar), "alpha_star": ("xi", astar),
-                       "sigma_tt_star": ("xi", -sstar), "sigma_tt_edge": ("xi", -sedge),
-                       "sigma_tt_center": ("xi", -scen), "r_b": ("xi", table[:, 6])}, coords={"xi": xi})
-    data.attrs.update(time_h=T_SWEEP_H, note="stresses dimensionless (G_b = 1 kPa); xi sweep of main Fig. 3E-F")
-    write_atomic(data, out_dir / f"{NAME}.nc")
+    sw = data["sweep"]
+    xi, rstar, astar = sw.xi.values, sw.r_star_over_rb.values, sw.alpha_star.values
+    sedge, scen = sw.sigma_tt_edge.values, sw.sigma_tt_center.values
+    out = sw.copy()
+    out["sigma_tt_star"] = -out["sigma_tt_star"]
+    out["sigma_tt_edge"] = -out["sigma_tt_edge"]
+    out["sigma_tt_center"] = -out["sigma_tt_center"]
+    out.attrs["note"] = "stresses dimensionless (G_b = 1 kPa); xi sweep of main Fig. 3E-F"
+    write_atomic(out, out_dir / f"{NAME}.nc")
     cross = None
     diff = sedge - scen
     idx = np.where(np.sign(diff[:-1]) != np.sign(diff[1:]))[0]
@@ -117,8 +163,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
           f"alpha* from {astar[0]:.3f} to {astar[-1]:.3f}")
     print(f"  |sigma_tt| edge vs centre cross at xi = {cross if cross is None else round(cross, 2)} "
           "(paper: the morphology transition near 0.7 % agar, fitted xi = 20)")
-    for x_, d in runs.items():
-        last = d.isel(tau=-1)
+    for x_, key in ((20.0, "xi20"), (4.0, "xi4")):
+        last = data[key].isel(tau=-1)
         print(f"  xi = {x_:g}, t = 50 h: |sigma_tt|(0) = {-float(last.sigma_tt[0]):.3g} kPa, "
               f"edge {-float(last.sigma_tt[-1]):.3g} kPa, max alpha {float(last.anisotropy.max()):.3f}")
     return {"xi": xi.tolist(), "r_star_over_rb": rstar.tolist(), "alpha_star": astar.tolist(),
@@ -126,6 +172,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
