@@ -228,7 +228,7 @@ def lint(fig) -> list:
             continue
         if _has_data(ax) and ax.axison:
             for which, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
-                if _axis_shows_ticks(axis) and not axis.get_label_text().strip():
+                if axis.get_visible() and _axis_shows_ticks(axis) and not axis.get_label_text().strip():
                     problems.append(f"{name}: the {which} axis has data and tick labels but no label")
         for where, text in _texts(ax):
             for m in code_names(text):
