@@ -31,81 +31,40 @@ T_END_H = 60.0
 FIT_WINDOW_H = 16.0
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
-    import matplotlib.pyplot as plt
+def _labels(a):
+    sets = {"fit": (a["friction_fit"], a["uptake_rate_fit"]), "paper": (a["fig_friction_paper"], a["fig_uptake_rate_paper"])}
+    return sets, {k: f"model, xi = {x:.3g}, Q_0 = {q:.3g}" + (" (fit)" if k == "fit" else " (paper)")
+                  for k, (x, q) in sets.items()}
+
+
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts):
+    """The runs at the fit (cached with s1's in ``out_dir``) and at (20, 2) against the kymograph: one Dataset
+    (what ``kinematics.nc`` holds, the summary in its attrs, and the run's times ``t_h_fit``, ``t_h_paper``)."""
     import xarray as xr
 
     from chemomech import ModelParameters, Scales
-    from chemomech.results import write_atomic
-    from comparisons.figures._quick import save
-    from lagrangian import solve
     from comparisons.analysis import kinematic_stages, read_kymograph
     from comparisons.fitting import fit_cache_dir, fit_velocity
+    from lagrangian import solve
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     sc = Scales()
-    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(out_dir, quick), scheduler=scheduler, progress=progress)
+    fit = fit_velocity(quick=quick, cache_dir=fit_cache_dir(Path(out_dir), quick), scheduler=scheduler,
+                       progress=progress)
     a = fit.attrs
     sets = {"fit": (a["friction_opt"], a["uptake_rate_opt"]), "paper": (a["paper_friction"], a["paper_uptake_rate"])}
     tk, rk = read_kymograph()
     keep = tk <= T_END_H
     tk, rk = tk[keep], rk[keep]
     vk = np.gradient(rk, tk) * 1000.0 / 60.0
-    runs, stages, rb, vb, rel = {}, {}, {}, {}, {}
+    stages, rb, vb, rel = {}, {}, {}, {}
     for key, (xi, q) in sets.items():
         ds = solve(ModelParameters(friction=xi, uptake_rate=q), tau_end=float(sc.from_h(T_END_H)),
                    save_every=0.1 if quick else 0.025, nodes=31 if quick else 101, progress=progress)
-        runs[key] = ds
         stages[key] = kinematic_stages(ds)
         t_h = np.asarray(sc.to_h(ds.tau.values))
         rb[key] = np.interp(tk, t_h, np.asarray(sc.to_mm(ds.r_b.values)))
         vb[key] = (t_h, np.asarray(sc.velocity_um_per_min(ds.v.values[:, -1])))
         rel[key] = (rb[key] - rk) / rk
-
-    fig, ax = plt.subplots(2, 2, figsize=(13, 9), sharex=True)
-    st = stages["fit"]
-    t2, t3 = float(sc.to_h(st["stage2_start"])), float(sc.to_h(st["stage3_start"]))
-    bounds = [(0.0, t2, "I", "tab:blue"), (t2, t3, "II", "tab:green"), (t3, T_END_H, "III", "tab:orange")]
-    for axx in ax.flat:
-        for lo, hi, lab, col in bounds:
-            if np.isfinite(lo) and np.isfinite(hi):
-                axx.axvspan(lo, hi, color=col, alpha=0.08, lw=0)
-        for tb in (stages["paper"]["stage2_start"], stages["paper"]["stage3_start"]):
-            axx.axvline(float(sc.to_h(tb)), color="0.3", ls=":", lw=1)
-        axx.axvline(FIT_WINDOW_H, color="k", ls="-.", lw=0.8)
-    for lo, hi, lab, col in bounds:
-        if np.isfinite(lo) and np.isfinite(hi):
-            ax[0, 0].text(0.5 * (lo + hi), 0.97, lab if hi - lo < 6 else f"stage {lab}",
-                          transform=ax[0, 0].get_xaxis_transform(), ha="center", va="top", color=col, fontsize=10,
-                          weight="bold")
-    ax[0, 0].text(FIT_WINDOW_H, 0.03, " end of fitted data (16 h)", transform=ax[0, 0].get_xaxis_transform(),
-                  fontsize=8)
-    lab = {k: f"model, xi = {x:.3g}, Q_0 = {q:.3g}" + (" (fit)" if k == "fit" else " (paper)")
-           for k, (x, q) in sets.items()}
-    style = {"fit": dict(color="tab:red", lw=2), "paper": dict(color="tab:purple", lw=2, ls=":")}
-    ax[0, 0].plot(tk, rk, "k", lw=1.5, label="measured, 0.7 % agar (kymograph)")
-    for key in sets:
-        ax[0, 0].plot(tk, rb[key], label=lab[key], **style[key])
-        ax[0, 1].plot(tk, 100 * rel[key], label=lab[key], **style[key])
-        ax[1, 0].plot(*vb[key], label=lab[key], **style[key])
-        ax[1, 1].plot(sc.to_h(stages[key]["tau"]), stages[key]["rho"], label=lab[key], **style[key])
-    ax[1, 0].plot(tk, vk, "k", lw=1, label="measured (kymograph central differences)")
-    ax[1, 1].axhline(0.5, color="k", lw=0.8, ls="--", label="stage boundary rho = 1/2")
-    ax[0, 0].set(ylabel="biofilm radius r_b (mm)", title="A: biofilm radius")
-    ax[0, 1].axhline(0, color="k", lw=0.6)
-    ax[0, 1].set(ylabel="(r_b model - r_b data) / r_b data (%)", title="B: relative difference")
-    ax[1, 0].set(xlabel="t (h after expansion starts)", ylabel="edge velocity v_b (um/min)", title="C: edge velocity")
-    ax[1, 1].set(xlabel="t (h after expansion starts)", ylabel="rho = v(r_b/2) / (v_b/2)",
-                 title="D: stage measure (1: uniform expansion v ~ r)", ylim=(0, 1.05))
-    for axx in ax.flat:
-        axx.legend(fontsize=8, loc="best")
-        axx.set_xlim(0, T_END_H)
-    fig.suptitle("Kinematics on 0.7 % agar: shading = stages of the fitted model, dotted = paper's parameters"
-                 + ("  [quick]" if quick else ""))
-    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
-    plt.close(fig)
-
     summary = {}
     for key in sets:
         e = np.abs(rel[key])
@@ -115,17 +74,98 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
                             stage2_start_h=float(sc.to_h(stages[key]["stage2_start"])),
                             stage3_start_h=float(sc.to_h(stages[key]["stage3_start"])),
                             r_b_60h_mm=float(rb[key][-1]))
+    attrs = ({f"{k}_{name}": v for k, d in summary.items() for name, v in d.items()}
+             | {"friction_fit": sets["fit"][0], "uptake_rate_fit": sets["fit"][1], "data": "kymograph_agar0.7.csv"})
+    lab = _labels(attrs | {"fig_friction_paper": sets["paper"][0], "fig_uptake_rate_paper": sets["paper"][1]})[1]
     out = xr.Dataset(
         {"r_b_measured": ("t", rk, {"units": "mm"}), "v_b_measured": ("t", vk, {"units": "um/min"}),
          **{f"r_b_{k}": ("t", rb[k], {"units": "mm", "long_name": lab[k]}) for k in sets},
          **{f"rho_{k}": (f"tau_{k}", stages[k]["rho"], {"long_name": "v(r_b/2)/(v_b/2)"}) for k in sets},
          **{f"v_b_{k}": (f"tau_{k}", vb[k][1], {"units": "um/min"}) for k in sets}},
         coords={"t": ("t", tk, {"units": "h"}), **{f"tau_{k}": (f"tau_{k}", stages[k]["tau"]) for k in sets}},
-        attrs={f"{k}_{name}": v for k, d in summary.items() for name, v in d.items()}
-        | {"friction_fit": sets["fit"][0], "uptake_rate_fit": sets["fit"][1], "data": "kymograph_agar0.7.csv"})
-    write_atomic(out, out_dir / f"{NAME}.nc")
-    print(f"{NAME}: r_b(t) on 0.7 % agar, 0-{T_END_H:g} h, {int(tk.size)} kymograph times")
+        attrs=attrs)
+    return out.assign(**{f"t_h_{k}": (f"tau_{k}", vb[k][0]) for k in sets}).assign_attrs(
+        fig_friction_paper=sets["paper"][0], fig_uptake_rate_paper=sets["paper"][1], fig_quick=int(quick))
+
+
+def draw(ds, fig=None):
+    """Panels A-D from `compute`'s Dataset."""
+    from chemomech import Scales
+    from comparisons import style
+
+    sc = Scales()
+    a = ds.attrs
+    quick = bool(a.get("fig_quick"))
+    sets, lab = _labels(a)
+    lab = {k: style.tex(v) for k, v in lab.items()}
+    tk, rk, vk = ds.t.values, ds.r_b_measured.values, ds.v_b_measured.values
+    fig, ax = style.figure(fig, 2, 2, figsize=(13, 9), quick=quick, sharex=True)
+    t2, t3 = a["fit_stage2_start_h"], a["fit_stage3_start_h"]
+    bounds = [(0.0, t2, "I", "tab:blue"), (t2, t3, "II", "tab:green"), (t3, T_END_H, "III", "tab:orange")]
+    for axx in ax.flat:
+        for lo, hi, name, col in bounds:
+            if np.isfinite(lo) and np.isfinite(hi):
+                axx.axvspan(lo, hi, color=col, alpha=0.08, lw=0)
+        for tb in (a["paper_stage2_start_h"], a["paper_stage3_start_h"]):
+            axx.axvline(tb, color="0.3", ls=":", lw=1)
+        axx.axvline(FIT_WINDOW_H, color="k", ls="-.", lw=0.8)
+    for lo, hi, name, col in bounds:
+        if np.isfinite(lo) and np.isfinite(hi):
+            ax[0, 0].text(0.5 * (lo + hi), 0.97, name if hi - lo < 6 else f"stage {name}",
+                          transform=ax[0, 0].get_xaxis_transform(), ha="center", va="top", color=col, fontsize=10,
+                          weight="bold")
+    ax[0, 0].text(FIT_WINDOW_H, 0.03, " end of fitted data (16 h)", transform=ax[0, 0].get_xaxis_transform(),
+                  fontsize=8)
+    look = {"fit": dict(color="tab:red", lw=2), "paper": dict(color="tab:purple", lw=2, ls=":")}
+    ax[0, 0].plot(tk, rk, "k", lw=1.5, label="measured, 0.7 % agar (kymograph)")
     for key in sets:
+        rel = (ds[f"r_b_{key}"].values - rk) / rk
+        ax[0, 0].plot(tk, ds[f"r_b_{key}"].values, label=lab[key], **look[key])
+        ax[0, 1].plot(tk, 100 * rel, label=lab[key], **look[key])
+        ax[1, 0].plot(ds[f"t_h_{key}"].values, ds[f"v_b_{key}"].values, label=lab[key], **look[key])
+        ax[1, 1].plot(sc.to_h(ds[f"tau_{key}"].values), ds[f"rho_{key}"].values, label=lab[key], **look[key])
+    ax[1, 0].plot(tk, vk, "k", lw=1, label="measured (kymograph central differences)")
+    ax[1, 1].axhline(0.5, color="k", lw=0.8, ls="--", label=r"stage boundary $\rho$ = 1/2")
+    ax[0, 0].set(ylabel=r"biofilm radius $r_\mathrm{b}$ (mm)", title="biofilm radius")
+    ax[0, 1].axhline(0, color="k", lw=0.6)
+    ax[0, 1].set(ylabel=r"$(r_\mathrm{b}^\mathrm{model} - r_\mathrm{b}^\mathrm{data}) / r_\mathrm{b}^\mathrm{data}$ (%)",
+                 title="relative difference")
+    ax[1, 0].set(xlabel=r"$t$ (h after expansion starts)", ylabel=r"edge velocity $v_\mathrm{b}$ (µm/min)",
+                 title="edge velocity")
+    ax[1, 1].set(xlabel=r"$t$ (h after expansion starts)", ylabel=r"$\rho = v(r_\mathrm{b}/2) / (v_\mathrm{b}/2)$",
+                 title=r"stage measure (1: uniform expansion $v \propto r$)", ylim=(0, 1.05))
+    for axx in ax.flat:
+        axx.legend(loc="best")
+        axx.set_xlim(0, T_END_H)
+    style.letter_panels(ax.flat, "ABCD")
+    fig.suptitle("Kinematics on 0.7 % agar: shading = stages of the fitted model, dotted = paper's parameters"
+                 + ("  [quick]" if quick else ""))
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    import matplotlib.pyplot as plt
+
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ds = compute(out_dir, quick=quick, progress=progress, scheduler=scheduler)
+    fig = draw(ds)
+    save(fig, out_dir / f"{NAME}.png", dpi=120, quick=quick, layout={})
+    plt.close(fig)
+    out = ds.drop_vars(["t_h_fit", "t_h_paper"])
+    out.attrs = {k: v for k, v in out.attrs.items() if not k.startswith("fig_")}
+    write_atomic(out, out_dir / f"{NAME}.nc")
+    _, lab = _labels(ds.attrs)
+    a = out.attrs
+    rk = out.r_b_measured.values
+    names = ("mean_rel", "max_rel", "t_max_h", "mean_rel_fit_window", "max_rel_fit_window", "stage2_start_h",
+             "stage3_start_h", "r_b_60h_mm")
+    summary = {k: {n: a[f"{k}_{n}"] for n in names} for k in ("fit", "paper")}
+    print(f"{NAME}: r_b(t) on 0.7 % agar, 0-{T_END_H:g} h, {int(out.t.size)} kymograph times")
+    for key in summary:
         s = summary[key]
         print(f"  {lab[key]}: |relative difference| mean {100 * s['mean_rel']:.1f} %, largest "
               f"{100 * s['max_rel']:.1f} % (at {s['t_max_h']:g} h); 0-{FIT_WINDOW_H:g} h: mean "
@@ -136,6 +176,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
