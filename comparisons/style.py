@@ -54,7 +54,7 @@ SYMBOLS = {
     "|sigma_tt|": r"|\sigma_{\theta\theta}|", "|sigma_rr|": r"|\sigma_{rr}|",
     "|s0_tt|": r"|\tilde\sigma^0_{\theta\theta}|", "s0_tt": r"\tilde\sigma^0_{\theta\theta}",
     "sigma_tt": r"\sigma_{\theta\theta}", "sigma_rr": r"\sigma_{rr}", "sigma_c": r"\sigma_\mathrm{c}",
-    "sigma_Y": r"\sigma_\mathrm{Y}", "sigma_e": r"\sigma_\mathrm{e}", "eps_E": r"\epsilon_\mathrm{E}",
+    "sigma_Y": r"\sigma_\mathrm{Y}", "sigma_Y0": r"\tilde\sigma_\mathrm{Y}", "sigma_e": r"\sigma_\mathrm{e}", "eps_E": r"\epsilon_\mathrm{E}",
     "alpha_sigma": r"\alpha_\sigma", "alpha0": r"\alpha^0_\sigma", "alpha*": r"\alpha_\sigma^*",
     "alpha": r"\alpha_\sigma", "A~": r"\tilde A", "S~": r"\tilde S", "xi": r"\xi", "tau": r"\tau",
     "gamma": r"\gamma", "r_b": r"r_\mathrm{b}", "r_-w": r"r_{\mathrm{-w}}", "r*": r"r^*", "Q_0": r"\tilde Q_0",

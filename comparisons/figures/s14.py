@@ -93,33 +93,45 @@ def peak_hoop(ds, tau) -> float:
     return float(-ds.sigma_tt.sel(tau=tau, method="nearest").min())
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save
+def compute(out_dir=None, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """The four rows' runs ("A" .. "D", Datasets) and the effective elastic frictions of B and C ("fits": a
+    Dataset whose attrs are ``{row}_xi``, ``{row}_misfit``, ``{row}_evaluations``)."""
     import xarray as xr
 
-    from chemomech import Scales
-    from chemomech.results import write_atomic
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    sc = Scales()
     nodes, every = (21, 0.5) if quick else (101, 0.25)
     runs = run_rows(nodes=nodes, save_every=every, progress=progress)
     if quick:
         fits = effective_friction_grid({k: runs[k] for k in ("B", "C")}, nodes=nodes)
     else:
         fits = {k: effective_friction(runs[k], nodes=nodes) for k in ("B", "C")}
+    attrs = {f"{k}_{name}": v for k, f in fits.items() for name, v in f.items()}
+    return {**runs, "fits": xr.Dataset(attrs=attrs | {"quick": int(quick)})}
 
+
+def _fits(data):
+    a = data["fits"].attrs
+    return {k: {"xi": a[f"{k}_xi"], "misfit": a[f"{k}_misfit"], "evaluations": a[f"{k}_evaluations"]}
+            for k in ("B", "C")}
+
+
+def draw(data, fig=None):
+    """Rows A-D (v, gamma, |sigma_tt|, alpha against r) from `compute`'s Datasets."""
+    import matplotlib.pyplot as plt
+
+    from chemomech import Scales
+    from comparisons import style
+
+    sc = Scales()
+    quick = bool(data["fits"].attrs.get("quick"))
     plot_h = np.arange(20, 61, 20) if quick else np.arange(10, 61, 10)
-    cols = [("v", "v (um/min)", lambda d: sc.velocity_um_per_min(d.v.values)),
-            ("vertical_stretch", "gamma (thickness / H)", lambda d: d.vertical_stretch.values),
-            ("sigma_tt", "|sigma_tt| (kPa)", lambda d: -sc.to_kPa(d.sigma_tt.values)),
-            ("anisotropy", "alpha", lambda d: d.anisotropy.values)]
-    fig, axes = plt.subplots(4, 4, figsize=(15, 12), sharex="col")
+    cols = [("v", r"$v$ (µm/min)", lambda d: sc.velocity_um_per_min(d.v.values)),
+            ("vertical_stretch", r"$\gamma$ (thickness / $H$)", lambda d: d.vertical_stretch.values),
+            ("sigma_tt", r"$|\sigma_{\theta\theta}|$ (kPa)", lambda d: -sc.to_kPa(d.sigma_tt.values)),
+            ("anisotropy", r"$\alpha_\sigma$", lambda d: d.anisotropy.values)]
+    fig, axes = style.figure(fig, 4, 4, figsize=(15, 12.5), quick=quick, sharex="col")
     cmap = plt.cm.viridis
     for i, (row, (label, _)) in enumerate(ROWS.items()):
-        ds = runs[row]
+        ds = data[row]
         for h in plot_h:
             d = ds.sel(tau=float(sc.from_h(h)), method="nearest")
             colour = cmap((h - plot_h[0]) / (plot_h[-1] - plot_h[0]))
@@ -127,26 +139,46 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                 ax.plot(sc.to_mm(d.r.values), f(d), color=colour, lw=1)
         for ax, (_, ylabel, _) in zip(axes[i], cols):
             ax.set_ylabel(ylabel)
-        axes[i, 0].set_title(f"({row}) {label}", loc="left", fontsize=9)
+            style.panel_letter(ax, row)
+        axes[i, 0].set_title(style.tex(label.replace("G'", "$G'$")), loc="left", fontsize=9)
         axes[i, 2].set_yscale("log")
     for ax in axes[-1]:
-        ax.set_xlabel("r (mm)")
+        ax.set_xlabel(r"$r$ (mm)")
+    if quick:  # no layout engine (`_quick.subplots`): room for the y labels between panels
+        fig.subplots_adjust(left=0.06, right=0.97, wspace=0.38, hspace=0.3)
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(plot_h[0], plot_h[-1]))
-    fig.colorbar(sm, ax=axes, label="t (h)", shrink=0.6)
+    fig.colorbar(sm, ax=axes, label=r"$t$ (h)", shrink=0.6)
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import Scales
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sc = Scales()
+    data = compute(out_dir, quick=quick, progress=progress)
+    fig = draw(data)
     save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick)
     plt.close(fig)
+    runs = {k: data[k] for k in ROWS}
+    fits = _fits(data)
 
     tau = runs["A"].tau.values
-    data = xr.Dataset(coords={"tau": tau, "R0": runs["A"].R0.values})
+    out = xr.Dataset(coords={"tau": tau, "R0": runs["A"].R0.values})
     for row, ds in runs.items():
         for name in ("r", "v", "vertical_stretch", "sigma_rr", "sigma_tt", "anisotropy"):
-            data[f"{name}_{row}"] = (("tau", "R0"), ds[name].values)
-        data[f"r_b_{row}"] = ("tau", ds.r_b.values)
-    data.attrs.update({f"row_{k}": v[0] for k, v in ROWS.items()})
-    data.attrs.update({f"effective_friction_{k}": v["xi"] for k, v in fits.items()})
-    data.attrs["note"] = "dimensionless (scales: R_b0 = 2 mm, tau_0 = 10 h, G_b = 1 kPa)"
-    write_atomic(data, out_dir / f"{NAME}.nc")
-
+            out[f"{name}_{row}"] = (("tau", "R0"), ds[name].values)
+        out[f"r_b_{row}"] = ("tau", ds.r_b.values)
+    out.attrs.update({f"row_{k}": v[0] for k, v in ROWS.items()})
+    out.attrs.update({f"effective_friction_{k}": v["xi"] for k, v in fits.items()})
+    out.attrs["note"] = "dimensionless (scales: R_b0 = 2 mm, tau_0 = 10 h, G_b = 1 kPa)"
+    write_atomic(out, out_dir / f"{NAME}.nc")
     taus = [float(sc.from_h(h)) for h in HOURS]
     rb = {row: [float(runs[row].r_b.sel(tau=t, method="nearest")) * sc.length_mm for t in taus] for row in ROWS}
     peak = {row: [peak_hoop(runs[row], t) for t in taus] for row in ROWS}
@@ -167,6 +199,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
