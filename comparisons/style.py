@@ -60,7 +60,8 @@ SYMBOLS = {
     "gamma": r"\gamma", "r_b": r"r_\mathrm{b}", "r_-w": r"r_{\mathrm{-w}}", "r*": r"r^*", "Q_0": r"\tilde Q_0",
     "J_0": r"J_0", "phi": r"\phi", "phi0": r"\phi_0", "eta": r"\eta", "v_b": r"v_\mathrm{b}", "G_b": r"G_\mathrm{b}",
     "lambda_g": r"\lambda_\mathrm{g}", "eps": r"\epsilon", "Delta": r"\Delta", "T_1": r"T_1", "K": r"\tilde K",
-    "k_r": r"k_\mathrm{r}", "a_c": r"a_\mathrm{c}", "H_s": r"H_\mathrm{s}",
+    "k_r": r"k_\mathrm{r}", "R_s": r"R_\mathrm{s}", "R_b0": r"R_\mathrm{b0}", "tau_0": r"\tau_0", "c_0": r"c_0",
+    "R0": r"R_0", "eta_s": r"\eta_\mathrm{s}", "a_c": r"a_\mathrm{c}", "H_s": r"H_\mathrm{s}",
 }
 
 #: code words `tex` rewrites (longest first, so ``sigma_tt`` wins over ``sigma``)
