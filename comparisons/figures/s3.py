@@ -63,51 +63,85 @@ def _draw_a_vs_b(axes, runA, versus, KA, KB):
             inside = dsB.r.values < float(dsB.r_b[j])
             ax.plot(sc.to_mm(dsB.r.values[inside]), dsB.c_surface.values[j][inside] / KB, "--", color=col, lw=1.4,
                     label=f"B, {sc.to_h(dsB.tau.values[j]):.0f} h")
-        ax.set(xlabel="r (mm)", ylabel="c(r, z = 0) / K",
-               title=f"({'E' if which == 'printed' else 'F'}) A vs B, J_0 = {cmp_['J0']:.3g} "
-                     f"({'printed' if which == 'printed' else 'fitted to A'}): max |r_b^B/r_b^A - 1| = "
-                     f"{100 * cmp_['max_rel_r_b']:.1f} %")
+        ax.set(xlabel=r"$r$ (mm)", ylabel=r"$\tilde c(r, z = 0) / \tilde K$",
+               title=f"A vs B, $J_0$ = {cmp_['J0']:.3g} "
+                     f"({'printed' if which == 'printed' else 'fitted to A'}): "
+                     r"max $|r_\mathrm{b}^B/r_\mathrm{b}^A - 1|$ = " f"{100 * cmp_['max_rel_r_b']:.1f} %")
         ax.title.set_fontsize(8)
         ax.legend(fontsize=6, ncol=2)
     ax = axes[2]
     for (which, (_, cmp_)), sty in zip(versus.items(), ("C0--", "C3-")):
         ax.plot(sc.to_h(np.array(cmp_["tau"])), 100 * np.array(cmp_["rel_r_b"]), sty,
-                label=f"J_0 = {cmp_['J0']:.3g} ({which})")
+                label=f"$J_0$ = {cmp_['J0']:.3g} ({which})")
     ax.axhline(0.0, color="0.5", lw=0.8)
-    ax.set(xlabel="t (h)", ylabel="r_b^B / r_b^A - 1 (%)", title="(G) model B against model A")
-    ax.legend(fontsize=8)
+    ax.set(xlabel=r"$t$ (h)", ylabel=r"$r_\mathrm{b}^B / r_\mathrm{b}^A - 1$ (%)", title="model B against model A")
+    ax.legend(loc="best")
+    from comparisons import style
+
+    style.letter_panels(axes[:3], "EFG")
 
 
-def _draw(out_png, runs, params, *, title, quick, versus=None):
-    import matplotlib
+def _figure_data(runs, params, *, title, quick, calibrated=None):
+    """The Datasets `draw` reads: the runs ("A", "B", "C"; A absent when unavailable), B at the fitted J_0
+    ("B_fit", for row 2), and "meta" (each model's K and parameter text, the printed and fitted J_0, the title)."""
+    import xarray as xr
 
-    matplotlib.use("Agg")
+    from comparisons.calibration import PAPER_UPTAKE
+
+    meta = {"title": title, "quick": int(quick)}
+    for n, v in params.items():
+        meta[f"K_{n}"], meta[f"text_{n}"] = v["K"], v["text"]
+    out = {n: ds for n, ds in runs.items() if ds is not None}
+    if calibrated is not None:
+        J, dsB = calibrated
+        out["B_fit"] = dsB
+        meta.update(J0_printed=PAPER_UPTAKE["B"], J0_fit=float(J))
+    out["meta"] = xr.Dataset(attrs=meta)
+    return out
+
+
+def _versus(data):
+    """Row 2's comparisons (None without it): {'printed': (B, compare_a_b), 'calibrated': (B_fit, ...)}."""
+    if "B_fit" not in data or "A" not in data:
+        return None
+    m = data["meta"].attrs
+    return {"printed": (data["B"], compare_a_b(data["A"], data["B"], m["J0_printed"])),
+            "calibrated": (data["B_fit"], compare_a_b(data["A"], data["B_fit"], m["J0_fit"]))}
+
+
+def draw(data, fig=None):
+    """Panels A-C (surface nutrient of models A, B, C over time), D (r_b) and, with B at the fitted J_0 in
+    ``data``, row 2: E, F (A against B at the printed and fitted J_0) and G (r_b^B/r_b^A - 1)."""
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save, subplots
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
 
     from chemomech import Scales
+    from comparisons import style
 
     sc = Scales()
+    m = data["meta"].attrs
+    quick = bool(m.get("quick"))
+    versus = _versus(data)
     if versus is None:
-        fig, axes = subplots(quick, 1, 4, figsize=(18, 4.6))
+        fig, axes = style.figure(fig, 1, 4, figsize=(18, 4.8), quick=quick)
     else:
-        fig, grid = subplots(quick, 2, 4, figsize=(18, 9.6))
+        fig, grid = style.figure(fig, 2, 4, figsize=(18, 9.8), quick=quick)
         axes, lower = grid[0], grid[1]
-        _draw_a_vs_b(lower, runs["A"], versus, params["A"]["K"], params["B"]["K"])
+        _draw_a_vs_b(lower, data["A"], versus, m["K_A"], m["K_B"])
         lower[3].axis("off")
     norm = Normalize(0, sc.to_h(5.0))
     cmap = plt.cm.viridis
     for ax, name in zip(axes[:3], ("A", "B", "C")):
-        ds = runs.get(name)
-        ax.set(xlabel="r (mm)", ylabel="c(r, z = 0) / K", title=f"({name}) model {name}")
+        ds = data.get(name)
+        ax.set(xlabel=r"$r$ (mm)", ylabel=r"$\tilde c_\parallel / \tilde K$", title=f"model {name}")
+        style.panel_letter(ax, name)
         if ds is None:
             ax.text(0.5, 0.5, "model A unavailable\n(lagrangian solver not importable)", ha="center",
                     transform=ax.transAxes)
             continue
         taus = ds.tau.values
-        K = params[name]["K"]
+        K = m[f"K_{name}"]
         for t in np.arange(0.0, taus[-1] + 1e-9, SNAP_EVERY):
             k = int(np.argmin(np.abs(taus - t)))
             if name == "A":
@@ -116,18 +150,27 @@ def _draw(out_png, runs, params, *, title, quick, versus=None):
                 inside = ds.r.values < float(ds.r_b[k])
                 r, c = ds.r.values[inside], ds.c_surface.values[k][inside]
             ax.plot(sc.to_mm(r), c / K, color=cmap(norm(sc.to_h(taus[k]))), lw=1.2)
-    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=axes[2], label="t (h)")
+    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=axes[2], label=r"$t$ (h)")
     ax = axes[3]
     for name, sty in (("A", "k-"), ("B", "C0--"), ("C", "C1-.")):
-        ds = runs.get(name)
+        ds = data.get(name)
         if ds is not None:
             ax.plot(sc.to_h(ds.tau), sc.to_mm(ds.r_b), sty, label=f"model {name}")
-    ax.set(xlabel="t (h)", ylabel="r_b (mm)", title="(D) biofilm radius")
-    ax.legend(fontsize=8)
-    lines = [params[n]["text"] for n in ("A", "B", "C") if n in params]
-    fig.suptitle(title + ("   [quick]" if quick else "") + "\n" + "\n".join(lines), fontsize=8)
+    ax.set(xlabel=r"$t$ (h)", ylabel=r"$r_\mathrm{b}$ (mm)", title="biofilm radius")
+    ax.legend(loc="best")
+    style.panel_letter(ax, "D")
+    lines = [style.tex(m[f"text_{n}"]) for n in ("A", "B", "C") if f"text_{n}" in m]
+    fig.suptitle(style.tex(m["title"]) + ("   [quick]" if quick else "") + "\n" + "\n".join(lines), fontsize=8)
+    return fig
+
+
+def _save(fig, out_png, quick):
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures._quick import save
+
     # quick: room for the four-line suptitle and, after (C), its colour bar's labels
-    save(fig, out_png, dpi=130, quick=quick, margins=dict(top=0.6, wspace=1.1, hspace=0.9))
+    save(fig, out_png, dpi=130, quick=quick, margins=dict(top=1.0, wspace=1.1, hspace=0.9))
     plt.close(fig)
 
 
@@ -165,31 +208,64 @@ def _write_data(path, runs, extra_attrs, versus=None):
     write_atomic(out, path)
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate: bool = False, **opts) -> dict:
-    """Draw Fig. S3 (and with ``calibrate`` the calibrated version); returns the numbers."""
+def _parameters():
     from chemomech import reduced_model_parameters
-    from comparisons.calibration import PAPER_UPTAKE, calibrate_uptake, model_a_available, model_a_run
-    from comparisons.agar import parameter_text, scene_parameters, scene_run
+    from comparisons.agar import parameter_text, scene_parameters
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     mp = reduced_model_parameters()
-    runs = {"A": model_a_run(out_dir, quick=quick) if model_a_available() else None,
-            "B": scene_run(out_dir, "B", quick=quick, progress=progress),
-            "C": scene_run(out_dir, "C", quick=quick, progress=progress)}
     textA = (f"A (reduced 2D, Lagrangian kinematic): K = {mp.half_rate:g}, Q_0 = {mp.uptake_rate:g}, "
              f"a_c^-2 = {mp.rim_width ** -2:.3g}, D = {mp.diffusivity:.4g}, c = 1 at the rim")
     params = {"A": {"K": mp.half_rate, "text": textA}}
     for n in ("B", "C"):
         p = scene_parameters(n)
         params[n] = {"K": p.half_rate, "text": parameter_text(p, n)}
-    versus, cal = None, {}
+    return params
+
+
+#: the numbers of `comparisons.calibration.calibrate_uptake`'s info (its ``params`` aside)
+_CAL_KEYS = ("J0_paper", "J0_fit", "evaluations", "rms_misfit_fit", "rms_misfit_paper")
+#: the title of the figure with the paper's J_0
+TITLE = "Fig. S3 with the paper's J_0; row 2: A against B at the printed and the fitted J_0"
+
+
+def compute(out_dir, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """The runs of models A, B, C and B at J_0 fitted to A (all cached in ``out_dir``): `draw`'s Datasets."""
+    from comparisons.agar import scene_run
+    from comparisons.calibration import calibrate_uptake, model_a_available, model_a_run
+
+    out_dir = Path(out_dir)
+    runs = {"A": model_a_run(out_dir, quick=quick) if model_a_available() else None,
+            "B": scene_run(out_dir, "B", quick=quick, progress=progress),
+            "C": scene_run(out_dir, "C", quick=quick, progress=progress)}
+    calibrated = None
     if runs["A"] is not None:
-        J, dsB, cal["B"] = calibrate_uptake(out_dir, "B", runs["A"], quick=quick, progress=progress)
-        versus = {"printed": (runs["B"], compare_a_b(runs["A"], runs["B"], PAPER_UPTAKE["B"])),
-                  "calibrated": (dsB, compare_a_b(runs["A"], dsB, J))}
-    _draw(out_dir / "s3.png", runs, params, title="Fig. S3 with the paper's J_0; row 2: A against B at the printed "
-          "and the fitted J_0", quick=quick, versus=versus)
+        J, dsB, info = calibrate_uptake(out_dir, "B", runs["A"], quick=quick, progress=progress)
+        calibrated = (J, dsB)
+    data = _figure_data(runs, _parameters(), title=TITLE, quick=quick, calibrated=calibrated)
+    if calibrated is not None:
+        data["meta"].attrs.update({f"cal_B_{k}": v for k, v in info.items() if k != "params"})
+    return data
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate: bool = False, **opts) -> dict:
+    """Draw Fig. S3 (and with ``calibrate`` the calibrated version); returns the numbers."""
+    from chemomech import reduced_model_parameters
+    from comparisons.calibration import PAPER_UPTAKE, calibrate_uptake
+    from comparisons.agar import parameter_text, scene_parameters
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    mp = reduced_model_parameters()
+    data = compute(out_dir, quick=quick, progress=progress)
+    _save(draw(data), out_dir / "s3.png", quick)
+    runs = {n: data.get(n) for n in ("A", "B", "C")}
+    params = _parameters()
+    versus = _versus(data)
+    m = data["meta"].attrs
+    cal = {}
+    if "cal_B_J0_fit" in m:   # B's fit (`compute`), as `calibrate_uptake` returned it
+        cal["B"] = {k: m[f"cal_B_{k}"] for k in _CAL_KEYS}
+        cal["B"]["params"] = scene_parameters("B", surface_uptake=m["cal_B_J0_fit"])
     rb5 = {n: (float(ds.r_b[-1]) if ds is not None else None) for n, ds in runs.items()}
     _write_data(out_dir / "s3.nc", runs, {"description": "Fig. S3 with the paper's J_0 (dimensionless)",
                                           "quick": int(quick), "model_A_available": int(runs["A"] is not None),
@@ -225,8 +301,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate
             params[n] = {"K": p.half_rate, "text": parameter_text(p, n + " (J_0 fitted to A)")}
             print(f"  model {n}: fitted J_0 = {J:.4g} (paper {PAPER_UPTAKE[n]}); rms r_b misfit to A "
                   f"{info['rms_misfit_fit']:.3g} (paper's J_0: {info['rms_misfit_paper']:.3g})")
-        _draw(out_dir / "s3_calibrated.png", cal_runs, params, title="Fig. S3 with J_0 of B and C fitted to "
-              "model A's r_b(t) (least squares, t = 0-50 h)", quick=quick)
+        cal_data = _figure_data(cal_runs, params, title="Fig. S3 with J_0 of B and C fitted to "
+                                "model A's r_b(t) (least squares, t = 0-50 h)", quick=quick)
+        _save(draw(cal_data), out_dir / "s3_calibrated.png", quick)
         _write_data(out_dir / "s3_calibrated.nc", cal_runs,
                     {"description": "Fig. S3 with fitted J_0", "quick": int(quick),
                      **{f"J0_fit_{n}": cal[n]["J0_fit"] for n in cal},
@@ -237,6 +314,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
