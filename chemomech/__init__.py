@@ -3,7 +3,8 @@
 The one place where the physics lives (docs/model.md section 3): parameters and
 scales, the Monod law and growth law, the axisymmetric kinematics and
 neo-Hookean plane-stress laws, the stress anisotropy, the wrinkling closure,
-the elasto-plastic laws (docs/model.md section 10) and the leading-angle relation. Every solver imports its laws from here.
+the elasto-plastic laws (docs/model.md section 10), the film law that composes them
+(`chemomech.film`, its names and codes in `chemomech.codes`) and the leading-angle relation. Every solver imports its laws from here.
 """
 
 #: the distribution's version, its one source (pyproject.toml reads it: ``[tool.setuptools.dynamic]``)
@@ -16,8 +17,8 @@ _LAZY = {
     "leading_angle": "leading_angle", "max_scaled_friction": "leading_angle",
     "anisotropy": "mechanics", "compressible_stress": "mechanics", "incompressible_stress": "mechanics",
     "kinematics": "mechanics", "piola_stress": "mechanics", "piola_stress_derivatives": "mechanics",
-    "plane_stress": "mechanics", "plane_stress_derivatives": "mechanics", "film_stress": "mechanics",
-    "FilmStress": "mechanics",
+    "plane_stress": "mechanics", "plane_stress_derivatives": "mechanics", "film_stress": "film",
+    "FilmStress": "film", "FilmLaw": "film",
     "AGAR_MODELS": "parameters", "AgarParameters": "parameters", "ModelParameters": "parameters",
     "Scales": "parameters", "reduced_model_parameters": "parameters",
     "critical_stress": "wrinkling", "friction_factor": "wrinkling", "landau_energy": "wrinkling",
@@ -61,6 +62,7 @@ __all__ = [  # noqa: F822 - lazily imported (see _LAZY)
     "plane_stress_derivatives",
     "film_stress",
     "FilmStress",
+    "FilmLaw",
     "AGAR_MODELS",
     "AgarParameters",
     "ModelParameters",

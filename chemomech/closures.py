@@ -1,18 +1,15 @@
 """The names of the wrinkling closures (a light module: no numpy, so ``--help`` stays fast).
 
-The closures themselves are in `chemomech.wrinkling` (docs/model.md section 9).
+The closures themselves are in `chemomech.wrinkling` (docs/model.md section 9); their names and
+codes in `chemomech.codes`.
 """
 
 from __future__ import annotations
 
+from .codes import CLOSURES, DEFAULT_CLOSURE
 from .errors import ParameterError
 
 __all__ = ["CLOSURES", "DEFAULT_CLOSURE", "check_closure"]
-
-#: The closures `chemomech.wrinkling.wrinkle_closure` implements (docs/model.md section 9).
-CLOSURES = ("si", "script")
-#: The published script's closure, with which the paper's figures were made.
-DEFAULT_CLOSURE = "script"
 
 
 def check_closure(closure) -> str:

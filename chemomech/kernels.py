@@ -17,9 +17,11 @@ it names (the readable reference):
   the codes `LAW_INCOMPRESSIBLE`, `LAW_COMPRESSIBLE`, `LAW_DEFORMATION`;
 * `wrinkle_closure_k` (`chemomech.wrinkle_closure`, codes `CLOSURE_SCRIPT`,
   `CLOSURE_SI`) with the script's regime flags `wrinkle_regime_k`;
-* `film_stress_k`: both in the Lagrangian model's order, T = gamma sigma (relaxed),
-  A~^2, S~^2, q; `film_stress_2d_k` the same for a general in-plane F (principal frame
-  of B = F_e F_e^T, roles stated there);
+* `film_law_k`: the film law's one compiled kernel, the mirror of
+  `chemomech.film.FilmLaw.stress` (every law, von Mises from a frozen history, both closures
+  and regimes), in the Lagrangian model's order, T = gamma sigma (relaxed), A~^2, S~^2, q;
+  `film_law_2d_k` the same for a general in-plane F (principal frame of B = F_e F_e^T, roles
+  stated there); `film_stress_k` and `film_stress_2d_k` are them for the history-free laws;
 * `von_mises_stress_k` (`chemomech.plasticity.von_mises_stress`): the von Mises law's
   stress from a frozen history and the history after the radial return, the two halves of
   the Lagrangian solver's step (stress during the step, `PlasticLaw.update` after it).
@@ -34,16 +36,18 @@ import numba as nb
 import numpy as np
 from numba.extending import register_jitable
 
-from .closures import check_closure
+from .codes import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
+                    LAW_VON_MISES, PHASE_FLAT, PHASE_STRIPES, PHASE_ZIGZAG, law_of)
 from .errors import ParameterError
-from .mechanics import lame_ratio
+from .film import FilmLaw, closure_code, law_code
 
 __all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "incompressible_membrane_2d_k",
            "growth_law_coefficients", "LAW_INCOMPRESSIBLE", "LAW_COMPRESSIBLE", "LAW_DEFORMATION",
-           "CLOSURE_SCRIPT", "CLOSURE_SI", "PHASE_FLAT", "PHASE_STRIPES", "PHASE_ZIGZAG", "law_code",
+           "LAW_VON_MISES", "CLOSURE_SCRIPT", "CLOSURE_SI", "PHASE_FLAT", "PHASE_STRIPES", "PHASE_ZIGZAG", "law_code",
            "closure_code", "law_arguments", "compressible_vertical_stretch_k", "deformation_factor_k",
            "plane_stress_k", "membrane_k", "wrinkle_regime_k", "wrinkle_closure_k", "film_stress_k",
-           "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k", "von_mises_stress_k"]
+           "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k", "von_mises_stress_k",
+           "law_of_k", "film_law_arguments", "film_law_k", "film_law_2d_k"]
 
 
 @register_jitable
@@ -107,55 +111,40 @@ def incompressible_membrane_2d_k(F11, F12, F21, F22, lam):
 # kernels can call it per cell or face; the array laws are the readable references and
 # tests/test_chemomech_kernels.py checks every kernel against them (to ~1e-12 relative).
 
-#: Law codes of `plane_stress_k`: incompressible neo-Hookean, compressible neo-Hookean
-#: (Lambda = `lame`), deformation-theory plasticity (incompressible elastic part).
-LAW_INCOMPRESSIBLE = 0
-LAW_COMPRESSIBLE = 1
-LAW_DEFORMATION = 2
-#: Closure codes of `wrinkle_closure_k` (the names of `chemomech.closures.CLOSURES`).
-CLOSURE_SCRIPT = 0
-CLOSURE_SI = 1
-#: Phases returned by the closure kernels (as `WrinkleState.phase`).
-PHASE_FLAT, PHASE_STRIPES, PHASE_ZIGZAG = 0, 1, 2
+# The codes (`chemomech.codes`): LAW_INCOMPRESSIBLE, LAW_COMPRESSIBLE, LAW_DEFORMATION (the laws of
+# `plane_stress_k`) and LAW_VON_MISES (`film_law_k` only), CLOSURE_SCRIPT, CLOSURE_SI, PHASE_FLAT,
+# PHASE_STRIPES, PHASE_ZIGZAG; re-exported here, where the Eulerian kernels have imported them from.
 
 _jit = nb.njit(cache=True, error_model="numpy")
 
 
-def law_code(poisson_ratio=None, plasticity=None):
-    """The law code of `plane_stress_k` for a `poisson_ratio` (None: incompressible) or `plasticity`.
-
-    >>> law_code(), law_code(0.37), law_code(plasticity="deformation")
-    (0, 1, 2)
-    """
-    if plasticity is not None:
-        if plasticity != "deformation":
-            raise ParameterError("plasticity", plasticity, "None or 'deformation'",
-                                 hint="the von Mises law carries a history: its kernel is von_mises_stress_k")
-        if poisson_ratio is not None:
-            raise ParameterError("poisson_ratio", poisson_ratio, "None with plasticity")
-        return LAW_DEFORMATION
-    return LAW_INCOMPRESSIBLE if poisson_ratio is None else LAW_COMPRESSIBLE
-
-
-def closure_code(closure) -> int:
-    """The closure code of `wrinkle_closure_k` for a closure name of `chemomech.closures.CLOSURES`.
-
-    >>> closure_code("script"), closure_code("si")
-    (0, 1)
-    """
-    return CLOSURE_SI if check_closure(closure) == "si" else CLOSURE_SCRIPT
+#: `chemomech.codes.law_of` compiled: the law code of a plastic code and a compressibility flag (the
+#: packed parameter vectors of the Eulerian kernels carry those two)
+law_of_k = register_jitable(law_of)
 
 
 def law_arguments(params):
     """(law, lame, yield_stress, exponent, sigma_c, b, closure) of a `chemomech.ModelParameters`.
 
     The positional arguments that `film_stress_k` and `film_stress_2d_k` take after the
-    stretches (and before the regime flags); lame is inf for the incompressible laws.
+    stretches (and before the regime flags); lame is inf for the incompressible laws. The von
+    Mises law carries a history: its arguments are `film_law_arguments`'.
     """
-    law = law_code(params.poisson_ratio, params.plasticity)
-    lame = lame_ratio(params.poisson_ratio)
-    return (law, float(lame), float(params.yield_stress), float(params.hardening_exponent),
-            float(params.critical_stress), float(params.wrinkle_shape), closure_code(params.closure))
+    law = FilmLaw.of(params)
+    if law.law == LAW_VON_MISES:
+        raise ParameterError("plasticity", params.plasticity, "None or 'deformation'",
+                             hint="the von Mises law carries a history: its kernel is film_law_k (film_law_arguments)")
+    a = law.kernel_arguments()
+    return a[:4] + a[5:]
+
+
+def film_law_arguments(params):
+    """(law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure) of a `chemomech.ModelParameters`.
+
+    The positional arguments of `film_law_k` and `film_law_2d_k` after the stretches
+    (`chemomech.film.FilmLaw.kernel_arguments`).
+    """
+    return FilmLaw.of(params).kernel_arguments()
 
 
 @_jit
@@ -344,17 +333,14 @@ def wrinkle_closure_k(s_rr0, s_tt0, gamma, sigma_c, b, closure, regime_wrinkled,
 @_jit
 def film_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, sigma_c, b, closure,
                   regime_wrinkled, regime_zigzag):
-    """gamma, T_rr, T_tt (T = gamma sigma, relaxed), X, Y, q and phase of the film at (a_rr, a_tt).
+    """gamma, T_rr, T_tt (T = gamma sigma, relaxed), X, Y, q and phase of the history-free laws at (a_rr, a_tt).
 
-    The Lagrangian model's sequence (lagrangian/model.py): the flat pre-stress s0 of the
-    elastic law (`plane_stress_k`), then the closure (`wrinkle_closure_k`) relaxes it and
-    gives A~^2, S~^2 and the friction factor q multiplying xi. Flat cells return
-    gamma s0 itself. Arguments as `plane_stress_k` and `wrinkle_closure_k`
-    (`law_arguments(params)` gives those between the stretches and the flags).
+    `film_law_k` for the laws of `plane_stress_k` (no history), its first seven results;
+    arguments as `plane_stress_k` and `wrinkle_closure_k` (`law_arguments(params)` gives those
+    between the stretches and the flags).
     """
-    g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
-    rr, tt, X, Y, q, phase = wrinkle_closure_k(srr, stt, g, sigma_c, b, closure, regime_wrinkled, regime_zigzag)
-    return g, g * rr, g * tt, X, Y, q, phase
+    return film_law_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, 0.0, sigma_c, b, closure, 0.0, 0.0, 0.0,
+                      regime_wrinkled, regime_zigzag)[:7]
 
 
 @_jit
@@ -392,28 +378,13 @@ def rotate_2d_k(T1, T2, c, s):
 @_jit
 def film_stress_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, sigma_c, b, closure,
                      regime_wrinkled, regime_zigzag):
-    """gamma, T = gamma sigma (xx, xy, yy, relaxed), X, Y, q and phase for a general in-plane F.
+    """gamma, T = gamma sigma (xx, xy, yy, relaxed), X, Y, q and phase of the history-free laws for a general F.
 
-    The laws are isotropic, so they are evaluated in the principal frame of
-    B = F_e F_e^T (`principal_stretches_2d_k`) and rotated back. Roles: the major
-    stretch a1 plays 'rr', the minor a2 plays 'tt'. Every law here gives the more
-    compressive principal stress on the smaller stretch, so 'tt' is the primary
-    compression, which is what the script closure assumes of the hoop direction (and
-    what holds in the paper's scenes). With this rule the kernel is frame-indifferent
-    and continuous (at a1 = a2 the relaxed stress is isotropic), and in an axisymmetric
-    field with a_tt <= a_rr it is the polar kernel `film_stress_k` exactly (to rounding
-    in a rotated frame). Where a_rr < a_tt (radial compression the larger) it equals
-    the polar kernel with rr and tt swapped: the same for the SI-derived closure, which
-    swaps internally, but not for the script closure, which the polar kernel then
-    applies with the hoop direction as primary, outside the script's scope. The regime
-    flags are those of `wrinkle_regime_k` on the principal pre-stresses of the same
-    roles (`film_regime_2d_k`).
+    `film_law_2d_k` for the laws of `plane_stress_k`, its first eight results (the roles of the
+    principal stretches are stated there).
     """
-    a1, a2, c, s = principal_stretches_2d_k(F11, F12, F21, F22, lam)
-    g, T1, T2, X, Y, q, phase = film_stress_k(a1, a2, law, lame, yield_stress, exponent, sigma_c, b, closure,
-                                              regime_wrinkled, regime_zigzag)
-    Txx, Txy, Tyy = rotate_2d_k(T1, T2, c, s)
-    return g, Txx, Txy, Tyy, X, Y, q, phase
+    return film_law_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, 0.0, sigma_c, b, closure,
+                         0.0, 0.0, 0.0, regime_wrinkled, regime_zigzag)[:8]
 
 
 @_jit
@@ -469,3 +440,76 @@ def von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative, yield_s
         return (gamma, beta * d_rr, beta * d_tt, plastic_rr + da * sr, plastic_tt + da * st,
                 cumulative + da * trial, True)
     return gamma, d_rr, d_tt, plastic_rr, plastic_tt, cumulative, False
+
+
+# ---------------------------------------------------------------------------------------------
+# The film law's one compiled kernel (the mirror of `chemomech.film.FilmLaw.stress`).
+
+@_jit
+def film_law_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure,
+               plastic_rr, plastic_tt, cumulative, regime_wrinkled, regime_zigzag):
+    """The film law at principal elastic stretches (a_rr, a_tt), every law, closure and regime.
+
+    The sequence of `chemomech.film.FilmLaw.stress`: the flat pre-stress s0 of the law
+    (`plane_stress_k` for `LAW_INCOMPRESSIBLE`, `LAW_COMPRESSIBLE`, `LAW_DEFORMATION`;
+    `von_mises_stress_k` from the frozen history for `LAW_VON_MISES`), then the closure
+    (`wrinkle_closure_k`) relaxes it and gives A~^2, S~^2 and q; T = gamma sigma. Flat points
+    return gamma s0 itself.
+
+    Parameters
+    ----------
+    Fe_rr, Fe_tt : float
+        Principal elastic stretches.
+    law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure
+        The law (`chemomech.film.FilmLaw.kernel_arguments`, `film_law_arguments(params)`;
+        a packed vector's law code is `law_of_k`).
+    plastic_rr, plastic_tt, cumulative : float
+        The frozen von Mises history E^p_rr, E^p_tt, eps_bar_p (read by `LAW_VON_MISES` only).
+    regime_wrinkled, regime_zigzag : bool
+        The script closure's previous-step flags (`wrinkle_regime_k`); True, True is the
+        current state's closure.
+
+    Returns
+    -------
+    gamma, T_rr, T_tt, X, Y, q, phase, s0_rr, s0_tt, plastic_rr, plastic_tt, cumulative, yielding
+        The history after the return (as given, yielding False, for the other laws).
+    """
+    if law == LAW_VON_MISES:
+        g, srr, stt, prr, ptt, cum, yielding = von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative,
+                                                                  yield_stress, plastic_modulus)
+    else:
+        g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
+        prr, ptt, cum, yielding = plastic_rr, plastic_tt, cumulative, False
+    rr, tt, X, Y, q, phase = wrinkle_closure_k(srr, stt, g, sigma_c, b, closure, regime_wrinkled, regime_zigzag)
+    return g, g * rr, g * tt, X, Y, q, phase, srr, stt, prr, ptt, cum, yielding
+
+
+@_jit
+def film_law_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure,
+                  plastic_1, plastic_2, cumulative, regime_wrinkled, regime_zigzag):
+    """`film_law_k` for a general in-plane F: gamma, T (xx, xy, yy), X, Y, q, phase, s0_1, s0_2 and the history.
+
+    The laws are isotropic, so they are evaluated in the principal frame of
+    B = F_e F_e^T (`principal_stretches_2d_k`) and rotated back. Roles: the major
+    stretch a1 plays 'rr', the minor a2 plays 'tt' (the history E^p_1, E^p_2 along them). Every
+    law here gives the more compressive principal stress on the smaller stretch, so 'tt' is the
+    primary compression, which is what the script closure assumes of the hoop direction (and
+    what holds in the paper's scenes). With this rule the kernel is frame-indifferent
+    and continuous (at a1 = a2 the relaxed stress is isotropic), and in an axisymmetric
+    field with a_tt <= a_rr it is the polar kernel `film_law_k` exactly (to rounding
+    in a rotated frame). Where a_rr < a_tt (radial compression the larger) it equals
+    the polar kernel with rr and tt swapped: the same for the SI-derived closure, which
+    swaps internally, but not for the script closure, which the polar kernel then
+    applies with the hoop direction as primary, outside the script's scope. The regime
+    flags are those of `wrinkle_regime_k` on the principal pre-stresses s0_1, s0_2.
+
+    Returns
+    -------
+    gamma, T_xx, T_xy, T_yy, X, Y, q, phase, s0_1, s0_2, plastic_1, plastic_2, cumulative, yielding
+    """
+    a1, a2, c, s = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+    g, T1, T2, X, Y, q, phase, s1, s2, h1, h2, hc, yielding = film_law_k(
+        a1, a2, law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure, plastic_1, plastic_2,
+        cumulative, regime_wrinkled, regime_zigzag)
+    Txx, Txy, Tyy = rotate_2d_k(T1, T2, c, s)
+    return g, Txx, Txy, Tyy, X, Y, q, phase, s1, s2, h1, h2, hc, yielding

@@ -48,8 +48,6 @@ __all__ = [
     "plane_stress_derivatives",
     "anisotropy",
     "lame_ratio",
-    "FilmStress",
-    "film_stress",
 ]
 
 
@@ -267,72 +265,14 @@ def anisotropy(sigma_rr, sigma_tt):
     return np.where(np.abs(den) > 1e-300, a, 0.0)
 
 
-class FilmStress(NamedTuple):
-    """The film law at a pair of elastic stretches (`film_stress`); arrays of one shape.
+def __getattr__(name):
+    """Transitional: `film_stress` and `FilmStress` moved to `chemomech.film` (the film law's one home).
 
-    gamma (vertical stretch), the flat pre-stresses s0_rr, s0_tt, the stresses sigma_rr, sigma_tt
-    (relaxed where wrinkled), the membrane stresses T = gamma sigma, the closure's amplitude A~,
-    shape S~, friction factor q (1 where flat) and phase (0 flat, 1 stripes, 2 zigzag), and the
-    von Mises history after the return (None for the other laws).
+    Served from there until eulerian/polar.py imports them from `chemomech.film`; then this goes
+    (tests/test_layers.py allows the import it makes, and only while something still uses it).
     """
+    if name in ("film_stress", "FilmStress"):
+        from . import film
 
-    gamma: np.ndarray
-    s0_rr: np.ndarray
-    s0_tt: np.ndarray
-    sigma_rr: np.ndarray
-    sigma_tt: np.ndarray
-    T_rr: np.ndarray
-    T_tt: np.ndarray
-    amplitude: np.ndarray
-    shape: np.ndarray
-    friction_factor: np.ndarray
-    phase: np.ndarray
-    history: object = None
-
-
-def film_stress(Fe_rr, Fe_tt, *, poisson_ratio=None, plasticity=None, yield_stress=math.inf,
-                hardening_exponent=2.0, plastic_modulus=0.1, history=None, critical_stress=math.inf,
-                wrinkle_shape=2.0 / 3.0, closure="script", regime=None) -> FilmStress:
-    """The whole film law of docs/model.md sections 3, 9 and 10 at elastic stretches (a_rr, a_tt).
-
-    One dispatch over the flat laws (the Eulerian solvers call it; the Lagrangian model composes the
-    same laws with their derivatives for its Jacobian), in the Lagrangian model's order:
-    the flat pre-stress s0 of the incompressible law (`incompressible_stress`), the compressible
-    one (``poisson_ratio``: `compressible_stress`), deformation theory
-    (``plasticity='deformation'``: `chemomech.plasticity.deformation_stress`) or von Mises
-    (``plasticity='von-mises'``: `chemomech.plasticity.von_mises_stress` from the frozen `history`);
-    then, with a finite ``critical_stress``, the closure (`chemomech.wrinkle_closure` with
-    ``closure``, ``wrinkle_shape`` b and the script's ``regime`` flags) relaxes s0 and gives A~, S~
-    and q; T = gamma sigma with gamma of the pre-stressed film. The compiled mirror is
-    `chemomech.kernels.film_stress_k` (and `von_mises_stress_k`); a test checks they agree.
-
-    >>> f = film_stress(0.9, 0.9)
-    >>> round(float(f.sigma_tt), 6) == round(0.9**2 - 1 / 0.9**4, 6), float(f.friction_factor)
-    (True, 1.0)
-    """
-    Fe_rr = np.asarray(Fe_rr, dtype=float)
-    Fe_tt = np.asarray(Fe_tt, dtype=float)
-    new = None
-    if plasticity == "von-mises":
-        from .plasticity import von_mises_stress
-
-        gamma, s0rr, s0tt, new = von_mises_stress(Fe_rr, Fe_tt, history, yield_stress, plastic_modulus)
-    elif plasticity == "deformation":
-        from .plasticity import deformation_stress
-
-        gamma, s0rr, s0tt = deformation_stress(Fe_rr, Fe_tt, yield_stress, hardening_exponent)
-    elif plasticity is not None:
-        raise ParameterError("plasticity", plasticity, "None, 'deformation' or 'von-mises'")
-    else:
-        gamma, s0rr, s0tt = plane_stress(Fe_rr, Fe_tt, poisson_ratio)
-    gamma, s0rr, s0tt = np.broadcast_arrays(gamma, s0rr, s0tt)
-    zero = np.zeros_like(gamma)
-    srr, stt, amp, shape, q, phase = s0rr, s0tt, zero, zero, np.ones_like(gamma), zero.astype(int)
-    if math.isfinite(critical_stress):
-        from .wrinkling import wrinkle_closure
-
-        wr = wrinkle_closure(s0rr, s0tt, critical_stress, wrinkle_shape, closure=closure, vertical_stretch=gamma,
-                             regime=regime)
-        srr, stt, amp, shape, phase = wr.sigma_rr, wr.sigma_tt, wr.amplitude, wr.shape, wr.phase
-        q = np.asarray(wr.friction_factor, dtype=float) + zero
-    return FilmStress(gamma, s0rr, s0tt, srr, stt, gamma * srr, gamma * stt, amp, shape, q, phase, new)
+        return getattr(film, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -19,8 +19,9 @@ import math
 from dataclasses import dataclass
 
 
+from .closures import check_closure
+from .codes import DEFAULT_CLOSURE, PLASTICITY_LAWS
 from .errors import ParameterError, check_choice, check_flag, check_real
-from .closures import DEFAULT_CLOSURE, check_closure
 
 
 def _store(obj, name: str, value):
@@ -34,9 +35,6 @@ def _array(x):
     return np.asarray(x)
 
 __all__ = ["Scales", "ModelParameters", "AgarParameters", "AGAR_MODELS", "as_attrs", "PLASTICITY_LAWS"]
-
-#: The elasto-plastic laws of `chemomech.plasticity` (docs/model.md section 10); None is elastic.
-PLASTICITY_LAWS = ("deformation", "von-mises")
 
 
 @dataclass(frozen=True)

@@ -60,9 +60,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .codes import PLASTICITY_LAWS
 from .errors import ParameterError
 from .mechanics import piola_stress, piola_stress_derivatives
-from .parameters import PLASTICITY_LAWS
 from .wrinkling import free_edge_stretch
 
 __all__ = ["PLASTICITY_LAWS", "PlasticHistory", "PlasticLaw", "deviatoric_deformation", "equivalent_stress",

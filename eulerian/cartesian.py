@@ -16,15 +16,15 @@ incompressible law, gamma = rho and sigma = F_e F_e^T - gamma^2 I, T = gamma sig
 
 Film law (`PHYSICS`): besides the incompressible law, the compressible law
 (``poisson_ratio``), deformation-theory plasticity and wrinkling with either
-closure, through `chemomech.kernels.film_stress_2d_k`: the isotropic laws at the
+closure, through the film law's kernel `chemomech.kernels.film_law_2d_k`: the isotropic laws at the
 principal elastic stretches a1 >= a2 of F_e (a1 in the polar kernel's 'rr' role,
 a2 in 'tt'), rotated back to the lab frame; gamma is then the law's vertical
 stretch, T = gamma sigma, and q_w >= 1 the closure's friction factor, its excess
 weighted by phi as on the polar grid (`eulerian.polar`). `film_law_numpy` is the
-readable reference (chemomech's array laws, `eulerian.polar.membrane_numpy`); the
+readable reference (the film law's array form, `chemomech.film.FilmLaw.stress`); the
 script closure takes its regime on the current state or, with ``wrinkle_regime='previous'``, the
 flags of the last accepted step; von Mises plasticity (``plasticity='von-mises'``) through
-`chemomech.kernels.von_mises_stress_k` from the history the material carries (see "History").
+the same kernel from the history the material carries (see "History").
 Uniform growth is part of the growth law k_g. The flat incompressible film keeps the earlier
 kernel bit for bit.
 
@@ -51,7 +51,7 @@ every point where the rate evaluates the film law (cells, x-faces, y-faces: shap
   domain as eps -> 0, as for the other laws. No advected history field is added to the state (the
   polar grid's reasons: transport would smear the kinks of the yield front);
 * the von Mises history is scalar in the principal frame of B: E^p_1 along the major stretch a1,
-  E^p_2 along the minor a2 (the 'rr', 'tt' roles of `film_stress_2d_k`), with E^p_zz = -E^p_1 -
+  E^p_2 along the minor a2 (the 'rr', 'tt' roles of `film_law_2d_k`), with E^p_zz = -E^p_1 -
   E^p_2, as the polar and Lagrangian laws hold E^p_rr, E^p_tt in the radial/hoop axes. For a round
   colony the principal frame is radial/hoop everywhere and the ordering a1 >= a2 is that of
   a_rr, a_tt, so this is the polar history exactly (tests: r_b and eps_bar_p against the polar grid).
@@ -147,7 +147,7 @@ as loops (`_pad_nb`; its whole-array slice assignments compiled ~20 s of shape c
 formatting, once per literal (mode, k)), the film law called rather than inlined at its three
 call sites (`_law_pt`), and explicit Euler as a Python loop around the compiled rate
 (`cartesian_euler_steps`; compiled, it re-optimised the whole kernel in a second entry point, ~5 s).
-The memory (von Mises branch, `_von_mises_pt`, and the frozen flags) added ~3.5 s (~25 %) to the
+The memory (von Mises branch, then `_von_mises_pt`, and the frozen flags) added ~3.5 s (~25 %) to the
 cold first solve (friction 20, 16 x 16 cells, domain 4.8, tau 0.2, empty caches, process CPU time:
 13.2 s before, 17.0 s after, means of 4 and 6 runs alternated side by side, load average ~2.5,
 run-to-run spread +-2 s); the compiled refresh `update_memory` compiles only for the memory physics.
@@ -159,12 +159,10 @@ import numba as nb
 import numpy as np
 from numba.extending import register_jitable
 
-from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               film_regime_2d_k, film_stress_2d_k, incompressible_membrane_2d_k,
-                               principal_stretches_2d_k, rotate_2d_k, von_mises_stress_k, wrinkle_closure_k,
-                               wrinkle_regime_k)
+from chemomech.codes import CLOSURE_SCRIPT, CLOSURE_SI, PLASTIC_VON_MISES
+from chemomech.kernels import film_law_2d_k, incompressible_membrane_2d_k, law_of_k, wrinkle_regime_k
 
-from .model import PACK, PLASTIC_CODES
+from .model import PACK
 from .polar import _limited_slope
 
 __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", "cartesian_fields",
@@ -182,8 +180,8 @@ _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic", "yield_stress",
     "hardening_exponent"))
 _TR, _RG, _GP = PACK["transport"], PACK["regime"], PACK["plastic_modulus"]
-#: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
-_VON_MISES = PLASTIC_CODES["von-mises"]
+#: ``p[PACK['plastic']]`` of the von Mises law (`chemomech.codes.PLASTIC_CODES`, as `eulerian.model.PLASTIC_CODES`)
+_VON_MISES = PLASTIC_VON_MISES
 #: rows of the memory carried with the material (module docstring, "History"): the script closure's
 #: previous-step regime flags (1.0 / 0.0), the von Mises history in the principal frame of B
 #: (E^p along the major stretch a1, along the minor a2, eps_bar_p) and the material label chi it
@@ -356,10 +354,10 @@ def principal_stretches_2d(F11, F12, F21, F22, lam):
 def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem=None):
     """phi, rho, gamma, T = gamma sigma (xx, xy, yy) and the friction factor q_w of the packed law.
 
-    The readable reference: the film law of `chemomech` (`eulerian.polar.membrane_numpy`: the
-    incompressible, compressible, deformation-theory or von Mises stress, relaxed by the wrinkling
-    closure) evaluated at the principal elastic stretches a1 >= a2 of F_e = A^-1/lambda_g
-    ('rr' = a1, 'tt' = a2, the roles of `chemomech.kernels.film_stress_2d_k`) and rotated back to
+    The readable reference: the film law of `chemomech` (`chemomech.film.FilmLaw.stress` of
+    `packed_film_law`: the incompressible, compressible, deformation-theory or von Mises stress,
+    relaxed by the wrinkling closure) evaluated at the principal elastic stretches a1 >= a2 of F_e = A^-1/lambda_g
+    ('rr' = a1, 'tt' = a2, the roles of `chemomech.kernels.film_law_2d_k`) and rotated back to
     the lab frame; rho = 1/J_e = lambda_g^2 det A. The flat incompressible film is `_tension`
     itself. `mem`: the memory rows of these points (shape (MEMORY_ROWS,) + a11.shape, one point
     set of `update_memory`), read as the frozen von Mises history (E^p_1, E^p_2 along a1, a2) and,
@@ -368,20 +366,36 @@ def film_law_numpy(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem=None)
     if _plain(p):
         phi, gamma, Txx, Txy, Tyy = _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres)
         return phi, gamma, gamma, Txx, Txy, Tyy, np.ones_like(gamma)
-    from .polar import membrane_numpy
-
     det = a11 * a22 - a12 * a21
     a1, a2, c, s = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
-    m = membrane_numpy(a1, a2, p, *_memory_args(mem, p))
-    T1, T2 = m["T_rr"], m["T_tt"]
+    f = packed_film_law(p).stress(a1, a2, *_memory_args(mem, p))
+    T1, T2 = f.T_rr, f.T_tt
     Txx, Txy, Tyy = c * c * T1 + s * s * T2, c * s * (T1 - T2), s * s * T1 + c * c * T2
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
     phi = 0.5 * (1.0 - np.tanh(d / eps))
-    return phi, lam * lam * det, m["gamma"], Txx, Txy, Tyy, m["q"]
+    return phi, lam * lam * det, f.gamma, Txx, Txy, Tyy, f.friction_factor
+
+
+def packed_film_law(p):
+    """The film law (`chemomech.film.FilmLaw`) of a packed parameter vector (`eulerian.model.PACK`).
+
+    As `eulerian.polar.membrane_numpy` reads the vector: nu from the packed Lambda, the plastic
+    law from its code, sigma_c only with the wrinkling flag on.
+    """
+    from chemomech.film import FilmLaw
+
+    from .model import PLASTIC_CODES
+
+    lame = p[_LAME] if p[_CMP] else None
+    plasticity = {code: law for law, code in PLASTIC_CODES.items()}[float(p[_PL])]
+    return FilmLaw(poisson_ratio=None if lame is None else lame / (2.0 * (1.0 + lame)), plasticity=plasticity,
+                   yield_stress=p[_SY], hardening_exponent=p[_HN], plastic_modulus=p[_GP],
+                   critical_stress=p[_SC] if p[_WR] else np.inf, wrinkle_shape=p[_B],
+                   closure="si" if p[_CL] else "script")
 
 
 def _memory_args(mem, p):
-    """(history, regime) of `eulerian.polar.membrane_numpy` from memory rows `mem` (None: the current state)."""
+    """(history, regime) of `chemomech.film.FilmLaw.stress` from memory rows `mem` (None: the current state)."""
     history = regime = None
     if mem is None:
         return history, regime
@@ -400,19 +414,17 @@ def _memory_args(mem, p):
 def wrinkle_fields_numpy(a11, a12, a21, a22, lam, p):
     """The wrinkling closure's state of the packed law: amplitude A~, shape S~ and pattern code.
 
-    The readable reference, as `film_law_numpy`: `eulerian.polar.membrane_numpy` (chemomech's
-    `wrinkle_closure` on the flat pre-stresses) at the principal elastic stretches a1 >= a2 of
+    The readable reference, as `film_law_numpy`: the film law (`chemomech.film.FilmLaw.stress`,
+    the closure on the flat pre-stresses) at the principal elastic stretches a1 >= a2 of
     F_e ('rr' = a1, 'tt' = a2: the primary compression is along the minor stretch, as the hoop
     direction on the polar grid), so that an axisymmetric state gives the polar grid's values.
     Returns (amplitude, shape, pattern) with pattern 0 flat, 1 stripes, 2 zigzag
     (`chemomech.kernels.PHASE_FLAT`, ...); zeros without wrinkling.
     """
-    from .polar import membrane_numpy
-
     det = a11 * a22 - a12 * a21
     a1, a2, _, _ = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
-    m = membrane_numpy(a1, a2, p)
-    return m["amplitude"], m["shape"], m["wrinkle_phase"]
+    f = packed_film_law(p).stress(a1, a2)
+    return f.amplitude, f.shape, f.phase
 
 
 def _point_sets(data, dx, dy):
@@ -571,48 +583,34 @@ _tension_pt = nb.njit(cache=True, error_model="numpy")(_tension)
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _von_mises_pt(F11, F12, F21, F22, lam, h1, h2, hc, p, closure, wrinkled, zigzag):
-    """gamma, T (xx, xy, yy) and q_w of the von Mises film from the frozen history (h1, h2, hc) in the
-    principal frame of B (`von_mises_stress_k` at a1, a2, the closure, rotated back as `film_stress_2d_k`)."""
-    a1, a2, cs, sn = principal_stretches_2d_k(F11, F12, F21, F22, lam)
-    g, s1, s2, _, _, _, _ = von_mises_stress_k(a1, a2, h1, h2, hc, p[_SY], p[_GP])
-    r1, r2, _, _, qf, _ = wrinkle_closure_k(s1, s2, g, p[_SC], p[_B], closure, wrinkled, zigzag)
-    Txx, Txy, Tyy = rotate_2d_k(g * r1, g * r2, cs, sn)
-    return g, Txx, Txy, Tyy, qf
-
-
-@nb.njit(cache=True, error_model="numpy")
 def _law_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres, p, mem, k, i, j):
-    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_stress_2d_k` at point (k, i, j).
+    """Scalar form of `film_law_numpy` through `chemomech.kernels.film_law_2d_k` at point (k, i, j).
 
-    With ``wrinkle_regime='previous'`` the script closure takes the flags frozen at memory point
-    (k, i, j); von Mises: `chemomech.kernels.von_mises_stress_k` at the principal stretches from
-    the history frozen there (E^p_1, E^p_2 along a1, a2), then the closure, rotated back as
-    `film_stress_2d_k` does. Not inlined into the kernel (it is called at the cells and at both
-    face sets); its point-set code ``k`` (0 cells, 1 x faces, 2 y faces) is passed as a typed int64,
-    not as a literal: numba compiles a function once per literal argument value (three
-    specialisations of this one, 4.9 s of compile cold against 3.4 s for one; 2-core VM).
+    The law code is the packed vector's (`chemomech.kernels.law_of_k`); with
+    ``wrinkle_regime='previous'`` the script closure takes the flags frozen at memory point
+    (k, i, j), and von Mises returns from the history frozen there (E^p_1, E^p_2 along a1, a2).
+    The flat incompressible film is `_tension_pt` (the tensor form of the law). Not inlined into
+    the kernel (it is called at the cells and at both face sets); its point-set code ``k`` (0
+    cells, 1 x faces, 2 y faces) is passed as a typed int64, not as a literal: numba compiles a
+    function once per literal argument value (three specialisations of this one, 4.9 s of compile
+    cold against 3.4 s for one; 2-core VM).
     """
     if p[_CMP] == 0.0 and p[_WR] == 0.0 and p[_PL] == 0.0:
         ph, g, Txx, Txy, Tyy = _tension_pt(a11, a12, a21, a22, chx, chy, lam, eps, centres)
         return ph, g, g, Txx, Txy, Tyy, 1.0
-    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
     wrinkled = zigzag = True   # the current-state closure
     if p[_RG] != 0.0:
         wrinkled = mem[MEM_WRINKLED, k, i, j] != 0.0
         zigzag = mem[MEM_ZIGZAG, k, i, j] != 0.0
-    det = a11 * a22 - a12 * a21
+    h1 = h2 = hc = 0.0
     if p[_PL] == _VON_MISES:
-        g, Txx, Txy, Tyy, qf = _von_mises_pt(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, mem[MEM_PLASTIC_1, k, i, j],
-                                             mem[MEM_PLASTIC_2, k, i, j], mem[MEM_CUMULATIVE, k, i, j], p, closure,
-                                             wrinkled, zigzag)
-    else:
-        g, Txx, Txy, Tyy, _, _, qf, _ = film_stress_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law,
-                                                         p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
-                                                         wrinkled, zigzag)
+        h1, h2, hc = mem[MEM_PLASTIC_1, k, i, j], mem[MEM_PLASTIC_2, k, i, j], mem[MEM_CUMULATIVE, k, i, j]
+    det = a11 * a22 - a12 * a21
+    film = film_law_2d_k(a22 / det, -a12 / det, -a21 / det, a11 / det, lam, law_of_k(p[_PL], p[_CMP] != 0.0),
+                         p[_LAME], p[_SY], p[_HN], p[_GP], p[_SC], p[_B], closure, h1, h2, hc, wrinkled, zigzag)
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
-    return 0.5 * (1.0 - np.tanh(d / eps)), lam * lam * det, g, Txx, Txy, Tyy, qf
+    return 0.5 * (1.0 - np.tanh(d / eps)), lam * lam * det, film[0], film[1], film[2], film[3], film[6]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -920,12 +918,11 @@ def cartesian_fields(health, grid, p):
             cell[MEM_WRINKLED] = cell[MEM_ZIGZAG] = 1.0   # and-ed with the current test: the current regime
         phi, _, gamma, Txx, Txy, Tyy, _ = film_law_numpy(a11, a12, a21, a22, X, Y, lam, eps, centres, p, cell)
         if vm:
-            from .polar import membrane_numpy
-
             det = a11 * a22 - a12 * a21
             a1, a2, _, _ = principal_stretches_2d(a22 / det, -a12 / det, -a21 / det, a11 / det, lam)
             mask0 = np.where(phi >= 0.5, 1.0, np.nan)
-            arr["plastic_strain"][j] = membrane_numpy(a1, a2, p, *_memory_args(cell, p))["plastic_strain"] * mask0
+            film = packed_film_law(p).stress(a1, a2, *_memory_args(cell, p))
+            arr["plastic_strain"][j] = film.history.cumulative * mask0
         srr = (er[0] ** 2 * Txx + 2 * er[0] * er[1] * Txy + er[1] ** 2 * Tyy) / gamma
         stt = (er[1] ** 2 * Txx - 2 * er[0] * er[1] * Txy + er[0] ** 2 * Tyy) / gamma
         s1, s2 = principal_stresses(Txx / gamma, Txy / gamma, Tyy / gamma)
@@ -1121,7 +1118,8 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
     A = _cell_gradients_nb(Xg, Yg, dx, dy, n, m)
     A0g, A1g, A2g, A3g = (_pad_nb(A[0], constant, one), _pad_nb(A[1], constant, one), _pad_nb(A[2], constant, one),
                           _pad_nb(A[3], constant, one))
-    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
+    law = law_of_k(p[_PL], p[_CMP] != 0.0)
+    closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
     vm = p[_PL] == _VON_MISES
     lagged = p[_WR] != 0.0 and p[_RG] != 0.0
     for r in range(MEMORY_ROWS):
@@ -1153,8 +1151,11 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
                     lam = np.exp(0.5 * (qg[i + 1, j + 1] + qg[i + 1, j]))
                 new[MEM_LABEL_X, k, i, j] = chx
                 new[MEM_LABEL_Y, k, i, j] = chy
+                if not (vm or lagged):
+                    continue
                 det = a11 * a22 - a12 * a21
                 F11, F12, F21, F22 = a22 / det, -a12 / det, -a21 / det, a11 / det
+                h1 = h2 = hc = 0.0
                 if vm:
                     # departure point x* of the material now at this point: chi_old(x*) = chi(x),
                     # x* = x + F (chi - chi_old) to first order in the step
@@ -1163,16 +1164,15 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
                     yk = y0 + (j + (0.0 if k == YFACES else 0.5)) * dy
                     h1, h2, hc = _history_at(mem, k, nx, ny, xk + F11 * ex + F12 * ey, yk + F21 * ex + F22 * ey,
                                              x0, y0, dx, dy)
-                    a1, a2, _, _ = principal_stretches_2d_k(F11, F12, F21, F22, lam)
-                    _, s1, s2, h1, h2, hc, _ = von_mises_stress_k(a1, a2, h1, h2, hc, p[_SY], p[_GP])
-                    new[MEM_PLASTIC_1, k, i, j], new[MEM_PLASTIC_2, k, i, j] = h1, h2
-                    new[MEM_CUMULATIVE, k, i, j] = hc
-                    if lagged:
-                        wr, zz = wrinkle_regime_k(s1, s2, p[_SC])
-                        new[MEM_WRINKLED, k, i, j] = 1.0 if wr else 0.0
-                        new[MEM_ZIGZAG, k, i, j] = 1.0 if zz else 0.0
-                elif lagged:
-                    wr, zz = film_regime_2d_k(F11, F12, F21, F22, lam, law, p[_LAME], p[_SY], p[_HN], p[_SC])
+                # the film law at the point: the von Mises return from the history its material carried,
+                # and the flat pre-stress (s0_1, s0_2) whose regime flags the script closure takes
+                film = film_law_2d_k(F11, F12, F21, F22, lam, law, p[_LAME], p[_SY], p[_HN], p[_GP], p[_SC], p[_B],
+                                     closure, h1, h2, hc, True, True)
+                if vm:
+                    new[MEM_PLASTIC_1, k, i, j], new[MEM_PLASTIC_2, k, i, j] = film[10], film[11]
+                    new[MEM_CUMULATIVE, k, i, j] = film[12]
+                if lagged:
+                    wr, zz = wrinkle_regime_k(film[8], film[9], p[_SC])
                     new[MEM_WRINKLED, k, i, j] = 1.0 if wr else 0.0
                     new[MEM_ZIGZAG, k, i, j] = 1.0 if zz else 0.0
     return new
@@ -1199,12 +1199,12 @@ def update_memory_numpy(data, dx, dy, x0, y0, p, mem):
     principal stretches from the history its material carried, read bilinearly in `mem` at the
     departure point x* = x + F (chi - chi_old) (chi_old the labels of `mem` at x: chi_old(x*) = chi(x)
     to first order in the step); and the script closure's regime flags of the flat pre-stress
-    there (`chemomech.wrinkle_regime` in the roles of `film_stress_2d_k`).
+    there (`chemomech.wrinkle_regime` in the roles of `film_law_2d_k`).
     """
     from chemomech import wrinkle_regime
+    from chemomech.plasticity import PlasticHistory
 
-    from .polar import membrane_numpy
-
+    film = packed_film_law(p)
     n, m = data[0].shape
     new = np.zeros((MEMORY_ROWS, 3, n + 1, m + 1))
     vm = p[_PL] == _VON_MISES
@@ -1216,22 +1216,22 @@ def update_memory_numpy(data, dx, dy, x0, y0, p, mem):
         det = a11 * a22 - a12 * a21
         F11, F12, F21, F22 = a22 / det, -a12 / det, -a21 / det, a11 / det
         a1, a2, _, _ = principal_stretches_2d(F11, F12, F21, F22, lam)
+        history = None
         if vm:
-            from chemomech.plasticity import PlasticHistory, von_mises_stress
-
             xk = x0 + (np.arange(nx) + (0.0 if k == XFACES else 0.5)) * dx
             yk = y0 + (np.arange(ny) + (0.0 if k == YFACES else 0.5)) * dy
             xx, yy = np.meshgrid(xk, yk, indexing="ij")
             ex, ey = chx - old[MEM_LABEL_X], chy - old[MEM_LABEL_Y]
             look = _bilinear_numpy(mem[[MEM_PLASTIC_1, MEM_PLASTIC_2, MEM_CUMULATIVE], k],
                                    xx + F11 * ex + F12 * ey, yy + F21 * ex + F22 * ey, k, x0, y0, dx, dy)
-            _, s1, s2, h = von_mises_stress(a1, a2, PlasticHistory(*look, np.zeros(a1.shape, dtype=bool)),
-                                            p[_SY], p[_GP])
+            history = PlasticHistory(*look, np.zeros(a1.shape, dtype=bool))
+        if not (vm or lagged):
+            continue
+        # the film law's pre-stress (s0_1, s0_2), von Mises: returning from the material's history
+        _, s1, s2, h = film.pre_stress(a1, a2, history)
+        if vm:
             rows[MEM_PLASTIC_1], rows[MEM_PLASTIC_2], rows[MEM_CUMULATIVE] = h.plastic_rr, h.plastic_tt, h.cumulative
         if lagged:
-            if not vm:
-                mb = membrane_numpy(a1, a2, p)   # its s0_rr, s0_tt: the flat pre-stress
-                s1, s2 = mb["s0_rr"], mb["s0_tt"]
             flags = wrinkle_regime(s1, s2, p[_SC])
             rows[MEM_WRINKLED], rows[MEM_ZIGZAG] = flags.wrinkled, flags.zigzag
     return new

@@ -23,10 +23,10 @@ Nutrient (same weak form, lumped mass, central advection):
 
 Growth: d lambda_g,i/dtau = k_g(c_i) lambda_g,i.
 
-The Jacobian is assembled analytically from `chemomech.piola_stress_derivatives`
-(dS/dF, dS/dlambda_g; with wrinkling, the chain rule through
-`chemomech.plane_stress_derivatives` and `chemomech.wrinkle_closure_derivatives`
-for the relaxed stresses and q) and is complete: friction-mass derivative (with dq/dF),
+The element stresses and their derivatives are the film law's, `chemomech.film.FilmLaw.piola`
+and `FilmLaw.piola_derivatives` (dS/dF, dS/dlambda_g from `chemomech.piola_stress_derivatives`;
+with wrinkling, the chain rule through `chemomech.plane_stress_derivatives` and
+`chemomech.wrinkle_closure_derivatives` for the relaxed stresses and q). The Jacobian is complete: friction-mass derivative (with dq/dF),
 the stiff advective coupling c <- v(r, lambda) (chain rule), and the dependence of the diffusion, advection, mass and uptake coefficients
 on r and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
 (checked against finite differences in the tests).
@@ -61,17 +61,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from chemomech import (ParameterError, anisotropy, monod, monod_derivative, piola_stress, piola_stress_derivatives,
-                       plane_stress, plane_stress_derivatives, wrinkle_closure, wrinkle_closure_derivatives,
-                       wrinkle_regime)
+from chemomech import ParameterError, anisotropy, monod, monod_derivative
+from chemomech.codes import REGIMES
+from chemomech.film import FilmLaw
 from chemomech.wrinkling import free_edge_stretch
 
 from .remesh import distance_from_rim, remap
 
 __all__ = ["ForceBalanceModel", "BandBuilder", "nutrient_rate", "add_nutrient_jacobian", "REGIMES"]
 
-#: Where the script closure takes its regime tests: the current state, or the previous accepted step.
-REGIMES = ("current", "previous")
+#: Where the script closure takes its regime tests: the current state, or the previous accepted step
+#: (`chemomech.codes.REGIMES`).
 
 
 class BandBuilder:
@@ -138,7 +138,8 @@ class ForceBalanceModel:
             raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
                                  hint="the previous-step regime test belongs to the script closure")
         self.closure = params.closure
-        self.plastic = params.plastic_law()  # None: elastic
+        self.film = FilmLaw.of(params)      # the film law (chemomech.film): stresses and their derivatives
+        self.plastic = self.film.plastic    # None: elastic
         self.history = None if self.plastic is None else self.plastic.initial_history(mesh.n - 1)
         self.lagged = params.wrinkling and wrinkle_regime == "previous"
         self.regime = None  # per-element WrinkleRegime flags, frozen during a step (lagged mode)
@@ -172,68 +173,30 @@ class ForceBalanceModel:
         lm = 0.5 * (lam[:-1] + lam[1:])
         return Frr, Ftt, lm
 
-    def _closure(self, Frr, Ftt, lm, regime=None):
-        gamma, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
-        wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.closure, vertical_stretch=gamma,
-                             regime=regime)
-        return gamma, srr, stt, wr
-
     def element_stress(self, Frr, Ftt, lm, *, current=False):
         """Piola stresses S_rr, S_tt and friction factor q at element midpoints (relaxed if wrinkled).
 
-        Flat elements use `chemomech.piola_stress` whether or not wrinkling is on, so a
-        wrinkling run is bitwise the flat run until the first element wrinkles. The
-        closure's regime is the frozen one (`update_regime`) unless ``current`` is True.
+        `chemomech.film.FilmLaw.piola`: flat elements use `chemomech.piola_stress` whether or not
+        wrinkling is on, so a wrinkling run is bitwise the flat run until the first element
+        wrinkles. The closure's regime is the frozen one (`update_regime`) unless ``current`` is True.
         """
-        return self._stress(Frr, Ftt, lm, None if current else self.regime)[:3]
+        return self.film.piola(Frr, Ftt, lm, self.history, None if current else self.regime)[:3]
 
     def _stress(self, Frr, Ftt, lm, regime):
-        """(S_rr, S_tt, q, closed): `element_stress` under the closure's ``regime`` flags, and the
-        closure output ``closed`` (`_closure`; None for the flat and plastic films)."""
-        if self.plastic is not None:
-            Srr, Stt = self.plastic.piola_stress(Frr, Ftt, lm, self.history)
-            return Srr, Stt, 1.0, None
-        Srr, Stt = piola_stress(Frr, Ftt, lm, self.nu)
-        if not self.p.wrinkling:
-            return Srr, Stt, 1.0, None
-        closed = self._closure(Frr, Ftt, lm, regime)
-        return (*self._relaxed(Srr, Stt, Frr, Ftt, closed), closed)
+        """(S_rr, S_tt, q, closed): `element_stress` under the closure's ``regime`` flags, and the film law's
+        `chemomech.film.FilmStress` ``closed`` at the midpoints (None for the flat and plastic films)."""
+        return self.film.piola(Frr, Ftt, lm, self.history, regime)
 
-    @staticmethod
-    def _relaxed(Srr, Stt, Frr, Ftt, closed):
-        """S_rr = gamma sigma_rr F_tt, S_tt = gamma sigma_tt F_rr where wrinkled (closure output ``closed``), and q."""
-        gamma, _, _, wr = closed
-        on = wr.phase > 0
-        if on.any():
-            Srr = np.where(on, gamma * wr.sigma_rr * Ftt, Srr)
-            Stt = np.where(on, gamma * wr.sigma_tt * Frr, Stt)
-        return Srr, Stt, wr.friction_factor
+    def _closure(self, Frr, Ftt, lm, regime=None):
+        """(gamma, s0_rr, s0_tt, closed): the film law at the midpoints' elastic stretches (`FilmLaw.stress`)."""
+        closed = self.film.stress(Frr / lm, Ftt / lm, regime=regime)
+        return closed.gamma, closed.s0_rr, closed.s0_tt, closed
 
     def stress_and_derivatives(self, Frr, Ftt, lm):
         """(S_rr, S_tt, q, derivatives): `element_stress` (frozen regime) and d(S_rr, S_tt, q)/d(F_rr,
-        F_tt, lambda_g) at the midpoints (analytic, chain rule through the closure), with the closure
-        evaluated once (the Jacobian needs both)."""
-        Srr, Stt, q, closed = self._stress(Frr, Ftt, lm, self.regime)
-        if self.plastic is not None:
-            return Srr, Stt, q, self.plastic.piola_stress_derivatives(Frr, Ftt, lm, self.history)
-        d = piola_stress_derivatives(Frr, Ftt, lm, self.nu)
-        if closed is None:
-            return Srr, Stt, q, d
-        gamma, srr, stt, wr = closed
-        on = wr.phase > 0
-        cd = wrinkle_closure_derivatives(srr, stt, self.sigma_c, self.b, closure=self.closure,
-                                         vertical_stretch=gamma, regime=self.regime)
-        pd = plane_stress_derivatives(Frr, Ftt, lm, self.nu)
-        for x in ("Frr", "Ftt", "lam"):
-            ds_rr = cd["rr_srr"] * pd["rr_" + x] + cd["rr_stt"] * pd["tt_" + x]
-            ds_tt = cd["tt_srr"] * pd["rr_" + x] + cd["tt_stt"] * pd["tt_" + x]
-            dg = pd["g_" + x]
-            dSrr = (dg * wr.sigma_rr + gamma * ds_rr) * Ftt + (gamma * wr.sigma_rr if x == "Ftt" else 0.0)
-            dStt = (dg * wr.sigma_tt + gamma * ds_tt) * Frr + (gamma * wr.sigma_tt if x == "Frr" else 0.0)
-            d["rr_" + x] = np.where(on, dSrr, d["rr_" + x])
-            d["tt_" + x] = np.where(on, dStt, d["tt_" + x])
-            d["q_" + x] = cd["q_srr"] * pd["rr_" + x] + cd["q_stt"] * pd["tt_" + x] + cd["q_gamma"] * dg
-        return Srr, Stt, q, d
+        F_tt, lambda_g) at the midpoints (`chemomech.film.FilmLaw.piola_derivatives`: analytic, chain
+        rule through the closure, evaluated once: the Jacobian needs both)."""
+        return self.film.piola_derivatives(Frr, Ftt, lm, self.history, self.regime)
 
     def update_history(self, y) -> bool:
         """Von Mises: radial return at the accepted state y, which becomes the frozen history.
@@ -246,7 +209,7 @@ class ForceBalanceModel:
             return False
         r, lam, _ = self.split(y)
         Frr, Ftt, lm = self.element_kinematics(r, lam)
-        new = self.plastic.update(Frr / lm, Ftt / lm, self.history)
+        new = self.film.pre_stress(Frr / lm, Ftt / lm, self.history)[3]
         changed = not np.array_equal(new.yielding, self.history.yielding)
         self.history = new
         return changed
@@ -270,8 +233,7 @@ class ForceBalanceModel:
             return False
         r, lam, _ = self.split(y)
         Frr, Ftt, lm = self.element_kinematics(r, lam)
-        _, srr, stt = plane_stress(Frr / lm, Ftt / lm, self.nu)
-        new = wrinkle_regime(srr, stt, self.sigma_c)
+        new = self.film.regime_flags(Frr / lm, Ftt / lm)
         old, self.regime = self.regime, new
         return old is None or any(not np.array_equal(a, b) for a, b in zip(old, new))
 
@@ -615,20 +577,20 @@ class ForceBalanceModel:
             # instead gave an output that did not converge with the step (interpolated returns)
             h = h_el = None
             if self.history is not None:
-                h_el = self.plastic.update(Frr_e / lm, Ftt_e / lm, self.history)
+                h_el = self.film.pre_stress(Frr_e / lm, Ftt_e / lm, self.history)[3]
                 h = h_el.at(self.mesh.nodes, self.mesh.mid)
             Frr, Ftt = self.nodal_stretch(r, lam, h_el)
-            gamma, srr, stt = self.plastic.plane_stress(Frr / lam, Ftt / lam, h)
+            f = self.film.stress(Frr / lam, Ftt / lam, h)
+            gamma, srr, stt = f.gamma, f.sigma_rr, f.sigma_tt
             out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma,
                        plastic_strain=self.plastic.plastic_strain(Frr / lam, Ftt / lam, h))
             out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
             return out
         Frr, Ftt = self.nodal_stretch(r, lam)
-        gamma, srr, stt = plane_stress(Frr / lam, Ftt / lam, self.nu)
-        out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=gamma)
-        if self.p.wrinkling:  # current-state regime at the nodes, whatever the solver's regime
-            wr = wrinkle_closure(srr, stt, self.sigma_c, self.b, closure=self.closure, vertical_stretch=gamma)
-            srr, stt = wr.sigma_rr, wr.sigma_tt
-            out["amplitude"], out["shape"] = wr.amplitude, wr.shape
+        f = self.film.stress(Frr / lam, Ftt / lam)   # current-state regime at the nodes, whatever the solver's
+        srr, stt = f.sigma_rr, f.sigma_tt
+        out = dict(r=r.copy(), v=v, c=c.copy(), growth_stretch=lam.copy(), vertical_stretch=f.gamma)
+        if self.p.wrinkling:
+            out["amplitude"], out["shape"] = f.amplitude, f.shape
         out.update(sigma_rr=srr, sigma_tt=stt, anisotropy=anisotropy(srr, stt))
         return out

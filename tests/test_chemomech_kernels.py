@@ -6,11 +6,13 @@ import pytest
 
 from chemomech import GrowthLaw, ModelParameters, incompressible_stress, monod
 from chemomech.errors import ParameterError
+from chemomech.film import FilmLaw, film_stress
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               closure_code, compressible_vertical_stretch_k, film_regime_2d_k, film_stress_2d_k,
+                               LAW_VON_MISES, closure_code, compressible_vertical_stretch_k, film_law_2d_k,
+                               film_law_arguments, film_law_k, film_regime_2d_k, film_stress_2d_k,
                                film_stress_k, growth_law_coefficients, growth_rate_k, incompressible_membrane_k,
-                               law_arguments, law_code, membrane_k, monod_k, plane_stress_k, wrinkle_closure_k,
-                               von_mises_stress_k, wrinkle_regime_k)
+                               law_arguments, law_code, law_of_k, membrane_k, monod_k, plane_stress_k,
+                               wrinkle_closure_k, von_mises_stress_k, wrinkle_regime_k)
 from chemomech.mechanics import compressible_vertical_stretch, lame_ratio, plane_stress
 from chemomech.plasticity import PlasticHistory, deformation_stress, von_mises_stress
 from chemomech.wrinkling import WrinkleRegime, wrinkle_closure, wrinkle_regime
@@ -213,13 +215,32 @@ def test_film_stress_kernel_is_the_lagrangian_sequence(closure, poisson_ratio):
 def test_law_codes_and_arguments():
     assert law_code() == LAW_INCOMPRESSIBLE and law_code(0.46) == LAW_COMPRESSIBLE
     assert law_code(plasticity="deformation") == LAW_DEFORMATION
+    assert law_code(plasticity="von-mises") == LAW_VON_MISES
     assert closure_code("si") == CLOSURE_SI and closure_code("script") == CLOSURE_SCRIPT
     with pytest.raises(ParameterError, match="plasticity"):
-        law_code(plasticity="von-mises")
+        law_code(plasticity="plastic")
+    with pytest.raises(ParameterError, match="poisson_ratio"):
+        law_code(0.3, "deformation")
     with pytest.raises(ParameterError, match="closure"):
         closure_code("fenics")
     p = ModelParameters(plasticity="deformation", yield_stress=0.3, hardening_exponent=2.5)
     assert law_arguments(p)[:4] == (LAW_DEFORMATION, INF, 0.3, 2.5)
+    vm = ModelParameters(plasticity="von-mises", yield_stress=0.3, plastic_modulus=0.2)
+    with pytest.raises(ParameterError, match="plasticity"):
+        law_arguments(vm)   # the history-free kernels' arguments: von Mises needs film_law_k's
+    assert film_law_arguments(vm)[:5] == (LAW_VON_MISES, INF, 0.3, 2.0, 0.2)
+    assert film_law_arguments(p)[:4] == law_arguments(p)[:4]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_law_of_packed_codes_is_law_code_of_the_names(compiled):
+    """The packed vectors' rule (plastic code, compressibility flag; `law_of_k`, plain and compiled)
+    gives the law code of the parameter names (`law_code`), for every law the parameters allow."""
+    from chemomech.codes import PLASTIC_CODES
+
+    rule = numba.njit(law_of_k) if compiled else law_of_k
+    for plasticity, nu in ((None, None), (None, 0.3), ("deformation", None), ("von-mises", None)):
+        assert rule(float(PLASTIC_CODES[plasticity]), nu is not None) == law_code(nu, plasticity)
 
 
 # ------------------------------------------------------------------- 2D (Cartesian) kernels
@@ -325,11 +346,9 @@ FILM_CASES = [dict(), dict(poisson_ratio=0.37), dict(plasticity="deformation", y
 @pytest.mark.parametrize("case", FILM_CASES, ids=lambda c: ",".join(f"{k}={v}" for k, v in c.items()) or "elastic")
 @pytest.mark.parametrize("lagged", [False, True])
 def test_film_stress_array_law_is_what_the_kernel_mirrors(case, lagged):
-    """`chemomech.mechanics.film_stress` (the one array dispatch over the flat laws and the closure) against
-    `film_stress_k` with the law arguments of the same parameters; with the script's lagged regime flags
-    of another state where `lagged`."""
-    from chemomech.mechanics import film_stress
-
+    """`chemomech.film.film_stress` (the one array dispatch over the laws and the closure) against
+    `film_stress_k` and `film_law_k` with the law arguments of the same parameters; with the script's
+    lagged regime flags of another state where `lagged`."""
     p = ModelParameters(**case)
     a, b = _stretches(300, 11)
     b = b * 0.6
@@ -354,11 +373,55 @@ def test_film_stress_array_law_is_what_the_kernel_mirrors(case, lagged):
     np.testing.assert_array_equal(out[6], f.phase)
     if p.wrinkling:
         assert {0, 1, 2} <= set(out[6].tolist())
+    full = [np.array(o) for o in zip(*(film_law_k(x, y, *FilmLaw.of(p).kernel_arguments(), 0.0, 0.0, 0.0,
+                                                  bool(w), bool(z)) for x, y, w, z in zip(a, b, *flags)))]
+    for got, want in zip(full[:7], out):
+        np.testing.assert_array_equal(got, want)   # film_stress_k is film_law_k without a history
+    _close(full[7], f.s0_rr)
+    _close(full[8], f.s0_tt)
+
+
+@pytest.mark.parametrize("yield_stress", [0.2, INF])
+def test_film_law_kernel_von_mises_is_the_array_law(yield_stress):
+    """`film_law_k` with the von Mises code: the array law's stress and the history after the return
+    (`chemomech.film.FilmLaw.stress`), from histories that put points inside and outside the surface."""
+    rng = np.random.default_rng(13)
+    a, b = np.exp(rng.normal(0, 0.1, 200)), np.exp(rng.normal(0, 0.1, 200))   # near the surface sigma_Y0 = 0.2
+    h = PlasticHistory(rng.normal(0, 0.1, a.size), rng.normal(0, 0.1, a.size), np.abs(rng.normal(0, 0.2, a.size)),
+                       np.zeros(a.size, bool))
+    law = FilmLaw(plasticity="von-mises", yield_stress=yield_stress, plastic_modulus=0.15)
+    f = law.stress(a, b, h)
+    out = [np.array(o) for o in zip(*(film_law_k(x, y, *law.kernel_arguments(), h1, h2, hc, True, True)
+                                      for x, y, h1, h2, hc in zip(a, b, *h[:3])))]
+    for got, want in zip(out[:3] + out[7:12], (f.gamma, f.T_rr, f.T_tt, f.s0_rr, f.s0_tt, *f.history[:3])):
+        _close(got, want)
+    np.testing.assert_array_equal(out[12], f.history.yielding)
+    if np.isfinite(yield_stress):
+        assert 0 < out[12].sum() < a.size
+    np.testing.assert_array_equal(out[5], np.ones(a.size))
+
+
+def test_film_law_2d_von_mises_is_the_polar_kernel_in_rotated_states():
+    """F = R diag(F_rr, F_tt) Q with a_tt <= a_rr: `film_law_2d_k` gives R diag(T_rr, T_tt) R^T and the
+    history of `film_law_k` (E^p_1, E^p_2 along a1 = a_rr, a2 = a_tt)."""
+    rng = np.random.default_rng(8)
+    law = FilmLaw(plasticity="von-mises", yield_stress=0.2, plastic_modulus=0.1).kernel_arguments()
+    for _ in range(80):
+        lam = rng.uniform(0.8, 2.0)
+        Ftt = rng.uniform(0.5, 2.0)
+        Frr = Ftt * rng.uniform(1.01, 1.8)
+        th, ph = rng.uniform(-np.pi, np.pi, 2)
+        h = rng.normal(0, 0.1, 2).tolist() + [abs(rng.normal(0, 0.2))]
+        F = _rot(th) @ np.diag([Frr, Ftt]) @ _rot(ph)
+        out = film_law_2d_k(F[0, 0], F[0, 1], F[1, 0], F[1, 1], lam, *law, *h, True, True)
+        ref = film_law_k(Frr / lam, Ftt / lam, *law, *h, True, True)
+        T = _rot(th) @ np.diag(ref[1:3]) @ _rot(th).T
+        np.testing.assert_allclose([out[1], out[2], out[3]], [T[0, 0], T[0, 1], T[1, 1]], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(out[8:13], ref[7:12], rtol=1e-9, atol=1e-12)
+        assert out[13] == ref[12]
 
 
 def test_film_stress_von_mises_is_the_history_law():
-    from chemomech.mechanics import film_stress
-
     a, b = _stretches(100, 3)
     h = PlasticHistory(np.full(a.size, 0.05), np.full(a.size, -0.02), np.full(a.size, 0.1), np.zeros(a.size, bool))
     f = film_stress(a, b, plasticity="von-mises", yield_stress=0.2, plastic_modulus=0.1, history=h)

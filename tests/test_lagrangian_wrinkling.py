@@ -94,7 +94,7 @@ def _wrinkled_model(closure, regime):
 def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime):
     model, y = _wrinkled_model(closure, regime)
     Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
-    phase = model._closure(Frr, Ftt, lm)[3].phase
+    phase = model.film.stress(Frr / lm, Ftt / lm).phase
     assert (phase == 1).any() and (phase == 2).any() and (phase == 0).any()
     ab = model.jac(y)
     J = np.zeros((model.n, model.n))
@@ -114,7 +114,7 @@ def test_jacobian_of_a_wrinkled_state_matches_finite_differences(closure, regime
 @pytest.mark.parametrize("closure, regime", [("script", "current"), ("script", "previous"), ("si", "current")])
 def test_jacobian_evaluates_the_closure_once_and_its_stress_is_the_rhs_stress(closure, regime, monkeypatch):
     """One closure call per Jacobian (it was three), with S_rr, S_tt, q bitwise those of the right-hand side."""
-    import lagrangian.model as lm_mod
+    import chemomech.film as lm_mod   # the film law, which the model calls (chemomech.film.FilmLaw)
 
     model, y = _wrinkled_model(closure, regime)
     Frr, Ftt, lm = model.element_kinematics(y[0::3], y[1::3])
