@@ -160,7 +160,8 @@ import numpy as np
 from numba.extending import register_jitable
 
 from chemomech.codes import CLOSURE_SCRIPT, CLOSURE_SI, PLASTIC_VON_MISES
-from chemomech.kernels import film_law_2d_k, incompressible_membrane_2d_k, law_of_k, wrinkle_regime_k
+from chemomech.kernels import (film_law_2d_k, growth_rate_k, incompressible_membrane_2d_k, law_of_k, monod_k,
+                               wrinkle_regime_k)
 
 from .model import PACK
 from .polar import _limited_slope
@@ -324,6 +325,13 @@ def _tension(a11, a12, a21, a22, chx, chy, lam, eps, centres):
     d = _distance(a11, a12, a21, a22, chx, chy, centres)
     phi = 0.5 * (1.0 - np.tanh(d / eps))
     return phi, gamma, Txx, Txy, Tyy
+
+
+@register_jitable
+def _growth_rate(c, p):
+    """k_g(c), chemomech's growth law (`chemomech.kernels.growth_rate_k`) with the packed coefficients
+    (arrays or, inside the compiled rate, scalars)."""
+    return growth_rate_k(c, p[_K], p[_KR], p[_G], p[_PREF], p[_UNI] != 0.0)
 
 
 def _plain(p):
@@ -513,15 +521,11 @@ def _rate(data, dx, dy, x0, y0, p, mem=None):
             dmy = (g[1:-1, 1:-1] - g[1:-1, :-2]) / dy
             dpy = (g[1:-1, 2:] - g[1:-1, 1:-1]) / dy
             out[k] = -(vxp * dmx + vxm * dpx + vyp * dmy + vym * dpy)
-    cc = np.maximum(c, 0.0)
-    if p[_UNI] != 0.0:
-        kg = np.full((n, m), p[_G])
-    else:
-        kg = p[_KR] + (p[_G] - p[_KR]) * cc / (p[_K] + cc) / p[_PREF]
+    kg = _growth_rate(c, p)   # chemomech's growth law and Monod uptake, as the compiled rate
     out[2] += kg
     lap = ((cg[2:, 1:-1] - 2 * c + cg[:-2, 1:-1]) / (dx * dx)
            + (cg[1:-1, 2:] - 2 * c + cg[1:-1, :-2]) / (dy * dy))
-    out[3] = p[_D] * lap - p[_Q0] * phi * rho * cc / (p[_KU] + cc) - p[_KAP] * (1.0 - phi) * (c - 1.0)
+    out[3] = p[_D] * lap - p[_Q0] * phi * rho * monod_k(c, p[_KU]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[4] = 2.0 * kg * phi * rho
     return out, vx, vy
 
@@ -774,15 +778,11 @@ def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
                                      + uxm * (g[i + 2, j + 1] - g[i + 1, j + 1]) / dx
                                      + uyp * (g[i + 1, j + 1] - g[i + 1, j]) / dy
                                      + uym * (g[i + 1, j + 2] - g[i + 1, j + 1]) / dy)
-            cc = max(c[i, j], 0.0)
-            if p[_UNI] != 0.0:
-                kg = p[_G]
-            else:
-                kg = p[_KR] + (p[_G] - p[_KR]) * cc / (p[_K] + cc) / p[_PREF]
+            kg = _growth_rate(c[i, j], p)
             out[2, i, j] += kg
             lap = ((cg[i + 2, j + 1] - 2 * c[i, j] + cg[i, j + 1]) / (dx * dx)
                    + (cg[i + 1, j + 2] - 2 * c[i, j] + cg[i + 1, j]) / (dy * dy))
-            out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * cc / (p[_KU] + cc)
+            out[3, i, j] = (p[_D] * lap - p[_Q0] * phi[i, j] * rho[i, j] * monod_k(c[i, j], p[_KU])
                             - p[_KAP] * (1.0 - phi[i, j]) * (c[i, j] - 1.0))
             out[4, i, j] = 2.0 * kg * phi[i, j] * rho[i, j]
     return out
