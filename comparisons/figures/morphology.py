@@ -144,64 +144,126 @@ def jump_boundaries(series_list, xis, scs, m):
     return out
 
 
+def _plain(obj):
+    """``obj`` (dicts, lists, numpy scalars) as JSON-able Python objects (floats exact; `compute`'s attrs)."""
+    return json.loads(json.dumps(obj, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
+
+
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The flat runs (cached in ``out_dir/cache``), the onset map and its refinement.
+
+    Returns "map" (a Dataset over (xi, sigma_c): onset tau, place r/r_b, rim, zigzag, category) and
+    "analysis" (a Dataset whose attrs hold, as JSON, the jumps of `jump_boundaries`, the refinement check of
+    `refinement` and the cells of the Fig. 4C-D scenes; and the numerics).
+    """
+    import xarray as xr
+
+    from comparisons.wrinkles import SCENES, onsets
+
+    out_dir = Path(out_dir)
+    xis, scs, num = grids(quick)
+    cache = out_dir / "cache" / ("morphology-quick" if quick else "morphology")
+    series = flat_series(cache, xis, num, progress=progress, scheduler=scheduler)
+    m = onset_map(series, scs)
+    jumps = jump_boundaries(series, xis, scs, m)
+    # the map's own refinement (every xi of the full map; the quick one at QUICK_REFINED_XI)
+    fine_num = refined(num)
+    rxi = np.array([x for x in xis if not quick or any(np.isclose(x, QUICK_REFINED_XI))])
+    fine = flat_series(cache, rxi, fine_num, progress=progress, scheduler=scheduler)
+    rows = [int(np.flatnonzero(np.isclose(xis, x))[0]) for x in rxi]
+    ref_check = refinement({k: v[rows] for k, v in m.items()}, onset_map(fine, scs), rxi, scs)
+    scene_cells = {}
+    for name, kw in SCENES.items():
+        i = int(np.argmin(np.abs(xis - kw["friction"])))
+        o = onsets(series[i], [kw["critical_stress"]])
+        scene_cells[name] = dict(xi=float(xis[i]), tau=float(o["tau"][0]), r_over_rb=float(o["r_over_rb"][0]),
+                                 zigzag=bool(o["zigzag"][0]))
+    grid = xr.Dataset({k: (("xi", "sigma_c"), np.asarray(v)) for k, v in m.items()}, coords={"xi": xis, "sigma_c": scs},
+                      attrs={"quick": int(quick)})
+    analysis = xr.Dataset(attrs={"jumps": json.dumps(_plain(jumps)), "refinement": json.dumps(_plain(ref_check)),
+                                 "scenes": json.dumps(_plain(scene_cells)), "numerics": json.dumps(num),
+                                 "refined_numerics": json.dumps(fine_num), "refined_xi": json.dumps(rxi.tolist())})
+    return {"map": grid, "analysis": analysis}
+
+
+def _near_a_scene(text, scenes, decades=0.12):
+    """True if the contour label ``text`` sits within ``decades`` (log10 in both axes) of a marked scene."""
+    x, y = text.get_position()
+    return any(np.hypot(np.log10(x / kw["friction"]), np.log10(y / kw["critical_stress"])) < decades
+               for kw in scenes.values())
+
+
+def draw(data, fig=None):
+    """Panels A (category) and B (place) of the map, onset-time contours, the Fig. 4C-D scenes and their line."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.wrinkles import REFERENCE, SCENES
+
+    s = Scales()
+    g = data["map"]
+    quick = bool(g.attrs.get("quick"))
+    xis, scs = g.xi.values, g.sigma_c.values
+    m = {k: g[k].values for k in g.data_vars}
+    fig, axes = style.figure(fig, 1, 2, figsize=(15, 6.8), quick=quick)
+    t_h = s.to_h(m["tau"]).T
+    ax = axes[0]
+    ax.pcolormesh(xis, scs, m["category"].T, cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=4.5, shading="nearest")
+    ax2 = axes[1]
+    im = ax2.pcolormesh(xis, scs, m["r_over_rb"].T, cmap="viridis", vmin=0, vmax=1, shading="nearest")
+    fig.colorbar(im, ax=ax2, label=r"place of the first wrinkles, $r / r_\mathrm{b}$")
+    for a in axes:
+        cs = a.contour(xis, scs, t_h, levels=CONTOURS_H, colors="k", linewidths=0.8)
+        for t in a.clabel(cs, fmt="%g h", fontsize=7):
+            if _near_a_scene(t, SCENES):  # the scene's star and name stay readable
+                t.remove()
+        x = np.geomspace(*XI_RANGE, 50)
+        a.plot(x, REFERENCE[1] * (x / REFERENCE[0]) ** (2 / 3), color="m", lw=1.2, ls="--",
+               label=r"$\sigma_\mathrm{c} = 9\,(\xi/36)^{2/3}$")
+        for name, kw in SCENES.items():
+            a.plot(kw["friction"], kw["critical_stress"], marker="*", ms=15, mfc="yellow", mec="k", ls="none")
+            a.annotate(f"Fig. {name}", (kw["friction"], kw["critical_stress"]), xytext=(7, 5),
+                       textcoords="offset points", fontsize=9, fontweight="bold",
+                       bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+        a.set(xscale="log", yscale="log", xlabel=r"friction $\xi$",
+              ylabel=r"critical stress $\tilde\sigma_\mathrm{c} = \sigma_\mathrm{c} / G_\mathrm{b}$", xlim=XI_RANGE, ylim=SC_RANGE)
+    h, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=[Patch(facecolor=c, edgecolor="0.5", label=l) for c, l in zip(COLOURS, CATEGORIES)] + h,
+              loc="lower right", framealpha=0.9)
+    ax.set_title("where and as what the first wrinkles appear (contours: onset time)")
+    ax2.set_title(r"place of the first wrinkles, $r/r_\mathrm{b}$ (1/2 splits centre and rim)")
+    style.letter_panels(axes, "AB")
+    ax2.legend(loc="lower right")
+    fig.suptitle(r"Morphology map from one flat run per $\xi$ (exact until the first onset; both closures)"
+                 + ("   [quick]" if quick else ""), fontsize=11)
+    return fig
+
+
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     """Draw the map into ``out_dir/morphology.png`` with the data in ``out_dir/morphology.csv``; returns the numbers."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save, subplots
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
 
     from chemomech import Scales
-    from comparisons.wrinkles import REFERENCE, SCENES
+    from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     s = Scales()
-    xis, scs, num = grids(quick)
-    cache = out_dir / "cache" / ("morphology-quick" if quick else "morphology")
-    series = flat_series(cache, xis, num, progress=progress, scheduler=opts.get("scheduler"))
-    m = onset_map(series, scs)
-    jumps = jump_boundaries(series, xis, scs, m)
-    # the map's own refinement (every xi of the full map; the quick one at QUICK_REFINED_XI)
-    fine_num = refined(num)
-    rxi = np.array([x for x in xis if not quick or any(np.isclose(x, QUICK_REFINED_XI))])
-    fine = flat_series(cache, rxi, fine_num, progress=progress, scheduler=opts.get("scheduler"))
-    rows = [int(np.flatnonzero(np.isclose(xis, x))[0]) for x in rxi]
-    ref_check = refinement({k: v[rows] for k, v in m.items()}, onset_map(fine, scs), rxi, scs)
-
-    fig, axes = subplots(quick, 1, 2, figsize=(15, 6.6))
-    t_h = s.to_h(m["tau"]).T
-    ax = axes[0]
-    ax.pcolormesh(xis, scs, m["category"].T, cmap=ListedColormap(COLOURS), vmin=-0.5, vmax=4.5, shading="nearest")
-    ax2 = axes[1]
-    im = ax2.pcolormesh(xis, scs, m["r_over_rb"].T, cmap="viridis", vmin=0, vmax=1, shading="nearest")
-    fig.colorbar(im, ax=ax2, label="place of the first wrinkles, r / r_b")
-    for a in axes:
-        cs = a.contour(xis, scs, t_h, levels=CONTOURS_H, colors="k", linewidths=0.8)
-        a.clabel(cs, fmt="%g h", fontsize=7)
-        x = np.geomspace(*XI_RANGE, 50)
-        a.plot(x, REFERENCE[1] * (x / REFERENCE[0]) ** (2 / 3), color="m", lw=1.2, ls="--",
-               label="sigma_c = 9 (xi/36)^(2/3)")
-        for name, kw in SCENES.items():
-            a.plot(kw["friction"], kw["critical_stress"], marker="*", ms=15, mfc="yellow", mec="k", ls="none")
-            a.annotate(f"Fig. {name}", (kw["friction"], kw["critical_stress"]), xytext=(7, 5),
-                       textcoords="offset points", fontsize=9, fontweight="bold")
-        a.set(xscale="log", yscale="log", xlabel="friction xi (dimensionless)",
-              ylabel="critical stress sigma_c / G_b (kPa, G_b = 1 kPa)", xlim=XI_RANGE, ylim=SC_RANGE)
-    h, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=[Patch(facecolor=c, edgecolor="0.5", label=l) for c, l in zip(COLOURS, CATEGORIES)] + h,
-              fontsize=8, loc="lower right", framealpha=0.9)
-    ax.set_title("A: where and as what the first wrinkles appear (contours: onset time)")
-    ax2.set_title("B: place of the first wrinkles, r/r_b (1/2 splits centre and rim)")
-    ax2.legend(fontsize=8, loc="lower right")
-    fig.suptitle("Morphology map from one flat run per xi (exact until the first onset; both closures)"
-                 + ("   [quick]" if quick else ""), fontsize=11)
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
     # quick: one-line titles; the right margin holds (B)'s colour bar labels
     save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(top=0.45, right=0.9))
     plt.close(fig)
+    g, an = data["map"], data["analysis"].attrs
+    xis, scs = g.xi.values, g.sigma_c.values
+    m = {k: g[k].values for k in g.data_vars}
+    jumps, ref_check, scene_cells = json.loads(an["jumps"]), json.loads(an["refinement"]), json.loads(an["scenes"])
+    num, fine_num, rxi = json.loads(an["numerics"]), json.loads(an["refined_numerics"]), np.array(json.loads(an["refined_xi"]))
 
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -240,13 +302,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             else:
                 j += 1
         rim_ranges[float(xi)] = runs_
-    scene_cells = {}
-    for name, kw in SCENES.items():
-        from comparisons.wrinkles import onsets
-        i = int(np.argmin(np.abs(xis - kw["friction"])))
-        o = onsets(series[i], [kw["critical_stress"]])
-        scene_cells[name] = dict(xi=float(xis[i]), tau=float(o["tau"][0]), r_over_rb=float(o["r_over_rb"][0]),
-                                 zigzag=bool(o["zigzag"][0]))
     mismatch = [abs(b["centre"] - b["off_centre"]) / b["sigma_c"] for b in jumps]
     summary = {"xi": xis.tolist(), "sigma_c": scs.tolist(), "rim_first_ranges": rim_ranges, "jumps": jumps,
                "jump_mismatch_max": max(mismatch) if mismatch else float("nan"),
@@ -287,6 +342,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
