@@ -44,10 +44,10 @@ def draw_key(ax, amax, bounds=(0.62, 0.08, 0.3, 0.3), fontsize=7):
     A, S = np.meshgrid(a, s)
     A[:, 0] = 0.0
     ins.imshow(colour_code(A, S, amax), origin="lower", extent=(0, amax, 0, 1), aspect="auto")
-    ins.set_xlabel("A~ (grey: flat)", fontsize=fontsize, labelpad=1)
-    ins.set_ylabel("S~", fontsize=fontsize, labelpad=1)
+    ins.set_xlabel(r"$\tilde A$ (grey: flat)", fontsize=fontsize, labelpad=1)
+    ins.set_ylabel(r"$\tilde S$", fontsize=fontsize, labelpad=1)
     ins.set_xticks([0, round(amax, 1)])
     ins.set_yticks([0, 1])
     ins.tick_params(labelsize=fontsize - 1, length=2, pad=1)
-    ins.set_title("stripes (S~ = 0) .. zigzag (S~ = 1)", fontsize=fontsize - 1, pad=2)
+    ins.set_title("stripes ($\\tilde S$ = 0)\n.. zigzag ($\\tilde S$ = 1)", fontsize=fontsize - 1, pad=2)
     return ins

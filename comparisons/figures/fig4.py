@@ -197,11 +197,90 @@ def draw_kymograph(ax, ds, r_edges_mm, amax, *, title, key=True, onset=None):
                     f"{'zigzag' if onset['zigzag'] else 'stripes'}", (r_on, s.to_h(onset["tau"])),
                     xytext=(8, -22), textcoords="offset points", fontsize=8,
                     bbox=dict(boxstyle="round", fc="white", alpha=0.8))
-    ax.set(xlabel="r (mm)", ylabel="t (h)", title=title, xlim=(r_edges_mm[0], r_edges_mm[-1]),
+    ax.set(xlabel=r"$r$ (mm)", ylabel=r"$t$ (h)", title=title, xlim=(r_edges_mm[0], r_edges_mm[-1]),
            ylim=(t_h[0], t_h[-1]))
     if key:
         draw_key(ax, amax)
     return A, S
+
+
+def _plain(obj):
+    """``obj`` as JSON-able Python objects (numpy scalars as Python numbers, floats exact)."""
+    import json
+
+    return json.loads(json.dumps(obj, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
+
+
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The panels' runs (``{scene}_{flat|script|si}``, Datasets, cached in ``out_dir/cache``) and "meta": a
+    Dataset whose attrs hold, as JSON, the scenes (`scenes`), their numbers (`scene_numbers`), the refinement
+    (`refinement`: a list of [scene, closure, which, differences]) and the numerics."""
+    import json
+
+    import xarray as xr
+
+    from comparisons.wrinkles import FIGURE_NUMERICS
+
+    out_dir = Path(out_dir)
+    num = FIGURE_NUMERICS[bool(quick)]
+    sd = scenes(out_dir, quick=quick, progress=progress, scheduler=scheduler)
+    sets = scene_sets(out_dir, sd, num, progress=progress, scheduler=scheduler)
+    # quick: one sample run (C, script closure); full: every panel run
+    ref, worst = refinement(out_dir, {"C": sd["C"]} if quick else sd, sets, num,
+                            closures=("script",) if quick else CLOSURES, progress=progress, scheduler=scheduler)
+    numbers = {name: scene_numbers(sets[name], sd[name]["critical_stress"]) for name in ORDER}
+    out = {f"{name}_{kind}": ds for name in ORDER for kind, ds in sets[name].items()}
+    out["meta"] = xr.Dataset(attrs={
+        "scenes": json.dumps(_plain(sd)), "numbers": json.dumps(_plain(numbers)),
+        "refinement": json.dumps(_plain([[*k, d] for k, d in ref.items()])), "worst": float(worst),
+        "numerics": json.dumps(_plain(num)), "quick": int(quick)})
+    return out
+
+
+def _meta(data):
+    import json
+
+    m = data["meta"].attrs
+    return (json.loads(m["scenes"]), json.loads(m["numbers"]), json.loads(m["refinement"]), m["worst"],
+            json.loads(m["numerics"]))
+
+
+def shared_amax(runs) -> float:
+    """The largest A~ of the wrinkled runs ``runs`` (Datasets): the one colour scale of their kymographs."""
+    from comparisons.wrinkles import run_onset
+
+    return max([float(np.nanmax(ds.amplitude.values)) for ds in runs if run_onset(ds)] + [1e-12])
+
+
+def draw(data, fig=None):
+    """The six kymographs (scenes C, D and the script's; rows: the two closures) on one (A~, S~) colour code."""
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.figures._wrinkle_plot import draw_key
+    from comparisons.wrinkles import run_onset
+
+    s = Scales()
+    sd = _meta(data)[0]
+    quick = bool(data["meta"].attrs.get("quick"))
+    r_max = max(float(s.to_mm(data[f"{n}_{c}"].r_b.max())) for n in ORDER for c in CLOSURES)
+    r_edges = np.linspace(0.0, 1.02 * r_max, R_BINS + 1)
+    amax = shared_amax([data[f"{n}_{c}"] for n in ORDER for c in CLOSURES])
+    fig, axes = style.figure(fig, 2, 3, figsize=(20, 11.5), quick=quick)
+    letters = {"C": "C", "D": "D", "script": "S"}
+    for j, name in enumerate(ORDER):
+        for i, c in enumerate(CLOSURES):
+            ds = data[f"{name}_{c}"]
+            how = f"\n{style.tex(sd[name]['short'])}" if i == 0 else ""
+            draw_kymograph(axes[i, j], ds, r_edges, amax, onset=run_onset(ds), key=False,
+                           title=f"{style.tex(sd[name]['label'])}{how}\n{CLOSURE_TEXT[c]}")
+            style.panel_letter(axes[i, j], letters[name] + ("" if i == 0 else "'"))
+    # one key for all six panels (one A~ scale), outside the data: right of the top-right panel
+    draw_key(axes[0, -1], amax, bounds=(1.06, 0.25, 0.22, 0.5), fontsize=10)
+    axes[0, 0].legend(loc="upper left", framealpha=0.9)
+    fig.suptitle(r"Main Fig. 4C-D as the text reads (C soft agar, D stiff agar; $\sigma_\mathrm{c}$ of D by "
+                 r"$\xi^{2/3}$) and the script's scene (S); colour = ($\tilde A$, $\tilde S$), grey: flat"
+                 + ("   [quick]" if quick else ""), fontsize=11)
+    return fig
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
@@ -210,47 +289,36 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save, subplots
     import xarray as xr
 
     from chemomech import Scales
     from chemomech.results import write_atomic
-    from comparisons.wrinkles import FIGURE_NUMERICS, pattern_bounds, run_onset
+    from comparisons.figures._quick import save
+    from comparisons.wrinkles import kymograph, pattern_bounds
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     s = Scales()
-    sch = opts.get("scheduler")
-    num = FIGURE_NUMERICS[bool(quick)]
-    sd = scenes(out_dir, quick=quick, progress=progress, scheduler=sch)
-    sets = scene_sets(out_dir, sd, num, progress=progress, scheduler=sch)
-    # quick: one sample run (C, script closure); full: every panel run
-    ref, worst = refinement(out_dir, {"C": sd["C"]} if quick else sd, sets, num,
-                            closures=("script",) if quick else CLOSURES, progress=progress, scheduler=sch)
-    numbers = {name: scene_numbers(sets[name], sd[name]["critical_stress"]) for name in ORDER}
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
+    # the right margin holds the colour key
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(hspace=1.05, right=1.9))
+    plt.close(fig)
+    sd, numbers, ref_list, worst, num = _meta(data)
+    ref = {tuple(k[:3]): k[3] for k in ref_list}
+    sets = {n: {k: data[f"{n}_{k}"] for k in ("flat", *CLOSURES)} for n in ORDER}
     r_max = max(float(s.to_mm(sets[n][c].r_b.max())) for n in ORDER for c in CLOSURES)
     r_edges = np.linspace(0.0, 1.02 * r_max, R_BINS + 1)
-
-    fig, axes = subplots(quick, 2, 3, figsize=(19, 11))
-    data = {}
-    for j, name in enumerate(ORDER):
-        for i, c in enumerate(CLOSURES):
+    binned = {}
+    for name in ORDER:
+        for c in CLOSURES:
             ds = sets[name][c]
-            on = run_onset(ds)
-            amax = float(np.nanmax(ds.amplitude.values)) if on else 1.0
-            how = f"\n{sd[name]['short']}" if i == 0 else ""
-            A, S = draw_kymograph(axes[i, j], ds, r_edges, max(amax, 1e-12), onset=on,
-                                  title=f"{sd[name]['label']}{how}\n{CLOSURE_TEXT[c]}")
-            data[(name, c)] = (A, S, ds.r_b.values, pattern_bounds(ds))
-    axes[0, 0].legend(loc="upper left", fontsize=8, framealpha=0.9)
-    fig.suptitle("Main Fig. 4C-D as the text reads (C soft agar, D stiff agar; sigma_c of D by xi^(2/3)) and the "
-                 "script's scene; colour = (A~, S~), grey: flat" + ("   [quick]" if quick else ""), fontsize=11)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(hspace=1.05))
-    plt.close(fig)
+            A, S, _ = kymograph(ds, s.from_mm(r_edges))
+            binned[(name, c)] = (A, S, ds.r_b.values, pattern_bounds(ds))
 
     order = list(ORDER)
-    arr = lambda key: np.array([[data[(sc, c)][key] for c in CLOSURES] for sc in order])
-    bnd = lambda key: np.array([[data[(sc, c)][3][key] for c in CLOSURES] for sc in order])
+    arr = lambda key: np.array([[binned[(sc, c)][key] for c in CLOSURES] for sc in order])
+    bnd = lambda key: np.array([[binned[(sc, c)][3][key] for c in CLOSURES] for sc in order])
     tau = sets[order[0]]["script"].tau.values
     ds_out = xr.Dataset(
         {"amplitude": (("scene", "closure", "tau", "r"), arr(0).astype("float32"), {"long_name": "A~ binned (nan: outside)"}),
@@ -309,6 +377,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
