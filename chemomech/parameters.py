@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 
 from .closures import check_closure
-from .codes import DEFAULT_CLOSURE, PLASTICITY_LAWS
+from .codes import DEFAULT_CLOSURE, PLASTICITY_LAWS, REGIMES
 from .errors import ParameterError, check_choice, check_flag, check_real
 
 
@@ -130,6 +130,11 @@ class ModelParameters:
         Wrinkling closure, ``'script'`` (default: the authors' published script, with which the
         paper's figures were made) or ``'si'`` (derived from SI VI); see `chemomech.wrinkling`
         and docs/model.md section 9. Used only when ``critical_stress`` is finite.
+    wrinkle_regime : str
+        Where the script closure takes its regime tests: ``'current'`` (default), the current
+        state; ``'previous'``, the previous accepted step, as the published script
+        (`chemomech.codes.REGIMES`; script closure only). Used only when ``critical_stress`` is
+        finite. The solvers' ``wrinkle_regime=`` keyword, where given, replaces it.
     poisson_ratio : float or None
         nu in (0, 1/2) for the compressible neo-Hookean law; None (default) is incompressible.
     uniform_growth : bool
@@ -158,6 +163,7 @@ class ModelParameters:
     critical_stress: float = math.inf
     wrinkle_shape: float = 2.0 / 3.0
     closure: str = DEFAULT_CLOSURE
+    wrinkle_regime: str = "current"
     poisson_ratio: float | None = None
     uniform_growth: bool = False
     plasticity: str | None = None
@@ -178,6 +184,10 @@ class ModelParameters:
                          ("growth_until", dict(positive, allow_inf=True))):
             _store(self, name, check_real(name, getattr(self, name), **kw))
         check_closure(self.closure)
+        check_choice("wrinkle_regime", self.wrinkle_regime, REGIMES)
+        if self.wrinkle_regime == "previous" and self.closure != "script":
+            raise ParameterError("wrinkle_regime", self.wrinkle_regime, "'current' with closure='si'",
+                                 hint="the previous-step regime test belongs to the script closure")
         if self.poisson_ratio is not None:
             _store(self, "poisson_ratio", check_real("poisson_ratio", self.poisson_ratio, 0, 0.5,
                                                      low_open=True, high_open=True))

@@ -38,7 +38,7 @@ S_tt = gamma sigma_tt F_rr use the relaxed stresses, and the friction mass gets 
 closure's q (the script's q = 1 + A~^2/(2 gamma^2) with gamma the vertical stretch of
 the pre-stressed film). Flat elements keep `chemomech.piola_stress`, so a run is
 bitwise the flat run until the first element wrinkles. The script closure's regime
-tests are taken on the current state (``wrinkle_regime='current'``, default) or, as
+tests are taken on the current state (``params.wrinkle_regime='current'``, default) or, as
 in the published script, on the previous accepted step (``'previous'``: per-element
 flags frozen during a step, updated by `update_regime` after it).
 
@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from chemomech import ParameterError, anisotropy, monod, monod_derivative
+from chemomech import anisotropy, monod, monod_derivative
 from chemomech.codes import REGIMES
 from chemomech.film import FilmLaw
 from chemomech.wrinkling import free_edge_stretch
@@ -130,13 +130,11 @@ class ForceBalanceModel:
     nvar = 3
     kl, ku = 8, 5
 
-    def __init__(self, mesh, params, growth_law, *, wrinkle_regime="current"):
+    def __init__(self, mesh, params, growth_law, *, wrinkle_regime=None):
+        if wrinkle_regime is not None:   # the keyword replaces the parameters' (validated there)
+            params = params.replace(wrinkle_regime=wrinkle_regime)
+        wrinkle_regime = params.wrinkle_regime
         self.mesh, self.p, self.law = mesh, params, growth_law
-        if wrinkle_regime not in REGIMES:
-            raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
-        if wrinkle_regime == "previous" and params.closure != "script":
-            raise ParameterError("wrinkle_regime", wrinkle_regime, "'current' with closure='si'",
-                                 hint="the previous-step regime test belongs to the script closure")
         self.closure = params.closure
         self.film = FilmLaw.of(params)      # the film law (chemomech.film): stresses and their derivatives
         self.plastic = self.film.plastic    # None: elastic

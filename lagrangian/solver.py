@@ -29,7 +29,7 @@ from .defaults import DEFAULT_GRADING, DEFAULT_NODES, DEFAULT_RTOL, resolve
 from .integrator import RESTART, TRBDF2, hermite
 from .kinematic import KinematicModel
 from .mesh import graded_mesh
-from .model import REGIMES, ForceBalanceModel
+from .model import ForceBalanceModel
 from .remesh import COARSENING, LOG_JUMP, coarsening, layout
 
 __all__ = ["solve", "DEFAULT_NODES", "DEFAULT_GRADING", "DEFAULT_RTOL", "save_times"]
@@ -88,7 +88,7 @@ def _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic, grow
 
 def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_every=0.1, nodes=None,
           grading=None, rtol=None, kinematic=False, growth_law: GrowthLaw | None = None,
-          progress=False, fixed_step=None, atol=None, dataset=True, wrinkle_regime="current", rezone=True):
+          progress=False, fixed_step=None, atol=None, dataset=True, wrinkle_regime=None, rezone=True):
     """Run the flat axisymmetric biofilm model in material coordinates R0 in [0, 1].
 
     .. math::
@@ -136,9 +136,11 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
         (`chemomech.ModelParameters.growth_law_at`: k_g = 0 afterwards; the nutrient is still
         taken up). The von Mises history and the previous-step regime flags are refreshed after
         each accepted step through the same hook.
-    wrinkle_regime : {'current', 'previous'}
+    wrinkle_regime : {None, 'current', 'previous'}
         Where the script closure (``params.closure == 'script'``) takes its regime tests
-        D >= 0 and D - 2 D12 >= 0 (docs/model.md section 9). ``'current'`` (default): on
+        D >= 0 and D - 2 D12 >= 0 (docs/model.md section 9); None (default) takes
+        ``params.wrinkle_regime`` (`chemomech.ModelParameters`, validated there), a value
+        replaces it (the run and its result record the replaced parameters). ``'current'``: on
         the state itself, so the right-hand side is a function of the state and the
         result converges to the same limit as any time step. ``'previous'``: as the
         published script, on the last accepted step, with per-element flags frozen
@@ -189,8 +191,9 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     nodes, grading, rtol = num["nodes"], num["grading"], num["rtol"]
     tau_end, save_every, rtol, grading = _validate(params, tau_end, save_every, nodes, grading, rtol, kinematic,
                                                    growth_law, fixed_step, atol)
-    if wrinkle_regime not in REGIMES:
-        raise ParameterError("wrinkle_regime", wrinkle_regime, " or ".join(map(repr, REGIMES)))
+    if wrinkle_regime is not None:   # the keyword replaces the parameters' (validated there)
+        params = params.replace(wrinkle_regime=wrinkle_regime)
+    wrinkle_regime = params.wrinkle_regime
     if kinematic:
         params = dataclasses.replace(params, friction=0.0)  # what runs, and what the result records
     law = growth_law if growth_law is not None else params.growth_law()

@@ -228,3 +228,22 @@ def test_wrinkled_space_convergence_orders_fine_both_closures():
         assert _orders(runs, "r_b")[0] > 1.5, closure
         assert _orders(runs, "stripe_outer_mid")[0] > 1.5, closure
         assert _orders(runs, "zigzag_outer")[0] > 0.8, closure
+
+
+def test_wrinkle_regime_is_a_parameter_and_the_keyword_still_replaces_it():
+    """`ModelParameters.wrinkle_regime` (validated there) runs bitwise as the solver's keyword did;
+    the keyword, where given, replaces it, and the result records what ran."""
+    p = ModelParameters(friction=XI, critical_stress=SC, closure="script")
+    run = dict(tau_end=1.2, save_every=0.4, nodes=21)
+    by_field = solve(p.replace(wrinkle_regime="previous"), **run)
+    by_keyword = solve(p, wrinkle_regime="previous", **run)
+    current = solve(p.replace(wrinkle_regime="previous"), wrinkle_regime="current", **run)
+    np.testing.assert_array_equal(by_field.r.values, by_keyword.r.values)
+    assert by_field.attrs["wrinkle_regime"] == by_keyword.attrs["wrinkle_regime"] == "previous"
+    assert current.attrs["wrinkle_regime"] == "current"
+    assert np.any(current.r.values != by_field.r.values)   # the lag changes the run (by a step's worth)
+    np.testing.assert_array_equal(current.r.values, solve(p, **run).r.values)
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        ModelParameters(critical_stress=SC, closure="si", wrinkle_regime="previous")
+    with pytest.raises(ParameterError, match="wrinkle_regime"):
+        ModelParameters(wrinkle_regime="lagged")
