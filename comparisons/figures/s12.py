@@ -4,9 +4,9 @@ Scene of main Fig. 4C (xi = 36, sigma_c = 9, tau 0-6), top row the authors' scri
 bottom row the SI-derived one (docs/model.md section 9). (A) the (A~, S~) kymograph over
 (t, r/r_b), with the pattern boundaries. (B) Delta|s0_tt| = |s0_tt| - |s0_tt,-w| and
 Delta alpha0 = alpha0 - alpha0_-w between the runs with and without (-w) wrinkling, both at
-the same (t, r/r_b), drawn as 1 + Delta on a log colour scale as in the SI (white where
-1 + Delta <= 0; the colour range is the 99th percentile, so the few bins at the rim where
-s0_rr -> 0 makes alpha0 jump saturate); s0 is the flat pre-stress (`comparisons.analysis.prestress`),
+the same (t, r/r_b), drawn on a linear colour scale symmetric about 0 (the SI draws 1 + Delta on a
+log scale, which leaves the bins where 1 + Delta <= 0 white; the colour range is the 99th percentile
+of |Delta|, so the few bins at the rim where s0_rr -> 0 makes alpha0 jump saturate); s0 is the flat pre-stress (`comparisons.analysis.prestress`),
 alpha0 = (s0_tt - s0_rr)/(s0_tt + s0_rr) its anisotropy. (C) the position r of each material
 point with wrinkling against its position r_-w without, at 20-60 h. The SI's claims, checked
 in print: with wrinkling the biofilm expands more slowly, its pre-stress anisotropy is lower
@@ -39,81 +39,28 @@ def _differences(wr, flat, x):
     return d_stt, d_alpha
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    """Draw Fig. S12 into ``out_dir/s12.png`` with its data in ``out_dir/s12.nc``; returns the numbers."""
-    import matplotlib
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The Fig. 4C scene's runs ("flat", "script", "si"; cached with fig4's scene runs in ``out_dir``) and
+    "binned": what ``s12.nc`` holds (the kymograph bins and the differences on (tau, r/r_b), the material
+    points), the onsets and the printed numbers (JSON) in its attrs."""
+    import json
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save, subplots
-    from matplotlib.colors import LogNorm
     import xarray as xr
 
-    from chemomech import Scales
-    from chemomech.results import write_atomic
-    from comparisons.figures._wrinkle_plot import CURVES, colour_code, draw_key
-    from comparisons.figures.fig4 import CLOSURE_TEXT, CLOSURES, runs, scene_label
-    from comparisons.wrinkles import kymograph, pattern_bounds, run_onset
+    from comparisons.figures.fig4 import CLOSURES, runs
+    from comparisons.wrinkles import kymograph, run_onset
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    s = Scales()
-    sets = runs(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))[SCENE]
+    sets = runs(out_dir, quick=quick, progress=progress, scheduler=scheduler)[SCENE]
     flat = sets["flat"]
     edges = np.linspace(0.0, 1.0, X_BINS + 1)
     x = 0.5 * (edges[1:] + edges[:-1])
-    t_h = s.to_h(flat.tau.values)
-    dt = t_h[1] - t_h[0]
-    ext = (t_h[0] - dt / 2, t_h[-1] + dt / 2, 0.0, 1.0)
-    fig, axes = subplots(quick, 2, 4, figsize=(21, 10))
-    out, store = {}, {}
-    for i, c in enumerate(CLOSURES):
+    out, store, onsets = {}, {}, {}
+    for c in CLOSURES:
         wr = sets[c]
         on = run_onset(wr)
         k_on = on["index"]
-        # (A) kymograph over (t, r/r_b)
-        ax = axes[i, 0]
         A, S, _ = kymograph(wr, edges, normalised=True)
-        amax = float(np.nanmax(A))
-        ax.imshow(np.transpose(colour_code(A, S, amax), (1, 0, 2)), origin="lower", aspect="auto", extent=ext,
-                  interpolation="nearest")
-        b = pattern_bounds(wr)
-        rb = wr.r_b.values
-        ax.plot(t_h, b["wrinkled_outer"] / rb, **CURVES["wrinkled_outer"])
-        if (b["wrinkled_inner"] > 0).any():
-            ax.plot(t_h, np.where(b["wrinkled_inner"] > 0, b["wrinkled_inner"] / rb, np.nan), **CURVES["wrinkled_inner"])
-        ax.plot(t_h, b["zigzag_outer"] / rb, **CURVES["zigzag_outer"])
-        ax.set(xlabel="t (h)", ylabel="r / r_b", title=f"A: {scene_label(SCENE)}\n{CLOSURE_TEXT[c]}")
-        ax.legend(loc="upper left", fontsize=7)
-        draw_key(ax, amax, bounds=(0.08, 0.12, 0.3, 0.3))
-        # (B) differences to the flat run
         d_stt, d_alpha = _differences(wr, flat, x)
-        for col, (d, lab) in enumerate(((d_stt, "Delta|s0_tt| = |s0_tt| - |s0_tt,-w| (kPa)"),
-                                        (d_alpha, "Delta alpha0 = alpha0 - alpha0_-w"))):
-            ax = axes[i, 1 + col]
-            one = 1.0 + d
-            logs = np.abs(np.log10(np.where(one > 0, one, np.nan)))
-            span = max(float(np.nanpercentile(logs, 99)), 1e-3)    # a few rim bins (s0_rr -> 0) saturate
-            im = ax.imshow(np.where(one > 0, one, np.nan).T, origin="lower", aspect="auto", extent=ext,
-                           cmap="RdBu_r", norm=LogNorm(10 ** -span, 10**span), interpolation="nearest")
-            ax.axvline(s.to_h(on["tau"]), color="k", lw=0.8, ls=":", label=f"onset {s.to_h(on['tau']):.1f} h")
-            fig.colorbar(im, ax=ax, extend="both", label=f"1 + {lab.split(' = ')[0]} (log scale)")
-            ax.set(xlabel="t (h)", ylabel="r / r_b", title=f"B: {lab}\n{CLOSURE_TEXT[c]}")
-            ax.legend(loc="upper left", fontsize=7)
-        # (C) r against r_-w
-        ax = axes[i, 3]
-        cols = plt.cm.viridis(np.linspace(0, 0.9, len(TIMES_H)))
-        lim = 0.0
-        for h, colr in zip(TIMES_H, cols):
-            k = int(np.argmin(np.abs(t_h - h)))
-            rw, rf = s.to_mm(wr.r.values[k]), s.to_mm(flat.r.values[k])
-            ax.plot(rf, rw, color=colr, lw=1.6, label=f"{t_h[k]:.0f} h")
-            lim = max(lim, rf.max())
-        ax.plot([0, lim], [0, lim], "k:", lw=0.8, label="r = r_-w")
-        ax.set(xlabel="r_-w, without wrinkling (mm)", ylabel="r, with wrinkling (mm)", aspect="equal",
-               title=f"C: material points with against without wrinkling\n{CLOSURE_TEXT[c]}")
-        ax.legend(fontsize=7, loc="upper left")
-
         after = slice(k_on + 1, None)
         out[c] = {"onset_tau": on["tau"],
                   "r_b_ratio_60h": float(wr.r_b[-1] / flat.r_b[-1]),
@@ -123,13 +70,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                   "mean_delta_alpha_after_onset": float(np.nanmean(d_alpha[after])),
                   "identical_before_onset": bool(np.all(d_stt[:k_on] == 0) and np.all(d_alpha[:k_on] == 0))}
         store[c] = (A, S, d_stt, d_alpha, wr.r.values)
-    fig.suptitle(f"SI Fig. S12: with against without wrinkling, {scene_label(SCENE)}"
-                 + ("   [quick]" if quick else ""), fontsize=12)
-    # quick: the gaps after (B) hold their colour bars' labels; (C)'s titles run past its square panels
-    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick,
-         margins=dict(right=1.0, wspace=1.4, hspace=1.05))
-    plt.close(fig)
-
+        onsets[c] = on["tau"]
     cl = list(CLOSURES)
     stack = lambda j: np.array([store[c][j] for c in cl])
     ds = xr.Dataset({"amplitude": (("closure", "tau", "x"), stack(0)), "shape": (("closure", "tau", "x"), stack(1)),
@@ -140,8 +81,115 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                      "r_flat": (("tau", "R0"), flat.r.values, {"units": "R_b0 = 2 mm"})},
                     coords={"closure": cl, "tau": flat.tau.values, "x": x, "R0": flat.R0.values})
     ds.attrs.update(description=f"SI Fig. S12, scene {SCENE}; x = r/r_b; dimensionless", quick=int(quick))
-    write_atomic(ds, out_dir / f"{NAME}.nc")
+    return {**sets, "binned": ds.assign_attrs(fig_numbers=json.dumps(out), fig_onsets=json.dumps(onsets))}
 
+
+def draw(data, fig=None):
+    """A: the (A~, S~) kymograph over (t, r/r_b); B: Delta|s0_tt| and Delta alpha0 against the flat run; C: r
+    against r_-w at 20-60 h (rows: the two closures), from `compute`'s Datasets."""
+    import json
+
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.figures._wrinkle_plot import CURVES, colour_code, draw_key
+    from comparisons.figures.fig4 import CLOSURE_TEXT, CLOSURES, scene_label
+    from comparisons.wrinkles import pattern_bounds
+
+    s = Scales()
+    b_ = data["binned"]
+    quick = bool(b_.attrs.get("quick"))
+    onsets = json.loads(b_.attrs["fig_onsets"])
+    flat = data["flat"]
+    t_h = s.to_h(flat.tau.values)
+    dt = t_h[1] - t_h[0]
+    ext = (t_h[0] - dt / 2, t_h[-1] + dt / 2, 0.0, 1.0)
+    fig, axes = style.figure(fig, 2, 4, figsize=(21, 10.5), quick=quick)
+    amax = max(float(np.nanmax(b_.amplitude.values)), 1e-12)   # one A~ scale for both rows
+    labels = ((r"$\Delta|\tilde\sigma^0_{\theta\theta}| = |\tilde\sigma^0_{\theta\theta}| - "
+               r"|\tilde\sigma^0_{\theta\theta,\mathrm{-w}}|$", "delta_sigma_tt0",
+               r"$\Delta|\tilde\sigma^0_{\theta\theta}|$ (kPa)"),
+              (r"$\Delta\alpha^0_\sigma = \alpha^0_\sigma - \alpha^0_{\sigma,\mathrm{-w}}$", "delta_alpha0",
+               r"$\Delta\alpha^0_\sigma$"))
+    for i, c in enumerate(CLOSURES):
+        wr = data[c]
+        # (A) kymograph over (t, r/r_b)
+        ax = axes[i, 0]
+        A, S = b_.amplitude.sel(closure=c).values, b_.shape.sel(closure=c).values
+        ax.imshow(np.transpose(colour_code(A, S, amax), (1, 0, 2)), origin="lower", aspect="auto", extent=ext,
+                  interpolation="nearest")
+        b = pattern_bounds(wr)
+        rb = wr.r_b.values
+        ax.plot(t_h, b["wrinkled_outer"] / rb, **CURVES["wrinkled_outer"])
+        if (b["wrinkled_inner"] > 0).any():
+            ax.plot(t_h, np.where(b["wrinkled_inner"] > 0, b["wrinkled_inner"] / rb, np.nan), **CURVES["wrinkled_inner"])
+        ax.plot(t_h, b["zigzag_outer"] / rb, **CURVES["zigzag_outer"])
+        ax.set(xlabel=r"$t$ (h)", ylabel=r"$r / r_\mathrm{b}$",
+               title=f"{style.tex(scene_label(SCENE))}\n{CLOSURE_TEXT[c]}")
+        ax.legend(loc="upper left", fontsize=7)
+        draw_key(ax, amax, bounds=(0.08, 0.12, 0.3, 0.3))
+        style.panel_letter(ax, "A")
+        # (B) differences to the flat run: a linear scale symmetric about 0 (no holes where 1 + Delta <= 0)
+        for col, (title, var, cbar) in enumerate(labels):
+            ax = axes[i, 1 + col]
+            d = b_[var].sel(closure=c).values
+            span = max(float(np.nanpercentile(np.abs(d), 99)), 1e-6)    # a few rim bins (s0_rr -> 0) saturate
+            im = ax.imshow(d.T, origin="lower", aspect="auto", extent=ext, cmap="RdBu_r",
+                           norm=Normalize(-span, span), interpolation="nearest")
+            ax.axvline(s.to_h(onsets[c]), color="k", lw=0.8, ls=":", label=f"onset {s.to_h(onsets[c]):.1f} h")
+            fig.colorbar(im, ax=ax, extend="both", label=cbar)
+            ax.set(xlabel=r"$t$ (h)", ylabel=r"$r / r_\mathrm{b}$", title=f"{title}\n{CLOSURE_TEXT[c]}")
+            ax.legend(loc="upper left", fontsize=7)
+            style.panel_letter(ax, "B")
+        # (C) r against r_-w
+        ax = axes[i, 3]
+        cols = plt.cm.viridis(np.linspace(0, 0.9, len(TIMES_H)))
+        lim = 0.0
+        for h, colr in zip(TIMES_H, cols):
+            k = int(np.argmin(np.abs(t_h - h)))
+            rw, rf = s.to_mm(wr.r.values[k]), s.to_mm(flat.r.values[k])
+            ax.plot(rf, rw, color=colr, lw=1.6, label=f"{t_h[k]:.0f} h")
+            lim = max(lim, rf.max())
+        ax.plot([0, lim], [0, lim], "k:", lw=0.8, label=r"$r = r_{\mathrm{-w}}$")
+        ax.set(xlabel=r"$r_{\mathrm{-w}}$, without wrinkling (mm)", ylabel=r"$r$, with wrinkling (mm)", aspect="equal",
+               title=f"material points with against without wrinkling\n{CLOSURE_TEXT[c]}")
+        ax.legend(fontsize=7, loc="upper left")
+        style.panel_letter(ax, "C")
+    fig.suptitle(f"SI Fig. S12: with against without wrinkling, {style.tex(scene_label(SCENE))}"
+                 + ("   [quick]" if quick else ""), fontsize=12)
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Draw Fig. S12 into ``out_dir/s12.png`` with its data in ``out_dir/s12.nc``; returns the numbers."""
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chemomech import Scales
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+    from comparisons.figures.fig4 import CLOSURE_TEXT, CLOSURES, scene_label
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    s = Scales()
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
+    # quick: the gaps after (B) hold their colour bars' labels; (C)'s titles run past its square panels
+    save(fig, out_dir / f"{NAME}.png", dpi=60 if quick else 100, quick=quick,
+         margins=dict(right=1.0, wspace=1.4, hspace=1.05))
+    plt.close(fig)
+    ds = data["binned"]
+    out = json.loads(ds.attrs["fig_numbers"])
+    ds = ds.copy()
+    ds.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("fig_")}
+    write_atomic(ds, out_dir / f"{NAME}.nc")
     print(f"{NAME}: SI Fig. S12, {scene_label(SCENE)}, with against without wrinkling" + (" [quick]" if quick else ""))
     for c in CLOSURES:
         o = out[c]
@@ -154,6 +202,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
