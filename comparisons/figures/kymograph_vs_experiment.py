@@ -164,23 +164,20 @@ def _model_rows(ds, data, s):
                 zigzag_h=float(s.to_h(on["zigzag_tau"])), zigzag_x=on["zigzag_r_over_rb"])
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    """Draw the comparison into ``out_dir/kymograph-vs-experiment.png``; table ``.csv``, curves ``.nc``; returns the numbers."""
-    import matplotlib
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The measured kymographs ("data_0.7", "data_0.4": Datasets of their columns), the model runs
+    (``{agar}_{closure}``, cached in ``out_dir/cache``) and "analysis": a Dataset whose attrs hold, as JSON, the
+    fitted and scaled sigma_c, the fit, the data onsets, the onset table and the leading-angle cross-check."""
+    import json
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from comparisons.figures._quick import save, subplots
     import xarray as xr
 
     from chemomech import Scales
-    from chemomech.results import write_atomic
-    from comparisons.figures._wrinkle_plot import CURVES
-    from comparisons.wrinkles import pattern_bounds, place_name, scaled_critical_stress, scene_runs
+    from comparisons.wrinkles import place_name, scaled_critical_stress, scene_runs
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     s = Scales()
+    opts = dict(opts, scheduler=scheduler)
     tabs = {a: read_kymograph_table(a) for a in AGARS}
     dat = {a: data_onsets(tabs[a]) for a in AGARS}
     cache = out_dir / "cache" / ("kymo-fit-quick" if quick else "kymo-fit")
@@ -195,9 +192,54 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                      scheduler=opts.get("scheduler"))
     model = {(a, c): got[2 * i + j] for i, a in enumerate(AGARS) for j, c in enumerate(("script", "si"))}
 
-    fig, axes = subplots(quick, 1, 3, figsize=(19, 6.4),
-                         gridspec_kw=dict(width_ratios=(1, 1, 0.9)))
-    curves = {}
+    rows = []
+    for a in AGARS:
+        d = dat[a]
+        for c in ("script", "si"):
+            m = _model_rows(model[(a, c)], d, s)
+            zz_data = "present from 0 h (disordered core)" if d["zigzag"]["from_start"] else f"{d['zigzag']['t_h']:.2f}"
+            rows.append(dict(agar=a, closure=c, xi=scenes[a][0], sigma_c=scenes[a][1],
+                             model_first_h=m["radial_h"], data_first_h=d["radial"]["t_h"],
+                             model_first_r_over_rb=m["radial_x"], data_first_r_over_rb=d["radial"]["r_over_rb"],
+                             model_first_place=m.get("radial_place", ""), data_first_place=place_name(d["radial"]["r_over_rb"]),
+                             model_first_pattern=m.get("radial_pattern", ""), data_first_pattern="stripes",
+                             model_zigzag_h=m["zigzag_h"], data_zigzag_h=zz_data))
+    data = {f"data_{a}": xr.Dataset({k: ("row", v) for k, v in tabs[a].items()}) for a in AGARS}
+    data.update({f"{a}_{c}": ds for (a, c), ds in model.items()})
+    data["analysis"] = xr.Dataset(attrs={"numbers": json.dumps(_plain(dict(
+        sc07=sc07, sc04=sc04, fit=fit, ratio=ratio, power=power, need=need, dat=dat, rows=rows))),
+        "quick": int(quick)})
+    return data
+
+
+def _plain(obj):
+    """``obj`` as JSON-able Python objects (numpy scalars as Python numbers, floats exact)."""
+    import json
+
+    return json.loads(json.dumps(obj, default=lambda o: o.item() if hasattr(o, "item") else str(o)))
+
+
+def _numbers(data):
+    import json
+
+    n = json.loads(data["analysis"].attrs["numbers"])
+    return n["sc07"], n["sc04"], n["fit"], n["ratio"], n["power"], n["need"], n["dat"], n["rows"]
+
+
+def draw(data, fig=None):
+    """The measured and modelled pattern boundaries at 0.7 and 0.4 % agar (A, B) and the onset table (C)."""
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.figures._wrinkle_plot import CURVES
+    from comparisons.wrinkles import pattern_bounds
+
+    s = Scales()
+    quick = bool(data["analysis"].attrs.get("quick"))
+    sc07, sc04, fit, ratio, power, need, dat, rows = _numbers(data)
+    scenes = {"0.7": (XI_07, sc07), "0.4": (XI_04, sc04)}
+    tabs = {a: {k: data[f"data_{a}"][k].values for k in data[f"data_{a}"].data_vars} for a in AGARS}
+    model = {(a, c): data[f"{a}_{c}"] for a in AGARS for c in ("script", "si")}
+    fig, axes = style.figure(fig, 1, 3, figsize=(19, 6.6), quick=quick, gridspec_kw=dict(width_ratios=(1, 1, 0.9)))
     for ax, a in zip(axes, AGARS):
         tab = tabs[a]
         t = tab["t_h"]
@@ -221,30 +263,13 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         ax.plot(th, s.to_mm(b["zigzag_outer"]), **{**CURVES["zigzag_outer"], "color": "tab:red",
                                                    "label": "model: zigzag region, outer"})
         xi, sc = scenes[a]
-        how = "fitted to the onset" if a == "0.7" else f"= sigma_c,0.7 ({XI_04:g}/{XI_07:g})^(2/3)"
-        ax.set(xlabel="t (h)", ylabel="r (mm)", xlim=(0, 60), ylim=(0, None),
-               title=f"{a} % agar: xi = {xi:g}, sigma_c = {sc:.2f} ({how})\nclosure: authors' script")
+        how = ("fitted to the onset" if a == "0.7" else
+               rf"$= \sigma_{{\mathrm{{c}},0.7}}\,({XI_04:g}/{XI_07:g})^{{2/3}}$")
+        ax.set(xlabel=r"$t$ (h)", ylabel=r"$r$ (mm)", xlim=(0, 60), ylim=(0, None),
+               title=rf"{a} % agar: $\xi$ = {xi:g}, $\sigma_\mathrm{{c}}$ = {sc:.2f} ({how})" "\nclosure: authors' script")
         ax.legend(fontsize=7, loc="upper left")
-        curves[a] = dict(tau=ds.tau.values, r_b=ds.r_b.values, **b)
+        style.panel_letter(ax, "AB"[AGARS.index(a)])
 
-    rows = []
-    for a in AGARS:
-        d = dat[a]
-        for c in ("script", "si"):
-            m = _model_rows(model[(a, c)], d, s)
-            zz_data = "present from 0 h (disordered core)" if d["zigzag"]["from_start"] else f"{d['zigzag']['t_h']:.2f}"
-            rows.append(dict(agar=a, closure=c, xi=scenes[a][0], sigma_c=scenes[a][1],
-                             model_first_h=m["radial_h"], data_first_h=d["radial"]["t_h"],
-                             model_first_r_over_rb=m["radial_x"], data_first_r_over_rb=d["radial"]["r_over_rb"],
-                             model_first_place=m.get("radial_place", ""), data_first_place=place_name(d["radial"]["r_over_rb"]),
-                             model_first_pattern=m.get("radial_pattern", ""), data_first_pattern="stripes",
-                             model_zigzag_h=m["zigzag_h"], data_zigzag_h=zz_data))
-    keys = list(rows[0])
-    with open(out_dir / f"{NAME}.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
     ax = axes[2]
     ax.axis("off")
     lines = ["onset, model (authors' script | SI) vs data", ""]
@@ -265,13 +290,47 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"power law (p = {power:.2f}) would give xi = {XI_07 * ratio:.1f}"]
     lines += ["", f"xi = {XI_04:g} needs sigma_c = {need['sigma_c']:.2f} for a first",
               f"onset at {dat['0.4']['radial']['t_h']:.1f} h (there r/r_b = {need['r_over_rb']:.2f})"]
-    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9, transform=ax.transAxes)
-    fig.suptitle("Kymographs: model against experiment (kymograph_agar0.7.csv, kymograph_agar0.4.csv)"
+    ax.text(0.0, 1.0, style.tex("\n".join(lines)), va="top", fontsize=9, transform=ax.transAxes)
+    style.panel_letter(ax, "C", x=0.02)
+    fig.suptitle("Kymographs: model against experiment (the measured kymographs at 0.7 and 0.4 % agar)"
                  + ("   [quick]" if quick else ""), fontsize=11)
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Draw the comparison into ``out_dir/kymograph-vs-experiment.png``; table ``.csv``, curves ``.nc``; returns the numbers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import Scales
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+    from comparisons.wrinkles import pattern_bounds, place_name
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    s = Scales()
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
     # quick: the text panel's lines run on to its right, into a wider right margin
     save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(right=1.0))
     plt.close(fig)
-
+    sc07, sc04, fit, ratio, power, need, dat, rows = _numbers(data)
+    tabs = {a: {k: data[f"data_{a}"][k].values for k in data[f"data_{a}"].data_vars} for a in AGARS}
+    model = {(a, c): data[f"{a}_{c}"] for a in AGARS for c in ("script", "si")}
+    curves = {}
+    for a in AGARS:
+        ds = model[(a, "script")]
+        curves[a] = dict(tau=ds.tau.values, r_b=ds.r_b.values, **pattern_bounds(ds))
+    keys = list(rows[0])
+    with open(out_dir / f"{NAME}.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
     nc = xr.Dataset({f"{k}_{a.replace('.', '_')}": (("tau",), v, {"units": "R_b0 = 2 mm"})
                      for a in AGARS for k, v in curves[a].items() if k != "tau"},
                     coords={"tau": curves["0.7"]["tau"]})
@@ -335,6 +394,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
