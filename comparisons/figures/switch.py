@@ -31,24 +31,25 @@ def _fmt(w):
     return "none" if w is None else f"{w[0]:.4g}-{w[1]:.4g}"
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    """Draw the switch figure into ``out_dir/switch.png`` (data ``switch.nc``); returns window, literal, verdict."""
-    import matplotlib
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """The study (`comparisons.switch.study`, cached in ``out_dir/cache``) as the figure's Datasets.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    "map": the first wrinkles over (friction, k) (what ``switch.nc`` holds); "kym_{closure}_{side}": the chosen
+    pair's wrinkled runs; "panels": a Dataset whose attrs hold what panels A'-B draw (JSON) and "report": one
+    holding the printed summary (``printed``) and the returned numbers (``summary``, kept in memory only).
+    """
+    import contextlib
+    import io
+
     import xarray as xr
-    from matplotlib.ticker import NullFormatter
 
     from chemomech import Scales
-    from chemomech.results import write_atomic
     from comparisons import switch as sw
-    from comparisons.figures._quick import save, subplots
-    from comparisons.figures.fig4 import CACHE, draw_kymograph
+    from comparisons.figures.fig4 import CACHE
     from comparisons.wrinkles import EDGE_FROM, RIM_FROM, boundary_differences, figure_runs, finer
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    opts = dict(opts, scheduler=scheduler)
     s = Scales()
     sch = opts.get("scheduler")
     cache = out_dir / "cache" / CACHE
@@ -79,12 +80,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     est_keys = [key for key in st["windows"] if key[2] == "rim" and key[1] in fr[key[0]]["estimates"].values()]
     verdict = sw.verdict(lit0, [st["windows"][key] for key in est_keys], [st["lag"][key] for key in est_keys])
 
-    # ---- figure
     ks = np.geomspace(*sw.K_RANGE, 41 if quick else K_MAP)
-    fig, axes = subplots(quick, 2, 4, figsize=(24, 11))
     maps = {}
-    for j, fam in enumerate(("paper", "fit")):
-        ax = axes[0, j]
+    for fam in ("paper", "fit"):
         xis = np.array([fr[fam]["hard"]] + list(fr[fam]["soft_sweep"]))
         xis = np.unique(xis)
         X = np.full((xis.size, ks.size), np.nan)
@@ -94,86 +92,8 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             o = sw.place(st["series"][(fam, float(xi))], xi, ks)
             X[i], Z[i], T[i] = o["r_over_rb"], o["zigzag"], o["tau"]
         maps[fam] = (xis, X, Z, T)
-        im = ax.pcolormesh(xis, ks, X.T, cmap="viridis", vmin=0, vmax=1, shading="nearest")
-        if xis.size > 1:
-            cs = ax.contour(xis, ks, np.nan_to_num(X.T, nan=-1), levels=[RIM_FROM, EDGE_FROM], colors=["w", "r"],
-                            linewidths=1.2)
-            ax.clabel(cs, fmt={RIM_FROM: "r/r_b = 1/2", EDGE_FROM: "0.8"}, fontsize=7)
-            ax.contourf(xis, ks, Z.T, levels=[0.5, 1.5], colors="none", hatches=["//"])
-        for name, xi in fr[fam]["estimates"].items():
-            ax.axvline(xi, color="w", ls=":", lw=1)
-        ax.axvline(fr[fam]["hard"], color="m", ls="--", lw=1.2, label=f"0.7 %: xi = {fr[fam]['hard']:g}")
-        ax.set(xscale="log", yscale="log", xlabel="friction xi (dimensionless)",
-               ylabel="k = sigma_c / xi^(2/3) (sigma_c in G_b = 1 kPa)",
-               title=f"A: place of the first wrinkles, r/r_b (hatched: zigzag)\n{FAMILY_TEXT[fam]}; dotted: 0.4 % estimates")
-        ax.legend(fontsize=7, loc="lower left")
-        ax.xaxis.set_minor_formatter(NullFormatter())
-        fig.colorbar(im, ax=ax, label="r / r_b of the first wrinkles")
-
-    ax = axes[0, 2]
-    for fam, col, dx in (("paper", "C0", 0.97), ("fit", "C1", 1.03)):
-        for xi_s in fr[fam]["soft_sweep"]:
-            r = xi_s / fr[fam]["hard"] * dx
-            for crit, lw, alpha in (("rim", 9, 0.35), ("edge", 3, 1.0)):
-                w = sw.widest(st["windows"][(fam, float(xi_s), crit)])
-                if w:
-                    ax.plot([r, r], w, color=col, lw=lw, alpha=alpha, solid_capstyle="butt")
-        ax.plot([], [], color=col, lw=6, label=FAMILY_TEXT[fam])
     r_ = st["ratios"]
-    ax.axvline(r_["leading_angle"], color="k", ls=":", lw=1, label=f"0.4/0.7 % ratio {r_['leading_angle']:.3f} (eta v_b)")
-    ax.axvline(r_["leading_angle_per_speed"], color="0.5", ls=":", lw=1,
-               label=f"{r_['leading_angle_per_speed']:.3f} (eta, v_b divided out)")
-    ax.set(xscale="log", yscale="log", xlabel="xi_s / xi_h (soft over stiff friction)", ylabel="k window",
-           title="A': k with soft rim-first and stiff centre-first\nwide light: r/r_b >= 1/2; narrow dark: >= 0.8")
-    ax.legend(fontsize=7, loc="upper right")
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xticks([0.03, 0.05, 0.1, 0.2, 0.5, 1.0], ["0.03", "0.05", "0.1", "0.2", "0.5", "1"])
 
-    ax = axes[0, 3]
-    for a, mk in (("0.4", "*"), ("0.7", "*")):
-        ax.plot(data[a]["r_over_rb"], data[a]["t_h"], marker=mk, ms=16, color="k" if a == "0.7" else "0.5", ls="none",
-                label=f"data {a} % agar")
-    for fam, col in (("paper", "C0"), ("fit", "C1")):
-        xi_s = fr[fam]["soft"]
-        L = st["literal"][(fam, float(xi_s))]
-        W = st["what_would"][(fam, float(xi_s))]
-        for side, mk in (("soft", "o"), ("hard", "s")):
-            o = L[side]
-            t = s.to_h(o["tau"]) if math.isfinite(o["tau"]) else 62.0
-            ax.plot(o["r_over_rb"] if math.isfinite(o["r_over_rb"]) else 1.02, t, marker=mk, color=col, ms=9, ls="none",
-                    label=f"{fam}: {side} (xi {o['friction']:.3g}), recipe")
-            w = W[side]
-            ax.plot(w["r_over_rb"], s.to_h(w["tau"]), marker=mk, mfc="none", mec=col, ms=12, ls="none",
-                    label=f"{fam}: {side}, own sigma_c (m = {W['m']:.2f})" if side == "hard" else None)
-    ax.axvline(RIM_FROM, color="0.6", lw=0.8)
-    ax.axvline(EDGE_FROM, color="0.6", lw=0.8, ls="--")
-    ax.set(xlabel="place of the first wrinkles, r / r_b", ylabel="onset time t (h)", xlim=(-0.03, 1.06), ylim=(0, 63),
-           title="B: the recipe (filled: soft fitted to 32.5 h, stiff by xi^(2/3))\nhollow: each agar fitted to its own onset")
-    ax.legend(fontsize=6.5, loc="upper left", ncol=1)
-
-    if pair is not None:
-        r_max = max(float(s.to_mm(kym[c][side].r_b.max())) for c in kym for side in kym[c])
-        edges = np.linspace(0.0, 1.02 * r_max, 81 if quick else 161)
-        for j, (c, side) in enumerate((("script", "soft"), ("script", "hard"), ("si", "soft"), ("si", "hard"))):
-            ds = kym[c][side]
-            from comparisons.wrinkles import run_onset
-
-            on = run_onset(ds)
-            amax = float(np.nanmax(ds.amplitude.values)) if on else 1.0
-            lab = "C (soft)" if side == "soft" else "D (stiff)"
-            draw_kymograph(axes[1, j], ds, edges, max(amax, 1e-12), onset=on,
-                           title=f"C: {lab}, xi = {pair[side]:.3g}, sigma_c = {sc[side]:.3g} (k = {pair['k']:.3g}, "
-                                 f"Q_0 {pair['uptake_rate']:g})\nclosure: {'authors script' if c == 'script' else 'SI-derived'}")
-    else:
-        for j in range(4):
-            axes[1, j].set_axis_off()
-        axes[1, 0].text(0, 0.5, "no estimated friction pair has a window: Fig. 4C-D not redrawn", fontsize=12)
-    fig.suptitle(f"Morphology switch: soft agar rim-first, stiff centre-first? Verdict: {verdict[0]}"
-                 + ("   [quick]" if quick else ""), fontsize=12)
-    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 100, quick=quick, margins=dict(hspace=0.6, wspace=0.45))
-    plt.close(fig)
-
-    # ---- data
     rows = [(fam, float(xi)) for fam in ("paper", "fit") for xi in maps[fam][0]]
     X = np.array([maps[fam][1][list(maps[fam][0]).index(xi)] for fam, xi in rows])
     Z = np.array([maps[fam][2][list(maps[fam][0]).index(xi)] for fam, xi in rows])
@@ -198,68 +118,69 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ds_out.attrs.update(description="first wrinkles over (friction, k), sigma_c = k xi^(2/3); dimensionless",
                         quick=int(quick), numerics=str(num), windows=json.dumps(table["script"]),
                         literal=json.dumps(literal), data=json.dumps(data_out), verdict=" : ".join(verdict))
-    write_atomic(ds_out, out_dir / f"{NAME}.nc")
 
-    # ---- print
-    print(f"{NAME}: the morphology switch, sigma_c = k xi^(2/3), flat runs at {num['nodes']} nodes, rtol {num['rtol']:g}"
-          + (" [quick]" if quick else ""))
-    print(f"  data: first radial pattern 0.4 % at {data['0.4']['t_h']:g} h, r/r_b {data['0.4']['r_over_rb']:.2f}; "
-          f"0.7 % at {data['0.7']['t_h']:g} h, r/r_b {data['0.7']['r_over_rb']:.2f} (middle of the radial region)")
-    print(f"  0.4 % friction: xi(0.7) x {r_['leading_angle']:.4f} (eta v_b, power law agar^{r_['power']:.2f} through "
-          f"the leading-angle data at 0.6, 0.8 %; the choice) or x {r_['leading_angle_per_speed']:.4f} (divided by the "
-          f"kymographs' edge-speed ratio {r_['speed_ratio']:.3f}, 14-38 h); swept ratios {', '.join(f'{x:g}' for x in ratios)}")
-    print("  windows (k_min-k_max; soft rim-first r/r_b >= 1/2 | near the edge >= 0.8, stiff centre-first r/r_b < 1/2; "
-          "the same for both closures: the first wrinkles precede the closure); [largest onset lag soft - stiff in h]")
-    for fam, f in fr.items():
-        for xi_s in f["soft_sweep"]:
-            name = sw.pair_name(fam, xi_s, f["hard"], f["uptake_rate"])
-            w = table["script"][name]
-            lags = [st["lag"][(fam, float(xi_s), c)] for c in ("rim", "edge")]
-            txt = ["" if not math.isfinite(g) else f" [{g * 10:5.1f} h at k {kk:.3g}]" for g, kk in lags]
-            print(f"    {name:45s}: {_fmt(w['rim']):>15s}{txt[0]} | {_fmt(w['edge'])}{txt[1]}")
-    both = [f"{fam} {xi / fr[fam]['hard']:.3g} (xi_s {xi:.3g}): {g * 10:.1f} h at k {kk:.3g}"
-            for (fam, xi, c), (g, kk) in st["lag"].items() if c == "edge" and math.isfinite(g) and g > 0]
-    print(f"  near-the-edge window and the soft agar later (the data's order) at ratios: {'; '.join(both) or 'none'}")
-    print("  literal recipe (soft sigma_c fitted to the 0.4 % onset, stiff by xi^(2/3)) at the estimated frictions:")
-    for fam in ("paper", "fit"):
-        for side in ("soft", "hard"):
-            o = literal[fam][side]
-            print(f"    {fam:5s} {side}: xi {o['friction']:.3g}, sigma_c {o['sigma_c']:.3g} (k {o['k']:.3g}): "
-                  + (f"{o['onset_h']:.1f} h at r/r_b {o['r_over_rb']:.2f} ({o['place']}, {o['pattern']})"
-                     if math.isfinite(o["onset_h"]) else "no wrinkles by 60 h"))
-        W = would[fam]
-        print(f"    {fam:5s} what would: sigma_c fitted at each agar's own onset ({W['soft']['sigma_c']:.3g} soft, "
-              f"{W['hard']['sigma_c']:.3g} stiff) is sigma_c ~ xi^m with m = {W['m']:.3f} (the 2/3 law: 0.667); "
-              f"stiff then at r/r_b {W['hard']['r_over_rb']:.2f}; stiff before soft needs m < {W['m_same_time']:.3f}")
-    ms = [(fam, xi, st["what_would"][(fam, float(xi))]) for fam in ("paper", "fit") for xi in fr[fam]["soft_sweep"]]
-    good = [f"{fam} {xi / fr[fam]['hard']:.3g}" for fam, xi, W in ms if sw.reproduces(W["soft"], W["hard"], EDGE_FROM)]
-    print("    over the swept ratios m = " + ", ".join(f"{fam} {xi / fr[fam]['hard']:.3g}: {W['m']:.2f}" for fam, xi, W in ms))
-    lit_ok = [f"{fam} {xi / fr[fam]['hard']:.3g}" for fam in ("paper", "fit") for xi in fr[fam]["soft_sweep"]
-              if sw.reproduces(st["literal"][(fam, float(xi))]["soft"], st["literal"][(fam, float(xi))]["hard"], EDGE_FROM)]
-    print(f"    the 2/3 law reproduces both places and the order at ratios: {lit_ok or 'none of those swept'}; "
-          f"own-onset sigma_c reproduce them at: {good or 'none'}")
-    print(f"  refinement of the windows (flat runs at nodes {num['nodes']} -> {2 * num['nodes'] - 1}, rtol "
-          f"{num['rtol']:g} -> {num['rtol'] / 10:g}; estimated pairs): largest relative change of a bound")
-    for (fam, xi, crit, which), d in wref.items():
-        print(f"    {fam:5s} xi_s {xi:.3g} {crit:4s} {which:5s}: {_fmt(d['chosen'])} -> {_fmt(d['finer'])} ({d['change']:.2g})")
-    print(f"    largest change of the onset place over the map's k grid (both runs on the same side): {place_change:.3g} r/r_b")
-    if pair is not None:
-        print(f"  C: Fig. 4C-D redrawn at {sw.pair_name(pair['family'], pair['soft'], pair['hard'], pair['uptake_rate'])}, "
-              f"k = {pair['k']:.4g} (middle of its '{pair['criterion']}' window {_fmt(pair['window'])})")
-        for c, d in check.items():
-            print(f"    {c:6s}: first wrinkles soft {s.to_h(d['soft']['run_tau']):.1f} h at r/r_b {d['soft']['run']:.3f} "
-                  f"(shortcut {d['soft']['shortcut']:.3f}), stiff {s.to_h(d['hard']['run_tau']):.1f} h at "
-                  f"{d['hard']['run']:.3f} (shortcut {d['hard']['shortcut']:.3f}); "
-                  + ("soft later, as in the data" if d['soft']['run_tau'] > d['hard']['run_tau'] else
-                     "soft earlier: the data's order is reversed"))
-        for (side, which), d in cref.items():
-            print(f"    refinement {side} {which}: boundaries {d['boundaries']:.2g} r_b, r_b {d['r_b']:.2g}, "
-                  f"onset {d['onset_tau']:.2g}, presence {d['presence']}")
-    else:
-        print("  C: no estimated pair has a window; Fig. 4C-D not redrawn")
-    print(f"  verdict: {verdict[0]}: {verdict[1]}")
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        print(f"{NAME}: the morphology switch, sigma_c = k xi^(2/3), flat runs at {num['nodes']} nodes, rtol {num['rtol']:g}"
+              + (" [quick]" if quick else ""))
+        print(f"  data: first radial pattern 0.4 % at {data['0.4']['t_h']:g} h, r/r_b {data['0.4']['r_over_rb']:.2f}; "
+              f"0.7 % at {data['0.7']['t_h']:g} h, r/r_b {data['0.7']['r_over_rb']:.2f} (middle of the radial region)")
+        print(f"  0.4 % friction: xi(0.7) x {r_['leading_angle']:.4f} (eta v_b, power law agar^{r_['power']:.2f} through "
+              f"the leading-angle data at 0.6, 0.8 %; the choice) or x {r_['leading_angle_per_speed']:.4f} (divided by the "
+              f"kymographs' edge-speed ratio {r_['speed_ratio']:.3f}, 14-38 h); swept ratios {', '.join(f'{x:g}' for x in ratios)}")
+        print("  windows (k_min-k_max; soft rim-first r/r_b >= 1/2 | near the edge >= 0.8, stiff centre-first r/r_b < 1/2; "
+              "the same for both closures: the first wrinkles precede the closure); [largest onset lag soft - stiff in h]")
+        for fam, f in fr.items():
+            for xi_s in f["soft_sweep"]:
+                name = sw.pair_name(fam, xi_s, f["hard"], f["uptake_rate"])
+                w = table["script"][name]
+                lags = [st["lag"][(fam, float(xi_s), c)] for c in ("rim", "edge")]
+                txt = ["" if not math.isfinite(g) else f" [{g * 10:5.1f} h at k {kk:.3g}]" for g, kk in lags]
+                print(f"    {name:45s}: {_fmt(w['rim']):>15s}{txt[0]} | {_fmt(w['edge'])}{txt[1]}")
+        both = [f"{fam} {xi / fr[fam]['hard']:.3g} (xi_s {xi:.3g}): {g * 10:.1f} h at k {kk:.3g}"
+                for (fam, xi, c), (g, kk) in st["lag"].items() if c == "edge" and math.isfinite(g) and g > 0]
+        print(f"  near-the-edge window and the soft agar later (the data's order) at ratios: {'; '.join(both) or 'none'}")
+        print("  literal recipe (soft sigma_c fitted to the 0.4 % onset, stiff by xi^(2/3)) at the estimated frictions:")
+        for fam in ("paper", "fit"):
+            for side in ("soft", "hard"):
+                o = literal[fam][side]
+                print(f"    {fam:5s} {side}: xi {o['friction']:.3g}, sigma_c {o['sigma_c']:.3g} (k {o['k']:.3g}): "
+                      + (f"{o['onset_h']:.1f} h at r/r_b {o['r_over_rb']:.2f} ({o['place']}, {o['pattern']})"
+                         if math.isfinite(o["onset_h"]) else "no wrinkles by 60 h"))
+            W = would[fam]
+            print(f"    {fam:5s} what would: sigma_c fitted at each agar's own onset ({W['soft']['sigma_c']:.3g} soft, "
+                  f"{W['hard']['sigma_c']:.3g} stiff) is sigma_c ~ xi^m with m = {W['m']:.3f} (the 2/3 law: 0.667); "
+                  f"stiff then at r/r_b {W['hard']['r_over_rb']:.2f}; stiff before soft needs m < {W['m_same_time']:.3f}")
+        ms = [(fam, xi, st["what_would"][(fam, float(xi))]) for fam in ("paper", "fit") for xi in fr[fam]["soft_sweep"]]
+        good = [f"{fam} {xi / fr[fam]['hard']:.3g}" for fam, xi, W in ms if sw.reproduces(W["soft"], W["hard"], EDGE_FROM)]
+        print("    over the swept ratios m = " + ", ".join(f"{fam} {xi / fr[fam]['hard']:.3g}: {W['m']:.2f}" for fam, xi, W in ms))
+        lit_ok = [f"{fam} {xi / fr[fam]['hard']:.3g}" for fam in ("paper", "fit") for xi in fr[fam]["soft_sweep"]
+                  if sw.reproduces(st["literal"][(fam, float(xi))]["soft"], st["literal"][(fam, float(xi))]["hard"], EDGE_FROM)]
+        print(f"    the 2/3 law reproduces both places and the order at ratios: {lit_ok or 'none of those swept'}; "
+              f"own-onset sigma_c reproduce them at: {good or 'none'}")
+        print(f"  refinement of the windows (flat runs at nodes {num['nodes']} -> {2 * num['nodes'] - 1}, rtol "
+              f"{num['rtol']:g} -> {num['rtol'] / 10:g}; estimated pairs): largest relative change of a bound")
+        for (fam, xi, crit, which), d in wref.items():
+            print(f"    {fam:5s} xi_s {xi:.3g} {crit:4s} {which:5s}: {_fmt(d['chosen'])} -> {_fmt(d['finer'])} ({d['change']:.2g})")
+        print(f"    largest change of the onset place over the map's k grid (both runs on the same side): {place_change:.3g} r/r_b")
+        if pair is not None:
+            print(f"  C: Fig. 4C-D redrawn at {sw.pair_name(pair['family'], pair['soft'], pair['hard'], pair['uptake_rate'])}, "
+                  f"k = {pair['k']:.4g} (middle of its '{pair['criterion']}' window {_fmt(pair['window'])})")
+            for c, d in check.items():
+                print(f"    {c:6s}: first wrinkles soft {s.to_h(d['soft']['run_tau']):.1f} h at r/r_b {d['soft']['run']:.3f} "
+                      f"(shortcut {d['soft']['shortcut']:.3f}), stiff {s.to_h(d['hard']['run_tau']):.1f} h at "
+                      f"{d['hard']['run']:.3f} (shortcut {d['hard']['shortcut']:.3f}); "
+                      + ("soft later, as in the data" if d['soft']['run_tau'] > d['hard']['run_tau'] else
+                         "soft earlier: the data's order is reversed"))
+            for (side, which), d in cref.items():
+                print(f"    refinement {side} {which}: boundaries {d['boundaries']:.2g} r_b, r_b {d['r_b']:.2g}, "
+                      f"onset {d['onset_tau']:.2g}, presence {d['presence']}")
+        else:
+            print("  C: no estimated pair has a window; Fig. 4C-D not redrawn")
+        print(f"  verdict: {verdict[0]}: {verdict[1]}")
+
     worst_c = max((d["boundaries"] for d in cref.values()), default=float("nan"))
-    return {"window": table, "lag_h": {sw.pair_name(fam, xi, fr[fam]["hard"], fr[fam]["uptake_rate"]) + f" {c}": v[0] * 10
+    summary = {"window": table, "lag_h": {sw.pair_name(fam, xi, fr[fam]["hard"], fr[fam]["uptake_rate"]) + f" {c}": v[0] * 10
                                         for (fam, xi, c), v in st["lag"].items()},
             "literal": {**literal[fam0], "data": data_out, "family": fam0,
                                          "others": {"fit": literal["fit"]}},
@@ -270,7 +191,169 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                                place_change=place_change, boundaries=worst_c)}
 
 
+    # what panels A'-B draw, and the chosen pair's runs
+    panels = dict(frictions={fam: dict(hard=float(f["hard"]), soft=float(f["soft"]),
+                                       soft_sweep=[float(x) for x in f["soft_sweep"]],
+                                       estimates={k: float(v) for k, v in f["estimates"].items()}) for fam, f in fr.items()},
+                  widest=[[fam, float(xi_s), crit, sw.widest(st["windows"][(fam, float(xi_s), crit)])]
+                          for fam in ("paper", "fit") for xi_s in fr[fam]["soft_sweep"] for crit in ("rim", "edge")],
+                  ratios={k: float(v) for k, v in r_.items() if isinstance(v, (int, float))},
+                  data={a: dict(r_over_rb=float(data[a]["r_over_rb"]), t_h=float(data[a]["t_h"])) for a in data},
+                  literal={fam: {side: dict(tau=float(L[side]["tau"]), r_over_rb=float(L[side]["r_over_rb"]),
+                                            friction=float(L[side]["friction"])) for side in ("soft", "hard")}
+                           for fam in ("paper", "fit") for L in [st["literal"][(fam, float(fr[fam]["soft"]))]]},
+                  would={fam: {"m": float(W["m"]), **{side: dict(tau=float(W[side]["tau"]), r_over_rb=float(W[side]["r_over_rb"]))
+                                                      for side in ("soft", "hard")}}
+                         for fam in ("paper", "fit") for W in [st["what_would"][(fam, float(fr[fam]["soft"]))]]},
+                  pair=None if pair is None else dict(soft=float(pair["soft"]), hard=float(pair["hard"]), k=float(pair["k"]),
+                                                       uptake_rate=float(pair["uptake_rate"]),
+                                                       sc={k: float(v) for k, v in sc.items()}),
+                  verdict=list(verdict), quick=int(quick))
+    out = {"map": ds_out, "panels": xr.Dataset(attrs={"json": json.dumps(panels)}),
+           "report": xr.Dataset(attrs={"printed": text.getvalue(), "summary": summary})}
+    for c in kym:
+        for side, ds in kym[c].items():
+            out[f"kym_{c}_{side}"] = ds
+    return out
+
+
+def draw(data, fig=None):
+    """A (both friction families): the place of the first wrinkles over (xi, k); A': the k windows; B: the
+    recipe's onsets against the data's; C: the chosen pair's kymographs (one A~ scale), from `compute`'s Datasets."""
+    import json
+
+    from matplotlib.ticker import NullFormatter
+
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.figures.fig4 import draw_kymograph, shared_amax
+    from comparisons.wrinkles import EDGE_FROM, RIM_FROM, run_onset
+
+    s = Scales()
+    P = json.loads(data["panels"].attrs["json"])
+    quick = bool(P["quick"])
+    fr, r_, pair, verdict = P["frictions"], P["ratios"], P["pair"], P["verdict"]
+    widest = {(f, x, c): (tuple(w) if w else w) for f, x, c, w in P["widest"]}
+    data_ = P["data"]
+    if pair is not None:
+        amax = shared_amax([data[f"kym_{c}_{side}"] for c in ("script", "si") for side in ("soft", "hard")])
+    fig, axes = style.figure(fig, 2, 4, figsize=(24, 12.5), quick=quick)
+    mp = data["map"]
+    ks = mp.k.values
+    for j, fam in enumerate(("paper", "fit")):
+        ax = axes[0, j]
+        sel = mp.family.values == fam
+        xis = mp.friction.values[sel]
+        X, Z = mp.r_over_rb.values[sel], mp.zigzag.values[sel]
+        im = ax.pcolormesh(xis, ks, X.T, cmap="viridis", vmin=0, vmax=1, shading="nearest")
+        if xis.size > 1:
+            cs = ax.contour(xis, ks, np.nan_to_num(X.T, nan=-1), levels=[RIM_FROM, EDGE_FROM], colors=["w", "r"],
+                            linewidths=1.2)
+            ax.clabel(cs, fmt={RIM_FROM: r"$r/r_\mathrm{b}$ = 1/2", EDGE_FROM: "0.8"}, fontsize=7)
+            ax.contourf(xis, ks, Z.T, levels=[0.5, 1.5], colors="none", hatches=["//"])
+        for name, xi in fr[fam]["estimates"].items():
+            ax.axvline(xi, color="w", ls=":", lw=1)
+        ax.axvline(fr[fam]["hard"], color="m", ls="--", lw=1.2, label=f"0.7 %: $\\xi$ = {fr[fam]['hard']:g}")
+        ax.set(xscale="log", yscale="log", xlabel=r"friction $\xi$",
+               ylabel=r"$k = \tilde\sigma_\mathrm{c} / \xi^{2/3}$",
+               title=r"place of the first wrinkles, $r/r_\mathrm{b}$ (hatched: zigzag)" f"\n{style.tex(FAMILY_TEXT[fam])}; "
+                     "dotted: 0.4 % estimates")
+        style.panel_letter(ax, "A")
+        ax.legend(fontsize=7, loc="lower left")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        fig.colorbar(im, ax=ax, label=r"$r / r_\mathrm{b}$ of the first wrinkles")
+
+    ax = axes[0, 2]
+    for fam, col, dx in (("paper", "C0", 0.97), ("fit", "C1", 1.03)):
+        for xi_s in fr[fam]["soft_sweep"]:
+            r = xi_s / fr[fam]["hard"] * dx
+            for crit, lw, alpha in (("rim", 9, 0.35), ("edge", 3, 1.0)):
+                w = widest[(fam, float(xi_s), crit)]
+                if w:
+                    ax.plot([r, r], w, color=col, lw=lw, alpha=alpha, solid_capstyle="butt")
+        ax.plot([], [], color=col, lw=6, label=style.tex(FAMILY_TEXT[fam]))
+    ax.axvline(r_["leading_angle"], color="k", ls=":", lw=1,
+               label=rf"0.4/0.7 % ratio {r_['leading_angle']:.3f} ($\eta v_\mathrm{{b}}$)")
+    ax.axvline(r_["leading_angle_per_speed"], color="0.5", ls=":", lw=1,
+               label=rf"{r_['leading_angle_per_speed']:.3f} ($\eta$, $v_\mathrm{{b}}$ divided out)")
+    ax.set(xscale="log", yscale="log", xlabel=r"$\xi_\mathrm{s} / \xi_\mathrm{h}$ (soft over stiff friction)",
+           ylabel=r"$k$ window",
+           title="k with soft rim-first and stiff centre-first\n"
+                 r"wide light: $r/r_\mathrm{b} \geq$ 1/2; narrow dark: $\geq$ 0.8")
+    style.panel_letter(ax, "A'")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks([0.03, 0.05, 0.1, 0.2, 0.5, 1.0], ["0.03", "0.05", "0.1", "0.2", "0.5", "1"])
+
+    ax = axes[0, 3]
+    for a, mk in (("0.4", "*"), ("0.7", "*")):
+        ax.plot(data_[a]["r_over_rb"], data_[a]["t_h"], marker=mk, ms=16, color="k" if a == "0.7" else "0.5", ls="none",
+                label=f"data {a} % agar")
+    for fam, col in (("paper", "C0"), ("fit", "C1")):
+        xi_s = fr[fam]["soft"]
+        L = P["literal"][fam]
+        W = P["would"][fam]
+        for side, mk in (("soft", "o"), ("hard", "s")):
+            o = L[side]
+            t = s.to_h(o["tau"]) if math.isfinite(o["tau"]) else 62.0
+            ax.plot(o["r_over_rb"] if math.isfinite(o["r_over_rb"]) else 1.02, t, marker=mk, color=col, ms=9, ls="none",
+                    label=f"{fam}: {side} ($\\xi$ {o['friction']:.3g}), recipe")
+            w = W[side]
+            ax.plot(w["r_over_rb"], s.to_h(w["tau"]), marker=mk, mfc="none", mec=col, ms=12, ls="none",
+                    label=f"{fam}: {side}, own $\\sigma_\\mathrm{{c}}$ (m = {W['m']:.2f})" if side == "hard" else None)
+    ax.axvline(RIM_FROM, color="0.6", lw=0.8)
+    ax.axvline(EDGE_FROM, color="0.6", lw=0.8, ls="--")
+    ax.set(xlabel=r"place of the first wrinkles, $r / r_\mathrm{b}$", ylabel=r"onset time $t$ (h)", xlim=(-0.03, 1.06),
+           ylim=(0, 63), title=r"the recipe (filled: soft fitted to 32.5 h, stiff by $\xi^{2/3}$)" "\n"
+                               "hollow: each agar fitted to its own onset")
+    style.panel_letter(ax, "B")
+    ax.legend(fontsize=6.5, loc="upper left", ncol=1)
+
+    if pair is not None:
+        kym = {c: {side: data[f"kym_{c}_{side}"] for side in ("soft", "hard")} for c in ("script", "si")}
+        sc = pair["sc"]
+        r_max = max(float(s.to_mm(kym[c][side].r_b.max())) for c in kym for side in kym[c])
+        edges = np.linspace(0.0, 1.02 * r_max, 81 if quick else 161)
+        for j, (c, side) in enumerate((("script", "soft"), ("script", "hard"), ("si", "soft"), ("si", "hard"))):
+            ds = kym[c][side]
+            on = run_onset(ds)
+            lab = "C (soft)" if side == "soft" else "D (stiff)"
+            draw_kymograph(axes[1, j], ds, edges, amax, onset=on, key=j == 0,
+                           title=f"{lab}, $\\xi$ = {pair[side]:.3g}, $\\sigma_\\mathrm{{c}}$ = {sc[side]:.3g} (k = {pair['k']:.3g}, "
+                                 f"$\\tilde Q_0$ {pair['uptake_rate']:g})\nclosure: {'authors script' if c == 'script' else 'SI-derived'}")
+            style.panel_letter(axes[1, j], "C")
+    else:
+        for j in range(4):
+            axes[1, j].set_axis_off()
+        axes[1, 0].text(0, 0.5, "no estimated friction pair has a window: Fig. 4C-D not redrawn", fontsize=12)
+    fig.suptitle(f"Morphology switch: soft agar rim-first, stiff centre-first? Verdict: {verdict[0]}"
+                 + ("   [quick]" if quick else ""), fontsize=12)
+    return fig
+
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Draw the switch figure into ``out_dir/switch.png`` (data ``switch.nc``); returns window, literal, verdict."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
+    fig = draw(data)
+    save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 100, quick=quick, margins=dict(hspace=1.35, wspace=1.25))
+    plt.close(fig)
+    write_atomic(data["map"], out_dir / f"{NAME}.nc")
+    print(data["report"].attrs["printed"], end="")
+    return data["report"].attrs["summary"]
+
+
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
