@@ -255,22 +255,30 @@ def mirror_defect(ds, name):
     return np.nanmax(d.reshape(f.shape[0], -1), axis=1) / np.nanmax(np.abs(f))
 
 
-def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
-    """Run the merge (cached), draw NAME.png, write NAME.nc; print and return the contact-line numbers."""
-    import matplotlib.pyplot as plt
-    from comparisons.figures._quick import polar_backend, save
+def compute(out_dir, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """The runs (cached in ``out_dir/cache``): the two colonies ("two"), the single colony on the same cells
+    ("single") and on the polar grid ("polar"), and "meta" (the settings)."""
     import xarray as xr
 
-    from chemomech import Scales
-    from chemomech.results import write_atomic
+    from comparisons.figures._quick import polar_backend
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    sc = Scales()
     st = SETTINGS[bool(quick)]
     runs = run_pair(st["dx"], st["tau_end"], st["dt"], eps=st["eps"], cache_dir=out_dir / "cache", progress=progress,
                     polar_backend=polar_backend(quick))
-    two, single, polar = runs["two"], runs["single"], runs["polar"]
+    return {**runs, "meta": xr.Dataset(attrs={"quick": int(quick)})}
+
+
+def draw(data, fig=None):
+    """Rows: phase, stress anisotropy and nutrient at four times; the closure's pattern at the last three and
+    the pattern radii; the radii, the axis profiles, the mass and mirror bookkeeping (panels A-T)."""
+    from chemomech import Scales
+    from comparisons import style
+
+    sc = Scales()
+    quick = bool(data["meta"].attrs.get("quick"))
+    st = SETTINGS[quick]
+    two, single, polar = data["two"], data["single"], data["polar"]
     tau = two["tau"].values
     t_touch = touch_time(two)
     t_end = float(tau[-1])
@@ -280,23 +288,23 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     r_out = outward_radius(two, CENTRES[1], +1)
     box = float(sc.to_mm(CENTRES[1][0] + np.nanmax(r_out) + 0.6))  # the biofilm and its layer, in mm
-    fig, axes = plt.subplots(5, 4, figsize=(18, 21))
+    fig, axes = style.figure(fig, 5, 4, figsize=(18, 21.5), quick=quick)
     for col, t in enumerate(times):
         e = two.sel(tau=t, method="nearest")
-        panels = ((e["phase"].values, "phase phi", "viridis", (0, 1)),
-                  (sc.to_kPa(e["sigma_1"].values - e["sigma_2"].values), "sigma_1 - sigma_2 (kPa)", "magma", None),
-                  (e["c"].values, "c / c_0", "cividis", (0, 1)))
+        panels = ((e["phase"].values, r"phase $\phi$", "viridis", (0, 1)),
+                  (sc.to_kPa(e["sigma_1"].values - e["sigma_2"].values), r"$\sigma_1 - \sigma_2$ (kPa)", "magma", None),
+                  (e["c"].values, r"$\tilde c = c / c_0$", "cividis", (0, 1)))
         for row, (f, label, cmap, lim) in enumerate(panels):
             ax = axes[row, col]
             im = ax.imshow(f.T, origin="lower", extent=ext, cmap=cmap,
                            vmin=None if lim is None else lim[0], vmax=None if lim is None else lim[1])
             ax.contour(x_mm, y_mm, e["phase"].values.T, levels=[0.5], colors="w", linewidths=0.8)
-            ax.set_title(f"{label}, t = {sc.to_h(t):.1f} h")
+            ax.set_title(f"{label}, $t$ = {sc.to_h(t):.1f} h")
             ax.set_xlim(-box, box)
             ax.set_ylim(-box, box)
-            ax.set_xlabel("x (mm)")
-            ax.set_ylabel("y (mm)")
-            fig.colorbar(im, ax=ax, shrink=0.8)
+            ax.set_xlabel(r"$x$ (mm)")
+            ax.set_ylabel(r"$y$ (mm)")
+            fig.colorbar(im, ax=ax, shrink=0.8, label=label)
     # the wrinkle pattern of the closure at the last three times, and its radii over time
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
@@ -308,12 +316,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         k = int(np.argmin(np.abs(tau - t)))
         im = ax.imshow(code[k].T, origin="lower", extent=ext, cmap=cmap, norm=norm, interpolation="nearest")
         ax.contour(x_mm, y_mm, two["phase"].values[k].T, levels=[0.5], colors="k", linewidths=0.8)
-        ax.set_title(f"wrinkle pattern (closure), t = {sc.to_h(t):.1f} h")
+        ax.set_title(f"wrinkle pattern (closure), $t$ = {sc.to_h(t):.1f} h")
         ax.set_xlim(-box, box)
         ax.set_ylim(-box, box)
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
-        cb = fig.colorbar(im, ax=ax, shrink=0.8, ticks=list(PATTERNS))
+        ax.set_xlabel(r"$x$ (mm)")
+        ax.set_ylabel(r"$y$ (mm)")
+        cb = fig.colorbar(im, ax=ax, shrink=0.8, ticks=list(PATTERNS), label="pattern")
         cb.ax.set_yticklabels(list(PATTERNS.values()))
     ax = axes[3, 3]
     t_h = sc.to_h(tau)
@@ -329,9 +337,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.plot(t_h, sc.to_mm(wr["outward"]), "m-", lw=0.8, label="wrinkled edge, two colonies: outward")
     ax.plot(t_pol, sc.to_mm(wr["polar"]), "c-.", lw=0.8, label="wrinkled edge, polar")
     ax.plot(t_h, sc.to_mm(r_out), "0.6", lw=0.8, label="colony radius, outward")
-    ax.set_xlabel("t (h)")
+    ax.set_xlabel(r"$t$ (h)")
     ax.set_ylabel("radius from its centre (mm)")
-    ax.set_title(f"pattern radii (sigma_c = {sc.to_kPa(CRITICAL_STRESS):g} kPa, cell resolution)")
+    ax.set_title(rf"pattern radii ($\sigma_\mathrm{{c}}$ = {sc.to_kPa(CRITICAL_STRESS):g} kPa, cell resolution)")
     ax.legend(fontsize=6)
     # radii
     ax = axes[4, 0]
@@ -342,7 +350,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.plot(t_h, sc.to_mm(r_one), "k--", label="single colony, same grid")
     ax.plot(sc.to_h(polar["tau"].values), sc.to_mm(polar["r_b"].values), "b-.", lw=0.8, label="single colony, polar")
     ax.axvline(sc.to_h(t_touch), color="0.5", lw=0.8)
-    ax.set_xlabel("t (h)")
+    ax.set_xlabel(r"$t$ (h)")
     ax.set_ylabel("radius from its centre (mm)")
     ax.legend(fontsize=8)
     # the axis through both centres at the end, against the single colony (shifted to the same centre)
@@ -351,27 +359,27 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     _, syy = axis_profile(two, t_end, "sigma_yy")
     xs, sxx1 = axis_profile(single, t_end, "sigma_xx")
     _, syy1 = axis_profile(single, t_end, "sigma_yy")
-    ax.plot(sc.to_mm(xa), sc.to_kPa(sxx), "r-", label="sigma_xx, two colonies")
-    ax.plot(sc.to_mm(xa), sc.to_kPa(syy), "b-", label="sigma_yy, two colonies")
-    ax.plot(sc.to_mm(xs + CENTRES[1][0]), sc.to_kPa(sxx1), "r:", label="sigma_xx, single colony")
-    ax.plot(sc.to_mm(xs + CENTRES[1][0]), sc.to_kPa(syy1), "b:", label="sigma_yy, single colony")
-    ax.set_xlabel("x on the axis y = 0 (mm)")
+    ax.plot(sc.to_mm(xa), sc.to_kPa(sxx), "r-", label=r"$\sigma_{xx}$, two colonies")
+    ax.plot(sc.to_mm(xa), sc.to_kPa(syy), "b-", label=r"$\sigma_{yy}$, two colonies")
+    ax.plot(sc.to_mm(xs + CENTRES[1][0]), sc.to_kPa(sxx1), "r:", label=r"$\sigma_{xx}$, single colony")
+    ax.plot(sc.to_mm(xs + CENTRES[1][0]), sc.to_kPa(syy1), "b:", label=r"$\sigma_{yy}$, single colony")
+    ax.set_xlabel(r"$x$ on the axis $y$ = 0 (mm)")
     ax.set_ylabel("stress (kPa)")
-    ax.set_title(f"axis through the centres, t = {sc.to_h(t_end):.1f} h")
+    ax.set_title(f"axis through the centres, $t$ = {sc.to_h(t_end):.1f} h")
     ax.legend(fontsize=7)
     ax = axes[4, 2]
     _, ca = axis_profile(two, t_end, "c")
     _, c1 = axis_profile(single, t_end, "c")
     _, pa = axis_profile(two, t_end, "phase")
-    ax.plot(sc.to_mm(xa), ca, "g-", label="c, two colonies")
-    ax.plot(sc.to_mm(xs + CENTRES[1][0]), c1, "g:", label="c, single colony")
+    ax.plot(sc.to_mm(xa), ca, "g-", label=r"$\tilde c$, two colonies")
+    ax.plot(sc.to_mm(xs + CENTRES[1][0]), c1, "g:", label=r"$\tilde c$, single colony")
     ax.plot(sc.to_mm(xa), pa, "k-", lw=0.8, label="phase, two colonies")
-    ax.set_xlabel("x on the axis y = 0 (mm)")
-    ax.set_ylabel("c / c_0, phase")
+    ax.set_xlabel(r"$x$ on the axis $y$ = 0 (mm)")
+    ax.set_ylabel(r"$\tilde c$, phase $\phi$")
     ax.legend(fontsize=7)
     ins = ax.inset_axes([0.55, 0.12, 0.4, 0.3])
     ins.plot(t_h, midpoint_phase(two), "k-")
-    ins.set_title("phase at the midpoint vs t (h)", fontsize=7)
+    ins.set_title(r"phase at the midpoint vs $t$ (h)", fontsize=7)
     ins.tick_params(labelsize=6)
     ax = axes[4, 3]
     m, prod = two["mass"].values, two["mass_produced"].values
@@ -380,20 +388,54 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     ax.semilogy(t_h, np.maximum(drift, 1e-16), "r-", label="mass drift, two colonies")
     ax.semilogy(t_h, np.maximum(np.abs(ms - ms[0] - ps) / ms, 1e-16), "k--", label="mass drift, single")
     mirror = mirror_defect(two, "phase")
-    ax.semilogy(t_h, np.maximum(mirror, 1e-17), "b-", label="mirror defect of phi")
-    ax.set_xlabel("t (h)")
+    ax.semilogy(t_h, np.maximum(mirror, 1e-17), "b-", label=r"mirror defect of $\phi$")
+    ax.set_xlabel(r"$t$ (h)")
     ax.set_ylabel("relative defect")
     ax.legend(fontsize=8)
     eps = float(two.attrs["interface_width"])
-    fig.suptitle(f"Two inocula 3 R_b0 apart (xi = 20), Eulerian Cartesian grid dx = {st['dx']:g}, eps = {eps:.3g}"
+    fig.suptitle(rf"Two inocula 3 $R_\mathrm{{b0}}$ apart ($\xi$ = 20), Eulerian Cartesian grid $\Delta x$ = {st['dx']:g}, "
+                 rf"$\epsilon$ = {eps:.3g}"
                  + (" [quick]" if quick else "") + "; the paper has no such scene")
-    if quick:  # tight_layout of the 20 panels took ~4 s of the quick figure's ~20 s (measured with 16)
-        fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.35, wspace=0.35)
-    else:
-        fig.tight_layout()
+    if quick:  # fixed margins: a layout pass over the 20 panels took ~4 s of the quick figure's ~20 s (measured)
+        fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.38, wspace=0.38)
+    style.letter_panels([a for a in axes.flat if a.get_visible()], "ABCDEFGHIJKLMNOPQRST")
+    return fig
+
+
+def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
+    """Run the merge (cached), draw NAME.png, write NAME.nc; print and return the contact-line numbers."""
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from chemomech import Scales
+    from chemomech.results import write_atomic
+    from comparisons.figures._quick import save
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sc = Scales()
+    st = SETTINGS[bool(quick)]
+    data = compute(out_dir, quick=quick, progress=progress)
+    fig = draw(data)
     png = out_dir / f"{NAME}.png"
     save(fig, png, dpi=80 if quick else 110, quick=quick)
     plt.close(fig)
+    two, single, polar = data["two"], data["single"], data["polar"]
+    tau = two["tau"].values
+    t_touch = touch_time(two)
+    t_end = float(tau[-1])
+    r_out = outward_radius(two, CENTRES[1], +1)
+    r_in = outward_radius(two, CENTRES[1], -1)
+    r_one = outward_radius(single, (0.0, 0.0), +1)
+    code = pattern_code(two)
+    zz = {"outward": pattern_radius(two, 2, CENTRES[1], +1), "towards the other": pattern_radius(two, 2, CENTRES[1], -1),
+          "single": pattern_radius(single, 2), "polar": pattern_radius(polar, 2)}
+    wr = {"outward": pattern_radius(two, 1, CENTRES[1], +1), "single": pattern_radius(single, 1),
+          "polar": pattern_radius(polar, 1)}
+    m, prod = two["mass"].values, two["mass_produced"].values
+    drift = np.abs(m - m[0] - prod) / m
+    mirror = mirror_defect(two, "phase")
+    eps = float(two.attrs["interface_width"])
 
     # numbers: the facing rims against the outer rims and the centres
     before = tau < t_touch
@@ -475,6 +517,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
