@@ -391,13 +391,22 @@ def run_parts(parts, cache_dir, *, quick, progress, scheduler=None):
     return results, skipped
 
 
-def grid_axes(n, *, ncol, width, height):
-    """A figure with n panels on a grid of ``ncol`` columns (unused panels hidden)."""
+def grid_axes(n, *, ncol, width, height, fig=None):
+    """A figure (``fig``, or a new one) with n panels on a grid of ``ncol`` columns (unused panels hidden), in
+    the package's style (`comparisons.style`); no layout engine (the figures lay it out when they save)."""
     import matplotlib.pyplot as plt
 
+    from comparisons import style
+
+    style.apply()
     ncol = min(n, ncol)
     nrow = (n + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(width * ncol, height * nrow), squeeze=False)
+    size = (width * ncol, height * nrow)
+    if fig is None:
+        fig = plt.figure(figsize=size)
+    else:
+        fig.set_size_inches(size)
+    axes = fig.subplots(nrow, ncol, squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return fig, list(axes.flat[:n])

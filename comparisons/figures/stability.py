@@ -210,36 +210,93 @@ MAPS = [("lagrangian", _lagrangian_map), ("lagrangian-wrinkled", _wrinkled_map),
         ("eulerian-eps", _eulerian_eps_map)]
 
 
-def _draw(maps, path, quick=False):
-    import matplotlib.pyplot as plt
+def _tex(text):
+    """A map's name or axis label with the paper's symbols (``dtau`` -> Delta tau, ``eps`` -> epsilon, ...)."""
+    from comparisons import style
+
+    for code, sym in (("dtau", r"$\Delta\tau$"), ("eps", r"$\epsilon$"), (" dx", r" $\Delta x$"), ("dz", r"$\Delta z$")):
+        text = text.replace(code, sym)
+    return style.tex(text)
+
+
+#: the cells' colours by class
+COLOURS = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
+#: the cells' fields in `compute`'s map Datasets
+_CELL_FIELDS = ("x", "y", "cls", "error", "rejected", "settings", "message")
+
+
+def _map_dataset(m):
+    """One map (its cells) as a Dataset over ``cell``; the map's name, labels, reference and tolerance in its attrs."""
+    import xarray as xr
+
+    cells = m["cells"]
+    data = {"x": [c["x"] for c in cells], "y": [c["y"] for c in cells], "cls": [c["cls"] for c in cells],
+            "error": [c["error"] for c in cells], "rejected": [c.get("rejected", 0) for c in cells],
+            "settings": [json.dumps(c["settings"]) for c in cells], "message": [c["message"] for c in cells]}
+    return xr.Dataset({k: ("cell", np.asarray(v)) for k, v in data.items()},
+                      attrs={k: m[k] for k in ("name", "xlabel", "ylabel", "reference", "tolerance")})
+
+
+def _cell_dicts(ds):
+    """A map Dataset's cells as dicts (Python numbers and strings, as the runs gave them)."""
+    cols = {k: ds[k].values.tolist() for k in _CELL_FIELDS}
+    return [dict(zip(_CELL_FIELDS, row)) for row in zip(*(cols[k] for k in _CELL_FIELDS))]
+
+
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """Every map's runs (cached in ``out_dir/cache``), the expected warnings caught and counted.
+
+    Returns one Dataset per map (``map_{k}``, k = 0, 1, ... in `MAPS` order; cells over ``cell``) and "meta"
+    (the skipped parts and the caught warnings' counts, JSON).
+    """
+    import xarray as xr
+
+    cache = Path(out_dir) / "cache" / (NAME + ("-quick" if quick else ""))
+    with expected_warnings() as caught:
+        maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
+    out = {f"map_{k}": _map_dataset(m) for k, m in enumerate(maps)}
+    out["meta"] = xr.Dataset(attrs={"skipped": json.dumps(list(skipped)), "caught": json.dumps(caught.most_common()),
+                                    "maps": len(maps), "quick": int(quick)})
+    return out
+
+
+def _maps(data):
+    return [data[f"map_{k}"] for k in range(int(data["meta"].attrs["maps"]))]
+
+
+def draw(data, fig=None):
+    """One panel per map: the class of every (x, y) cell, its error against the reference and the steps cut."""
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
-    from comparisons.figures._quick import save
 
-    colours = {"stable": "#4daf4a", "inaccurate": "#ffbf00", "rescued": "#984ea3", "unstable": "#e41a1c"}
+    from comparisons import style
+
+    maps = _maps(data)
     n = len(maps)
-    fig, axes = grid_axes(n, ncol=3, width=5.6, height=4.6)
-    for ax, m in zip(axes, maps):
-        xs = sorted({c["x"] for c in m["cells"]})
-        ys = sorted({c["y"] for c in m["cells"]})
+    fig, axes = grid_axes(n, ncol=3, width=5.6, height=4.8, fig=fig)
+    for ax, ds in zip(axes, maps):
+        m = ds.attrs
+        cells = _cell_dicts(ds)
+        xs = sorted({c["x"] for c in cells})
+        ys = sorted({c["y"] for c in cells})
         Z = np.full((len(ys), len(xs)), np.nan)
-        for c in m["cells"]:
+        for c in cells:
             Z[ys.index(c["y"]), xs.index(c["x"])] = CLASSES.index(c["cls"])
-        ax.imshow(Z, origin="lower", cmap=ListedColormap([colours[k] for k in CLASSES]), vmin=-0.5, vmax=len(CLASSES) - 0.5,
-                  aspect="auto")
+        ax.imshow(Z, origin="lower", cmap=ListedColormap([COLOURS[k] for k in CLASSES]), vmin=-0.5,
+                  vmax=len(CLASSES) - 0.5, aspect="auto")
         ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], rotation=45)
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
-        for c in m["cells"]:
+        for c in cells:
             if np.isfinite(c["error"]):
                 label = f"{c['error']:.0e}" + (f"\n{c['rejected']} cut" if c.get("rejected") else "")
                 ax.text(xs.index(c["x"]), ys.index(c["y"]), label, ha="center", va="center", fontsize=6.5)
-        ax.set_xlabel(m["xlabel"])
-        ax.set_ylabel(m["ylabel"])
-        ax.set_title(f"{m['name']}\nref: {m['reference']}; tol {m['tolerance']:g}\n"
+        ax.set_xlabel(_tex(m["xlabel"]))
+        ax.set_ylabel(_tex(m["ylabel"]))
+        ax.set_title(f"{_tex(m['name'])}\nref: {_tex(m['reference'])}; tol {m['tolerance']:g}\n"
                      "cell: error vs ref, steps the solver had to cut", fontsize=8)
-    fig.legend(handles=[Patch(color=colours[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
-    save(fig, path, dpi=130, quick=quick, layout=dict(rect=(0, 0.05, 1, 1)))
-    plt.close(fig)
+    style.letter_panels(axes, "ABCDEFGHIJKL")
+    fig.legend(handles=[Patch(color=COLOURS[k], label=k) for k in CLASSES], loc="lower center", ncol=len(CLASSES))
+    return fig
 
 
 def _expected(w) -> bool:
@@ -267,19 +324,26 @@ def expected_warnings():
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **_):
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures._quick import save
+
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    with expected_warnings() as caught:
-        maps, skipped = run_parts(MAPS, cache, quick=quick, progress=progress, scheduler=scheduler)
-    _draw(maps, out_dir / f"{NAME}.png", quick)
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=scheduler)
+    fig = draw(data)
+    save(fig, out_dir / f"{NAME}.png", dpi=130, quick=quick, layout=dict(rect=(0, 0.05, 1, 1)))
+    plt.close(fig)
+    maps = [dict(ds.attrs, cells=_cell_dicts(ds)) for ds in _maps(data)]
+    skipped = json.loads(data["meta"].attrs["skipped"])
+    caught = Counter(dict(json.loads(data["meta"].attrs["caught"])))
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["map", "x", "y", "class", "error", "steps_cut", "settings", "message"])
         for m in maps:
             for c in m["cells"]:
                 w.writerow([m["name"].replace("\n", " "), c["x"], c["y"], c["cls"], c["error"], c.get("rejected", 0),
-                            json.dumps(c["settings"]), c["message"]])
+                            c["settings"], c["message"]])
     summary = {}
     for m in maps:
         counts = {k: sum(c["cls"] == k for c in m["cells"]) for k in CLASSES}
@@ -295,6 +359,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
