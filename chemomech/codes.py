@@ -7,7 +7,10 @@ rule that turns a plastic code and a compressibility flag into a law code; `chem
 (arrays) and `chemomech.kernels` (compiled) both call it.
 
 This module imports nothing, so that any module of `chemomech` (and the ``--help`` path of the
-command line) may import it without cost or cycle.
+command line) may import it without cost or cycle. The compiled kernels freeze these values (and
+`law_of`) when they compile, and numba's on-disk cache checks only the time stamp of the file
+that defines a kernel: after changing anything here, delete the kernels' caches (the ``*.nbi``
+and ``*.nbc`` files in ``chemomech/__pycache__`` and ``eulerian/__pycache__``).
 
 >>> law_of(PLASTIC_CODES[None], True) == LAW_COMPRESSIBLE, law_of(PLASTIC_CODES["von-mises"], False)
 (True, 3)

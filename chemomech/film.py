@@ -10,8 +10,8 @@ uses it, in the order of the Lagrangian model:
    regime flags of the current state or of the previous step) relaxes s0 to sigma and gives the
    amplitude A~, the shape S~ and the friction factor q;
 3. the membrane stresses T = gamma sigma (Eulerian solvers) or the Piola-type stresses
-   S_rr = gamma sigma_rr F_tt, S_tt = gamma sigma_tt F_rr with their derivatives (the
-   Lagrangian solver's force balance and Jacobian).
+   S_rr = gamma sigma_rr F_tt, S_tt = gamma sigma_tt F_rr with their derivatives and the
+   free-edge root S_rr = 0 (the Lagrangian solver's force balance, Jacobian and rim).
 
 `FilmLaw` holds one choice of the law (`FilmLaw.of` a `chemomech.ModelParameters`);
 `FilmLaw.stress` is the array function (`film_stress` the same with keywords), and its compiled
@@ -33,12 +33,12 @@ from typing import NamedTuple
 import numpy as np
 
 from .closures import check_closure
-from .codes import (CLOSURE_CODES, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_VON_MISES, PLASTIC_CODES, law_of)
+from .codes import CLOSURE_CODES, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE, LAW_VON_MISES, PLASTIC_CODES, law_of
 from .errors import ParameterError
 from .mechanics import (compressible_stress, incompressible_stress, lame_ratio, piola_stress,
                         piola_stress_derivatives, plane_stress_derivatives)
 from .plasticity import PlasticLaw, deformation_stress, von_mises_stress
-from .wrinkling import wrinkle_closure, wrinkle_closure_derivatives, wrinkle_regime
+from .wrinkling import free_edge_stretch, wrinkle_closure, wrinkle_closure_derivatives, wrinkle_regime
 
 __all__ = ["FilmLaw", "FilmStress", "film_stress", "law_code", "closure_code"]
 
@@ -243,6 +243,34 @@ class FilmLaw:
             d["tt_" + x] = np.where(on, dStt, d["tt_" + x])
             d["q_" + x] = cd["q_srr"] * pd["rr_" + x] + cd["q_stt"] * pd["tt_" + x] + cd["q_gamma"] * dg
         return Srr, Stt, q, d
+
+    def rim_stretch(self, F_rr0, F_tt, lam, history=None) -> float:
+        """F_rr at a traction-free edge, S_rr(F_rr, F_tt, lambda_g) = 0 with the relaxed stress (current regime).
+
+        Incompressible law: the closed form of `chemomech.wrinkling.free_edge_stretch` (flat:
+        F_rr = lambda^{3/2} F_tt^{-1/2}; in stripes the root of the closures' relaxed
+        sigma_rr = 0). Plastic laws: `PlasticLaw.rim_stretch` (von Mises from the edge point's
+        `history`, scalars). Compressible law: Newton in ln F_rr on `piola` from ``F_rr0``
+        (returned as it is where Newton fails).
+        """
+        if self.plastic is not None:
+            return self.plastic.rim_stretch(F_tt, lam, history)
+        if self.law == LAW_INCOMPRESSIBLE:
+            return float(free_edge_stretch(F_tt, lam, self.critical_stress if self.wrinkling else np.inf))
+        x = np.log(F_rr0)
+        for _ in range(40):
+            F = np.exp(x)
+            g = self.piola(np.array([F]), np.array([F_tt]), np.array([lam]))[0][0]
+            dF = 1e-7 * F
+            g2 = self.piola(np.array([F + dF]), np.array([F_tt]), np.array([lam]))[0][0]
+            slope = (g2 - g) / dF * F
+            if not np.isfinite(slope) or slope <= 0:
+                return F_rr0
+            step = g / slope
+            x -= np.clip(step, -1.0, 1.0)
+            if abs(step) < 1e-13:
+                return float(np.exp(x))
+        return F_rr0
 
 
 def film_stress(Fe_rr, Fe_tt, *, poisson_ratio=None, plasticity=None, yield_stress=math.inf,

@@ -64,7 +64,6 @@ import numpy as np
 from chemomech import anisotropy, monod, monod_derivative
 from chemomech.codes import REGIMES
 from chemomech.film import FilmLaw
-from chemomech.wrinkling import free_edge_stretch
 
 from .remesh import distance_from_rim, remap
 
@@ -491,33 +490,15 @@ class ForceBalanceModel:
         The weak form imposes S_rr(1) = 0 only in the limit h -> 0, and the rim
         layer is so stretched (F_rr ~ e^{9 tau/8}) that extrapolating F_rr there
         is poor; the exact solution satisfies the condition, so the rim stress is
-        recovered with it. Incompressible law: the closed form of
-        `chemomech.wrinkling.free_edge_stretch` (flat: F_rr = lambda^{3/2} F_tt^{-1/2}; in
-        stripes the root of the closures' relaxed sigma_rr = 0). Compressible law: Newton
-        in ln F_rr from the extrapolated value.
+        recovered with it: `chemomech.film.FilmLaw.rim_stretch` (from the extrapolated ``Frr0``;
+        the plastic laws from the rim element's history).
         """
+        h = None
         if self.plastic is not None:
             h = self.history if history is None else history
             if h is not None:
                 h = type(h)(*(float(a[-1]) for a in h))   # the rim element's history
-            return self.plastic.rim_stretch(Ftt, lam, h)
-        if self.nu is None:
-            # incompressible: closed form, flat or in stripes (chemomech.wrinkling.free_edge_stretch)
-            return float(free_edge_stretch(Ftt, lam, self.sigma_c if self.p.wrinkling else np.inf))
-        x = np.log(Frr0)
-        for _ in range(40):
-            F = np.exp(x)
-            g = self.element_stress(np.array([F]), np.array([Ftt]), np.array([lam]), current=True)[0][0]
-            dF = 1e-7 * F
-            g2 = self.element_stress(np.array([F + dF]), np.array([Ftt]), np.array([lam]), current=True)[0][0]
-            slope = (g2 - g) / dF * F
-            if not np.isfinite(slope) or slope <= 0:
-                return Frr0
-            step = g / slope
-            x -= np.clip(step, -1.0, 1.0)
-            if abs(step) < 1e-13:
-                return float(np.exp(x))
-        return Frr0
+        return self.film.rim_stretch(Frr0, Ftt, lam, h)
 
     def nodal_stretch(self, r, lam=None, history=None):
         """Nodal F_rr (second-order recovery; free-edge condition at the rim) and F_tt = r/R0."""

@@ -171,3 +171,27 @@ def test_packed_codes_of_the_eulerian_solver_are_the_codes():
     for mine, packed in ((PLASTIC_CODES, model.PLASTIC_CODES), (CLOSURE_CODES, model.CLOSURE_CODES),
                          (REGIME_CODES, model.REGIME_CODES)):
         assert {k: float(v) for k, v in mine.items()} == packed
+
+
+@pytest.mark.parametrize("name", ["incompressible", "compressible", "script", "si", "deformation", "von-mises"])
+def test_rim_stretch_is_the_root_of_the_free_edge(name):
+    """S_rr(F_rr, F_tt, lambda_g) = 0 at `FilmLaw.rim_stretch`, and not at its start (the root moved)."""
+    law = FilmLaw(**LAWS[name])
+    rng = np.random.default_rng(12)
+    hit = 0
+    for _ in range(12):
+        lam = rng.uniform(1.0, 2.0)
+        F_tt = lam * rng.uniform(0.6, 1.3)
+        h = None
+        if law.law == LAW_VON_MISES:
+            h = PlasticHistory(*(float(v) for v in rng.normal(0, 0.05, 2)), abs(float(rng.normal(0, 0.2))), False)
+        start = 1.5 * lam
+        F = law.rim_stretch(start, F_tt, lam, h)
+        hist = None if h is None else PlasticHistory(*(np.array([v]) for v in h))
+        S_rr, S_tt, q, closed = law.piola(np.array([F]), np.array([F_tt]), np.array([lam]), hist)
+        S0 = law.piola(np.array([start]), np.array([F_tt]), np.array([lam]), hist)[0]
+        assert abs(S_rr[0]) <= 1e-9 * max(abs(S_tt[0]), 1.0), (name, F, S_rr, S_tt)
+        assert abs(S0[0]) > 1e-3
+        hit += closed is not None and closed.phase[0] > 0
+    if law.wrinkling:
+        assert hit > 0   # some edges in stripes: the closure's root, not the flat one
