@@ -181,8 +181,8 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
     Returns the family dict of `report` / `choose` (points with ``scenes``: the per-scene errors).
     """
     from comparisons import studies
-    from comparisons.figures.accuracy_cost import (FAMILY_SPECS, RETIME_BELOW, WALLS_FILE, _is_row, _wall_key,
-                                                   row_point)
+    from comparisons.figures.accuracy_cost import (FAMILY_SPECS, RETIME_BELOW, WALLS_FILE, is_row, row_point,
+                                                   wall_key)
     from comparisons.sweep import run_sweep
 
     key = "lagrangian-wrinkled"
@@ -191,7 +191,7 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
     names = list(QUICK_SAMPLE) if quick else [n for n, *_ in studies.WRINKLED_SAMPLE]
     settings, ref = fam.settings(quick)
     row = row_point(fam)
-    if row and not any(_is_row(fam, s, row) for s in settings):
+    if row and not any(is_row(fam, s, row) for s in settings):
         settings.append(dict(row))
     refine = _refinement(ref)
     every = [ref, refine] + settings
@@ -211,7 +211,7 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
                           wall=r["wall"])
         return dict(settings=s, error=studies.target_error(target, out, ref_res), wall=out["wall"],
                     masks=max(v["masks"] for v in per.values()), status=out["status"], scenes=per,
-                    default=_is_row(fam, s, row))
+                    default=is_row(fam, s, row))
 
     refinement = measure(refine, by[1])
     points = [measure(s, runs) for s, runs in zip(settings, by[2:])]
@@ -220,7 +220,7 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
     walls = json.loads(walls_path.read_text()) if walls_path.exists() else {}
     for p in points:
         for n in names:
-            p["scenes"][n]["wall"] = float(walls.get(_wall_key(dict(p["settings"], scene=n)), p["scenes"][n]["wall"]))
+            p["scenes"][n]["wall"] = float(walls.get(wall_key(dict(p["settings"], scene=n)), p["scenes"][n]["wall"]))
         p["wall"] = sum(v["wall"] for v in p["scenes"].values()) / len(names)
     if repeat > 0:
         cands = [p for p in points if p["wall"] < RETIME_BELOW and p["status"] == "ok"]
@@ -233,7 +233,7 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
         for p in cands:
             for n in names:
                 p["scenes"][n]["wall"] = min(fresh[id(p)][n])
-                walls[_wall_key(dict(p["settings"], scene=n))] = p["scenes"][n]["wall"]
+                walls[wall_key(dict(p["settings"], scene=n))] = p["scenes"][n]["wall"]
             p["wall"] = sum(v["wall"] for v in p["scenes"].values()) / len(names)
         walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = f"each scene's run at nodes {ref['nodes']}, rtol {ref['rtol']:g}"
@@ -474,7 +474,7 @@ def main(argv=None):
         write_tables(rows)
     if families:
         # the accuracy-cost panels of these families, the chosen defaults (the tables after --write) starred
-        from comparisons.figures.accuracy_cost import _draw
+        from comparisons.figures.accuracy_cost import draw_families, save_figure
 
         drawn = []
         for fam, chosen in families:
@@ -483,7 +483,7 @@ def main(argv=None):
                    for i, p in enumerate(fam["points"])]
             drawn.append(dict(fam, points=pts, name=fam["name"] + "\n(star: chosen default, X: previous)"))
         args.out.mkdir(parents=True, exist_ok=True)
-        _draw(drawn, args.out / "choose-defaults.png")
+        save_figure(draw_families(drawn), args.out / "choose-defaults.png")
         print(f"wrote {args.out / 'choose-defaults.png'}")
     args.out.mkdir(parents=True, exist_ok=True)
     if args.compare:

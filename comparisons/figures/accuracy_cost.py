@@ -230,7 +230,7 @@ def row_point(family) -> dict:
     return {k: v for k, v in table_row(family).items() if k in family.row_keys or k == "transport"}
 
 
-def _is_row(family, settings, row):
+def is_row(family, settings, row):
     """True if ``settings`` are the row ``row``: every row key of the family set in both and equal, or in
     neither (a point that sets a key the row leaves to the solver's fallback is another point: model C's
     ``dz_max = 0.1`` twin of its row, where the row runs the solver's 0.25), and the same transport scheme
@@ -242,14 +242,22 @@ def _is_row(family, settings, row):
         for k in family.row_keys)
 
 
+#: the former private name (tests and scripts that still use it)
+_is_row = is_row
+
+
 #: the wall time of every point as the choice of the defaults measured it (``benchmarks/choose_defaults.py``
 #: ``--repeat``: the least of the fresh timings of a point under `RETIME_BELOW`, else its sweep's wall), kept
 #: beside the family's cache so the figure draws the fronts the choice saw
 WALLS_FILE = "walls.json"
 
 
-def _wall_key(settings):
+def wall_key(settings):
+    """The key of a point's settings in `WALLS_FILE`."""
     return json.dumps(settings, sort_keys=True)
+
+
+_wall_key = wall_key
 
 
 #: points under this wall (s) are re-timed by ``run_family(repeat=...)`` (`benchmarks/choose_defaults.py`)
@@ -284,7 +292,7 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, 
     row_in = row_point(fam)
     # the full figure runs and marks the table's row; the quick one (a smoke run of the machinery)
     # runs its ladder only: the rows are fine settings (model B's cost 3.7 s of the quick figure)
-    if row_in and not quick and not any(_is_row(fam, s, row_in) for s in settings):
+    if row_in and not quick and not any(is_row(fam, s, row_in) for s in settings):
         settings.append(dict(base, **row_in))
     for s in extra:  # e.g. the previous defaults, run beside the ladder
         s = dict(base, **s)
@@ -301,8 +309,8 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, 
     walls_path = Path(cache) / WALLS_FILE
     walls = json.loads(walls_path.read_text()) if walls_path.exists() else {}
     points = [dict(settings=s, error=studies.target_error(target, r, r_ref),
-                   wall=float(walls.get(_wall_key(s), r["wall"])), status=r["status"],
-                   default=_is_row(fam, s, row_in)) for s, r in zip(settings, res[1:])]
+                   wall=float(walls.get(wall_key(s), r["wall"])), status=r["status"],
+                   default=is_row(fam, s, row_in)) for s, r in zip(settings, res[1:])]
     if repeat > 0:
         cands = [p for p in points if p["wall"] < RETIME_BELOW and p["status"] == "ok"]
         fresh = {id(p): [] for p in cands}
@@ -311,7 +319,7 @@ def run_family(key, cache, quick, progress, scheduler=None, extra=(), repeat=0, 
                 fresh[id(p)].append(float(task(**p["settings"])["wall"]))
         for p in cands:           # these timings only: the sweep's and earlier walls stood on other footings
             p["wall"] = min(fresh[id(p)])
-        walls.update({_wall_key(p["settings"]): p["wall"] for p in points})
+        walls.update({wall_key(p["settings"]): p["wall"] for p in points})
         walls_path.write_text(json.dumps(walls, indent=0))
     ref_txt = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in ref.items()
                         if k not in base)
@@ -402,6 +410,66 @@ FULL_ONLY = [("eulerian-cartesian", _spec_family("eulerian-cartesian"))]
 PART = {fn.family: name for name, fn in FAMILIES + FULL_ONLY if hasattr(fn, "family")}
 
 
+#: the families' fields kept in their Datasets' attrs (`families_data`)
+_FAMILY_ATTRS = ("name", "key", "reference", "metric", "target", "target_text")
+#: setting names as the axes write them
+_SETTING_TEX = (("tau_end", r"$\tau_\mathrm{end}$"), ("eps_factor", r"$\epsilon/\Delta x$"),
+                ("dz_max", r"$\Delta z_\mathrm{max}$"), ("dr_max", r"$\Delta r_\mathrm{max}$"),
+                ("inner_factor", "inner factor"))
+
+
+def _tex(text):
+    """A family's name, reference or metric with the paper's symbols and the settings' names readable."""
+    from comparisons import style
+
+    for code, sym in _SETTING_TEX:
+        text = text.replace(code, sym)
+    return style.tex(text)
+
+
+def metric_label(metric):
+    """The y label of a family's panel: its error measure in words (the target measure of
+    `comparisons.studies.TARGETS` is named, not its code path)."""
+    if "target_error" in metric:
+        return "error: the scene's target measure (relative)"
+    return "error: " + _tex(metric)
+
+
+def families_data(families, quick=False) -> dict:
+    """The families (the dicts of `run_family` and the other parts) as `draw`'s data: ``family_{k}`` Datasets over
+    ``point`` (settings as JSON, error, wall, status, default, previous, marker; the family's name, reference,
+    metric and target in the attrs) and "meta"."""
+    import xarray as xr
+
+    out = {}
+    for k, fam in enumerate(families):
+        pts = fam["points"]
+        cols = {"settings": [json.dumps(p["settings"]) for p in pts], "error": [float(p["error"]) for p in pts],
+                "wall": [float(p["wall"]) for p in pts], "status": [p["status"] for p in pts],
+                "default": [bool(p["default"]) for p in pts], "previous": [bool(p.get("previous", False)) for p in pts],
+                "marker": [p.get("marker", "o") for p in pts]}
+        ds = xr.Dataset({c: ("point", np.array(v, dtype=object if c in ("settings", "status", "marker") else None))
+                         for c, v in cols.items()})
+        ds.attrs.update({a: fam[a] for a in _FAMILY_ATTRS if a in fam})
+        out[f"family_{k}"] = ds
+    out["meta"] = xr.Dataset(attrs={"families": len(families), "quick": int(quick),
+                                    "machine": f"{platform.machine()} {platform.node()}"})
+    return out
+
+
+def family_dicts(data) -> list:
+    """`families_data`'s Datasets back as the family dicts (points with their settings as dicts)."""
+    fams = []
+    for k in range(int(data["meta"].attrs["families"])):
+        ds = data[f"family_{k}"]
+        cols = {c: ds[c].values.tolist() for c in ds.data_vars}
+        pts = [dict(settings=json.loads(cols["settings"][i]), error=cols["error"][i], wall=cols["wall"][i],
+                    status=cols["status"][i], default=bool(cols["default"][i]), previous=bool(cols["previous"][i]),
+                    marker=cols["marker"][i]) for i in range(ds.sizes["point"])]
+        fams.append(dict({a: ds.attrs[a] for a in _FAMILY_ATTRS if a in ds.attrs}, points=pts))
+    return fams
+
+
 def _readable_log_x(ax):
     """Wall-time tick labels that do not run into each other: decades only over more than two decades,
     else plain numbers at 1, 2, 5 (1 ... 7 within less than a decade) and no minor labels (matplotlib's
@@ -418,13 +486,15 @@ def _readable_log_x(ax):
     ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
 
 
-def _draw(families, path, quick=False):
-    import matplotlib.pyplot as plt
+def draw(data, fig=None):
+    """One panel per family (lettered A, B, ...): error against wall time, the Pareto front, the target, the
+    default (star) and the cheapest point meeting the target (ring), from `families_data`'s Datasets."""
+    from comparisons import style
 
-    from comparisons.figures._quick import save
-
+    families = family_dicts(data)
+    quick = bool(data["meta"].attrs.get("quick"))
     n = len(families)
-    fig, axes = grid_axes(n, ncol=2, width=6.4, height=4.8)
+    fig, axes = grid_axes(n, ncol=2, width=6.4, height=4.9, fig=fig)
     for ax, fam in zip(axes, families):
         pts = [p for p in fam["points"] if np.isfinite(p["error"]) and p["error"] > 0]
         wall = np.array([p["wall"] for p in pts])
@@ -454,24 +524,51 @@ def _draw(families, path, quick=False):
         if not quick:
             _readable_log_x(ax)
         ax.set_xlabel("solver wall time (s)")
-        ax.set_ylabel(f"error: {fam['metric']}")
-        ax.set_title(f"{fam['name']}\nreference: {fam['reference']}", fontsize=9)
+        ax.set_ylabel(metric_label(fam["metric"]))
+        ax.set_title(f"{_tex(fam['name'])}\nreference: {_tex(fam['reference'])}", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(f"Accuracy against cost ({platform.machine()}, {platform.node()})", fontsize=10)
+        ax.legend(loc="best", fontsize=7.5)
+    style.letter_panels(axes, [chr(ord("A") + k) for k in range(n)])
+    machine = data["meta"].attrs["machine"].replace("_", "-")
+    fig.suptitle(f"Accuracy against cost ({machine})", fontsize=10)
+    return fig
+
+
+def draw_families(families, fig=None, quick=False):
+    """`draw` of the family dicts ``families`` (`run_family`'s; ``benchmarks/choose_defaults.py`` draws its own)."""
+    return draw(families_data(families, quick), fig)
+
+
+def save_figure(fig, path, quick=False):
+    """Write the figure as the figure command does (the top 0.45 in held for the suptitle)."""
+    import matplotlib.pyplot as plt
+
+    from comparisons.figures._quick import save
+
     # the top 0.45 in for the suptitle (tight_layout alone laid the first titles over it)
     save(fig, path, dpi=130, quick=quick, layout={"rect": (0, 0, 1, 1 - 0.45 / fig.get_figheight())})
     plt.close(fig)
 
 
+def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts) -> dict:
+    """Every family's runs (cached in ``out_dir/cache``): `families_data`'s Datasets, and the skipped families
+    (the meta Dataset's ``skipped``, JSON)."""
+    cache = Path(out_dir) / "cache" / (NAME + ("-quick" if quick else ""))
+    parts = FAMILIES + ([] if quick else FULL_ONLY)
+    families, skipped = run_parts(parts, cache, quick=quick, progress=progress, scheduler=scheduler)
+    data = families_data(families, quick)
+    data["meta"].attrs["skipped"] = json.dumps(list(skipped))
+    return data
+
+
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler=None, **_):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    cache = out_dir / "cache" / (NAME + ("-quick" if quick else ""))
-    parts = FAMILIES + ([] if quick else FULL_ONLY)
-    families, skipped = run_parts(parts, cache, quick=quick, progress=progress, scheduler=scheduler)
-    _draw(families, out_dir / f"{NAME}.png", quick)
-    machine = f"{platform.machine()} {platform.node()}"
+    data = compute(out_dir, quick=quick, progress=progress, scheduler=scheduler)
+    save_figure(draw(data), out_dir / f"{NAME}.png", quick)
+    families = family_dicts(data)
+    skipped = json.loads(data["meta"].attrs["skipped"])
+    machine = data["meta"].attrs["machine"]
     with open(out_dir / f"{NAME}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["family", "reference", "settings", "error", "wall_s", "status", "default", "machine"])
@@ -502,6 +599,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
 
 
 if __name__ == "__main__":
-    from comparisons.figures import script_main
+    from comparisons.figures._main import script_main
 
     script_main(__file__)
