@@ -8,7 +8,9 @@ line is its description, and it defines
 which writes ``out_dir/NAME.png`` and the data drawn in it (``NAME.nc`` or
 ``.csv``), prints a short summary of the numbers the paper states for the
 panel and returns them. The registry reads docstrings without importing the
-modules, so ``biofilm figure --list`` is fast.
+modules, so ``biofilm figure --list`` is fast. A figure runs from the command line (``biofilm figure NAME``
+or ``python -m comparisons figure NAME``); the modules import no command line, so no import cycle runs
+through them.
 
 `make_figure` gives ``make`` a staging folder inside ``out_dir`` (``.NAME.staging-PID-*``, whose
 ``cache`` is a link to ``out_dir/cache``, so the runs are cached where they always were) and
@@ -28,7 +30,7 @@ import inspect
 import os
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name", "script_main", "uses_scheduler"]
+__all__ = ["available", "make_figure", "module_name", "uses_scheduler"]
 
 _HERE = Path(__file__).parent
 
@@ -275,12 +277,3 @@ def _staged(out_dir: Path, name: str):
         _commit(stage, out_dir)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-
-
-def script_main(module_file):
-    """``python -m comparisons.figures.NAME [--out DIR] [--quick] ...``: the same as ``biofilm figure NAME``."""
-    import sys
-
-    from comparisons.cli import main
-
-    sys.exit(main(["figure", Path(module_file).stem.replace("_", "-"), *sys.argv[1:]]))

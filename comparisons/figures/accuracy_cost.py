@@ -596,9 +596,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
         print("skipped", s)
     print(f"wrote {out_dir / (NAME + '.png')} and {NAME}.csv")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -184,9 +184,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"max |rel diff| over t {100 * summary[f'xi{xi:g}_r_b_max_rel_diff']:.2f}%")
     print(f"  wrote {png}")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

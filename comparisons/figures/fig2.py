@@ -117,9 +117,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     print("  width of the active zone c > 0.5 (mm; paper: a_c ~ 1 mm after ~15 h): "
           + ", ".join(f"{h} h {v:.2f}" for h, v in zone.items()))
     return {"msd": a["normalised_msd"], "msd_per_time": per_time, "r_b_mm": rb_mm, "active_zone_mm": zone}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

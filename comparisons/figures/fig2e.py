@@ -258,9 +258,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     return {"phi0_deg": deg(phi0).tolist(), "phi_deg": ds.phi_deg.values.tolist(), "friction_fit": x_fit.tolist(),
             "phi_pred_fit_deg": phi_pred[:, 0].tolist(), "phi_pred_authors_deg": phi_pred[:, 1].tolist(),
             "no_steady_from": x_star.tolist(), "friction_0.7": x07_fit}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -169,9 +169,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"edge {-float(last.sigma_tt[-1]):.3g} kPa, max alpha {float(last.anisotropy.max()):.3f}")
     return {"xi": xi.tolist(), "r_star_over_rb": rstar.tolist(), "alpha_star": astar.tolist(),
             "edge_centre_crossing_xi": cross}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -374,9 +374,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         numbers[n].update(numbers["scenes"][n])
     numbers["refinement_worst"] = worst
     return numbers
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -173,9 +173,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
               f"r_b(60 h) = {s['r_b_60h_mm']:.2f} mm (measured {rk[-1]:.2f}); stage II from "
               f"{s['stage2_start_h']:.1f} h, stage III from {s['stage3_start_h']:.1f} h")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

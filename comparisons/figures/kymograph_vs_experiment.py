@@ -391,9 +391,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             "shortcut_sigma_c": fit["shortcut"], "fit": fit, "table": rows, "data": dat, "not_reproduced": misses,
             "leading_angle_friction_04": XI_07 * ratio, "needed_sigma_c_04": need,
             "edge_mm": {f"{a}/{h:g}h": v for (a, h), v in edge.items()}}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

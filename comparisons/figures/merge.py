@@ -514,9 +514,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
           f"{summary['max_mirror_defect_phase']:.1e}")
     print(f"  wrote {png}")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -339,9 +339,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         print(f"      xi = {fl['xi']:.3g}, sigma_c = {fl['sigma_c']:.3g}: {fl['category']} -> {fl['refined']} "
               f"(r/r_b {fl['r_over_rb']:.3f} -> {fl['refined_r_over_rb']:.3f})")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -158,9 +158,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     return {"friction_opt": a["friction_opt"], "uptake_rate_opt": a["uptake_rate_opt"], "msd_opt": a["msd_opt"],
             "msd_paper": a["msd_paper"], "near_friction": (a["near_friction_min"], a["near_friction_max"]),
             "near_uptake_rate": (a["near_uptake_rate_min"], a["near_uptake_rate_max"])}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -116,9 +116,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     return {"anisotropy_range_30h": float(a_t[k30]), "anisotropy_range_uniform_30h": float(_range(du)),
             "xi": rng.xi.values.tolist(), "range_nutrient": rng.anisotropy_range_nutrient.values.tolist(),
             "range_uniform": rng.anisotropy_range_uniform.values.tolist()}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

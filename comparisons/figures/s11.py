@@ -247,9 +247,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"{100 * o['closures_agree_fraction']:.1f} % of the grid; the flat run's centre enters the wrinkled "
               f"region at {o['centre_wrinkles_h']:.1f} h, the edge at {o['edge_wrinkles_h']:.1f} h")
     return out
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

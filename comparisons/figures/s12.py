@@ -199,9 +199,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"{o['min_delta_sigma_tt']:+.2f} .. {o['max_delta_sigma_tt']:+.2f}; SI: pre-stress higher), "
               f"mean Delta alpha0 = {o['mean_delta_alpha_after_onset']:+.4f} (SI: anisotropy lower)")
     return out
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

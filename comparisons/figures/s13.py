@@ -105,9 +105,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         print(f"  {k}: peak sigma_e {s[n - 1]:.4f}, residual at e = 0: {residual:+.4f} kPa, "
               f"dissipated work {abs(work):.4f} (units G_b)")
     return out
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -196,9 +196,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
               f"{f['evaluations']} runs); xi = 30: {100 * rb_misfit(runs['D'], runs[k]):.2f} %")
     print(f"  SI estimate xi G_b/G'_tangent = {XI / tangent:.1f} (von Mises tangent G'/(1 + G') = {tangent:.4f})")
     return {"r_b_mm": rb, "peak_sigma_tt": peak, "effective_friction": fits}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

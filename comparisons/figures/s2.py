@@ -184,9 +184,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
           + ", ".join(f"{residuals[t]:.3f}" for t in TIMES))
     print(f"  c(0, 0, 50 h): model C {summary['c_center_C_50h']:.4f}, 1D column {summary['c_center_1d_50h']:.4f}")
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

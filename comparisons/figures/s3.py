@@ -311,9 +311,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, calibrate
         summary["calibration"] = {n: {k: v for k, v in info.items() if k != "params"} for n, info in cal.items()}
         summary["r_b_50h_calibrated"] = {n: float(ds.r_b[-1]) for n, ds in cal_runs.items()}
     return summary
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

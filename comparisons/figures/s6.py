@@ -87,9 +87,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     print(f"  gamma(0) at 50 h = {float(ds.vertical_stretch.isel(tau=-1, R0=0)):.2f}, "
           f"max |sigma_tt| = {-float(ds.sigma_tt.min()):.3g} kPa")
     return {"v_half_over_v_edge": stages}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

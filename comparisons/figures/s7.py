@@ -113,9 +113,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     print(f"  log-log slope {slope:.3f} over all xi, {slope_small:.3f} for xi <= 20 (paper: T_1 ~ xi; "
           "leading order with its log correction: 1 - 1/ln(1/threshold) ~ 0.93)")
     return {"xi": xis.tolist(), "T1": T1.tolist(), "slope": slope, "slope_small_xi": slope_small}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -104,9 +104,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     for t_, d in slopes_xi.items():
         print(f"  xi-slopes at tau = {t_:g} (predicted -1/8, 1/4, 1/2, 1/8): " + ", ".join(f"{k} {v:.3f}" for k, v in d.items()))
     return {"tau_slopes": slopes_tau, "xi_slopes": {str(k): v for k, v in slopes_xi.items()}}
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)

@@ -351,9 +351,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     write_atomic(data["map"], out_dir / f"{NAME}.nc")
     print(data["report"].attrs["printed"], end="")
     return data["report"].attrs["summary"]
-
-
-if __name__ == "__main__":
-    from comparisons.figures._main import script_main
-
-    script_main(__file__)
