@@ -5,15 +5,24 @@ import math
 import pytest
 
 
+def _linted(fig, problems, style):
+    problems.extend(style.lint(fig))
+    return fig
+
+
 @pytest.mark.slow  # 15-30 s; the default suite keeps test_eulerian.py::test_agrees_with_lagrangian_coarse
-def test_euler_vs_lagrange_quick(tmp_path):
+def test_euler_vs_lagrange_quick(tmp_path, monkeypatch):
     pytest.importorskip("lagrangian")
     import xarray as xr
 
-    from comparisons.figures import available, make_figure
+    from comparisons import style
+    from comparisons.figures import available, euler_vs_lagrange, make_figure
 
     assert "euler-vs-lagrange" in available()
+    problems, draw = [], euler_vs_lagrange.draw
+    monkeypatch.setattr(euler_vs_lagrange, "draw", lambda data, fig=None: _linted(draw(data, fig), problems, style))
     out = make_figure("euler-vs-lagrange", out_dir=tmp_path, quick=True, progress=False)
+    assert not problems, "\n".join(problems)   # labels, symbols and panel letters (comparisons.style.lint)
     assert (tmp_path / "euler-vs-lagrange.png").stat().st_size > 10_000
     ds = xr.open_dataset(tmp_path / "euler-vs-lagrange.nc")
     assert set(ds["friction"].values) == {20.0, 4.0}

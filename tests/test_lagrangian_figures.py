@@ -16,12 +16,30 @@ def _check_written(out_dir, name, printed):
     assert name in printed
 
 
+def linted(mod, monkeypatch):
+    """Wrap ``mod.draw`` so that every figure ``make`` draws is checked by `comparisons.style.lint` (the
+    problems found, in a list the test reads) before it is saved: the lint costs no extra run."""
+    from comparisons import style
+
+    problems, draw = [], mod.draw
+
+    def checked(data, fig=None):
+        fig = draw(data, fig)
+        problems.extend(style.lint(fig))
+        return fig
+
+    monkeypatch.setattr(mod, "draw", checked)
+    return problems
+
+
 @pytest.mark.parametrize("name", FIGURES)
-def test_figure_quick(name, tmp_path, capsys):
+def test_figure_quick(name, tmp_path, capsys, monkeypatch):
     mod = importlib.import_module(f"comparisons.figures.{name}")
+    problems = linted(mod, monkeypatch)
     out = mod.make(tmp_path, quick=True, progress=False)
     assert isinstance(out, dict) and out
     _check_written(tmp_path, name, capsys.readouterr().out)
+    assert not problems, "\n".join(problems)   # the figure's labels, symbols and panel letters
 
 
 def test_fig2_msd_is_small_for_the_fitted_parameters(tmp_path):
