@@ -119,3 +119,43 @@ def test_every_figure_passes_the_lint(name, shared_out):
     problems = style.lint(fig)
     plt.close(fig)
     assert not problems, "\n".join(problems)
+
+
+def test_figure_all_orders_every_reader_after_the_figures_it_reads():
+    from comparisons.figures import figure_order, reads
+
+    names = list(available())
+    order = figure_order(names)
+    assert sorted(order) == sorted(names)
+    for n in names:
+        for d in reads(n):
+            assert d in names, (n, d)                       # a declared figure exists
+            assert order.index(d) < order.index(n), (n, d)
+    assert order[:4] == ["merge", "euler-vs-lagrange", "accuracy-cost", "stability"]  # the cost hints
+
+
+def test_figure_all_starts_a_reader_only_once_its_figures_are_done(monkeypatch):
+    """On a pool of two, 'b' reads 'a' (slow): 'b' starts after 'a' ends, while 'c' runs beside 'a'."""
+    import threading
+    import time
+    from concurrent.futures import ThreadPoolExecutor
+
+    import comparisons.figures as figures
+
+    log, lock = [], threading.Lock()
+
+    def job(name, *args):
+        with lock:
+            log.append(("start", name))
+        time.sleep(0.3 if name == "a" else 0.05)
+        with lock:
+            log.append(("end", name))
+        return name, {}, "", None
+
+    monkeypatch.setattr(figures, "_figure_job", job)
+    monkeypatch.setattr(figures, "reads", lambda n: ("a",) if n == "b" else ())
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        got = [r[0] for r in figures._pool_results(pool, ["a", "b", "c"], ())]
+    assert sorted(got) == ["a", "b", "c"]
+    assert log.index(("start", "b")) > log.index(("end", "a"))
+    assert log.index(("start", "c")) < log.index(("end", "a"))

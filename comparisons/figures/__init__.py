@@ -30,7 +30,7 @@ import inspect
 import os
 from pathlib import Path
 
-__all__ = ["available", "make_figure", "module_name", "uses_scheduler"]
+__all__ = ["available", "cost_hint", "figure_order", "make_figure", "module_name", "reads", "uses_scheduler"]
 
 _HERE = Path(__file__).parent
 
@@ -105,14 +105,63 @@ def _figure_job(name, out_dir, quick, options, fresh, serial_sweeps=False):
     return name, summary, text.getvalue(), None
 
 
-#: made first, longest first: merge and euler-vs-lagrange compile the Cartesian and the polar
-#: Eulerian kernels side by side (numba's disk cache then serves the later figures; merge's polar
-#: run comes after its Cartesian ones; the quick figures' polar runs compile nothing, they use
-#: numpy: `_quick.polar_backend`), then the long study figures and those whose cached runs
-#: others reuse (s1: the fit that fig2e and kinematics read; fig4: s11, s12; s2: s3) ...
-_FIRST = ("merge", "euler-vs-lagrange", "accuracy-cost", "stability", "s1", "fig4", "s2")
-#: ... and those readers last, when the runs they read are in the cache
-_LAST = ("fig2e", "kinematics", "s11", "s12", "s3")
+def _declared(figure: str, name: str, default):
+    """The module-level constant ``name`` of a figure's module (a literal), read without importing it."""
+    path = _HERE / f"{module_name(figure)}.py"
+    if not path.exists():
+        return default
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == name for t in node.targets):
+            return ast.literal_eval(node.value)
+    return default
+
+
+def reads(figure: str) -> tuple:
+    """The figures whose cached runs ``figure`` reads (its module's ``READS``; () if none): `figure all`
+    makes it after them."""
+    return tuple(_declared(figure, "READS", ()))
+
+
+def cost_hint(figure: str) -> float:
+    """The figure's declared cost hint (its module's ``COST``, 0 if none): of the figures ready to start, the
+    larger hint starts first (the longest first, and those that compile the numba kernels side by side)."""
+    return float(_declared(figure, "COST", 0))
+
+
+def figure_order(names) -> list:
+    """``names`` in the order `figure all` starts them: every figure after the figures it `reads`; among the
+    ready ones the largest `cost_hint` first, then those another figure reads, then the registry's order."""
+    names = list(names)
+    deps = {n: [d for d in reads(n) if d in names and d != n] for n in names}
+    read_by_others = {d for n in names for d in deps[n]}
+    key = {n: (-cost_hint(n), n not in read_by_others, k) for k, n in enumerate(names)}
+    order, placed = [], set()
+    while len(order) < len(names):
+        ready = [n for n in names if n not in placed and all(d in placed for d in deps[n])]
+        if not ready:  # a cycle of declarations: the rest in the registry's order
+            ready = [n for n in names if n not in placed]
+        nxt = min(ready, key=key.get)
+        order.append(nxt)
+        placed.add(nxt)
+    return order
+
+
+def _pool_results(pool, order, job_args):
+    """Run the figures of ``order`` on ``pool``, each submitted once the figures it `reads` are done; yield
+    each figure's `_figure_job` result as it finishes."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    names = set(order)
+    deps = {n: [d for d in reads(n) if d in names and d != n] for n in order}
+    pending, finished, running = list(order), set(), {}
+    while pending or running:
+        for n in [n for n in pending if all(d in finished for d in deps[n])] or ([] if running else pending[:1]):
+            pending.remove(n)
+            running[pool.submit(_figure_job, n, *job_args)] = n
+        done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+        for fut in done:
+            finished.add(running.pop(fut))
+            yield fut.result()
 
 
 def _make_all(out_dir, *, quick, progress, workers=None, **options):
@@ -123,14 +172,13 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
     """
     import multiprocessing
     import os
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import ProcessPoolExecutor
 
     from chemomech.progress import progress_bar
     from chemomech.results import cache_is_fresh
 
     names = list(available())
-    order = ([n for n in _FIRST if n in names] + [n for n in names if n not in _FIRST + _LAST]
-             + [n for n in _LAST if n in names])
+    order = figure_order(names)
     n = workers or min(2, os.cpu_count() or 1)
     results, errors = {}, []
     bar = progress_bar(len(names), "figures", progress, unit="figure", delay=0.0, leave=True)
@@ -140,8 +188,7 @@ def _make_all(out_dir, *, quick, progress, workers=None, **options):
             done = iter(jobs)
         else:
             pool = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
-            futs = [pool.submit(_figure_job, f, out_dir, quick, options, cache_is_fresh(), True) for f in order]
-            done = (f.result() for f in as_completed(futs))
+            done = _pool_results(pool, order, (out_dir, quick, options, cache_is_fresh(), True))
         for name, summary, text, error in done:
             print(f"--- {name}\n{text.rstrip()}" + (f"\nFAILED: {error}" if error else ""))
             if error:

@@ -57,6 +57,8 @@ from comparisons.studies import grid_axes, lagrangian_point, pareto_front, relat
 from comparisons.sweep import run_sweep
 
 NAME = "accuracy-cost"
+#: `figure all`'s cost hint (larger starts earlier): a long study figure
+COST = 2
 
 
 @dataclass(frozen=True)

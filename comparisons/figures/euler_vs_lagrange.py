@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "euler-vs-lagrange"
+#: `figure all`'s cost hint (larger starts earlier): a long figure, its polar runs beside merge's compile
+COST = 3
 FIELDS = (("v", r"$v$ (µm/min)"), ("c", r"$\tilde c = c / c_0$"), ("sigma_tt", r"$\sigma_{\theta\theta}$ (kPa)"),
           ("sigma_rr", r"$\sigma_{rr}$ (kPa)"), ("vertical_stretch", r"thickness $h = \gamma H$ (µm)"))
 FRICTIONS = (20.0, 4.0)

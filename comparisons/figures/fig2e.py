@@ -45,6 +45,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "fig2e"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: the fit of s1 (cached in OUT/cache/fit*)
+READS = ("s1",)
 #: F_e,tt of main Fig. 2E and the band of SI Fig. S9
 F_MAIN = 0.8
 F_BAND = (0.7, 0.9)

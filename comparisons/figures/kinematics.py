@@ -26,6 +26,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "kinematics"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: the fit of s1 (cached in OUT/cache/fit*)
+READS = ("s1",)
 T_END_H = 60.0
 #: the fit window (the published profiles span 1-16 h)
 FIT_WINDOW_H = 16.0

@@ -40,6 +40,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "kymograph-vs-experiment"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: the wrinkle scene runs (OUT/cache/wrinkle-scenes)
+READS = ("fig4",)
 XI_07 = 20.0
 XI_04 = 4.0
 AGARS = ("0.7", "0.4")

@@ -50,6 +50,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "merge"
+#: `figure all`'s cost hint (larger starts earlier): started first, it compiles the Cartesian and polar Eulerian kernels (numba's disk cache then serves the others)
+COST = 4
 CENTRES = ((-1.5, 0.0), (1.5, 0.0))
 #: the film wrinkles: sigma_c = 4 G_b with the script closure at xi = 20; the single colony's isotropic
 #: centre passes it at tau ~ 0.65 (the module docstring's measurement)

@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "s11"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: the Fig. 4C-D scene runs (OUT/cache/wrinkle-scenes), made beside fig4's
+READS = ("fig4",)
 PHASES = ("flat", "stripes", "zigzag", "rings", "distorted rings")
 COLOURS = ("0.85", "#7fb2e5", "#e8825a", "#9ad18b", "#b59ad6")
 #: pre-strain range drawn per scene (the stiffer scene wrinkles at larger strains)

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "s12"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: the Fig. 4C-D scene runs (OUT/cache/wrinkle-scenes), made beside fig4's
+READS = ("fig4",)
 SCENE = "4C"
 TIMES_H = (20, 30, 40, 50, 60)
 X_BINS = 100

@@ -25,6 +25,8 @@ SNAP_EVERY = 0.5                    # 5 h
 PROFILE_TAUS = (1.0, 3.0, 5.0)
 #: the A-B difference is measured from tau = 0.1 (1 h): "except at very early times tau << H_s^2 = 0.0025"
 COMPARE_FROM = 0.1
+#: the figures whose cached runs this one reads: `figure all` makes it after them: s2's model C run (OUT/cache)
+READS = ("s2",)
 
 
 def compare_a_b(a, b, J0):

@@ -45,6 +45,8 @@ from comparisons.studies import grid_axes, lagrangian_point, relative_error, run
 from comparisons.sweep import run_sweep
 
 NAME = "stability"
+#: `figure all`'s cost hint (larger starts earlier): a long study figure
+COST = 1
 CLASSES = ("stable", "inaccurate", "rescued", "unstable")
 
 

@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 
 NAME = "switch"
+#: the figures whose cached runs this one reads: `figure all` makes it after them: fig4's flat and wrinkled runs (OUT/cache/wrinkle-figures)
+READS = ("fig4",)
 FAMILY_TEXT = {"paper": "0.7 % agar xi = 20 (paper), Q_0 = 2", "fit": "0.7 % agar xi = 7.7 (velocity refit), Q_0 = 4.2"}
 K_MAP = 121
 
