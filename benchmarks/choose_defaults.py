@@ -1,6 +1,6 @@
 """Choose every solver's default numerics: the cheapest point of its accuracy-cost Pareto front that meets its scene's target.
 
-For each model family of `comparisons.figures.accuracy_cost.FAMILY_SPECS` (nutrient3d A, B, C,
+For each model family of `comparisons.studies.families.FAMILY_SPECS` (nutrient3d A, B, C,
 1d, plane; Lagrangian flat and wrinkled; Eulerian polar and Cartesian once ``eulerian.defaults``
 has a ``TABLE``), the script runs the family's ladder of settings and its converged reference
 through the sweep cache (``OUT/cache/accuracy-cost/<part>``: the accuracy-cost figure's own
@@ -181,8 +181,8 @@ def run_wrinkled_sample(cache, quick, *, repeat=0, workers=1, progress=True):
     Returns the family dict of `report` / `choose` (points with ``scenes``: the per-scene errors).
     """
     from comparisons import studies
-    from comparisons.figures.accuracy_cost import (FAMILY_SPECS, RETIME_BELOW, WALLS_FILE, is_row, row_point,
-                                                   wall_key)
+    from comparisons.studies.families import (FAMILY_SPECS, RETIME_BELOW, WALLS_FILE, is_row, row_point,
+                                             wall_key)
     from comparisons.sweep import run_sweep
 
     key = "lagrangian-wrinkled"
@@ -424,7 +424,7 @@ def main(argv=None):
     if args.workers < 1:
         ap.error(f"--workers: {args.workers} is not an allowed value; allowed: an integer >= 1")
 
-    from comparisons.figures.accuracy_cost import FAMILY_SPECS, PART, run_family, table_row
+    from comparisons.studies.families import FAMILY_SPECS, PART, run_family, table_row
 
     avail = available(FAMILY_SPECS)
     if args.list:

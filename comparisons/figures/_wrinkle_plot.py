@@ -1,4 +1,5 @@
-"""Drawing helpers shared by the wrinkle figures (fig4, s12, kymograph-vs-experiment): the 2D colour code.
+"""Drawing helpers shared by the wrinkle figures (fig4, s12, switch, kymograph-vs-experiment): the 2D colour code and
+the (r, t) kymograph with its pattern curves (`draw_kymograph`, on one A~ scale: `shared_amax`).
 
 Not a figure (the registry skips modules whose name starts with ``_``). The kymograph bins
 are coloured by (A~, S~) with one 2D code, a bilinear blend of four corner colours: light
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["colour_code", "draw_key", "FLAT_GREY", "CURVES"]
+__all__ = ["colour_code", "draw_key", "draw_kymograph", "shared_amax", "FLAT_GREY", "CURVES"]
 
 FLAT_GREY = np.array([0.72, 0.72, 0.72])
 #: (A~/amax, S~) corner -> RGB
@@ -51,3 +52,44 @@ def draw_key(ax, amax, bounds=(0.62, 0.08, 0.3, 0.3), fontsize=7):
     ins.tick_params(labelsize=fontsize - 1, length=2, pad=1)
     ins.set_title("stripes ($\\tilde S$ = 0)\n.. zigzag ($\\tilde S$ = 1)", fontsize=fontsize - 1, pad=2)
     return ins
+
+
+def draw_kymograph(ax, ds, r_edges_mm, amax, *, title, key=True, onset=None):
+    """One (r [mm], t [h]) kymograph with its curves; returns the (A, S) bins."""
+    from chemomech import Scales
+    from comparisons.wrinkles import kymograph, pattern_bounds, place_name
+
+    s = Scales()
+    A, S, _ = kymograph(ds, s.from_mm(r_edges_mm))
+    t_h = s.to_h(ds.tau.values)
+    dt = t_h[1] - t_h[0]
+    ax.imshow(colour_code(A, S, amax), origin="lower", aspect="auto", interpolation="nearest",
+              extent=(r_edges_mm[0], r_edges_mm[-1], t_h[0] - dt / 2, t_h[-1] + dt / 2))
+    b = pattern_bounds(ds)
+    ax.plot(s.to_mm(ds.r_b.values), t_h, **CURVES["edge"])
+    ax.plot(s.to_mm(b["wrinkled_outer"]), t_h, **CURVES["wrinkled_outer"])
+    inner = np.where(b["wrinkled_inner"] > 0, b["wrinkled_inner"], np.nan)
+    if np.isfinite(inner).any():
+        ax.plot(s.to_mm(inner), t_h, **CURVES["wrinkled_inner"])
+    ax.plot(s.to_mm(b["zigzag_outer"]), t_h, **CURVES["zigzag_outer"])
+    if onset is not None:
+        k = onset["index"]
+        r_on = s.to_mm(onset["r_over_rb"] * float(ds.r_b[k]))
+        ax.plot(r_on, s.to_h(onset["tau"]), marker="*", ms=13, mfc="yellow", mec="k", ls="none", clip_on=False,
+                label="first wrinkles")
+        ax.annotate(f"first wrinkles {s.to_h(onset['tau']):.1f} h,\n{place_name(onset['r_over_rb'])}, "
+                    f"{'zigzag' if onset['zigzag'] else 'stripes'}", (r_on, s.to_h(onset["tau"])),
+                    xytext=(8, -22), textcoords="offset points", fontsize=8,
+                    bbox=dict(boxstyle="round", fc="white", alpha=0.8))
+    ax.set(xlabel=r"$r$ (mm)", ylabel=r"$t$ (h)", title=title, xlim=(r_edges_mm[0], r_edges_mm[-1]),
+           ylim=(t_h[0], t_h[-1]))
+    if key:
+        draw_key(ax, amax)
+    return A, S
+
+
+def shared_amax(runs) -> float:
+    """The largest A~ of the wrinkled runs ``runs`` (Datasets): the one colour scale of their kymographs."""
+    from comparisons.wrinkles import run_onset
+
+    return max([float(np.nanmax(ds.amplitude.values)) for ds in runs if run_onset(ds)] + [1e-12])

@@ -32,43 +32,20 @@ from pathlib import Path
 
 import numpy as np
 
+# the scenes' runs and names live with the study families (s11 and s12 draw them too)
+from comparisons.figures._wrinkle_plot import draw_kymograph, shared_amax  # noqa: F401
+from comparisons.studies.families import CLOSURE_TEXT, CLOSURES, FIGURE_CACHE, scene_label  # noqa: F401
+from comparisons.studies.families import wrinkle_scene_runs as runs  # noqa: F401
+
 NAME = "fig4"
 TIMES_H = (30.0, 45.0, 60.0)
-CLOSURES = ("script", "si")
-CLOSURE_TEXT = {"script": "closure: authors' script", "si": "closure: SI-derived"}
 R_BINS = 160
 #: the scenes' order in the figure
 ORDER = ("C", "D", "script")
 #: the friction family of the panels (`comparisons.switch.AGAR_07`)
 FAMILY = "paper"
 #: the cache folder shared with `comparisons.figures.switch`
-CACHE = "wrinkle-figures"
-
-
-def scene_label(scene):
-    """Title of one of `comparisons.wrinkles.SCENES` (the first fig4's scenes, drawn by s11 and s12)."""
-    from comparisons.wrinkles import SCENES
-
-    xi, sc = SCENES[scene]["friction"], SCENES[scene]["critical_stress"]
-    if scene == "4D":
-        return f"xi = {xi:g}, sigma_c = 9 (4/36)^(2/3) = {sc:.2f} (centre-first)"
-    return f"xi = {xi:g}, sigma_c = {sc:g} (the authors' script defaults: high friction)"
-
-
-def runs(out_dir, *, quick=False, progress=False, scheduler=None):
-    """{scene: {'flat'|'script'|'si': Dataset}} of `comparisons.wrinkles.SCENES` (s11, s12), cached in ``out_dir/cache/wrinkle-scenes``."""
-    from comparisons.wrinkles import SCENES, scene_runs
-
-    todo = []
-    for scene, kw in SCENES.items():
-        xi, sc = kw["friction"], kw["critical_stress"]
-        todo += [(scene, "flat", (xi, math.inf, "script"))] + [(scene, c, (xi, sc, c)) for c in CLOSURES]
-    got = scene_runs(Path(out_dir) / "cache" / "wrinkle-scenes", [t[2] for t in todo], quick=quick,
-                     progress=progress, scheduler=scheduler)
-    out = {}
-    for (scene, kind, _), ds in zip(todo, got):
-        out.setdefault(scene, {})[kind] = ds
-    return out
+CACHE = FIGURE_CACHE
 
 
 def scenes(out_dir, *, quick=False, progress=False, scheduler=None):
@@ -169,41 +146,6 @@ def scene_numbers(sets, sc):
     return out
 
 
-def draw_kymograph(ax, ds, r_edges_mm, amax, *, title, key=True, onset=None):
-    """One (r [mm], t [h]) kymograph with its curves; returns the (A, S) bins."""
-    from chemomech import Scales
-    from comparisons.wrinkles import kymograph, pattern_bounds, place_name
-    from comparisons.figures._wrinkle_plot import CURVES, colour_code, draw_key
-
-    s = Scales()
-    A, S, _ = kymograph(ds, s.from_mm(r_edges_mm))
-    t_h = s.to_h(ds.tau.values)
-    dt = t_h[1] - t_h[0]
-    ax.imshow(colour_code(A, S, amax), origin="lower", aspect="auto", interpolation="nearest",
-              extent=(r_edges_mm[0], r_edges_mm[-1], t_h[0] - dt / 2, t_h[-1] + dt / 2))
-    b = pattern_bounds(ds)
-    ax.plot(s.to_mm(ds.r_b.values), t_h, **CURVES["edge"])
-    ax.plot(s.to_mm(b["wrinkled_outer"]), t_h, **CURVES["wrinkled_outer"])
-    inner = np.where(b["wrinkled_inner"] > 0, b["wrinkled_inner"], np.nan)
-    if np.isfinite(inner).any():
-        ax.plot(s.to_mm(inner), t_h, **CURVES["wrinkled_inner"])
-    ax.plot(s.to_mm(b["zigzag_outer"]), t_h, **CURVES["zigzag_outer"])
-    if onset is not None:
-        k = onset["index"]
-        r_on = s.to_mm(onset["r_over_rb"] * float(ds.r_b[k]))
-        ax.plot(r_on, s.to_h(onset["tau"]), marker="*", ms=13, mfc="yellow", mec="k", ls="none", clip_on=False,
-                label="first wrinkles")
-        ax.annotate(f"first wrinkles {s.to_h(onset['tau']):.1f} h,\n{place_name(onset['r_over_rb'])}, "
-                    f"{'zigzag' if onset['zigzag'] else 'stripes'}", (r_on, s.to_h(onset["tau"])),
-                    xytext=(8, -22), textcoords="offset points", fontsize=8,
-                    bbox=dict(boxstyle="round", fc="white", alpha=0.8))
-    ax.set(xlabel=r"$r$ (mm)", ylabel=r"$t$ (h)", title=title, xlim=(r_edges_mm[0], r_edges_mm[-1]),
-           ylim=(t_h[0], t_h[-1]))
-    if key:
-        draw_key(ax, amax)
-    return A, S
-
-
 def _plain(obj):
     """``obj`` as JSON-able Python objects (numpy scalars as Python numbers, floats exact)."""
     import json
@@ -243,13 +185,6 @@ def _meta(data):
     m = data["meta"].attrs
     return (json.loads(m["scenes"]), json.loads(m["numbers"]), json.loads(m["refinement"]), m["worst"],
             json.loads(m["numerics"]))
-
-
-def shared_amax(runs) -> float:
-    """The largest A~ of the wrinkled runs ``runs`` (Datasets): the one colour scale of their kymographs."""
-    from comparisons.wrinkles import run_onset
-
-    return max([float(np.nanmax(ds.amplitude.values)) for ds in runs if run_onset(ds)] + [1e-12])
 
 
 def draw(data, fig=None):

@@ -71,7 +71,7 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
     import xarray as xr
 
     from chemomech import Scales
-    from comparisons.figures.fig4 import runs
+    from comparisons.studies.families import wrinkle_scene_runs as runs
     from comparisons.wrinkles import SCENES, strain_phases
 
     s = Scales()
@@ -128,7 +128,7 @@ def draw(data, fig=None):
 
     from chemomech import Scales
     from comparisons import style
-    from comparisons.figures.fig4 import CLOSURE_TEXT, scene_label
+    from comparisons.studies.families import CLOSURE_TEXT, scene_label
     from comparisons.wrinkles import SCENES
 
     s = Scales()
@@ -212,7 +212,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     from chemomech.results import write_atomic
     from comparisons.figures._quick import save
-    from comparisons.figures.fig4 import scene_label
+    from comparisons.studies.families import scene_label
     from comparisons.wrinkles import SCENES
 
     out_dir = Path(out_dir)

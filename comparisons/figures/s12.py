@@ -49,7 +49,7 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
 
     import xarray as xr
 
-    from comparisons.figures.fig4 import CLOSURES, runs
+    from comparisons.studies.families import CLOSURES, wrinkle_scene_runs as runs
     from comparisons.wrinkles import kymograph, run_onset
 
     sets = runs(out_dir, quick=quick, progress=progress, scheduler=scheduler)[SCENE]
@@ -97,7 +97,7 @@ def draw(data, fig=None):
     from chemomech import Scales
     from comparisons import style
     from comparisons.figures._wrinkle_plot import CURVES, colour_code, draw_key
-    from comparisons.figures.fig4 import CLOSURE_TEXT, CLOSURES, scene_label
+    from comparisons.studies.families import CLOSURE_TEXT, CLOSURES, scene_label
     from comparisons.wrinkles import pattern_bounds
 
     s = Scales()
@@ -176,7 +176,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     from chemomech import Scales
     from chemomech.results import write_atomic
     from comparisons.figures._quick import save
-    from comparisons.figures.fig4 import CLOSURE_TEXT, CLOSURES, scene_label
+    from comparisons.studies.families import CLOSURE_TEXT, CLOSURES, scene_label
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

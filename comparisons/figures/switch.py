@@ -47,7 +47,7 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
 
     from chemomech import Scales
     from comparisons import switch as sw
-    from comparisons.figures.fig4 import CACHE
+    from comparisons.studies.families import FIGURE_CACHE as CACHE
     from comparisons.wrinkles import EDGE_FROM, RIM_FROM, boundary_differences, figure_runs, finer
 
     out_dir = Path(out_dir)
@@ -228,7 +228,7 @@ def draw(data, fig=None):
 
     from chemomech import Scales
     from comparisons import style
-    from comparisons.figures.fig4 import draw_kymograph, shared_amax
+    from comparisons.figures._wrinkle_plot import draw_kymograph, shared_amax
     from comparisons.wrinkles import EDGE_FROM, RIM_FROM, run_onset
 
     s = Scales()

@@ -349,7 +349,7 @@ def eulerian_point(*, dx, eps_factor=2.0, friction=20.0, tau_end=3.0, save_every
     from eulerian import solve
     from eulerian.domain import required_domain
 
-    from .predict import expected_radius
+    from comparisons.predict import expected_radius
 
     p = ModelParameters(friction=friction)
     eps = eps_factor * dx
@@ -508,7 +508,7 @@ def wrinkled_point(*, nodes, rtol, fixed_step=None, friction=36.0, critical_stre
     from chemomech import ConvergenceError, ModelParameters
     from lagrangian import solve
 
-    from .analysis import pattern_extent
+    from comparisons.analysis import pattern_extent
 
     p = ModelParameters(friction=float(friction), critical_stress=float(critical_stress), closure=closure)
     t0 = time.perf_counter()
@@ -540,14 +540,14 @@ MASK_BINS = 200
 
 def _k_scene(friction, k):
     """sigma_c = k xi^(2/3) (the Methods' scaling, `comparisons.wrinkles.k_critical_stress`)."""
-    from .wrinkles import k_critical_stress
+    from comparisons.wrinkles import k_critical_stress
 
     return float(k_critical_stress(k, friction))
 
 
 def _scaled(friction):
     """sigma_c scaled by xi^(2/3) from the published script's (36, 9) (`comparisons.wrinkles.scaled_critical_stress`)."""
-    from .wrinkles import scaled_critical_stress
+    from comparisons.wrinkles import scaled_critical_stress
 
     return scaled_critical_stress(friction)
 
@@ -583,7 +583,7 @@ def series_of(ds):
     r/r_b of the wrinkled region (``wrinkled_outer``: stripes with any zigzag core) and of the zigzag region
     (``zigzag_outer``), 0 where a region is absent (`comparisons.wrinkles.pattern_bounds`: the closure's
     regions on the pre-stresses, the outer zero of the piecewise-linear margin)."""
-    from .wrinkles import pattern_bounds
+    from comparisons.wrinkles import pattern_bounds
 
     pb = pattern_bounds(ds)
     rb = ds.r_b.values
@@ -596,7 +596,7 @@ def pattern_masks(ds, bins=MASK_BINS):
     """The pattern the run draws on (tau, r/r_b): boolean arrays ``stripes`` (A~ > 0, S~ = 0) and ``zigzag``
     (S~ > 0) on ``bins`` equal bins of r/r_b in [0, 1] (the node values interpolated at the bin centres,
     `comparisons.wrinkles.kymograph`: what fig4's kymographs draw)."""
-    from .wrinkles import kymograph
+    from comparisons.wrinkles import kymograph
 
     A, S, _ = kymograph(ds, np.linspace(0.0, 1.0, bins + 1), normalised=True)
     A, S = np.nan_to_num(A), np.nan_to_num(S)
