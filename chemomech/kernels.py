@@ -47,7 +47,7 @@ __all__ = ["monod_k", "growth_rate_k", "incompressible_membrane_k", "incompressi
            "closure_code", "law_arguments", "compressible_vertical_stretch_k", "deformation_factor_k",
            "plane_stress_k", "membrane_k", "wrinkle_regime_k", "wrinkle_closure_k", "film_stress_k",
            "principal_stretches_2d_k", "rotate_2d_k", "film_stress_2d_k", "film_regime_2d_k", "von_mises_stress_k",
-           "law_of_k", "film_law_arguments", "film_law_k", "film_law_2d_k"]
+           "law_of_k", "film_law_arguments", "film_law_k", "film_law_2d_k", "film_prestress_k"]
 
 
 @register_jitable
@@ -116,6 +116,10 @@ def incompressible_membrane_2d_k(F11, F12, F21, F22, lam):
 # PHASE_STRIPES, PHASE_ZIGZAG; re-exported here, where the Eulerian kernels have imported them from.
 
 _jit = nb.njit(cache=True, error_model="numpy")
+#: the film law's composite kernels, inlined into their callers (numba IR inlining): called per cell and
+#: face, each a call and a 7-14-value tuple otherwise; measured on the Cartesian rate at 60^2 cells,
+#: wrinkled and von Mises, 4-6 % slower without (2.39 against 2.25 ms), and the memory refresh ~15 %
+_jit_inline = nb.njit(cache=True, error_model="numpy", inline="always")
 
 
 #: `chemomech.codes.law_of` compiled: the law code of a plastic code and a compressibility flag (the
@@ -445,14 +449,14 @@ def von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative, yield_s
 # ---------------------------------------------------------------------------------------------
 # The film law's one compiled kernel (the mirror of `chemomech.film.FilmLaw.stress`).
 
-@_jit
+@_jit_inline
 def film_law_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure,
                plastic_rr, plastic_tt, cumulative, regime_wrinkled, regime_zigzag):
     """The film law at principal elastic stretches (a_rr, a_tt), every law, closure and regime.
 
     The sequence of `chemomech.film.FilmLaw.stress`: the flat pre-stress s0 of the law
-    (`plane_stress_k` for `LAW_INCOMPRESSIBLE`, `LAW_COMPRESSIBLE`, `LAW_DEFORMATION`;
-    `von_mises_stress_k` from the frozen history for `LAW_VON_MISES`), then the closure
+    (`film_prestress_k`: `plane_stress_k` for `LAW_INCOMPRESSIBLE`, `LAW_COMPRESSIBLE`,
+    `LAW_DEFORMATION`; `von_mises_stress_k` from the frozen history for `LAW_VON_MISES`), then the closure
     (`wrinkle_closure_k`) relaxes it and gives A~^2, S~^2 and q; T = gamma sigma. Flat points
     return gamma s0 itself.
 
@@ -474,17 +478,30 @@ def film_law_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, plastic_modulus,
     gamma, T_rr, T_tt, X, Y, q, phase, s0_rr, s0_tt, plastic_rr, plastic_tt, cumulative, yielding
         The history after the return (as given, yielding False, for the other laws).
     """
-    if law == LAW_VON_MISES:
-        g, srr, stt, prr, ptt, cum, yielding = von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative,
-                                                                  yield_stress, plastic_modulus)
-    else:
-        g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
-        prr, ptt, cum, yielding = plastic_rr, plastic_tt, cumulative, False
+    g, srr, stt, prr, ptt, cum, yielding = film_prestress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent,
+                                                            plastic_modulus, plastic_rr, plastic_tt, cumulative)
     rr, tt, X, Y, q, phase = wrinkle_closure_k(srr, stt, g, sigma_c, b, closure, regime_wrinkled, regime_zigzag)
     return g, g * rr, g * tt, X, Y, q, phase, srr, stt, prr, ptt, cum, yielding
 
 
-@_jit
+@_jit_inline
+def film_prestress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent, plastic_modulus, plastic_rr, plastic_tt,
+                     cumulative):
+    """gamma, s0_rr, s0_tt and the history after the return: the law's half of `film_law_k` (no closure).
+
+    The one dispatch over the law codes: `plane_stress_k` for `LAW_INCOMPRESSIBLE`,
+    `LAW_COMPRESSIBLE`, `LAW_DEFORMATION`; `von_mises_stress_k` from the frozen history
+    (plastic_rr, plastic_tt, cumulative) for `LAW_VON_MISES` (the history is returned as given,
+    yielding False, by the other laws). For the memory refreshes, which need the return and the
+    flat pre-stress of the regime flags but not the closure.
+    """
+    if law == LAW_VON_MISES:
+        return von_mises_stress_k(Fe_rr, Fe_tt, plastic_rr, plastic_tt, cumulative, yield_stress, plastic_modulus)
+    g, srr, stt = plane_stress_k(Fe_rr, Fe_tt, law, lame, yield_stress, exponent)
+    return g, srr, stt, plastic_rr, plastic_tt, cumulative, False
+
+
+@_jit_inline
 def film_law_2d_k(F11, F12, F21, F22, lam, law, lame, yield_stress, exponent, plastic_modulus, sigma_c, b, closure,
                   plastic_1, plastic_2, cumulative, regime_wrinkled, regime_zigzag):
     """`film_law_k` for a general in-plane F: gamma, T (xx, xy, yy), X, Y, q, phase, s0_1, s0_2 and the history.

@@ -160,8 +160,8 @@ import numpy as np
 from numba.extending import register_jitable
 
 from chemomech.codes import CLOSURE_SCRIPT, CLOSURE_SI, PLASTIC_VON_MISES
-from chemomech.kernels import (film_law_2d_k, growth_rate_k, incompressible_membrane_2d_k, law_of_k, monod_k,
-                               wrinkle_regime_k)
+from chemomech.kernels import (film_law_2d_k, film_prestress_k, growth_rate_k, incompressible_membrane_2d_k, law_of_k,
+                               monod_k, principal_stretches_2d_k, wrinkle_regime_k)
 
 from .model import PACK
 from .polar import _limited_slope
@@ -1119,7 +1119,6 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
     A0g, A1g, A2g, A3g = (_pad_nb(A[0], constant, one), _pad_nb(A[1], constant, one), _pad_nb(A[2], constant, one),
                           _pad_nb(A[3], constant, one))
     law = law_of_k(p[_PL], p[_CMP] != 0.0)
-    closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
     vm = p[_PL] == _VON_MISES
     lagged = p[_WR] != 0.0 and p[_RG] != 0.0
     for r in range(MEMORY_ROWS):
@@ -1164,15 +1163,16 @@ def update_memory(data, dx, dy, x0, y0, p, mem, new):
                     yk = y0 + (j + (0.0 if k == YFACES else 0.5)) * dy
                     h1, h2, hc = _history_at(mem, k, nx, ny, xk + F11 * ex + F12 * ey, yk + F21 * ex + F22 * ey,
                                              x0, y0, dx, dy)
-                # the film law at the point: the von Mises return from the history its material carried,
-                # and the flat pre-stress (s0_1, s0_2) whose regime flags the script closure takes
-                film = film_law_2d_k(F11, F12, F21, F22, lam, law, p[_LAME], p[_SY], p[_HN], p[_GP], p[_SC], p[_B],
-                                     closure, h1, h2, hc, True, True)
+                # the film law's pre-stress at the point's principal stretches (roles of `film_law_2d_k`):
+                # the von Mises return from the history its material carried, and the flat pre-stress
+                # (s0_1, s0_2) whose regime flags the script closure takes
+                a1, a2, _, _ = principal_stretches_2d_k(F11, F12, F21, F22, lam)
+                _, s1, s2, h1, h2, hc, _ = film_prestress_k(a1, a2, law, p[_LAME], p[_SY], p[_HN], p[_GP], h1, h2, hc)
                 if vm:
-                    new[MEM_PLASTIC_1, k, i, j], new[MEM_PLASTIC_2, k, i, j] = film[10], film[11]
-                    new[MEM_CUMULATIVE, k, i, j] = film[12]
+                    new[MEM_PLASTIC_1, k, i, j], new[MEM_PLASTIC_2, k, i, j] = h1, h2
+                    new[MEM_CUMULATIVE, k, i, j] = hc
                 if lagged:
-                    wr, zz = wrinkle_regime_k(film[8], film[9], p[_SC])
+                    wr, zz = wrinkle_regime_k(s1, s2, p[_SC])
                     new[MEM_WRINKLED, k, i, j] = 1.0 if wr else 0.0
                     new[MEM_ZIGZAG, k, i, j] = 1.0 if zz else 0.0
     return new

@@ -9,7 +9,7 @@ from chemomech.errors import ParameterError
 from chemomech.film import FilmLaw, film_stress
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
                                LAW_VON_MISES, closure_code, compressible_vertical_stretch_k, film_law_2d_k,
-                               film_law_arguments, film_law_k, film_regime_2d_k, film_stress_2d_k,
+                               film_law_arguments, film_law_k, film_prestress_k, film_regime_2d_k, film_stress_2d_k,
                                film_stress_k, growth_law_coefficients, growth_rate_k, incompressible_membrane_k,
                                law_arguments, law_code, law_of_k, membrane_k, monod_k, plane_stress_k,
                                wrinkle_closure_k, von_mises_stress_k, wrinkle_regime_k)
@@ -399,6 +399,10 @@ def test_film_law_kernel_von_mises_is_the_array_law(yield_stress):
     if np.isfinite(yield_stress):
         assert 0 < out[12].sum() < a.size
     np.testing.assert_array_equal(out[5], np.ones(a.size))
+    pre = [np.array(o) for o in zip(*(film_prestress_k(x, y, *law.kernel_arguments()[:5], h1, h2, hc)
+                                      for x, y, h1, h2, hc in zip(a, b, *h[:3])))]
+    for got, want in zip(pre, [out[0]] + out[7:13]):   # the law's half of film_law_k
+        np.testing.assert_array_equal(got, want)
 
 
 def test_film_law_2d_von_mises_is_the_polar_kernel_in_rotated_states():

@@ -165,21 +165,24 @@ def import_cycles(root: Path = ROOT, *, allowed_edges=()) -> list[tuple[str, ...
 #: home since the film law moved there, until eulerian/polar.py imports them from `chemomech.film`.
 TRANSITIONAL = {("chemomech.mechanics", "chemomech.film"): ("eulerian/polar.py",
                                                             "from chemomech.mechanics import film_stress")}
-#: Cycles in packages whose owners are still breaking them (issue 26 item 1), each to be deleted here
-#: when it goes (`test_known_cycles_are_still_there` fails then); a cycle found is known when it
-#: holds one of these pairs: ``comparisons.cli`` and the figures' ``script_main`` (with
-#: ``comparisons.claims``, ``comparisons.report`` in the same component today), ``comparisons.studies``
-#: and ``comparisons.wrinkles``; ``eulerian.results.make_measure`` calling
-#: `eulerian.cartesian.cartesian_measure`, which calls `eulerian.results.crossing`.
+#: Import cycles in packages whose owners are still breaking them (issue 26 item 1), as the strongly
+#: connected components found when this check was written (24 Dec 2026). A cycle found is known when
+#: all its modules lie in one of these (a component may shrink while it is being broken, and bring in
+#: no other module); a component with no cycle left inside it must be deleted here
+#: (`test_known_cycles_are_still_there` fails then). ``comparisons.cli`` with the figures'
+#: ``script_main``, the claims and the report; ``comparisons.studies`` and ``comparisons.wrinkles``;
+#: ``eulerian.results.make_measure`` calling `eulerian.cartesian.cartesian_measure`, which calls
+#: `eulerian.results.crossing`.
 KNOWN_CYCLES = {
-    ("comparisons.cli", "comparisons.figures"),
+    ("comparisons.claims", "comparisons.cli", "comparisons.figures", "comparisons.figures._main",
+     "comparisons.figures.s8", "comparisons.report"),
     ("comparisons.studies", "comparisons.wrinkles"),
     ("eulerian.cartesian", "eulerian.results"),
 }
 
 
 def _known(cycle) -> bool:
-    return any(set(k) <= set(cycle) for k in KNOWN_CYCLES)
+    return any(set(cycle) <= set(k) for k in KNOWN_CYCLES)
 
 
 def test_no_import_cycle_inside_a_package():
@@ -189,7 +192,7 @@ def test_no_import_cycle_inside_a_package():
 
 def test_known_cycles_are_still_there():
     found = import_cycles(allowed_edges=TRANSITIONAL)
-    gone = sorted(c for c in KNOWN_CYCLES if not any(set(c) <= set(f) for f in found))
+    gone = sorted(k for k in KNOWN_CYCLES if not any(set(c) <= set(k) for c in found))
     assert not gone, "these cycles are gone: delete them from KNOWN_CYCLES: " + repr(gone)
 
 
