@@ -33,7 +33,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .closures import check_closure
-from .codes import CLOSURE_CODES, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE, LAW_VON_MISES, PLASTIC_CODES, law_of
+from .codes import (CLOSURE_CODES, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE, LAW_VON_MISES, PLASTIC_CODES,
+                    law_of)
 from .errors import ParameterError
 from .mechanics import (compressible_stress, incompressible_stress, lame_ratio, piola_stress,
                         piola_stress_derivatives, plane_stress_derivatives)
@@ -49,7 +50,7 @@ def law_code(poisson_ratio=None, plasticity=None) -> int:
     >>> law_code(), law_code(0.37), law_code(plasticity="deformation"), law_code(plasticity="von-mises")
     (0, 1, 2, 3)
     """
-    if plasticity not in PLASTIC_CODES:
+    if not (plasticity is None or (isinstance(plasticity, str) and plasticity in PLASTIC_CODES)):
         raise ParameterError("plasticity", plasticity, "None, 'deformation' or 'von-mises'")
     if plasticity is not None and poisson_ratio is not None:
         raise ParameterError("poisson_ratio", poisson_ratio, "None with plasticity",

@@ -26,9 +26,10 @@ Growth: d lambda_g,i/dtau = k_g(c_i) lambda_g,i.
 The element stresses and their derivatives are the film law's, `chemomech.film.FilmLaw.piola`
 and `FilmLaw.piola_derivatives` (dS/dF, dS/dlambda_g from `chemomech.piola_stress_derivatives`;
 with wrinkling, the chain rule through `chemomech.plane_stress_derivatives` and
-`chemomech.wrinkle_closure_derivatives` for the relaxed stresses and q). The Jacobian is complete: friction-mass derivative (with dq/dF),
-the stiff advective coupling c <- v(r, lambda) (chain rule), and the dependence of the diffusion, advection, mass and uptake coefficients
-on r and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
+`chemomech.wrinkle_closure_derivatives` for the relaxed stresses and q). The Jacobian is
+complete: friction-mass derivative (with dq/dF), the stiff advective coupling c <- v(r, lambda)
+(chain rule), and the dependence of the diffusion, advection, mass and uptake coefficients on r
+and lambda. It is banded with kl = 8, ku = 5 in the interleaved layout
 (checked against finite differences in the tests).
 
 Wrinkling (finite sigma_c; docs/model.md section 9): at each midpoint the flat
