@@ -176,8 +176,7 @@ def draw(data, fig=None):
             ax.axhline(bar, color="0.3", ls=":", lw=1, label=f"target {bar:g}")
         else:
             ax.axhline(1e-3, color="0.3", ls=":", lw=1, label="1e-3")
-        if not quick:
-            _readable_log_x(ax)
+        _readable_log_x(ax)  # the quick figure's short axes too: their default minor labels ran together
         ax.set_xlabel("solver wall time (s)")
         ax.set_ylabel(metric_label(fam["metric"]))
         ax.set_title(f"{_tex(fam['name'])}\nreference: {_tex(fam['reference'])}", fontsize=9)
