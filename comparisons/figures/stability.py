@@ -216,8 +216,10 @@ def _tex(text):
     """A map's name or axis label with the paper's symbols (``dtau`` -> Delta tau, ``eps`` -> epsilon, ...)."""
     from comparisons import style
 
-    for code, sym in (("dtau", r"$\Delta\tau$"), ("eps", r"$\epsilon$"), (" dx", r" $\Delta x$"), ("dz", r"$\Delta z$")):
-        text = text.replace(code, sym)
+    import re
+
+    for code, sym in (("dtau", r"$\Delta\tau$"), ("eps", r"$\epsilon$"), ("dx", r"$\Delta x$"), ("dz", r"$\Delta z$")):
+        text = re.sub(rf"\b{code}\b", lambda _: sym, text)
     return style.tex(text)
 
 
@@ -334,7 +336,9 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, scheduler
     out_dir.mkdir(parents=True, exist_ok=True)
     data = compute(out_dir, quick=quick, progress=progress, scheduler=scheduler)
     fig = draw(data)
-    save(fig, out_dir / f"{NAME}.png", dpi=130, quick=quick, layout=dict(rect=(0, 0.05, 1, 1)))
+    # quick: the gaps hold the four-line titles and the rotated tick labels
+    save(fig, out_dir / f"{NAME}.png", dpi=130, quick=quick, layout=dict(rect=(0, 0.05, 1, 1)),
+         margins=dict(top=0.9, hspace=1.8, wspace=1.1))
     plt.close(fig)
     maps = [dict(ds.attrs, cells=_cell_dicts(ds)) for ds in _maps(data)]
     skipped = json.loads(data["meta"].attrs["skipped"])
