@@ -59,10 +59,12 @@ Why this form has the paper's sharp limit (eps -> 0):
   free edge's) does not load the rim; the sharp limit is xi q_w v (see `eulerian.polar`);
 * the velocity is algebraic in the state (quasi-static force balance with
   friction): v = div(phi gamma sigma)/(xi phi). Where phi is below
-  phi_cut (~1e-5, outside the biofilm) v is continued as the divergence-free
-  flow of an incompressible ghost material (v r = const in the polar case),
-  so the reference map outside stays smooth (no shock at the outer edge of
-  the layer). The blend is smooth: v = div(phi T)/(xi (phi + phi_cut))
+  phi_cut (~1e-5, outside the biofilm) v is continued as the flow of a ghost
+  material, so the reference map outside stays smooth (no shock at the outer
+  edge of the layer): on the polar grid the ghost grows with its material
+  (r v gains int 2 k_g r dr, the kinematic flow continued from the rim; see
+  `eulerian.polar`), on the Cartesian grid it is the divergence-free flow of
+  point sources. The blend is smooth: v = div(phi T)/(xi (phi + phi_cut))
   + phi_cut/(phi + phi_cut) v_ext.
 
 Friction-free runs (xi = 0) use the kinematic mode of docs/model.md section 4:

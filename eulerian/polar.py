@@ -38,7 +38,14 @@ cells from the central difference; v in the cells is the finite-volume
 divergence of the face fluxes r phi T_rr (zero flux on the axis); R0 is odd and
 q, c even at the axis; at the outer edge R0 is extrapolated linearly, q has zero
 gradient and c = 1. The velocity is continued outside the biofilm by
-v_i += w_i v_{i-1} r_{i-1}/r_i with w = phi_cut/(phi + phi_cut) (the ghost flow v r = const).
+v_i += w_i (v_{i-1} r_{i-1} + (k_{i-1} + k_i) i dr^2)/r_i with w = phi_cut/(phi + phi_cut): the
+ghost flow grows with its material, r v gaining int 2 k_g r dr across each cell (the kinematic
+mode's flow, continued from the rim). The ghost material grows at the full rate (c = 1 outside);
+under the earlier divergence-free ghost flow (v r = const) its area could not follow, so it was
+compressed like e^(-2 tau), and its stress, weighted by phi ~ 1e-5 to 1e-7 but growing, drove a
+stiff flow that got worse with the domain's width (xi = 20, to tau = 4.3: 1,039 LSODA Jacobians
+and 23 s on a domain of 8, 15,321 and 142 s on 12; with the growing ghost flow 589 and 7 s,
+532 and 2.3 s; r_b the same to 2e-6; 2-core VM, d6088c1 against the commit that changed it).
 The nutrient is not advected (it diffuses in the lab frame); its terms are central, second order.
 
 Transport of R0 and q (``PACK['transport']``):
@@ -380,12 +387,14 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
         # the recursion on Python floats: the same double arithmetic as on numpy scalars, 3x faster
         # (19 against 60 us at 63 cells)
         vl, wl, rl = vf.tolist(), w.tolist(), r.tolist()
+        # the ghost flow grows with its material: r v gains int 2 k_g r dr across each cell
+        gl = (np.concatenate([[0.0], kg[:-1] + kg[1:]]) * np.arange(n) * dr * dr).tolist()
         ups = None if upstream is None else np.asarray(upstream, dtype=float).tolist()
         v = [0.0] * n
         prev = 0.0
         for i in range(n):
             up = prev if ups is None else ups[i - 1]
-            ext = up * rl[i - 1] / rl[i] if i > 0 else 0.0
+            ext = (up * rl[i - 1] + gl[i]) / rl[i] if i > 0 else 0.0
             v[i] = vl[i] + wl[i] * ext
             prev = v[i]
         v = np.array(v)
@@ -567,6 +576,7 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     flux_lo = 0.0  # r phi T_rr on the axis face
     rv_lo = 0.0    # kinematic mode: r v on the lower face
     prev = 0.0
+    kg_prev = 0.0
     for i in range(n):
         r = (i + 0.5) * dr
         Rm = R0[i - 1] if i > 0 else -R0[0]
@@ -596,7 +606,10 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
         flux_lo = flux_hi
         up = vbase[i - 1] if frozen else prev
-        ext = up * (r - dr) / r if i > 0 else 0.0
+        # the ghost flow grows with its material: r v gains int 2 k_g r dr across the cell
+        kgi = _growth_rate(c[i], p)
+        ext = (up * ((i - 1 + 0.5) * dr) + (kg_prev + kgi) * i * dr * dr) / r if i > 0 else 0.0
+        kg_prev = kgi
         # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
         v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
         prev = v[i]
@@ -697,7 +710,7 @@ def initial_memory_numpy(data, dr, p):
 
 # ------------------------------------------------------------------ interleaved form for the stiff driver
 def interleaved_rate(y, dr, p, data, work, out, mem):
-    """Rate of the interleaved state y = (R0_0, q_0, c_0, R0_1, ...; s_0 ... s_{n-1}) (see `interleave`).
+    """Rate of the interleaved state y = (R0_0 - 1, q_0, c_0, R0_1 - 1, ...; s_0 ... s_{n-1}) (see `interleave`).
 
     `data` and `work` are (4, n) scratch arrays, `mem` the memory carried with the material
     (`update_memory`, or `no_memory()`); writes and returns `out` (shape of y). A Python call of
@@ -711,7 +724,7 @@ def interleaved_rate(y, dr, p, data, work, out, mem):
 def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen, mem):
     n = data.shape[1]
     for i in range(n):
-        data[0, i] = y[3 * i]
+        data[0, i] = y[3 * i] + 1.0   # the interleaved state holds R0 - 1 (see `interleave`)
         data[1, i] = y[3 * i + 1]
         data[2, i] = y[3 * i + 2]
         data[3, i] = y[3 * n + i]
@@ -771,7 +784,7 @@ def interleaved_rate_numpy(y, dr, p, mem=None, upstream=None, velocity=None):
     """`interleaved_rate` by the numpy reference (`polar_rate_numpy`), non-finite entries set to 1e20 as
     there; `upstream` and `velocity` as in `polar_rate_numpy`."""
     n = y.size // 4
-    out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem, upstream, velocity))
+    out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem, upstream, velocity), rate=True)
     return np.where(np.isfinite(out), out, 1e20)
 
 
@@ -802,19 +815,32 @@ def interleaved_jacobian_numpy(y, dr, p, band, mem=None):
     return jac
 
 
-def interleave(data):
-    """(4, n) field-major state -> the interleaved vector of `interleaved_rate`."""
+def interleave(data, *, rate=False):
+    """(4, n) field-major state -> the interleaved vector of `interleaved_rate`.
+
+    The interleaved state holds the label's offset R0 - 1 in place of R0 (``rate=True``: a rate,
+    passed as it is). LSODA's error weights rtol |y| + atol then scale with the distance to the rim
+    in labels, where the labels squeeze: the rim grows at the full rate, so the label difference
+    across a cell there falls like e^(-2 tau) (7e-7 at tau = 8, dr = 0.03), and with R0 itself as the
+    unknown the relative tolerance (1e-5 of R0 ~ 1) allowed errors of many cells' label difference
+    (the polar run lost 0.5 % of r_b by tau = 8 and LSODA stopped at tau = 8.7). The finite-difference
+    increments of `interleaved_jacobian` (1.5e-8 |y|) scale the same way.
+    """
     n = data.shape[1]
     y = np.empty(4 * n)
     y[: 3 * n] = data[:3].T.ravel()
+    if not rate:
+        y[0: 3 * n: 3] -= 1.0
     y[3 * n:] = data[3]
     return y
 
 
-def deinterleave(y, n):
-    """Inverse of `interleave`: the (4, n) field-major state."""
+def deinterleave(y, n, *, rate=False):
+    """Inverse of `interleave`: the (4, n) field-major state (``rate=True``: a rate)."""
     data = np.empty((4, n))
     data[:3] = y[: 3 * n].reshape(n, 3).T
+    if not rate:
+        data[0] += 1.0
     data[3] = y[3 * n:]
     return data
 

@@ -541,6 +541,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
 
         def refresh(y):
             buf[:3] = y[: 3 * n].reshape(n, 3).T   # `deinterleave` into a kept buffer
+            buf[0] += 1.0
             buf[3] = y[3 * n:]
             mem[...] = update_memory(buf, dr, p, mem, new)
     else:  # the numpy reference, the same rate and Jacobian: for checks, and for runs too short to

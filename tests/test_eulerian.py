@@ -67,8 +67,10 @@ def _check_rhs_agree(physics, transport, pde_check):
     n = state.data.shape[1]
     y = interleave(state.data)
     w = np.empty((4, n))
-    np.testing.assert_array_equal(deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w,
-                                                                w.copy(), np.empty_like(y), no_memory()), n), fast)
+    # the same up to rounding: the interleaved state holds R0 - 1, and (R0 - 1) + 1 rounds R0
+    inter = deinterleave(interleaved_rate(y, state.grid.discretization[0], eq.constants, w, w.copy(),
+                                          np.empty_like(y), no_memory()), n, rate=True)
+    assert np.max(np.abs(inter - fast) / scale) < 1e-10
     if PHYSICS[physics].wrinkling:  # the closure is active: wrinkled and zigzag cells in the test state
         dg = polar_diagnostics(state.data, state.grid.discretization[0], eq.constants)
         assert (dg["amplitude"] > 0).sum() > 10 and (dg["shape"] > 0).sum() > 10
@@ -147,17 +149,23 @@ def test_numpy_banded_jacobian_is_the_compiled_one(transport):
 
 def test_polar_numpy_backend_steps_as_the_compiled_one():
     """backend='numpy' on the polar grid takes LSODA's path of the numba backend (the same rate and banded
-    Jacobian): equal rhs, Jacobian and step counts, states equal to rounding, for von Mises plasticity
-    (the memory carried with the material: numpy's initial memory and refresh; measured 5e-12 in r_b, 3e-10
-    in R0, tau 0.5, 60 cells, and alike for the flat film, the SI closure and the previous-step regime)."""
+    Jacobian): equal Jacobian and step counts, states equal to LSODA's tolerance, for von Mises plasticity
+    (the memory carried with the material: numpy's initial memory and refresh; tau 0.5, 60 cells)."""
     from eulerian import solve as esolve
 
     prm = ModelParameters(plasticity="von-mises", yield_stress=0.2)
     kw = dict(tau_end=0.5, save_every=0.1, cells=60, domain=2.4, interface_width=0.04)
     fast, ref = (esolve(prm, backend=b, **kw) for b in ("numba", "numpy"))
     stats = [{k: int(v) for k, v in ds.attrs.items() if k.startswith("stats_")} for ds in (fast, ref)]
+    # the same steps and Jacobians; the rates agree to rounding only, and LSODA's Newton iteration
+    # took one rate call more in one of 358 (measured)
+    rhs = [st.pop("stats_rhs") for st in stats]
     assert stats[0] == stats[1] and stats[0]["stats_steps"] > 50
-    for name, tol in (("r_b", 1e-10), ("R0", 1e-8), ("c", 1e-9), ("sigma_rr", 1e-8)):
+    assert abs(rhs[0] - rhs[1]) <= 0.01 * rhs[0]
+    # the paths part there, and the states then agree within LSODA's tolerance (rtol 1e-5), measured
+    # 1.9e-8 (r_b), 2.8e-7 (R0), 3.1e-8 (c), 7.9e-7 (sigma_rr) of the largest; with R0 itself as the
+    # unknown (before the state held R0 - 1) the paths were equal and the states 5e-12 apart
+    for name, tol in (("r_b", 1e-7), ("R0", 1e-6), ("c", 1e-6), ("sigma_rr", 3e-6)):
         a, b = fast[name].values, ref[name].values
         assert np.nanmax(np.abs(a - b)) <= tol * np.nanmax(np.abs(a)), name
 
@@ -454,7 +462,7 @@ def test_memory_numpy_and_numba_agree(physics):
         n = data.shape[1]
         w = np.empty((4, n))
         y = interleave(data)
-        return deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n)
+        return deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n, rate=True)
 
     params, regime = MEMORY_PHYSICS[physics]
     p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
