@@ -1,13 +1,20 @@
 """Registry of figures: every module in this package is one figure.
 
 A figure module ``foo_bar.py`` is the figure ``foo-bar``. Its docstring's first
-line is its description, and it defines
+line is its description (and names the paper's panels it redraws), and it defines
 
-``make(out_dir: Path, *, quick: bool = False, progress: bool = True, **options) -> dict``
+* ``compute(out_dir, *, quick=False, progress=True, **options)``: runs what the figure needs (cached in
+  ``out_dir/cache``) and returns it as an xarray Dataset or a dict of them; no matplotlib;
+* ``draw(data, fig=None)``: draws from that data only, onto ``fig`` or a new figure, in the package's style
+  (`comparisons.style`: the paper's symbols, units, panel letters; `comparisons.style.lint` checks it);
+  returns the figure;
+* ``make(out_dir: Path, *, quick: bool = False, progress: bool = True, **options) -> dict``: compute, draw,
+  write ``out_dir/NAME.png`` and the data drawn in it (``NAME.nc`` or ``.csv``), print a short summary of
+  the numbers the paper states for the panel and return them;
+* optionally ``READS`` (the figures whose cached runs it reads: `figure all` makes it after them) and ``COST``
+  (a cost hint: of the figures ready to start, the larger starts first).
 
-which writes ``out_dir/NAME.png`` and the data drawn in it (``NAME.nc`` or
-``.csv``), prints a short summary of the numbers the paper states for the
-panel and returns them. The registry reads docstrings without importing the
+The registry reads docstrings and those declarations without importing the
 modules, so ``biofilm figure --list`` is fast. A figure runs from the command line (``biofilm figure NAME``
 or ``python -m comparisons figure NAME``); the modules import no command line, so no import cycle runs
 through them.
