@@ -149,7 +149,8 @@ def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
     """Lay out and write ``fig`` to ``path`` at ``dpi``: as it always was, or cheaper when ``quick``.
 
     ``layout``: keyword arguments of ``fig.tight_layout`` (``{}`` for the defaults), or None for
-    none (the figure's own layout engine, if any, runs in ``savefig``). ``margins``: for a figure
+    none (the figure's own layout engine, if any, runs in ``savefig``; a figure that has one, the
+    constrained layout of `comparisons.style.figure`, is not re-laid out by ``tight_layout``). ``margins``: for a figure
     made by `subplots`, the keyword arguments of `fixed_layout` of its quick version (``{}`` for
     the defaults; not used by the full figure, whose constrained layout engine lays it out).
     Quick: `plain_log_ticks` and `no_minor_log_ticks` first, `fixed_layout` in place of
@@ -161,8 +162,8 @@ def save(fig, path, *, dpi, quick=False, layout=None, margins=None, **kwargs):
         kwargs.setdefault("pil_kwargs", {"compress_level": 1})
         if layout is not None or margins is not None:
             fixed_layout(fig, **{**(layout or {}), **(margins or {})})
-    elif layout is not None:
-        fig.tight_layout(**layout)
+    elif layout is not None and fig.get_layout_engine() is None:
+        fig.tight_layout(**layout)  # a figure made with a layout engine (`comparisons.style.figure`) lays itself out
     fig.savefig(path, dpi=dpi, **kwargs)
 
 
