@@ -263,16 +263,3 @@ def anisotropy(sigma_rr, sigma_tt):
     with np.errstate(divide="ignore", invalid="ignore"):
         a = (stt - srr) / den
     return np.where(np.abs(den) > 1e-300, a, 0.0)
-
-
-def __getattr__(name):
-    """Transitional: `film_stress` and `FilmStress` moved to `chemomech.film` (the film law's one home).
-
-    Served from there until eulerian/polar.py imports them from `chemomech.film`; then this goes
-    (tests/test_layers.py allows the import it makes, and only while something still uses it).
-    """
-    if name in ("film_stress", "FilmStress"):
-        from . import film
-
-        return getattr(film, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -84,7 +84,7 @@ import math
 
 import numpy as np
 
-from chemomech import ModelParameters, ParameterError
+from chemomech import ModelParameters, ParameterError, codes
 
 __all__ = ["PACK", "pack_parameters", "check_supported", "phase_from_distance", "PHI_CUT", "NUTRIENT_PENALTY",
            "CLOSURE_CODES", "REGIME_CODES", "PLASTIC_CODES", "TRANSPORT_CODES", "REGIMES", "has_memory"]
@@ -115,9 +115,10 @@ PACK = {name: i for i, name in enumerate(
      "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate", "plastic_modulus"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
-CLOSURE_CODES = {"script": 0.0, "si": 1.0}
-REGIME_CODES = {"current": 0.0, "previous": 1.0}
-PLASTIC_CODES = {None: 0.0, "deformation": 1.0, "von-mises": 2.0}
+#: (floats of `chemomech.codes`' codes: the packed vector is a float vector)
+CLOSURE_CODES = {k: float(v) for k, v in codes.CLOSURE_CODES.items()}
+REGIME_CODES = {k: float(v) for k, v in codes.REGIME_CODES.items()}
+PLASTIC_CODES = {k: float(v) for k, v in codes.PLASTIC_CODES.items()}
 TRANSPORT_CODES = {"upwind": 0.0, "muscl": 1.0}
 #: where the script closure takes its regime tests (as the Lagrangian solver's ``wrinkle_regime``)
 REGIMES = tuple(REGIME_CODES)

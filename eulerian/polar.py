@@ -134,9 +134,8 @@ import numba as nb
 import numpy as np
 
 from chemomech.growth import GrowthLaw, monod
-from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, LAW_COMPRESSIBLE, LAW_DEFORMATION, LAW_INCOMPRESSIBLE,
-                               film_stress_k, growth_rate_k, monod_k, plane_stress_k, von_mises_stress_k,
-                               wrinkle_regime_k)
+from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, film_law_k, film_prestress_k, growth_rate_k, law_of_k,
+                               monod_k, wrinkle_regime_k)
 
 from .model import PACK, PLASTIC_CODES
 
@@ -167,7 +166,7 @@ def _law(p) -> GrowthLaw:
 
 
 def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
-    """The membrane law of the packed parameters: `chemomech.mechanics.film_stress` (the readable
+    """The membrane law of the packed parameters: `chemomech.film.film_stress` (the readable
     reference of `chemomech.kernels.film_stress_k` and `von_mises_stress_k`).
 
     Returns dict with gamma (of the flat film), the flat pre-stresses s0_rr, s0_tt, the
@@ -179,7 +178,7 @@ def membrane_numpy(Fe_rr, Fe_tt, p, history=None, regime=None):
     `chemomech.wrinkling.WrinkleRegime`, script closure): the previous step's flags; None is
     the current state's regime.
     """
-    from chemomech.mechanics import film_stress
+    from chemomech.film import film_stress
 
     plasticity = {code: law for law, code in PLASTIC_CODES.items()}[float(p[_PL])]
     lame = p[_LAME] if p[_CMP] else None
@@ -503,19 +502,17 @@ def _membrane(Fe_rr, Fe_tt, p, mem, col, label):
     ``regime`` = 1 the previous step's flags of memory column `col`. Von Mises:
     `chemomech.kernels.von_mises_stress_k` from the history that the material `label` carries.
     """
-    if p[_PL] == _VON_MISES:
-        prr, ptt, cum = _history_lookup(mem, label, col)
-        g, srr, stt, _, _, _, _ = von_mises_stress_k(Fe_rr, Fe_tt, prr, ptt, cum, p[_SY], p[_GP])
-        return g, g * srr, g * stt, 1.0
-    law = LAW_DEFORMATION if p[_PL] != 0.0 else (LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE)
     closure = CLOSURE_SI if p[_CL] != 0.0 else CLOSURE_SCRIPT
     wrinkled = zigzag = True   # the current-state closure
     if p[_RG] != 0.0:
         wrinkled = mem[MEM_WRINKLED, col] != 0.0
         zigzag = mem[MEM_ZIGZAG, col] != 0.0
-    g, Trr, Ttt, _, _, qf, _ = film_stress_k(Fe_rr, Fe_tt, law, p[_LAME], p[_SY], p[_HN], p[_SC], p[_B], closure,
-                                             wrinkled, zigzag)
-    return g, Trr, Ttt, qf
+    prr = ptt = cum = 0.0
+    if p[_PL] == _VON_MISES:
+        prr, ptt, cum = _history_lookup(mem, label, col)
+    f = film_law_k(Fe_rr, Fe_tt, law_of_k(p[_PL], p[_CMP] != 0.0), p[_LAME], p[_SY], p[_HN], p[_GP], p[_SC], p[_B],
+                   closure, prr, ptt, cum, wrinkled, zigzag)
+    return f[0], f[1], f[2], f[5]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -662,7 +659,7 @@ def update_memory(data, dr, p, mem, new):
     """
     n = data.shape[1]
     R0, q = data[0], data[1]
-    law = LAW_COMPRESSIBLE if p[_CMP] != 0.0 else LAW_INCOMPRESSIBLE
+    law = law_of_k(p[_PL], p[_CMP] != 0.0)
     vm = p[_PL] == _VON_MISES
     lagged = p[_WR] != 0.0 and p[_RG] != 0.0
     for col in range(2 * n):
@@ -683,12 +680,17 @@ def update_memory(data, dr, p, mem, new):
         new[MEM_LABEL, col] = label
         new[MEM_PLASTIC_RR, col] = new[MEM_PLASTIC_TT, col] = new[MEM_CUMULATIVE, col] = 0.0
         new[MEM_WRINKLED, col] = new[MEM_ZIGZAG, col] = 0.0
+        if not (vm or lagged):
+            continue
+        prr = ptt = cum = 0.0
         if vm:
             prr, ptt, cum = _history_lookup(mem, label, col)
-            _, _, _, prr, ptt, cum, _ = von_mises_stress_k(a_rr, a_tt, prr, ptt, cum, p[_SY], p[_GP])
+        # the film law's pre-stress: the von Mises return, and the flat pre-stress of the regime flags
+        _, s0rr, s0tt, prr, ptt, cum, _ = film_prestress_k(a_rr, a_tt, law, p[_LAME], p[_SY], p[_HN], p[_GP],
+                                                           prr, ptt, cum)
+        if vm:
             new[MEM_PLASTIC_RR, col], new[MEM_PLASTIC_TT, col], new[MEM_CUMULATIVE, col] = prr, ptt, cum
         if lagged:
-            _, s0rr, s0tt = plane_stress_k(a_rr, a_tt, law, p[_LAME], p[_SY], p[_HN])
             wr, zz = wrinkle_regime_k(s0rr, s0tt, p[_SC])
             new[MEM_WRINKLED, col] = 1.0 if wr else 0.0
             new[MEM_ZIGZAG, col] = 1.0 if zz else 0.0

@@ -96,7 +96,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mass_tolerance: float = 0.02,
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
-          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str = "current",
+          transport: str | None = None, integrator: str | None = None, wrinkle_regime: str | None = None,
           inocula=None):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
@@ -179,8 +179,9 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         `_integrate_sparse_cartesian`); 'py-pde': py-pde's solvers (the default
         otherwise, but for the Cartesian grid's compiled explicit paths, see `method`; the
         result's ``integrator`` attribute names the one used: 'compiled', 'scipy-rk23').
-    wrinkle_regime : {'current', 'previous'}
-        Where the script closure takes its regime test (as the Lagrangian solver's option):
+    wrinkle_regime : {'current', 'previous'}, optional
+        Overrides ``params.wrinkle_regime`` (default: the parameters'). Where the script closure
+        takes its regime test (as the Lagrangian solver's option):
         on the current state, or on the last accepted step (flags frozen during each accepted
         step and refreshed at its end: the polar grid's banded integrator, the Cartesian grid's
         explicit Euler and RK23 paths; see "History" in `eulerian.polar`, `eulerian.cartesian`); reported stresses, amplitude and shape are the current
@@ -209,6 +210,9 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         a["params"], a["tau_end"], a["save_every"], a["cells"], a["interface_width"], a["domain"], a["dt"],
         a["rtol"], a["atol"], a["mass_tolerance"], a["width_tolerance"], a["progress"], a["check_domain"],
         a["expected_radius"], a["dataset"])
+    if wrinkle_regime is not None:
+        params = params.replace(wrinkle_regime=wrinkle_regime)
+    wrinkle_regime = params.wrinkle_regime
     check_supported(params, wrinkle_regime=wrinkle_regime)
     _check_implemented(params, grid, wrinkle_regime)
     d = _defaults(grid, transport)
@@ -391,7 +395,7 @@ def _check_arguments(params, *, tau_end, save_every, grid, cells, interface_widt
     check_choice("backend", backend, ("numba", "numpy"))
     check_choice("transport", transport, TRANSPORTS, allow_none=True)
     check_choice("integrator", integrator, INTEGRATORS, allow_none=True)
-    check_choice("wrinkle_regime", wrinkle_regime, tuple(REGIME_CODES))
+    check_choice("wrinkle_regime", wrinkle_regime, tuple(REGIME_CODES), allow_none=True)
     out = {"params": params}
     out["tau_end"] = t = check_real("tau_end", tau_end, 0, low_open=True)
     out["save_every"] = h = check_real("save_every", save_every, 0, t, low_open=True)

@@ -161,10 +161,9 @@ def import_cycles(root: Path = ROOT, *, allowed_edges=()) -> list[tuple[str, ...
 
 #: Imports kept for a transition, each with the file whose import of the moved name still needs it
 #: (`test_transitional_imports_are_still_needed` fails once nothing does: then delete the shim and
-#: the entry). chemomech.mechanics serves `film_stress` and `FilmStress` from `chemomech.film`, their
-#: home since the film law moved there, until eulerian/polar.py imports them from `chemomech.film`.
-TRANSITIONAL = {("chemomech.mechanics", "chemomech.film"): ("eulerian/polar.py",
-                                                            "from chemomech.mechanics import film_stress")}
+#: the entry). None left: the film law's shim in chemomech.mechanics went when eulerian/polar.py
+#: moved to `chemomech.film`.
+TRANSITIONAL: dict = {}
 #: Import cycles in packages whose owners are still breaking them (issue 26 item 1), as the strongly
 #: connected components found when this check was written (24 Dec 2026). A cycle found is known when
 #: all its modules lie in one of these (a component may shrink while it is being broken, and bring in
