@@ -841,7 +841,7 @@ def cartesian_measure(grid, p):
             return _measure(data)
 
     def _measure(data):
-        from .results import crossing
+        from .domain import crossing
 
         X, Y = data[0], data[1]
         a11, a12, a21, a22 = _cell_gradients(X, Y, dx, dy)

@@ -30,7 +30,7 @@ import numpy as np
 
 from chemomech import ModelParameters, monod
 
-__all__ = ["kinematic_radius", "expected_radius", "required_domain"]
+__all__ = ["kinematic_radius", "expected_radius", "required_domain", "crossing"]
 
 
 def kinematic_radius(params: ModelParameters, tau_end: float, *, cells: int = 40) -> float:
@@ -85,3 +85,12 @@ def required_domain(params: ModelParameters, tau_end: float, eps: float, radius:
     the 2% cover the error of the coarse prediction.
     """
     return 1.02 * expected_radius(params, float(tau_end), radius) + 8.0 * eps + 0.1
+
+
+def crossing(x, f, level):
+    """First x where f (decreasing through `level` from the left) crosses `level`; nan if none."""
+    idx = np.nonzero((f[:-1] >= level) & (f[1:] < level))[0]
+    if idx.size == 0:
+        return np.nan
+    i = idx[0]
+    return x[i] + (f[i] - level) / (f[i] - f[i + 1]) * (x[i + 1] - x[i])

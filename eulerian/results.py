@@ -16,21 +16,13 @@ import numpy as np
 from chemomech import anisotropy
 
 from .model import PACK
+from .domain import crossing  # noqa: F401 - re-exported (its home: eulerian.domain)
 
 #: description of each transport scheme, stored in the result's attributes
 TRANSPORT_NAMES = {"upwind": "first-order upwind (flux splitting)",
                    "muscl": "MUSCL (limited second-order upwinding with the cell velocity, van Albada limiter)"}
 
 __all__ = ["make_measure", "build_dataset", "crossing", "material_frame"]
-
-
-def crossing(x, f, level):
-    """First x where f (decreasing through `level` from the left) crosses `level`; nan if none."""
-    idx = np.nonzero((f[:-1] >= level) & (f[1:] < level))[0]
-    if idx.size == 0:
-        return np.nan
-    i = idx[0]
-    return x[i] + (f[i] - level) / (f[i] - f[i + 1]) * (x[i + 1] - x[i])
 
 
 def _polar_profile(data, g, p, mem=None):

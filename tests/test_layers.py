@@ -168,15 +168,12 @@ TRANSITIONAL: dict = {}
 #: connected components found when this check was written (24 Dec 2026). A cycle found is known when
 #: all its modules lie in one of these (a component may shrink while it is being broken, and bring in
 #: no other module); a component with no cycle left inside it must be deleted here
-#: (`test_known_cycles_are_still_there` fails then). ``comparisons.cli`` with the figures'
-#: ``script_main``, the claims and the report; ``comparisons.studies`` and ``comparisons.wrinkles``;
-#: ``eulerian.results.make_measure`` calling `eulerian.cartesian.cartesian_measure`, which calls
-#: `eulerian.results.crossing`.
+#: (`test_known_cycles_are_still_there` fails then). ``comparisons.cli`` and the report;
+#: ``comparisons.studies`` and ``comparisons.wrinkles``. (Gone: the figures' ``script_main`` with the
+#: command line, and eulerian's results <-> cartesian since `crossing` lives in `eulerian.domain`.)
 KNOWN_CYCLES = {
-    ("comparisons.claims", "comparisons.cli", "comparisons.figures", "comparisons.figures._main",
-     "comparisons.figures.s8", "comparisons.report"),
+    ("comparisons.cli", "comparisons.report"),
     ("comparisons.studies", "comparisons.wrinkles"),
-    ("eulerian.cartesian", "eulerian.results"),
 }
 
 
