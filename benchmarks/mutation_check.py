@@ -32,7 +32,8 @@ numba: `chemomech.kernels` is compiled with ``cache=True``, and the Eulerian ker
 its functions are cached with them inlined. numba's cache checks only the time stamp of the file
 that defines the cached function, so a mutant of chemomech/kernels.py run against a warm cache
 would still execute the Eulerian kernels compiled from the unmutated source. Mutants of
-kernels.py therefore run with ``NUMBA_CACHE_DIR`` set to a fresh, empty directory (everything is
+kernels.py, and of chemomech/codes.py (whose codes the compiled kernels freeze), therefore run
+with ``NUMBA_CACHE_DIR`` set to a fresh, empty directory (everything is
 compiled from the mutant: slower), the others with one cache directory warmed by the baseline run.
 Python bytecode is not written (``PYTHONDONTWRITEBYTECODE``), so a mutant of the same size and
 second as the previous one cannot be served a stale .pyc.
@@ -78,11 +79,12 @@ ROOT = Path(__file__).resolve().parent.parent
 #: that composes them.
 LAW_MODULES = ("chemomech/mechanics.py", "chemomech/plasticity.py", "chemomech/wrinkling.py",
                "chemomech/growth.py", "chemomech/leading_angle.py", "chemomech/kernels.py",
-               "lagrangian/model.py")
+               "chemomech/film.py", "chemomech/codes.py", "lagrangian/model.py")
 
 #: Core tests, run first (stage 1); the default suite follows (stage 2).
 CORE_TESTS = ("tests/test_law_derivatives.py", "tests/test_law_gaps.py", "tests/test_chemomech_mechanics.py", "tests/test_plasticity.py",
-              "tests/test_chemomech_wrinkling.py", "tests/test_chemomech_core.py", "tests/test_chemomech_kernels.py")
+              "tests/test_chemomech_wrinkling.py", "tests/test_chemomech_core.py", "tests/test_chemomech_kernels.py",
+              "tests/test_chemomech_film.py")
 #: tests run in stage 1 for a module besides the core ones (where the module's own checks live)
 EXTRA_CORE = {"lagrangian/model.py": ("tests/test_lagrangian.py",),
               "chemomech/errors.py": ("tests/test_bad_input.py", "tests/test_bad_input_round2.py"),
@@ -485,7 +487,7 @@ def main(argv=None):
                 print(f"  [{i}] skipped, could not apply: {e}")
                 continue
             cache = warm
-            if m.path == "chemomech/kernels.py":
+            if m.path in ("chemomech/kernels.py", "chemomech/codes.py"):
                 cache = work / f"numba_cache_{i}"
             try:
                 target.write_text(mutated)
