@@ -134,3 +134,27 @@ def test_cartesian_agrees_with_polar_and_stays_axisymmetric():
     for name, tol in (("c", 0.05), ("sigma_tt", 0.03)):
         ref = np.interp(x[sel], pol["r"].values, last_p[name].values)
         assert np.max(np.abs(row[name].values[sel] - ref)) < tol * np.max(np.abs(ref)), name
+
+
+def test_long_scene_reaches_tau_10_and_tracks_the_reference():
+    """Issue 29 item 1: the polar grid on the long scene (xi = 20, tau 0-10), domain sized by the
+    Lagrangian r_b(10), default cells (dr = eps = 0.03).
+
+    Before the ghost flow grew with its material and the LSODA state held R0 - 1, this run stalled
+    after tau ~ 4 on a wide domain or stopped at tau = 8.7 (ConvergenceError). Measured (2-core VM,
+    benchmarks/eulerian_long.py, 101 s): |r_b error| <= 7.9e-4 to tau 6, 2.05e-3 at 7, 5.6e-3 at 8,
+    2.0e-2 at 10 against 401 Lagrangian nodes. The growing error after tau ~ 6 is the rim's: the rim
+    grows at the full rate, so the labels squeeze there (R0 differences of 1e-7 per cell at tau 9),
+    and a finer or wider interface fails after tau ~ 8.8 (README, "Known limits"). The bounds are
+    the usual 0.5 % to tau 7 and, past it, the measured error with a third of headroom, so that a
+    regression of the long run fails here.
+    """
+    from eulerian import solve as esolve
+    from lagrangian import solve as lsolve
+
+    lag = lsolve(ModelParameters(), tau_end=10.0, save_every=1.0, nodes=401)
+    eul = esolve(ModelParameters(), tau_end=10.0, save_every=1.0, expected_radius=float(lag.r_b[-1]))
+    assert float(eul.tau[-1]) == pytest.approx(10.0)
+    err = np.abs(eul.r_b.values - lag.r_b.values) / lag.r_b.values
+    assert np.all(err[eul.tau.values <= 7.0] < 5e-3), err
+    assert err[-1] < 0.03, err
