@@ -16,9 +16,8 @@ tests/test_nutrient3d_convergence.py checks, the chosen point is the cheapest th
 choice measure the same thing (`comparisons.studies.target_error` at the saved times the figures draw):
 
 * ``nutrient3d/defaults.json`` (rows B, C, 1d, plane);
-* the generated block of ``lagrangian/defaults.py`` (rows flat, wrinkled, kinematic = model A);
-* the generated block of ``eulerian/defaults.py`` (rows polar, cartesian), if it has one; a chosen
-  Eulerian point that names its transport scheme (``transport='muscl'`` or ``'upwind'``, the Cartesian
+* ``lagrangian/defaults.json`` (rows flat, wrinkled, kinematic = model A);
+* ``eulerian/defaults.json`` (rows polar, cartesian); a chosen Eulerian point that names its transport scheme (``transport='muscl'`` or ``'upwind'``, the Cartesian
   family's ladders) writes it into the row, which ``eulerian.defaults.DEFAULTS`` reads.
 
 Wall times are the solvers' own (``wall_time_s``) and inflated when other jobs share the
@@ -50,7 +49,6 @@ import argparse
 import json
 import math
 import os
-import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -277,13 +275,10 @@ def report_sample(fam, chosen):
 
 
 def available(specs):
-    """The families that can choose a default now (an Eulerian family needs the generated ``TABLE``
-    block in ``eulerian/defaults.py``, which the Eulerian second-order scheme adds)."""
+    """The families that can choose a default now (those of `ORDER` that `specs` holds)."""
     out = []
     for key in ORDER:
         if key not in specs:
-            continue
-        if specs[key].table == "eulerian" and "# BEGIN TABLE" not in (ROOT / "eulerian" / "defaults.py").read_text():
             continue
         out.append(key)
     return out
@@ -362,43 +357,26 @@ def new_row(fam_spec, current, settings):
     return row
 
 
-def _py_literal(table):
-    lines = ["TABLE = {"]
-    for name, row in table.items():
-        items = ", ".join(f"{json.dumps(k)}: {v!r}" for k, v in row.items())
-        lines.append(f"    {json.dumps(name)}: {{{items}}},")
-    lines.append("}")
-    return "\n".join(lines)
-
-
-def write_python_table(path, table):
-    """Rewrite the generated ``TABLE = {...}`` block between the markers of a defaults module."""
-    text = path.read_text()
-    pat = re.compile(r"(# BEGIN TABLE[^\n]*\n)(.*?)(\n# END TABLE)", re.S)
-    if not pat.search(text):
-        raise SystemExit(f"{path}: no '# BEGIN TABLE' ... '# END TABLE' block to write")
-    new = pat.sub(lambda m: m.group(1) + _py_literal(table) + m.group(3), text)
-    if new != text:
-        path.write_text(new)
-    return new != text
+def write_json_table(path, rows):
+    """Merge the chosen ``rows`` ({row: settings}) into a defaults table file (JSON: ``{"rows" | "models":
+    {row: settings}}``, the key its package reads); True if the file changed."""
+    data = json.loads(path.read_text())
+    key = "models" if "models" in data else "rows"
+    new = {**data, key: {**data[key], **rows}}
+    if new == data:
+        return False
+    path.write_text(json.dumps(new, indent=2) + "\n")
+    return True
 
 
 def write_tables(rows_by_table):
-    """Write the chosen rows: {'nutrient3d' | 'lagrangian' | 'eulerian': {row: settings}}."""
+    """Write the chosen rows: {'nutrient3d' | 'lagrangian' | 'eulerian': {row: settings}} into the
+    package's ``defaults.json``."""
     for table, rows in rows_by_table.items():
         if not rows:
             continue
-        if table == "nutrient3d":
-            path = ROOT / "nutrient3d" / "defaults.json"
-            data = json.loads(path.read_text())
-            data["models"].update(rows)
-            path.write_text(json.dumps(data, indent=2) + "\n")
-            print(f"wrote {path.relative_to(ROOT)}: rows {', '.join(rows)}")
-            continue
-        mod = __import__(f"{table}.defaults", fromlist=["TABLE"])
-        full = {**mod.TABLE, **rows}
-        path = ROOT / table / "defaults.py"
-        changed = write_python_table(path, full)
+        path = ROOT / table / "defaults.json"
+        changed = write_json_table(path, rows)
         print(f"{'wrote' if changed else 'unchanged'} {path.relative_to(ROOT)}: rows {', '.join(rows)}")
 
 

@@ -43,16 +43,16 @@ colony grows, 92 steps to tau = 0.5, 8.8k to tau = 3 at dr = 0.16). `ScipySolver
 Jacobian pattern (rtol 1e-4, dr 0.16) had not finished after 220 s CPU (stopped).
 """
 
+import json as _json
+from pathlib import Path as _Path
+
+#: the table file, written by ``benchmarks/choose_defaults.py`` (JSON: {"rows": {row: {setting: value}}})
+TABLE_FILE = _Path(__file__).with_name("defaults.json")
 #: the grid spacing and interface width per grid, chosen by ``benchmarks/choose_defaults.py``
 #: (polar: the cheapest point of the accuracy-cost front that meets the scene's target,
 #: `comparisons.studies.TARGETS['eulerian-polar']`; cartesian: the same on its family, the module
 #: docstring; a row may name its ``transport``, which `DEFAULTS` reads)
-# BEGIN TABLE (written by benchmarks/choose_defaults.py)
-TABLE = {
-    "polar": {"dr": 0.03, "eps_cells": 1.0},
-    "cartesian": {"dr": 0.1, "eps_cells": 1.0, "transport": 'muscl'},
-}
-# END TABLE
+TABLE = _json.loads(TABLE_FILE.read_text())["rows"]
 
 #: default numerical settings per grid (cells across the domain radius, eps in cells)
 DEFAULTS = {

@@ -1,7 +1,7 @@
 """Default numerical settings of the Lagrangian solver (light module: no heavy imports).
 
-``TABLE`` is written by ``benchmarks/choose_defaults.py`` (between the markers below; do not
-edit it by hand): per physics, the cheapest point of its scene's accuracy-cost Pareto front
+``TABLE`` is read from ``defaults.json`` beside this module, which ``benchmarks/choose_defaults.py``
+writes (do not edit it by hand): per physics, the cheapest point of its scene's accuracy-cost Pareto front
 (nodes x time tolerance) that meets the scene's accuracy target (`comparisons.studies.TARGETS`):
 
 * ``flat``: no wrinkling (critical_stress = inf; elastic, compressible or plastic). Chosen on
@@ -27,13 +27,12 @@ unset ones came from). A setting passed explicitly always overrides the table.
 `DEFAULT_NODES`, `DEFAULT_GRADING`, `DEFAULT_RTOL` are the ``flat`` row (the default scene).
 """
 
-# BEGIN TABLE (written by benchmarks/choose_defaults.py)
-TABLE = {
-    "flat": {"nodes": 101, "grading": 300.0, "rtol": 0.0001},
-    "wrinkled": {"nodes": 201, "grading": 300.0, "rtol": 3e-05},
-    "kinematic": {"nodes": 161, "grading": 30.0, "rtol": 3e-06},
-}
-# END TABLE
+import json as _json
+from pathlib import Path as _Path
+
+#: the table file, written by ``benchmarks/choose_defaults.py`` (JSON: {"rows": {row: {setting: value}}})
+TABLE_FILE = _Path(__file__).with_name("defaults.json")
+TABLE = _json.loads(TABLE_FILE.read_text())["rows"]
 
 DEFAULT_NODES = TABLE["flat"]["nodes"]
 DEFAULT_GRADING = TABLE["flat"]["grading"]

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 import pytest
+from pathlib import Path
 
 from comparisons.figures.accuracy_cost import FAMILY_SPECS, table_row
 from comparisons.studies import TARGETS, Target, target_error
@@ -187,21 +188,40 @@ def test_choice_is_the_cheapest_point_meeting_the_target_and_on_the_front():
     assert cd.choose(pts, 1e-5)[1] is None
 
 
-def test_table_block_is_rewritten_in_place(tmp_path):
+def test_table_file_is_merged_in_place(tmp_path):
+    """choose_defaults writes chosen rows into a package's defaults.json, keeping the other rows and keys."""
     import importlib.util
+    import json
     from pathlib import Path
 
     spec = importlib.util.spec_from_file_location(
         "choose_defaults", Path(__file__).resolve().parent.parent / "benchmarks" / "choose_defaults.py")
     cd = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(cd)
-    f = tmp_path / "defaults.py"
-    f.write_text('"""doc"""\n# BEGIN TABLE (x)\nTABLE = {}\n# END TABLE\nA = TABLE["flat"]["nodes"]\n')
-    assert cd.write_python_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})
-    ns = {}
-    exec(f.read_text(), ns)
-    assert ns["A"] == 61 and ns["TABLE"]["flat"]["rtol"] == 1e-4
-    assert not cd.write_python_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})  # unchanged
+    f = tmp_path / "defaults.json"
+    f.write_text(json.dumps({"about": "x", "rows": {"kinematic": {"nodes": 161}}}))
+    assert cd.write_json_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})
+    data = json.loads(f.read_text())
+    assert data["about"] == "x" and data["rows"] == {"kinematic": {"nodes": 161}, "flat": {"nodes": 61, "rtol": 1e-4}}
+    assert not cd.write_json_table(f, {"flat": {"nodes": 61, "rtol": 1e-4}})  # unchanged
+    g = tmp_path / "models.json"   # nutrient3d's table keeps its key
+    g.write_text(json.dumps({"models": {"C": {"dr": 0.1}}}))
+    assert cd.write_json_table(g, {"B": {"dr": 0.0125}})
+    assert json.loads(g.read_text())["models"] == {"C": {"dr": 0.1}, "B": {"dr": 0.0125}}
+
+
+def test_packages_read_their_tables_from_json():
+    """The solvers' tables are the JSON files beside their defaults modules (no source rewriting)."""
+    import json
+
+    import eulerian.defaults as ed
+    import lagrangian.defaults as ld
+
+    for mod in (ld, ed):
+        assert mod.TABLE == json.loads(mod.TABLE_FILE.read_text())["rows"]
+        assert "BEGIN TABLE" not in Path(mod.__file__).read_text()
+    assert ld.DEFAULT_NODES == ld.TABLE["flat"]["nodes"]
+    assert ed.DEFAULTS["cartesian"]["transport"] == ed.TABLE["cartesian"].get("transport", "upwind")
 
 
 # ---- each default meets its target -----------------------------------------------------------------

@@ -58,13 +58,14 @@ def test_chosen_point_writes_its_transport_into_the_row(tmp_path):
     # a point that names no transport ran with the row's own: the row keeps it
     keep = cd.new_row(fam, dict(table_row(fam), transport="upwind"), dict(dx=0.12, eps_factor=1.0))
     assert keep["transport"] == "upwind"
-    f = tmp_path / "defaults.py"
-    f.write_text('# BEGIN TABLE (x)\nTABLE = {}\n# END TABLE\n'
-                 'DEFAULTS = {**dict(transport="upwind", dr=0.5), **TABLE["cartesian"]}\n')
-    assert cd.write_python_table(f, {"polar": dict(ed.TABLE["polar"]), "cartesian": row})
-    ns = {}
-    exec(f.read_text(), ns)
-    assert ns["DEFAULTS"]["transport"] == "muscl" and ns["DEFAULTS"]["dr"] == 0.1
+    import json
+
+    f = tmp_path / "defaults.json"
+    f.write_text(json.dumps({"rows": {"polar": dict(ed.TABLE["polar"])}}))
+    assert cd.write_json_table(f, {"cartesian": row})
+    table = json.loads(f.read_text())["rows"]
+    defaults = {**dict(transport="upwind", dr=0.5), **table["cartesian"]}   # as eulerian.defaults reads it
+    assert defaults["transport"] == "muscl" and defaults["dr"] == 0.1 and table["polar"] == ed.TABLE["polar"]
 
 
 def test_family_ladder_has_muscl_and_upwind_and_the_row():
