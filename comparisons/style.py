@@ -11,7 +11,8 @@ Every figure of `comparisons.figures` draws through this module:
   family's name, a scene's label) with the same symbols, leaving ``$...$`` segments alone.
 * `panel_letter` puts the paper's panel letter (bold, above the top-left corner) on an Axes, as
   a text artist with the gid `PANEL_GID`, which `lint` looks for.
-* `figure` makes (or takes) the figure and its grid of panels.
+* `figure` makes (or takes) the figure and its grid of panels (a full figure at most `MAX_WIDTH` wide:
+  `readable_size`).
 * `lint` walks a figure's Axes and returns the problems a referee would flag: an axis with data
   but no label, a label holding a code name (``sigma_tt``, ``r_b``, ``A~``, a bare ``xi``) outside
   mathtext or a dotted module path, a panel without its letter (figures of more than one panel).
@@ -28,8 +29,8 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["PANEL_GID", "RC", "SYMBOLS", "apply", "code_names", "figure", "label", "letter_panels", "lint", "sym",
-           "panel_letter", "tex"]
+__all__ = ["MAX_WIDTH", "PANEL_GID", "RC", "SYMBOLS", "apply", "code_names", "figure", "label", "letter_panels", "lint",
+           "readable_size", "sym", "panel_letter", "tex"]
 
 #: the package's rcParams (set by `apply`)
 RC = {
@@ -134,12 +135,36 @@ def letter_panels(axes, letters, **kwargs):
         panel_letter(ax, letter, **kwargs)
 
 
+#: the widest a full (not quick) figure is drawn, in inches: a wider ``figsize`` is shrunk (both sides, by
+#: at most `MIN_SHRINK`), so 10 pt text stays readable at the gallery's page width (a 24 in figure shown
+#: 900 px wide draws 10 pt at 5 px; at 14 in, 9 px)
+MAX_WIDTH = 14.0
+#: the least factor `readable_size` shrinks a figure by (more would crowd the panels of the widest grids)
+MIN_SHRINK = 0.6
+
+
+def readable_size(figsize):
+    """``figsize`` shrunk (aspect kept) to at most `MAX_WIDTH` inches wide, by a factor of at least `MIN_SHRINK`.
+
+    >>> readable_size((10, 4)), readable_size((20, 10)), readable_size((24, 12.5))
+    ((10, 4), (14.0, 7.0), (14.4, 7.5))
+    """
+    if figsize is None:
+        return None
+    w, h = figsize
+    k = max(MIN_SHRINK, min(1.0, MAX_WIDTH / w))
+    return (w, h) if k == 1.0 else (round(w * k, 3), round(h * k, 3))
+
+
 def figure(fig=None, nrows=1, ncols=1, *, figsize=None, quick=False, squeeze=True, **kwargs):
     """``(fig, axes)``: ``nrows`` x ``ncols`` panels on ``fig`` (made if None: constrained layout, or none when
-    ``quick``, as `comparisons.figures._quick.subplots`; ``figsize`` in inches). `apply` first."""
+    ``quick``, as `comparisons.figures._quick.subplots`; ``figsize`` in inches, shrunk by `readable_size` for a
+    full figure; a quick figure keeps it, its fixed margins are set for it). `apply` first."""
     import matplotlib.pyplot as plt
 
     apply()
+    if not quick:
+        figsize = readable_size(figsize)
     if fig is None:
         fig = plt.figure(figsize=figsize, layout=None if quick else "constrained")
     elif figsize is not None:

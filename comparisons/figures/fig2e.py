@@ -44,6 +44,8 @@ from pathlib import Path
 
 import numpy as np
 
+from comparisons.figures._edge import friction_per_velocity, read_leading_angle, steady_angle  # noqa: F401 (fig2e's names)
+
 NAME = "fig2e"
 #: the figures whose cached runs this one reads: `figure all` makes it after them: the fit of s1 (cached in OUT/cache/fit*)
 READS = ("s1",)
@@ -52,35 +54,6 @@ F_MAIN = 0.8
 F_BAND = (0.7, 0.9)
 #: kymograph window of the steady angles: 24-48 h after inoculation = 14-38 h after expansion starts
 STEADY_WINDOW_H = (14.0, 38.0)
-
-
-def read_leading_angle(data_dir=None) -> dict:
-    """The columns of ``leading_angle.csv`` (main Fig. 2E), as arrays by name."""
-    from comparisons.analysis import fei2021_dir
-
-    path = (Path(data_dir) if data_dir else fei2021_dir()) / "leading_angle.csv"
-    d = np.genfromtxt(path, delimiter=",", names=True)
-    return {name: np.asarray(d[name], float) for name in d.dtype.names}
-
-
-def steady_angle(x, phi0, f_tt):
-    """phi (radians) of main Eq. 3 at eta v_b/G_b = ``x``, NaN where no steady angle exists."""
-    from chemomech.leading_angle import leading_angle, max_scaled_friction
-
-    x = np.asarray(x, float)
-    zeta = f_tt * x
-    ok = zeta < max_scaled_friction(phi0) * (1 - 1e-9)
-    out = np.full(x.shape, np.nan)
-    out[ok] = leading_angle(zeta[ok], phi0)
-    return out
-
-
-def friction_per_velocity(friction, scales=None):
-    """(eta/G_b)* in h/mm from the dimensionless xi (Methods): xi (H/R_b0) / (R_b0/tau_0)."""
-    from chemomech import Scales
-
-    sc = scales or Scales()
-    return friction * (sc.thickness_um / 1000.0 / sc.length_mm) / (sc.length_mm / sc.time_h)
 
 
 def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=None, **opts):
