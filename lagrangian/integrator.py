@@ -55,7 +55,7 @@ E_COEF = ((4 * W - 1) / 3.0, -1.0 / 3.0, 2 * D / 3.0)
 
 
 class StepStats(dict):
-    """Counters of an integration (steps, rejected, newton, f_evals, jac_evals)."""
+    """Counters of an integration (steps, rejected, newton, rhs, jacobians)."""
 
 
 class TRBDF2:
@@ -104,7 +104,7 @@ class TRBDF2:
         self._slow = False
         self.h0, self.hmin, self.hmax = h0, hmin, hmax
         self.newton_tol, self.max_newton = newton_tol, max_newton
-        self.stats = StepStats(steps=0, rejected=0, newton=0, f_evals=0, jac_evals=0, factorisations=0)
+        self.stats = StepStats(steps=0, rejected=0, newton=0, rhs=0, jacobians=0, factorisations=0)
 
     # ------------------------------------------------------------------ helpers
     def _factor(self, jab, h):
@@ -119,7 +119,7 @@ class TRBDF2:
         return x
 
     def _f(self, y):
-        self.stats["f_evals"] += 1
+        self.stats["rhs"] += 1
         return self.fun(y)
 
     def _newton(self, fac, base, z, scale):
@@ -208,7 +208,7 @@ class TRBDF2:
             scale = self.atol + self.rtol * np.abs(y)
             if jab is None:
                 jab = self.jac(y)
-                self.stats["jac_evals"] += 1
+                self.stats["jacobians"] += 1
                 fresh, fac = True, None
             if fac is None or h != h_fac:
                 fac, h_fac = self._factor(jab, h), h
@@ -251,7 +251,7 @@ class TRBDF2:
                     continue
                 if self.jacobian_at_iterate and not moved and self._last is not None:
                     jab, fac, moved = self.jac(self._last), None, True
-                    self.stats["jac_evals"] += 1
+                    self.stats["jacobians"] += 1
                     continue
                 moved = False
                 h_free = h / 4
