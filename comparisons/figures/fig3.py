@@ -5,7 +5,11 @@ at t = 10, 20, 30, 40, 50 h for xi = 20 (left) and xi = 4 (right). D: sigma_tt/s
 and alpha versus r/r_b at t = 30 h for xi = e^0.7 ... e^4.7, r* (largest hoop compression)
 marked. E: r*/r_b and alpha* = alpha(r*) versus xi. F: |sigma_tt| at r*, at the edge and
 at the centre versus xi (the paper: edge above centre -> radial patterns start near the
-edge, the transition near 0.7 % agar, i.e. xi ~ 20). The sweep runs serially.
+edge, the transition near 0.7 % agar, i.e. xi ~ 20: the grey dashed line at the paper's
+fitted xi = 20). F's insets (drawn below F, where the paper has them inside it): the biofilm
+from above at the lowest and highest xi of D, coloured by |sigma_tt|/max |sigma_tt| with r*
+ringed: computed from the same runs, not the paper's drawn wrinkles (the flat model has
+none; fig4 draws the wrinkled runs). The sweep runs serially.
 """
 
 from __future__ import annotations
@@ -17,6 +21,8 @@ import numpy as np
 NAME = "fig3"
 TIMES_H = (10, 20, 30, 40, 50)
 T_SWEEP_H = 30.0
+#: the friction the paper fits on 0.7 % agar, where the experiments switch from edge-first to centre-first wrinkles (F's grey line)
+XI_07 = 20.0
 
 
 def _sweep(xis, tau, nodes, progress, cache, scheduler=None):
@@ -120,12 +126,45 @@ def draw(data, fig=None):
     ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_star.values), "k-", label=r"$|\sigma_{\theta\theta}|$ at $r^*$")
     ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_edge.values), "k:", label="edge")
     ax[0, 3].loglog(xi, sc.to_kPa(sw.sigma_tt_center.values), "k--", label="centre")
+    ax[0, 3].axvline(XI_07, color="0.55", ls="--", lw=1.2,
+                     label=rf"0.7 % agar ($\xi$ = {XI_07:g}): transition seen")
     ax[0, 3].set(title=f"$t$ = {T_SWEEP_H:g} h", xlabel=r"$\xi$", ylabel=r"$|\sigma_{\theta\theta}|$ (kPa)")
-    ax[0, 3].legend(loc="best")
+    ax[0, 3].legend(loc="upper left", fontsize=7)
     style.panel_letter(ax[0, 3], "F")
-    ax[1, 3].axis("off")
+    _insets(ax[1, 3], prof)
     ax[2, 3].axis("off")
     return fig
+
+
+def _insets(host, prof):
+    """F's insets, below F: the biofilm seen from above at the lowest and the highest xi of D, coloured by
+    |sigma_tt|/max |sigma_tt| at t = 30 h (one colour scale), r* ringed: where the first radial wrinkles form."""
+    import matplotlib.pyplot as plt
+
+    host.axis("off")
+    host.set_title(r"F, insets: $|\sigma_{\theta\theta}|/\max|\sigma_{\theta\theta}|$ from above, $t$ = "
+                   f"{T_SWEEP_H:g} h", fontsize=9)
+    norm = plt.Normalize(0.0, 1.0)
+    theta = np.linspace(0.0, 2.0 * np.pi, 121)
+    mesh = None
+    for k, (x0, xi) in enumerate(((0.0, prof.xi.values[0]), (0.52, prof.xi.values[-1]))):
+        p = prof.sel(xi=xi)
+        r = p.r_over_rb.values
+        v = np.abs(p.sigma_tt_over_centre.values)
+        v = v / v.max()
+        ins = host.inset_axes([x0, 0.12, 0.46, 0.76])
+        T, R = np.meshgrid(theta, r)
+        mesh = ins.pcolormesh(R * np.cos(T), R * np.sin(T), np.repeat(v[:, None], theta.size, axis=1), cmap="magma",
+                              norm=norm, shading="gouraud")
+        rs = float(p.r_star_over_rb)
+        ins.plot(rs * np.cos(theta), rs * np.sin(theta), "c--", lw=1.0)
+        ins.plot(np.cos(theta), np.sin(theta), "k-", lw=0.8)
+        ins.set(aspect="equal", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05))
+        ins.axis("off")
+        where = "near the edge" if rs > 0.5 else "near the centre"
+        ins.set_title(rf"$\xi$ = {xi:.3g}: $r^*/r_\mathrm{{b}}$ = {rs:.2f}" + f"\nstripes start {where}", fontsize=8)
+    cb = host.figure.colorbar(mesh, ax=host, orientation="horizontal", fraction=0.06, pad=0.02, shrink=0.8)
+    cb.set_label(r"$|\sigma_{\theta\theta}|/\max_r|\sigma_{\theta\theta}|$ (dashed: $r^*$)")
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
