@@ -103,7 +103,22 @@ the inocula centres, v = sum_k Q_k (x - c_k)/(2 pi |x - c_k|^2), whose rates
 Q_k = -int_{V_k} v . grad phi dA are the fluxes through the diffuse interface
 in the cells V_k nearest to c_k (one inoculum: one source at the origin with the
 whole interface flux); this ghost flow only carries the reference map outside
-the biofilm. Until two colonies touch, each source carries its own colony's
+the biofilm. It grows with its material: the ghost material grows at the full rate (c = 1
+outside), and under the divergence-free flow of the sources alone its area could not follow, so it
+was compressed like e^(-2 tau) and its stress, weighted by phi but growing, set RK23's step (the
+error estimate largest in the ghost, on the diagonals just outside the rim; the polar grid's finding,
+`eulerian.polar`). The ghost flow is therefore w [k_g(1) (x - x_ref) + sum_k Q_k (x - c_k)/(2 pi
+|x - c_k|^2)], w = phi_cut/(phi + phi_cut): a uniform expansion of divergence 2 k_g(1) about
+x_ref, the mean of the centres (`ghost_reference`: symmetric under every symmetry of the set of
+centres), and sources whose Q_k = -int_{V_k} (v - k_g(1) (x - x_ref)) . grad phi dA carry the
+interface flux the expansion does not (for one colony at x_ref the flow is continuous across the rim
+as on the polar grid). Where the nutrient is depleted outside the rim the ghost grows at k_g(c) <
+k_g(1) and is stretched slightly (the polar grid integrates the local k_g). Measured (xi = 20,
+dx = eps = 0.1, MUSCL, RK23 rtol 1e-5, 2 shared cores at load ~6-7): to tau = 1.5 on [-4.5, 4.5]^2,
+3,224 -> 389 steps (9,788 -> 1,193 rate calls; the largest error estimate moved from the ghost
+material to the colony's centre); the default scene to tau = 1 (80^2 cells) 1,056 -> 222 steps,
+r_b error against the Lagrangian solver 8.65e-3 -> 8.48e-3 (max over tau >= 0.5), -4.95e-3 ->
+-4.73e-3 at tau = 1 (`benchmarks/cartesian_implicit.py`). Until two colonies touch, each source carries its own colony's
 flux, so each colony's ghost flow is its single-colony one plus the distant
 source of the other, which only the exterior (phi < phi_cut) sees. Boundaries:
 chi extrapolated linearly, zero gradient of q, c = 1.
@@ -172,7 +187,7 @@ __all__ = ["cartesian_rate_numpy", "cartesian_rate_numba", "cartesian_measure", 
            "cartesian_rate_memory", "cartesian_rate_frozen", "SparseJacobian", "STENCIL", "lattice_colouring",
            "update_memory", "update_memory_numpy", "initial_memory", "initial_memory_numpy",
            "no_memory",
-           "MEMORY_ROWS"]
+           "MEMORY_ROWS", "ghost_reference"]
 
 _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP = (PACK[k] for k in (
     "friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
@@ -498,9 +513,13 @@ def _rate(data, dx, dy, x0, y0, p, mem=None):
     for i in range(n):
         yy[i, :] = yc
     near = _nearest(xx, yy, centres)
-    flux = vx * gpx + vy * gpy
+    # the ghost flow grows with its material: a uniform expansion k_g(1) (x - x_ref) about the centres'
+    # mean, and each source carries the interface flux that expansion does not
+    kg1, (xr, yr) = _growth_rate(1.0, p), ghost_reference(centres)
+    ex, ey = kg1 * (xx - xr), kg1 * (yy - yr)
+    flux = (vx - ex) * gpx + (vy - ey) * gpy
     w = pc / (phi + pc)
-    ux, uy = vx, vy
+    ux, uy = vx + w * ex, vy + w * ey
     for k in range(centres.shape[0]):
         Q = -np.sum(np.where(near == k, flux, 0.0)) * dx * dy
         rx, ry = xx - centres[k, 0], yy - centres[k, 1]
@@ -528,6 +547,18 @@ def _rate(data, dx, dy, x0, y0, p, mem=None):
     out[3] = p[_D] * lap - p[_Q0] * phi * rho * monod_k(c, p[_KU]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[4] = 2.0 * kg * phi * rho
     return out, vx, vy
+
+
+@register_jitable
+def ghost_reference(centres):
+    """x_ref of the ghost flow's uniform expansion k_g(1) (x - x_ref): the mean of the inocula centres
+    (the centre of one colony; the midpoint of a pair), so the expansion has every symmetry of the
+    set of centres."""
+    xr, yr = 0.0, 0.0
+    for k in range(centres.shape[0]):
+        xr += centres[k, 0]
+        yr += centres[k, 1]
+    return xr / centres.shape[0], yr / centres.shape[0]
 
 
 def _nearest(xx, yy, centres):
@@ -731,6 +762,9 @@ def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
     vx = np.empty((n, m))
     vy = np.empty((n, m))
     Q = np.zeros(nk)
+    # the ghost flow's uniform expansion k_g(1) (x - x_ref) (see `ghost_reference`)
+    kg1 = _growth_rate(1.0, p)
+    xr, yr = ghost_reference(centres)
     for i in range(n):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
@@ -745,7 +779,7 @@ def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
                 r2 = (x - centres[k, 0]) ** 2 + (y - centres[k, 1]) ** 2
                 if r2 < best:
                     kn, best = k, r2
-            Q[kn] -= (vx[i, j] * gpx + vy[i, j] * gpy) * dx * dy
+            Q[kn] -= ((vx[i, j] - kg1 * (x - xr)) * gpx + (vy[i, j] - kg1 * (y - yr)) * gpy) * dx * dy
     if frozen:
         for k in range(nk):
             Q[k] = sources[k]
@@ -756,8 +790,9 @@ def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
         x = x0 + (i + 0.5) * dx
         for j in range(m):
             y = y0 + (j + 0.5) * dy
-            ux = vx[i, j]
-            uy = vy[i, j]
+            wg = pc / (phi[i, j] + pc)
+            ux = vx[i, j] + wg * kg1 * (x - xr)
+            uy = vy[i, j] + wg * kg1 * (y - yr)
             for k in range(nk):
                 rx, ry = x - centres[k, 0], y - centres[k, 1]
                 w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
