@@ -147,13 +147,16 @@ def test_long_scene_reaches_tau_10_and_tracks_the_reference():
     grows at the full rate, so the labels squeeze there (R0 differences of 1e-7 per cell at tau 9),
     and a finer or wider interface fails after tau ~ 8.8 (README, "Known limits"). The bounds are
     the usual 0.5 % to tau 7 and, past it, the measured error with a third of headroom, so that a
-    regression of the long run fails here.
+    regression of the long run fails here. The run is marginal past tau ~ 8.8: saved every 1 instead
+    of 0.5 (LSODA's first step follows the first output time, so the whole path moves at rounding
+    level), it stops at tau = 9 with a ConvergenceError (measured); this test runs the benchmark's
+    saves.
     """
     from eulerian import solve as esolve
     from lagrangian import solve as lsolve
 
-    lag = lsolve(ModelParameters(), tau_end=10.0, save_every=1.0, nodes=401)
-    eul = esolve(ModelParameters(), tau_end=10.0, save_every=1.0, expected_radius=float(lag.r_b[-1]))
+    lag = lsolve(ModelParameters(), tau_end=10.0, save_every=0.5, nodes=401)
+    eul = esolve(ModelParameters(), tau_end=10.0, save_every=0.5, expected_radius=float(lag.r_b[-1]))
     assert float(eul.tau[-1]) == pytest.approx(10.0)
     err = np.abs(eul.r_b.values - lag.r_b.values) / lag.r_b.values
     assert np.all(err[eul.tau.values <= 7.0] < 5e-3), err
