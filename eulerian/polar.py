@@ -1,131 +1,25 @@
-"""Axisymmetric diffuse-domain Eulerian model on py-pde's `PolarSymGrid`.
+"""Axisymmetric diffuse-domain Eulerian model on py-pde's `PolarSymGrid`: the rates and their Jacobian.
 
-State (a `FieldCollection` of four `ScalarField`\\ s on cells r_i = (i + 1/2) dr):
-the reference map R0(r) (chi = R0 e_r), q = ln lambda_g, the nutrient c and
-the cumulative mass source density s. Equations (see `eulerian.model`):
+State (four fields on cells r_i = (i + 1/2) dr): the reference map R0(r), q = ln lambda_g, the
+nutrient c and the cumulative mass source density s. R0 and q are advected with the velocity v,
+q grows at k_g(c), c diffuses with the Monod uptake under the biofilm, and v is algebraic in the
+state (the quasi-static force balance with friction, xi [1 + phi(q_w - 1)] phi v =
+(1/r) d(r phi T_rr)/dr - phi T_tt/r, T = gamma sigma), with phi = (1 - tanh(d/eps))/2 and
+d = (R0 - 1)/R0'. The film law is chemomech's (`chemomech.kernels.film_law_k`,
+`chemomech.film.film_stress`); outside the biofilm v is continued by a ghost flow that grows
+with its material.
 
-.. math::
+Use: `eulerian.solve` (grid 'polar') runs it. Here: `polar_rate_numpy` (the readable numpy
+reference) and `polar_rate_numba` (the compiled loop) are the same rate; `interleaved_rate` and
+`interleaved_jacobian` (with their `_numpy` twins) are its forms for the banded LSODA driver of
+`eulerian.solver` (the state interleaved cell by cell and holding R0 - 1: `interleave`);
+`update_memory` / `initial_memory` carry the von Mises history and the script closure's
+previous-step flags with the material; `polar_diagnostics` gives the cell fields of a state.
+Tests check each numpy/numba pair and the band against dense differences.
 
-    \\partial_\\tau R_0 = -v\\,\\partial_r R_0, \\qquad
-    \\partial_\\tau q = -v\\,\\partial_r q + k_g(c), \\qquad
-    \\partial_\\tau s = 2 k_g(c)\\,\\phi\\,\\rho,\\\\
-    \\partial_\\tau c = D\\frac{1}{r}\\partial_r(r\\partial_r c) - Q_0\\phi\\rho\\,\\frac{c}{K + c}
-    - \\kappa(1 - \\phi)(c - 1),\\\\
-    \\xi\\,[1 + \\phi(q_w - 1)]\\,\\phi v = \\frac{1}{r}\\partial_r(r\\,\\phi\\,T_{rr})
-    - \\frac{\\phi\\,T_{\\theta\\theta}}{r}, \\qquad T = \\gamma\\sigma,
-
-with F_rr = 1/R0', F_tt = r/R0, F_e = F/lambda_g, rho = 1/J_e (the areal density),
-d = (R0 - 1)/R0' and phi = (1 - tanh(d/eps))/2.
-
-Film law (`chemomech.kernels.film_stress_k`, the laws of `chemomech` and none re-derived):
-gamma and the flat pre-stress s0 of the incompressible, compressible (``poisson_ratio``) or
-deformation-theory (``plasticity='deformation'``) law; with a finite ``critical_stress`` the
-closure ``params.closure`` ('script' or 'si') relaxes s0 to sigma and gives A~, S~ and the
-friction factor q_w >= 1, on the current state or, with ``wrinkle_regime='previous'``, with the
-script's regime flags of the previous accepted step (see "History" below). Von Mises plasticity
-(``plasticity='von-mises'``): `chemomech.kernels.von_mises_stress_k` from the history the
-material carries. T = gamma sigma (gamma of the pre-stressed flat film), as in the Lagrangian
-model. The wrinkles' excess friction q_w - 1 is weighted by phi: in the sharp limit
-(phi -> indicator) this is xi q_w v, but inside the diffuse layer the stretches are neither
-the biofilm's nor the free edge's and the closure's amplitude there is spurious (A~ reached 5
-in the layer against 2.5 at the Lagrangian rim with the SI closure, xi = 20, sigma_c = 3,
-tau = 3; the unweighted layer friction stalled the rim: r_b 15 % short; weighted, the
-difference to the Lagrangian r_b is 1.8e-3).
-
-Discretisation (finite volumes, uniform cells): T_rr and phi on the faces
-from the compact difference R0' = (R0_{i+1} - R0_i)/dr, T_tt and phi in the
-cells from the central difference; v in the cells is the finite-volume
-divergence of the face fluxes r phi T_rr (zero flux on the axis); R0 is odd and
-q, c even at the axis; at the outer edge R0 is extrapolated linearly, q has zero
-gradient and c = 1. The velocity is continued outside the biofilm by
-v_i += w_i (v_{i-1} r_{i-1} + (k_{i-1} + k_i) i dr^2)/r_i with w = phi_cut/(phi + phi_cut): the
-ghost flow grows with its material, r v gaining int 2 k_g r dr across each cell (the kinematic
-mode's flow, continued from the rim). The ghost material grows at the full rate (c = 1 outside);
-under the earlier divergence-free ghost flow (v r = const) its area could not follow, so it was
-compressed like e^(-2 tau), and its stress, weighted by phi ~ 1e-5 to 1e-7 but growing, drove a
-stiff flow that got worse with the domain's width (xi = 20, to tau = 4.3: 1,039 LSODA Jacobians
-and 23 s on a domain of 8, 15,321 and 142 s on 12; with the growing ghost flow 589 and 7 s,
-532 and 2.3 s; r_b the same to 2e-6; 2-core VM, d6088c1 against the commit that changed it).
-The nutrient is not advected (it diffuses in the lab frame); its terms are central, second order.
-
-Transport of R0 and q (``PACK['transport']``):
-
-* ``'upwind'`` (the earlier scheme): first order, flux splitting v+ D- + v- D+ (monotone);
-* ``'muscl'`` (default): limited second-order upwinding with the cell velocity,
-  v_i (u_{i+1/2} - u_{i-1/2})/dr, the face values reconstructed from the upwind side of v_i
-  with the van Albada slope (a smooth limiter, so the Newton iteration of the implicit
-  integrator sees a Lipschitz rate; zero slopes recover the upwind scheme exactly). The flux
-  form (1/r)[d(r v u)/dr - u d(r v)/dr] with face velocities averaged from the cells was tried
-  first: it does not see the cell velocity's odd-even mode, so the odd-even mode of R0 that
-  the compact face stress drives was left undamped and v near the axis became a sawtooth
-  (v(dr/2) = -0.016 against 0.0048, dx = 0.04, tau = 1); the advective form damps it as the
-  upwind scheme does. Observed order in dx at fixed eps (0.2 <= r <= r_b - 0.4, xi = 20,
-  benchmarks/eulerian_bench.py part ``order``): see `eulerian.solver`.
-
-History (von Mises plasticity; the script closure's previous-step regime). The Lagrangian
-solver keeps, per element, a memory that is frozen during each time step and refreshed at the
-accepted state after it: the von Mises history (E^p_rr, E^p_tt, eps_bar_p) by the radial return
-there (backward Euler for the flow rule with the integrator's step), and the regime flags by the
-regime test there (entering a regime waits one step). Its limit dtau -> 0 is the flow rule, and
-for the flags the current-state closure. Here the same memory is stored in columns for every cell
-(2i) and upper face (2i + 1), the points where the rate evaluates the film law, and the banded
-driver (`eulerian.solver`) steps LSODA one accepted step at a time, as the Lagrangian solver does:
-
-* frozen during a step, the history is carried with the material through the reference map. Each
-  column stores the material label R0 it held at the last refresh; the rate looks the history up
-  at the label R0 a cell or face holds now (`history_lookup`: a four-point cubic in the labels,
-  clipped to the two bracketing values widened by half the stencil's largest second difference;
-  linear in the end intervals), so
-  D h/D tau = 0 during a step holds exactly for the discrete map R0, whose own transport is the
-  second-order MUSCL scheme. No advected history field is added to the LSODA state: its
-  transport error would smear the kinks that the yield and unloading fronts leave in the
-  history, the Jacobian band would widen, and a rate form of the flow rule (D h/D tau = flow)
-  would need grad v and would jump at the onset of yield. The rate is continuous in R0 (the
-  clipped cubic interpolates), so the step's Jacobian sees the lookup. The lookup must be better
-  than linear: the refresh re-samples the history at the fixed columns at every accepted step,
-  i.e. semi-Lagrangian transport, and with linear interpolation its error accumulates to first
-  order in dr whatever the number of steps (numerical diffusion ~ v dr/4 for shifts per step much
-  shorter than the column spacing dr/2). It smeared the steep plastic-strain profile at the rim
-  (the rim material is the least strained: eps_bar_p = 6.2 at the rim, 14 at 0.6 inside, tau = 3,
-  sigma_Y0 = 0.2), whose Eulerian value came out 1.0, 0.51, 0.37 too high at dr = eps = 0.04,
-  0.02, 0.01 (0.48 at dr = 0.01, eps = 0.04): more hardening at the rim, r_b ahead by a difference
-  that converged at order ~1.25. The cubic's accumulated error is third order; the clipping bounds
-  its overshoot at the kinks left by the yield and unloading fronts (clipping to the bracketing
-  values alone flattens a smooth extremum at every refresh and is first order there again);
-* at the accepted state, `update_memory` returns each column from the history its material
-  carries (`chemomech.kernels.von_mises_stress_k`, the Lagrangian `PlasticLaw.update`): the
-  return ends on the surface, so the rate at the accepted state is unchanged by the refresh;
-* the regime flags (`chemomech.kernels.wrinkle_regime_k` of the flat pre-stress) are refreshed
-  at the accepted state too, and frozen during the step at the cell or face, not looked up by
-  label: a label lookup of a 0/1 flag would make the rate jump inside the step. Within a step
-  the material moves by v dtau, so the lag differs from the Lagrangian's (same material point)
-  by dtau v . grad of the regime test, the same order as the lag itself: both go to the
-  current-state closure as dtau -> 0, the Lagrangian solver's limit. In the scene of Fig. 4C
-  (xi = 36, sigma_c = 9, dr = 0.04) the two regimes differ in r_b by 1.4e-7 here (LSODA's steps
-  are short: 4431 to tau = 6) and by 1.8e-4 in the Lagrangian solver (401 nodes).
-
-Measured against the Lagrangian solver (tests/test_eulerian_parity.py, 1601 nodes): the previous-step
-regime converges as the current one (r_b at order ~1.7). Von Mises at the SI's sigma_Y0 = 0.2:
-r_b 1.37e-2, 4.87e-3, 1.16e-3, 2.0e-4 at dr = eps = 0.08, 0.04, 0.02, 0.01 (order 1.5, 2.07, 2.5
-pairwise; deformation theory 1.2e-2, 3.1e-3, 7.6e-4; at sigma_Y0 = 1 and 3: 1.6e-3, 4.2e-4 at dr = 0.04,
-0.02, order 1.95, where the linear lookup gave 1.9e-3, 5.6e-4 and 1.6e-3, 4.2e-4), and at eps = 0.04 4.87e-3, 4.90e-3, 4.93e-3 for
-dr = 0.04, 0.02, 0.01: what is left is the interface's part, as for the flat laws. With the
-linear lookup it was 1.38e-2, 5.8e-3, 2.28e-3, 9.9e-4 (order ~1.25; see above). Tried before the
-cause was found, without effect on the order: weighting the plastic increment by phi or phi^4,
-no history outside the rim, extending the rim's history outward (worse). Returning the history in
-the layer (within ~2 eps of the rim) from the free edge's radial stretch (sigma_rr = 0) halved the
-remaining difference (2.2e-3, 5.8e-4 at dr = 0.04, 0.02, with the cubic lookup) but makes the
-refresh change the rate at its own state; it is not used.
-
-Kinematic mode (xi = 0, docs/model.md section 4): J_e = 1, gamma = rho = 1, no stress,
-and r v = int_0^r 2 k_g(c) r' dr' over the whole domain: the ghost material
-outside grows too (c = 1 there), so that v is smooth across the interface and
-the rim moves exactly with the material, v(r_b) = (1/r_b) int_0^{r_b} 2 k_g r dr.
-
-`polar_rate_numpy` is the readable reference that calls the `chemomech` array laws;
-`polar_rate_numba` is the compiled loop that the solver uses, `interleaved_rate` and
-`interleaved_jacobian` its forms for the stiff driver of `eulerian.solver`. Tests check
-that they agree (every physics, both transports) and the band against dense differences.
+The equations in full, the discretisation (finite volumes, MUSCL transport, the ghost flow, the
+memory carried with the material) and the measurements behind each choice: docs/eulerian.md,
+section "Polar grid".
 """
 
 from __future__ import annotations
