@@ -38,7 +38,8 @@ from pathlib import Path
 
 __all__ = ["main", "build_parser", "SOLVERS", "EXIT_BAD_INPUT", "EXIT_NUMERICAL", "EXIT_WRITE", "EXIT_INTERRUPTED"]
 
-EXIT_BAD_INPUT, EXIT_NUMERICAL, EXIT_WRITE, EXIT_INTERRUPTED = 2, 3, 4, 130
+from .exits import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NUMERICAL, EXIT_WRITE  # noqa: E402, F401 - re-exported
+from .exits import check_out_folder as _check_out_folder  # noqa: E402
 
 # One BLAS thread unless the user chose otherwise: the solves here are small or sparse, and on
 # 2 cores multithreaded OpenBLAS made the FiPy 3D box 1.5-5x slower (measured); sweep workers
@@ -316,16 +317,6 @@ def _check_scheduler(address):
         reason = exc.strerror or type(exc).__name__
         raise ParameterError("--scheduler", address, "a scheduler that answers",
                              hint=f"cannot connect to {parts.hostname}:{port}: {reason}") from None
-
-
-def _check_out_folder(folder: Path, filename: str) -> Path:
-    """``folder/filename``, refused (`ParameterError` naming ``--out``) if it could not be written."""
-    from chemomech.errors import ParameterError
-    from chemomech.results import check_output_path
-
-    if folder.exists() and not folder.is_dir():
-        raise ParameterError("--out", str(folder), "a folder (this path is a file)")
-    return check_output_path(folder / filename, flag="--out")
 
 
 def _cmd_fit(args) -> int:

@@ -165,7 +165,8 @@ def command(args) -> int:
     from chemomech.errors import ParameterError, WriteError
     from chemomech.results import fresh_cache
 
-    from comparisons.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NUMERICAL, EXIT_WRITE, _check_out_folder
+    from comparisons.exits import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_NUMERICAL, EXIT_WRITE
+    from comparisons.exits import check_out_folder as _check_out_folder
 
     prefix = "biofilm report"
     claims = None if args.claims is None else [k.strip() for k in args.claims.split(",") if k.strip()]

@@ -168,11 +168,11 @@ TRANSITIONAL: dict = {}
 #: connected components found when this check was written (24 Dec 2026). A cycle found is known when
 #: all its modules lie in one of these (a component may shrink while it is being broken, and bring in
 #: no other module); a component with no cycle left inside it must be deleted here
-#: (`test_known_cycles_are_still_there` fails then). ``comparisons.cli`` and the report;
-#: ``comparisons.studies`` and ``comparisons.wrinkles``. (Gone: the figures' ``script_main`` with the
-#: command line, and eulerian's results <-> cartesian since `crossing` lives in `eulerian.domain`.)
+#: (`test_known_cycles_are_still_there` fails then). ``comparisons.studies`` and
+#: ``comparisons.wrinkles``. (Gone: the figures' ``script_main`` with the command line; eulerian's
+#: results <-> cartesian since `crossing` lives in `eulerian.domain`; ``comparisons.cli`` <-> the
+#: report since the exit codes live in `comparisons.exits`.)
 KNOWN_CYCLES = {
-    ("comparisons.cli", "comparisons.report"),
     ("comparisons.studies", "comparisons.wrinkles"),
 }
 
