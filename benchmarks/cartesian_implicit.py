@@ -35,9 +35,14 @@ import argparse
 import os
 import time
 
-import numpy as np
+# one BLAS thread, set before numpy loads OpenBLAS: on the 2 shared cores its threads made GMRES's
+# vector products and the LU solves 3x slower (80^2 cells to tau 0.5: 80 s against 26 s; a 32k dot
+# product 94 us against 15 us at load ~5); RK23's norms run on the same setting
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from chemomech import ModelParameters
+import numpy as np  # noqa: E402
+
+from chemomech import ModelParameters  # noqa: E402
 
 RUNS = {"rk23": {}, "sparse": {"integrator": "sparse"}}
 
@@ -98,17 +103,17 @@ def main(argv=None):
         stats = {k[len("stats_"):]: v for k, v in a.items() if k.startswith("stats_")}
         rows.append(dict(run=name, integrator=a.get("integrator"), cells=a.get("cells"), wall=a.get("wall_time_s"),
                          rhs=stats.get("rhs"), jac=stats.get("jacobians", 0), jac_rhs=stats.get("jacobian_rhs", 0),
-                         lu=stats.get("lu", 0), steps=stats.get("steps"), err=err, err_end=err_end,
+                         lu=stats.get("lu", 0), krylov=stats.get("krylov", 0), steps=stats.get("steps"), err=err, err_end=err_end,
                          load=0.5 * (load0 + os.getloadavg()[0])))
         print(f"done {name}: {rows[-1]}", flush=True)
     print(f"\nCartesian default scene, xi = 20, tau 0-{args.tau_end:g}; Lagrangian reference 401 nodes, "
           f"rtol 1e-7 ({wall_lag:.1f} s); {os.cpu_count()} cores")
     head = (f"{'run':8s} {'integrator':>11s} {'cells':>6s} {'wall s':>8s} {'rhs':>7s} {'jac':>5s} {'jac rhs':>8s} "
-            f"{'LU':>5s} {'steps':>6s} {'r_b err':>9s} {'at end':>9s} {'load':>5s}")
+            f"{'LU':>5s} {'krylov':>6s} {'steps':>6s} {'r_b err':>9s} {'at end':>9s} {'load':>5s}")
     print(head)
     for r in rows:
         print(f"{r['run']:8s} {str(r['integrator']):>11s} {str(r['cells']):>6s} {r['wall']:8.1f} {r['rhs']!s:>7s} "
-              f"{r['jac']!s:>5s} {r['jac_rhs']!s:>8s} {r['lu']!s:>5s} {r['steps']!s:>6s} {r['err']:9.2e} "
+              f"{r['jac']!s:>5s} {r['jac_rhs']!s:>8s} {r['lu']!s:>5s} {r['krylov']!s:>6s} {r['steps']!s:>6s} {r['err']:9.2e} "
               f"{r['err_end']:+9.2e} {r['load']:5.1f}")
     return rows
 

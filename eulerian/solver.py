@@ -787,8 +787,12 @@ def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol,
         return jacobian(y, raw)
 
     health.handle(state, 0.0, None)
-    stepper = getattr(scipy.integrate, method)
-    solver = stepper(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
+    if method == "BDF":   # scipy's BDF, its Newton matrix's LU kept across steps (`eulerian.sparse_bdf`)
+        from .sparse_bdf import ReusedLUBDF
+
+        solver = ReusedLUBDF(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
+    else:
+        solver = scipy.integrate.Radau(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
     for t in save_times(tau_end, save_every)[1:]:
         while solver.t < t and solver.status == "running":
             solver.step()
@@ -799,7 +803,11 @@ def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol,
         y = solver.y if solver.t == t else solver.dense_output()(float(t))
         state.data[...] = y.reshape(shape)
         health.handle(state, float(t), None)
-    counts["lu"] = int(solver.nlu)
+    if method == "BDF":
+        counts["lu"] = solver.factor.counts["factorisations"]
+        counts["krylov"] = solver.factor.counts["krylov"]
+    else:
+        counts["lu"] = int(solver.nlu)
     return counts
 
 

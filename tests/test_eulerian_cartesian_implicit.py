@@ -1,4 +1,9 @@
-"""The Cartesian grid's implicit integrator (``integrator='sparse'``: scipy's BDF with a sparse Jacobian).
+"""The Cartesian grid's implicit integrator (``integrator='sparse'``: BDF with a sparse Jacobian whose
+Newton matrix's LU is kept across steps, `eulerian.sparse_bdf.ReusedLUBDF`).
+
+* `ReusedLUBDF` is scipy's BDF with fewer factorisations: the same steps and state on a stiff
+  reaction-diffusion problem, its LU-reuse hooks in use; the kept factor preconditions other Newton
+  matrices (GMRES) and is replaced when it cannot (default suite, no compiled kernel).
 
 * The Jacobian (`eulerian.cartesian.SparseJacobian`, grouped differences on the known stencil with
   the ghost flow's source rates frozen) equals the dense one-column-at-a-time difference quotient of
@@ -129,3 +134,68 @@ def test_sparse_bdf_agrees_with_rk23_and_the_lagrangian_radius():
     ref = lagrangian.solve(XI20, tau_end=0.6, save_every=0.2, nodes=201, rtol=1e-7, dataset=False)
     r_lag = np.asarray(ref.variables["r_b"][1])
     assert np.max(np.abs(b[1:] - r_lag[1:]) / r_lag[1:]) < 3e-2
+
+
+def _reaction_diffusion(n=40):
+    """A stiff nonlinear test problem: y' = L y - y^3 on n x n cells of the unit square (L the 5-point
+    Laplacian, Dirichlet 0), its sparse Jacobian, and a rough initial state."""
+    from scipy import sparse
+
+    d = sparse.diags([np.ones(n - 1), -2 * np.ones(n), np.ones(n - 1)], [-1, 0, 1]) * (n + 1) ** 2
+    L = sparse.kronsum(d, d).tocsc()
+    x = np.linspace(0, 1, n)
+    X, Y = np.meshgrid(x, x)
+    y0 = (np.sin(np.pi * X) * np.sin(np.pi * Y)).ravel() + 0.1 * np.random.default_rng(0).random(n * n)
+    return (lambda t, y: L @ y - y ** 3), (lambda t, y: (L - sparse.diags(3 * y ** 2)).tocsc()), y0
+
+
+def test_reused_lu_bdf_is_scipy_bdf_with_fewer_factorisations():
+    """`eulerian.sparse_bdf.ReusedLUBDF` against `scipy.integrate.BDF` on a stiff problem, both at rtol 1e-5:
+    the same steps (its step and order control are BDF's; an inexact Newton solve to 1e-3 moves nothing
+    the error test sees here: measured 164 steps both), the same state to 1e-4 of its scale (measured 5e-9),
+    and far fewer LU factorisations (measured 35 -> 13): the hooks are in use."""
+    from scipy.integrate import BDF
+
+    from eulerian.sparse_bdf import ReusedLUBDF
+
+    f, jac, y0 = _reaction_diffusion()
+    runs = {}
+    for cls in (BDF, ReusedLUBDF):
+        s = cls(f, 0.0, y0, 0.3, rtol=1e-5, atol=1e-8, jac=jac)
+        steps = 0
+        while s.status == "running":
+            s.step()
+            steps += 1
+        assert s.status == "finished"
+        runs[cls.__name__] = (s, steps)
+    (ref, n_ref), (new, n_new) = runs["BDF"], runs["ReusedLUBDF"]
+    assert abs(n_new - n_ref) <= 0.05 * n_ref
+    assert np.max(np.abs(new.y - ref.y)) < 1e-4 * np.max(np.abs(ref.y))
+    c = new.factor.counts
+    assert c["requests"] >= ref.nlu > 0          # BDF asked for as many Newton matrices
+    assert 0 < c["factorisations"] < 0.6 * ref.nlu and c["krylov"] > 0
+
+
+def test_kept_factor_solves_another_matrix_and_refactors_when_it_must():
+    """A kept LU of I - c J preconditions I - c' J (GMRES to the asked tolerance); a matrix it cannot
+    precondition within `max_krylov` iterations is factored itself and solved directly."""
+    from scipy import sparse
+
+    from eulerian.sparse_bdf import KeptFactor
+
+    _, jac, y0 = _reaction_diffusion(30)
+    J = jac(0.0, y0)
+    eye = sparse.identity(J.shape[0], format="csc")
+    b = np.random.default_rng(1).random(J.shape[0])
+    k = KeptFactor(max_krylov=12, krylov_rtol=1e-6)
+    A0 = k.lu(eye - 1e-3 * J)
+    x0 = k.solve_lu(A0, b)
+    assert np.linalg.norm(A0 @ x0 - b) < 1e-10 * np.linalg.norm(b) and k.counts["direct"] == 1
+    A1 = k.lu(eye - 1.5e-3 * J)                      # a step 1.5 x longer: the same LU, GMRES
+    x1 = k.solve_lu(A1, b)
+    assert k.counts["factorisations"] == 1 and k.counts["krylov"] > 0
+    assert np.linalg.norm(A1 @ x1 - b) < 1e-6 * np.linalg.norm(b) * 1.01
+    A2 = k.lu(eye - 1.0 * J)                          # 1000 x longer: not preconditioned in 12 iterations
+    x2 = k.solve_lu(A2, b)
+    assert k.counts["factorisations"] == 2
+    assert np.linalg.norm(A2 @ x2 - b) < 1e-10 * np.linalg.norm(b)
