@@ -161,8 +161,8 @@ def _insets(host, prof):
         ins.plot(np.cos(theta), np.sin(theta), "k-", lw=0.8)
         ins.set(aspect="equal", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05))
         ins.axis("off")
-        where = "near the edge" if rs > 0.5 else "near the centre"
-        ins.set_title(rf"$\xi$ = {xi:.3g}: $r^*/r_\mathrm{{b}}$ = {rs:.2f}" + f"\nstripes start {where}", fontsize=8)
+        where = "edge" if rs > 0.5 else "centre"
+        ins.set_title(rf"$\xi$ = {xi:.3g}, $r^*/r_\mathrm{{b}}$ = {rs:.2f}:" + f"\n{where} first", fontsize=8)
     cb = host.figure.colorbar(mesh, ax=host, orientation="horizontal", fraction=0.06, pad=0.02, shrink=0.8)
     cb.set_label(r"$|\sigma_{\theta\theta}|/\max_r|\sigma_{\theta\theta}|$ (dashed: $r^*$)")
 

@@ -318,7 +318,7 @@ def draw(data, fig=None):
         k = int(np.argmin(np.abs(tau - t)))
         im = ax.imshow(code[k].T, origin="lower", extent=ext, cmap=cmap, norm=norm, interpolation="nearest")
         ax.contour(x_mm, y_mm, two["phase"].values[k].T, levels=[0.5], colors="k", linewidths=0.8)
-        ax.set_title(f"wrinkle pattern (closure), $t$ = {sc.to_h(t):.1f} h")
+        ax.set_title(f"closure's pattern, $t$ = {sc.to_h(t):.1f} h")
         ax.set_xlim(-box, box)
         ax.set_ylim(-box, box)
         ax.set_xlabel(r"$x$ (mm)")
@@ -341,8 +341,8 @@ def draw(data, fig=None):
     ax.plot(t_h, sc.to_mm(r_out), "0.6", lw=0.8, label="colony radius, outward")
     ax.set_xlabel(r"$t$ (h)")
     ax.set_ylabel("radius from its centre (mm)")
-    ax.set_title(rf"pattern radii ($\sigma_\mathrm{{c}}$ = {sc.to_kPa(CRITICAL_STRESS):g} kPa, cell resolution)")
-    ax.legend(fontsize=6)
+    ax.set_title(rf"pattern radii ($\sigma_\mathrm{{c}}$ = {sc.to_kPa(CRITICAL_STRESS):g} kPa)")
+    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(0.0, -0.2), ncol=1)  # below the panel, off the data
     # radii
     ax = axes[4, 0]
     r_in = outward_radius(two, CENTRES[1], -1)
@@ -367,7 +367,7 @@ def draw(data, fig=None):
     ax.plot(sc.to_mm(xs + CENTRES[1][0]), sc.to_kPa(syy1), "b:", label=r"$\sigma_{yy}$, single colony")
     ax.set_xlabel(r"$x$ on the axis $y$ = 0 (mm)")
     ax.set_ylabel("stress (kPa)")
-    ax.set_title(f"axis through the centres, $t$ = {sc.to_h(t_end):.1f} h")
+    ax.set_title(f"along $y$ = 0, $t$ = {sc.to_h(t_end):.1f} h")
     ax.legend(fontsize=7)
     ax = axes[4, 2]
     _, ca = axis_profile(two, t_end, "c")

@@ -129,7 +129,7 @@ def draw(data, fig=None):
             ax.plot(t_h, np.where(b["wrinkled_inner"] > 0, b["wrinkled_inner"] / rb, np.nan), **CURVES["wrinkled_inner"])
         ax.plot(t_h, b["zigzag_outer"] / rb, **CURVES["zigzag_outer"])
         ax.set(xlabel=r"$t$ (h)", ylabel=r"$r / r_\mathrm{b}$",
-               title=f"{style.tex(scene_label(SCENE))}\n{CLOSURE_TEXT[c]}")
+               title=f"pattern kymograph (scene: suptitle)\n{CLOSURE_TEXT[c]}")  # the scene is long: in the suptitle only
         ax.legend(loc="upper left", fontsize=7)
         draw_key(ax, amax, bounds=(0.08, 0.12, 0.3, 0.3))
         style.panel_letter(ax, "A")
@@ -156,7 +156,7 @@ def draw(data, fig=None):
             lim = max(lim, rf.max())
         ax.plot([0, lim], [0, lim], "k:", lw=0.8, label=r"$r = r_{\mathrm{-w}}$")
         ax.set(xlabel=r"$r_{\mathrm{-w}}$, without wrinkling (mm)", ylabel=r"$r$, with wrinkling (mm)", aspect="equal",
-               title=f"material points with against without wrinkling\n{CLOSURE_TEXT[c]}")
+               title=f"material points, with against\nwithout wrinkling; {CLOSURE_TEXT[c]}")
         ax.legend(fontsize=7, loc="upper left")
         style.panel_letter(ax, "C")
     fig.suptitle(f"SI Fig. S12: with against without wrinkling, {style.tex(scene_label(SCENE))}"

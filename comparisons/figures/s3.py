@@ -67,7 +67,7 @@ def _draw_a_vs_b(axes, runA, versus, KA, KB):
                     label=f"B, {sc.to_h(dsB.tau.values[j]):.0f} h")
         ax.set(xlabel=r"$r$ (mm)", ylabel=r"$\tilde c(r, z = 0) / \tilde K$",
                title=f"A vs B, $J_0$ = {cmp_['J0']:.3g} "
-                     f"({'printed' if which == 'printed' else 'fitted to A'}): "
+                     f"({'printed' if which == 'printed' else 'fitted to A'}):\n"
                      r"max $|r_\mathrm{b}^B/r_\mathrm{b}^A - 1|$ = " f"{100 * cmp_['max_rel_r_b']:.1f} %")
         ax.title.set_fontsize(8)
         ax.legend(fontsize=6, ncol=2)

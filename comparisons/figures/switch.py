@@ -258,7 +258,7 @@ def draw(data, fig=None):
         ax.axvline(fr[fam]["hard"], color="m", ls="--", lw=1.2, label=f"0.7 %: $\\xi$ = {fr[fam]['hard']:g}")
         ax.set(xscale="log", yscale="log", xlabel=r"friction $\xi$",
                ylabel=r"$k = \tilde\sigma_\mathrm{c} / \xi^{2/3}$",
-               title=r"place of the first wrinkles, $r/r_\mathrm{b}$ (hatched: zigzag)" f"\n{style.tex(FAMILY_TEXT[fam])}; "
+               title=r"first wrinkles at $r/r_\mathrm{b}$ (hatched: zigzag)" f"\n{style.tex(FAMILY_TEXT[fam])}\n"
                      "dotted: 0.4 % estimates")
         style.panel_letter(ax, "A")
         ax.legend(fontsize=7, loc="lower left")
@@ -280,8 +280,8 @@ def draw(data, fig=None):
                label=rf"{r_['leading_angle_per_speed']:.3f} ($\eta$, $v_\mathrm{{b}}$ divided out)")
     ax.set(xscale="log", yscale="log", xlabel=r"$\xi_\mathrm{s} / \xi_\mathrm{h}$ (soft over stiff friction)",
            ylabel=r"$k$ window",
-           title="k with soft rim-first and stiff centre-first\n"
-                 r"wide light: $r/r_\mathrm{b} \geq$ 1/2; narrow dark: $\geq$ 0.8")
+           title="k window: soft rim-first,\nstiff centre-first\n"
+                 r"light: $r/r_\mathrm{b} \geq$ 1/2; dark: $\geq$ 0.8")
     style.panel_letter(ax, "A'")
     ax.legend(fontsize=7, loc="upper right")
     ax.xaxis.set_minor_formatter(NullFormatter())
@@ -306,8 +306,8 @@ def draw(data, fig=None):
     ax.axvline(RIM_FROM, color="0.6", lw=0.8)
     ax.axvline(EDGE_FROM, color="0.6", lw=0.8, ls="--")
     ax.set(xlabel=r"place of the first wrinkles, $r / r_\mathrm{b}$", ylabel=r"onset time $t$ (h)", xlim=(-0.03, 1.06),
-           ylim=(0, 63), title=r"the recipe (filled: soft fitted to 32.5 h, stiff by $\xi^{2/3}$)" "\n"
-                               "hollow: each agar fitted to its own onset")
+           ylim=(0, 63), title=r"the recipe: filled, soft fitted to" "\n" r"32.5 h, stiff by $\xi^{2/3}$;" "\n"
+                               "hollow: each agar's own onset")
     style.panel_letter(ax, "B")
     ax.legend(fontsize=6.5, loc="upper left", ncol=1)
 
@@ -321,8 +321,8 @@ def draw(data, fig=None):
             on = run_onset(ds)
             lab = "C (soft)" if side == "soft" else "D (stiff)"
             draw_kymograph(axes[1, j], ds, edges, amax, onset=on, key=j == 0,
-                           title=f"{lab}, $\\xi$ = {pair[side]:.3g}, $\\sigma_\\mathrm{{c}}$ = {sc[side]:.3g} (k = {pair['k']:.3g}, "
-                                 f"$\\tilde Q_0$ {pair['uptake_rate']:g})\nclosure: {'authors script' if c == 'script' else 'SI-derived'}")
+                           title=f"{lab}, $\\xi$ = {pair[side]:.3g}, $\\sigma_\\mathrm{{c}}$ = {sc[side]:.3g}\nk = {pair['k']:.3g}; "
+                                 f"closure: {'authors script' if c == 'script' else 'SI-derived'}")
             style.panel_letter(axes[1, j], "C")
     else:
         for j in range(4):
