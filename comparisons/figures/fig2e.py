@@ -186,6 +186,8 @@ def draw(ds, fig=None):
     ax.legend(fontsize=7.5, loc="upper right")
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(pmin, pmax))
     fig.colorbar(sm, ax=axs[1], label=r"rest angle $\phi_0$ (°)", fraction=0.05, pad=0.02)
+    if fig.get_layout_engine() is not None:  # the full figure: a gap between B's colour bar label and C's y label
+        fig.get_layout_engine().set(wspace=0.07)
     fig.suptitle("Leading angle versus friction (data: the measured leading angles of Fei et al. 2021, "
                  "mean ± std, n = 3)" + ("  [quick]" if quick else ""))
     style.letter_panels(axs, "ABC")
