@@ -11,7 +11,8 @@ substrate with Q_0 = J_0/H_s (here Q_0 H_s = 0.1). All drawn into ``s3.png``. Wi
 ``calibrate=True`` (``biofilm figure s3 --calibrate``) J_0 of C is fitted too, the fitted values are
 printed beside the paper's, and the calibrated A-C figure is drawn into ``s3_calibrated.png``.
 Model A is the Lagrangian solver's kinematic mode; if it cannot be imported, A is left out and
-the figure says so.
+the figure says so. Left out: the SI's top row of schematics (the three models' geometries drawn as
+cartoons; no data to compute them from).
 """
 
 from __future__ import annotations
