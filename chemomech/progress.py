@@ -38,7 +38,17 @@ def progress_bar(total, desc: str, enabled: bool, *, unit: str = "tau", delay: f
     from tqdm.auto import tqdm
 
     fmt = "{l_bar}{bar}| {n:.2f}/{total:.2f} [{elapsed}<{remaining}]" if unit == "tau" else None
-    return tqdm(total=total, desc=desc, unit=unit, delay=delay, leave=leave, bar_format=fmt, dynamic_ncols=True)
+
+    class Bar(tqdm):
+        """tqdm whose updates stop at its total: a solver's last step may pass tau_end by rounding
+        (or a step beyond the saved time), which tqdm would report as a raw TqdmWarning."""
+
+        def update(self, n=1):
+            if self.total is not None:
+                n = max(min(n, self.total - self.n), 0)
+            return super().update(n)
+
+    return Bar(total=total, desc=desc, unit=unit, delay=delay, leave=leave, bar_format=fmt, dynamic_ncols=True)
 
 
 class _Above:

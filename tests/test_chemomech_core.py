@@ -183,3 +183,21 @@ def test_save_times_rule_is_shared():
     assert save_times(1.0, 0.3).tolist() == [0.0, 0.3, 0.6, 0.8999999999999999, 1.0]
     assert save_times(5.0, 0.1)[-1] == 5.0 and len(save_times(5.0, 0.1)) == 51
     assert lagrangian.solver.save_times is save_times
+
+
+def test_progress_bar_stops_at_its_total_without_a_warning():
+    """A solver's last update may pass tau_end by rounding or by a step beyond the saved time (the
+    Cartesian merge run did): the bar stops at its total instead of tqdm's raw TqdmWarning."""
+    import warnings
+
+    from chemomech.progress import progress_bar
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bar = progress_bar(1.0, "test", True, delay=0)
+        try:
+            bar.update(0.7)
+            bar.update(0.7)
+            assert bar.n == 1.0
+        finally:
+            bar.close()
