@@ -1,29 +1,39 @@
 """The Cartesian grid's implicit integrator against today's RK23, side by side in one run.
 
 The default Cartesian scene (xi = 20, tau 0 -> `--tau-end`, the default grid of
-`eulerian.defaults.TABLE['cartesian']`: dx = eps = 0.1, MUSCL) is run with scipy's RK23 (the
-Cartesian default, ``integrator=None``) and with ``integrator='sparse'`` (scipy's BDF with the
-grouped-difference sparse Jacobian, `eulerian.solver._integrate_sparse_cartesian`), both at the
-solver's default tolerances unless ``--rtol`` is given. Printed per run: wall time of the
-integration (the kernel compiled beforehand by a tiny warm-up run), rate calls of the integrator,
-Jacobians (and the rate calls spent in them), LU factorisations, steps, and the r_b error against
-the Lagrangian reference (`lagrangian.solve`, 401 nodes, rtol 1e-7): the largest relative error
-over the saved times tau >= 0.5 (the measure of `comparisons.studies.TARGETS['eulerian-cartesian']`)
-and the one at tau_end.
+`eulerian.defaults.TABLE['cartesian']`: dx = eps = 0.1, MUSCL; 240 x 240 cells for tau 0-3) is run
+with scipy's RK23 (the Cartesian default, ``integrator=None``) and with ``integrator='sparse'``
+(BDF with the sparse Jacobian and its Newton matrix's factorisation kept across steps,
+`eulerian.sparse_bdf`, `eulerian.solver._integrate_sparse_cartesian`), both at the solver's default
+tolerances unless ``--rtol`` is given. Printed per run: wall time of the integration (the kernel
+compiled beforehand by a tiny warm-up run), rate calls of the integrator, Jacobians (and the rate
+calls spent in them), factorisations, GMRES iterations, steps, and the r_b error against the
+Lagrangian reference (`lagrangian.solve`, 401 nodes, rtol 1e-7): the largest relative error over
+the saved times tau >= 0.5 (the measure of `comparisons.studies.TARGETS['eulerian-cartesian']`) and
+the one at tau_end. One BLAS thread (below). The load is the 1-minute load average of the 2-core
+machine, the mean of its values at the start and the end of the run.
 
-Measured on the 2-core machine (``--tau-end 1``, the default grid for that end: 80 x 80 cells,
-dx = eps = 0.1, rtol 1e-5; load average 1.5-2.2):
+Measured (rtol 1e-5; each line one run, the machine shared with other work):
 
-==========  ========  =========  ======  ===========  =====  ======  ============================
-run         wall s    rate calls  jac     jac rate     LU     steps   r_b err (tau >= 0.5; at 1)
-==========  ========  =========  ======  ===========  =====  ======  ============================
-sparse BDF  219.8     869        107     4815         164    219     8.65e-3; -4.95e-3
-RK23        10.6      3272       0       0            0      1056    8.65e-3; -4.95e-3
-==========  ========  =========  ======  ===========  =====  ======  ============================
+=========================================  ======  =====  =====  ====  ======  =====  ==================  ====
+run                                        wall s  rhs    jac    LU    krylov  steps  r_b err (>=0.5; end)  load
+=========================================  ======  =====  =====  ====  ======  =====  ==================  ====
+tau 0-1, 80^2: scipy BDF (before)          219.8   869    107    164   -       219    8.65e-3; -4.95e-3   1.5-2.2
+tau 0-1, 80^2: RK23 (before)               10.6    3272   0      0     -       1056   8.65e-3; -4.95e-3   1.5-2.2
+tau 0-1, 80^2: RK23, growing ghost flow    15.7    680    0      0     -       222    8.48e-3; -4.73e-3   7.1
+tau 0-1, 80^2: kept LU, BLAS threads       187.7   228    20     1     1585    71     8.48e-3; -4.73e-3   5.7
+tau 0-3, 240^2: RK23 (before, issue 26)    474     51431  0      0     -       14910  -                   -
+tau 0-3, 240^2: RK23, growing ghost flow,  410.6   3173   0      0     -       1052   8.48e-3; +4.40e-3   7.1
+  BLAS threads
+tau 0-3, 240^2: RK23, growing ghost flow,  101.4   3173   0      0     -       1052   8.48e-3; +4.40e-3   4.6
+  one BLAS thread
+=========================================  ======  =====  =====  ====  ======  =====  ==================  ====
 
-The sparse path is 21x slower: `splu` of the 5 n^2 system costs ~1.2 s per factorisation here
-(0.6 s at 60^2, 3.3 s at 120^2 cells), and BDF refactors at nearly every step. The full scene
-(tau 0-3, 120 x 120 cells) with the sparse path had not finished after 26 min of wall (stopped).
+To tau 0.5 at 80^2 cells (one BLAS thread, load ~4): the kept complete LU 20.4 s (1 LU, 812 GMRES
+iterations, 40 steps, 11 Jacobians), an incomplete LU refreshed after solves of > 6 iterations 10.5 s
+(3 ILUs, 495 iterations, the same 40 steps, r_b equal to 4e-10); the Jacobians (45 rate calls each)
+are now as dear as the linear algebra. The kept complete LU on the full scene (240^2) had not
+finished after 10 min of wall (stopped; 2 GB of LU fill).
 
     nice -n 10 python benchmarks/cartesian_implicit.py                 # tau 0-3, both
     nice -n 10 python benchmarks/cartesian_implicit.py --tau-end 1 --runs sparse

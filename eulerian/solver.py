@@ -742,21 +742,20 @@ def _integrate_rk_cartesian(eq, state, tau_end, save_every, health, *, rtol, ato
 
 
 def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol, atol, method, transport):
-    """scipy's implicit integrator (`scipy.integrate.BDF`, or `Radau`) with a sparse Jacobian, Cartesian grid.
+    """BDF with a sparse Jacobian and its Newton matrix's LU kept across steps (or scipy's `Radau`), Cartesian grid.
 
     The polar grid's banded idea (`_integrate_banded`) carried to 2D: one integrator instance runs
     from 0 to tau_end, stepped from Python, the state at each saved time its dense output (no
     restart). The Jacobian is the grouped finite differences of the compiled rate on its known
     stencil with the ghost flow's source rates frozen (`eulerian.cartesian.SparseJacobian`: 45
-    rate calls with MUSCL transport), a csc matrix that scipy factors with `splu`. A non-finite
-    rate is replaced by 1e20, so that the step fails and is retried smaller (as RK23's path).
-    Physics with a memory is refused by `solve` (no refresh at accepted steps on this path yet).
-
-    Not faster than RK23 yet (benchmarks/cartesian_implicit.py, 2-core machine, load 1.5-2.2): the
-    default scene to tau = 1 (80 x 80 cells) took 220 s (219 steps, 164 LU factorisations, 107
-    Jacobians) against RK23's 10.6 s (1056 steps), the same r_b error; scipy's `splu` of the
-    5 n^2 system is the cost (0.6 s at 60^2, 3.3 s at 120^2 cells, COLAMD, load ~5) and BDF
-    refactors at every change of step. The way on: a Krylov solve with a preconditioner.
+    rate calls with MUSCL transport). ``method='BDF'`` (default) is scipy's BDF with the Newton
+    solves of `eulerian.sparse_bdf.ReusedLUBDF`: one sparse LU kept across steps, step-size, order
+    and Jacobian changes, as the preconditioner of GMRES on the current Newton matrix, refactored only
+    when GMRES converges slowly or not at all (scipy's BDF refactored at nearly every step: 164 LUs
+    in 219 steps to tau = 1 at 80^2 cells, 220 s against RK23's 10.6 s). ``'Radau'``: scipy's, which
+    factors its own matrices. A non-finite rate is replaced by 1e20, so that the step fails and is
+    retried smaller (as RK23's path). Physics with a memory is refused by `solve` (no refresh at
+    accepted steps on this path yet). Measured: `benchmarks/cartesian_implicit.py`.
     """
     import scipy.integrate
 
@@ -790,7 +789,10 @@ def _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, *, rtol,
     if method == "BDF":   # scipy's BDF, its Newton matrix's LU kept across steps (`eulerian.sparse_bdf`)
         from .sparse_bdf import ReusedLUBDF
 
-        solver = ReusedLUBDF(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
+        # an incomplete LU refreshed after slow GMRES solves: 80^2 cells to tau 0.5, 10.5 s (3 ILUs, 495
+        # GMRES iterations) against the complete LU's 20.4 s (1 LU, 812), the same 40 steps (load ~4)
+        solver = ReusedLUBDF(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac,
+                             kind="ilu", refresh_after=6)
     else:
         solver = scipy.integrate.Radau(rate, 0.0, state.data.ravel().copy(), tau_end, rtol=rtol, atol=atol, jac=jac)
     for t in save_times(tau_end, save_every)[1:]:

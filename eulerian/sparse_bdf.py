@@ -25,27 +25,44 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import BDF
 from scipy.sparse import csc_matrix
-from scipy.sparse.linalg import LinearOperator, gmres, splu
+from scipy.sparse.linalg import LinearOperator, gmres, spilu, splu
 
 __all__ = ["KeptFactor", "ReusedLUBDF"]
 
 
 class KeptFactor:
-    """The Newton-matrix solves of `ReusedLUBDF`: one LU kept as long as it preconditions well."""
+    """The Newton-matrix solves of `ReusedLUBDF`: one factorisation kept as long as it preconditions well.
 
-    def __init__(self, max_krylov: int = 12, krylov_rtol: float = 1e-3, refresh_after: int = 10):
+    ``kind='lu'``: a complete sparse LU (`splu`), exact for the matrix it is of; ``'ilu'``: an
+    incomplete LU (`spilu`, ``drop_tol``, ``fill_factor``), ~10x cheaper to factor and to apply on
+    the Cartesian grid's Newton matrix (80^2 cells: 0.15 s and 1.6 ms against 1.4 s and 13 ms) but a
+    preconditioner only, so every solve is GMRES; if GMRES fails with a fresh ILU the solve falls back
+    to a complete LU.
+    """
+
+    def __init__(self, max_krylov: int = 12, krylov_rtol: float = 1e-3, refresh_after: int = 10, *,
+                 kind: str = "lu", drop_tol: float = 1e-4, fill_factor: float = 10.0):
+        if kind not in ("lu", "ilu"):
+            raise ValueError(f"kind: 'lu' or 'ilu', not {kind!r}")
         self.max_krylov, self.krylov_rtol, self.refresh_after = int(max_krylov), float(krylov_rtol), int(refresh_after)
+        self.kind, self.drop_tol, self.fill_factor = kind, float(drop_tol), float(fill_factor)
         self.stale = False
-        self.A = None      # the matrix the kept LU is of
+        self.A = None      # the matrix the kept factorisation is of
         self.lu_ = None
+        self.exact = False  # the kept factorisation is a complete LU
         self.counts = {"factorisations": 0, "krylov": 0, "direct": 0, "requests": 0}
 
-    def _factor(self, A):
+    def _factor(self, A, complete=None):
         self.counts["factorisations"] += 1
         self.stale = False
-        # minimum degree on A^T + A: 3.9e6 entries in L + U against COLAMD's 6.3e6 on the Cartesian
-        # grid's Newton matrix (80^2 cells, MUSCL), a faster solve for a 20 % dearer factorisation
-        self.A, self.lu_ = A, splu(csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+        complete = self.kind == "lu" if complete is None else complete
+        if complete:
+            # minimum degree on A^T + A: 3.9e6 entries in L + U against COLAMD's 6.3e6 on the Cartesian
+            # grid's Newton matrix (80^2 cells, MUSCL), a faster solve for a 20 % dearer factorisation
+            self.lu_ = splu(csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+        else:
+            self.lu_ = spilu(csc_matrix(A), drop_tol=self.drop_tol, fill_factor=self.fill_factor)
+        self.A, self.exact = A, complete
 
     def lu(self, A):
         """BDF's ``lu`` hook: the handle of Newton matrix A (factored only if nothing is kept yet)."""
@@ -54,24 +71,34 @@ class KeptFactor:
             self._factor(A)
         return A
 
+    def _gmres(self, A, b):
+        n = b.shape[0]
+        M = LinearOperator((n, n), matvec=self.lu_.solve, dtype=float)
+        its = [0]
+
+        def count(_):
+            its[0] += 1
+
+        x, info = gmres(A, b, M=M, rtol=self.krylov_rtol, atol=0.0, restart=self.max_krylov, maxiter=1,
+                        callback=count, callback_type="pr_norm")
+        self.counts["krylov"] += its[0]
+        return (x if info == 0 and np.all(np.isfinite(x)) else None), its[0]
+
     def solve_lu(self, A, b):
         """BDF's ``solve_lu`` hook: A^-1 b, directly if the kept LU is A's, else preconditioned GMRES."""
-        if A is not self.A:
-            n = b.shape[0]
-            M = LinearOperator((n, n), matvec=self.lu_.solve, dtype=float)
-            its = [0]
-
-            def count(_):
-                its[0] += 1
-
-            x, info = gmres(A, b, M=M, rtol=self.krylov_rtol, atol=0.0, restart=self.max_krylov, maxiter=1,
-                            callback=count, callback_type="pr_norm")
-            self.counts["krylov"] += its[0]
-            if info == 0 and np.all(np.isfinite(x)):
-                if its[0] > self.refresh_after:
+        if not (self.exact and A is self.A):
+            x, its = self._gmres(A, b)
+            if x is not None:
+                if its > self.refresh_after:
                     self.stale = True   # converged, but slowly: the next Newton matrix is factored
                 return x
-            self._factor(A)   # the kept LU no longer preconditions A: factor A and keep it instead
+            # the kept factorisation no longer preconditions A: factor A and keep it instead
+            if self.kind == "ilu" and A is not self.A:
+                self._factor(A)
+                x, _ = self._gmres(A, b)
+                if x is not None:
+                    return x
+            self._factor(A, complete=True)
         self.counts["direct"] += 1
         return self.lu_.solve(b)
 
@@ -83,8 +110,10 @@ class ReusedLUBDF(BDF):
     ``krylov_rtol`` of the `KeptFactor`; ``self.factor.counts`` holds the linear-algebra counts.
     """
 
-    def __init__(self, fun, t0, y0, t_bound, *, max_krylov=12, krylov_rtol=1e-3, refresh_after=10, **kw):
+    def __init__(self, fun, t0, y0, t_bound, *, max_krylov=12, krylov_rtol=1e-3, refresh_after=10, kind="lu",
+                 drop_tol=1e-4, fill_factor=10.0, **kw):
         super().__init__(fun, t0, y0, t_bound, **kw)
-        self.factor = KeptFactor(max_krylov, krylov_rtol, refresh_after)
+        self.factor = KeptFactor(max_krylov, krylov_rtol, refresh_after, kind=kind, drop_tol=drop_tol,
+                                 fill_factor=fill_factor)
         self.lu = self.factor.lu
         self.solve_lu = self.factor.solve_lu

@@ -149,11 +149,13 @@ def _reaction_diffusion(n=40):
     return (lambda t, y: L @ y - y ** 3), (lambda t, y: (L - sparse.diags(3 * y ** 2)).tocsc()), y0
 
 
-def test_reused_lu_bdf_is_scipy_bdf_with_fewer_factorisations():
+@pytest.mark.parametrize("kind", ["lu", "ilu"])
+def test_reused_lu_bdf_is_scipy_bdf_with_fewer_factorisations(kind):
     """`eulerian.sparse_bdf.ReusedLUBDF` against `scipy.integrate.BDF` on a stiff problem, both at rtol 1e-5:
     the same steps (its step and order control are BDF's; an inexact Newton solve to 1e-3 moves nothing
     the error test sees here: measured 164 steps both), the same state to 1e-4 of its scale (measured 5e-9),
-    and far fewer LU factorisations (measured 35 -> 13): the hooks are in use."""
+    and far fewer LU factorisations (measured 35 -> 13): the hooks are in use. With an incomplete LU
+    (``kind='ilu'``) every solve is GMRES: the same checks but the factorisation count."""
     from scipy.integrate import BDF
 
     from eulerian.sparse_bdf import ReusedLUBDF
@@ -161,7 +163,7 @@ def test_reused_lu_bdf_is_scipy_bdf_with_fewer_factorisations():
     f, jac, y0 = _reaction_diffusion()
     runs = {}
     for cls in (BDF, ReusedLUBDF):
-        s = cls(f, 0.0, y0, 0.3, rtol=1e-5, atol=1e-8, jac=jac)
+        s = cls(f, 0.0, y0, 0.3, rtol=1e-5, atol=1e-8, jac=jac, **({} if cls is BDF else {"kind": kind}))
         steps = 0
         while s.status == "running":
             s.step()
@@ -173,7 +175,9 @@ def test_reused_lu_bdf_is_scipy_bdf_with_fewer_factorisations():
     assert np.max(np.abs(new.y - ref.y)) < 1e-4 * np.max(np.abs(ref.y))
     c = new.factor.counts
     assert c["requests"] >= ref.nlu > 0          # BDF asked for as many Newton matrices
-    assert 0 < c["factorisations"] < 0.6 * ref.nlu and c["krylov"] > 0
+    assert c["factorisations"] > 0 and c["krylov"] > 0
+    if kind == "lu":
+        assert c["factorisations"] < 0.6 * ref.nlu
 
 
 def test_kept_factor_solves_another_matrix_and_refactors_when_it_must():
