@@ -13,6 +13,8 @@ suffice for step ratios of a few). The kept LU is replaced when GMRES fails to r
 (the solve is then direct with the new LU), and at the next Newton matrix BDF asks for after a
 solve that needed more than `refresh_after` iterations.
 An inexact linear solve is an inexact Newton step, which BDF's convergence test judges as before.
+With ``kind='ilu'`` the kept factorisation is an incomplete LU (`spilu`), cheaper to factor and to
+apply, so every solve is GMRES (see `KeptFactor`); the Cartesian path uses it.
 
 It uses BDF's ``lu`` and ``solve_lu`` instance hooks (public attribute names set in
 `scipy.integrate.BDF.__init__`, in place since scipy 1.0; tests/test_eulerian_cartesian_implicit.py

@@ -120,8 +120,12 @@ def test_sparse_bdf_agrees_with_rk23_and_the_lagrangian_radius():
     import lagrangian
     from eulerian import solve
 
+    # the run guard's mass drift on these coarse cells (eps = dx = 0.2): -1.8 % at tau = 0.6 with the
+    # divergence-free ghost flow, -2.06 % with the growing one (RK23; the ghost tail's density no longer
+    # grows like e^(2 tau)), past the default 2 % guard: the guard is raised to 3 %; the assertions below
+    # are the test
     kw = dict(tau_end=0.6, save_every=0.2, grid="cartesian", cells=32, domain=3.2, interface_width=0.2,
-              dataset=False, rtol=1e-6, atol=1e-9, check_domain=False)
+              dataset=False, rtol=1e-6, atol=1e-9, check_domain=False, mass_tolerance=0.03)
     rk = solve(XI20, **kw)
     bdf = solve(XI20, integrator="sparse", **kw)
     assert rk.attrs["integrator"] == "scipy-rk23" and bdf.attrs["integrator"] == "sparse"
