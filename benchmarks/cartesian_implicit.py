@@ -22,6 +22,9 @@ tau 0-1, 80^2: scipy BDF (before)          219.8   869    107    164   -       2
 tau 0-1, 80^2: RK23 (before)               10.6    3272   0      0     -       1056   8.65e-3; -4.95e-3   1.5-2.2
 tau 0-1, 80^2: RK23, growing ghost flow    15.7    680    0      0     -       222    8.48e-3; -4.73e-3   7.1
 tau 0-1, 80^2: kept LU, BLAS threads       187.7   228    20     1     1585    71     8.48e-3; -4.73e-3   5.7
+tau 0-1, 80^2, one run, one BLAS thread:   2.4     680    0      0     -       222    8.48e-3; -4.73e-3   2.7
+  RK23, growing ghost flow
+  sparse (ILU kept, GMRES)                 12.3    227    20     8     876     71     8.48e-3; -4.73e-3   2.8
 tau 0-3, 240^2: RK23 (before, issue 26)    474     51431  0      0     -       14910  -                   -
 tau 0-3, 240^2: RK23, growing ghost flow,  410.6   3173   0      0     -       1052   8.48e-3; +4.40e-3   7.1
   BLAS threads
@@ -33,7 +36,11 @@ To tau 0.5 at 80^2 cells (one BLAS thread, load ~4): the kept complete LU 20.4 s
 iterations, 40 steps, 11 Jacobians), an incomplete LU refreshed after solves of > 6 iterations 10.5 s
 (3 ILUs, 495 iterations, the same 40 steps, r_b equal to 4e-10); the Jacobians (45 rate calls each)
 are now as dear as the linear algebra. The kept complete LU on the full scene (240^2) had not
-finished after 10 min of wall (stopped; 2 GB of LU fill).
+finished after 10 min of wall (stopped; 2 GB of LU fill), nor the ILU after 6.5 min (stopped; RK23
+takes 101 s there). With the ghost flow growing, RK23's step is no longer set by the ghost material
+(1,052 steps to tau 3) and the implicit path does not pay: its 20 Jacobians to tau 1 (900 rate calls)
+alone cost more than RK23's whole run (680 rate calls). The 30 s target for tau 0-3 is not met by
+either integrator on this machine.
 
     nice -n 10 python benchmarks/cartesian_implicit.py                 # tau 0-3, both
     nice -n 10 python benchmarks/cartesian_implicit.py --tau-end 1 --runs sparse
