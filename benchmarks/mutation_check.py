@@ -119,6 +119,26 @@ EQUIVALENT: dict[str, str] = {
     "+ -> - @25":
         "every caller passes lambda_g, and then the rim value is the free-edge root (closed form, or Newton "
         "started from max(this, De[-1]) for the compressible law), not the extrapolation",
+    "chemomech/kernels.py::wrinkle_closure_k::stripes = D > 0 and regime_wrinkled and not zig::> -> >= @16":
+        "differs only at the single float D = -s0_tt - sigma_c = 0, where the stripes branch returns the flat "
+        "film's stresses (s0_rr + D/2 = s0_rr, -sigma_c = s0_tt), A~ = 0 and q = 1: only the phase label "
+        "differs there, the closure's own onset value",
+    "chemomech/film.py::FilmLaw.rim_stretch::if not np.isfinite(slope) or slope <= 0:::<= -> < @47":
+        "differs only where the difference quotient of S_rr is exactly 0.0: the compressible law's S_rr is "
+        "strictly increasing in F_rr, so the quotient over dF = 1e-7 F is positive at every admissible state",
+    "chemomech/film.py::FilmLaw.rim_stretch::x -= np.clip(step, -1.0, 1.0)::1.0 -> 1.1 @37":
+        "the damping bound of Newton's step in ln F_rr: the traction-free equation has one root (S_rr strictly "
+        "increasing in F_rr), which the damped iteration reaches with either bound; the result is that root "
+        "to the iteration's 1e-13",
+    "chemomech/film.py::FilmLaw.rim_stretch::if abs(step) < 1e-13:::1e-13 -> 1.1000000000000001e-13 @27":
+        "the stopping test of a quadratically converging Newton iteration: the returned root moves by less "
+        "than 1.1e-13 in ln F_rr, below the rounding of the stresses computed from it",
+    "chemomech/codes.py::<module>::PLASTIC_ELASTIC, PLASTIC_DEFORMATION, PLASTIC_VON_MISES = 0, 1, 2::2 -> 3 @64":
+        "an enumeration's value changed consistently: every user reads the code by its name (the kernels, the packed vectors of eulerian.model, law_of), and the new value 3 (codes 0, 1, 3) is distinct from the others, so every choice is the same (the mutant runs on a fresh numba cache)",
+    "chemomech/codes.py::<module>::REGIME_CURRENT, REGIME_PREVIOUS = 0, 1::1 -> 2 @37":
+        "an enumeration's value changed consistently: every user reads the code by its name (the kernels, the packed vectors of eulerian.model, law_of), and the new value 2 (codes 0, 2) is distinct from the others, so every choice is the same (the mutant runs on a fresh numba cache)",
+    "chemomech/codes.py::<module>::CLOSURE_SCRIPT, CLOSURE_SI = 0, 1::1 -> 2 @32":
+        "an enumeration's value changed consistently: every user reads the code by its name (the kernels, the packed vectors of eulerian.model, law_of), and the new value 2 (codes 0, 2) is distinct from the others, so every choice is the same (the mutant runs on a fresh numba cache)",
     "chemomech/errors.py::_real_kind::return dtype is not None and getattr(value, \"ndim\", 1) == 0 and dtype.kind "
     "in \"iuf\"::1 -> 2 @56":
         "the default is read only for an object with a dtype but no ndim; 1 and 2 are both != 0, so such an "

@@ -195,3 +195,24 @@ def test_rim_stretch_is_the_root_of_the_free_edge(name):
         hit += closed is not None and closed.phase[0] > 0
     if law.wrinkling:
         assert hit > 0   # some edges in stripes: the closure's root, not the flat one
+
+
+def test_film_law_defaults_are_the_model_parameters_defaults():
+    """The film law's keyword defaults (FilmLaw, film_stress) are ModelParameters' (the paper's b = 2/3,
+    the script closure, the SI's plastic constants): a call that leaves them out computes the
+    default model's film, and a wrinkled film_stress call without wrinkle_shape uses b = 2/3."""
+    import inspect
+
+    from chemomech import ModelParameters
+    from chemomech.film import FilmLaw, film_stress
+
+    p = ModelParameters()
+    sig = inspect.signature(film_stress).parameters
+    for name in ("wrinkle_shape", "closure", "hardening_exponent", "plastic_modulus", "critical_stress",
+                 "yield_stress", "poisson_ratio", "plasticity"):
+        assert sig[name].default == getattr(p, name), name
+        assert getattr(FilmLaw(), name) == getattr(p, name), name
+    # and the value acts: stripes at sigma_c = 1 with the default b equal those with b = 2/3 given
+    a = film_stress(0.5, 0.5, critical_stress=1.0)
+    b = film_stress(0.5, 0.5, critical_stress=1.0, wrinkle_shape=2.0 / 3.0)
+    assert a.phase == b.phase and float(a.sigma_rr) == float(b.sigma_rr)
