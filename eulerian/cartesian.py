@@ -112,7 +112,10 @@ error estimate largest in the ghost, on the diagonals just outside the rim; the 
 x_ref, the mean of the centres (`ghost_reference`: symmetric under every symmetry of the set of
 centres), and sources whose Q_k = -int_{V_k} (v - k_g(1) (x - x_ref)) . grad phi dA carry the
 interface flux the expansion does not (for one colony at x_ref the flow is continuous across the rim
-as on the polar grid). Where the nutrient is depleted outside the rim the ghost grows at k_g(c) <
+as on the polar grid). Each source's field is regularised inside a core of the inoculum's radius 1,
+x Q_k/(2 pi) there: the ghost flow acts beyond the rims, and the 1/r singularity weighted by
+w ~ phi_cut leaked into the colony's centre (a disc's interior rate moved 1.2e-3 -> 2.3e-3 against
+the polar grid's, tests/test_eulerian_cartesian.py, before the core). Where the nutrient is depleted outside the rim the ghost grows at k_g(c) <
 k_g(1) and is stretched slightly (the polar grid integrates the local k_g). Measured (xi = 20,
 dx = eps = 0.1, MUSCL, RK23 rtol 1e-5, 2 shared cores at load ~6-7): to tau = 1.5 on [-4.5, 4.5]^2,
 3,224 -> 389 steps (9,788 -> 1,193 rate calls; the largest error estimate moved from the ghost
@@ -523,7 +526,7 @@ def _rate(data, dx, dy, x0, y0, p, mem=None):
     for k in range(centres.shape[0]):
         Q = -np.sum(np.where(near == k, flux, 0.0)) * dx * dy
         rx, ry = xx - centres[k, 0], yy - centres[k, 1]
-        r2 = np.maximum(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))  # finite in a cell at a centre
+        r2 = np.maximum(rx * rx + ry * ry, 1.0)  # a core of the inoculum's radius (see `cartesian_rate_frozen`)
         ux = ux + w * Q / (2 * np.pi) * rx / r2
         uy = uy + w * Q / (2 * np.pi) * ry / r2
     vx, vy = ux, uy
@@ -795,7 +798,10 @@ def cartesian_rate_frozen(data, dx, dy, x0, y0, p, out, mem, sources, frozen):
             uy = vy[i, j] + wg * kg1 * (y - yr)
             for k in range(nk):
                 rx, ry = x - centres[k, 0], y - centres[k, 1]
-                w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 0.25 * (dx * dx + dy * dy))
+                # the source's field inside a core of the inoculum's radius 1 is the linear x Q/(2 pi): the ghost
+                # flow acts beyond the rim (r > 1), and the weighted 1/r singularity leaked into the colony's
+                # centre (w ~ phi_cut there; RK23's largest error estimate sat at the centre)
+                w = pc / (phi[i, j] + pc) * Q[k] / (2 * np.pi) / max(rx * rx + ry * ry, 1.0)
                 ux += w * rx
                 uy += w * ry
             for k in range(3):
