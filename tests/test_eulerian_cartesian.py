@@ -167,17 +167,19 @@ def test_physics_numba_rhs_agrees_with_numpy(name, transport):
 @pytest.mark.slow  # compiled kernel; ~1-3 s per physics warm (explicit Euler, 32 x 32 cells, to tau = 0.5)
 @pytest.mark.parametrize("name", list(PHYSICS))
 def test_single_disc_matches_the_polar_grid(name):
-    """One disc, the same (dx, eps) = (0.25, 0.3) on both grids (upwind transport on both): r_b at
+    """One disc, the same (dx, eps) = (0.2, 0.3) on both grids (upwind transport on both): r_b at
     tau = 0.5 within 1 %, the Cartesian grid's agreement with the polar one (tests/test_eulerian_slow.py).
-    Measured: -0.58 % compressible, -0.69 % deformation, -0.42 % uniform, -0.16 % script, -0.14 % si
-    (the rays' r_b of the Cartesian grid reads 0.71 % short at tau = 0 on these cells). The growth
-    r_b(tau) - r_b(0) is compared too, within 3 %: measured +0.6 %, -0.3 %, +1.1 %, +2.4 %, +2.5 %
-    (the wrinkling scenes' margin is thin: the closure's kinks on a coarse grid)."""
+    The growth r_b(tau) - r_b(0) is compared too, within 3 %. Measured (end, growth): script -0.10 %,
+    +0.73 %; si -0.09 %, +0.79 %; uniform -0.27 %, -0.20 %; compressible -0.31 %, -0.60 %. At dx = 0.25
+    (until the ghost flow grew with its material) the rays' r_b of the Cartesian grid read 0.71 % short
+    at tau = 0 (0.28 % at dx = 0.2), and the growth then carried that reading: +3.0 % (script), +3.1 % (si)
+    with the growing ghost flow, whose end r_b is closer (-0.05 % against -0.16 % before)."""
     from eulerian import solve
 
     prm = PHYSICS[name]
-    half, dx, eps, tau = 4.0, 0.25, 0.3, 0.5  # polar: >= 16 cells
-    dt = 4e-4 if prm.friction > 5 else 2e-4  # explicit stability: dt* grows with xi (eulerian.solver)
+    half, dx, eps, tau = 4.0, 0.2, 0.3, 0.5  # polar: >= 16 cells
+    # explicit stability: dt* grows with xi (eulerian.solver) and shrinks as dx^2
+    dt = (4e-4 if prm.friction > 5 else 2e-4) * (dx / 0.25) ** 2
     cart = solve(prm, tau_end=tau, save_every=0.25, grid="cartesian", cells=int(round(2 * half / dx)), domain=half,
                  transport="upwind",
                  interface_width=eps, method="explicit", dt=dt, check_domain=False, mass_tolerance=0.1)
@@ -426,18 +428,18 @@ def test_memory_numba_agrees_with_numpy(name, transport):
     assert np.max(np.abs(cartesian_rate_numpy(d1, g, p, other) - ref) / scale) > 1e-3
 
 
-@pytest.mark.slow  # compiled kernel; ~10-40 s (explicit Euler with a refresh per step, 32 x 32, tau 0.5)
+@pytest.mark.slow  # compiled kernel; ~25-100 s (explicit Euler with a refresh per step, 40 x 40, tau 0.5)
 @pytest.mark.parametrize("name", list(MEMORY))
 def test_single_disc_with_memory_matches_the_polar_grid(name):
-    """As `test_single_disc_matches_the_polar_grid` (dx 0.25, eps 0.3, tau 0.5, upwind on both grids, the
+    """As `test_single_disc_matches_the_polar_grid` (dx 0.2, eps 0.3, tau 0.5, upwind on both grids, the
     same tolerances: r_b within 1 %, its growth within 3 %), with the memory carried with the material on
-    both grids (polar: banded LSODA). Measured: von Mises -0.69 % (r_b), -0.32 % (growth), eps_bar_p max
-    4.34 against 4.36; previous regime -0.16 %, +2.4 % (as the current regime's -0.16 %, +2.4 %)."""
+    both grids (polar: banded LSODA). Measured: von Mises -0.35 % (r_b), -1.8 % (growth), eps_bar_p max
+    4.363 against 4.374; previous regime -0.10 %, +0.73 % (as the current regime's -0.10 %, +0.73 %)."""
     from eulerian import solve
 
     prm, reg = MEMORY[name]
-    half, dx, eps, tau = 4.0, 0.25, 0.3, 0.5
-    dt = 4e-4 if prm.friction > 5 else 2e-4
+    half, dx, eps, tau = 4.0, 0.2, 0.3, 0.5
+    dt = (4e-4 if prm.friction > 5 else 2e-4) * (dx / 0.25) ** 2
     cart = solve(prm, tau_end=tau, save_every=0.25, grid="cartesian", cells=int(round(2 * half / dx)), domain=half,
                  transport="upwind", interface_width=eps, method="explicit", dt=dt, check_domain=False,
                  mass_tolerance=0.1, wrinkle_regime=reg)
