@@ -197,3 +197,13 @@ def test_metadata_records_what_ran(tmp_path):
 
     ds = solve(ModelParameters(friction=20.0), kinematic=True, tau_end=0.2, save_every=0.1, nodes=11)
     assert ds.attrs["friction"] == 0.0 and ds.attrs["kinematic"] == 1
+
+
+def test_agar_radius_must_exceed_the_inoculum_and_nothing_more():
+    """AgarParameters.radius (units R_b0): the agar must be wider than the initial biofilm (radius 1),
+    and any wider agar is accepted: 1.0 is refused naming the parameter, 1.05 is a valid plate."""
+    from chemomech import AgarParameters, ParameterError
+
+    with pytest.raises(ParameterError, match="radius"):
+        AgarParameters(radius=1.0)
+    assert AgarParameters(radius=1.05).radius == 1.05
