@@ -50,7 +50,9 @@ Usage (long: each mutant runs the core tests, survivors the whole default suite)
 
 Measured (seed 31, commit 3bbbecd, 2-core machine at load average 2.5-7): 98 mutants in 40 min;
 stage 1 kills in 2-20 s (64 s for one lagrangian/model.py mutant), a survivor's default-suite stage
-84-244 s; no mutant timed out at 600 s. Score: README, section "Mutation check".
+84-244 s; no mutant timed out at 600 s. After the one-home move (film.py, codes.py in the sample:
+114 mutants, commit e9a2006, load 2.5-7): 85 min, one lagrangian/model.py mutant timed out. Score:
+README, section "Mutation check".
     python benchmarks/mutation_check.py --list --modules chemomech/growth.py   # the sample, no runs
 """
 
