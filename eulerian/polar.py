@@ -464,10 +464,12 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     v = np.empty(n)
     phi = np.empty(n)
     rho = np.empty(n)
+    kg = np.empty(n)   # k_g(c) per cell, evaluated once: the velocity's ghost flow and q's rate read it
+    for i in range(n):
+        kg[i] = _growth_rate(c[i], p)
     flux_lo = 0.0  # r phi T_rr on the axis face
     rv_lo = 0.0    # kinematic mode: r v on the lower face
     prev = 0.0
-    kg_prev = 0.0
     for i in range(n):
         r = (i + 0.5) * dr
         Rm = R0[i - 1] if i > 0 else -R0[0]
@@ -478,7 +480,7 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         phi[i] = ph
         if kin:
             rho[i] = 1.0
-            rv_hi = rv_lo + 2.0 * _growth_rate(c[i], p) * r * dr
+            rv_hi = rv_lo + 2.0 * kg[i] * r * dr
             v[i] = 0.5 * (rv_lo + rv_hi) / r
             rv_lo = rv_hi
             continue
@@ -498,9 +500,7 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         flux_lo = flux_hi
         up = vbase[i - 1] if frozen else prev
         # the ghost flow grows with its material: r v gains int 2 k_g r dr across the cell
-        kgi = _growth_rate(c[i], p)
-        ext = (up * ((i - 1 + 0.5) * dr) + (kg_prev + kgi) * i * dr * dr) / r if i > 0 else 0.0
-        kg_prev = kgi
+        ext = (up * ((i - 1 + 0.5) * dr) + (kg[i - 1] + kg[i]) * i * dr * dr) / r if i > 0 else 0.0
         # the wrinkles' excess friction q - 1 weighted by phi (see the module docstring)
         v[i] = div / (xi * (1.0 + ph * (qf - 1.0)) * (ph + pc)) + pc / (ph + pc) * ext
         prev = v[i]
@@ -519,9 +519,8 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         r = (i + 0.5) * dr
         cm = c[i - 1] if i > 0 else c[0]
         cp = c[i + 1] if i < n - 1 else 2.0 - c[n - 1]
-        kg = _growth_rate(c[i], p)
         if muscl:
-            out[1, i] += kg
+            out[1, i] += kg[i]
         else:
             vp, vm = max(v[i], 0.0), min(v[i], 0.0)
             Rm = R0[i - 1] if i > 0 else -R0[0]
@@ -529,11 +528,11 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
             qm = q[i - 1] if i > 0 else q[0]
             qp = q[i + 1] if i < n - 1 else q[n - 1]
             out[0, i] = -(vp * (R0[i] - Rm) + vm * (Rp - R0[i])) / dr
-            out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg
+            out[1, i] = -(vp * (q[i] - qm) + vm * (qp - q[i])) / dr + kg[i]
         lap = ((i + 1) * (cp - c[i]) - i * (c[i] - cm)) * dr / (r * dr * dr)
         out[2, i] = (p[_D] * lap - p[_Q0] * phi[i] * rho[i] * monod_k(c[i], p[_KU])
                      - p[_KAP] * (1.0 - phi[i]) * (c[i] - 1.0))
-        out[3, i] = 2.0 * kg * phi[i] * rho[i]
+        out[3, i] = 2.0 * kg[i] * phi[i] * rho[i]
     return out
 
 
