@@ -343,9 +343,6 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
         (``bootstrap_friction_p16`` ...), the MSD at the paper's (20, 2) (``msd_paper``),
         the data files and the wall times.
     """
-    import xarray as xr
-    from scipy.optimize import minimize
-
     from chemomech import ModelParameters
 
     t_start = time.perf_counter()
@@ -353,11 +350,25 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
     nboot = st.bootstrap if bootstrap is None else int(bootstrap)
     data = read_velocity_data(data_dir)
     cache_dir = Path(cache_dir)
+    run = dict(data=data, st=st, cache_dir=cache_dir, scheduler=scheduler, progress=progress, workers=workers)
+    grid = _fit_grid(**run)
+    opt = _fit_optimum(grid, **run)
+    stencil = _fit_stencil(opt, level=(1 + near_fraction) * opt["m_opt"]["msd"], **run)
+    boot = _fit_bootstrap(stencil, nboot, seed, len(data.hours))
+
+    # the paper's optimum, for comparison
+    defaults = ModelParameters()
+    paper = (float(defaults.friction), float(defaults.uptake_rate))
+    (p_paper,) = model_runs([paper], data, st, cache_dir, workers=1)
+    m_paper = msd(p_paper, data)
+    return _fit_dataset(data, st, grid, opt, stencil, boot, paper, m_paper, near_fraction, nboot, seed, t_start)
+
+
+def _fit_grid(*, data, st, cache_dir, scheduler, progress, workers):
+    """Stage 1 of `fit_velocity`: the MSD on the settings' grid and its best point."""
+    t0 = time.perf_counter()
     xs, qs = grid_axes(st)
     nt = len(data.hours)
-
-    # 1. the grid
-    t0 = time.perf_counter()
     grid_runs = model_runs([(x, q) for x in xs for q in qs], data, st, cache_dir, scheduler, progress, "fit grid",
                            workers)
     grid = np.array([msd(p, data)["per_time"] for p in grid_runs]).reshape(len(xs), len(qs), nt)
@@ -369,8 +380,14 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
         raise ConvergenceError(f"every run of the fit grid failed, e.g. {grid_runs[0].get('error')}")
     ib, jb = np.unravel_index(int(np.argmin(landscape)), landscape.shape)
     log.info("fit grid: best xi = %.4g, Q_0 = %.4g, MSD = %.5g", xs[ib], qs[jb], landscape[ib, jb])
+    return dict(xs=xs, qs=qs, grid=grid, landscape=landscape, ib=ib, jb=jb, wall=wall_grid)
 
-    # 2. Nelder-Mead in log space from the grid's best point
+
+def _fit_optimum(g, *, data, st, cache_dir, scheduler, progress, workers):
+    """Stage 2 of `fit_velocity`: Nelder-Mead in log space from the grid's best point."""
+    from scipy.optimize import minimize
+
+    xs, qs, ib, jb = g["xs"], g["qs"], g["ib"], g["jb"]
     t0 = time.perf_counter()
     evals = []
 
@@ -392,12 +409,15 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
     x_opt, q_opt = (float(v) for v in np.exp(res.x))
     (p_opt,) = model_runs([(x_opt, q_opt)], data, st, cache_dir, workers=1)
     m_opt = msd(p_opt, data)
-    wall_opt = time.perf_counter() - t0
+    return dict(x_opt=x_opt, q_opt=q_opt, m_opt=m_opt, res=res, evals=evals, wall=time.perf_counter() - t0)
 
-    # 3. the stencil: near-optimal region and bootstrap
+
+def _fit_stencil(o, *, level, data, st, cache_dir, scheduler, progress, workers):
+    """Stage 3 of `fit_velocity`: the stencil around the optimum, widened until it holds the
+    near-optimal region ``MSD <= level``, and that region's extents."""
+    x_opt, q_opt = o["x_opt"], o["q_opt"]
     t0 = time.perf_counter()
     wx = wq = st.halfwidth
-    level = (1 + near_fraction) * m_opt["msd"]
     for round_ in range(st.widenings + 1):
         lx = np.log(x_opt) + np.linspace(-wx, wx, st.stencil)
         lq = np.log(q_opt) + np.linspace(-wq, wq, st.stencil)
@@ -419,12 +439,18 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
                 near_friction_max=float(np.exp(fx[ix].max())) if ix.any() else x_opt,
                 near_uptake_rate_min=float(np.exp(fq[iq].min())) if iq.any() else q_opt,
                 near_uptake_rate_max=float(np.exp(fq[iq].max())) if iq.any() else q_opt)
-    open_region = open_x or open_q
+    return dict(lx=lx, lq=lq, sq=sq, z=z, wx=wx, wq=wq, open_x=open_x, open_q=open_q, near=near, t0=t0)
 
+
+def _fit_bootstrap(s, nboot, seed, nt):
+    """The bootstrap of `fit_velocity` on the stencil: each replicate resamples every time's points and
+    takes the spline's minimum; returns the minima, how many fell on the stencil's edge and the
+    uncertainty stage's wall (from the stencil's start)."""
+    lx, lq, sq = s["lx"], s["lq"], s["sq"]
     rng = np.random.default_rng(seed)
     boot = np.full((nboot, 2), np.nan)
     boot_edge = 0
-    stack = [np.array([s[j] for s in sq]) for j in range(nt)]  # per time: (stencil points, N_j + 1)
+    stack = [np.array([q[j] for q in sq]) for j in range(nt)]  # per time: (stencil points, N_j + 1)
     for b in range(nboot):
         zb = np.zeros(len(sq))
         for j in range(nt):
@@ -433,13 +459,21 @@ def fit_velocity(data_dir=None, *, quick=False, settings: FitSettings | None = N
         bx, bq, _, edge, _ = _spline_min(lx, lq, (zb / nt).reshape(len(lx), len(lq)))
         boot[b] = np.exp([bx, bq])
         boot_edge += int(edge)
-    wall_unc = time.perf_counter() - t0
+    return dict(boot=boot, edge=boot_edge, wall=time.perf_counter() - s["t0"])
 
-    # the paper's optimum, for comparison
-    defaults = ModelParameters()
-    paper = (float(defaults.friction), float(defaults.uptake_rate))
-    (p_paper,) = model_runs([paper], data, st, cache_dir, workers=1)
-    m_paper = msd(p_paper, data)
+
+def _fit_dataset(data, st, g, o, s, b, paper, m_paper, near_fraction, nboot, seed, t_start):
+    """`fit_velocity`'s result Dataset from its stages' outputs."""
+    import xarray as xr
+
+    xs, qs, grid, landscape, ib, jb = g["xs"], g["qs"], g["grid"], g["landscape"], g["ib"], g["jb"]
+    x_opt, q_opt, m_opt, res, evals = o["x_opt"], o["q_opt"], o["m_opt"], o["res"], o["evals"]
+    lx, lq, z, wx, wq, near = s["lx"], s["lq"], s["z"], s["wx"], s["wq"], s["near"]
+    open_x, open_q = s["open_x"], s["open_q"]
+    open_region = open_x or open_q
+    boot, boot_edge = b["boot"], b["edge"]
+    wall_grid, wall_opt, wall_unc = g["wall"], o["wall"], b["wall"]
+    nt = len(data.hours)
 
     pct = {}
     for name, col in (("friction", 0), ("uptake_rate", 1)):

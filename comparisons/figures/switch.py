@@ -40,29 +40,47 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
     pair's wrinkled runs; "panels": a Dataset whose attrs hold what panels A'-B draw (JSON) and "report": one
     holding the printed summary (``printed``) and the returned numbers (``summary``, kept in memory only).
     """
-    import contextlib
-    import io
-
     import xarray as xr
 
-    from chemomech import Scales
     from comparisons import switch as sw
     from comparisons.studies.families import FIGURE_CACHE as CACHE
-    from comparisons.wrinkles import EDGE_FROM, RIM_FROM, boundary_differences, figure_runs, finer
 
     out_dir = Path(out_dir)
     opts = dict(opts, scheduler=scheduler)
-    s = Scales()
     sch = opts.get("scheduler")
     cache = out_dir / "cache" / CACHE
     ratios = (0.05, 0.3) if quick else sw.RATIOS
     st = sw.study(cache, quick=quick, progress=progress, scheduler=sch, ratios=ratios)
-    fr, data, num = st["frictions"], st["data"], st["numerics"]
+    fr = st["frictions"]
     table = sw.window_table(st)
     wref, place_change = sw.window_refinement(cache, st, quick=quick, progress=progress, scheduler=sch)
     pair = sw.chosen_pair(st)
+    kym, check, cref, sc = _pair_runs(cache, st, pair, quick=quick, progress=progress, scheduler=sch)
 
-    # (C): the chosen pair's wrinkled runs, both closures, and their refinement (script closure)
+    fam0 = "paper"
+    lit0 = st["literal"][(fam0, float(fr[fam0]["soft"]))]
+    est_keys = [key for key in st["windows"] if key[2] == "rim" and key[1] in fr[key[0]]["estimates"].values()]
+    verdict = sw.verdict(lit0, [st["windows"][key] for key in est_keys], [st["lag"][key] for key in est_keys])
+    ds_out, literal, data_out, would = _map_dataset(st, table, verdict, quick)
+    text = _printed(st, table, wref, place_change, pair, check, cref, literal, would, verdict, ratios, quick)
+    summary = _summary(st, table, wref, place_change, pair, check, cref, literal, data_out, would, verdict, fam0)
+    panels = _panels(st, pair, sc, verdict, quick)
+    out = {"map": ds_out, "panels": xr.Dataset(attrs={"json": json.dumps(panels)}),
+           "report": xr.Dataset(attrs={"printed": text, "summary": summary})}
+    for c in kym:
+        for side, ds in kym[c].items():
+            out[f"kym_{c}_{side}"] = ds
+    return out
+
+
+def _pair_runs(cache, st, pair, *, quick, progress, scheduler):
+    """Panel C's runs: the chosen pair's wrinkled runs, both closures, their check against the flat
+    shortcut and their refinement (script closure); empty when no pair has a window."""
+    from comparisons import switch as sw
+    from comparisons.wrinkles import boundary_differences, figure_runs, finer
+
+    num, sch = st["numerics"], scheduler
+    sc = {}
     kym, check, cref = {}, {}, {}
     if pair is not None:
         sc = {side: float(sw.critical_stress(pair["k"], pair[side])) for side in ("soft", "hard")}
@@ -75,13 +93,19 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
             fine = figure_runs(cache, todo[:len(sides)], finer(num, which), progress=progress, scheduler=sch)
             for side, ds in zip(sides, fine):
                 cref[(side, which)] = boundary_differences(kym["script"][side], ds)
+    return kym, check, cref, sc
 
-    fam0 = "paper"
-    est0 = fr[fam0]["soft"]
-    lit0 = st["literal"][(fam0, float(est0))]
-    est_keys = [key for key in st["windows"] if key[2] == "rim" and key[1] in fr[key[0]]["estimates"].values()]
-    verdict = sw.verdict(lit0, [st["windows"][key] for key in est_keys], [st["lag"][key] for key in est_keys])
 
+def _map_dataset(st, table, verdict, quick):
+    """The first wrinkles over (friction, k) as ``switch.nc``'s Dataset, with the literal recipe, the data
+    and what would reproduce it (also returned, for the printed summary)."""
+    import xarray as xr
+
+    from chemomech import Scales
+    from comparisons import switch as sw
+
+    s = Scales()
+    fr, data, num = st["frictions"], st["data"], st["numerics"]
     ks = np.geomspace(*sw.K_RANGE, 41 if quick else K_MAP)
     maps = {}
     for fam in ("paper", "fit"):
@@ -94,7 +118,6 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
             o = sw.place(st["series"][(fam, float(xi))], xi, ks)
             X[i], Z[i], T[i] = o["r_over_rb"], o["zigzag"], o["tau"]
         maps[fam] = (xis, X, Z, T)
-    r_ = st["ratios"]
 
     rows = [(fam, float(xi)) for fam in ("paper", "fit") for xi in maps[fam][0]]
     X = np.array([maps[fam][1][list(maps[fam][0]).index(xi)] for fam, xi in rows])
@@ -120,7 +143,20 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
     ds_out.attrs.update(description="first wrinkles over (friction, k), sigma_c = k xi^(2/3); dimensionless",
                         quick=int(quick), numerics=str(num), windows=json.dumps(table["script"]),
                         literal=json.dumps(literal), data=json.dumps(data_out), verdict=" : ".join(verdict))
+    return ds_out, literal, data_out, would
 
+
+def _printed(st, table, wref, place_change, pair, check, cref, literal, would, verdict, ratios, quick) -> str:
+    """The figure's printed summary (see the module docstring)."""
+    import contextlib
+    import io
+
+    from chemomech import Scales
+    from comparisons import switch as sw
+    from comparisons.wrinkles import EDGE_FROM
+
+    s = Scales()
+    fr, data, num, r_ = st["frictions"], st["data"], st["numerics"], st["ratios"]
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
         print(f"{NAME}: the morphology switch, sigma_c = k xi^(2/3), flat runs at {num['nodes']} nodes, rtol {num['rtol']:g}"
@@ -181,6 +217,14 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
             print("  C: no estimated pair has a window; Fig. 4C-D not redrawn")
         print(f"  verdict: {verdict[0]}: {verdict[1]}")
 
+    return text.getvalue()
+
+
+def _summary(st, table, wref, place_change, pair, check, cref, literal, data_out, would, verdict, fam0) -> dict:
+    """The numbers `make` returns."""
+    from comparisons import switch as sw
+
+    fr = st["frictions"]
     worst_c = max((d["boundaries"] for d in cref.values()), default=float("nan"))
     summary = {"window": table, "lag_h": {sw.pair_name(fam, xi, fr[fam]["hard"], fr[fam]["uptake_rate"]) + f" {c}": v[0] * 10
                                         for (fam, xi, c), v in st["lag"].items()},
@@ -191,9 +235,14 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
                                     estimates=f["estimates"]) for fam, f in fr.items()},
             "refinement": dict(window_bound_change=max(d["change"] for d in wref.values()),
                                place_change=place_change, boundaries=worst_c)}
+    return summary
 
 
-    # what panels A'-B draw, and the chosen pair's runs
+def _panels(st, pair, sc, verdict, quick) -> dict:
+    """What panels A'-B draw (stored as JSON in the "panels" Dataset's attrs)."""
+    from comparisons import switch as sw
+
+    fr, data, r_ = st["frictions"], st["data"], st["ratios"]
     panels = dict(frictions={fam: dict(hard=float(f["hard"]), soft=float(f["soft"]),
                                        soft_sweep=[float(x) for x in f["soft_sweep"]],
                                        estimates={k: float(v) for k, v in f["estimates"].items()}) for fam, f in fr.items()},
@@ -211,12 +260,7 @@ def compute(out_dir, *, quick: bool = False, progress: bool = True, scheduler=No
                                                        uptake_rate=float(pair["uptake_rate"]),
                                                        sc={k: float(v) for k, v in sc.items()}),
                   verdict=list(verdict), quick=int(quick))
-    out = {"map": ds_out, "panels": xr.Dataset(attrs={"json": json.dumps(panels)}),
-           "report": xr.Dataset(attrs={"printed": text.getvalue(), "summary": summary})}
-    for c in kym:
-        for side, ds in kym[c].items():
-            out[f"kym_{c}_{side}"] = ds
-    return out
+    return panels
 
 
 def draw(data, fig=None):
