@@ -280,7 +280,7 @@ def draw(data, fig=None):
     sc = Scales()
     quick = bool(data["meta"].attrs.get("quick"))
     st = SETTINGS[quick]
-    two, single, polar = data["two"], data["single"], data["polar"]
+    two = data["two"]
     tau = two["tau"].values
     t_touch = touch_time(two)
     t_end = float(tau[-1])
@@ -291,6 +291,27 @@ def draw(data, fig=None):
     r_out = outward_radius(two, CENTRES[1], +1)
     box = float(sc.to_mm(CENTRES[1][0] + np.nanmax(r_out) + 0.6))  # the biofilm and its layer, in mm
     fig, axes = style.figure(fig, 5, 4, figsize=(18, 21.5), quick=quick)
+    _draw_fields(fig, axes, two, times, ext, box)
+    _draw_patterns(fig, axes, data, times, ext, box, r_out)
+    _draw_profiles(axes, data, t_touch, t_end, r_out)
+    eps = float(two.attrs["interface_width"])
+    fig.suptitle(rf"Two inocula 3 $R_\mathrm{{b0}}$ apart ($\xi$ = 20), Eulerian Cartesian grid $\Delta x$ = {st['dx']:g}, "
+                 rf"$\epsilon$ = {eps:.3g}"
+                 + (" [quick]" if quick else "") + "; the paper has no such scene")
+    if quick:  # fixed margins: a layout pass over the 20 panels took ~4 s of the quick figure's ~20 s (measured)
+        fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.38, wspace=0.38)
+    style.letter_panels([a for a in axes.flat if a.get_visible()], "ABCDEFGHIJKLMNOPQRST")
+    return fig
+
+
+
+
+def _draw_fields(fig, axes, two, times, ext, box):
+    """Rows A-L of `draw`: phase, stress anisotropy and nutrient of the two colonies at four times."""
+    from chemomech import Scales
+
+    sc = Scales()
+    x_mm, y_mm = sc.to_mm(two["x"].values), sc.to_mm(two["y"].values)
     for col, t in enumerate(times):
         e = two.sel(tau=t, method="nearest")
         panels = ((e["phase"].values, r"phase $\phi$", "viridis", (0, 1)),
@@ -307,6 +328,16 @@ def draw(data, fig=None):
             ax.set_xlabel(r"$x$ (mm)")
             ax.set_ylabel(r"$y$ (mm)")
             fig.colorbar(im, ax=ax, shrink=0.8, label=label)
+
+
+def _draw_patterns(fig, axes, data, times, ext, box, r_out):
+    """Row M-P of `draw`: the closure's pattern at the last three times and the pattern radii over time."""
+    from chemomech import Scales
+
+    sc = Scales()
+    two, single, polar = data["two"], data["single"], data["polar"]
+    tau = two["tau"].values
+    x_mm, y_mm = sc.to_mm(two["x"].values), sc.to_mm(two["y"].values)
     # the wrinkle pattern of the closure at the last three times, and its radii over time
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
@@ -343,6 +374,15 @@ def draw(data, fig=None):
     ax.set_ylabel("radius from its centre (mm)")
     ax.set_title(rf"pattern radii ($\sigma_\mathrm{{c}}$ = {sc.to_kPa(CRITICAL_STRESS):g} kPa)")
     ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(0.0, -0.2), ncol=1)  # below the panel, off the data
+
+
+def _draw_profiles(axes, data, t_touch, t_end, r_out):
+    """Row Q-T of `draw`: the radii, the axis profiles at the end, the mass and mirror bookkeeping."""
+    from chemomech import Scales
+
+    sc = Scales()
+    two, single, polar = data["two"], data["single"], data["polar"]
+    t_h = sc.to_h(two["tau"].values)
     # radii
     ax = axes[4, 0]
     r_in = outward_radius(two, CENTRES[1], -1)
@@ -394,34 +434,34 @@ def draw(data, fig=None):
     ax.set_xlabel(r"$t$ (h)")
     ax.set_ylabel("relative defect")
     ax.legend(fontsize=8)
-    eps = float(two.attrs["interface_width"])
-    fig.suptitle(rf"Two inocula 3 $R_\mathrm{{b0}}$ apart ($\xi$ = 20), Eulerian Cartesian grid $\Delta x$ = {st['dx']:g}, "
-                 rf"$\epsilon$ = {eps:.3g}"
-                 + (" [quick]" if quick else "") + "; the paper has no such scene")
-    if quick:  # fixed margins: a layout pass over the 20 panels took ~4 s of the quick figure's ~20 s (measured)
-        fig.subplots_adjust(left=0.05, right=0.97, bottom=0.04, top=0.95, hspace=0.38, wspace=0.38)
-    style.letter_panels([a for a in axes.flat if a.get_visible()], "ABCDEFGHIJKLMNOPQRST")
-    return fig
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
     """Run the merge (cached), draw NAME.png, write NAME.nc; print and return the contact-line numbers."""
     import matplotlib.pyplot as plt
-    import xarray as xr
 
-    from chemomech import Scales
     from chemomech.results import write_atomic
     from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    sc = Scales()
     st = SETTINGS[bool(quick)]
     data = compute(out_dir, quick=quick, progress=progress)
     fig = draw(data)
     png = out_dir / f"{NAME}.png"
     save(fig, png, dpi=80 if quick else 110, quick=quick)
     plt.close(fig)
+    summary, series = _summary(data, st)
+    write_atomic(_dataset(data, series, summary), out_dir / f"{NAME}.nc")
+    _print_summary(summary, st, png)
+    return summary
+
+
+def _summary(data, st):
+    """The contact-line numbers `make` prints and returns, and the series ``merge.nc`` holds."""
+    from chemomech import Scales
+
+    sc = Scales()
     two, single, polar = data["two"], data["single"], data["polar"]
     tau = two["tau"].values
     t_touch = touch_time(two)
@@ -467,7 +507,20 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         pattern_mirror_mismatch_cells=int(np.sum(np.nan_to_num(code, nan=-1) != np.nan_to_num(code[:, ::-1, :], nan=-1))),
         model_reasons=two.attrs.get("model_reasons", ""), wall_time_s=float(two.attrs["wall_time_s"]),
     )
-    data = xr.Dataset(
+    series = dict(r_out=r_out, r_in=r_in, r_one=r_one, rb_pol=rb_pol, code=code, zz=zz, wr=wr, drift=drift,
+                  mirror=mirror)
+    return summary, series
+
+
+def _dataset(data, series, summary):
+    """``merge.nc``: the two colonies' fields and the radii and bookkeeping series."""
+    import xarray as xr
+
+    two, polar = data["two"], data["polar"]
+    tau = two["tau"].values
+    r_out, r_in, r_one, rb_pol, code, zz, wr, drift, mirror = (series[k] for k in (
+        "r_out", "r_in", "r_one", "rb_pol", "code", "zz", "wr", "drift", "mirror"))
+    return xr.Dataset(
         {"phase": (("tau", "x", "y"), two["phase"].values), "c": (("tau", "x", "y"), two["c"].values),
          "sigma_1": (("tau", "x", "y"), two["sigma_1"].values), "sigma_2": (("tau", "x", "y"), two["sigma_2"].values),
          "wrinkle_pattern": (("tau", "x", "y"), code,
@@ -489,7 +542,11 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         coords={"tau": tau, "x": two["x"].values, "y": two["y"].values},
         attrs={"units": "dimensionless (chemomech.Scales: R_b0 = 2 mm, tau_0 = 10 h, G_b = 1 kPa)",
                "centres": np.ravel(CENTRES), **{k: v for k, v in summary.items() if isinstance(v, (int, float, str))}})
-    write_atomic(data, out_dir / f"{NAME}.nc")
+
+
+def _print_summary(summary, st, png):
+    """`make`'s printed lines."""
+    eps, t_touch, t_end = summary["eps"], summary["touch_tau"], summary["tau_end"]
     print(f"{NAME}: two inocula of radius 1 at x = -1.5, +1.5 (the paper has no such scene); "
           f"dx = {st['dx']:g}, eps = {eps:.3g}")
     print(f"  model: {summary['model_reasons']}")
@@ -515,4 +572,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     print(f"  mass drift max {summary['max_mass_drift']:.2e}; mirror defect of phi max "
           f"{summary['max_mirror_defect_phase']:.1e}")
     print(f"  wrote {png}")
-    return summary
