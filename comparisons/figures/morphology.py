@@ -248,23 +248,36 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chemomech import Scales
     from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    s = Scales()
     data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
     fig = draw(data)
     # quick: one-line titles; the right margin holds (B)'s colour bar labels
     save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(top=0.45, right=0.9))
     plt.close(fig)
-    g, an = data["map"], data["analysis"].attrs
-    xis, scs = g.xi.values, g.sigma_c.values
-    m = {k: g[k].values for k in g.data_vars}
-    jumps, ref_check, scene_cells = json.loads(an["jumps"]), json.loads(an["refinement"]), json.loads(an["scenes"])
-    num, fine_num, rxi = json.loads(an["numerics"]), json.loads(an["refined_numerics"]), np.array(json.loads(an["refined_xi"]))
+    _write_tables(out_dir, data)
+    summary, rim_ranges = _summary(data)
+    _print_summary(data, summary, rim_ranges, quick)
+    return summary
 
+
+def _unpack(data):
+    """The map's arrays and the analysis' JSON attributes."""
+    g, an = data["map"], data["analysis"].attrs
+    m = {k: g[k].values for k in g.data_vars}
+    return (g.xi.values, g.sigma_c.values, m, json.loads(an["jumps"]), json.loads(an["refinement"]),
+            json.loads(an["scenes"]), json.loads(an["numerics"]), json.loads(an["refined_numerics"]),
+            np.array(json.loads(an["refined_xi"])))
+
+
+def _write_tables(out_dir, data):
+    """``morphology.csv`` (every cell) and ``morphology-refinement.csv``."""
+    from chemomech import Scales
+
+    s = Scales()
+    xis, scs, m, jumps, ref_check, scene_cells, num, fine_num, rxi = _unpack(data)
     with open(out_dir / f"{NAME}.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["xi", "sigma_c", "onset_tau", "onset_h", "r_over_rb", "place", "first_pattern", "category"])
@@ -288,6 +301,10 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                         f"{fl['refined_r_over_rb']:.4f}; beside a boundary: {fl['beside_boundary']})",
                         json.dumps(num), json.dumps(fine_num)])
 
+
+def _summary(data):
+    """The numbers `make` returns, and the rim-first sigma_c ranges per xi."""
+    xis, scs, m, jumps, ref_check, scene_cells, num, fine_num, rxi = _unpack(data)
     rim_ranges = {}
     for i, xi in enumerate(xis):
         rim = m["rim"][i]
@@ -309,6 +326,15 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                "has_rim_first": bool(m["rim"].any()), "has_centre_first": bool((~m["rim"] & np.isfinite(m["tau"])).any()),
                "numerics": num, "refinement": dict(ref_check, numerics=fine_num, xi=rxi.tolist())}
 
+    return summary, rim_ranges
+
+
+def _print_summary(data, summary, rim_ranges, quick):
+    """`make`'s printed lines."""
+    from chemomech import Scales
+
+    s = Scales()
+    xis, scs, m, jumps, ref_check, scene_cells, num, fine_num, rxi = _unpack(data)
     print(f"{NAME}: first wrinkles over xi = {xis[0]:g}..{xis[-1]:g} ({len(xis)} flat runs), "
           f"sigma_c = {scs[0]:g}..{scs[-1]:g}" + (" [quick]" if quick else ""))
     print("  rim-first (r/r_b >= 1/2) sigma_c ranges per xi:")
@@ -338,4 +364,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     for fl in rc["flips"]:
         print(f"      xi = {fl['xi']:.3g}, sigma_c = {fl['sigma_c']:.3g}: {fl['category']} -> {fl['refined']} "
               f"(r/r_b {fl['r_over_rb']:.3f} -> {fl['refined_r_over_rb']:.3f})")
-    return summary
