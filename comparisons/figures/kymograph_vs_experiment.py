@@ -305,23 +305,34 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import xarray as xr
 
-    from chemomech import Scales
-    from chemomech.results import write_atomic
     from comparisons.figures._quick import save
-    from comparisons.wrinkles import pattern_bounds, place_name
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    s = Scales()
     data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
     fig = draw(data)
     # quick: the text panel's lines run on to its right, into a wider right margin
     save(fig, out_dir / f"{NAME}.png", dpi=72 if quick else 110, quick=quick, margins=dict(right=1.0))
     plt.close(fig)
     sc07, sc04, fit, ratio, power, need, dat, rows = _numbers(data)
-    tabs = {a: {k: data[f"data_{a}"][k].values for k in data[f"data_{a}"].data_vars} for a in AGARS}
+    _write_data(out_dir, data, rows, sc07, sc04, quick)
+    misses = _misses(rows)
+    edge = _edges(data, misses)
+    _print_summary(rows, dat, fit, sc07, sc04, ratio, power, need, edge, misses, quick)
+    return {"sigma_c_07": sc07, "sigma_c_04": sc04, "friction_07": XI_07, "friction_04": XI_04,
+            "shortcut_sigma_c": fit["shortcut"], "fit": fit, "table": rows, "data": dat, "not_reproduced": misses,
+            "leading_angle_friction_04": XI_07 * ratio, "needed_sigma_c_04": need,
+            "edge_mm": {f"{a}/{h:g}h": v for (a, h), v in edge.items()}}
+
+
+def _write_data(out_dir, data, rows, sc07, sc04, quick):
+    """The table (``.csv``) and the model curves (``.nc``)."""
+    import xarray as xr
+
+    from chemomech.results import write_atomic
+    from comparisons.wrinkles import pattern_bounds
+
     model = {(a, c): data[f"{a}_{c}"] for a in AGARS for c in ("script", "si")}
     curves = {}
     for a in AGARS:
@@ -340,7 +351,11 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                     sigma_c_07=sc07, sigma_c_04=sc04, friction_07=XI_07, friction_04=XI_04, quick=int(quick))
     write_atomic(nc, out_dir / f"{NAME}.nc")
 
-    misses, edge = [], {}
+
+def _misses(rows) -> list:
+    """What the model does not reproduce in the table (the script closure's rows): onsets beyond 2 h,
+    the place, the first pattern."""
+    misses = []
     for r in rows:
         if r["closure"] != "script":
             continue
@@ -357,6 +372,32 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
             if abs(r["model_zigzag_h"] - dz) > 2.0:
                 misses.append(f"{r['agar']} %: zigzag from {r['model_zigzag_h']:.1f} h, data {dz:.2f} h "
                               f"(data: {dz - r['data_first_h']:.1f} h after the stripes)")
+    return misses
+
+
+def _edges(data, misses) -> dict:
+    """Edge r_b (mm) model / data at 30 and 60 h; a difference beyond 10 % joins ``misses``."""
+    from chemomech import Scales
+
+    s = Scales()
+    tabs = {a: {k: data[f"data_{a}"][k].values for k in data[f"data_{a}"].data_vars} for a in AGARS}
+    model = {a: data[f"{a}_script"] for a in AGARS}
+    edge = {}
+    for a in AGARS:
+        ds, tab = model[a], tabs[a]
+        for h in (30.0, 60.0):
+            rm = float(s.to_mm(np.interp(s.from_h(h), ds.tau.values, ds.r_b.values)))
+            rd = float(np.interp(h, tab["t_h"], tab["biofilm_radius_mm"]))
+            edge[(a, h)] = (rm, rd)
+            if abs(rm / rd - 1) > 0.1:
+                misses.append(f"{a} %: edge at {h:g} h {rm:.1f} mm, data {rd:.1f} mm")
+    return edge
+
+
+def _print_summary(rows, dat, fit, sc07, sc04, ratio, power, need, edge, misses, quick):
+    """`make`'s printed lines."""
+    from comparisons.wrinkles import place_name
+
     print(f"{NAME}: model (closure: authors' script) against kymograph_agar0.7.csv and kymograph_agar0.4.csv"
           + (" [quick]" if quick else ""))
     print(f"  data 0.7 %: first radial pattern {dat['0.7']['radial']['t_h']:.2f} h, first zigzag "
@@ -373,14 +414,6 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         print(f"  {r['agar']:4s} {r['closure']:6s}  {r['model_first_h']:6.2f} / {r['data_first_h']:6.2f}, "
               f"{r['model_first_r_over_rb']:.2f} ({r['model_first_place']}, {r['model_first_pattern']}) / "
               f"{r['data_first_r_over_rb']:.2f} ({r['data_first_place']})  |  {r['model_zigzag_h']:6.2f} / {r['data_zigzag_h']}")
-    for a in AGARS:
-        ds, tab = model[(a, "script")], tabs[a]
-        for h in (30.0, 60.0):
-            rm = float(s.to_mm(np.interp(s.from_h(h), ds.tau.values, ds.r_b.values)))
-            rd = float(np.interp(h, tab["t_h"], tab["biofilm_radius_mm"]))
-            edge[(a, h)] = (rm, rd)
-            if abs(rm / rd - 1) > 0.1:
-                misses.append(f"{a} %: edge at {h:g} h {rm:.1f} mm, data {rd:.1f} mm")
     print("  edge r_b (mm) model / data: " + ", ".join(f"{a} % {h:g} h {v[0]:.2f} / {v[1]:.2f}"
                                                        for (a, h), v in edge.items()))
     print("  not reproduced: " + ("; ".join(misses) if misses else "nothing beyond 2 h, 10 % or the place"))
@@ -389,7 +422,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
           f"at r/r_b = {need['r_over_rb']:.2f} ({place_name(need['r_over_rb'])}): "
           f"{need['sigma_c'] / sc04:.1f} times the xi^(2/3)-scaled value")
     print("  (the model has no inoculation core; the 0.4 % 'zigzag' column is the disordered core present from 0 h)")
-    return {"sigma_c_07": sc07, "sigma_c_04": sc04, "friction_07": XI_07, "friction_04": XI_04,
-            "shortcut_sigma_c": fit["shortcut"], "fit": fit, "table": rows, "data": dat, "not_reproduced": misses,
-            "leading_angle_friction_04": XI_07 * ratio, "needed_sigma_c_04": need,
-            "edge_mm": {f"{a}/{h:g}h": v for (a, h), v in edge.items()}}
