@@ -224,16 +224,12 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import xarray as xr
 
-    from chemomech import Scales
     from chemomech.results import write_atomic
     from comparisons.figures._quick import save
-    from comparisons.wrinkles import kymograph, pattern_bounds
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    s = Scales()
     data = compute(out_dir, quick=quick, progress=progress, scheduler=opts.get("scheduler"))
     fig = draw(data)
     # the right margin holds the colour key
@@ -241,6 +237,25 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     plt.close(fig)
     sd, numbers, ref_list, worst, num = _meta(data)
     ref = {tuple(k[:3]): k[3] for k in ref_list}
+    write_atomic(_dataset(data, sd, num, worst, quick), out_dir / f"{NAME}.nc")
+    _print_summary(sd, numbers, ref, worst, num, quick)
+    order = list(ORDER)
+    numbers["scenes"] = {n: dict(friction=sd[n]["friction"], critical_stress=sd[n]["critical_stress"],
+                                 uptake_rate=sd[n]["uptake_rate"], how=sd[n]["how"]) for n in order}
+    for n in order:                                  # each panel's numbers carry its (xi, sigma_c) too
+        numbers[n].update(numbers["scenes"][n])
+    numbers["refinement_worst"] = worst
+    return numbers
+
+
+def _dataset(data, sd, num, worst, quick):
+    """``fig4.nc``: the kymographs binned on one radial grid, the radii and pattern boundaries."""
+    import xarray as xr
+
+    from chemomech import Scales
+    from comparisons.wrinkles import kymograph, pattern_bounds
+
+    s = Scales()
     sets = {n: {k: data[f"{n}_{k}"] for k in ("flat", *CLOSURES)} for n in ORDER}
     r_max = max(float(s.to_mm(sets[n][c].r_b.max())) for n in ORDER for c in CLOSURES)
     r_edges = np.linspace(0.0, 1.02 * r_max, R_BINS + 1)
@@ -273,8 +288,16 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
                         quick=int(quick), closures="script: the authors' published script; si: SI-derived",
                         how_chosen="; ".join(f"{n}: {sd[n]['how']}" for n in order),
                         numerics=str(num), refinement_worst_boundary_r_over_rb=worst)
-    write_atomic(ds_out, out_dir / f"{NAME}.nc")
+    return ds_out
 
+
+
+def _print_summary(sd, numbers, ref, worst, num, quick):
+    """`make`'s printed lines."""
+    from chemomech import Scales
+
+    s = Scales()
+    order = list(ORDER)
     print(f"{NAME}: main Fig. 4C-D as the paper's text reads, tau 0-6 (0-60 h), {num['nodes']} nodes, "
           f"rtol {num['rtol']:g}" + (" [quick]" if quick else ""))
     for name in order:
@@ -303,9 +326,3 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
         print(f"    {name:6s} {c:6s} {which:5s}: boundaries {d['boundaries']:.2g}, r_b {d['r_b']:.2g}, "
               f"onset {d['onset_tau']:.2g}, presence {d['presence']}")
     print(f"  worst boundary change {worst:.3g} r_b (target <= 0.01)")
-    numbers["scenes"] = {n: dict(friction=sd[n]["friction"], critical_stress=sd[n]["critical_stress"],
-                                 uptake_rate=sd[n]["uptake_rate"], how=sd[n]["how"]) for n in order}
-    for n in order:                                  # each panel's numbers carry its (xi, sigma_c) too
-        numbers[n].update(numbers["scenes"][n])
-    numbers["refinement_worst"] = worst
-    return numbers
