@@ -133,7 +133,7 @@ def write_markdown(rows, *, quick=False, wall=None) -> str:
              f"({'coarse settings, for tests' if quick else 'the figures at their full settings'}); "
              + (f"{wall:.0f} s of wall time for this run (cached runs are not recomputed). " if wall is not None else "")
              + "Each verdict is computed from the numbers in its row by the criterion written beside them "
-             "(`comparisons/claims.py`, one function per claim); the figures are in this folder.", "",
+             "(`comparisons/claims/`, one function per claim); the figures are in this folder.", "",
              "Verdicts: " + ", ".join(f"{count.get(v, 0)} {v}" for v in VERDICTS) + f" ({len(rows)} claims).", "",
              "| # | Claim (the paper's words) | Where | Model's numbers | Criterion | Verdict | Figure |",
              "|---|---|---|---|---|---|---|"]

@@ -17,7 +17,7 @@ def _fake(monkeypatch, summaries):
         assert name in summaries, f"unexpected figure {name}"
         return summaries[name]
 
-    monkeypatch.setattr(claims, "figure_summary", fake)
+    monkeypatch.setattr(claims._base, "figure_summary", fake)  # where every claim looks it up
 
 
 def test_claim_table_is_complete():
@@ -78,9 +78,9 @@ def test_thin_agar_verdicts(monkeypatch, tmp_path):
 
 
 def test_switch_claim_without_and_with_the_switch_figure(monkeypatch, tmp_path):
-    monkeypatch.setattr(claims, "_figure_exists", lambda name: False)
+    monkeypatch.setattr(claims._base, "_figure_exists", lambda name: False)
     assert claims.morphology_switch(Context(tmp_path)).verdict == NOT_ADDRESSED + " (switch figure missing)"
-    monkeypatch.setattr(claims, "_figure_exists", lambda name: True)
+    monkeypatch.setattr(claims._base, "_figure_exists", lambda name: True)
     for given, word in (("partly: only for k in 1.1-1.2", PARTLY), (("contradicted", "no pair"), CONTRADICTED),
                         ({"verdict": "reproduced", "reason": "a window"}, REPRODUCED)):
         _fake(monkeypatch, {"switch": {"verdict": given, "window": {"script": [1.1, 1.2]}, "literal": {}}})
