@@ -268,23 +268,31 @@ def draw(data, fig=None):
     recipe's onsets against the data's; C: the chosen pair's kymographs (one A~ scale), from `compute`'s Datasets."""
     import json
 
-    from matplotlib.ticker import NullFormatter
-
-    from chemomech import Scales
     from comparisons import style
-    from comparisons.figures._wrinkle_plot import draw_kymograph, shared_amax
-    from comparisons.wrinkles import EDGE_FROM, RIM_FROM, run_onset
+    from comparisons.figures._wrinkle_plot import shared_amax
 
-    s = Scales()
     P = json.loads(data["panels"].attrs["json"])
     quick = bool(P["quick"])
-    fr, r_, pair, verdict = P["frictions"], P["ratios"], P["pair"], P["verdict"]
-    widest = {(f, x, c): (tuple(w) if w else w) for f, x, c, w in P["widest"]}
-    data_ = P["data"]
-    if pair is not None:
-        amax = shared_amax([data[f"kym_{c}_{side}"] for c in ("script", "si") for side in ("soft", "hard")])
+    fr, pair, verdict = P["frictions"], P["pair"], P["verdict"]
+    amax = None if pair is None else shared_amax([data[f"kym_{c}_{side}"] for c in ("script", "si")
+                                                  for side in ("soft", "hard")])
     fig, axes = style.figure(fig, 2, 4, figsize=(24, 12.5), quick=quick)
-    mp = data["map"]
+    _draw_maps(fig, axes, data["map"], fr)
+    _draw_windows(axes[0, 2], P)
+    _draw_recipe(axes[0, 3], P)
+    _draw_pair(axes, data, pair, amax, quick)
+    fig.suptitle(f"Morphology switch: soft agar rim-first, stiff centre-first? Verdict: {verdict[0]}"
+                 + ("   [quick]" if quick else ""), fontsize=12)
+    return fig
+
+
+def _draw_maps(fig, axes, mp, fr):
+    """Panels A (one per friction family): the place of the first wrinkles over (xi, k)."""
+    from matplotlib.ticker import NullFormatter
+
+    from comparisons import style
+    from comparisons.wrinkles import EDGE_FROM, RIM_FROM
+
     ks = mp.k.values
     for j, fam in enumerate(("paper", "fit")):
         ax = axes[0, j]
@@ -309,7 +317,15 @@ def draw(data, fig=None):
         ax.xaxis.set_minor_formatter(NullFormatter())
         fig.colorbar(im, ax=ax, label=r"$r / r_\mathrm{b}$ of the first wrinkles")
 
-    ax = axes[0, 2]
+
+def _draw_windows(ax, P):
+    """Panel A': the k windows against the friction ratio."""
+    from matplotlib.ticker import NullFormatter
+
+    from comparisons import style
+
+    fr, r_ = P["frictions"], P["ratios"]
+    widest = {(f, x, c): (tuple(w) if w else w) for f, x, c, w in P["widest"]}
     for fam, col, dx in (("paper", "C0", 0.97), ("fit", "C1", 1.03)):
         for xi_s in fr[fam]["soft_sweep"]:
             r = xi_s / fr[fam]["hard"] * dx
@@ -331,12 +347,19 @@ def draw(data, fig=None):
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xticks([0.03, 0.05, 0.1, 0.2, 0.5, 1.0], ["0.03", "0.05", "0.1", "0.2", "0.5", "1"])
 
-    ax = axes[0, 3]
+
+def _draw_recipe(ax, P):
+    """Panel B: the recipe's onsets (filled) and each agar's own onset (hollow) against the data's."""
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.wrinkles import EDGE_FROM, RIM_FROM
+
+    s = Scales()
+    data_ = P["data"]
     for a, mk in (("0.4", "*"), ("0.7", "*")):
         ax.plot(data_[a]["r_over_rb"], data_[a]["t_h"], marker=mk, ms=16, color="k" if a == "0.7" else "0.5", ls="none",
                 label=f"data {a} % agar")
     for fam, col in (("paper", "C0"), ("fit", "C1")):
-        xi_s = fr[fam]["soft"]
         L = P["literal"][fam]
         W = P["would"][fam]
         for side, mk in (("soft", "o"), ("hard", "s")):
@@ -355,6 +378,15 @@ def draw(data, fig=None):
     style.panel_letter(ax, "B")
     ax.legend(fontsize=6.5, loc="upper left", ncol=1)
 
+
+def _draw_pair(axes, data, pair, amax, quick):
+    """Row C: the chosen pair's kymographs, both closures (one A~ scale), or why there are none."""
+    from chemomech import Scales
+    from comparisons import style
+    from comparisons.figures._wrinkle_plot import draw_kymograph
+    from comparisons.wrinkles import run_onset
+
+    s = Scales()
     if pair is not None:
         kym = {c: {side: data[f"kym_{c}_{side}"] for side in ("soft", "hard")} for c in ("script", "si")}
         sc = pair["sc"]
@@ -372,10 +404,6 @@ def draw(data, fig=None):
         for j in range(4):
             axes[1, j].set_axis_off()
         axes[1, 0].text(0, 0.5, "no estimated friction pair has a window: Fig. 4C-D not redrawn", fontsize=12)
-    fig.suptitle(f"Morphology switch: soft agar rim-first, stiff centre-first? Verdict: {verdict[0]}"
-                 + ("   [quick]" if quick else ""), fontsize=12)
-    return fig
-
 
 
 def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -> dict:
