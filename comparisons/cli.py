@@ -48,7 +48,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 #: solver name -> module of `comparisons.commands`
-SOLVERS = {name: f"comparisons.commands.{name}" for name in ("lagrangian", "eulerian", "nutrient3d")}
+SOLVERS = {name: f"comparisons.commands.{name}" for name in ("lagrangian", "eulerian", "nutrient3d", "coupled")}
 
 
 class _Parser(argparse.ArgumentParser):

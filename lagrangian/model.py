@@ -152,6 +152,10 @@ class ForceBalanceModel:
         self.n = n
         self._ab_shape = (2 * self.kl + self.ku + 1, n)
         self.held = np.array([0, self.n - 1])  # unknowns fixed by Dirichlet data
+        #: None: the reduced 2D nutrient (the c unknowns). Else an external nutrient, a frozen surface
+        #: concentration c_s(r) with ``source(r)`` and ``source.slope(r)`` (`chemomech.coupling.SurfaceField`):
+        #: growth k_g(c_s(r_i)) at each node's current position, and the c unknowns are idle (rate 0).
+        self.source = None
 
     def initial_state(self):
         y = np.zeros(self.n)
@@ -361,6 +365,10 @@ class ForceBalanceModel:
         v, _ = self.velocity(r, lam, Frr, Ftt, lm)
         f = np.empty(self.n)
         f[0::3] = v
+        if self.source is not None:   # the external nutrient at the current positions
+            f[1::3] = self.law.rate(self.source(r)) * lam
+            f[2::3] = 0.0
+            return f
         f[1::3] = self.law.rate(c) * lam
         f[2::3] = self._nutrient_rate(c, lam, v, r, Frr, Ftt)
         return f
@@ -430,6 +438,15 @@ class ForceBalanceModel:
         cols = 3 * idx[:, None] + offs[None, :]
         ok = (cols >= 0) & (cols < self.n)
         self._add(ab, rows[ok], cols[ok], Jv[ok])
+        if self.source is not None:   # growth k_g(c_s(r_i)) lambda_i; the idle c rows stay 0
+            cs = self.source(r)
+            self._add(ab, 3 * idx + 1, 3 * idx + 1, self.law.rate(cs))
+            self._add(ab, 3 * idx + 1, 3 * idx, self.law.rate_derivative(cs) * self.source.slope(r) * lam)
+            ab = ab.array()
+            row = 0
+            cols = np.arange(max(0, row - self.ku), min(self.n, row + self.kl + 1))
+            ab[self.kl + self.ku + row - cols, cols] = 0.0
+            return ab
         # growth
         self._add(ab, 3 * idx + 1, 3 * idx + 1, self.law.rate(c))
         self._add(ab, 3 * idx + 1, 3 * idx + 2, self.law.rate_derivative(c) * lam)

@@ -238,55 +238,12 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
     store(0, y0)
     saved[0] = 1
     reached = [0.0]
-    stepwise = getattr(model, "has_step_state", False)   # previous-step regime, plastic history
-    stop_growth = params.growth_until < tau_end
-    rezoned = []                   # tau of each rezone
+    rezone = check_flag("rezone", rezone)
+    hooks = StepHooks(model, params, law, tau_end, kinematic=kinematic, rezone=rezone, start_mesh=mesh)
+    stepwise, stop_growth, rezoned, rezone = hooks.stepwise, hooks.stop_growth, hooks.rezoned, hooks.rezone
     if stepwise:
         model.update_regime(y0)
-
-    # von Mises runs keep their material mesh: moving the plastic history onto new nodes put the
-    # peak hoop stress of SI Fig. S14's row C 20 % off at tau = 6 (6.1 against 5.10 converged on
-    # fixed meshes of 401 and 801 nodes); the resolution guard below still stops them
-    rezone = check_flag("rezone", rezone) and not kinematic and getattr(model, "history", None) is None
-    jump_after = [0.0]
-
-    def _log_jump(y):
-        return float(np.max(np.abs(np.diff(np.log(y[1::3])))))
-
-    def after_step(t, y):
-        changed = model.after_step(y) if stepwise else False
-        if stop_growth and t >= params.growth_until - 1e-9 * tau_end and model.law.gain > 0:
-            model.law = params.growth_law_at(params.growth_until, law)   # k_g = 0 from here on
-            changed = True
-        if rezone and (coarsening(y[0::3], mesh.nodes) > COARSENING
-                       or _log_jump(y) > max(LOG_JUMP, 1.5 * jump_after[0])):
-            target = layout(y[0::3], mesh.nodes, y[1::3])
-            y[:] = model.remesh(y, target)
-            jump_after[0] = _log_jump(y)   # too few nodes to meet LOG_JUMP: do not rezone every step
-            rezoned.append(float(t))
-            check_growth(t, y)
-            return RESTART
-        check_growth(t, y)
-        return changed
-
-    k_max = law.max_rate
-    lam_of = (lambda y: y[0::2]) if kinematic else (lambda y: y[1::3])
-
-    def check_growth(t, y):
-        """Stop a run whose growth its growth law cannot produce, or whose mesh no longer resolves it."""
-        lam = lam_of(y)
-        top, bound = float(np.max(lam)), math.exp(k_max * t)
-        if top > GROWTH_SLACK * bound:
-            i = int(np.argmax(lam))
-            raise ConvergenceError(f"growth beyond what the growth law allows: lambda_g = {top:.6g} at R0 = "
-                                   f"{model.mesh.nodes[i]:.6g}, above e^(k_max tau) = {bound:.6g}", tau=t)
-        jump = lam[1:] / lam[:-1]
-        e = int(np.argmax(jump))
-        if jump[e] > MAX_GROWTH_JUMP:
-            raise ConvergenceError(
-                f"the mesh no longer resolves the growth: lambda_g changes by a factor {jump[e]:.3g} across "
-                f"the element R0 in [{model.mesh.nodes[e]:.6g}, {model.mesh.nodes[e + 1]:.6g}]; "
-                "refine the mesh (nodes, grading)", tau=t)
+    after_step = hooks
 
     stops = times[1:]
     if stop_growth and not np.any(np.abs(stops - params.growth_until) <= 1e-9 * tau_end):
@@ -310,6 +267,67 @@ def solve(params: ModelParameters = ModelParameters(), *, tau_end=5.0, save_ever
                        fixed_step=fixed_step, wrinkle_regime=wrinkle_regime, defaults_row=row, rezone=bool(rezone),
                        rezoned_at=np.array(rezoned), rezone_coarsening=COARSENING))
     return res.to_dataset() if dataset else res
+
+
+class StepHooks:
+    """What a run does after each accepted step (`TRBDF2.integrate`'s ``after_step``), for `solve` and
+    `lagrangian.stepper.BiofilmStepper`: refresh the frozen step state (previous-step regime flags,
+    von Mises history), switch growth off at ``params.growth_until``, rezone the mesh when the rim
+    outgrows it (returns `RESTART`) and stop a run whose growth its law cannot produce or whose mesh no
+    longer resolves it (`GROWTH_SLACK`, `MAX_GROWTH_JUMP`). ``rezoned`` lists the tau of each rezone.
+    """
+
+    def __init__(self, model, params, law, tau_end, *, kinematic, rezone, start_mesh):
+        self.model, self.params, self.law, self.tau_end = model, params, law, tau_end
+        self.stepwise = getattr(model, "has_step_state", False)   # previous-step regime, plastic history
+        self.stop_growth = params.growth_until < tau_end
+        self.rezoned = []                   # tau of each rezone
+        # von Mises runs keep their material mesh: moving the plastic history onto new nodes put the
+        # peak hoop stress of SI Fig. S14's row C 20 % off at tau = 6 (6.1 against 5.10 converged on
+        # fixed meshes of 401 and 801 nodes); the resolution guard below still stops them
+        self.rezone = rezone and not kinematic and getattr(model, "history", None) is None
+        self.mesh = start_mesh
+        self.jump_after = 0.0
+        self.k_max = law.max_rate
+        self.lam_of = (lambda y: y[0::2]) if kinematic else (lambda y: y[1::3])
+
+    @staticmethod
+    def _log_jump(y):
+        return float(np.max(np.abs(np.diff(np.log(y[1::3])))))
+
+    def __call__(self, t, y):
+        model, params = self.model, self.params
+        changed = model.after_step(y) if self.stepwise else False
+        if self.stop_growth and t >= params.growth_until - 1e-9 * self.tau_end and model.law.gain > 0:
+            model.law = params.growth_law_at(params.growth_until, self.law)   # k_g = 0 from here on
+            changed = True
+        if self.rezone and (coarsening(y[0::3], self.mesh.nodes) > COARSENING
+                            or self._log_jump(y) > max(LOG_JUMP, 1.5 * self.jump_after)):
+            target = layout(y[0::3], self.mesh.nodes, y[1::3])
+            y[:] = model.remesh(y, target)
+            self.jump_after = self._log_jump(y)   # too few nodes to meet LOG_JUMP: do not rezone every step
+            self.rezoned.append(float(t))
+            self.check_growth(t, y)
+            return RESTART
+        self.check_growth(t, y)
+        return changed
+
+    def check_growth(self, t, y):
+        """Stop a run whose growth its growth law cannot produce, or whose mesh no longer resolves it."""
+        model = self.model
+        lam = self.lam_of(y)
+        top, bound = float(np.max(lam)), math.exp(self.k_max * t)
+        if top > GROWTH_SLACK * bound:
+            i = int(np.argmax(lam))
+            raise ConvergenceError(f"growth beyond what the growth law allows: lambda_g = {top:.6g} at R0 = "
+                                   f"{model.mesh.nodes[i]:.6g}, above e^(k_max tau) = {bound:.6g}", tau=t)
+        jump = lam[1:] / lam[:-1]
+        e = int(np.argmax(jump))
+        if jump[e] > MAX_GROWTH_JUMP:
+            raise ConvergenceError(
+                f"the mesh no longer resolves the growth: lambda_g changes by a factor {jump[e]:.3g} across "
+                f"the element R0 in [{model.mesh.nodes[e]:.6g}, {model.mesh.nodes[e + 1]:.6g}]; "
+                "refine the mesh (nodes, grading)", tau=t)
 
 
 def _result(times, mesh, data, params, law, wall, stats, settings):

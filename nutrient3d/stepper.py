@@ -45,12 +45,13 @@ from __future__ import annotations
 import logging
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from chemomech import ConvergenceError, Interrupted, ParameterError, monod, monod_derivative
 
-__all__ = ["surface_elimination", "NutrientStepper", "bdf2_coefficients", "error_constants"]
+__all__ = ["surface_elimination", "NutrientStepper", "StepperState", "bdf2_coefficients", "error_constants"]
 
 log = logging.getLogger(__name__)
 
@@ -67,10 +68,11 @@ def surface_elimination(c_cell, distance, diffusivity, uptake, half_rate):
     K, J = half_rate, uptake
     s = cp.copy()
     elim = d > 0
+    Je = J[elim] if np.ndim(J) else J   # J per element (a prescribed footprint's density) or one value
     if np.any(elim):
         a = diffusivity / d[elim]
         c = cp[elim]
-        b = a * K - a * c + J          # a s^2 + b s - a K c = 0
+        b = a * K - a * c + Je         # a s^2 + b s - a K c = 0
         q = a * K * c
         disc = np.sqrt(b * b + 4 * a * q)
         s[elim] = np.where(b > 0, 2 * q / np.maximum(b + disc, 1e-300), (disc - b) / (2 * a))
@@ -167,6 +169,8 @@ class NutrientStepper:
         self.dt0, self.dt_max, self.max_sweeps = dt0, dt_max, max_sweeps
         self.r_stop = r_stop
         self.guard = guard
+        #: None: the kinematic biofilm (r_b by its ODE); else the prescribed uptake weights (`advance`)
+        self.footprint = None
         mesh = geometry.mesh
         self.var = fp.CellVariable(mesh=mesh, value=1.0)
         self.lhs = fp.CellVariable(mesh=mesh, value=0.0)
@@ -263,8 +267,12 @@ class NutrientStepper:
     def surface(self, c, r_b):
         """(w, c_s, G, G') of every uptake element for cell values c and radius r_b."""
         g = self.g
-        w = np.clip(g.covered(r_b), 0.0, 1.0)
-        s, G, dG = surface_elimination(c[g.cells], g.distance, self.D, self.J, self.K)
+        if self.footprint is None:
+            w, J = np.clip(g.covered(r_b), 0.0, 1.0), self.J
+        else:   # a prescribed footprint: covered fraction and the biofilm's density 1/J_e per face
+            w, density = self.footprint
+            J = self.J * density
+        s, G, dG = surface_elimination(c[g.cells], g.distance, self.D, J, self.K)
         return w, s, G, dG
 
     def radius_rate(self, c, r_b):
@@ -300,7 +308,10 @@ class NutrientStepper:
             self.stats["sweeps"] += 1
             if not np.all(np.isfinite(c_new)):
                 return None
-            r_new = (r_hist + h * self.radius_rate(c_new, r_it)) / a0
+            if self.footprint is None:
+                r_new = (r_hist + h * self.radius_rate(c_new, r_it)) / a0
+            else:   # a prescribed footprint: r_b is the biofilm's, not an unknown
+                r_new = r_it
             change = max(np.max(np.abs(c_new - c_it)), abs(r_new - r_it))
             rate = g.measure * float(np.sum(U + dU * (c_new - c_it)[g.cells]))
             c_it, r_it = c_new, r_new
@@ -324,14 +335,14 @@ class NutrientStepper:
 
     def _run(self, tau_end, save_times, *, progress=False, wall_limit=None):
         save_times = np.asarray(save_times, float)
-        c0 = np.ones(self.ncell)
-        M0 = self.total(c0)
-        hist = [(0.0, c0, 1.0, 0.0)]           # (tau, c, r_b, cumulative uptake)
+        state = self.initial_state()
+        M0 = state.initial_total
         out = {"tau": [], "c": [], "r_b": [], "uptake_total": []}
         k_save = 0
 
         def emit_until(t_hi):
             nonlocal k_save
+            hist = state.hist
             while k_save < len(save_times) and save_times[k_save] <= t_hi + 1e-12:
                 ts = save_times[k_save]
                 last = hist[-1]
@@ -343,18 +354,64 @@ class NutrientStepper:
                 out["uptake_total"].append(float(last[3]))
                 k_save += 1
 
+        def next_stop():
+            return save_times[k_save] if k_save < len(save_times) else tau_end
+
         emit_until(0.0)
-        h, h_prev = self.dt0, None
         t0 = time.perf_counter()
         from chemomech.progress import progress_bar
 
         bar = progress_bar(float(tau_end), f"nutrient3d {self.g.kind}", progress)
-        t = 0.0
+        self._march(state, tau_end, next_stop, emit_until, bar, wall_limit, t0)
+        if bar is not None:
+            bar.close()
+        emit_until(tau_end + 1e-9)
+        res = {k: np.asarray(v) for k, v in out.items()}
+        res["nutrient_total"] = np.array([self.total(c) for c in res["c"]])
+        res["initial_total"] = M0
+        res["stats"] = {k: v for k, v in self.stats.items()}
+        res["wall_s"] = time.perf_counter() - t0
+        return res
+
+    # -- macro steps under a prescribed footprint (the coupled biofilm, comparisons.coupled) ---------
+    def initial_state(self):
+        """The state at tau = 0 (c = 1, r_b = 1), for `advance`: a `StepperState`."""
+        c0 = np.ones(self.ncell)
+        return StepperState(hist=[(0.0, c0, 1.0, 0.0)], h=self.dt0, h_prev=None, initial_total=self.total(c0))
+
+    def advance(self, state, tau_to, weights, r_b):
+        """Advance ``state`` (a `StepperState`, changed in place) to ``tau_to`` under a prescribed footprint.
+
+        ``weights``: ``(w, density)`` of every uptake element, its covered fraction and the
+        biofilm's density 1/J_e over the covered part (`chemomech.coupling.Footprint.face_weights`),
+        frozen over the step: the face removes w A G with G the flux J_0 density phi(c_s), c_s
+        eliminated with that flux (module docstring). ``r_b``: the biofilm radius recorded at
+        the step's end (it no longer has its own ODE, and is left out of the error control). The BDF2
+        history and step size carry over from the previous call, so successive calls continue one run;
+        the cumulative uptake in ``state.hist[-1][3]`` keeps the conservation of `run`. Returns the
+        state.
+        """
+        self.footprint = (np.asarray(weights[0], float), np.asarray(weights[1], float))
+        hist = state.hist
+        last = hist[-1]
+        hist[-1] = (last[0], last[1], float(r_b), last[3])
+        try:
+            self._march(state, tau_to, lambda: tau_to, None, None, None, time.perf_counter())
+        except KeyboardInterrupt:
+            raise Interrupted(self.t_reached) from None
+        finally:
+            self.footprint = None
+        return state
+
+    def _march(self, state, tau_end, next_stop, emit_until, bar, wall_limit, t0):
+        """The BDF2 loop of `run` and `advance` from ``state`` to ``tau_end`` (state changed in place)."""
+        hist, h, h_prev, t = state.hist, state.h, state.h_prev, hist_time(state)
+        footprint = self.footprint is not None
         while t < tau_end * (1 - 1e-12):
             h = min(h, self.dt_max)
             # land exactly on the next save time (or tau_end) without a tiny step: take the
             # remainder if h reaches it, half of it if h covers more than half
-            t_next = save_times[k_save] if k_save < len(save_times) else tau_end
+            t_next = next_stop()
             t_next = min(t_next, tau_end)
             remaining = t_next - t
             landing = h >= remaining * (1 - 1e-9)
@@ -370,6 +427,8 @@ class NutrientStepper:
                 guess_r = float(_extrapolate(ts, [p[2] for p in hist[-3:]], t + h))
             else:
                 guess_c, guess_r = hist[-1][1], hist[-1][2]
+            if footprint:
+                guess_r = hist[-1][2]
             res = self._solve_step(h, h_prev, hist, (guess_c, guess_r))
             if res is None:
                 self.stats["rejected"] += 1
@@ -387,7 +446,7 @@ class NutrientStepper:
                 cc, cp = error_constants(h, h1, h2)
                 f = cc / (cp - cc)
                 ec = np.max(np.abs(f * (c_new - guess_c)) / (self.tol * np.maximum(np.abs(c_new), self.floor)))
-                er = abs(f * (r_new - guess_r)) / (self.tol * r_new)
+                er = 0.0 if footprint else abs(f * (r_new - guess_r)) / (self.tol * r_new)
                 E = max(ec, er)
                 if E > 1.0:
                     self.stats["rejected"] += 1
@@ -405,9 +464,10 @@ class NutrientStepper:
                 raise RimOutsideBand(r_new, t)
             hist.append((t, c_new, r_new, Q_new))
             self.t_reached = t
-            hist = hist[-4:]
+            del hist[:-4]
             self.stats["steps"] += 1
-            emit_until(t)
+            if emit_until is not None:
+                emit_until(t)
             if bar is not None:
                 bar.update(h)
             if wall_limit is not None and time.perf_counter() - t0 > wall_limit:
@@ -417,15 +477,34 @@ class NutrientStepper:
                 h = h * min(2.0, max(0.2, 0.9 * max(E, 1e-10) ** (-1 / 3)))
             else:
                 h = h  # keep the start-up steps equal until the estimator has three points
-        if bar is not None:
-            bar.close()
-        emit_until(tau_end + 1e-9)
-        res = {k: np.asarray(v) for k, v in out.items()}
-        res["nutrient_total"] = np.array([self.total(c) for c in res["c"]])
-        res["initial_total"] = M0
-        res["stats"] = {k: v for k, v in self.stats.items()}
-        res["wall_s"] = time.perf_counter() - t0
-        return res
+            state.h, state.h_prev = h, h_prev
+        state.h, state.h_prev = h, h_prev
+        return state
+
+
+def hist_time(state):
+    """The time reached by a `StepperState`."""
+    return state.hist[-1][0]
+
+
+@dataclass
+class StepperState:
+    """Where a `NutrientStepper` run stands: the last (at most four) steps ``(tau, c, r_b, cumulative
+    uptake)``, the next step size and the last one (None before the first step), and the agar's initial
+    nutrient. `copy` makes an independent state to retry a macro step from (the arrays are never
+    changed in place)."""
+
+    hist: list
+    h: float
+    h_prev: float | None
+    initial_total: float
+
+    def copy(self):
+        return StepperState(list(self.hist), self.h, self.h_prev, self.initial_total)
+
+    @property
+    def tau(self):
+        return self.hist[-1][0]
 
 
 class RimOutsideBand(ConvergenceError):
