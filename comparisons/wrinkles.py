@@ -91,7 +91,7 @@ def scene_runs(cache_dir, runs, *, quick=False, progress=False, tau_end=6.0, sch
     ``critical_stress = inf`` is the flat run (its closure is then irrelevant and recorded as
     'script'). Returns the datasets in order.
     """
-    from .studies import wrinkled_run
+    from .studies.runs import wrinkled_run
     from .sweep import run_sweep
 
     num = NUMERICS[bool(quick)]
@@ -149,7 +149,7 @@ def figure_run(*, friction, critical_stress, closure="script", uptake_rate=2.0, 
 def figure_flat_series(*, friction, uptake_rate=2.0, tau_end=6.0, save_every=0.01, nodes=201, rtol=1e-6,
                        grading=300.0):
     """The flat run of `figure_run` reduced to `comparisons.studies.onset_series` (a sweep task): a dict."""
-    from .studies import onset_series
+    from .studies.runs import onset_series
 
     ds = figure_run(friction=friction, critical_stress=math.inf, uptake_rate=uptake_rate, tau_end=tau_end,
                     save_every=save_every, nodes=nodes, rtol=rtol, grading=grading)

@@ -168,13 +168,12 @@ TRANSITIONAL: dict = {}
 #: connected components found when this check was written (24 Dec 2026). A cycle found is known when
 #: all its modules lie in one of these (a component may shrink while it is being broken, and bring in
 #: no other module); a component with no cycle left inside it must be deleted here
-#: (`test_known_cycles_are_still_there` fails then). ``comparisons.studies`` and
-#: ``comparisons.wrinkles``. (Gone: the figures' ``script_main`` with the command line; eulerian's
-#: results <-> cartesian since `crossing` lives in `eulerian.domain`; ``comparisons.cli`` <-> the
-#: report since the exit codes live in `comparisons.exits`.)
-KNOWN_CYCLES = {
-    ("comparisons.studies", "comparisons.wrinkles"),
-}
+#: (`test_known_cycles_are_still_there` fails then). None left. (Gone: the figures' ``script_main``
+#: with the command line; eulerian's results <-> cartesian since `crossing` lives in
+#: `eulerian.domain`; ``comparisons.cli`` <-> the report since the exit codes live in
+#: `comparisons.exits`; ``comparisons.studies`` <-> ``comparisons.wrinkles`` since the wrinkling
+#: scenes' single runs live in `comparisons.studies.runs`, which imports nothing of `comparisons`.)
+KNOWN_CYCLES: set = set()
 
 
 def _known(cycle) -> bool:
