@@ -156,7 +156,7 @@ def test_file_size_limit_is_one_line_and_its_own_exit_code(tmp_path):
 
 
 def test_no_space_left_names_the_folder(tmp_path, monkeypatch, capsys):
-    import chemomech.results as results
+    import chemomech.files as results  # where write_atomic writes
 
     def full(obj, path):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
@@ -170,7 +170,7 @@ def test_no_space_left_names_the_folder(tmp_path, monkeypatch, capsys):
 
 def test_netcdf_error_without_errno_is_diagnosed_from_the_free_space(tmp_path, monkeypatch, capsys):
     """netCDF reports a full disk as RuntimeError('NetCDF: HDF error'): the free space says why."""
-    import chemomech.results as results
+    import chemomech.files as results  # where write_atomic writes
 
     def hdf_error(obj, path):
         raise RuntimeError("NetCDF: HDF error")
@@ -186,7 +186,7 @@ def test_netcdf_error_without_errno_is_diagnosed_from_the_free_space(tmp_path, m
 
 def test_figure_picture_and_data_are_replaced_together(tmp_path, monkeypatch, capsys):
     """A failed write left a truncated s13.png beside the previous run's s13.nc."""
-    import chemomech.results as results
+    import chemomech.files as results  # where write_atomic writes
 
     out = tmp_path / "figs"
     assert main(["figure", "s13", "--quick", "--no-progress", "--out", str(out)]) == 0

@@ -150,7 +150,7 @@ def test_bad_growth_law_and_mechanics_input():
 # --- results ---------------------------------------------------------------------------------
 
 def test_atomic_write_round_trip_and_no_partial_file(tmp_path, monkeypatch):
-    import chemomech.results as results
+    import chemomech.files as results  # where write_atomic writes
 
     res = make_result(solver="test", coords={"tau": np.array([0.0, 1.0])},
                       variables={"r_b": ("tau", np.array([1.0, 1.5]))}, params=ModelParameters(),

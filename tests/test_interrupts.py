@@ -97,14 +97,16 @@ def test_interrupt_during_the_write_leaves_no_file(tmp_path, monkeypatch):
     """The write itself interrupted (as by SIGTERM): neither the file nor its temporary remain."""
     import numpy as np
 
-    import chemomech.results as results
+    import chemomech.files as results  # where write_atomic writes
 
     def interrupted(obj, path):
         path.write_bytes(b"half a file")
         raise KeyboardInterrupt("SIGTERM")
 
     monkeypatch.setattr(results, "_write_netcdf", interrupted)
-    res = results.make_result(solver="t", coords={"tau": np.zeros(1)}, variables={"r_b": ("tau", np.ones(1))})
+    from chemomech.results import make_result
+
+    res = make_result(solver="t", coords={"tau": np.zeros(1)}, variables={"r_b": ("tau", np.ones(1))})
     with pytest.raises(KeyboardInterrupt):
         results.write_atomic(res, tmp_path / "x.nc")
     assert list(tmp_path.iterdir()) == []
