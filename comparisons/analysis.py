@@ -12,7 +12,7 @@ import numpy as np
 __all__ = ["fei2021_dir", "read_velocity_profile", "read_kymograph", "kymograph_edge", "curve_squared_distances",
            "methods_msd", "velocity_msd", "measure_above",
            "max_hoop_compression", "stage1_duration", "prestress", "pattern_extent", "wrinkle_onset",
-           "kinematic_stages"]
+           "kinematic_stages", "edge_centre_crossing"]
 
 #: characteristic scales of the Methods' normalised squared distance
 L0_MM = 5.0
@@ -151,6 +151,27 @@ def measure_above(x, y, level):
         elif a > 0 or b > 0:
             total += h * max(a, b) / abs(b - a)
     return total
+
+
+def edge_centre_crossing(friction, edge, centre):
+    """The first friction at which the edge and centre hoop stresses cross (main Fig. 3F), or None.
+
+    ``edge`` and ``centre`` are the magnitudes |sigma_tt| at the rim and the centre over the increasing
+    ``friction`` values; the crossing is the zero of edge - centre interpolated linearly in ln xi between
+    the first two neighbours where the difference changes sign.
+
+    >>> round(edge_centre_crossing([1.0, 10.0, 100.0], [3.0, 1.0, 0.5], [1.0, 2.0, 3.0]), 6)
+    4.641589
+    """
+    xi, edge, centre = (np.asarray(a, dtype=float) for a in (friction, edge, centre))
+    diff = edge - centre
+    idx = np.where(np.sign(diff[:-1]) != np.sign(diff[1:]))[0]
+    if not idx.size:
+        return None
+    i = idx[0]
+    return float(np.exp(np.interp(0.0, [diff[i], diff[i + 1]] if diff[i] < diff[i + 1] else [diff[i + 1], diff[i]],
+                                  [np.log(xi[i]), np.log(xi[i + 1])] if diff[i] < diff[i + 1]
+                                  else [np.log(xi[i + 1]), np.log(xi[i])])))
 
 
 def max_hoop_compression(r, sigma_tt, alpha):

@@ -171,6 +171,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     import matplotlib.pyplot as plt
 
     from chemomech.results import write_atomic
+    from comparisons.analysis import edge_centre_crossing
     from comparisons.figures._quick import save
 
     out_dir = Path(out_dir)
@@ -189,14 +190,7 @@ def make(out_dir: Path, *, quick: bool = False, progress: bool = True, **opts) -
     out["sigma_tt_center"] = -out["sigma_tt_center"]
     out.attrs["note"] = "stresses dimensionless (G_b = 1 kPa); xi sweep of main Fig. 3E-F"
     write_atomic(out, out_dir / f"{NAME}.nc")
-    cross = None
-    diff = sedge - scen
-    idx = np.where(np.sign(diff[:-1]) != np.sign(diff[1:]))[0]
-    if idx.size:
-        i = idx[0]
-        cross = float(np.exp(np.interp(0.0, [diff[i], diff[i + 1]] if diff[i] < diff[i + 1] else [diff[i + 1], diff[i]],
-                                       [np.log(xi[i]), np.log(xi[i + 1])] if diff[i] < diff[i + 1]
-                                       else [np.log(xi[i + 1]), np.log(xi[i])])))
+    cross = edge_centre_crossing(xi, sedge, scen)
     print(f"{NAME}: stresses at t = {T_SWEEP_H:g} h versus xi = {xi.min():.3g}..{xi.max():.3g}")
     print(f"  r*/r_b from {rstar[0]:.3f} (xi = {xi[0]:.3g}) to {rstar[-1]:.3f} (xi = {xi[-1]:.3g}); "
           f"alpha* from {astar[0]:.3f} to {astar[-1]:.3f}")
