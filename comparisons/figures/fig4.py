@@ -42,44 +42,15 @@ TIMES_H = (30.0, 45.0, 60.0)
 R_BINS = 160
 #: the scenes' order in the figure
 ORDER = ("C", "D", "script")
-#: the friction family of the panels (`comparisons.switch.AGAR_07`)
-FAMILY = "paper"
 #: the cache folder shared with `comparisons.figures.switch`
 CACHE = FIGURE_CACHE
 
 
 def scenes(out_dir, *, quick=False, progress=False, scheduler=None):
-    """The three panels' scenes: {name: dict(friction, critical_stress, uptake_rate, label, how)}.
+    """The three panels' scenes (`comparisons.switch.fig4_scenes`, cached in ``out_dir/cache/CACHE``)."""
+    from comparisons.switch import fig4_scenes
 
-    C and D from `comparisons.switch.literal` on the two flat runs (cached in ``out_dir/cache/CACHE``).
-    """
-    from comparisons.switch import agar_frictions, data_onsets, friction_ratios, literal
-    from comparisons.wrinkles import FIGURE_NUMERICS, REFERENCE, figure_series
-
-    f = agar_frictions()[FAMILY]
-    q, xi_h, xi_s = f["uptake_rate"], f["hard"], f["soft"]
-    soft, hard = figure_series(Path(out_dir) / "cache" / CACHE, [(xi_s, q), (xi_h, q)], FIGURE_NUMERICS[bool(quick)],
-                               progress=progress, scheduler=scheduler)
-    data = data_onsets()
-    lit = literal(soft, xi_s, hard, xi_h, data)
-    r = friction_ratios()
-    sc_s, sc_h = lit["soft"]["sigma_c"], lit["hard"]["sigma_c"]
-    return {
-        "C": dict(friction=xi_s, critical_stress=sc_s, uptake_rate=q,
-                  label=f"C (soft, 0.4 %): xi = {xi_s:.3g}, sigma_c = {sc_s:.3g}",
-                  how=f"xi = {xi_h:g} x {r['leading_angle']:.3f} (eta v_b ratio 0.4/0.7 % from the leading-angle data); "
-                      f"sigma_c fitted: first wrinkles at {data['0.4']['t_h']:g} h (0.4 % data)",
-                  short=f"xi: 20 x {r['leading_angle']:.3f} (leading-angle data); sigma_c: onset at "
-                        f"{data['0.4']['t_h']:g} h (0.4 % data)"),
-        "D": dict(friction=xi_h, critical_stress=sc_h, uptake_rate=q,
-                  label=f"D (stiff, 0.7 %): xi = {xi_h:g}, sigma_c = {sc_h:.3g}",
-                  how=f"xi = {xi_h:g} (the paper's fit on 0.7 % agar); sigma_c = {sc_s:.3g} ({xi_h:g}/{xi_s:.3g})^(2/3)",
-                  short=f"xi: the paper's 0.7 % fit; sigma_c = C's x ({xi_h:g}/{xi_s:.3g})^(2/3)"),
-        "script": dict(friction=REFERENCE[0], critical_stress=REFERENCE[1], uptake_rate=2.0,
-                       label=f"the authors' script defaults: high friction, xi = {REFERENCE[0]:g}, sigma_c = {REFERENCE[1]:g}",
-                       how="the published FEniCS script's parameters (biofilm_morphogenesis_circle_CLEANED.py)",
-                       short="the published FEniCS script's parameters"),
-    }
+    return fig4_scenes(Path(out_dir) / "cache" / CACHE, quick=quick, progress=progress, scheduler=scheduler)
 
 
 def scene_sets(out_dir, scene_dict, numerics, *, progress=False, scheduler=None):
