@@ -15,10 +15,12 @@ Scheme: operator splitting over macro steps [tau_n, tau_n+1] of length at most `
 from tau_n with the footprint flux frozen at the mean of its values at tau_n and at the current
 guess for tau_n+1 (`chemomech.coupling.mean_face_weights`), then the biofilm from tau_n with the
 surface field frozen at the mean of c_s(tau_n) and the agar's new c_s(tau_n+1); the biofilm's
-new footprint is the next guess (the first guess: the footprint at tau_n). One iteration is
-first order in the macro step (the agar sees the start-of-step footprint); two or more are the
+new footprint is the next guess (the first guess: the footprint at tau_n). One iteration
+freezes the agar's flux at the start-of-step footprint (first order in it); two or more are the
 trapezoidal coupling, second order (each frozen mean is the trapezoidal rule of its field over the
-step). Measured: tests/test_coupled.py (observed orders in r_b(tau) and c(0, 0, tau)). Inside
+step). The macro steps on [0, 1] are graded too (`_macro_times`: the agar's surface value starts like
+1 - a tau^(1/2)). Measured (tests/test_coupled.py, test_coupled_slow.py): orders 2.07 / 2.46 in r_b /
+c(0, 0) at tau 1 and 1.79 / 1.93 at tau 5. Inside
 a macro step each solver keeps its own adaptive integrator (TR-BDF2 and BDF2), carried across
 macro steps; a retried iteration restarts both from their tau_n state.
 
@@ -269,7 +271,10 @@ def _kinematic_radius(agar, tau_end, geometry):
         g = axisymmetric_geometry(agar.radius, agar.depth, dr=0.2, dz=min(0.2, agar.depth / 2), r_lo=0.9,
                                   r_hi=0.5 * agar.radius, ratio=1.2, dr_max=1.0)
         st = NutrientStepper(g, agar, tol=1e-2)
-    return float(st.run(tau_end, [0.0, tau_end])["r_b"][-1])
+    try:
+        return float(st.run(tau_end, [0.0, tau_end])["r_b"][-1])
+    except ConvergenceError:    # the kinematic biofilm outgrew the agar: the band reaches (almost) R_s
+        return agar.radius - 0.8
 
 
 def _run(params, agar, *, r_band, tau_end, save_every, macro_step, iterations, geometry, dr, dz, ratio, agar_rtol,

@@ -140,3 +140,72 @@ def test_macro_step_order_is_two(tmp_path):
     order = np.log2(d[0] / d[1])
     # measured 2.07 (r_b) and 2.46 (c(0, 0)) at these settings; 1.56 without the start grading
     assert order[0] > 1.8 and order[1] > 1.8, (out, order)
+
+
+# ------------------------------------------------------------------------------------------ the limits
+def test_fast_diffusion_approaches_the_biofilm_on_c_equal_1():
+    """D -> inf: the agar is uniform, c_s -> its mean, which the uptake lowers by O(uptake/agar) only.
+
+    Reference: `lagrangian.solve` with no uptake (c = 1). Measured at tau 1 (coarse): r_b -5.6e-3 at
+    D = 1e2, -1.2e-3 at 1e3, -6.7e-4 at 1e4; what is left at D -> inf is the agar's depletion (0.31 %
+    at tau 1: k_g drops by at most 0.283 * 0.31 %, so r_b by at most ~9e-4).
+    """
+    from comparisons.coupled import solve_coupled
+    from lagrangian import solve
+
+    ref = solve(ModelParameters(uptake_rate=1e-12), tau_end=1.0, save_every=1.0, nodes=41)
+    errs = []
+    for D in (1e2, 1e4):
+        ds = solve_coupled(ModelParameters(), AGAR_MODELS["C"].replace(diffusivity=D), tau_end=1.0, save_every=1.0,
+                           macro_step=0.1, r_band=(0.9, 4.0), **COARSE)
+        errs.append(abs(float(ds.r_b[-1]) / float(ref.r_b[-1]) - 1))
+        depletion = 1 - float(ds.nutrient_total[-1]) / ds.attrs["initial_total"]
+    # err = O(1/D) + the depleted mean's: k_g drops by at most max dk_g/dc (1 - c_mean) <= 0.283 * depletion
+    # (normalised law, K = 0.5, k_r = 0.15, at c = 1), so r_b by at most 0.283 * depletion * tau
+    assert errs[1] < 0.3 * depletion + errs[0] / 10, (errs, depletion)
+    assert errs[1] < errs[0] / 2, errs
+    cs = ds.c.values[-1]
+    assert cs.max() - cs.min() < 1e-3 and abs(cs.mean() - (1 - depletion)) < 5e-3
+
+
+def test_small_friction_approaches_the_kinematic_agar_run():
+    """xi -> 0 with the areal growth law of the agar scenes: r_b -> nutrient3d's kinematic r_b.
+
+    Not exactly: non-uniform growth is incompatible, so even at xi -> 0 the film keeps elastic strain
+    (J_e = 1.04 at the centre at xi = 1e-2 and 1e-3, gamma = 0.96), and the agar under it sees
+    1/J_e != 1. Measured at tau 1 (coarse): r_b -3.8 % at xi = 1, -0.46 % at 0.1, -0.023 % at 0.01;
+    c(0, 0) +3.8 % at 0.01 and 1e-3 (the density's 4 %).
+    """
+    import nutrient3d
+    from comparisons.coupled import solve_coupled
+
+    ag = AGAR_MODELS["C"]
+    kw = dict(dr=0.2, dz=0.2, r_band=(0.9, 4.0))
+    kin = nutrient3d.solve_axisymmetric(ag, tau_end=1.0, save_every=1.0, rtol=1e-4, **kw)
+    rel = []
+    for xi in (0.1, 0.01):
+        ds = solve_coupled(ModelParameters(friction=xi), ag, tau_end=1.0, save_every=1.0, macro_step=0.05, nodes=41,
+                           agar_rtol=1e-4, growth_law=GrowthLaw.areal(ag.half_rate), **kw)
+        rel.append(abs(float(ds.r_b[-1]) / float(kin.r_b[-1]) - 1))
+    assert rel[1] < 1e-3 and rel[1] < rel[0] / 5, rel
+    gamma0 = float(ds.vertical_stretch[-1, 0])            # 1/J_e at the centre (incompressible)
+    assert abs(gamma0 - 1) > 0.01                          # the residual strain the kinematic run lacks
+    assert abs(float(ds.c_center[-1]) / float(kin.c_center[-1]) - 1) < 2 * abs(gamma0 - 1)
+
+
+def test_thin_axisymmetric_agar_approaches_the_plane_agar():
+    """H_s -> 0 at fixed J_0/H_s = 5.2 (model B's): the (r, z) agar -> the depth-averaged plane agar.
+
+    Measured at tau 1 (coarse, dz = H_s/4, agar rtol 1e-5): r_b -6.4e-4 at H_s = 0.05 (model B), -4.2e-5 at
+    0.0125: the O(H_s^2) of the depth average (the vertical drop J_0 H_s/(2D) = Q H_s^2/(2D) relative).
+    """
+    from comparisons.coupled import solve_coupled
+
+    rel = []
+    for H in (0.05, 0.0125):
+        ag = AGAR_MODELS["B"].replace(depth=H, surface_uptake=5.2 * H)
+        kw = dict(tau_end=1.0, save_every=1.0, macro_step=0.1, dr=0.1, nodes=41, r_band=(0.9, 3.0), agar_rtol=1e-5)
+        a = solve_coupled(ModelParameters(), ag, dz=H / 4, **kw)
+        p = solve_coupled(ModelParameters(), ag, geometry="plane", **kw)
+        rel.append(abs(float(a.r_b[-1]) / float(p.r_b[-1]) - 1))
+    assert rel[1] < rel[0] / 4, rel
