@@ -209,3 +209,36 @@ def test_thin_axisymmetric_agar_approaches_the_plane_agar():
         p = solve_coupled(ModelParameters(), ag, geometry="plane", **kw)
         rel.append(abs(float(a.r_b[-1]) / float(p.r_b[-1]) - 1))
     assert rel[1] < rel[0] / 4, rel
+
+
+# ------------------------------------------------------------------------------- the command line
+BAD = [
+    (["--model", "A"], "--model"), (["--friction", "0"], "--friction"), (["--friction", "nan"], "--friction"),
+    (["--friction", "1e-6"], "--friction"), (["--critical-stress", "0"], "--critical-stress"),
+    (["--closure", "si"], "--closure"), (["--compressible", "0.5"], "--compressible"),
+    (["--plasticity", "von-mises", "--critical-stress", "2"], "--critical-stress"),
+    (["--yield-stress", "0.2"], "--yield-stress"), (["--tau-end", "0"], "--tau-end"),
+    (["--tau-end", "100"], "--tau-end"), (["--save-every", "0"], "--save-every"),
+    (["--macro-step", "0"], "--macro-step"), (["--macro-step", "1.5"], "--macro-step"),
+    (["--macro-step", "nan"], "--macro-step"), (["--iterations", "0"], "--iterations"),
+    (["--iterations", "11"], "--iterations"), (["--radius", "1"], "--radius"), (["--depth", "0"], "--depth"),
+    (["--uptake", "-1"], "--uptake"), (["--half-rate", "0"], "--half-rate"),
+    (["--diffusivity", "0"], "--diffusivity"), (["--dr", "0.5"], "--dr"), (["--dz", "0"], "--dz"),
+    (["--geometry", "plane", "--dz", "0.1"], "--dz"), (["--ratio", "3"], "--ratio"),
+    (["--agar-rtol", "0.5"], "--agar-rtol"), (["--nodes", "2"], "--nodes"), (["--grading", "0.5"], "--grading"),
+    (["--rtol", "1"], "--rtol"), (["--geometry", "box"], "--geometry"),
+]
+
+
+@pytest.mark.parametrize("argv, flag", BAD)
+def test_run_coupled_refuses_bad_input(argv, flag, tmp_path, capsys):
+    from comparisons.cli import main
+
+    out = tmp_path / "x.nc"
+    try:
+        code = main(["run", "coupled", *argv, "--out", str(out), "--no-progress"])
+    except SystemExit as exc:  # argparse's own errors (bad choice or type)
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and flag in err and "Traceback" not in err, err
+    assert not out.exists()
