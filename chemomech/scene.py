@@ -12,7 +12,12 @@ reductions that are valid:
   Eulerian Cartesian phase-field grid can run them;
 * zero friction -> the kinematic biofilm (J_e = 1, area growth, no force balance);
 * compressive stresses that stay below sigma_c -> the flat model, no wrinkling closure;
-* no agar block given -> the reduced surface nutrient model (c = 1 at the rim).
+* no agar block given -> the reduced surface nutrient model (c = 1 at the rim);
+* an agar block under a frictional axisymmetric biofilm -> the reduced surface nutrient model when
+  its mechanics (r_b, the hoop stresses at the centre and the edge, the first wrinkles' time and
+  place) differ from the coupled agar run's by no more than the scene's tolerance, else the coupled
+  model (`comparisons.coupled`); the difference is measured on the two flat runs
+  (``mechanics_difference``, `comparisons.scenes.mechanics_difference`) and recorded.
 
 The fuller model is run only to check a reduction; that check is a test.
 """
@@ -115,7 +120,7 @@ def _check_inocula(inocula) -> tuple:
 class ModelChoice(NamedTuple):
     """What `least_model` picked, and why (recorded in every result's attributes)."""
 
-    solver: str  #: 'lagrangian', 'eulerian' or 'nutrient3d'
+    solver: str  #: 'lagrangian', 'eulerian', 'nutrient3d' or 'coupled'
     geometry: str  #: 'axisymmetric' or 'cartesian'
     mechanics: str  #: 'kinematic', 'flat' or 'wrinkling'
     nutrient: str  #: 'surface' (reduced 2D) or 'agar' (FiPy block)
@@ -127,7 +132,8 @@ class ModelChoice(NamedTuple):
                 "model_reasons": "; ".join(self.reasons)}
 
 
-def least_model(scene: Scene, *, max_compression: float | None = None) -> ModelChoice:
+def least_model(scene: Scene, *, max_compression: float | None = None,
+                mechanics_difference: float | None = None) -> ModelChoice:
     """The least model the scene needs.
 
     Parameters
@@ -137,6 +143,10 @@ def least_model(scene: Scene, *, max_compression: float | None = None) -> ModelC
         max over the run of the largest compressive stress |sigma| of a flat run of the scene;
         needed only when the scene has a finite critical stress, to decide whether the
         wrinkling closure can be dropped.
+    mechanics_difference : float, optional
+        For an agar scene with friction: the largest relative difference of the mechanical outputs
+        of the reduced-nutrient and the coupled flat runs (`comparisons.scenes.mechanics_difference`);
+        at most ``scene.tolerance`` picks the reduced model. None: the coupled model (no comparison yet).
     """
     p = scene.params
     reasons = []
@@ -165,13 +175,26 @@ def least_model(scene: Scene, *, max_compression: float | None = None) -> ModelC
         else:
             reasons.append(f"flat run's compression {max_compression:.4g} >= sigma_c = "
                            f"{p.critical_stress:.4g}: wrinkling closure")
-    if scene.agar is not None:
+    if scene.agar is not None and mechanics != "kinematic" and scene.axisymmetric:
+        if mechanics_difference is not None and mechanics_difference <= scene.tolerance:
+            nutrient, solver = "surface", "lagrangian"
+            reasons.append(f"agar block under a frictional biofilm: the reduced 2D nutrient's mechanics (r_b, hoop "
+                           f"stresses, first wrinkles) differ from the coupled agar run's by {mechanics_difference:.3g}"
+                           f" <= the scene's tolerance {scene.tolerance:g}: reduced surface nutrient model")
+        else:
+            nutrient, solver = "agar", "coupled"
+            reasons.append("agar block under a frictional biofilm: the FiPy block coupled both ways to the force "
+                           "balance" + ("" if mechanics_difference is None else
+                                        f" (the reduced 2D nutrient's mechanics differ by {mechanics_difference:.3g}"
+                                        f" > the scene's tolerance {scene.tolerance:g})"))
+    elif scene.agar is not None:
         nutrient = "agar"
         solver = "nutrient3d"
         reasons.append("agar block given: FiPy nutrient diffusion in the block"
                        + (" on the axisymmetric (r, z) grid" if scene.axisymmetric else " on a 3D mesh"))
         if mechanics != "kinematic":
-            reasons.append("nutrient3d couples a kinematic biofilm only: friction is ignored there")
+            reasons.append("no symmetry: the coupled model is axisymmetric, and nutrient3d's 3D mesh grows a "
+                           "kinematic biofilm only: friction is ignored there")
             mechanics = "kinematic"
     else:
         nutrient = "surface"

@@ -220,17 +220,27 @@ def test_least_model_keeps_the_closure_at_the_critical_stress():
     assert least_model(s).mechanics == "wrinkling"
 
 
-def test_least_model_agar_scenes_are_kinematic():
-    """nutrient3d couples a kinematic biofilm: an agar scene with friction is run kinematic, and says so;
-    a friction-free one is kinematic without that note."""
+def test_least_model_agar_scenes_under_friction_are_coupled():
+    """An axisymmetric agar scene with friction goes to the coupled model until a measured mechanics difference
+    within the scene's tolerance sends it to the reduced one (at the tolerance: reduced; above: coupled, with
+    the number in the reasons); a friction-free agar scene stays nutrient3d's kinematic run; a non-axisymmetric
+    one keeps the 3D mesh and says that friction is ignored there."""
     from chemomech.scene import Scene, least_model
 
     agar = AGAR_MODELS["C"]
-    with_friction = least_model(Scene(params=ModelParameters(friction=20.0), agar=agar))
-    assert (with_friction.solver, with_friction.mechanics) == ("nutrient3d", "kinematic")
-    assert any("friction is ignored" in r for r in with_friction.reasons)
+    scene = Scene(params=ModelParameters(friction=20.0), agar=agar, tolerance=0.01)
+    first = least_model(scene)
+    assert (first.solver, first.nutrient, first.mechanics) == ("coupled", "agar", "flat")
+    at = least_model(scene, mechanics_difference=0.01)
+    assert (at.solver, at.nutrient) == ("lagrangian", "surface") and any("0.01 <=" in r for r in at.reasons)
+    above = least_model(scene, mechanics_difference=0.0101)
+    assert above.solver == "coupled" and any("0.0101 >" in r for r in above.reasons)
     free = least_model(Scene(params=ModelParameters(friction=0.0), agar=agar))
-    assert free.mechanics == "kinematic" and not any("friction is ignored" in r for r in free.reasons)
+    assert (free.solver, free.mechanics) == ("nutrient3d", "kinematic")
+    assert not any("friction is ignored" in r for r in free.reasons)
+    box = least_model(Scene(params=ModelParameters(friction=20.0), agar=agar, axisymmetric=False))
+    assert (box.solver, box.mechanics) == ("nutrient3d", "kinematic")
+    assert any("friction is ignored" in r for r in box.reasons)
 
 
 # ------------------------------------------------------------------ saved times, progress display

@@ -62,6 +62,39 @@ def test_agar_scene_axisymmetric_reduction_checked_against_3d_mesh():
     assert ds.attrs["check_r_b_difference"] < refinement
 
 
+#: coarse numerics of the agar scenes under friction (both models' biofilm; the agar's for the coupled run)
+_AGAR_NUMERICS = dict(nodes=41, dr=0.2, dz=0.16, agar_rtol=1e-2)
+
+
+def test_agar_scene_under_friction_is_decided_by_its_mechanics():
+    """Thick agar C under xi = 20: the reduced model's mechanics lie far from the coupled run's (r_b ~1e-1
+    apart by tau 1.5), so at the usual tolerance the coupled model runs; the recorded difference is the one
+    measured on the two models run directly. With a tolerance above that difference the reduced model runs
+    instead, and with sigma_c = 1 it keeps the closure (its flat run reaches sigma_c) and records the
+    first wrinkles' difference too."""
+    from chemomech import AGAR_MODELS
+    from comparisons.coupled import solve_coupled
+    from lagrangian import solve
+
+    params = ModelParameters(friction=20.0)
+    scene = Scene(params=params, agar=AGAR_MODELS["C"], tau_end=1.5, save_every=0.5, tolerance=2e-3)
+    ds = scenes.run_scene(scene, **_AGAR_NUMERICS)
+    assert (ds.attrs["model_solver"], ds.attrs["model_nutrient"]) == ("coupled", "agar") and "c_agar" in ds
+    red = solve(params, tau_end=1.5, save_every=0.5, nodes=41)
+    cpl = solve_coupled(params, AGAR_MODELS["C"], tau_end=1.5, save_every=0.5, **_AGAR_NUMERICS)
+    direct = float(np.max(np.abs(red["r_b"].values - cpl["r_b"].values) / cpl["r_b"].values))
+    assert ds.attrs["model_difference_r_b"] == pytest.approx(direct, rel=1e-12)
+    assert ds.attrs["model_difference_worst"] > scene.tolerance
+    np.testing.assert_array_equal(ds["r_b"].values, cpl["r_b"].values)
+
+    loose = Scene(params=params.replace(critical_stress=1.0), agar=AGAR_MODELS["C"], tau_end=1.5, save_every=0.5,
+                  tolerance=10.0)
+    ds = scenes.run_scene(loose, **_AGAR_NUMERICS)
+    assert (ds.attrs["model_solver"], ds.attrs["model_mechanics"]) == ("lagrangian", "wrinkling")
+    assert float(ds["amplitude"].max()) > 0 and "model_difference_onset_tau" in ds.attrs
+    assert ds.attrs["model_difference_r_b"] == pytest.approx(direct, rel=1e-12)   # the flat runs' difference
+
+
 @pytest.mark.slow
 def test_non_axisymmetric_scene_runs_eulerian_cartesian_and_symmetry_check():
     scene = Scene(params=ModelParameters(friction=20.0), tau_end=0.5, save_every=0.25)
