@@ -46,9 +46,14 @@ _KU, _RG, _GP = PACK["uptake_half_rate"], PACK["regime"], PACK["plastic_modulus"
 
 #: rows of the memory carried with the material (see the module docstring, "History"): the material
 #: label R0 of each column at the last update, the von Mises history E^p_rr, E^p_tt, eps_bar_p there,
-#: and the script closure's previous-step regime flags (1.0 / 0.0) of the column's position
+#: and the script closure's previous-step regime flags (1.0 / 0.0) of the column's position.
+#: The relabelling (docs/eulerian.md, "Relabelling"): the labels X of the stored stretches (the
+#: columns' positions at the last relabelling), ln F_rr and ln F_tt of the map from the initial
+#: configuration to the relabelling's (the intermediate configuration), and MEM_RIM: column 0 the
+#: number of relabellings so far (0: never, the state holds R0 itself), column 1 the rim's label X_b
 MEM_LABEL, MEM_PLASTIC_RR, MEM_PLASTIC_TT, MEM_CUMULATIVE, MEM_WRINKLED, MEM_ZIGZAG = range(6)
-MEMORY_ROWS = 6
+MEM_RELABEL_X, MEM_LOG_FRR, MEM_LOG_FTT, MEM_RIM = range(6, 10)
+MEMORY_ROWS = 10
 #: ``p[PACK['plastic']]`` of the von Mises law (`eulerian.model.PLASTIC_CODES`)
 _VON_MISES = PLASTIC_CODES["von-mises"]
 
@@ -181,6 +186,108 @@ def history_lookup(labels, L, values):
     return np.where(ok, cubic, out)
 
 
+def relabelled(mem) -> bool:
+    """True if the memory `mem` holds a relabelling (the state's first field is then the label X, not R0)."""
+    return mem is not None and mem[MEM_RIM, 0] != 0.0
+
+
+def rim_label(mem) -> float:
+    """The label of the rim: 1 (R0 = 1) before any relabelling, X_b after (see `relabel`)."""
+    return float(mem[MEM_RIM, 1]) if relabelled(mem) else 1.0
+
+
+def stored_stretches(mem, labels):
+    """F_rr and F_tt of the intermediate configuration that the material `labels` carry (plain numpy):
+    exp of the stored logarithms looked up by `history_lookup` at the labels; ones without a relabelling."""
+    labels = np.asarray(labels, dtype=float)
+    if not relabelled(mem):
+        return np.ones(labels.shape), np.ones(labels.shape)
+    L = mem[MEM_RELABEL_X]
+    return (np.exp(history_lookup(labels, L, mem[MEM_LOG_FRR])),
+            np.exp(history_lookup(labels, L, mem[MEM_LOG_FTT])))
+
+
+def _column_stretches(data, dr, mem):
+    """Total F_rr, F_tt and the labels at every memory column (cell i: 2i, its upper face: 2i + 1), as the
+    rate has them (plain numpy)."""
+    R0, q = data[0], data[1]
+    n = R0.size
+    r = (np.arange(n) + 0.5) * dr
+    R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
+    G = (R0g[2:] - R0g[:-2]) / (2 * dr)
+    rf, R0f, Gf, _ = _face_kinematics(R0, q, dr)
+    F_rr, F_tt, labels = np.empty(2 * n), np.empty(2 * n), np.empty(2 * n)
+    F_rr[0::2], F_tt[0::2], labels[0::2] = 1.0 / G, r / R0, R0
+    F_rr[1::2], F_tt[1::2], labels[1::2] = 1.0 / Gf, rf / R0f, R0f
+    f_rr, f_tt = stored_stretches(mem, labels)
+    return F_rr * f_rr, F_tt * f_tt, labels
+
+
+def relabel(data, dr, mem):
+    """The state and memory after relabelling the reference map to X = r at the state `data` (plain numpy).
+
+    The total stretches factor through the configuration of now (the intermediate one): F_rr =
+    (dr/dX)(dX/dR0), F_tt = (r/X)(X/R0). Each memory column (cell i at (i + 1/2) dr, its upper face
+    at (i + 1) dr) stores ln F_rr, ln F_tt of the state as the rate has them (the earlier stored
+    factors, looked up at the column's label, times this map's: a second relabelling composes them),
+    keyed by the new label X = the column's position. The reference map becomes X = r exactly (its
+    central and compact differences are 1), so the rate at the relabelled state has the stretches of
+    the old one to the rounding of the lookup at its own nodes; only the phase changes, from
+    d = (R0 - 1)/R0' to d = (X - X_b)/X' = r - X_b, X_b = r_b (the crossing of the old rim label).
+    The von Mises history's labels (MEM_LABEL) become the columns' positions too (the history values
+    stay: they belong to the material at each column); the regime flags stay. Returns (data, mem),
+    new arrays; q, c and s are unchanged.
+    """
+    from .domain import crossing
+
+    n = data.shape[1]
+    r = (np.arange(n) + 0.5) * dr
+    F_rr, F_tt, _ = _column_stretches(data, dr, mem)
+    rb = crossing(r, -data[0], -rim_label(mem))
+    if not np.isfinite(rb):
+        raise ValueError("no rim crossing to relabel at")
+    out = np.array(data, dtype=float, copy=True)
+    out[0] = r
+    new = np.zeros((MEMORY_ROWS, 2 * n))
+    if mem is not None and mem.shape[1] == 2 * n:
+        new[:] = mem
+    cols = (np.arange(2 * n) + 1) * (0.5 * dr)
+    new[MEM_LABEL] = cols
+    new[MEM_RELABEL_X] = cols
+    new[MEM_LOG_FRR] = np.log(F_rr)
+    new[MEM_LOG_FTT] = np.log(F_tt)
+    new[MEM_RIM] = 0.0
+    new[MEM_RIM, 0] = (mem[MEM_RIM, 0] if mem is not None else 0.0) + 1.0
+    new[MEM_RIM, 1] = rb
+    return out, new
+
+
+def relabel_due(data, dr, mem, threshold, eps):
+    """True if the labels across the biofilm's edge have squeezed past `threshold` since the last relabelling.
+
+    The measure: the smallest label slope X' (R0' before any relabelling) over the cells within
+    4 eps inside the rim, relative to its value right after the last relabelling (1; X = r there).
+    """
+    X = data[0]
+    n = X.size
+    Xg = np.concatenate([[-X[0]], X, [2 * X[-1] - X[-2]]])
+    G = (Xg[2:] - Xg[:-2]) / (2 * dr)
+    with np.errstate(all="ignore"):
+        d = (X - rim_label(mem)) / G
+    band = (d <= 0.0) & (d > -4.0 * eps)
+    return bool(band.any() and np.min(G[band]) < threshold)
+
+
+def reference_map(data, mem):
+    """R0(r) of the state: the state's first field, or after a relabelling R0 = X exp(-ln F_tt stored)(X)
+    (F_tt = X/R0 of the intermediate configuration)."""
+    X = data[0]
+    if not relabelled(mem):
+        return X
+    L = mem[MEM_RELABEL_X]
+    return X * np.exp(-history_lookup(X, L, mem[MEM_LOG_FTT]))
+
+
 def _face_kinematics(R0, q, dr):
     """Upper faces i + 1/2 of the cells: r, R0, R0' (compact), lambda_g (the rate's face values)."""
     R0g = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
@@ -213,7 +320,12 @@ def update_memory_numpy(data, dr, p, mem):
     labels = np.empty(2 * n)
     a_rr[0::2], a_tt[0::2], labels[0::2] = 1.0 / G / lam, r / R0 / lam, R0
     a_rr[1::2], a_tt[1::2], labels[1::2] = 1.0 / Gf / lamf, rf / R0f / lamf, R0f
+    if relabelled(mem):
+        f_rr, f_tt = stored_stretches(mem, labels)
+        a_rr, a_tt = a_rr * f_rr, a_tt * f_tt
     new = np.zeros((MEMORY_ROWS, 2 * n))
+    if mem is not None and mem.shape[1] == 2 * n:   # the relabelling's rows are carried as they are
+        new[MEM_RELABEL_X:] = mem[MEM_RELABEL_X:]
     new[MEM_LABEL] = labels
     if p[_PL] == _VON_MISES:
         from chemomech.plasticity import von_mises_stress
@@ -253,7 +365,12 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
     G = (R0g[2:] - R0g[:-2]) / (2 * dr)
     lam = np.exp(q)
     F_rr, F_tt = 1.0 / G, r / R0
-    phi = 0.5 * (1.0 - np.tanh((R0 - 1.0) / G / eps))
+    rim = 1.0
+    if relabelled(mem):   # the state holds the label X: F = F(X) times the stored F of the label
+        rim = rim_label(mem)
+        f_rr, f_tt = stored_stretches(mem, R0)
+        F_rr, F_tt = F_rr * f_rr, F_tt * f_tt
+    phi = 0.5 * (1.0 - np.tanh((R0 - rim) / G / eps))
     law = _law(p)
     kg = law.rate(c)
     if p[_KIN]:
@@ -271,8 +388,9 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
         rho = lam**2 / (F_rr * F_tt)
         _, R0f, Gf, lamf = _face_kinematics(R0, q, dr)
         hf, gf = _memory_at(mem, R0f, 2 * cells + 1, p)
-        mf = membrane_numpy(1.0 / Gf / lamf, rf[1:] / R0f / lamf, p, hf, gf)
-        phif = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
+        g_rr, g_tt = stored_stretches(mem, R0f)
+        mf = membrane_numpy(g_rr / Gf / lamf, g_tt * rf[1:] / R0f / lamf, p, hf, gf)
+        phif = 0.5 * (1.0 - np.tanh((R0f - rim) / Gf / eps))
         flux = np.concatenate([[0.0], rf[1:] * phif * mf["T_rr"]])
         div = (flux[1:] - flux[:-1]) / (r * dr) - phi * mr["T_tt"] / r
         vf = div / (xi * (1.0 + phi * (mr["q"] - 1.0)) * (phi + pc))  # excess friction phi-weighted
@@ -346,7 +464,26 @@ def _history_lookup(mem, label, k):
     first and the last label. The bracket is searched from column `k` (the asking position's own
     column, where the label was at the update).
     """
-    L = mem[MEM_LABEL]
+    k, w0, w1, w2, w3 = _lookup_weights(mem[MEM_LABEL], label, k)
+    return (_cubic_value(mem[MEM_PLASTIC_RR], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_PLASTIC_TT], k, w0, w1, w2, w3),
+            _cubic_value(mem[MEM_CUMULATIVE], k, w0, w1, w2, w3))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _stored_stretches(mem, label, k):
+    """F_rr, F_tt of the intermediate configuration that the label X = `label` carries (after a
+    relabelling): exp of the stored logarithms, looked up as the history is (`_history_lookup`) in
+    the labels ``mem[MEM_RELABEL_X]``, searched from column `k`."""
+    k, w0, w1, w2, w3 = _lookup_weights(mem[MEM_RELABEL_X], label, k)
+    return (np.exp(_cubic_value(mem[MEM_LOG_FRR], k, w0, w1, w2, w3)),
+            np.exp(_cubic_value(mem[MEM_LOG_FTT], k, w0, w1, w2, w3)))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _lookup_weights(L, label, k):
+    """Bracket and weights of `history_lookup` for `label` in the increasing labels `L`, searched from `k`:
+    (k, w0, w1, w2, w3) of the values at k - 1 ... k + 2 (w0 = w3 = 0: linear, or constant at the ends)."""
     m = L.size
     w0 = w1 = w2 = w3 = 0.0
     if label <= L[0]:
@@ -369,9 +506,7 @@ def _history_lookup(mem, label, k):
             d = L[k + 1] - L[k]
             w2 = (label - L[k]) / d if d > 0.0 else 0.0
             w1 = 1.0 - w2
-    return (_cubic_value(mem[MEM_PLASTIC_RR], k, w0, w1, w2, w3),
-            _cubic_value(mem[MEM_PLASTIC_TT], k, w0, w1, w2, w3),
-            _cubic_value(mem[MEM_CUMULATIVE], k, w0, w1, w2, w3))
+    return k, w0, w1, w2, w3
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -461,6 +596,8 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     R0, q, c = data[0], data[1], data[2]
     eps, xi, pc, kin = p[_EPS], p[_XI], p[_PC], p[_KIN] != 0.0
     muscl = p[_TR] != 0.0
+    relab = mem[MEM_RIM, 0] != 0.0   # the state holds the label X (see `relabel`)
+    rim = mem[MEM_RIM, 1] if relab else 1.0
     v = np.empty(n)
     phi = np.empty(n)
     rho = np.empty(n)
@@ -476,7 +613,7 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
         G = (Rp - Rm) / (2 * dr)
         lam = np.exp(q[i])
-        ph = 0.5 * (1.0 - np.tanh((R0[i] - 1.0) / G / eps))
+        ph = 0.5 * (1.0 - np.tanh((R0[i] - rim) / G / eps))
         phi[i] = ph
         if kin:
             rho[i] = 1.0
@@ -485,6 +622,9 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
             rv_lo = rv_hi
             continue
         Fe_rr, Fe_tt = 1.0 / G / lam, r / R0[i] / lam
+        if relab:
+            f_rr, f_tt = _stored_stretches(mem, R0[i], 2 * i)
+            Fe_rr, Fe_tt = f_rr / G / lam, f_tt * r / R0[i] / lam
         rho[i] = 1.0 / (Fe_rr * Fe_tt)
         _, _, Ttt, qf = _membrane(Fe_rr, Fe_tt, p, mem, 2 * i, R0[i])
         # upper face
@@ -493,8 +633,9 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
         Gf = (Rp - R0[i]) / dr
         qhi = q[i + 1] if i < n - 1 else q[n - 1]
         lamf = np.exp(0.5 * (q[i] + qhi))
-        _, Trr_f, _, _ = _membrane(1.0 / Gf / lamf, rf / R0f / lamf, p, mem, 2 * i + 1, R0f)
-        phf = 0.5 * (1.0 - np.tanh((R0f - 1.0) / Gf / eps))
+        g_rr, g_tt = _stored_stretches(mem, R0f, 2 * i + 1) if relab else (1.0, 1.0)
+        _, Trr_f, _, _ = _membrane(g_rr / Gf / lamf, g_tt * rf / R0f / lamf, p, mem, 2 * i + 1, R0f)
+        phf = 0.5 * (1.0 - np.tanh((R0f - rim) / Gf / eps))
         flux_hi = rf * phf * Trr_f
         div = (flux_hi - flux_lo) / (r * dr) - ph * Ttt / r
         flux_lo = flux_hi
@@ -555,6 +696,7 @@ def update_memory(data, dr, p, mem, new):
     law = law_of_k(p[_PL], p[_CMP] != 0.0)
     vm = p[_PL] == _VON_MISES
     lagged = p[_WR] != 0.0 and p[_RG] != 0.0
+    relab = mem[MEM_RIM, 0] != 0.0
     for col in range(2 * n):
         i = col // 2
         Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
@@ -570,6 +712,11 @@ def update_memory(data, dr, p, mem, new):
             lam = np.exp(q[i])
             a_rr = 1.0 / ((Rp - Rm) / (2 * dr)) / lam
             a_tt = (i + 0.5) * dr / label / lam
+        for row in range(MEM_RELABEL_X, MEMORY_ROWS):   # the relabelling's rows, carried as they are
+            new[row, col] = mem[row, col]
+        if relab:
+            f_rr, f_tt = _stored_stretches(mem, label, col)
+            a_rr, a_tt = a_rr * f_rr, a_tt * f_tt
         new[MEM_LABEL, col] = label
         new[MEM_PLASTIC_RR, col] = new[MEM_PLASTIC_TT, col] = new[MEM_CUMULATIVE, col] = 0.0
         new[MEM_WRINKLED, col] = new[MEM_ZIGZAG, col] = 0.0
@@ -618,8 +765,9 @@ def interleaved_rate(y, dr, p, data, work, out, mem):
 @nb.njit(cache=True, error_model="numpy")
 def _interleaved_rate(y, dr, p, data, work, out, vbase, frozen, mem):
     n = data.shape[1]
+    rim = mem[MEM_RIM, 1] if mem[MEM_RIM, 0] != 0.0 else 1.0
     for i in range(n):
-        data[0, i] = y[3 * i] + 1.0   # the interleaved state holds R0 - 1 (see `interleave`)
+        data[0, i] = y[3 * i] + rim   # the interleaved state holds R0 - 1, or X - X_b (see `interleave`)
         data[1, i] = y[3 * i + 1]
         data[2, i] = y[3 * i + 2]
         data[3, i] = y[3 * n + i]
@@ -679,7 +827,8 @@ def interleaved_rate_numpy(y, dr, p, mem=None, upstream=None, velocity=None):
     """`interleaved_rate` by the numpy reference (`polar_rate_numpy`), non-finite entries set to 1e20 as
     there; `upstream` and `velocity` as in `polar_rate_numpy`."""
     n = y.size // 4
-    out = interleave(polar_rate_numpy(deinterleave(y, n), dr, p, mem, upstream, velocity), rate=True)
+    out = interleave(polar_rate_numpy(deinterleave(y, n, offset=rim_label(mem)), dr, p, mem, upstream, velocity),
+                     rate=True)
     return np.where(np.isfinite(out), out, 1e20)
 
 
@@ -710,7 +859,7 @@ def interleaved_jacobian_numpy(y, dr, p, band, mem=None):
     return jac
 
 
-def interleave(data, *, rate=False):
+def interleave(data, *, rate=False, offset=1.0):
     """(4, n) field-major state -> the interleaved vector of `interleaved_rate`.
 
     The interleaved state holds the label's offset R0 - 1 in place of R0 (``rate=True``: a rate,
@@ -719,23 +868,24 @@ def interleave(data, *, rate=False):
     across a cell there falls like e^(-2 tau) (7e-7 at tau = 8, dr = 0.03), and with R0 itself as the
     unknown the relative tolerance (1e-5 of R0 ~ 1) allowed errors of many cells' label difference
     (the polar run lost 0.5 % of r_b by tau = 8 and LSODA stopped at tau = 8.7). The finite-difference
-    increments of `interleaved_jacobian` (1.5e-8 |y|) scale the same way.
+    increments of `interleaved_jacobian` (1.5e-8 |y|) scale the same way. After a relabelling
+    (`relabel`) the state holds X - X_b, the offset to the rim's label: ``offset`` = X_b (`rim_label`).
     """
     n = data.shape[1]
     y = np.empty(4 * n)
     y[: 3 * n] = data[:3].T.ravel()
     if not rate:
-        y[0: 3 * n: 3] -= 1.0
+        y[0: 3 * n: 3] -= offset
     y[3 * n:] = data[3]
     return y
 
 
-def deinterleave(y, n, *, rate=False):
+def deinterleave(y, n, *, rate=False, offset=1.0):
     """Inverse of `interleave`: the (4, n) field-major state (``rate=True``: a rate)."""
     data = np.empty((4, n))
     data[:3] = y[: 3 * n].reshape(n, 3).T
     if not rate:
-        data[0] += 1.0
+        data[0] += offset
     data[3] = y[3 * n:]
     return data
 

@@ -41,20 +41,27 @@ def make_measure(g, p, grid):
         r = g.axes_coords[0]
         dr = g.discretization[0]
 
-        def measure(data):
-            R0 = data[0]
+        def measure(data, mem=None):
+            from .polar import relabelled, rim_label, stored_stretches
+
+            R0 = data[0]   # the label: R0, or X after a relabelling (`eulerian.polar.relabel`)
+            rim = rim_label(mem)
             Rg = np.concatenate([[-R0[0]], R0, [2 * R0[-1] - R0[-2]]])
             slope = (Rg[2:] - Rg[:-2]) / (2 * dr)
-            phi = 0.5 * (1.0 - np.tanh((R0 - 1.0) / slope / eps))
+            phi = 0.5 * (1.0 - np.tanh((R0 - rim) / slope / eps))
             lam2 = np.exp(2 * data[1])
             rho = np.ones_like(r) if p[PACK["kinematic"]] else lam2 * R0 * slope / r
-            rb = crossing(r, -R0, -1.0)
+            if relabelled(mem) and not p[PACK["kinematic"]]:
+                f_rr, f_tt = stored_stretches(mem, R0)
+                rho = rho / (f_rr * f_tt)
+            rb = crossing(r, -R0, -rim)
             width = crossing(r, phi, 0.1) - crossing(r, phi, 0.9)
             inside = phi > 0.01
             return dict(mass=float(np.sum(phi * rho * vol)), produced=float(np.sum(data[3] * vol)),
                         width=float(width), r_b=float(rb), r_edge=float(rb),
                         min_slope=float(np.min(slope[inside])) if inside.any() else -1.0)
 
+        measure.reads_memory = True   # `HealthTracker` hands it the memory (the relabelling's rows)
         return measure
     from .cartesian import cartesian_measure
 
@@ -69,6 +76,8 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
     previous-step regime flags), with which the fields are evaluated as the rate has them."""
     from chemomech.results import make_result
 
+    from .polar import reference_map
+
     tau = np.asarray(health.times)
     p = eq.constants
     if grid == "polar":
@@ -80,7 +89,7 @@ def build_result(health, g, eq, *, grid, params, eps, domain, method, dt, rtol, 
         for j, data in enumerate(health.states):
             dg = _polar_profile(data, g, p, None if memories is None else memories[j])
             mask = np.where(dg["phi"] >= 0.5, 1.0, np.nan)
-            arr["R0"][j] = data[0]
+            arr["R0"][j] = reference_map(data, None if memories is None else memories[j])
             arr["phase"][j] = dg["phi"]
             arr["c"][j] = data[2]
             arr["v"][j] = dg["v"] * mask

@@ -79,6 +79,10 @@ __all__ = ["solve", "DEFAULTS"]
 
 _log = logging.getLogger(__name__)
 
+#: the label slope below which the banded polar driver relabels (see `solve`'s ``relabel``;
+#: docs/eulerian.md, "Relabelling", for the measurements behind the value)
+RELABEL_SLOPE = 1e-3
+
 
 
 def _band_pattern(nfields: int, n: int, band: int):
@@ -97,7 +101,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
           transport: str | None = None, integrator: str | None = None, wrinkle_regime: str | None = None,
-          inocula=None):
+          inocula=None, relabel: float | None = RELABEL_SLOPE):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
@@ -165,6 +169,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         initial biofilm is their union (`eulerian.cartesian`). Default one disc at the origin.
     dataset : bool
         False: return the light `chemomech.results.Result` instead of the Dataset.
+    relabel : float or None
+        Polar grid, banded integrator: relabel the reference map to X = r at a saved time where
+        the label slope X' within 4 eps inside the rim has fallen below this value since the last
+        relabelling (`eulerian.polar.relabel`; docs/eulerian.md, "Relabelling"); default
+        `RELABEL_SLOPE`. None: never (the state holds R0 throughout).
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
@@ -205,6 +214,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                          progress=progress, backend=backend, check_domain=check_domain,
                          expected_radius=expected_radius, dataset=dataset, transport=transport,
                          integrator=integrator, wrinkle_regime=wrinkle_regime)
+    relabel = None if relabel is None else check_real("relabel", relabel, 0, 1, low_open=True, high_open=True)
     (params, tau_end, save_every, cells, interface_width, domain, dt, rtol, atol, mass_tolerance,
      width_tolerance, progress, check_domain, expected_radius, dataset) = (
         a["params"], a["tau_end"], a["save_every"], a["cells"], a["interface_width"], a["domain"], a["dt"],
@@ -309,7 +319,8 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         from .polar import JACOBIAN_BAND
 
         stats = _guarded(lambda: _integrate_banded(eq, state, tau_end, save_every, health, rtol=rtol, atol=atol,
-                                                   band=JACOBIAN_BAND[transport], backend=backend), health, bar)
+                                                   band=JACOBIAN_BAND[transport], backend=backend,
+                                                   relabel=relabel), health, bar)
         solver_kw = None
     elif integrator == "sparse":
         stats = _guarded(lambda: _integrate_sparse_cartesian(eq, state, tau_end, save_every, health, rtol=rtol,
@@ -494,7 +505,7 @@ def _caused_by_interrupt(exc) -> bool:
     return False
 
 
-def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, band, backend):
+def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, band, backend, relabel=None):
     """Integrate the polar model by scipy's LSODA over the whole run, saving at `save_times`.
 
     The state is handed to LSODA interleaved cell by cell (R0_i, q_i, c_i), with the cumulative
@@ -511,15 +522,23 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     refreshed at the accepted state after it (`eulerian.polar.update_memory`: the radial return
     of the history the material carries, the regime flags of the accepted state). A saved time
     inside a step is LSODA's interpolant there, recorded with the step's frozen memory.
+
+    ``relabel`` (a label slope, or None): at a saved time where `eulerian.polar.relabel_due`, the
+    reference map is relabelled to X = r (`eulerian.polar.relabel`: the stretches so far stored in
+    the memory, keyed by the new labels) and LSODA restarts from the relabelled state (as after a
+    failure). The memory then always has its full shape (zeros for the physics without one, whose
+    rate reads only the relabelling's rows), and every saved state is recorded with it.
     """
     from scipy.integrate import ode
 
     from chemomech.results import save_times
 
     from .model import has_memory
-    from .polar import (deinterleave, initial_memory, initial_memory_numpy, interleave, interleaved_jacobian,
-                        interleaved_jacobian_numpy, interleaved_rate, interleaved_rate_numpy, no_memory, update_memory,
-                        update_memory_numpy)
+    from .model import PACK
+    from .polar import (MEMORY_ROWS, deinterleave, initial_memory, initial_memory_numpy, interleave,
+                        interleaved_jacobian, interleaved_jacobian_numpy, interleaved_rate, interleaved_rate_numpy,
+                        no_memory, relabel_due, rim_label, update_memory, update_memory_numpy)
+    from .polar import relabel as relabelled_state
 
     dr = float(state.grid.discretization[0])
     p = eq.constants.copy()
@@ -530,8 +549,10 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
     jac = np.empty((2 * band + 1, y0.size))
     counts = {"rhs": 0, "jacobians": 0}
     memory = has_memory(p)
+    full = memory or relabel is not None   # a memory of full shape (see above)
     if backend == "numba":
-        mem = initial_memory(state.data, dr, p) if memory else no_memory()
+        mem = initial_memory(state.data, dr, p) if memory else (np.zeros((MEMORY_ROWS, 2 * n)) if full
+                                                                 else no_memory())
 
         def rate(t, y):
             counts["rhs"] += 1
@@ -545,13 +566,14 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
 
         def refresh(y):
             buf[:3] = y[: 3 * n].reshape(n, 3).T   # `deinterleave` into a kept buffer
-            buf[0] += 1.0
+            buf[0] += rim_label(mem)
             buf[3] = y[3 * n:]
             mem[...] = update_memory(buf, dr, p, mem, new)
     else:  # the numpy reference, the same rate and Jacobian: for checks, and for runs too short to
         # repay the polar kernel's compile (see `solve`'s ``backend``). Without a memory the physics
         # reads none (`eulerian.polar._memory_at`), as the compiled rate ignores `no_memory()`.
-        mem = initial_memory_numpy(state.data, dr, p) if memory else no_memory()
+        mem = initial_memory_numpy(state.data, dr, p) if memory else (np.zeros((MEMORY_ROWS, 2 * n)) if full
+                                                                       else no_memory())
 
         def rate(t, y):
             counts["rhs"] += 1
@@ -562,7 +584,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             return interleaved_jacobian_numpy(y, dr, p, band, mem)
 
         def refresh(y):
-            mem[...] = update_memory_numpy(deinterleave(y, n), dr, p, mem)
+            mem[...] = update_memory_numpy(deinterleave(y, n, offset=rim_label(mem)), dr, p, mem)
 
     def start(y, t):
         solver = ode(rate, jacobian).set_integrator("lsoda", rtol=rtol, atol=atol, lband=band, uband=band,
@@ -574,13 +596,16 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
         return solver
 
     def record(y, t):
-        state.data[...] = deinterleave(y, n)
-        health.handle(state, float(t), mem if memory else None)
+        state.data[...] = deinterleave(y, n, offset=rim_label(mem))
+        health.handle(state, float(t), mem if full else None)
 
     solver = start(y0, 0.0)
     record(y0, 0.0)
     y_last, t_last, mem_last = y0, 0.0, mem.copy()
     counts["restarts"] = 0
+    if relabel is not None:
+        counts["relabellings"] = 0
+    eps = float(p[PACK["eps"]])
     if memory:
         counts["steps"] = 0
     for t in save_times(tau_end, save_every)[1:]:
@@ -599,6 +624,14 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
             solver = start(y_last, t_last)
         y_last, t_last, mem_last = y.copy(), float(t), mem.copy()
         record(y, t)
+        if relabel is not None and t < tau_end and relabel_due(state.data, dr, mem, relabel, eps):
+            data_new, mem_new = relabelled_state(state.data, dr, mem)
+            mem[...] = mem_new
+            y = interleave(data_new, offset=rim_label(mem))
+            solver = start(y, float(t))   # the state changed its variables: a fresh LSODA run from here
+            counts["relabellings"] += 1
+            _log.debug("relabelled at tau=%.4g (rim label %.6g)", t, rim_label(mem))
+            y_last, t_last, mem_last = y.copy(), float(t), mem.copy()
     return counts
 
 

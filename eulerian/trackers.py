@@ -67,7 +67,7 @@ class HealthTracker(TrackerBase):
         data = field.data
         if not np.all(np.isfinite(data)):
             raise ConvergenceError("non-finite data in the state (the step blew up)", tau=t)
-        m = self.measure(data)
+        m = self.measure(data, memory) if getattr(self.measure, "reads_memory", False) else self.measure(data)
         if self._mass0 is None:
             self._mass0 = m["mass"]
         drift = (m["mass"] - self._mass0 - m["produced"]) / m["mass"]

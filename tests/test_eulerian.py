@@ -542,3 +542,53 @@ def test_nonfinite_guard_raises_or_rejects():
         expect = finite.copy()
         expect[1, 2] = 1e20
         np.testing.assert_array_equal(fixed, expect)
+
+
+@pytest.mark.parametrize("physics", ["flat", "von-mises", "previous"])
+def test_relabelled_state_numpy_and_numba_agree(physics):
+    """The relabelled reference map (`eulerian.polar.relabel`: X = r, the stretches so far stored in the memory):
+    the compiled rate and refresh against the numpy references on a relabelled state whose material has moved
+    since; the relabelling keeps the stretches, rho and r_b of the state it starts from (to the rounding of
+    the lookup at its own nodes), and a second relabelling composes the stored stretches."""
+    from eulerian.polar import (MEMORY_ROWS, deinterleave, interleave, interleaved_rate, polar_diagnostics,
+                                polar_rate_numpy, relabel, reference_map, rim_label, update_memory,
+                                update_memory_numpy)
+    from eulerian.results import make_measure
+    from pde import PolarSymGrid
+
+    params, regime = {"flat": (XI20, "current"), **MEMORY_PHYSICS}[physics]
+    p = pack_parameters(params, 0.06, transport="muscl", wrinkle_regime=regime)
+    s0 = np.ascontiguousarray(_state(seed=0).data)
+    n = s0.shape[1]
+    dr = 3.0 / n
+    m0 = update_memory_numpy(s0, dr, p, np.zeros((MEMORY_ROWS, 2 * n)))
+    x0, mx = relabel(s0, dr, m0)
+    assert rim_label(mx) > 1.0 and np.allclose(x0[0], (np.arange(n) + 0.5) * dr)
+    # the stretches (and so the density, the stress) of the state are kept; only the phase's distance changes
+    before, after = polar_diagnostics(s0, dr, p, m0), polar_diagnostics(x0, dr, p, mx)
+    for key in ("F_rr", "F_tt", "rho", "sigma_tt"):
+        np.testing.assert_allclose(after[key], before[key], rtol=1e-12, atol=1e-12, err_msg=key)
+    np.testing.assert_allclose(reference_map(x0, mx), s0[0], rtol=1e-12)
+    measure = make_measure(PolarSymGrid(3.0, n), p, "polar")
+    assert measure(x0, mx)["r_b"] == pytest.approx(measure(s0, m0)["r_b"], rel=1e-12)
+    # the material moves on (a monotone map of the labels), q grows
+    s1 = x0.copy()
+    s1[0] = x0[0] * (1.0 + 0.03 * np.sin(np.linspace(0.0, 3.0, n)))
+    s1[1] = x0[1] + 0.05
+    m1 = update_memory_numpy(s1, dr, p, mx)
+    np.testing.assert_allclose(update_memory(s1, dr, p, mx, np.empty_like(mx)), m1, rtol=1e-12, atol=1e-12)
+    ref = polar_rate_numpy(s1, dr, p, mx)
+    w = np.empty((4, n))
+    y = interleave(s1, offset=rim_label(mx))
+    fast = deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mx), n, rate=True)
+    scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    assert np.max(np.abs(fast - ref) / scale) < 1e-10   # as the memory-free physics (see _check_rhs_agree)
+    # the stored stretches are read: without them the rate differs
+    plain = mx.copy()
+    plain[7:9] = 0.0
+    assert np.max(np.abs(polar_rate_numpy(s1, dr, p, plain) - ref) / scale) > 1e-3
+    # a second relabelling composes: the stretches of s1 are kept through it
+    x1, mxx = relabel(s1, dr, m1)
+    a, b = polar_diagnostics(s1, dr, p, m1), polar_diagnostics(x1, dr, p, mxx)
+    for key in ("F_rr", "F_tt", "rho"):
+        np.testing.assert_allclose(b[key], a[key], rtol=1e-12, atol=1e-12, err_msg=key)
