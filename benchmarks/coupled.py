@@ -10,6 +10,11 @@ Prints, measured one run at a time (wall times grow with the machine's load, pri
    (`lagrangian.solve`, the same biofilm) against the coupled B and C at xi = 20, with the paper's
    J_0 (the same for ``--tau-end``).
 
+Measured (2-core VM, nice 10, load 3.7-4.5; 2026-12-24): the default scene 12.5-26 s (119 macro steps,
+458 biofilm steps, 1,276 agar steps on 1,248 cells), its error against the fine run (78 s) 3.9e-3 in r_b
+(1.9e-3 of it the macro step: 1.9e-3 with macro step 0.0125) and 9.8e-3 in c(0, 0) over tau > 0;
+conservation 1.3e-14. r_b(5): reduced 6.7905, coupled B 3.0982 (-54.4 %), coupled C 4.1381 (-39.1 %).
+
 Run: ``python benchmarks/coupled.py [--quick] [--tau-end T]`` (``--quick``: item 1 on the coarse
 settings of tests/test_coupled.py).
 """
@@ -57,12 +62,14 @@ def main(quick=False, tau_end=5.0, skip_fine=False):
                        nodes=2 * (a["nodes"] - 1) + 1, rtol=a["rtol"] / 10)
         fine, wall_f, load_f = _timed(solve_coupled, p, C, tau_end=tau_end, save_every=0.1, **fine_kw)
         err_r = float(np.max(np.abs(ds.r_b.values / fine.r_b.values - 1)))
-        cc, cf = ds.c_center.values, fine.c_center.values
+        # c(0, 0) over tau > 0: at tau = 0 the surface value is the half-cell elimination under the flux
+        # switched on at that instant, 1 - O(dz J_0/D), a property of the grid, not of the run
+        cc, cf = ds.c_center.values[1:], fine.c_center.values[1:]
         err_c = float(np.max(np.abs(cc - cf) / np.maximum(np.abs(cf), 1e-2)))
         print(f"   fine ({fine_kw}): wall {wall_f:.1f} s (load {load_f:.1f}); r_b({tau_end:g}) = "
               f"{float(fine.r_b[-1]):.5f}")
         print(f"   error of the default against the fine run, max over tau: r_b {err_r:.2e} relative, "
-              f"c(0,0) {err_c:.2e} (relative where c > 1e-2)")
+              f"c(0,0) {err_c:.2e} (tau > 0, relative where c > 1e-2)")
     print(f"2. r_b({tau_end:g}) = r_b({10 * tau_end:g} h), xi = 20, the paper's J_0:")
     red, wall_r, _ = _timed(solve, p, tau_end=tau_end, save_every=tau_end)
     print(f"   reduced 2D (lagrangian.solve): {float(red.r_b[-1]):.4f}   ({wall_r:.1f} s)")

@@ -14,6 +14,8 @@ Design (design orders: 2 in space, 2 in time)
 * `kinematic`: the friction-free mode (area law, J_e = 1), model A of docs/model.md section 5.
 * `integrator`: adaptive L-stable TR-BDF2 with banded LAPACK LU, Jacobian reuse,
   step rejection and `ConvergenceError` below a floor.
+* `stepper`: `BiofilmStepper`, the same model and integrator advanced macro step by macro step
+  with an external nutrient c_s(r) (the agar of `nutrient3d`, coupled in `comparisons.coupled`).
 * `analysis`: post-processing for the figures (MSD against the velocity data, r*,
   anisotropy range, T_1).
 

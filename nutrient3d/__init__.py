@@ -3,7 +3,8 @@
 The production model is axisymmetric (`solve_axisymmetric`); `solve_box` is a genuinely 3D
 check, `solve_column` the 1D vertical model of Fig. S2C and `solve_plane` the depth-averaged
 thin-agar limit. See `nutrient3d.models` for the equations and `nutrient3d.stepper` for the
-flux treatment and the time stepping. This package imports no other solver.
+flux treatment and the time stepping; `NutrientStepper.advance` continues a run under a prescribed
+biofilm footprint (the coupled biofilm of `comparisons.coupled`). This package imports no other solver.
 """
 
 from .defaults import DEFAULTS

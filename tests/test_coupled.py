@@ -242,3 +242,30 @@ def test_run_coupled_refuses_bad_input(argv, flag, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and flag in err and "Traceback" not in err, err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("physics", [dict(poisson_ratio=0.4), dict(critical_stress=1.0, closure="script"),
+                                     dict(critical_stress=1.0, closure="si"),
+                                     dict(plasticity="deformation", yield_stress=0.2),
+                                     dict(plasticity="von-mises", yield_stress=0.2)],
+                         ids=["compressible", "script", "si", "deformation", "von-mises"])
+def test_every_film_runs_coupled_and_conserves(physics):
+    from comparisons.coupled import solve_coupled
+
+    ds = solve_coupled(ModelParameters(**physics), AGAR_MODELS["C"], tau_end=0.6, save_every=0.3, macro_step=0.1,
+                       r_band=(0.9, 3.0), **COARSE)
+    M0 = ds.attrs["initial_total"]
+    assert np.max(np.abs(ds.nutrient_total + ds.uptake_total - M0)) < 1e-12 * M0
+    assert np.all(np.diff(ds.r_b.values) > 0) and np.all(np.isfinite(ds.sigma_tt.values))
+    if "critical_stress" in physics:
+        assert float(ds.amplitude.max()) > 0          # it wrinkled (sigma_c = 1 is reached by tau 0.6)
+
+
+def test_coupled_run_is_cached(tmp_path):
+    from comparisons.coupled import coupled_run
+
+    kw = dict(tau_end=0.2, save_every=0.1, macro_step=0.1, r_band=(0.9, 2.0), **COARSE)
+    a = coupled_run(tmp_path, "c", ModelParameters(), AGAR_MODELS["C"], **kw)
+    b = coupled_run(tmp_path, "c", ModelParameters(), AGAR_MODELS["C"], **kw)
+    assert len(list(tmp_path.glob("c-*.nc"))) == 1
+    assert np.array_equal(a.r_b.values, b.r_b.values) and a.attrs["created"] == b.attrs["created"]
