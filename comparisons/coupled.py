@@ -20,7 +20,7 @@ freezes the agar's flux at the start-of-step footprint (first order in it); two 
 trapezoidal coupling, second order (each frozen mean is the trapezoidal rule of its field over the
 step). The macro steps on [0, 1] are graded too (`_macro_times`: the agar's surface value starts like
 1 - a tau^(1/2)). Measured (tests/test_coupled.py, test_coupled_slow.py): orders 2.07 / 2.46 in r_b /
-c(0, 0) at tau 1 and 1.79 / 1.93 at tau 5. Inside
+c(0, 0) at tau 1 and 1.85 / 1.99 at tau 5. Inside
 a macro step each solver keeps its own adaptive integrator (TR-BDF2 and BDF2), carried across
 macro steps; a retried iteration restarts both from their tau_n state.
 
