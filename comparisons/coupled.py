@@ -291,11 +291,15 @@ def _run(params, agar, *, r_band, tau_end, save_every, macro_step, iterations, g
     picard = []     # per macro step: the last iteration's change of r_b (relative)
 
     def store():
+        # c_s at the save time, eliminated under the biofilm's footprint there (not the step's frozen mean,
+        # which the biofilm grew with): the biofilm's c at its nodes and the agar's c_surface are one field
+        surface = block.surface(block.weights_of(bio.footprint()))
         f = bio.fields()
+        f["c"] = surface(f["r"])
         for k, v in f.items():
             saved.setdefault(k, []).append(v)
         agar_saved["c"].append(block.c_field()[2])
-        agar_saved["c_surface"].append(block.surface_values(block.weights_of(bio.footprint())))
+        agar_saved["c_surface"].append(surface.c)
         agar_saved["uptake_total"].append(block.uptake_total())
         agar_saved["nutrient_total"].append(block.nutrient_total())
 

@@ -124,8 +124,10 @@ def test_nutrient_is_conserved_and_taken_only_under_the_biofilm(coarse_c):
     r, rb = ds.r_agar.values, float(ds.r_b[-1])
     cs = ds.c_surface.values[-1]
     assert cs[r > rb + 0.5].min() > cs[r < rb].max()
-    # the footprint density is 1/J_e: above 1 in the compressed core, and the growth follows c_s
     assert np.all(np.diff(ds.r_b.values) > 0)
+    # the biofilm's c is the agar's surface field at the nodes' current positions
+    for k in range(ds.tau.size):
+        assert np.allclose(ds.c.values[k], np.interp(ds.r.values[k], r, ds.c_surface.values[k]), rtol=0, atol=1e-14)
 
 
 def test_macro_step_order_is_two(tmp_path):
