@@ -108,11 +108,14 @@ NUTRIENT_PENALTY = 1.7532756881
 #: ``uptake_half_rate`` is K of the uptake Q_0 c/(K + c) (``params.half_rate``); ``half_rate`` is
 #: the growth law's, a placeholder 1 for uniform growth (using it for the uptake was a bug: the
 #: nutrient of uniform-growth runs came out too high, c(0, tau = 1) = 0.16 against 0.04).
+#: ``layer_growth`` = 1: the growth law reads the nutrient's outer (sharp-limit) value inside the
+#: diffuse layer (`layer_nutrient`; polar grid), 0: the cell's own c (the earlier form).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",
      "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "regime",
-     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate", "plastic_modulus"])}
+     "plastic", "yield_stress", "hardening_exponent", "transport", "uptake_half_rate", "plastic_modulus",
+     "layer_growth"])}
 
 #: numeric codes of the closures, the script closure's regime test and the plastic laws in `PACK`
 #: (floats of `chemomech.codes`' codes: the packed vector is a float vector)
@@ -161,7 +164,7 @@ def has_memory(p) -> bool:
 
 def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI_CUT,
                     penalty: float = NUTRIENT_PENALTY, wrinkle_regime: str = "current",
-                    transport: str = "upwind") -> np.ndarray:
+                    transport: str = "upwind", layer_growth: bool = False) -> np.ndarray:
     """Constants of the right-hand side as one float vector (see `PACK`)."""
     check_supported(params, wrinkle_regime=wrinkle_regime)
     if transport not in TRANSPORT_CODES:
@@ -181,11 +184,56 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
                 plastic=PLASTIC_CODES[params.plasticity],
                 yield_stress=params.yield_stress if plastic else math.inf,
                 hardening_exponent=params.hardening_exponent, transport=TRANSPORT_CODES[transport],
-                uptake_half_rate=params.half_rate, plastic_modulus=params.plastic_modulus)
+                uptake_half_rate=params.half_rate, plastic_modulus=params.plastic_modulus,
+                layer_growth=float(layer_growth))
     out = np.empty(len(PACK))
     for k, i in PACK.items():
         out[i] = vals[k]
     return out
+
+
+#: the table of `layer_nutrient`: s = d/eps from LAYER_S0 to 0 in steps of LAYER_DS
+LAYER_S0, LAYER_DS = -8.0, 0.02
+
+
+def layer_factor_table(beta: float = NUTRIENT_PENALTY, *, span: float = 30.0) -> np.ndarray:
+    """R(s) = s/U(s) on s = LAYER_S0 ... 0 (step LAYER_DS), U the inner nutrient profile of the layer.
+
+    U solves the inner problem of the penalised layer, U'' = beta (1 + tanh s)/2 U (s = d/eps, the
+    uptake negligible on the layer's scale), decaying outside and normalised to U ~ s inside (slope
+    1; its offset is `effective_rim_offset`, 0 at beta*). Inside the layer the nutrient is
+    c = 1 + A U(s) for the outer slope A = eps dc/dr at the rim: its sharp-limit (outer) value there is
+    1 + A s = 1 + (c - 1) R(s). At the rim U(0) = -0.448 (beta*), so the cell's own c lies 0.448 eps
+    dc/dr below the rim's c = 1: a first-order error for the material in the layer, the rim's above
+    all, that `layer_nutrient` removes. R(0) = 0, R(-8) = 1 - 6e-8.
+    """
+    from scipy.integrate import solve_ivp
+
+    k = math.sqrt(beta)
+    s = np.linspace(LAYER_S0, 0.0, int(round(-LAYER_S0 / LAYER_DS)) + 1)
+    sol = solve_ivp(lambda x, y: [y[1], beta * 0.5 * (1.0 + math.tanh(x)) * y[0]], (span, -span), [1.0, -k],
+                    rtol=1e-11, atol=1e-14, dense_output=True)
+    U = sol.sol(s)[0] / sol.y[1, -1]
+    R = np.zeros_like(s)
+    R[:-1] = s[:-1] / U[:-1]
+    return R
+
+
+#: R(s) of `layer_factor_table` at the default penalty (a constant of the compiled kernels)
+LAYER_TABLE = layer_factor_table()
+
+
+def layer_nutrient(c, s):
+    """The nutrient the growth law reads in the diffuse layer: 1 + (c - 1) R(s), s = d/eps (`layer_factor_table`).
+
+    c itself deeper than 8 eps inside (R = 1 to 6e-8), 1 on and outside the rim (s >= 0: the sharp
+    model's c = 1 there, and in the ghost material). Plain numpy; the compiled kernel's is
+    `eulerian.polar._layer_nutrient`.
+    """
+    c, s = np.asarray(c, dtype=float), np.asarray(s, dtype=float)
+    grid = LAYER_S0 + LAYER_DS * np.arange(LAYER_TABLE.size)
+    R = np.where(s >= 0.0, 0.0, np.where(s <= LAYER_S0, 1.0, np.interp(s, grid, LAYER_TABLE)))
+    return 1.0 + (c - 1.0) * R
 
 
 def effective_rim_offset(beta: float, *, span: float = 30.0) -> float:

@@ -31,7 +31,7 @@ from chemomech.growth import GrowthLaw, monod
 from chemomech.kernels import (CLOSURE_SCRIPT, CLOSURE_SI, film_law_k, film_prestress_k, growth_rate_k, law_of_k,
                                monod_k, wrinkle_regime_k)
 
-from .model import PACK, PLASTIC_CODES
+from .model import LAYER_DS, LAYER_S0, LAYER_TABLE, PACK, PLASTIC_CODES, layer_nutrient
 
 __all__ = ["polar_rate_numpy", "polar_rate_numba", "polar_diagnostics", "no_memory", "initial_memory",
            "update_memory", "update_memory_numpy", "history_lookup", "MEMORY_ROWS"]
@@ -42,7 +42,7 @@ _XI, _EPS, _PC, _D, _Q0, _K, _KR, _G, _PREF, _UNI, _KAP, _KIN = (PACK[k] for k i
 _TR, _CMP, _LAME, _WR, _SC, _CL, _B, _PL, _SY, _HN = (PACK[k] for k in (
     "transport", "compressible", "lame", "wrinkling", "sigma_c", "closure", "wrinkle_b", "plastic",
     "yield_stress", "hardening_exponent"))
-_KU, _RG, _GP = PACK["uptake_half_rate"], PACK["regime"], PACK["plastic_modulus"]
+_KU, _RG, _GP, _LG = PACK["uptake_half_rate"], PACK["regime"], PACK["plastic_modulus"], PACK["layer_growth"]
 
 #: rows of the memory carried with the material (see the module docstring, "History"): the material
 #: label R0 of each column at the last update, the von Mises history E^p_rr, E^p_tt, eps_bar_p there,
@@ -372,7 +372,7 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
         F_rr, F_tt = F_rr * f_rr, F_tt * f_tt
     phi = 0.5 * (1.0 - np.tanh((R0 - rim) / G / eps))
     law = _law(p)
-    kg = law.rate(c)
+    kg = law.rate(layer_nutrient(c, (R0 - rim) / G / eps) if p[_LG] else c)
     if p[_KIN]:
         zero = np.zeros(n)
         m = dict(gamma=np.ones(n), sigma_rr=zero, sigma_tt=zero, s0_rr=zero, s0_tt=zero, q=np.ones(n),
@@ -446,6 +446,19 @@ def polar_rate_numpy(data, dr, p, mem=None, upstream=None, velocity=None):
     out[2] = p[_D] * lap - p[_Q0] * phi * rho * monod(c, p[_KU]) - p[_KAP] * (1.0 - phi) * (c - 1.0)
     out[3] = 2.0 * kg * phi * rho
     return out
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _layer_nutrient(c, s):
+    """`eulerian.model.layer_nutrient` compiled: 1 + (c - 1) R(s), R linear in the table `LAYER_TABLE`."""
+    if s >= 0.0:
+        return 1.0
+    if s <= LAYER_S0:
+        return c
+    x = (s - LAYER_S0) / LAYER_DS
+    k = min(int(x), LAYER_TABLE.size - 2)
+    w = x - k
+    return 1.0 + (c - 1.0) * ((1.0 - w) * LAYER_TABLE[k] + w * LAYER_TABLE[k + 1])
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -602,8 +615,14 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     phi = np.empty(n)
     rho = np.empty(n)
     kg = np.empty(n)   # k_g(c) per cell, evaluated once: the velocity's ghost flow and q's rate read it
+    layer = p[_LG] != 0.0
     for i in range(n):
-        kg[i] = _growth_rate(c[i], p)
+        if layer:   # the nutrient's outer value in the diffuse layer (`eulerian.model.layer_nutrient`)
+            Rm = R0[i - 1] if i > 0 else -R0[0]
+            Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
+            kg[i] = _growth_rate(_layer_nutrient(c[i], (R0[i] - rim) / ((Rp - Rm) / (2 * dr)) / eps), p)
+        else:
+            kg[i] = _growth_rate(c[i], p)
     flux_lo = 0.0  # r phi T_rr on the axis face
     rv_lo = 0.0    # kinematic mode: r v on the lower face
     prev = 0.0

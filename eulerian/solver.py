@@ -101,7 +101,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
           width_tolerance: float = 2.0, progress: bool = False, backend: str = "numba",
           check_domain: bool = True, expected_radius: float | None = None, dataset: bool = True,
           transport: str | None = None, integrator: str | None = None, wrinkle_regime: str | None = None,
-          inocula=None, relabel: float | None = RELABEL_SLOPE):
+          inocula=None, relabel: float | None = RELABEL_SLOPE, layer_growth: bool = False):
     """Solve the diffuse-domain Eulerian model (equations in `eulerian.model`).
 
     Parameters
@@ -174,6 +174,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         the label slope X' within 4 eps inside the rim has fallen below this value since the last
         relabelling (`eulerian.polar.relabel`; docs/eulerian.md, "Relabelling"); default
         `RELABEL_SLOPE`. None: never (the state holds R0 throughout).
+    layer_growth : bool
+        Polar grid: the growth law reads the nutrient's outer (sharp-limit) value inside the diffuse
+        layer (`eulerian.model.layer_nutrient`) instead of the cell's own c, whose inner profile lies
+        0.45 eps dc/dr below the rim's c = 1 there (docs/eulerian.md, "The long scene").
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
@@ -215,6 +219,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
                          expected_radius=expected_radius, dataset=dataset, transport=transport,
                          integrator=integrator, wrinkle_regime=wrinkle_regime)
     relabel = None if relabel is None else check_real("relabel", relabel, 0, 1, low_open=True, high_open=True)
+    layer_growth = check_flag("layer_growth", layer_growth)
     (params, tau_end, save_every, cells, interface_width, domain, dt, rtol, atol, mass_tolerance,
      width_tolerance, progress, check_domain, expected_radius, dataset) = (
         a["params"], a["tau_end"], a["save_every"], a["cells"], a["interface_width"], a["domain"], a["dt"],
@@ -285,6 +290,10 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         g = PolarSymGrid(domain, cells)
         eq = EulerianPolarPDE(params, interface_width=eps, on_nonfinite=policy, python_caller=python_caller,
                               kernel=backend, transport=transport, wrinkle_regime=wrinkle_regime)
+        if layer_growth:
+            from .model import PACK
+
+            eq.constants[PACK["layer_growth"]] = 1.0
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:

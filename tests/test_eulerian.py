@@ -592,3 +592,33 @@ def test_relabelled_state_numpy_and_numba_agree(physics):
     a, b = polar_diagnostics(s1, dr, p, m1), polar_diagnostics(x1, dr, p, mxx)
     for key in ("F_rr", "F_tt", "rho"):
         np.testing.assert_allclose(b[key], a[key], rtol=1e-12, atol=1e-12, err_msg=key)
+
+
+def test_layer_growth_numpy_and_numba_agree():
+    """``layer_growth``: the growth law reads the nutrient's outer value in the diffuse layer
+    (`eulerian.model.layer_nutrient`); the compiled rate against the numpy reference, before and after a
+    relabelling, and the factor's ends (the cell's c deep inside, the rim's 1 on and outside the rim)."""
+    from eulerian.model import PACK, layer_nutrient
+    from eulerian.polar import (MEMORY_ROWS, deinterleave, interleave, interleaved_rate, polar_rate_numpy, relabel,
+                                rim_label)
+
+    assert layer_nutrient(0.3, -9.0) == pytest.approx(0.3, abs=1e-15) and layer_nutrient(0.3, 0.0) == 1.0
+    assert layer_nutrient(0.3, 2.0) == 1.0
+    # the inner profile U(s) ~ s - 0 inside, U(0) = -0.448 at the rim (beta*): 1 + (c - 1) s/U(s)
+    assert layer_nutrient(0.0, -1.0) == pytest.approx(1.0 - 1.0 / 1.1179, abs=1e-3)
+    s0 = np.ascontiguousarray(_state(seed=0).data)
+    n = s0.shape[1]
+    dr = 3.0 / n
+    p = pack_parameters(XI20, 0.06, transport="muscl")
+    p[PACK["layer_growth"]] = 1.0
+    zero = np.zeros((MEMORY_ROWS, 2 * n))
+    x0, mx = relabel(s0, dr, zero)
+    w = np.empty((4, n))
+    for data, mem in ((s0, zero), (x0, mx)):
+        ref = polar_rate_numpy(data, dr, p, mem)
+        y = interleave(data, offset=rim_label(mem))
+        fast = deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n, rate=True)
+        scale = np.max(np.abs(ref), axis=1, keepdims=True)
+        assert np.max(np.abs(fast - ref) / scale) < 1e-10
+    q_off = polar_rate_numpy(s0, dr, pack_parameters(XI20, 0.06, transport="muscl"), zero)[1]
+    assert np.max(np.abs(polar_rate_numpy(s0, dr, p, zero)[1] - q_off)) > 1e-3   # it changes the growth

@@ -138,19 +138,18 @@ def test_cartesian_agrees_with_polar_and_stays_axisymmetric():
 
 def test_long_scene_reaches_tau_10_and_tracks_the_reference():
     """Issue 29 item 1: the polar grid on the long scene (xi = 20, tau 0-10), domain sized by the
-    Lagrangian r_b(10), default cells (dr = eps = 0.03).
+    Lagrangian r_b(10), default cells (dr = eps = 0.03), the reference map relabelled (default
+    threshold: once, at tau = 5.5).
 
-    Before the ghost flow grew with its material and the LSODA state held R0 - 1, this run stalled
-    after tau ~ 4 on a wide domain or stopped at tau = 8.7 (ConvergenceError). Measured (2-core VM,
-    benchmarks/eulerian_long.py, 101 s): |r_b error| <= 7.9e-4 to tau 6, 2.05e-3 at 7, 5.6e-3 at 8,
-    2.0e-2 at 10 against 401 Lagrangian nodes. The growing error after tau ~ 6 is the rim's: the rim
-    grows at the full rate, so the labels squeeze there (R0 differences of 1e-7 per cell at tau 9),
-    and a finer or wider interface fails after tau ~ 8.8 (README, "Known limits"). The bounds are
-    the usual 0.5 % to tau 7 and, past it, the measured error with a third of headroom, so that a
-    regression of the long run fails here. The run is marginal past tau ~ 8.8: saved every 1 instead
-    of 0.5 (LSODA's first step follows the first output time, so the whole path moves at rounding
-    level), it stops at tau = 9 with a ConvergenceError (measured); this test runs the benchmark's
-    saves.
+    Measured (2-core VM, benchmarks/eulerian_long.py and the runs of docs/eulerian.md, "The long
+    scene"): |r_b error| <= 7.9e-4 to tau 6, 2.04e-3 at 7, 5.60e-3 at 8, 2.04e-2 at 10 against 401
+    Lagrangian nodes (155 s at load ~2), unchanged by the relabelling (the same numbers without it, to
+    3 digits). The late error is the diffuse interface's, first order in eps there: -3.86e-2,
+    -2.04e-2, -1.08e-2 at tau 10 for eps = 0.06, 0.03 (dr = 0.03) and 0.015 (dr = 0.015), so the
+    0.5 % of the issue needs eps ~ 0.007 (the refinement is too slow for this suite: 1050 s for
+    dr = eps = 0.015; it is the benchmark's). The bounds: the usual 0.5 % to tau 7 and, past it, the
+    measured error with a third of headroom, so that a regression of the long run fails here; and the
+    relabelling happens (the finer and wider interfaces ran to tau = 10 only with it).
     """
     from eulerian import solve as esolve
     from lagrangian import solve as lsolve
@@ -158,6 +157,8 @@ def test_long_scene_reaches_tau_10_and_tracks_the_reference():
     lag = lsolve(ModelParameters(), tau_end=10.0, save_every=0.5, nodes=401)
     eul = esolve(ModelParameters(), tau_end=10.0, save_every=0.5, expected_radius=float(lag.r_b[-1]))
     assert float(eul.tau[-1]) == pytest.approx(10.0)
+    assert eul.attrs["stats_relabellings"] >= 1
     err = np.abs(eul.r_b.values - lag.r_b.values) / lag.r_b.values
     assert np.all(err[eul.tau.values <= 7.0] < 5e-3), err
-    assert err[-1] < 0.03, err
+    assert err[eul.tau.values == 8.0][0] < 7.5e-3, err
+    assert err[-1] < 0.027, err
