@@ -99,16 +99,20 @@ def face_weights(footprint: Footprint, covered, face_r):
 
 
 def mean_face_weights(a, b):
-    """(w, density) whose flux w * density is the mean of the two weights' (time-symmetric coupling).
+    """(w, density) whose flux w * density is the mean of the two weights' (time-symmetric coupling); further
+    arrays after the first two are averaged.
 
     >>> w, d = mean_face_weights((np.array([1.0, 0.0]), np.array([2.0, 1.0])), (np.array([1.0, 1.0]), np.array([1.0, 3.0])))
     >>> w.tolist(), d.tolist()
     ([1.0, 0.5], [1.5, 3.0])
     """
-    (wa, da), (wb, db) = a, b
+    (wa, da), (wb, db) = a[:2], b[:2]
     w = 0.5 * (wa + wb)
     flux = 0.5 * (wa * da + wb * db)
-    return w, np.divide(flux, w, out=np.ones_like(flux), where=w > 0)
+    out = (w, np.divide(flux, w, out=np.ones_like(flux), where=w > 0))
+    if len(a) > 2:   # any further per-face arrays (a reservoir's hold) are averaged too
+        out += tuple(0.5 * (x + y) for x, y in zip(a[2:], b[2:]))
+    return out
 
 
 class Agar(Protocol):

@@ -74,7 +74,7 @@ class AgarBlock:
     """
 
     def __init__(self, agar: AgarParameters, *, geometry="axisymmetric", dr=None, dz=None, ratio=None, rtol=None,
-                 r_band=(0.9, 4.0)):
+                 r_band=(0.9, 4.0), reservoir=False):
         from nutrient3d.defaults import ATOL_FACTOR, DR_MAX, DZ_MAX, INNER_FACTOR, TABLE
         from nutrient3d.meshes import axisymmetric_geometry, plane_geometry
         from nutrient3d.stepper import NutrientStepper
@@ -108,14 +108,21 @@ class AgarBlock:
         if not np.all(np.diff(g.surface_r) > 0):   # the uptake faces in radial order: c_s(r) is read off them
             raise RuntimeError("AgarBlock: the uptake faces are not in radial order")  # pragma: no cover
         self.weights = None    # the footprint weights of the last step
+        #: c = 1 held outside the footprint (the reduced model's rim condition; a limit test, not an agar)
+        self.reservoir = bool(reservoir)
+        self.settings["reservoir"] = self.reservoir
 
     @property
     def tau(self):
         return self.state.tau
 
     def weights_of(self, footprint):
-        """(w, density) of the uptake faces under a `chemomech.coupling.Footprint`."""
-        return face_weights(footprint, self.g.covered, self.g.surface_r)
+        """(w, density) of the uptake faces under a `chemomech.coupling.Footprint` (and, with a reservoir,
+        ``hold``: 1 on the faces the biofilm does not touch at all, where c = 1 is held)."""
+        w, d = face_weights(footprint, self.g.covered, self.g.surface_r)
+        if self.reservoir:
+            return w, d, (w <= 0).astype(float)
+        return w, d
 
     def advance(self, tau_to, weights, r_b):
         self.stepper.advance(self.state, tau_to, weights, r_b)
@@ -212,7 +219,7 @@ def solve_coupled(params: ModelParameters = ModelParameters(), agar: AgarParamet
                   tau_end=5.0, save_every=0.1, macro_step=MACRO_STEP, iterations=ITERATIONS,
                   geometry="axisymmetric", dr=None, dz=None, ratio=None, agar_rtol=None, r_band=None,
                   nodes=None, grading=None, rtol=None, growth_law=None, wrinkle_regime=None, progress=False,
-                  dataset=True, start_grading=None):
+                  dataset=True, start_grading=None, reservoir=False):
     """Run the two-way coupled biofilm and agar (module docstring).
 
     Parameters
@@ -236,6 +243,11 @@ def solve_coupled(params: ModelParameters = ModelParameters(), agar: AgarParamet
         pre-run of the same agar (k_a = 2 phi), widened and rerun if the rim leaves it.
     nodes, grading, rtol, growth_law, wrinkle_regime
         The biofilm's numerics and growth law (as for `lagrangian.solve`).
+    start_grading : float, optional
+        The macro steps' grading on [0, 1] (`_macro_times`; default `START_GRADING`, 1: none).
+    reservoir : bool
+        Hold c = 1 on the agar faces the biofilm does not cover (a limit test: the plane agar then is the
+        reduced model, whose rim condition is c = 1; the reservoir's supply counts as negative uptake).
     """
     from lagrangian.stepper import BiofilmStepper
 
@@ -253,7 +265,7 @@ def solve_coupled(params: ModelParameters = ModelParameters(), agar: AgarParamet
                         iterations=iterations, geometry=geometry, dr=dr, dz=dz, ratio=ratio, agar_rtol=agar_rtol,
                         nodes=nodes, grading=grading, rtol=rtol, growth_law=growth_law,
                         wrinkle_regime=wrinkle_regime, progress=progress, dataset=dataset, stepper=BiofilmStepper,
-                        start_grading=start_grading)
+                        start_grading=start_grading, reservoir=reservoir)
         except _RimOutside as exc:
             r_band = (r_band[0], min(agar.radius - 0.5, r_band[1] + max(0.5, 0.5 * (exc.r_b - r_band[0]))))
     raise RuntimeError("could not place the fine band around the rim")  # pragma: no cover
@@ -278,9 +290,10 @@ def _kinematic_radius(agar, tau_end, geometry):
 
 
 def _run(params, agar, *, r_band, tau_end, save_every, macro_step, iterations, geometry, dr, dz, ratio, agar_rtol,
-         nodes, grading, rtol, growth_law, wrinkle_regime, progress, dataset, stepper, start_grading):
+         nodes, grading, rtol, growth_law, wrinkle_regime, progress, dataset, stepper, start_grading, reservoir):
     t_start = time.perf_counter()
-    block = AgarBlock(agar, geometry=geometry, dr=dr, dz=dz, ratio=ratio, rtol=agar_rtol, r_band=r_band)
+    block = AgarBlock(agar, geometry=geometry, dr=dr, dz=dz, ratio=ratio, rtol=agar_rtol, r_band=r_band,
+                      reservoir=reservoir)
     bio = stepper(params, tau_end=tau_end, nodes=nodes, grading=grading, rtol=rtol, growth_law=growth_law,
                   wrinkle_regime=wrinkle_regime)
     times = save_times(tau_end, save_every)

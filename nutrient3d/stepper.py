@@ -55,6 +55,10 @@ __all__ = ["surface_elimination", "NutrientStepper", "StepperState", "bdf2_coeff
 
 log = logging.getLogger(__name__)
 
+#: relaxation rate (per unit area; per unit volume in the plane model) of a reservoir face to c = 1
+#: (`NutrientStepper.advance`'s ``hold``): c there stays within ~flux/HOLD_RATE of 1
+HOLD_RATE = 1e6
+
 
 def surface_elimination(c_cell, distance, diffusivity, uptake, half_rate):
     """Surface value c_s and face flux G(c_P) = J_0 phi(c_s) with dG/dc_P (see module docstring).
@@ -270,7 +274,7 @@ class NutrientStepper:
         if self.footprint is None:
             w, J = np.clip(g.covered(r_b), 0.0, 1.0), self.J
         else:   # a prescribed footprint: covered fraction and the biofilm's density 1/J_e per face
-            w, density = self.footprint
+            w, density = self.footprint[0], self.footprint[1]
             J = self.J * density
         s, G, dG = surface_elimination(c[g.cells], g.distance, self.D, J, self.K)
         return w, s, G, dG
@@ -302,6 +306,10 @@ class NutrientStepper:
             w, s, G, dG = self.surface(c_it, r_it)
             U = w * g.areas * G
             dU = w * g.areas * dG
+            if self.footprint is not None and len(self.footprint) > 2:   # a reservoir: c = 1 held at these faces
+                hold = self.footprint[2] * g.areas * HOLD_RATE
+                U = U + hold * (c_it[g.cells] - 1.0)
+                dU = dU + hold
             S0 = np.bincount(g.cells, U, self.ncell) / self.vol
             S1 = np.bincount(g.cells, dU, self.ncell) / self.vol
             c_new = self._linear_solve(a0 / h + S1, c_hist - S0 + S1 * c_it, c_it)
@@ -385,13 +393,16 @@ class NutrientStepper:
         ``weights``: ``(w, density)`` of every uptake element, its covered fraction and the
         biofilm's density 1/J_e over the covered part (`chemomech.coupling.Footprint.face_weights`),
         frozen over the step: the face removes w A G with G the flux J_0 density phi(c_s), c_s
-        eliminated with that flux (module docstring). ``r_b``: the biofilm radius recorded at
+        eliminated with that flux (module docstring). A third array ``hold`` (0 or 1 per element) makes a
+        reservoir there: the face (the cell, in the plane model) is relaxed to c = 1 at the rate `HOLD_RATE`
+        (implicit; the nutrient it supplies is booked as negative uptake, so the balance still closes): the
+        plane agar with c = 1 outside the biofilm is the reduced model's rim condition (a limit test). ``r_b``: the biofilm radius recorded at
         the step's end (it no longer has its own ODE, and is left out of the error control). The BDF2
         history and step size carry over from the previous call, so successive calls continue one run;
         the cumulative uptake in ``state.hist[-1][3]`` keeps the conservation of `run`. Returns the
         state.
         """
-        self.footprint = (np.asarray(weights[0], float), np.asarray(weights[1], float))
+        self.footprint = tuple(np.asarray(a, float) for a in weights)
         hist = state.hist
         last = hist[-1]
         hist[-1] = (last[0], last[1], float(r_b), last[3])

@@ -8,7 +8,9 @@ Cheap checks on coarse settings (the converged ones: tests/test_coupled_slow.py)
 * the coupling: agar nutrient + cumulative uptake = initial (to round-off), no uptake outside the
   footprint, the observed order of the macro step (2 with two Picard iterations);
 * the limits: very fast diffusion -> the biofilm on c = 1; xi -> 0 -> nutrient3d's kinematic run
-  of the same agar; the thin axisymmetric agar -> the depth-averaged plane agar (uptake J_0/H_s).
+  of the same agar; the thin axisymmetric agar -> the depth-averaged plane agar (uptake J_0/H_s); the
+  plane agar with c = 1 held outside the biofilm -> the reduced model with Q_0 = J_0/H_s;
+* ``biofilm run coupled`` refuses bad input (exit 2, the flag named).
 """
 
 from __future__ import annotations
@@ -271,3 +273,27 @@ def test_coupled_run_is_cached(tmp_path):
     b = coupled_run(tmp_path, "c", ModelParameters(), AGAR_MODELS["C"], **kw)
     assert len(list(tmp_path.glob("c-*.nc"))) == 1
     assert np.array_equal(a.r_b.values, b.r_b.values) and a.attrs["created"] == b.attrs["created"]
+
+
+def test_plane_agar_with_a_reservoir_outside_is_the_reduced_model():
+    """The plane agar (uptake J_0/H_s = 5.2, model B's) with c = 1 held outside the biofilm is the reduced
+    model with Q_0 = J_0/H_s, the same D and K: the same biofilm (xi 20) must grow alike, to O(dr) (the
+    held region starts at the first uncovered cell, within dr of r_b).
+
+    Measured at tau 1: r_b -4.1 %, -2.4 %, -1.1 % at dr = 0.1, 0.05, 0.025 against `lagrangian.solve`'s
+    1.54508; c(0, 0) 0.00391, 0.00415, 0.00421 against 0.00427. Without the reservoir (the real plane
+    agar, depleted outside) r_b(5) is 37 % short (docs/model.md section 14).
+    """
+    from comparisons.coupled import solve_coupled
+    from lagrangian import solve
+
+    B = AGAR_MODELS["B"]
+    Q = B.surface_uptake / B.depth
+    p = ModelParameters(half_rate=B.half_rate, uptake_rate=Q, rim_width=math.sqrt(B.diffusivity / Q))
+    red = float(solve(p, tau_end=1.0, save_every=1.0).r_b[-1])
+    rel = []
+    for dr in (0.1, 0.05, 0.025):
+        ds = solve_coupled(p, B, geometry="plane", reservoir=True, tau_end=1.0, save_every=1.0, dr=dr,
+                           r_band=(0.9, 4.0))
+        rel.append(abs(float(ds.r_b[-1]) / red - 1))
+    assert rel[1] < 0.7 * rel[0] and rel[2] < 0.7 * rel[1] and rel[2] < 0.015, rel
