@@ -55,12 +55,8 @@ from chemomech.results import cached_run, make_result, save_times
 
 __all__ = ["solve_coupled", "AgarBlock", "MACRO_STEP", "ITERATIONS", "GEOMETRIES", "coupled_run"]
 
-#: default macro step of the coupling (tests/test_coupled.py measures the error it makes)
-MACRO_STEP = 0.05
-#: the macro steps' grading on [0, 1] (`_macro_times`)
-START_GRADING = 3.0
-#: default Picard iterations per macro step (2: the trapezoidal coupling, second order)
-ITERATIONS = 2
+from .coupled_defaults import ITERATIONS, MACRO_STEP, START_GRADING
+
 GEOMETRIES = ("axisymmetric", "plane")
 
 

@@ -30,7 +30,7 @@ FLAGS = {"closure": "--closure", "friction": "--friction", "poisson_ratio": "--c
 def add_arguments(parser):
     from chemomech.parameters import AGAR_MODELS
 
-    from ..coupled import ITERATIONS, MACRO_STEP
+    from ..coupled_defaults import ITERATIONS, MACRO_STEP
 
     B, C = AGAR_MODELS["B"], AGAR_MODELS["C"]
     g = parser.add_argument_group("agar")
@@ -83,7 +83,7 @@ def settings(args) -> dict:
     from lagrangian.defaults import resolve
     from nutrient3d.defaults import DEPTH_MIN, HALF_RATE_MIN
 
-    from ..coupled import ITERATIONS, MACRO_STEP
+    from ..coupled_defaults import ITERATIONS, MACRO_STEP
 
     out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     out["model"] = args.model
