@@ -149,7 +149,7 @@ def test_long_scene_reaches_tau_10_and_tracks_the_reference():
     0.5 % of the issue needs eps ~ 0.007 (the refinement is too slow for this suite: 1050 s for
     dr = eps = 0.015; it is the benchmark's). The bounds: the usual 0.5 % to tau 7 and, past it, the
     measured error with a third of headroom, so that a regression of the long run fails here; and the
-    relabelling happens (the finer and wider interfaces ran to tau = 10 only with it).
+    relabelling happens.
     """
     from eulerian import solve as esolve
     from lagrangian import solve as lsolve
