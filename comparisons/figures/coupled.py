@@ -157,6 +157,8 @@ def numbers(data) -> dict:
              "crossing_xi": edge_centre_crossing(cr.xi.values, cr.hoop_edge.sel(model=n).values,
                                                  cr.hoop_centre.sel(model=n).values),
              "onsets": {}}
+        d = cr.hoop_edge.sel(model=n).values - cr.hoop_centre.sel(model=n).values
+        o["larger_throughout"] = "edge" if np.all(d > 0) else "centre" if np.all(d < 0) else None
         for s, kw in scenes.items():
             r = m.sel(xi=kw["friction"])
             series = dict(tau=runs.tau.values, hoop_max=r.hoop_max.values, hoop_max_x=r.hoop_max_x.values,
@@ -291,7 +293,10 @@ def _print_summary(nums, data, quick):
             f"xi {xi}: {v:.2f} mm" + ("" if n == "reduced" else f" ({100 * d['r_b_50h_rel'][xi]:+.1f} %)")
             for xi, v in o["r_b_50h_mm"].items()))
         cx = o["crossing_xi"]
-        print("           crossing friction at 30 h: " + ("none in the sweep" if cx is None else f"xi = {cx:.3g}")
+        xs = data["cross"].xi.values
+        none = (f"none in xi {xs[0]:.3g}-{xs[-1]:.3g}: the {o['larger_throughout']}'s |sigma_tt| is the larger "
+                "throughout" if o["larger_throughout"] else "none in the sweep")
+        print("           crossing friction at 30 h: " + (none if cx is None else f"xi = {cx:.3g}")
               + ("" if n == "reduced" or cx is None or ref["crossing_xi"] is None
                  else f" ({100 * d['crossing_xi_rel']:+.0f} %)"))
         for s, v in o["onsets"].items():
