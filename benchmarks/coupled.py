@@ -10,10 +10,11 @@ Prints, measured one run at a time (wall times grow with the machine's load, pri
    (`lagrangian.solve`, the same biofilm) against the coupled B and C at xi = 20, with the paper's
    J_0 (the same for ``--tau-end``).
 
-Measured (2-core VM, nice 10, load 3.7-4.5; 2026-12-24): the default scene 12.5-26 s (119 macro steps,
-458 biofilm steps, 1,276 agar steps on 1,248 cells), its error against the fine run (78 s) 3.9e-3 in r_b
-(1.9e-3 of it the macro step: 1.9e-3 with macro step 0.0125) and 9.8e-3 in c(0, 0) over tau > 0;
-conservation 1.3e-14. r_b(5): reduced 6.7905, coupled B 3.0982 (-54.4 %), coupled C 4.1381 (-39.1 %).
+Measured (2-core VM, nice 10, load 3.8-4.0; 2026-12-24): the default scene 9.3 s (119 macro steps, 458
+biofilm steps, 577 agar steps + 134 rejected on 1,248 cells), its error against the fine run (47 s)
+1.5e-3 in r_b and 5.1e-3 in c(0, 0) over tau > 0; conservation 1.7e-15. r_b(5): reduced 6.7905, coupled
+B 3.0958 (-54.4 %, 27 s), coupled C 4.1248 (-39.3 %, 7 s). With the footprint frozen at its step mean
+(before the linear footprint): 12.5-26 s, 1,276 + 657 agar steps, errors 3.9e-3 and 9.8e-3.
 
 Run: ``python benchmarks/coupled.py [--quick] [--tau-end T]`` (``--quick``: item 1 on the coarse
 settings of tests/test_coupled.py).

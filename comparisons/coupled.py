@@ -12,15 +12,18 @@ r"""The frictional biofilm on the FiPy agar block, coupled both ways (issue 27; 
 
 Scheme: operator splitting over macro steps [tau_n, tau_n+1] of length at most ``macro_step``
 (steps land on the save times), Picard-iterated and time-symmetric. Iteration k advances the agar
-from tau_n with the footprint flux frozen at the mean of its values at tau_n and at the current
-guess for tau_n+1 (`chemomech.coupling.mean_face_weights`), then the biofilm from tau_n with the
-surface field frozen at the mean of c_s(tau_n) and the agar's new c_s(tau_n+1); the biofilm's
-new footprint is the next guess (the first guess: the footprint at tau_n). One iteration
-freezes the agar's flux at the start-of-step footprint (first order in it); two or more are the
-trapezoidal coupling, second order (each frozen mean is the trapezoidal rule of its field over the
-step). The macro steps on [0, 1] are graded too (`_macro_times`: the agar's surface value starts like
-1 - a tau^(1/2)). Measured (tests/test_coupled.py, test_coupled_slow.py): orders 2.07 / 2.46 in r_b /
-c(0, 0) at tau 1 and 1.85 / 1.99 at tau 5. Inside
+from tau_n with the footprint linear in time from its value at tau_n to the current guess for
+tau_n+1 (covered fraction and flux w J_0/J_e per face interpolated; `NutrientStepper.advance`'s
+``weights_end``), then the biofilm from tau_n with the surface field frozen at the mean of
+c_s(tau_n) and the agar's new c_s(tau_n+1); the biofilm's new footprint is the next guess (the
+first guess: the footprint at tau_n). One iteration holds the agar's footprint at its start value
+(first order in it); two or more are second order (the linear footprint and the mean field are both
+second-order quadratures of their field over the step). A footprint frozen at the mean of its two
+ends (`chemomech.coupling.mean_face_weights`) is second order too, but its jumps between macro
+steps cost the agar's BDF2 twice the steps (1,276 + 657 rejected against 577 + 134 on the default
+scene) and 2.5 times the error in r_b(5) against a fine run (benchmarks/coupled.py). The macro steps on [0, 1] are graded too (`_macro_times`: the agar's surface value starts like
+1 - a tau^(1/2)). Measured (tests/test_coupled.py, test_coupled_slow.py): orders 2.56 / 2.30 in r_b /
+c(0, 0) at tau 1 and 1.93 / 2.06 at tau 5. Inside
 a macro step each solver keeps its own adaptive integrator (TR-BDF2 and BDF2), carried across
 macro steps; a retried iteration restarts both from their tau_n state.
 
@@ -48,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from chemomech import AgarParameters, ConvergenceError, Interrupted, ModelParameters, ParameterError
-from chemomech.coupling import SurfaceField, face_weights, mean_face_weights
+from chemomech.coupling import SurfaceField, face_weights
 from chemomech.errors import check_positive, check_range
 from chemomech.progress import progress_bar
 from chemomech.results import cached_run, make_result, save_times
@@ -120,9 +123,10 @@ class AgarBlock:
             return w, d, (w <= 0).astype(float)
         return w, d
 
-    def advance(self, tau_to, weights, r_b):
-        self.stepper.advance(self.state, tau_to, weights, r_b)
-        self.weights = weights
+    def advance(self, tau_to, weights, r_b, weights_end=None):
+        """To ``tau_to`` under the face ``weights`` (frozen), or linear from them to ``weights_end``."""
+        self.stepper.advance(self.state, tau_to, weights, r_b, weights_end=weights_end)
+        self.weights = weights if weights_end is None else weights_end
 
     def surface_values(self, weights=None):
         """c_s of every uptake face (the eliminated value under the biofilm, the cell value elsewhere)."""
@@ -329,7 +333,7 @@ def _run(params, agar, *, r_band, tau_end, save_every, macro_step, iterations, g
                     bio.restore(snap_b)
                     block.restore(snap_a)
                 w_1 = block.weights_of(guess)
-                block.advance(t1, mean_face_weights(w_n, w_1), guess.r_b)
+                block.advance(t1, w_n, guess.r_b, weights_end=w_1)
                 cs_1 = block.surface(w_1)
                 bio.advance(t1, SurfaceField.mean(cs_n, cs_1))
                 guess = bio.footprint()

@@ -175,6 +175,7 @@ class NutrientStepper:
         self.guard = guard
         #: None: the kinematic biofilm (r_b by its ODE); else the prescribed uptake weights (`advance`)
         self.footprint = None
+        self._ramp = None       # (tau_0, tau_1, weights_0, weights_1): a footprint linear in time (`advance`)
         mesh = geometry.mesh
         self.var = fp.CellVariable(mesh=mesh, value=1.0)
         self.lhs = fp.CellVariable(mesh=mesh, value=0.0)
@@ -387,7 +388,7 @@ class NutrientStepper:
         c0 = np.ones(self.ncell)
         return StepperState(hist=[(0.0, c0, 1.0, 0.0)], h=self.dt0, h_prev=None, initial_total=self.total(c0))
 
-    def advance(self, state, tau_to, weights, r_b):
+    def advance(self, state, tau_to, weights, r_b, weights_end=None):
         """Advance ``state`` (a `StepperState`, changed in place) to ``tau_to`` under a prescribed footprint.
 
         ``weights``: ``(w, density)`` of every uptake element, its covered fraction and the
@@ -399,10 +400,13 @@ class NutrientStepper:
         plane agar with c = 1 outside the biofilm is the reduced model's rim condition (a limit test). ``r_b``: the biofilm radius recorded at
         the step's end (it no longer has its own ODE, and is left out of the error control). The BDF2
         history and step size carry over from the previous call, so successive calls continue one run;
-        the cumulative uptake in ``state.hist[-1][3]`` keeps the conservation of `run`. Returns the
-        state.
+        the cumulative uptake in ``state.hist[-1][3]`` keeps the conservation of `run`. ``weights_end``:
+        the weights at ``tau_to``; then the footprint is linear in time over the step (w and the flux
+        w * density interpolated, each step evaluated at its end) instead of frozen. Returns the state.
         """
         self.footprint = tuple(np.asarray(a, float) for a in weights)
+        if weights_end is not None:
+            self._ramp = (state.tau, float(tau_to), self.footprint, tuple(np.asarray(a, float) for a in weights_end))
         hist = state.hist
         last = hist[-1]
         hist[-1] = (last[0], last[1], float(r_b), last[3])
@@ -412,7 +416,17 @@ class NutrientStepper:
             raise Interrupted(self.t_reached) from None
         finally:
             self.footprint = None
+            self._ramp = None
         return state
+
+    def _ramp_at(self, t):
+        """The footprint of a linear ramp (`advance`'s ``weights_end``) at time t."""
+        t0, t1, a, b = self._ramp
+        s = min(1.0, max(0.0, (t - t0) / (t1 - t0)))
+        w = (1 - s) * a[0] + s * b[0]
+        flux = (1 - s) * a[0] * a[1] + s * b[0] * b[1]
+        out = (w, np.divide(flux, w, out=np.ones_like(flux), where=w > 0))
+        return out + tuple((1 - s) * x + s * y for x, y in zip(a[2:], b[2:]))
 
     def _march(self, state, tau_end, next_stop, emit_until, bar, wall_limit, t0):
         """The BDF2 loop of `run` and `advance` from ``state`` to ``tau_end`` (state changed in place)."""
@@ -440,6 +454,8 @@ class NutrientStepper:
                 guess_c, guess_r = hist[-1][1], hist[-1][2]
             if footprint:
                 guess_r = hist[-1][2]
+                if self._ramp is not None:   # the footprint at the step's end (implicit, as the flux)
+                    self.footprint = self._ramp_at(t_next if landing else t + h)
             res = self._solve_step(h, h_prev, hist, (guess_c, guess_r))
             if res is None:
                 self.stats["rejected"] += 1

@@ -142,7 +142,8 @@ def test_macro_step_order_is_two(tmp_path):
         out.append((float(ds.r_b[-1]), float(ds.c_center[-1])))
     d = np.abs(np.diff(np.array(out), axis=0))
     order = np.log2(d[0] / d[1])
-    # measured 2.07 (r_b) and 2.46 (c(0, 0)) at these settings; 1.56 without the start grading
+    # measured 2.56 (r_b) and 2.30 (c(0, 0)) at these settings (r_b(1) = 1.405744, 1.403452, 1.403063); with a
+    # footprint frozen at its mean over each step 2.07 and 2.46, and 1.56 in r_b without the start grading
     assert order[0] > 1.8 and order[1] > 1.8, (out, order)
 
 
@@ -150,9 +151,9 @@ def test_macro_step_order_is_two(tmp_path):
 def test_fast_diffusion_approaches_the_biofilm_on_c_equal_1():
     """D -> inf: the agar is uniform, c_s -> its mean, which the uptake lowers by O(uptake/agar) only.
 
-    Reference: `lagrangian.solve` with no uptake (c = 1). Measured at tau 1 (coarse): r_b -5.6e-3 at
-    D = 1e2, -1.2e-3 at 1e3, -6.7e-4 at 1e4; what is left at D -> inf is the agar's depletion (0.31 %
-    at tau 1: k_g drops by at most 0.283 * 0.31 %, so r_b by at most ~9e-4).
+    Reference: `lagrangian.solve` with no uptake (c = 1). Measured at tau 1 (coarse): r_b -5.8e-3 at
+    D = 1e2, -1.2e-3 at 1e3, -6.8e-4 at 1e4; what is left at D -> inf is the agar's depletion (0.33 %
+    at tau 1: k_g drops by at most 0.283 * 0.33 %, so r_b by at most ~9e-4).
     """
     from comparisons.coupled import solve_coupled
     from lagrangian import solve
@@ -177,8 +178,8 @@ def test_small_friction_approaches_the_kinematic_agar_run():
 
     Not exactly: non-uniform growth is incompatible, so even at xi -> 0 the film keeps elastic strain
     (J_e = 1.04 at the centre at xi = 1e-2 and 1e-3, gamma = 0.96), and the agar under it sees
-    1/J_e != 1. Measured at tau 1 (coarse): r_b -3.8 % at xi = 1, -0.46 % at 0.1, -0.023 % at 0.01;
-    c(0, 0) +3.8 % at 0.01 and 1e-3 (the density's 4 %).
+    1/J_e != 1. Measured at tau 1 (coarse): r_b -3.8 % at xi = 1, -0.49 % at 0.1, -0.048 % at 0.01,
+    -2.5e-5 at 1e-3 (first order in xi); c(0, 0) +3.8 % at 0.01 and +3.9 % at 1e-3 (the density's 4 %).
     """
     import nutrient3d
     from comparisons.coupled import solve_coupled
@@ -200,7 +201,7 @@ def test_small_friction_approaches_the_kinematic_agar_run():
 def test_thin_axisymmetric_agar_approaches_the_plane_agar():
     """H_s -> 0 at fixed J_0/H_s = 5.2 (model B's): the (r, z) agar -> the depth-averaged plane agar.
 
-    Measured at tau 1 (coarse, dz = H_s/4, agar rtol 1e-5): r_b -6.4e-4 at H_s = 0.05 (model B), -4.2e-5 at
+    Measured at tau 1 (coarse, dz = H_s/4, agar rtol 1e-5): r_b -6.6e-4 at H_s = 0.05 (model B), -4.1e-5 at
     0.0125: the O(H_s^2) of the depth average (the vertical drop J_0 H_s/(2D) = Q H_s^2/(2D) relative).
     """
     from comparisons.coupled import solve_coupled
@@ -280,8 +281,8 @@ def test_plane_agar_with_a_reservoir_outside_is_the_reduced_model():
     model with Q_0 = J_0/H_s, the same D and K: the same biofilm (xi 20) must grow alike, to O(dr) (the
     held region starts at the first uncovered cell, within dr of r_b).
 
-    Measured at tau 1: r_b -4.1 %, -2.4 %, -1.1 % at dr = 0.1, 0.05, 0.025 against `lagrangian.solve`'s
-    1.54508; c(0, 0) 0.00391, 0.00415, 0.00421 against 0.00427. Without the reservoir (the real plane
+    Measured at tau 1: r_b -4.2 %, -2.4 %, -1.1 % at dr = 0.1, 0.05, 0.025 against `lagrangian.solve`'s
+    r_b(1); c(0, 0) 0.00391, 0.00416, 0.00424 against 0.00428. Without the reservoir (the real plane
     agar, depleted outside) r_b(5) is 37 % short (docs/model.md section 14).
     """
     from comparisons.coupled import solve_coupled

@@ -33,8 +33,9 @@ def _ends(iterations, steps, tau_end=5.0):
 def test_macro_step_order_at_tau_5():
     """Two Picard iterations: second order in the macro step at tau 5 (r_b and c(0, 0)).
 
-    Measured (coarse, C, xi 20): r_b(5) = 4.18610, 4.14193, 4.12966 and c(0, 0, 5) = 0.0181373, 0.0182888,
-    0.0183270 at macro steps 0.2, 0.1, 0.05: orders 1.85 and 1.99 (46 s at load ~4)."""
+    Measured (coarse, C, xi 20): r_b(5) = 4.13969, 4.12919, 4.12643 and c(0, 0, 5) = 0.0182619, 0.0183206,
+    0.0183347 at macro steps 0.2, 0.1, 0.05: orders 1.93 and 2.06 (with a footprint frozen at its mean:
+    4.18610, 4.14193, 4.12966, orders 1.85 and 1.99)."""
     out = _ends(2, (0.2, 0.1, 0.05))
     d = np.abs(np.diff(out, axis=0))
     order = np.log2(d[0] / d[1])
