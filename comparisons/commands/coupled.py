@@ -8,7 +8,7 @@ Only argparse and light modules at import time.
 
 from __future__ import annotations
 
-from . import add_time_options, fmt, friction_setting, in_range, positive_int, time_settings
+from . import add_time_options, fmt, in_range, positive_int, time_settings
 from .lagrangian import add_film_arguments, film_settings
 
 __all__ = ["DESCRIPTION", "add_arguments", "settings", "run", "FLAGS"]
@@ -88,7 +88,7 @@ def settings(args) -> dict:
     out = time_settings(args, tau_end=TAU_END, save_every=SAVE_EVERY, tau_limit=TAU_LIMIT)
     out["model"] = args.model
     out["geometry"] = args.geometry or "axisymmetric"
-    out["friction"] = friction_setting("--friction", args.friction, default=FRICTION)
+    out["friction"] = _friction(args.friction)
     out.update(film_settings(args))
     base = AGAR_MODELS[args.model]
     radius = base.radius if args.radius is None else in_range("--radius", args.radius, 2, 1e6, lo_open=True)
@@ -117,6 +117,20 @@ def settings(args) -> dict:
     out["agar_rtol"] = None if args.agar_rtol is None else in_range("--agar-rtol", args.agar_rtol, 0, 0.1,
                                                                     lo_open=True)
     return out
+
+
+def _friction(value):
+    """``--friction`` in [FRICTION_MIN, 1e6]; the friction-free biofilm on the agar is ``run nutrient3d``."""
+    from . import FRICTION_MIN, flag_error
+
+    if value is None:
+        return FRICTION
+    hint = (f"the friction-free biofilm on the agar is 'biofilm run nutrient3d --model B|C'; below "
+            f"{fmt(FRICTION_MIN)} the force balance grows stiff as 1/xi")
+    v = float(value)
+    if not (v >= FRICTION_MIN and v <= 1e6):   # also nan
+        raise flag_error("--friction", value, f"[{fmt(FRICTION_MIN)}, 1e+06]", hint=hint)
+    return v
 
 
 def _iterations(value):
