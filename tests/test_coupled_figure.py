@@ -15,9 +15,10 @@ import xarray as xr
 from comparisons.figures.coupled import numbers
 
 
-def _data(edge_shift=0.0, hoop_scale=1.0):
+def _data(edge_shift=0.0, hoop_scale=1.0, centre_fraction=0.5):
     """Two models on a tiny grid: 'reduced' and 'C', whose edge stress is shifted by ``edge_shift`` at 30 h and
-    whose hoop maximum is scaled by ``hoop_scale``."""
+    whose hoop maximum is scaled by ``hoop_scale``; the maximum is at the edge, the centre's hoop stress
+    ``centre_fraction`` of it."""
     tau = np.linspace(0.0, 6.0, 61)
     xi = np.array([3.0, 20.0])
     models = ["reduced", "C"]
@@ -25,7 +26,9 @@ def _data(edge_shift=0.0, hoop_scale=1.0):
     hoop = np.array([[2.0 * tau, 3.0 * tau], [2.0 * tau * hoop_scale, 3.0 * tau * hoop_scale]])
     x = np.ones((2, 2, tau.size))
     runs = xr.Dataset({"r_b": (("model", "xi", "tau"), r_b), "hoop_max": (("model", "xi", "tau"), hoop),
-                       "hoop_max_x": (("model", "xi", "tau"), x), "zigzag_level": (("model", "xi", "tau"), 0 * hoop)},
+                       "hoop_max_x": (("model", "xi", "tau"), x), "zigzag_level": (("model", "xi", "tau"), 0 * hoop),
+                       "hoop_edge": (("model", "xi", "tau"), hoop),
+                       "hoop_centre": (("model", "xi", "tau"), centre_fraction * hoop)},
                       coords={"model": models, "xi": xi, "tau": tau})
     sweep = np.array([1.0, 10.0, 100.0])
     centre = np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 3.0]])
@@ -49,6 +52,12 @@ def test_numbers_follow_from_the_series():
     assert n["reduced"]["onsets"]["C"]["t_h"] == pytest.approx(20.0)
     assert n["reduced"]["onsets"]["D"]["t_h"] == pytest.approx(30.0)
     assert n["reduced"]["onsets"]["D"]["place"] == "rim"
+    assert n["reduced"]["onsets"]["D"]["margin"] == pytest.approx(-0.5) and not n["reduced"]["onsets"]["D"]["tie"]
+
+
+def test_a_near_tie_of_centre_and_edge_is_flagged():
+    n = numbers(_data(centre_fraction=0.97))
+    assert n["C"]["onsets"]["C"]["margin"] == pytest.approx(-0.03) and n["C"]["onsets"]["C"]["tie"]
 
 
 def test_a_shifted_edge_moves_the_crossing_and_a_weaker_stress_delays_the_onset():

@@ -35,6 +35,10 @@ COST = 2
 TIMES_H = (10.0, 30.0, 50.0)
 #: the time of main Fig. 3F's crossing
 T_CROSS_H = 30.0
+#: an onset whose centre and edge |s0_tt| differ by less than this fraction of their maximum is a near tie:
+#: its place is not decided (refined, thick agar at the calibrated J_0 and xi 3.19 (margin +0.036 at 101 nodes)
+#: moved from the centre to the rim at 201 nodes, the onset time 38.5 -> 38.6 h)
+TIE = 0.05
 #: full and quick settings; quick: coarse agar, printed J_0 only
 SETTINGS = {
     False: dict(frictions=(4.0, 20.0, 36.0), sweep=tuple(np.round(np.geomspace(2.0, 60.0, 9), 4)), nodes=101,
@@ -164,10 +168,13 @@ def numbers(data) -> dict:
             series = dict(tau=runs.tau.values, hoop_max=r.hoop_max.values, hoop_max_x=r.hoop_max_x.values,
                           zigzag_level=r.zigzag_level.values)
             on = onsets(series, [kw["critical_stress"]])
-            t = float(on["tau"][0])
+            t, k = float(on["tau"][0]), int(on["index"][0])
+            # how clearly the place is decided: (centre - edge) / max of |s0_tt| at the onset's save
+            margin = (float((r.hoop_centre[k] - r.hoop_edge[k]) / r.hoop_max[k]) if k >= 0 else float("nan"))
             o["onsets"][s] = dict(t_h=float(sc.to_h(t)) if math.isfinite(t) else float("nan"),
                                   r_over_rb=float(on["r_over_rb"][0]), zigzag=bool(on["zigzag"][0]),
-                                  place=place_name(float(on["r_over_rb"][0])) if math.isfinite(t) else "none")
+                                  place=place_name(float(on["r_over_rb"][0])) if math.isfinite(t) else "none",
+                                  margin=margin, tie=bool(abs(margin) < TIE))
         out[str(n)] = o
     ref = out["reduced"]
     for n, o in out.items():
@@ -301,12 +308,15 @@ def _print_summary(nums, data, quick):
                  else f" ({100 * d['crossing_xi_rel']:+.0f} %)"))
         for s, v in o["onsets"].items():
             extra = "" if n == "reduced" else (f" ({d['onset_h'][s]:+.1f} h, r/r_b {d['onset_place'][s]:+.2f})")
+            tie = (f"; (centre - edge)/max |s0_tt| = {v['margin']:+.3f}" + (": a near tie, place undecided" if v["tie"]
+                                                                           else "")) if math.isfinite(v["t_h"]) else ""
             print(f"           Fig. 4{s} scene: " + (f"first wrinkles at {v['t_h']:.1f} h, r/r_b = {v['r_over_rb']:.2f} "
                                                      f"({v['place']}, {'zigzag' if v['zigzag'] else 'stripes'})"
-                                                     if math.isfinite(v["t_h"]) else "no wrinkles") + extra)
+                                                     if math.isfinite(v["t_h"]) else "no wrinkles") + extra + tie)
     moved = [f"{n}: crossing {100 * o['differences']['crossing_xi_rel']:+.0f} %" for n, o in nums.items()
              if n != "reduced" and math.isfinite(o["differences"]["crossing_xi_rel"])]
-    places = [f"{n} {s}: {ref['onsets'][s]['place']} -> {v['place']}" for n, o in nums.items() if n != "reduced"
+    places = [f"{n} {s}: {ref['onsets'][s]['place']} -> {v['place']}" + (" (near tie)" if v["tie"] else "")
+              for n, o in nums.items() if n != "reduced"
               for s, v in o["onsets"].items() if v["place"] != ref["onsets"][s]["place"]]
     print("  answer: the 3D agar moves the crossing friction by " + ("; ".join(moved) or "nothing measurable")
           + "; the onset place changes side in: " + ("; ".join(places) or "none"))
