@@ -109,7 +109,9 @@ NUTRIENT_PENALTY = 1.7532756881
 #: the growth law's, a placeholder 1 for uniform growth (using it for the uptake was a bug: the
 #: nutrient of uniform-growth runs came out too high, c(0, tau = 1) = 0.16 against 0.04).
 #: ``layer_growth`` = 1: the growth law reads the nutrient's outer (sharp-limit) value inside the
-#: diffuse layer (`layer_nutrient`; polar grid), 0: the cell's own c (the earlier form).
+#: diffuse layer (`layer_nutrient`; polar grid), 2: that, and the ghost outside grows with the
+#: colony's outer nutrient continued, 1 + A min(d/eps, 8) with A = (c - 1)/U(s) at the cell nearest
+#: s = -1 (no kink of q at the rim); 0: the cell's own c (the earlier form, the default).
 PACK = {name: i for i, name in enumerate(
     ["friction", "eps", "phi_cut", "diffusivity", "uptake", "half_rate", "residual", "gain",
      "phi_ref", "uniform", "kappa", "kinematic",

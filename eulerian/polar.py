@@ -372,7 +372,19 @@ def polar_diagnostics(data, dr, p, mem=None, upstream=None):
         F_rr, F_tt = F_rr * f_rr, F_tt * f_tt
     phi = 0.5 * (1.0 - np.tanh((R0 - rim) / G / eps))
     law = _law(p)
-    kg = law.rate(layer_nutrient(c, (R0 - rim) / G / eps) if p[_LG] else c)
+    if p[_LG]:
+        sl = (R0 - rim) / G / eps
+        cg = layer_nutrient(c, sl)
+        if p[_LG] == 2.0:   # the ghost's nutrient continues the colony's outer profile (no kink in q)
+            inside = np.nonzero(sl < 0.0)[0]
+            A = 0.0
+            if inside.size:
+                k = inside[np.argmin(np.abs(sl[inside] + 1.0))]
+                A = (cg[k] - 1.0) / sl[k]
+            cg = np.where(sl > 0.0, 1.0 + A * np.minimum(sl, 8.0), cg)
+        kg = law.rate(cg)
+    else:
+        kg = law.rate(c)
     if p[_KIN]:
         zero = np.zeros(n)
         m = dict(gamma=np.ones(n), sigma_rr=zero, sigma_tt=zero, s0_rr=zero, s0_tt=zero, q=np.ones(n),
@@ -616,13 +628,25 @@ def _polar_rate(data, dr, p, out, vbase, frozen, mem):
     rho = np.empty(n)
     kg = np.empty(n)   # k_g(c) per cell, evaluated once: the velocity's ghost flow and q's rate read it
     layer = p[_LG] != 0.0
+    smooth = p[_LG] == 2.0
+    A, best = 0.0, np.inf
     for i in range(n):
         if layer:   # the nutrient's outer value in the diffuse layer (`eulerian.model.layer_nutrient`)
             Rm = R0[i - 1] if i > 0 else -R0[0]
             Rp = R0[i + 1] if i < n - 1 else 2 * R0[n - 1] - R0[n - 2]
-            kg[i] = _growth_rate(_layer_nutrient(c[i], (R0[i] - rim) / ((Rp - Rm) / (2 * dr)) / eps), p)
+            si = (R0[i] - rim) / ((Rp - Rm) / (2 * dr)) / eps
+            cgi = _layer_nutrient(c[i], si)
+            kg[i] = _growth_rate(cgi, p)
+            if smooth:
+                rho[i] = si   # scratch: the cells' s (rho is written below)
+                if si < 0.0 and abs(si + 1.0) < best:
+                    best, A = abs(si + 1.0), (cgi - 1.0) / si
         else:
             kg[i] = _growth_rate(c[i], p)
+    if smooth:   # the ghost's nutrient continues the colony's outer profile (no kink in q)
+        for i in range(n):
+            if rho[i] > 0.0:
+                kg[i] = _growth_rate(1.0 + A * min(rho[i], 8.0), p)
     flux_lo = 0.0  # r phi T_rr on the axis face
     rv_lo = 0.0    # kinematic mode: r v on the lower face
     prev = 0.0

@@ -177,7 +177,11 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
     layer_growth : bool
         Polar grid: the growth law reads the nutrient's outer (sharp-limit) value inside the diffuse
         layer (`eulerian.model.layer_nutrient`) instead of the cell's own c, whose inner profile lies
-        0.45 eps dc/dr below the rim's c = 1 there (docs/eulerian.md, "The long scene").
+        0.45 eps dc/dr below the rim's c = 1 there, and the ghost material outside grows with the
+        colony's outer nutrient profile continued (c = 1 + eps c'(rim) min(d/eps, 8)), so that q has
+        no kink at the rim for the transport to smear (docs/eulerian.md, "The long scene": the long
+        scene's r_b error at tau = 10 falls from 2.0e-2 to 4.6e-3 at the default cells). Off by
+        default (it moves the early r_b by +2e-4).
     transport : {'muscl', 'upwind'}, optional
         Transport of R0 and q: limited second order (default) or the earlier first-order
         upwind scheme, which also brings back the earlier defaults (`eulerian.defaults.LEGACY`).
@@ -293,7 +297,7 @@ def solve(params: ModelParameters | None = None, *, tau_end: float = 3.0, save_e
         if layer_growth:
             from .model import PACK
 
-            eq.constants[PACK["layer_growth"]] = 1.0
+            eq.constants[PACK["layer_growth"]] = 2.0   # the layer's outer nutrient and the ghost's continuation
         r = g.axes_coords[0]
         fields = [r.copy(), np.zeros_like(r), np.ones_like(r), np.zeros_like(r)]
     else:

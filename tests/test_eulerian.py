@@ -610,11 +610,11 @@ def test_layer_growth_numpy_and_numba_agree():
     n = s0.shape[1]
     dr = 3.0 / n
     p = pack_parameters(XI20, 0.06, transport="muscl")
-    p[PACK["layer_growth"]] = 1.0
     zero = np.zeros((MEMORY_ROWS, 2 * n))
     x0, mx = relabel(s0, dr, zero)
     w = np.empty((4, n))
-    for data, mem in ((s0, zero), (x0, mx)):
+    for mode, (data, mem) in ((1.0, (s0, zero)), (1.0, (x0, mx)), (2.0, (s0, zero)), (2.0, (x0, mx))):
+        p[PACK["layer_growth"]] = mode
         ref = polar_rate_numpy(data, dr, p, mem)
         y = interleave(data, offset=rim_label(mem))
         fast = deinterleave(interleaved_rate(y, dr, p, w, w.copy(), np.empty_like(y), mem), n, rate=True)
@@ -622,3 +622,10 @@ def test_layer_growth_numpy_and_numba_agree():
         assert np.max(np.abs(fast - ref) / scale) < 1e-10
     q_off = polar_rate_numpy(s0, dr, pack_parameters(XI20, 0.06, transport="muscl"), zero)[1]
     assert np.max(np.abs(polar_rate_numpy(s0, dr, p, zero)[1] - q_off)) > 1e-3   # it changes the growth
+    # mode 2: the ghost grows faster than k_g(1) outside (the colony's outer nutrient continued above 1)
+    from eulerian.polar import polar_diagnostics
+
+    dg = polar_diagnostics(s0, dr, p, zero)
+    out = (s0[0] - 1.0) / np.gradient(s0[0], dr) > 0.2
+    assert np.all(dg["k_g"][out] >= polar_diagnostics(s0, dr, pack_parameters(XI20, 0.06, transport="muscl"),
+                                                      zero)["k_g"][out] - 1e-12)

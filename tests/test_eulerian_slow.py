@@ -162,3 +162,22 @@ def test_long_scene_reaches_tau_10_and_tracks_the_reference():
     assert np.all(err[eul.tau.values <= 7.0] < 5e-3), err
     assert err[eul.tau.values == 8.0][0] < 7.5e-3, err
     assert err[-1] < 0.027, err
+
+
+def test_long_scene_with_the_layer_growth_agrees_within_half_a_percent():
+    """Issue 29 item 1, the 0.5 % at tau = 10: the long scene as above (default cells, relabelled) with
+    ``layer_growth=True`` (the growth law reads the nutrient's outer value in the diffuse layer, and the
+    ghost's growth continues the colony's, so that q has no kink at the rim; docs/eulerian.md, "The long
+    scene"). Measured (2-core VM, load ~4-5, 215 s): r_b error +9.9e-4 at tau 3, -1.15e-3 at 8, -4.56e-3
+    at 10 against 401 Lagrangian nodes, |error| <= 4.56e-3 throughout. The bound is the issue's 0.5 %,
+    at every saved time (an honest bar: the error without the option is 2.0e-2 at 10).
+    """
+    from eulerian import solve as esolve
+    from lagrangian import solve as lsolve
+
+    lag = lsolve(ModelParameters(), tau_end=10.0, save_every=0.5, nodes=401)
+    eul = esolve(ModelParameters(), tau_end=10.0, save_every=0.5, expected_radius=float(lag.r_b[-1]),
+                 layer_growth=True)
+    assert float(eul.tau[-1]) == pytest.approx(10.0)
+    err = np.abs(eul.r_b.values - lag.r_b.values) / lag.r_b.values
+    assert np.all(err < 5e-3), err
