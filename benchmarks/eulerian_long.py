@@ -7,7 +7,10 @@ the refinement; each with the relabelling of the reference map at its default th
 (`eulerian.solver.RELABEL_SLOPE`; ``--no-relabel`` for none). Prints r_b of every run every 0.5 tau,
 the relative differences, the observed order between the two resolutions, the walls and LSODA's counts.
 
-    python benchmarks/eulerian_long.py [--tau-end 10] [--widths 0.03 0.015] [--no-relabel]
+    python benchmarks/eulerian_long.py [--tau-end 10] [--widths 0.03 0.015] [--no-relabel] [--layer-growth]
+
+Measured (2-core VM, load 2-5; docs/eulerian.md, "The long scene"): r_b error at tau = 10 -2.04e-2
+(0.03, 155 s) and -1.08e-2 (0.015, 1,050 s), first order; with --layer-growth -4.56e-3 at 0.03 (215 s).
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ def main(argv=None):
     ap.add_argument("--widths", type=float, nargs="+", default=[0.03, 0.015],
                     help="dr = eps of each Eulerian run (default: 0.03, the default cells, and 0.015)")
     ap.add_argument("--no-relabel", action="store_true", help="never relabel the reference map")
+    ap.add_argument("--layer-growth", action="store_true",
+                    help="solve(layer_growth=True): the growth reads the layer's outer nutrient, continued into the ghost")
     a = ap.parse_args(argv)
 
     from chemomech import ModelParameters
@@ -42,7 +47,8 @@ def main(argv=None):
         t0 = time.perf_counter()
         try:
             kw = dict(tau_end=a.tau_end, save_every=0.5, expected_radius=float(rb_l[-1]), interface_width=h,
-                      relabel=None if a.no_relabel else RELABEL_SLOPE, progress=False)
+                      relabel=None if a.no_relabel else RELABEL_SLOPE, layer_growth=a.layer_growth,
+                      progress=False)
             domain = None
             if h != 0.03:   # the default domain, cut into cells of h
                 probe = esolve(params, **dict(kw, tau_end=1e-3, save_every=1e-3))
