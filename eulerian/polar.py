@@ -14,7 +14,9 @@ reference) and `polar_rate_numba` (the compiled loop) are the same rate; `interl
 `interleaved_jacobian` (with their `_numpy` twins) are its forms for the banded LSODA driver of
 `eulerian.solver` (the state interleaved cell by cell and holding R0 - 1: `interleave`);
 `update_memory` / `initial_memory` carry the von Mises history and the script closure's
-previous-step flags with the material; `polar_diagnostics` gives the cell fields of a state.
+previous-step flags with the material; `relabel` / `relabel_due` reset the reference map to X = r
+during a long run, the stretches so far kept in the memory (`reference_map` recovers R0);
+`polar_diagnostics` gives the cell fields of a state.
 Tests check each numpy/numba pair and the band against dense differences.
 
 The equations in full, the discretisation (finite volumes, MUSCL transport, the ghost flow, the
