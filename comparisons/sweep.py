@@ -295,6 +295,25 @@ def run_sweep(task, param_list, *, cache_dir, scheduler=None, workers=None, prog
     return results
 
 
+def _drop_failed_default_client():
+    """Close the default Dask client if it is one whose connection failed.
+
+    A ``Client`` whose constructor fails (a port that answers garbage) has already made itself the
+    default client; left so, dask and xarray (which picks its netCDF file locks from the default
+    scheduler) try its dead address for the rest of the process (measured: a later ``to_netcdf``
+    in the same process failed after 30 s connecting to it).
+    """
+    from distributed import default_client
+
+    try:
+        client = default_client()
+    except ValueError:
+        return
+    if client.status != "running":          # a failed constructor leaves it "connecting"
+        with contextlib.suppress(Exception):
+            client.close(timeout=2)
+
+
 def _run_dask(task, param_list, todo, scheduler, collect):
     from distributed import Client
     from distributed import as_completed as dask_completed
@@ -304,6 +323,7 @@ def _run_dask(task, param_list, todo, scheduler, collect):
         client = Client(scheduler) if own else scheduler
     except Exception as exc:  # noqa: BLE001 - whatever answered is no usable scheduler (a refused port, a
         # server that is not Dask: its reply read as a frame length gave a MemoryError of 3 EiB)
+        _drop_failed_default_client()
         raise ConnectionError(f"cannot connect to the Dask scheduler {scheduler} "
                               f"({type(exc).__name__}: {str(exc)[:200]})") from None
     try:

@@ -387,7 +387,9 @@ def test_fit_refuses_a_malformed_scheduler_address(tmp_path, capsys):
 
 
 def test_a_server_that_is_not_dask_is_a_connection_error(tmp_path):
-    """Whatever answers on the port but is not Dask (its reply read as a frame length: MemoryError)."""
+    """Whatever answers on the port but is not Dask (its reply read as a frame length: MemoryError). The
+    failed client does not stay the process's default Dask client: left so, a later xarray ``to_netcdf`` in
+    the same process took its file lock from that dead scheduler and failed after 30 s (seen in the suite)."""
     import socket
     import threading
 
@@ -411,6 +413,12 @@ def test_a_server_that_is_not_dask_is_a_connection_error(tmp_path):
                       progress=False)
     finally:
         srv.close()
+    import distributed
+    import xarray as xr
+
+    with pytest.raises(ValueError):
+        distributed.default_client()
+    xr.Dataset({"a": ("x", [1.0])}).to_netcdf(tmp_path / "after.nc")
 
 
 def test_scheduler_is_refused_for_a_figure_without_sweeps(tmp_path, capsys):
