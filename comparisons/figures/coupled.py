@@ -36,9 +36,10 @@ TIMES_H = (10.0, 30.0, 50.0)
 #: the time of main Fig. 3F's crossing
 T_CROSS_H = 30.0
 #: an onset whose centre and edge |s0_tt| differ by less than this fraction of their maximum is a near tie:
-#: its place is not decided (refined, thick agar at the calibrated J_0 and xi 3.19 (margin +0.036 at 101 nodes)
-#: moved from the centre to the rim at 201 nodes, the onset time 38.5 -> 38.6 h)
-TIE = 0.05
+#: its place is not decided. Measured: thick agar at the calibrated J_0, xi 3.19 (the 4C scene), margin +0.052
+#: at the figure's 101 nodes, +0.006 at 201 nodes with the macro step and the agar spacings halved (onset
+#: 38.6 -> 38.7 h, a tie); the stiff scene's +0.17 kept the centre under the same refinement
+TIE = 0.1
 #: full and quick settings; quick: coarse agar, printed J_0 only
 SETTINGS = {
     False: dict(frictions=(4.0, 20.0, 36.0), sweep=tuple(np.round(np.geomspace(2.0, 60.0, 9), 4)), nodes=101,
