@@ -67,8 +67,9 @@ _AGAR_NUMERICS = dict(nodes=41, dr=0.2, dz=0.16, agar_rtol=1e-2)
 
 
 def test_agar_scene_under_friction_is_decided_by_its_mechanics():
-    """Thick agar C under xi = 20: the reduced model's mechanics lie far from the coupled run's (r_b ~1e-1
-    apart by tau 1.5), so at the usual tolerance the coupled model runs; the recorded difference is the one
+    """Thick agar C under xi = 20: the reduced model's mechanics lie far from the coupled run's (measured at
+    these numerics: r_b 0.30 apart by tau 1.5, the centre hoop stress 0.58), so at the usual tolerance the
+    coupled model runs; the recorded difference is the one
     measured on the two models run directly. With a tolerance above that difference the reduced model runs
     instead, and with sigma_c = 1 it keeps the closure (its flat run reaches sigma_c) and records the
     first wrinkles' difference too."""
