@@ -25,6 +25,7 @@ so they live in `chemomech` (numpy only, no solver in it): `lagrangian.stepper` 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -52,8 +53,13 @@ class SurfaceField:
     def __call__(self, r):
         return np.interp(r, self.r, self.c)
 
+    @functools.cached_property
+    def _segments(self):
+        """The slope of each interval (the field is frozen: computed once, not at every rate call)."""
+        return np.diff(self.c) / np.diff(self.r)
+
     def slope(self, r):
-        seg = np.diff(self.c) / np.diff(self.r)
+        seg = self._segments
         k = np.searchsorted(self.r, r, side="right") - 1
         inside = (k >= 0) & (k < seg.size)
         return np.where(inside, seg[np.clip(k, 0, seg.size - 1)], 0.0)
@@ -78,11 +84,6 @@ class Footprint:
     @property
     def r_b(self) -> float:
         return float(self.r[-1])
-
-    def density_at(self, r):
-        """1/J_e at radii r under the biofilm, 0 outside it."""
-        r = np.asarray(r, float)
-        return np.where(r <= self.r_b, np.interp(r, self.r, self.density), 0.0)
 
 
 def face_weights(footprint: Footprint, covered, face_r):

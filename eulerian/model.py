@@ -197,6 +197,15 @@ def pack_parameters(params: ModelParameters, eps: float, *, phi_cut: float = PHI
 #: the table of `layer_nutrient`: s = d/eps from LAYER_S0 to 0 in steps of LAYER_DS
 LAYER_S0, LAYER_DS = -8.0, 0.02
 
+def _inner_profile(beta: float, span: float):
+    """The decaying solution of u'' = beta (1 + tanh s)/2 u, integrated from s = +span to -span (``solve_ivp``'s
+    result, dense): the inner layer of `effective_rim_offset` and `layer_factor_table`."""
+    from scipy.integrate import solve_ivp
+
+    k = math.sqrt(beta)
+    return solve_ivp(lambda x, y: [y[1], beta * 0.5 * (1.0 + math.tanh(x)) * y[0]], (span, -span), [1.0, -k],
+                     rtol=1e-11, atol=1e-14, dense_output=True)
+
 
 def layer_factor_table(beta: float = NUTRIENT_PENALTY, *, span: float = 30.0) -> np.ndarray:
     """R(s) = s/U(s) on s = LAYER_S0 ... 0 (step LAYER_DS), U the inner nutrient profile of the layer.
@@ -209,12 +218,8 @@ def layer_factor_table(beta: float = NUTRIENT_PENALTY, *, span: float = 30.0) ->
     dc/dr below the rim's c = 1: a first-order error for the material in the layer, the rim's above
     all, that `layer_nutrient` removes. R(0) = 0, R(-8) = 1 - 6e-8.
     """
-    from scipy.integrate import solve_ivp
-
-    k = math.sqrt(beta)
     s = np.linspace(LAYER_S0, 0.0, int(round(-LAYER_S0 / LAYER_DS)) + 1)
-    sol = solve_ivp(lambda x, y: [y[1], beta * 0.5 * (1.0 + math.tanh(x)) * y[0]], (span, -span), [1.0, -k],
-                    rtol=1e-11, atol=1e-14, dense_output=True)
+    sol = _inner_profile(beta, span)
     U = sol.sol(s)[0] / sol.y[1, -1]
     R = np.zeros_like(s)
     R[:-1] = s[:-1] / U[:-1]
@@ -244,13 +249,9 @@ def effective_rim_offset(beta: float, *, span: float = 30.0) -> float:
     Solves u'' = beta (1 + tanh s)/2 u from s = +span (decaying solution) to
     s = -span and extrapolates the linear interior solution to u = 0.
     """
-    from scipy.integrate import solve_ivp
-
-    k = math.sqrt(beta)
-    sol = solve_ivp(lambda s, y: [y[1], beta * 0.5 * (1.0 + math.tanh(s)) * y[0]], (span, -span),
-                    [1.0, -k], rtol=1e-11, atol=1e-14)
-    u, du = sol.y[:, -1]
+    u, du = _inner_profile(beta, span).y[:, -1]
     return -span - u / du
+
 
 
 def phase_from_distance(d, eps):

@@ -546,8 +546,7 @@ def _integrate_banded(eq, state, tau_end, save_every, health, *, rtol, atol, ban
 
     from chemomech.results import save_times
 
-    from .model import has_memory
-    from .model import PACK
+    from .model import PACK, has_memory
     from .polar import (MEMORY_ROWS, deinterleave, initial_memory, initial_memory_numpy, interleave,
                         interleaved_jacobian, interleaved_jacobian_numpy, interleaved_rate, interleaved_rate_numpy,
                         no_memory, relabel_due, rim_label, update_memory, update_memory_numpy)

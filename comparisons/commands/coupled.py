@@ -141,14 +141,6 @@ def _iterations(value):
     return int(value)
 
 
-def agar_parameters(s: dict):
-    from chemomech import AGAR_MODELS
-
-    changes = {k: v for k, v in (("radius", s["radius"]), ("depth", s["depth"]), ("surface_uptake", s["uptake"]),
-                                 ("half_rate", s["half_rate"]), ("diffusivity", s["diffusivity"])) if v is not None}
-    return AGAR_MODELS[s["model"]].replace(**changes)
-
-
 def run(s: dict, progress: bool):
     """Run the validated settings; returns a `chemomech.results.Result`."""
     from chemomech import ModelParameters
@@ -159,6 +151,8 @@ def run(s: dict, progress: bool):
                              critical_stress=s["critical_stress"], closure=s["closure"], plasticity=s["plasticity"],
                              yield_stress=s["yield_stress"], hardening_exponent=s["hardening_exponent"],
                              plastic_modulus=s["plastic_modulus"])
+    from .nutrient3d import agar_parameters   # the same overrides of model B or C
+
     return solve_coupled(params, agar_parameters(s), tau_end=s["tau_end"], save_every=s["save_every"],
                          macro_step=s["macro_step"], iterations=s["iterations"], geometry=s["geometry"], dr=s["dr"],
                          dz=s["dz"], ratio=s["ratio"], agar_rtol=s["agar_rtol"], nodes=s["nodes"],
